@@ -1,0 +1,142 @@
+//! Streaming reads: a file is parsed from a few fixed-size buffers, so peak memory is the
+//! motion values plus those buffers, never the whole text.
+//!
+//! How it works: bytes are read until the buffer holds the complete header (a parse that
+//! runs into the end of a partial buffer reads more, doubling, so header time stays linear).
+//! Then each buffer is cut at its last complete line break, scanned, and the partial line is
+//! carried into the next read.
+
+use std::fs::File;
+use std::io::{ErrorKind, Read};
+use std::path::Path;
+
+use crate::error::{Found, LoadError, ParseErrorKind};
+use crate::header::{Header, parse_header};
+use crate::model::{Bvh, Motion};
+use crate::motion::{
+    ChunkStart, after_last_line_break, finish_motion, plausible_value_count, scan_values_parallel,
+};
+
+const FIRST_READ_BYTES: usize = 64 * 1024;
+const MOTION_READ_BYTES: usize = 8 * 1024 * 1024;
+
+/// Reads and parses a BVH file from disk.
+pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
+    let file = File::open(path.as_ref())?;
+    let len = file.metadata().ok().map(|metadata| metadata.len());
+    read(file, len)
+}
+
+/// Parses a BVH stream. `len`, when known, only sizes the motion buffer up front.
+pub fn read(mut reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
+    let mut buffer = Vec::new();
+    let mut at_end = fill(&mut reader, &mut buffer, FIRST_READ_BYTES)?;
+    let (header, header_end) = loop {
+        let usable = if at_end {
+            buffer.len()
+        } else {
+            after_last_line_break(&buffer).unwrap_or(0)
+        };
+        match parse_header(&buffer[..usable]) {
+            // A hierarchy that seems to end the file may only end this buffer.
+            Ok(header) if header.motion.is_none() && !at_end => {
+                let more = buffer.len().max(FIRST_READ_BYTES);
+                at_end = fill(&mut reader, &mut buffer, more)?;
+            }
+            Ok(header) => break (header, usable),
+            Err(error) if !at_end && ran_out(&error.kind) => {
+                let more = buffer.len().max(FIRST_READ_BYTES);
+                at_end = fill(&mut reader, &mut buffer, more)?;
+            }
+            Err(error) => return Err(error.into()),
+        }
+    };
+    let Header {
+        skeleton,
+        mut warnings,
+        motion: motion_header,
+    } = header;
+    let channel_count = skeleton.channel_count();
+    let Some(motion_header) = motion_header else {
+        return Ok(Bvh {
+            skeleton,
+            motion: Motion::empty(channel_count),
+            warnings,
+        });
+    };
+
+    let data_bytes = len.map_or(0, |len| len.saturating_sub(motion_header.data_start as u64));
+    let mut values = Vec::with_capacity(plausible_value_count(
+        motion_header.declared_frames,
+        channel_count,
+        data_bytes,
+    ));
+    let mut line = motion_header.data_line;
+    // What was read past the header but not yet scanned.
+    buffer.drain(..motion_header.data_start.min(header_end));
+    loop {
+        if !at_end && buffer.len() < MOTION_READ_BYTES {
+            at_end = fill(&mut reader, &mut buffer, MOTION_READ_BYTES)?;
+        }
+        let usable = if at_end {
+            buffer.len()
+        } else {
+            match after_last_line_break(&buffer) {
+                Some(usable) => usable,
+                // One line longer than the buffer: read on until it ends.
+                None => {
+                    let more = buffer.len().max(MOTION_READ_BYTES);
+                    at_end = fill(&mut reader, &mut buffer, more)?;
+                    continue;
+                }
+            }
+        };
+        let start = ChunkStart {
+            line,
+            line_start: 0,
+        };
+        line = scan_values_parallel(&buffer[..usable], start, &mut values)?;
+        buffer.drain(..usable);
+        if at_end {
+            break;
+        }
+    }
+    let motion = finish_motion(&motion_header, channel_count, values, line, &mut warnings);
+    Ok(Bvh {
+        skeleton,
+        motion,
+        warnings,
+    })
+}
+
+/// Whether a header error came from the buffer ending rather than from the text.
+fn ran_out(kind: &ParseErrorKind) -> bool {
+    match kind {
+        ParseErrorKind::Unclosed { .. } => true,
+        ParseErrorKind::Unexpected { found, .. } => *found == Found::EndOfFile,
+        _ => false,
+    }
+}
+
+/// Appends up to `want` bytes; returns whether the stream has ended.
+fn fill(reader: &mut impl Read, buffer: &mut Vec<u8>, want: usize) -> std::io::Result<bool> {
+    let target = buffer.len() + want;
+    buffer.reserve(want);
+    while buffer.len() < target {
+        let old_len = buffer.len();
+        buffer.resize(target, 0);
+        match reader.read(&mut buffer[old_len..]) {
+            Ok(0) => {
+                buffer.truncate(old_len);
+                return Ok(true);
+            }
+            Ok(read) => buffer.truncate(old_len + read),
+            Err(error) if error.kind() == ErrorKind::Interrupted => buffer.truncate(old_len),
+            Err(error) => {
+                buffer.truncate(old_len);
+                return Err(error);
+            }
+        }
+    }
+    Ok(false)
+}

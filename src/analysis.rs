@@ -1,0 +1,180 @@
+//! What a motion is like as a whole: bounds over all frames, rest-pose size, a units guess and
+//! an up-axis guess. Shared by `kinema info`, the camera's framing and the renderer's floor.
+
+use glam::{Affine3A, Vec3};
+use kinema_bvh::Motion;
+
+use crate::pose::{Rig, TranslationMode};
+
+/// An axis-aligned box in file units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Bounds {
+    pub fn of_points(points: impl IntoIterator<Item = Vec3>) -> Option<Bounds> {
+        let mut points = points.into_iter();
+        let first = points.next()?;
+        let mut bounds = Bounds {
+            min: first,
+            max: first,
+        };
+        for point in points {
+            bounds.include(point);
+        }
+        Some(bounds)
+    }
+
+    pub fn include(&mut self, point: Vec3) {
+        self.min = self.min.min(point);
+        self.max = self.max.max(point);
+    }
+
+    pub fn union(self, other: Bounds) -> Bounds {
+        Bounds {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
+
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+}
+
+/// The skeleton with every channel at zero: OFFSETs only.
+pub fn rest_pose_bounds(rig: &Rig) -> Bounds {
+    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
+    rig.evaluate_values(&[], TranslationMode::Replace, &mut world);
+    Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation))).unwrap_or(Bounds {
+        min: Vec3::ZERO,
+        max: Vec3::ZERO,
+    })
+}
+
+/// Bounds of every joint and End Site over every frame, evaluated straight from the motion
+/// values with one reused buffer, so files too big to cache cost no extra memory.
+pub fn motion_bounds(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Bounds {
+    if motion.frame_count == 0 {
+        return rest_pose_bounds(rig);
+    }
+    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
+    let mut bounds: Option<Bounds> = None;
+    for frame in 0..motion.frame_count {
+        rig.evaluate_values(motion.frame(frame), mode, &mut world);
+        let frame_bounds = Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation)));
+        bounds = match (bounds, frame_bounds) {
+            (Some(all), Some(this)) => Some(all.union(this)),
+            (all, this) => all.or(this),
+        };
+    }
+    bounds.unwrap_or_else(|| rest_pose_bounds(rig))
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UpAxis {
+    Y,
+    Z,
+}
+
+impl UpAxis {
+    pub fn name(self) -> &'static str {
+        match self {
+            UpAxis::Y => "Y",
+            UpAxis::Z => "Z",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        match self {
+            UpAxis::Y => 1,
+            UpAxis::Z => 2,
+        }
+    }
+}
+
+/// The size of the figure itself, without its travel: the per-axis median of each sampled
+/// frame's extent. A walk's path does not count, and neither does a rest pose that lies down
+/// (several exporters write OFFSETs along Z and stand the figure up with the root rotation).
+pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Vec3 {
+    const SAMPLES: usize = 64;
+    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
+    let frame_count = motion.frame_count.max(1);
+    let step = frame_count.div_ceil(SAMPLES);
+    let mut sizes: [Vec<f32>; 3] = Default::default();
+    for frame in (0..frame_count).step_by(step) {
+        let values = if motion.frame_count == 0 {
+            &[][..]
+        } else {
+            motion.frame(frame)
+        };
+        rig.evaluate_values(values, mode, &mut world);
+        if let Some(bounds) = Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation))) {
+            let size = bounds.size();
+            for (axis, samples) in sizes.iter_mut().enumerate() {
+                samples.push(size[axis]);
+            }
+        }
+    }
+    let median = |samples: &mut Vec<f32>| {
+        samples.sort_by(f32::total_cmp);
+        samples.get(samples.len() / 2).copied().unwrap_or(0.0)
+    };
+    let [x, y, z] = &mut sizes;
+    Vec3::new(median(x), median(y), median(z))
+}
+
+/// Y-up, the BVH norm, unless the figure is clearly taller along Z than along Y and at least
+/// as long along Z as along X (so a flat, wide creature stays Y-up).
+pub fn guess_up_axis(typical_size: Vec3) -> UpAxis {
+    if typical_size.z > 1.2 * typical_size.y && typical_size.z >= typical_size.x {
+        UpAxis::Z
+    } else {
+        UpAxis::Y
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Units {
+    Meters,
+    Centimeters,
+    Millimeters,
+    Inches,
+    /// Neither of the above fits; shown as plain "units".
+    Unknown,
+}
+
+impl Units {
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Meters => "m",
+            Units::Centimeters => "cm",
+            Units::Millimeters => "mm",
+            Units::Inches => "in",
+            Units::Unknown => "unknown",
+        }
+    }
+}
+
+/// From the figure's height (`typical_pose_size` along the up axis): a figure is assumed to stand between 0.3 and 3 m (a cat to
+/// a giraffe's head) if metres, and a human height if inches (the classic Biovision files).
+/// CMU's scaled units (about 26 for an adult) match none and stay unknown.
+pub fn guess_units(height: f32) -> Units {
+    if (0.3..=3.0).contains(&height) {
+        Units::Meters
+    } else if (40.0..80.0).contains(&height) {
+        Units::Inches
+    } else if (80.0..=300.0).contains(&height) {
+        Units::Centimeters
+    } else if (800.0..=3000.0).contains(&height) {
+        Units::Millimeters
+    } else {
+        Units::Unknown
+    }
+}

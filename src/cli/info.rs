@@ -1,0 +1,130 @@
+//! `kinema info FILE [--json]`: what a file holds, in text or JSON.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use serde::Serialize;
+
+use crate::analysis::{Units, guess_units, guess_up_axis, motion_bounds, typical_pose_size};
+use crate::pose::{Rig, TranslationMode};
+
+#[derive(Serialize)]
+struct Info {
+    file: String,
+    joints: usize,
+    end_sites: usize,
+    channels: usize,
+    frames: usize,
+    frame_time: f64,
+    fps: f64,
+    duration_seconds: f64,
+    roots: Vec<String>,
+    bounds: BoundsJson,
+    /// Height of the figure along the up axis, in file units.
+    height: f32,
+    units_guess: &'static str,
+    up_axis_guess: &'static str,
+    warnings: Vec<WarningJson>,
+}
+
+#[derive(Serialize)]
+struct BoundsJson {
+    min: [f32; 3],
+    max: [f32; 3],
+}
+
+#[derive(Serialize)]
+struct WarningJson {
+    line: usize,
+    column: usize,
+    message: String,
+}
+
+pub fn run(path: &Path, json: bool) -> anyhow::Result<ExitCode> {
+    let Some(bvh) = super::open_or_report(path) else {
+        return Ok(ExitCode::FAILURE);
+    };
+    let rig = Rig::new(&bvh.skeleton, bvh.motion.channel_count)
+        .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
+    let mode = TranslationMode::Replace;
+    let bounds = motion_bounds(&rig, &bvh.motion, mode);
+    let size = typical_pose_size(&rig, &bvh.motion, mode);
+    let up = guess_up_axis(size);
+    let height = size[up.index()];
+    let units = guess_units(height);
+    let motion = &bvh.motion;
+    let info = Info {
+        file: path.display().to_string(),
+        joints: bvh.skeleton.joints.len(),
+        end_sites: bvh.skeleton.end_sites.len(),
+        channels: motion.channel_count,
+        frames: motion.frame_count,
+        frame_time: motion.frame_time,
+        fps: motion.frames_per_second(),
+        duration_seconds: motion.duration_seconds(),
+        roots: bvh
+            .skeleton
+            .roots()
+            .map(|root| bvh.skeleton.joints[root].name.clone())
+            .collect(),
+        bounds: BoundsJson {
+            min: bounds.min.to_array(),
+            max: bounds.max.to_array(),
+        },
+        height,
+        units_guess: units.name(),
+        up_axis_guess: up.name(),
+        warnings: bvh
+            .warnings
+            .iter()
+            .map(|warning| WarningJson {
+                line: warning.line,
+                column: warning.column,
+                message: warning.kind.to_string(),
+            })
+            .collect(),
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&info)?);
+    } else {
+        print_text(&info, units);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_text(info: &Info, units: Units) {
+    let [x0, y0, z0] = info.bounds.min;
+    let [x1, y1, z1] = info.bounds.max;
+    println!("file:        {}", info.file);
+    println!(
+        "joints:      {} ({} End Sites)",
+        info.joints, info.end_sites
+    );
+    println!("channels:    {}", info.channels);
+    println!(
+        "frames:      {} at {:.4} fps (frame time {} s), {:.3} s",
+        info.frames, info.fps, info.frame_time, info.duration_seconds
+    );
+    println!("roots:       {}", info.roots.join(", "));
+    println!(
+        "bounds:      ({x0:.3}, {y0:.3}, {z0:.3}) to ({x1:.3}, {y1:.3}, {z1:.3}) over all frames"
+    );
+    let units = match units {
+        Units::Unknown => "unknown".to_owned(),
+        known => format!("probably {}", known.name()),
+    };
+    println!("height:      {:.3} file units; units: {units}", info.height);
+    println!(
+        "up axis:     {} (guessed from the pose)",
+        info.up_axis_guess
+    );
+    if info.warnings.is_empty() {
+        println!("warnings:    none");
+    } else {
+        println!("warnings:    {}", info.warnings.len());
+        for warning in &info.warnings {
+            println!("  {}:{}: {}", warning.line, warning.column, warning.message);
+        }
+    }
+}

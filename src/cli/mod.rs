@@ -1,0 +1,116 @@
+//! The command line (DESIGN.md §3). Each subcommand lives in its own module and returns the
+//! process exit code; `main` only parses arguments.
+
+mod check;
+mod info;
+mod positions;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::pose::TranslationMode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "kinema",
+    version,
+    about = "A fast, real-time viewer for BVH motion capture",
+    args_conflicts_with_subcommands = true
+)]
+pub struct Cli {
+    /// BVH files to open in the viewer (none: the embedded sample).
+    pub files: Vec<PathBuf>,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Skeleton and motion summary, with the parser's warnings.
+    Info {
+        file: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Validate files; each problem as `path:line:col: error: message`; exit 1 if any is invalid.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Treat warnings as errors.
+        #[arg(long)]
+        strict: bool,
+    },
+    /// World positions of every joint and End Site.
+    Positions {
+        file: PathBuf,
+        /// 0-based frame to print; repeat for several. Default: frame 0.
+        #[arg(long = "frame", value_name = "N")]
+        frames: Vec<usize>,
+        /// Print every frame.
+        #[arg(long, conflicts_with = "frames")]
+        all: bool,
+        #[arg(long, value_enum, default_value_t = Format::Csv)]
+        format: Format,
+        #[arg(long, value_enum, default_value_t = Translation::Replace)]
+        translation: Translation,
+    },
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Format {
+    Csv,
+    Json,
+}
+
+/// How position channels combine with OFFSET (see README, "FK conventions").
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Translation {
+    /// Position channels replace OFFSET (the default, right for real-world files).
+    Replace,
+    /// OFFSET + position channels (the textbook sum).
+    Add,
+}
+
+impl From<Translation> for TranslationMode {
+    fn from(translation: Translation) -> TranslationMode {
+        match translation {
+            Translation::Replace => TranslationMode::Replace,
+            Translation::Add => TranslationMode::Add,
+        }
+    }
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Some(Command::Info { file, json }) => info::run(&file, json),
+        Some(Command::Check { files, strict }) => Ok(check::run(&files, strict)),
+        Some(Command::Positions {
+            file,
+            frames,
+            all,
+            format,
+            translation,
+        }) => positions::run(&file, &frames, all, format, translation.into()),
+        None => {
+            eprintln!(
+                "kinema: the viewer is not built yet. Try `kinema info FILE`, `kinema check FILE` \
+                 or `kinema positions FILE` (see `kinema --help`)."
+            );
+            Ok(ExitCode::from(2))
+        }
+    }
+}
+
+/// Opens a file for a subcommand, printing a parse error the compiler way.
+fn open_or_report(path: &std::path::Path) -> Option<kinema_bvh::Bvh> {
+    match crate::motion_file::open(path) {
+        Ok(bvh) => Some(bvh),
+        Err(error) => {
+            eprintln!("{error}");
+            None
+        }
+    }
+}

@@ -1,0 +1,226 @@
+//! The skeleton as the evaluator sees it: parents, offsets and which motion columns drive
+//! each joint, plus the two functions that turn one frame's values into a local transform.
+//! Both the cached evaluator and the streaming one (bounds over huge files) use them, so
+//! the FK rules of DESIGN.md §2 live in exactly one place.
+
+use glam::{Affine3A, DQuat, DVec3, Quat, Vec3};
+use kinema_bvh::{Axis, Skeleton};
+
+/// How position channels combine with OFFSET (DESIGN.md §2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TranslationMode {
+    /// Position channels are the whole local translation; missing axes come from OFFSET.
+    #[default]
+    Replace,
+    /// The textbook sum `OFFSET + channels`.
+    Add,
+}
+
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum RigError {
+    #[error("joint {child} names parent {parent}, which does not come before it")]
+    ParentNotBeforeChild { child: usize, parent: usize },
+    #[error("End Site {site} names joint {parent}, which does not exist")]
+    MissingEndSiteParent { site: usize, parent: usize },
+    #[error("a channel reads motion column {index}, but frames have {channel_count} values")]
+    ChannelOutOfRange { index: usize, channel_count: usize },
+}
+
+/// Which motion columns drive one joint.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct JointDrive {
+    /// Rotation channels in CHANNELS order: axis and motion column.
+    rotations: [(Axis, u32); 3],
+    rotation_count: u8,
+    /// Motion column of the X, Y and Z position channels, where present.
+    positions: [Option<u32>; 3],
+}
+
+impl JointDrive {
+    pub fn has_position_channels(&self) -> bool {
+        self.positions.iter().any(Option::is_some)
+    }
+}
+
+/// Static skeleton data, joints first, then End Sites ("points" covers both).
+#[derive(Clone, Debug)]
+pub struct Rig {
+    pub(crate) joint_count: usize,
+    /// Parent of every point; End Sites always have one.
+    pub(crate) parents: Vec<Option<u32>>,
+    pub(crate) offsets: Vec<Vec3>,
+    pub(crate) drives: Vec<JointDrive>,
+    pub(crate) channel_count: usize,
+    names: Vec<String>,
+}
+
+impl Rig {
+    pub fn new(skeleton: &Skeleton, channel_count: usize) -> Result<Rig, RigError> {
+        let joint_count = skeleton.joints.len();
+        let point_count = joint_count + skeleton.end_sites.len();
+        let mut parents = Vec::with_capacity(point_count);
+        let mut offsets = Vec::with_capacity(point_count);
+        let mut drives = Vec::with_capacity(joint_count);
+        for (index, joint) in skeleton.joints.iter().enumerate() {
+            if let Some(parent) = joint.parent
+                && parent >= index
+            {
+                return Err(RigError::ParentNotBeforeChild {
+                    child: index,
+                    parent,
+                });
+            }
+            parents.push(joint.parent.map(|parent| parent as u32));
+            offsets.push(Vec3::from(joint.offset));
+            let mut drive = JointDrive::default();
+            for channel in &joint.channels {
+                if channel.motion_index >= channel_count {
+                    return Err(RigError::ChannelOutOfRange {
+                        index: channel.motion_index,
+                        channel_count,
+                    });
+                }
+                let column = channel.motion_index as u32;
+                let axis = channel.kind.axis();
+                if channel.kind.is_rotation() {
+                    // The parser rejects repeated channels, so at most three rotations exist.
+                    if usize::from(drive.rotation_count) < 3 {
+                        drive.rotations[usize::from(drive.rotation_count)] = (axis, column);
+                        drive.rotation_count += 1;
+                    }
+                } else {
+                    drive.positions[axis as usize] = Some(column);
+                }
+            }
+            drives.push(drive);
+        }
+        for (site_index, site) in skeleton.end_sites.iter().enumerate() {
+            if site.parent >= joint_count {
+                return Err(RigError::MissingEndSiteParent {
+                    site: site_index,
+                    parent: site.parent,
+                });
+            }
+            parents.push(Some(site.parent as u32));
+            offsets.push(Vec3::from(site.offset));
+        }
+        let mut names: Vec<String> = skeleton.joints.iter().map(|j| j.name.clone()).collect();
+        names.extend(skeleton.end_site_names());
+        Ok(Rig {
+            joint_count,
+            parents,
+            offsets,
+            drives,
+            channel_count,
+            names,
+        })
+    }
+
+    pub fn joint_count(&self) -> usize {
+        self.joint_count
+    }
+
+    /// Joints and End Sites.
+    pub fn point_count(&self) -> usize {
+        self.parents.len()
+    }
+
+    /// Joint names, then End Site names (`<parent>_End`).
+    pub fn point_names(&self) -> &[String] {
+        &self.names
+    }
+
+    pub fn parent(&self, point: usize) -> Option<usize> {
+        self.parents[point].map(|parent| parent as usize)
+    }
+
+    /// Local rotation of `joint` for one frame's values (empty for the rest pose): the
+    /// product of its rotation channels in CHANNELS order, each intrinsic, in degrees.
+    /// Computed in f64 so that long chains keep f32 accuracy.
+    pub(crate) fn local_rotation(&self, joint: usize, frame: &[f32]) -> Quat {
+        let drive = &self.drives[joint];
+        if frame.is_empty() {
+            return Quat::IDENTITY;
+        }
+        let mut rotation = DQuat::IDENTITY;
+        for &(axis, column) in &drive.rotations[..usize::from(drive.rotation_count)] {
+            let angle = f64::from(frame[column as usize]).to_radians();
+            let axis = match axis {
+                Axis::X => DVec3::X,
+                Axis::Y => DVec3::Y,
+                Axis::Z => DVec3::Z,
+            };
+            rotation *= DQuat::from_axis_angle(axis, angle);
+        }
+        rotation.normalize().as_quat()
+    }
+
+    /// Local translation of `joint` for one frame's values (empty for the rest pose).
+    pub(crate) fn local_translation(
+        &self,
+        joint: usize,
+        frame: &[f32],
+        mode: TranslationMode,
+    ) -> Vec3 {
+        let offset = self.offsets[joint];
+        let mut translation = offset;
+        if frame.is_empty() {
+            return translation;
+        }
+        for (axis, column) in self.drives[joint].positions.iter().enumerate() {
+            if let Some(column) = column {
+                let value = frame[*column as usize];
+                translation[axis] = match mode {
+                    TranslationMode::Replace => value,
+                    TranslationMode::Add => offset[axis] + value,
+                };
+            }
+        }
+        translation
+    }
+
+    /// `world_from_point` for every point, given each joint's local transform. Parents come
+    /// first, so one forward pass suffices.
+    #[inline]
+    pub(crate) fn compose(
+        &self,
+        mut parent_from_joint: impl FnMut(usize) -> Affine3A,
+        world_from_point: &mut [Affine3A],
+    ) {
+        for joint in 0..self.joint_count {
+            let local = parent_from_joint(joint);
+            world_from_point[joint] = match self.parents[joint] {
+                Some(parent) => world_from_point[parent as usize] * local,
+                None => local,
+            };
+        }
+        for point in self.joint_count..self.parents.len() {
+            // End Sites always have a parent (checked in `new`).
+            let parent = self.parents[point].unwrap_or(0) as usize;
+            let world_from_parent = world_from_point[parent];
+            world_from_point[point] = Affine3A {
+                matrix3: world_from_parent.matrix3,
+                translation: world_from_parent.transform_point3a(self.offsets[point].into()),
+            };
+        }
+    }
+
+    /// One frame straight from the motion values, with no cache: for passes over every
+    /// frame of files too large to cache (bounds in `kinema info`).
+    pub fn evaluate_values(
+        &self,
+        frame: &[f32],
+        mode: TranslationMode,
+        world_from_point: &mut [Affine3A],
+    ) {
+        self.compose(
+            |joint| {
+                Affine3A::from_rotation_translation(
+                    self.local_rotation(joint, frame),
+                    self.local_translation(joint, frame, mode),
+                )
+            },
+            world_from_point,
+        );
+    }
+}
