@@ -46,7 +46,13 @@ impl Found {
         let mut shown: String = text
             .chars()
             .take(MAX_CHARS)
-            .flat_map(char::escape_default)
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_default().collect()
+                } else {
+                    c.to_string()
+                }
+            })
             .collect();
         if text.chars().count() > MAX_CHARS {
             shown.push('…');

@@ -25,7 +25,7 @@ pub use error::{Found, LoadError, ParseError, ParseErrorKind};
 pub use model::{
     Axis, Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton, Warning, WarningKind,
 };
-pub use reader::{load, read};
+pub use reader::{load, read, read_in_chunks};
 pub use writer::{to_string, write};
 
 use motion::{ChunkStart, finish_motion, plausible_value_count, scan_values_parallel};

@@ -28,9 +28,22 @@ pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
 }
 
 /// Parses a BVH stream. `len`, when known, only sizes the motion buffer up front.
-pub fn read(mut reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
+pub fn read(reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
+    read_in_chunks(reader, len, FIRST_READ_BYTES, MOTION_READ_BYTES)
+}
+
+/// `read` with chosen buffer sizes, so tests can put chunk boundaries anywhere.
+#[doc(hidden)]
+pub fn read_in_chunks(
+    mut reader: impl Read,
+    len: Option<u64>,
+    first_read_bytes: usize,
+    motion_read_bytes: usize,
+) -> Result<Bvh, LoadError> {
+    let first_read_bytes = first_read_bytes.max(1);
+    let motion_read_bytes = motion_read_bytes.max(1);
     let mut buffer = Vec::new();
-    let mut at_end = fill(&mut reader, &mut buffer, FIRST_READ_BYTES)?;
+    let mut at_end = fill(&mut reader, &mut buffer, first_read_bytes)?;
     let (header, header_end) = loop {
         let usable = if at_end {
             buffer.len()
@@ -40,12 +53,12 @@ pub fn read(mut reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
         match parse_header(&buffer[..usable]) {
             // A hierarchy that seems to end the file may only end this buffer.
             Ok(header) if header.motion.is_none() && !at_end => {
-                let more = buffer.len().max(FIRST_READ_BYTES);
+                let more = buffer.len().max(first_read_bytes);
                 at_end = fill(&mut reader, &mut buffer, more)?;
             }
             Ok(header) => break (header, usable),
             Err(error) if !at_end && ran_out(&error.kind) => {
-                let more = buffer.len().max(FIRST_READ_BYTES);
+                let more = buffer.len().max(first_read_bytes);
                 at_end = fill(&mut reader, &mut buffer, more)?;
             }
             Err(error) => return Err(error.into()),
@@ -75,8 +88,8 @@ pub fn read(mut reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
     // What was read past the header but not yet scanned.
     buffer.drain(..motion_header.data_start.min(header_end));
     loop {
-        if !at_end && buffer.len() < MOTION_READ_BYTES {
-            at_end = fill(&mut reader, &mut buffer, MOTION_READ_BYTES)?;
+        if !at_end && buffer.len() < motion_read_bytes {
+            at_end = fill(&mut reader, &mut buffer, motion_read_bytes)?;
         }
         let usable = if at_end {
             buffer.len()
@@ -85,7 +98,7 @@ pub fn read(mut reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
                 Some(usable) => usable,
                 // One line longer than the buffer: read on until it ends.
                 None => {
-                    let more = buffer.len().max(MOTION_READ_BYTES);
+                    let more = buffer.len().max(motion_read_bytes);
                     at_end = fill(&mut reader, &mut buffer, more)?;
                     continue;
                 }

@@ -1,0 +1,218 @@
+//! The command line as a user runs it: exit codes, compiler-style diagnostics, JSON.
+
+mod common;
+
+use std::process::{Command, Output};
+use std::time::Instant;
+
+fn kinema(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8(output.stdout.clone()).unwrap()
+}
+
+fn shared(path: &str) -> String {
+    common::shared_dir().join(path).to_str().unwrap().to_owned()
+}
+
+#[test]
+fn check_prints_one_error_line_per_malformed_file_and_exits_1() {
+    let files = [
+        shared("malformed/bvhio_a_motion_only.bvh"),
+        shared("malformed/fairmotion_01_01_merge_conflict.bvh"),
+        shared("malformed/wojtek_sword_attack_annotated.bvh"),
+    ];
+    let started = Instant::now();
+    let output = kinema(&["check", &files[0], &files[1], &files[2]]);
+    let elapsed = started.elapsed();
+    assert_eq!(output.status.code(), Some(1));
+    let text = stdout(&output);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines,
+        [
+            format!("{}:1:1: error: expected `HIERARCHY`, found `0`", files[0]),
+            format!(
+                "{}:2939:1: error: expected a number, found `<<<<<<<`",
+                files[1]
+            ),
+            format!("{}:2:1: error: expected `ROOT`, found `0`", files[2]),
+        ]
+    );
+    // A generous bound for a debug build on a loaded machine; release takes ~10 ms.
+    assert!(elapsed.as_secs_f64() < 5.0, "check took {elapsed:?}");
+}
+
+#[test]
+fn check_accepts_the_whole_corpus_with_a_summary_per_file() {
+    let files: Vec<String> = common::corpus_files()
+        .iter()
+        .map(|p| p.to_str().unwrap().to_owned())
+        .collect();
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(files.iter().map(String::as_str))
+        .collect();
+    let output = kinema(&args);
+    assert_eq!(output.status.code(), Some(0), "{}", stdout(&output));
+    let text = stdout(&output);
+    for file in &files {
+        assert!(
+            text.contains(&format!("{file}: ok: ")),
+            "no summary for {file}"
+        );
+    }
+    let cmu = shared("corpus/cmu_01_01_fairmotion.bvh");
+    assert!(
+        text.contains(&format!(
+            "{cmu}: ok: 31 joints, 7 End Sites, 96 channels, 2752 frames at 120.0"
+        )),
+        "{text}"
+    );
+    assert!(text.contains(
+        "bvhio_bar_truncated.bvh:133:1: warning: `Frames: 3066` but the file holds 0 complete rows"
+    ));
+}
+
+#[test]
+fn check_strict_makes_warnings_errors() {
+    let output = kinema(&[
+        "check",
+        "--strict",
+        &shared("corpus/bvhio_bar_truncated.bvh"),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stdout(&output).contains(":133:1: error: `Frames: 3066`"),
+        "{}",
+        stdout(&output)
+    );
+}
+
+#[test]
+fn check_reports_a_missing_file() {
+    let output = kinema(&["check", "/nonexistent/walk.bvh"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(stdout(&output).starts_with("/nonexistent/walk.bvh: error: cannot read: "));
+}
+
+#[test]
+fn info_json_describes_the_file() {
+    let output = kinema(&["info", "--json", &shared("corpus/cmu_new2_motorcycle.bvh")]);
+    assert!(output.status.success());
+    let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(info["joints"], 19);
+    assert_eq!(info["end_sites"], 0);
+    assert_eq!(info["channels"], 66);
+    assert_eq!(info["frames"], 291);
+    assert_eq!(info["roots"], serde_json::json!(["pelvis"]));
+    assert_eq!(
+        info["up_axis_guess"], "Z",
+        "the manifest calls this file Z-up"
+    );
+    assert!((info["fps"].as_f64().unwrap() - 120.0).abs() < 0.01);
+    assert!((info["duration_seconds"].as_f64().unwrap() - 290.0 * 0.008333).abs() < 1e-6);
+    let min = info["bounds"]["min"].as_array().unwrap();
+    let max = info["bounds"]["max"].as_array().unwrap();
+    assert!(max[2].as_f64().unwrap() - min[2].as_f64().unwrap() > 80.0);
+    assert_eq!(info["warnings"], serde_json::json!([]));
+}
+
+#[test]
+fn info_guesses_units_and_up_axis() {
+    for (file, units, up) in [
+        ("corpus/mixamo_standard_walk.bvh", "cm", "Y"),
+        ("corpus/truebones_elephant_idle1.bvh", "m", "Y"),
+        ("corpus/bvhio_example.bvh", "in", "Y"),
+        ("corpus/pybvh_bvh_example.bvh", "in", "Z"),
+        ("corpus/cmu_01_01_fairmotion.bvh", "unknown", "Y"),
+    ] {
+        let output = kinema(&["info", "--json", &shared(file)]);
+        let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        assert_eq!(
+            (
+                info["units_guess"].as_str().unwrap(),
+                info["up_axis_guess"].as_str().unwrap()
+            ),
+            (units, up),
+            "{file}"
+        );
+    }
+}
+
+#[test]
+fn info_text_lists_warnings_and_bad_files_fail_with_a_position() {
+    let output = kinema(&["info", &shared("corpus/bvhio_bar_truncated.bvh")]);
+    assert!(output.status.success());
+    let text = stdout(&output);
+    assert!(text.contains("joints:      22 (5 End Sites)"), "{text}");
+    assert!(
+        text.contains("133:1: `Frames: 3066` but the file holds 0 complete rows"),
+        "{text}"
+    );
+
+    let bad = shared("malformed/wojtek_sword_attack_annotated.bvh");
+    let output = kinema(&["info", &bad]);
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&output.stderr).trim(),
+        format!("{bad}:2:1: error: expected `ROOT`, found `0`")
+    );
+}
+
+#[test]
+fn positions_json_and_frame_range_errors() {
+    let file = shared("corpus/bvh_anim_test_simple.bvh");
+    let output = kinema(&["positions", &file, "--all", "--format", "json"]);
+    assert!(output.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(
+        json["joints"],
+        serde_json::json!(["Base", "End", "End_End"])
+    );
+    assert_eq!(json["frames"].as_array().unwrap().len(), 2);
+    assert_eq!(json["frames"][1]["frame"], 1);
+    assert_eq!(json["frames"][1]["positions"].as_array().unwrap().len(), 3);
+
+    let output = kinema(&["positions", &file, "--frame", "2"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&output.stderr)
+            .contains("frame 2 does not exist: the motion has 2 frames (0 to 1)")
+    );
+}
+
+#[test]
+fn positions_translation_add_moves_six_channel_joints() {
+    let file = shared("corpus/bandai1_dash_normal_001.bvh");
+    let replace = stdout(&kinema(&["positions", &file]));
+    let add = stdout(&kinema(&["positions", &file, "--translation", "add"]));
+    let row = |csv: &str, joint: &str| -> Vec<f64> {
+        let line = csv
+            .lines()
+            .find(|l| l.split(',').nth(1) == Some(joint))
+            .unwrap()
+            .to_owned();
+        line.split(',')
+            .skip(2)
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let (hips_r, hips_a) = (row(&replace, "Hips"), row(&add, "Hips"));
+    let (spine_r, spine_a) = (row(&replace, "Spine"), row(&add, "Spine"));
+    let length = |a: &[f64], b: &[f64]| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+    // Bandai's position channels repeat OFFSET, so adding doubles the bone.
+    let ratio = length(&spine_a, &hips_a) / length(&spine_r, &hips_r);
+    assert!((ratio - 2.0).abs() < 0.05, "bone length ratio {ratio}");
+}
+
+#[test]
+fn plain_kinema_says_the_viewer_is_not_built_yet() {
+    let output = kinema(&[]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("viewer is not built yet"));
+}
