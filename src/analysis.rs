@@ -1,7 +1,7 @@
 //! What a motion is like as a whole: bounds over all frames, rest-pose size, a units guess and
 //! an up-axis guess. Shared by `kinema info`, the camera's framing and the renderer's floor.
 
-use glam::{Affine3A, Vec3};
+use glam::Vec3;
 use kinema_bvh::Motion;
 
 use crate::pose::{Rig, TranslationMode};
@@ -50,9 +50,9 @@ impl Bounds {
 
 /// The skeleton with every channel at zero: OFFSETs only.
 pub fn rest_pose_bounds(rig: &Rig) -> Bounds {
-    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
-    rig.evaluate_values(&[], TranslationMode::Replace, &mut world);
-    Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation))).unwrap_or(Bounds {
+    let mut pose = rig.new_pose();
+    rig.evaluate_values(&[], TranslationMode::Replace, &mut pose);
+    Bounds::of_points(pose.positions()).unwrap_or(Bounds {
         min: Vec3::ZERO,
         max: Vec3::ZERO,
     })
@@ -64,11 +64,11 @@ pub fn motion_bounds(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Bound
     if motion.frame_count == 0 {
         return rest_pose_bounds(rig);
     }
-    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
+    let mut pose = rig.new_pose();
     let mut bounds: Option<Bounds> = None;
     for frame in 0..motion.frame_count {
-        rig.evaluate_values(motion.frame(frame), mode, &mut world);
-        let frame_bounds = Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation)));
+        rig.evaluate_values(motion.frame(frame), mode, &mut pose);
+        let frame_bounds = Bounds::of_points(pose.positions());
         bounds = match (bounds, frame_bounds) {
             (Some(all), Some(this)) => Some(all.union(this)),
             (all, this) => all.or(this),
@@ -104,7 +104,7 @@ impl UpAxis {
 /// (several exporters write OFFSETs along Z and stand the figure up with the root rotation).
 pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Vec3 {
     const SAMPLES: usize = 64;
-    let mut world = vec![Affine3A::IDENTITY; rig.point_count()];
+    let mut pose = rig.new_pose();
     let frame_count = motion.frame_count.max(1);
     let step = frame_count.div_ceil(SAMPLES);
     let mut sizes: [Vec<f32>; 3] = Default::default();
@@ -114,8 +114,8 @@ pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> V
         } else {
             motion.frame(frame)
         };
-        rig.evaluate_values(values, mode, &mut world);
-        if let Some(bounds) = Bounds::of_points(world.iter().map(|t| Vec3::from(t.translation))) {
+        rig.evaluate_values(values, mode, &mut pose);
+        if let Some(bounds) = Bounds::of_points(pose.positions()) {
             let size = bounds.size();
             for (axis, samples) in sizes.iter_mut().enumerate() {
                 samples.push(size[axis]);

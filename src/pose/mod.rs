@@ -31,10 +31,13 @@ pub enum Sampling {
     Nearest,
 }
 
-/// World transforms of every point: joints first, then End Sites, in `Rig` order.
+/// World transforms of every point: joints first, then End Sites, in `Rig` order. Made by
+/// `Rig::new_pose` or `PoseEvaluator::new_pose` and reused for every evaluation.
 #[derive(Clone, Debug, Default)]
 pub struct Pose {
     pub world_from_point: Vec<Affine3A>,
+    /// Scratch: each joint's local transform for the pose being evaluated.
+    parent_from_joint: Vec<Affine3A>,
 }
 
 impl Pose {
@@ -181,9 +184,7 @@ impl PoseEvaluator {
 
     /// A pose sized for this skeleton, to reuse across evaluations.
     pub fn new_pose(&self) -> Pose {
-        Pose {
-            world_from_point: vec![Affine3A::IDENTITY; self.rig.point_count()],
-        }
+        self.rig.new_pose()
     }
 
     /// Where time `seconds` falls between frames.
@@ -239,8 +240,7 @@ impl PoseEvaluator {
     pub fn evaluate_position(&self, at: FramePosition, pose: &mut Pose) {
         debug_assert_eq!(pose.world_from_point.len(), self.rig.point_count());
         if self.frame_count == 0 {
-            self.rig
-                .evaluate_values(&[], self.mode, &mut pose.world_from_point);
+            self.rig.evaluate_values(&[], self.mode, pose);
             return;
         }
         let joints = self.rig.joint_count();
@@ -249,34 +249,34 @@ impl PoseEvaluator {
         let slots = self.translated_count;
         let translations_a = &self.translations[at.frame * slots..(at.frame + 1) * slots];
         let translations_b = &self.translations[at.next * slots..(at.next + 1) * slots];
-        let translation = |joint: usize, from: &[Vec3]| match self.translated_slot[joint] {
-            Some(slot) => from[slot as usize],
-            None => self.rig.offsets[joint],
-        };
+        let offsets = &self.rig.offsets[..joints];
+        let slot_of = &self.translated_slot[..joints];
+        let locals = &mut pose.parent_from_joint[..joints];
 
         if at.blend == 0.0 || at.frame == at.next {
-            self.rig.compose(
-                |joint| {
-                    Affine3A::from_rotation_translation(
-                        rotations_a[joint],
-                        translation(joint, translations_a),
-                    )
-                },
-                &mut pose.world_from_point,
-            );
+            for joint in 0..joints {
+                let translation = match slot_of[joint] {
+                    Some(slot) => translations_a[slot as usize],
+                    None => offsets[joint],
+                };
+                locals[joint] =
+                    Affine3A::from_rotation_translation(rotations_a[joint], translation);
+            }
         } else {
             let weights = SlerpWeights::new(at.blend);
-            let blend = at.blend;
-            self.rig.compose(
-                |joint| {
-                    let rotation = weights.slerp(rotations_a[joint], rotations_b[joint]);
-                    let translation = translation(joint, translations_a)
-                        .lerp(translation(joint, translations_b), blend);
-                    Affine3A::from_rotation_translation(rotation, translation)
-                },
-                &mut pose.world_from_point,
-            );
+            for joint in 0..joints {
+                let rotation = weights.slerp(rotations_a[joint], rotations_b[joint]);
+                let translation = match slot_of[joint] {
+                    Some(slot) => {
+                        let slot = slot as usize;
+                        translations_a[slot].lerp(translations_b[slot], at.blend)
+                    }
+                    None => offsets[joint],
+                };
+                locals[joint] = Affine3A::from_rotation_translation(rotation, translation);
+            }
         }
+        self.rig.compose(pose);
     }
 }
 

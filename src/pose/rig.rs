@@ -6,6 +6,8 @@
 use glam::{Affine3A, DQuat, DVec3, Quat, Vec3};
 use kinema_bvh::{Axis, Skeleton};
 
+use super::Pose;
+
 /// How position channels combine with OFFSET (DESIGN.md §2).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum TranslationMode {
@@ -179,22 +181,25 @@ impl Rig {
         translation
     }
 
-    /// `world_from_point` for every point, given each joint's local transform. Parents come
-    /// first, so one forward pass suffices.
+    /// `world_from_point` for every point from `pose.parent_from_joint`. Parents come first,
+    /// so one forward pass suffices. Kept apart from building the local transforms: those are
+    /// independent and pipeline well, while this pass is one dependency chain per limb.
     #[inline]
-    pub(crate) fn compose(
-        &self,
-        mut parent_from_joint: impl FnMut(usize) -> Affine3A,
-        world_from_point: &mut [Affine3A],
-    ) {
-        for joint in 0..self.joint_count {
-            let local = parent_from_joint(joint);
-            world_from_point[joint] = match self.parents[joint] {
-                Some(parent) => world_from_point[parent as usize] * local,
-                None => local,
+    pub(crate) fn compose(&self, pose: &mut Pose) {
+        let Pose {
+            world_from_point,
+            parent_from_joint,
+        } = pose;
+        let joint_count = self.joint_count;
+        let parents = &self.parents[..joint_count];
+        let locals = &parent_from_joint[..joint_count];
+        for joint in 0..joint_count {
+            world_from_point[joint] = match parents[joint] {
+                Some(parent) => world_from_point[parent as usize] * locals[joint],
+                None => locals[joint],
             };
         }
-        for point in self.joint_count..self.parents.len() {
+        for point in joint_count..self.parents.len() {
             // End Sites always have a parent (checked in `new`).
             let parent = self.parents[point].unwrap_or(0) as usize;
             let world_from_parent = world_from_point[parent];
@@ -205,22 +210,23 @@ impl Rig {
         }
     }
 
-    /// One frame straight from the motion values, with no cache: for passes over every
-    /// frame of files too large to cache (bounds in `kinema info`).
-    pub fn evaluate_values(
-        &self,
-        frame: &[f32],
-        mode: TranslationMode,
-        world_from_point: &mut [Affine3A],
-    ) {
-        self.compose(
-            |joint| {
-                Affine3A::from_rotation_translation(
-                    self.local_rotation(joint, frame),
-                    self.local_translation(joint, frame, mode),
-                )
-            },
-            world_from_point,
-        );
+    /// A pose sized for this skeleton, to reuse across evaluations.
+    pub fn new_pose(&self) -> Pose {
+        Pose {
+            world_from_point: vec![Affine3A::IDENTITY; self.point_count()],
+            parent_from_joint: vec![Affine3A::IDENTITY; self.joint_count],
+        }
+    }
+
+    /// One frame straight from the motion values (empty: the rest pose), with no cache: for
+    /// passes over every frame of files too large to cache (bounds in `kinema info`).
+    pub fn evaluate_values(&self, frame: &[f32], mode: TranslationMode, pose: &mut Pose) {
+        for joint in 0..self.joint_count {
+            pose.parent_from_joint[joint] = Affine3A::from_rotation_translation(
+                self.local_rotation(joint, frame),
+                self.local_translation(joint, frame, mode),
+            );
+        }
+        self.compose(pose);
     }
 }

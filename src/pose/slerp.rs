@@ -9,7 +9,8 @@
 
 use glam::{Quat, Vec4};
 
-const TERMS: usize = 8;
+/// Enough for |x - 1| <= 0.15: the first dropped term is below 6e-8 (|a_6| < 0.0053 t).
+const TERMS: usize = 6;
 
 /// Below this `x - 1` the series' truncation error could show; use the exact formula.
 const SERIES_MIN_X_MINUS_1: f32 = -0.15;
@@ -18,16 +19,18 @@ const SERIES_MIN_X_MINUS_1: f32 = -0.15;
 #[derive(Clone, Copy, Debug)]
 pub struct SlerpWeights {
     t: f32,
-    from_end: [f32; TERMS],
-    from_start: [f32; TERMS],
+    /// Lane 0: the series for `1 - t` (weight of the start); lane 1: for `t` (the end). Both
+    /// polynomials run in one SIMD Horner loop.
+    coefficients: [Vec4; TERMS],
 }
 
 impl SlerpWeights {
     pub fn new(t: f32) -> SlerpWeights {
+        let from_start = coefficients(1.0 - t);
+        let from_end = coefficients(t);
         SlerpWeights {
             t,
-            from_end: coefficients(t),
-            from_start: coefficients(1.0 - t),
+            coefficients: std::array::from_fn(|i| Vec4::new(from_start[i], from_end[i], 0.0, 0.0)),
         }
     }
 
@@ -45,9 +48,8 @@ impl SlerpWeights {
         if y < SERIES_MIN_X_MINUS_1 {
             return exact_slerp(a, b, x, self.t);
         }
-        let weight_start = horner(&self.from_start, y);
-        let weight_end = horner(&self.from_end, y);
-        Quat::from_vec4(a * weight_start + b * weight_end)
+        let weights = horner(&self.coefficients, Vec4::splat(y));
+        Quat::from_vec4(a * weights.x + b * weights.y)
     }
 }
 
@@ -67,10 +69,11 @@ fn coefficients(t: f32) -> [f32; TERMS] {
 }
 
 #[inline(always)]
-fn horner(coefficients: &[f32; TERMS], y: f32) -> f32 {
+fn horner(coefficients: &[Vec4; TERMS], y: Vec4) -> Vec4 {
     let mut sum = coefficients[TERMS - 1];
     for &coefficient in coefficients[..TERMS - 1].iter().rev() {
-        sum = sum.mul_add(y, coefficient);
+        // Plain multiply-add: `mul_add` is a libm call unless the target has FMA.
+        sum = sum * y + coefficient;
     }
     sum
 }

@@ -23,6 +23,8 @@ pub enum ParseErrorKind {
     Unclosed { joint: String, opened_line: usize },
     #[error("expected a channel count from 0 to 6, found {found}")]
     ChannelCount { found: Found },
+    #[error("`{joint}` has a second CHANNELS line; expected one per joint")]
+    RepeatedChannels { joint: String },
     #[error("channel {channel} is listed twice for `{joint}`")]
     DuplicateChannel { joint: String, channel: String },
     #[error("expected a finite number that fits in 32 bits, found {found}")]

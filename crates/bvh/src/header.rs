@@ -38,6 +38,7 @@ struct Open {
     opened_line: usize,
     opened_column: usize,
     has_offset: bool,
+    has_channels: bool,
 }
 
 pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
@@ -101,6 +102,16 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                     skeleton.joints[joint].offset = read_offset(&mut cursor)?;
                     top.has_offset = true;
                 } else if token.is("CHANNELS") {
+                    // A second list would leave the first one's motion columns orphaned.
+                    if top.has_channels {
+                        return Err(token.error(
+                            bytes,
+                            ParseErrorKind::RepeatedChannels {
+                                joint: top.name.clone(),
+                            },
+                        ));
+                    }
+                    top.has_channels = true;
                     let channels = read_channels(&mut cursor, &top.name, &mut next_motion_index)?;
                     skeleton.joints[joint].channels = channels;
                 } else if token.is("JOINT") {
@@ -125,6 +136,7 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                         opened_line: token.line,
                         opened_column: token.column(bytes),
                         has_offset: false,
+                        has_channels: false,
                     });
                 } else if token.is("}") {
                     close(&mut stack, &mut warnings);
@@ -196,6 +208,7 @@ fn open_joint(
         opened_line: keyword.line,
         opened_column: keyword.column(bytes),
         has_offset: false,
+        has_channels: false,
     })
 }
 

@@ -19,6 +19,8 @@ mod model;
 mod motion;
 mod number;
 mod reader;
+#[doc(hidden)]
+pub mod synthetic;
 mod writer;
 
 pub use error::{Found, LoadError, ParseError, ParseErrorKind};
@@ -30,8 +32,18 @@ pub use writer::{to_string, write};
 
 use motion::{ChunkStart, finish_motion, plausible_value_count, scan_values_parallel};
 
-/// Parses a whole BVH file held in memory.
+/// Parses a whole BVH file held in memory. Large motion sections use two threads.
 pub fn parse(bytes: &[u8]) -> Result<Bvh, ParseError> {
+    parse_with_threads(bytes, true)
+}
+
+/// `parse` on the calling thread only, to measure one core.
+#[doc(hidden)]
+pub fn parse_single_threaded(bytes: &[u8]) -> Result<Bvh, ParseError> {
+    parse_with_threads(bytes, false)
+}
+
+fn parse_with_threads(bytes: &[u8], allow_threads: bool) -> Result<Bvh, ParseError> {
     let header = header::parse_header(bytes)?;
     let mut warnings = header.warnings;
     let skeleton = header.skeleton;
@@ -53,7 +65,7 @@ pub fn parse(bytes: &[u8]) -> Result<Bvh, ParseError> {
         line: motion_header.data_line,
         line_start: 0,
     };
-    let last_line = scan_values_parallel(data, start, &mut values)?;
+    let last_line = scan_values_parallel(data, start, &mut values, allow_threads)?;
     let motion = finish_motion(
         &motion_header,
         channel_count,

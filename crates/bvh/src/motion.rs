@@ -100,8 +100,10 @@ pub(crate) fn scan_values_parallel(
     bytes: &[u8],
     start: ChunkStart,
     out: &mut Vec<f32>,
+    allow_threads: bool,
 ) -> Result<usize, ParseError> {
-    let parallel = bytes.len() >= PARALLEL_MIN_BYTES
+    let parallel = allow_threads
+        && bytes.len() >= PARALLEL_MIN_BYTES
         && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
     let split = if parallel {
         after_line_break_near(bytes, bytes.len() / 2)
@@ -178,14 +180,7 @@ pub(crate) fn finish_motion(
     last_line: usize,
     warnings: &mut Vec<Warning>,
 ) -> Motion {
-    let frame_count = if channel_count == 0 {
-        // No channels: rows are empty, so the header is all there is. Bound it by the lines
-        // present so that nothing sized by it can explode.
-        let lines = (last_line - header.data_line) as u64;
-        values.clear();
-        usize::try_from(header.declared_frames.min(lines)).unwrap_or(0)
-    } else {
-        let complete = values.len() / channel_count;
+    let frame_count = if let Some(complete) = values.len().checked_div(channel_count) {
         let leftover = values.len() % channel_count;
         if leftover != 0 {
             warnings.push(Warning {
@@ -209,6 +204,12 @@ pub(crate) fn finish_motion(
             });
         }
         complete
+    } else {
+        // No channels: rows are empty, so the header is all there is. Bound it by the lines
+        // present so that nothing sized by it can explode.
+        let lines = (last_line - header.data_line) as u64;
+        values.clear();
+        usize::try_from(header.declared_frames.min(lines)).unwrap_or(0)
     };
     values.shrink_to_fit();
     Motion {

@@ -35,83 +35,109 @@ pub(crate) fn token_end(bytes: &[u8], from: usize) -> usize {
         .map_or(bytes.len(), |offset| from + offset)
 }
 
-/// Scans the number that starts at `start` (a non-space byte) and returns it with the index
-/// just past its token. A token is a maximal run of non-space bytes; a number must fill it.
-#[inline]
-pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
-    let mut i = start;
-    let negative = match bytes.get(i) {
-        Some(b'-') => {
-            i += 1;
-            true
-        }
-        Some(b'+') => {
-            i += 1;
-            false
-        }
-        _ => false,
+/// 10^n for every count of digits the fast path can meet.
+const POW10_U64: [u64; 20] = {
+    let mut table = [1u64; 20];
+    let mut n = 1;
+    while n < 20 {
+        table[n] = table[n - 1] * 10;
+        n += 1;
+    }
+    table
+};
+
+/// Number of ASCII digits at the start of an 8-byte little-endian word. A digit byte
+/// (0x30..=0x39) neither carries nor borrows in the two sums below, so the lowest flagged
+/// byte is exactly the first non-digit.
+#[inline(always)]
+fn leading_digit_count(word: u64) -> usize {
+    let flags = (word.wrapping_add(0x4646_4646_4646_4646)
+        | word.wrapping_sub(0x3030_3030_3030_3030))
+        & 0x8080_8080_8080_8080;
+    (flags.trailing_zeros() / 8) as usize
+}
+
+/// The value of the first `count` (1..=8) digits of `word`, by SWAR: the digits are shifted to
+/// the top and the freed low bytes filled with '0', then all eight are combined at once.
+#[inline(always)]
+fn swar_digits_value(word: u64, count: usize) -> u64 {
+    let word = if count >= 8 {
+        word
+    } else {
+        (word << (64 - 8 * count)) | (0x3030_3030_3030_3030u64 >> (8 * count))
     };
+    let mut value = word.wrapping_sub(0x3030_3030_3030_3030);
+    value = value.wrapping_mul(10).wrapping_add(value >> 8);
+    const MASK: u64 = 0x0000_00FF_0000_00FF;
+    const MUL1: u64 = 0x000F_4240_0000_0064;
+    const MUL2: u64 = 0x0000_2710_0000_0001;
+    ((value & MASK)
+        .wrapping_mul(MUL1)
+        .wrapping_add(((value >> 16) & MASK).wrapping_mul(MUL2)))
+        >> 32
+}
 
-    let mut mantissa: u64 = 0;
-    let mut significant_digits = 0u32;
-    let mut exponent: i32 = 0;
-    let mut any_digit = false;
-    // More than 19 significant digits cannot sit in the u64; the slow path then decides.
-    let mut truncated = false;
-
+/// A run of digits from `i`: its value (wrapping past 19 digits; callers check the count)
+/// and how many digits it has.
+#[inline(always)]
+fn scan_digits(bytes: &[u8], mut i: usize) -> (u64, usize) {
+    let start = i;
+    let mut value = 0u64;
+    while let Some(chunk) = bytes.get(i..i + 8) {
+        let word = u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+        let count = leading_digit_count(word);
+        if count == 0 {
+            return (value, i - start);
+        }
+        value = value
+            .wrapping_mul(POW10_U64[count])
+            .wrapping_add(swar_digits_value(word, count));
+        i += count;
+        if count < 8 {
+            return (value, i - start);
+        }
+    }
+    // Fewer than eight bytes left: one at a time.
     while let Some(&byte) = bytes.get(i) {
         let digit = byte.wrapping_sub(b'0');
         if digit > 9 {
             break;
         }
-        any_digit = true;
-        if significant_digits < 19 {
-            mantissa = mantissa * 10 + u64::from(digit);
-            if mantissa != 0 {
-                significant_digits += 1;
-            }
-        } else {
-            exponent += 1;
-            truncated = true;
-        }
+        value = value.wrapping_mul(10).wrapping_add(u64::from(digit));
         i += 1;
     }
-    if bytes.get(i) == Some(&b'.') {
+    (value, i - start)
+}
+
+/// Scans the number that starts at `start` (a non-space byte) and returns it with the index
+/// just past its token. A token is a maximal run of non-space bytes; a number must fill it.
+#[inline]
+pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
+    let mut i = start;
+    let negative = bytes.get(i) == Some(&b'-');
+    if negative || bytes.get(i) == Some(&b'+') {
         i += 1;
-        while let Some(&byte) = bytes.get(i) {
-            let digit = byte.wrapping_sub(b'0');
-            if digit > 9 {
-                break;
-            }
-            any_digit = true;
-            if significant_digits < 19 {
-                mantissa = mantissa * 10 + u64::from(digit);
-                if mantissa != 0 {
-                    significant_digits += 1;
-                }
-                exponent -= 1;
-            } else {
-                truncated = true;
-            }
-            i += 1;
-        }
     }
-    if !any_digit {
+    let (integer, integer_digits) = scan_digits(bytes, i);
+    i += integer_digits;
+    let (fraction, fraction_digits) = if bytes.get(i) == Some(&b'.') {
+        i += 1;
+        scan_digits(bytes, i)
+    } else {
+        (0, 0)
+    };
+    i += fraction_digits;
+    let digits = integer_digits + fraction_digits;
+    if digits == 0 {
         return not_a_number(bytes, start, i);
     }
+    let mut exponent = -(fraction_digits.min(100_000) as i32);
     if matches!(bytes.get(i), Some(b'e' | b'E')) {
         i += 1;
-        let exponent_negative = match bytes.get(i) {
-            Some(b'-') => {
-                i += 1;
-                true
-            }
-            Some(b'+') => {
-                i += 1;
-                false
-            }
-            _ => false,
-        };
+        let exponent_negative = bytes.get(i) == Some(&b'-');
+        if exponent_negative || bytes.get(i) == Some(&b'+') {
+            i += 1;
+        }
         let digits_start = i;
         let mut written: i32 = 0;
         while let Some(&byte) = bytes.get(i) {
@@ -132,28 +158,29 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
         return not_a_number(bytes, start, i);
     }
 
-    let magnitude = if mantissa == 0 {
-        0.0
-    } else if !truncated && mantissa <= 1 << 24 && (-10..=10).contains(&exponent) {
-        let m = mantissa as f32;
-        if exponent >= 0 {
-            m * POW10[exponent as usize]
-        } else {
-            m / POW10[(-exponent) as usize]
+    if digits <= 19 {
+        // At most 19 digits: exact in u64.
+        let mantissa = integer * POW10_U64[fraction_digits] + fraction;
+        if mantissa <= 1 << 24 && (-10..=10).contains(&exponent) {
+            let m = mantissa as f32;
+            let magnitude = if exponent >= 0 {
+                m * POW10[exponent as usize]
+            } else {
+                m / POW10[(-exponent) as usize]
+            };
+            return (
+                Scanned::Value(if negative { -magnitude } else { magnitude }),
+                i,
+            );
         }
-    } else {
-        // The grammar above admits only ASCII sign, digits, '.', 'e', so this is valid UTF-8
-        // and a valid Rust float literal.
-        let text = std::str::from_utf8(&bytes[start..i]).unwrap_or("");
-        match text.parse::<f32>() {
-            Ok(value) if value.is_finite() => return (Scanned::Value(value), i),
-            _ => return (Scanned::OutOfRange, i),
-        }
-    };
-    (
-        Scanned::Value(if negative { -magnitude } else { magnitude }),
-        i,
-    )
+    }
+    // The grammar above admits only ASCII sign, digits, '.', 'e', so this is valid UTF-8 and
+    // a valid Rust float literal.
+    let text = std::str::from_utf8(&bytes[start..i]).unwrap_or("");
+    match text.parse::<f32>() {
+        Ok(value) if value.is_finite() => (Scanned::Value(value), i),
+        _ => (Scanned::OutOfRange, i),
+    }
 }
 
 #[cold]
@@ -251,6 +278,58 @@ mod tests {
             panic!()
         };
         assert!(zero.is_sign_negative());
+    }
+
+    /// Many generated spellings, compared bit for bit with std: exercises every digit count
+    /// on both sides of the point, so each SWAR shift is covered.
+    #[test]
+    fn agrees_with_std_on_generated_numbers() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..200_000 {
+            let integer_digits = (next() % 12) as usize;
+            let fraction_digits = (next() % 14) as usize;
+            let mut text = String::new();
+            if next() % 3 == 0 {
+                text.push('-');
+            }
+            for _ in 0..integer_digits {
+                text.push((b'0' + (next() % 10) as u8) as char);
+            }
+            if fraction_digits > 0 || next() % 4 == 0 {
+                text.push('.');
+                for _ in 0..fraction_digits {
+                    text.push((b'0' + (next() % 10) as u8) as char);
+                }
+            }
+            if next() % 5 == 0 {
+                text.push_str(&format!("e{}", (next() % 60) as i32 - 30));
+            }
+            let trailing = [" ", "\t", "\n", ""][(next() % 4) as usize];
+            let input = format!("{text}{trailing}xyzw1234");
+            let (scanned, end) = scan_f32(input.as_bytes(), 0);
+            match text.parse::<f32>() {
+                Ok(expected) if !trailing.is_empty() && expected.is_finite() => {
+                    assert_eq!(end, text.len(), "{text:?}");
+                    assert_eq!(scanned, Scanned::Value(expected), "{text:?}");
+                    if let Scanned::Value(got) = scanned {
+                        assert_eq!(got.to_bits(), expected.to_bits(), "{text:?}");
+                    }
+                }
+                Ok(_) if !trailing.is_empty() => {
+                    assert_eq!(scanned, Scanned::OutOfRange, "{text:?}")
+                }
+                _ => assert!(
+                    !matches!(scanned, Scanned::Value(_)),
+                    "{input:?} should not scan"
+                ),
+            }
+        }
     }
 
     #[test]

@@ -108,7 +108,7 @@ pub fn read_in_chunks(
             line,
             line_start: 0,
         };
-        line = scan_values_parallel(&buffer[..usable], start, &mut values)?;
+        line = scan_values_parallel(&buffer[..usable], start, &mut values, true)?;
         buffer.drain(..usable);
         if at_end {
             break;

@@ -55,6 +55,10 @@ fn each_broken_input_points_at_the_problem() {
             (5, 34, "channel Xposition is listed twice for `Hips`"),
         ),
         (
+            GOOD.replace("  End Site", "  CHANNELS 1 Xrotation\n  End Site"),
+            (6, 3, "`Hips` has a second CHANNELS line; expected one per joint"),
+        ),
+        (
             GOOD.replace("  End Site\n  {", "  End Site\n  ["),
             (7, 3, "expected `{`, found `[`"),
         ),
