@@ -3,6 +3,10 @@
 //! The library holds everything the `kinema` binary runs, so that tests drive the same code.
 
 pub mod analysis;
+pub mod camera;
 pub mod cli;
+pub mod headless;
 pub mod motion_file;
 pub mod pose;
+pub mod render;
+pub mod stage;

@@ -3,6 +3,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
+    quiet_vulkan_device_select();
     let cli = kinema::cli::Cli::parse();
     match kinema::cli::run(cli) {
         Ok(code) => code,
@@ -10,5 +11,18 @@ fn main() -> ExitCode {
             eprintln!("kinema: error: {error:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// Mesa's Vulkan device-select layer connects to the display server to pick a GPU, and with
+/// no session (a headless `kinema render` over ssh, CI) it prints "XDG_RUNTIME_DIR is invalid"
+/// twice. Kinema chooses its adapter itself, so there the layer is switched off.
+fn quiet_vulkan_device_select() {
+    let no_session = std::env::var_os("XDG_RUNTIME_DIR").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+        && std::env::var_os("DISPLAY").is_none();
+    if no_session && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: called first thing in main, before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
 }

@@ -216,3 +216,105 @@ fn plain_kinema_says_the_viewer_is_not_built_yet() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("viewer is not built yet"));
 }
+
+#[test]
+fn render_writes_a_png_of_the_requested_size() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("walk.png");
+    let output = kinema(&[
+        "render",
+        &shared("corpus/cmu_12_01_walk_crlf.bvh"),
+        "--frame",
+        "10",
+        "--size",
+        "200x100",
+        "--msaa",
+        "1",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = kinema::render::offscreen::Image::load_png(&out).unwrap();
+    assert_eq!((image.width, image.height), (200, 100));
+}
+
+#[test]
+fn render_frames_writes_one_numbered_png_per_frame() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    let output = kinema(&[
+        "render",
+        &shared("corpus/bvhio_example.bvh"),
+        "--frames",
+        "0..=1",
+        "--size",
+        "64x64",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["frame_00000.png", "frame_00001.png"]);
+}
+
+#[test]
+fn render_of_a_bad_file_exits_1_with_the_parser_position() {
+    let bad = shared("malformed/fairmotion_01_01_merge_conflict.bvh");
+    let output = kinema(&["render", &bad, "-o", "/tmp/never-written.png"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&output.stderr).trim(),
+        format!("{bad}:2939:1: error: expected a number, found `<<<<<<<`")
+    );
+    let output = kinema(&[
+        "render",
+        &shared("corpus/bvhio_example.bvh"),
+        "--frame",
+        "9",
+        "-o",
+        "/tmp/never-written.png",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&output.stderr)
+            .contains("frame 9 does not exist: the motion has 2 frames")
+    );
+}
+
+#[test]
+fn render_rejects_malformed_options() {
+    let file = shared("corpus/bvhio_example.bvh");
+    for args in [
+        ["--size", "0x10"],
+        ["--size", "wide"],
+        ["--camera", "1,2"],
+        ["--frames", "5..5"],
+    ] {
+        let output = kinema(&[
+            "render",
+            &file,
+            args[0],
+            args[1],
+            "-o",
+            "/tmp/never-written.png",
+        ]);
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "{args:?}: clap reports usage errors with 2"
+        );
+    }
+}

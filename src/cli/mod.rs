@@ -4,6 +4,7 @@
 mod check;
 mod info;
 mod positions;
+pub mod render;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -57,6 +58,8 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Translation::Replace)]
         translation: Translation,
     },
+    /// The viewer's renderer, offscreen, to PNG (no display needed).
+    Render(render::RenderArgs),
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -94,6 +97,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             format,
             translation,
         }) => positions::run(&file, &frames, all, format, translation.into()),
+        Some(Command::Render(args)) => render::run(&args),
         None => {
             eprintln!(
                 "kinema: the viewer is not built yet. Try `kinema info FILE`, `kinema check FILE` \

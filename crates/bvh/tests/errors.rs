@@ -56,7 +56,11 @@ fn each_broken_input_points_at_the_problem() {
         ),
         (
             GOOD.replace("  End Site", "  CHANNELS 1 Xrotation\n  End Site"),
-            (6, 3, "`Hips` has a second CHANNELS line; expected one per joint"),
+            (
+                6,
+                3,
+                "`Hips` has a second CHANNELS line; expected one per joint",
+            ),
         ),
         (
             GOOD.replace("  End Site\n  {", "  End Site\n  ["),

@@ -1,0 +1,82 @@
+// The floor: a grid that fades with distance, and a soft contact shadow under each
+// character, in one instanced draw of quads (instance 0 is the grid, the rest shadows).
+// Keep in sync with src/render/scene.rs (SceneUniforms, FloorInstance).
+
+struct Scene {
+    clip_from_world: mat4x4<f32>,
+    eye: vec4<f32>,
+    light_direction: vec4<f32>,
+    key_color: vec4<f32>,
+    sky_color: vec4<f32>,
+    ground_color: vec4<f32>,
+    floor: vec4<f32>,
+    grid_center: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> scene: Scene;
+
+struct FloorIn {
+    // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow.
+    @location(0) center_size_kind: vec4<f32>,
+    // Shadow strength; unused by the grid.
+    @location(1) strength: f32,
+};
+
+struct FloorOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_xz: vec2<f32>,
+    @location(1) @interpolate(flat) kind: f32,
+    @location(2) @interpolate(flat) center: vec2<f32>,
+    @location(3) @interpolate(flat) size: f32,
+    @location(4) @interpolate(flat) strength: f32,
+};
+
+@vertex
+fn vs_floor(@builtin(vertex_index) vertex: u32, in: FloorIn) -> FloorOut {
+    // Two triangles: corners (-1,-1) (1,-1) (1,1) and (-1,-1) (1,1) (-1,1).
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    let center = in.center_size_kind.xy;
+    let size = in.center_size_kind.z;
+    let xz = center + corners[vertex] * size;
+    // Shadows sit a hair above the grid so that the two never fight.
+    let lift = select(0.0, scene.floor.y * 1e-3, in.center_size_kind.w > 0.5);
+    var out: FloorOut;
+    out.clip = scene.clip_from_world * vec4<f32>(xz.x, scene.floor.x + lift, xz.y, 1.0);
+    out.world_xz = xz;
+    out.kind = in.center_size_kind.w;
+    out.center = center;
+    out.size = size;
+    out.strength = in.strength;
+    return out;
+}
+
+@fragment
+fn fs_floor(in: FloorOut) -> @location(0) vec4<f32> {
+    // Derivatives first, in uniform control flow.
+    let spacing = scene.floor.y;
+    let minor = in.world_xz / spacing;
+    let major = minor / 10.0;
+    let minor_width = fwidth(minor);
+    let major_width = fwidth(major);
+
+    if in.kind > 0.5 {
+        let r = length(in.world_xz - in.center) / in.size;
+        let falloff = 1.0 - smoothstep(0.0, 1.0, r);
+        return vec4<f32>(0.0, 0.0, 0.0, in.strength * falloff * falloff);
+    }
+
+    let minor_distance = abs(fract(minor - 0.5) - 0.5) / max(minor_width, vec2<f32>(1e-6));
+    let major_distance = abs(fract(major - 0.5) - 0.5) / max(major_width, vec2<f32>(1e-6));
+    let minor_line = 1.0 - min(min(minor_distance.x, minor_distance.y), 1.0);
+    let major_line = 1.0 - min(min(major_distance.x, major_distance.y), 1.0);
+    let fade_distance = scene.floor.z;
+    let fade = 1.0 - smoothstep(0.45 * fade_distance, fade_distance, distance(in.world_xz, scene.grid_center.xz));
+    // A faint floor tone under the lines, so that the floor reads as a surface.
+    let line = max(minor_line * 0.35, major_line * 0.7);
+    let color = mix(vec3<f32>(0.11, 0.12, 0.14), vec3<f32>(0.42, 0.45, 0.5), line);
+    let alpha = (0.55 + 0.45 * line) * fade;
+    return vec4<f32>(color, alpha);
+}

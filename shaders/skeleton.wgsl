@@ -1,0 +1,68 @@
+// Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint.
+// Keep in sync with src/render/scene.rs (SceneUniforms) and src/render/instances.rs
+// (MeshInstance, Vertex).
+
+struct Scene {
+    clip_from_world: mat4x4<f32>,
+    eye: vec4<f32>,
+    // xyz: unit vector towards the key light; w unused.
+    light_direction: vec4<f32>,
+    key_color: vec4<f32>,
+    sky_color: vec4<f32>,
+    ground_color: vec4<f32>,
+    // x: floor height, y: grid spacing, z: grid fade distance, w: unused.
+    floor: vec4<f32>,
+    // xz: where the grid is centred.
+    grid_center: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> scene: Scene;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    // The rows of a 3x4 world_from_mesh matrix: xyz the linear part, w the translation.
+    @location(2) row_0: vec4<f32>,
+    @location(3) row_1: vec4<f32>,
+    @location(4) row_2: vec4<f32>,
+    // Linear RGB in unorm8.
+    @location(5) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_normal: vec3<f32>,
+    @location(1) world_position: vec3<f32>,
+    @location(2) color: vec4<f32>,
+};
+
+@vertex
+fn vs_mesh(in: VertexIn) -> VertexOut {
+    let p = vec4<f32>(in.position, 1.0);
+    let world = vec3<f32>(dot(in.row_0, p), dot(in.row_1, p), dot(in.row_2, p));
+    // The linear part is an orthogonal frame times a per-axis scale S, so the normal matrix
+    // (the inverse transpose) is M * S^-2: no matrix inverse per vertex. Column i of M is
+    // (row_0[i], row_1[i], row_2[i]).
+    let scale_squared = in.row_0.xyz * in.row_0.xyz + in.row_1.xyz * in.row_1.xyz + in.row_2.xyz * in.row_2.xyz;
+    let n = in.normal / max(scale_squared, vec3<f32>(1e-30));
+    var out: VertexOut;
+    out.clip = scene.clip_from_world * vec4<f32>(world, 1.0);
+    out.world_normal = vec3<f32>(dot(in.row_0.xyz, n), dot(in.row_1.xyz, n), dot(in.row_2.xyz, n));
+    out.world_position = world;
+    out.color = in.color;
+    return out;
+}
+
+@fragment
+fn fs_mesh(in: VertexOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.world_normal);
+    let l = scene.light_direction.xyz;
+    let v = normalize(scene.eye.xyz - in.world_position);
+    let h = normalize(l + v);
+    // Hemisphere ambient: sky from above, bounce from the floor below.
+    let ambient = mix(scene.ground_color.rgb, scene.sky_color.rgb, n.y * 0.5 + 0.5);
+    let diffuse = max(dot(n, l), 0.0) * scene.key_color.rgb;
+    let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.18 * scene.key_color.rgb;
+    // Output is linear; the sRGB target encodes it.
+    return vec4<f32>(in.color.rgb * (ambient + diffuse) + specular, 1.0);
+}

@@ -1,0 +1,315 @@
+//! `kinema render`: the viewer's renderer, offscreen, to PNG files; `--bench` times it.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::str::FromStr;
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+
+use crate::analysis::UpAxis;
+use crate::headless::Headless;
+use crate::pose::TranslationMode;
+use crate::render::AdapterPreference;
+use crate::stage::{Character, Stage, StageOptions, UpChoice};
+
+/// `WxH`, e.g. `1280x720`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl FromStr for Size {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Size, String> {
+        let (w, h) = text
+            .split_once(['x', 'X'])
+            .ok_or("expected WIDTHxHEIGHT, like 1280x720")?;
+        let parse = |v: &str| {
+            v.trim()
+                .parse::<u32>()
+                .ok()
+                .filter(|&n| (1..=16384).contains(&n))
+        };
+        match (parse(w), parse(h)) {
+            (Some(width), Some(height)) => Ok(Size { width, height }),
+            _ => Err("width and height must be whole numbers from 1 to 16384".into()),
+        }
+    }
+}
+
+/// `YAW,PITCH,DIST`: degrees, degrees, distance in file units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraArg {
+    pub yaw_degrees: f32,
+    pub pitch_degrees: f32,
+    pub distance: f32,
+}
+
+impl FromStr for CameraArg {
+    type Err = String;
+    fn from_str(text: &str) -> Result<CameraArg, String> {
+        let values: Vec<f32> = text
+            .split(',')
+            .map(|v| {
+                v.trim()
+                    .parse::<f32>()
+                    .map_err(|_| format!("`{v}` is not a number"))
+            })
+            .collect::<Result<_, _>>()?;
+        match values[..] {
+            [yaw_degrees, pitch_degrees, distance]
+                if distance > 0.0 && values.iter().all(|v| v.is_finite()) =>
+            {
+                Ok(CameraArg {
+                    yaw_degrees,
+                    pitch_degrees,
+                    distance,
+                })
+            }
+            _ => {
+                Err("expected YAW,PITCH,DIST: two angles in degrees and a positive distance".into())
+            }
+        }
+    }
+}
+
+/// `A..B` (B excluded) or `A..=B` (B included), 0-based frames.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameRange {
+    pub start: usize,
+    pub end_exclusive: usize,
+}
+
+impl FromStr for FrameRange {
+    type Err = String;
+    fn from_str(text: &str) -> Result<FrameRange, String> {
+        let (start, end, inclusive) = if let Some((a, b)) = text.split_once("..=") {
+            (a, b, true)
+        } else if let Some((a, b)) = text.split_once("..") {
+            (a, b, false)
+        } else {
+            return Err("expected A..B or A..=B, like 0..120".into());
+        };
+        let number = |v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{v}` is not a frame number"))
+        };
+        let (start, end) = (number(start)?, number(end)? + usize::from(inclusive));
+        if end <= start {
+            return Err("the range is empty".into());
+        }
+        Ok(FrameRange {
+            start,
+            end_exclusive: end,
+        })
+    }
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum UpArg {
+    Auto,
+    Y,
+    Z,
+}
+
+impl From<UpArg> for UpChoice {
+    fn from(up: UpArg) -> UpChoice {
+        match up {
+            UpArg::Auto => UpChoice::Auto,
+            UpArg::Y => UpChoice::Fixed(UpAxis::Y),
+            UpArg::Z => UpChoice::Fixed(UpAxis::Z),
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    pub file: PathBuf,
+    /// 0-based frame to render (default 0).
+    #[arg(long, conflicts_with_all = ["time", "frames"])]
+    pub frame: Option<usize>,
+    /// Time in seconds (between frames, the pose is interpolated).
+    #[arg(long, conflicts_with = "frames")]
+    pub time: Option<f64>,
+    /// Render frames A..B (or A..=B) into the directory given with -o, as frame_00000.png…
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<FrameRange>,
+    #[arg(long, default_value = "1280x720", value_name = "WxH")]
+    pub size: Size,
+    /// A crowd: N copies laid out on the floor, each at a different time.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub copies: u32,
+    /// Camera angles in degrees and distance in file units (default: framed automatically).
+    #[arg(long, value_name = "YAW,PITCH,DIST", allow_hyphen_values = true)]
+    pub camera: Option<CameraArg>,
+    #[arg(long, value_enum, default_value_t = UpArg::Auto)]
+    pub up: UpArg,
+    /// Multisampling: 4 where the GPU supports it, or 1 for exact, repeatable images.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
+    pub msaa: u32,
+    #[arg(long, value_enum, default_value_t = super::Translation::Replace)]
+    pub translation: super::Translation,
+    /// Output PNG (or directory, with --frames).
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "OUT",
+        required_unless_present = "bench"
+    )]
+    pub output: Option<PathBuf>,
+    /// Print a timing table for 1, 10, 100 and 1000 copies instead of writing images.
+    #[arg(long)]
+    pub bench: bool,
+}
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    let Some(bvh) = super::open_or_report(&args.file) else {
+        return Ok(ExitCode::FAILURE);
+    };
+    let name = args
+        .file
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let mode: TranslationMode = args.translation.into();
+    let character = Character::new(name, &bvh, 0, args.up.into(), mode)
+        .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?;
+    let frame_time = character.evaluator.frame_time();
+    let frame_count = character.evaluator.frame_count();
+    drop(bvh);
+    if args.bench {
+        return bench(character, args);
+    }
+    let output = args.output.as_deref().context("-o OUT is required")?;
+
+    let frames: Vec<(f64, Option<usize>)> = if let Some(range) = args.frames {
+        check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
+        (range.start..range.end_exclusive)
+            .map(|f| (f as f64 * frame_time, Some(f)))
+            .collect()
+    } else if let Some(seconds) = args.time {
+        if !seconds.is_finite() {
+            bail!("--time must be a finite number of seconds");
+        }
+        vec![(seconds, None)]
+    } else {
+        let frame = args.frame.unwrap_or(0);
+        check_frame(frame, frame_count, &args.file)?;
+        vec![(frame as f64 * frame_time, Some(frame))]
+    };
+
+    let options = StageOptions {
+        copies: args.copies as usize,
+        // A single image at a frame or time shows exactly that moment; past the end clamps.
+        wrap: crate::pose::Wrap::Clamp,
+        ..StageOptions::default()
+    };
+    let mut headless = Headless::new(
+        AdapterPreference::Hardware,
+        Stage::new(vec![character]),
+        options,
+        args.size.width,
+        args.size.height,
+        args.msaa,
+    )?;
+    let times: Vec<f64> = frames.iter().map(|(seconds, _)| *seconds).collect();
+    headless.frame_moments(&times);
+    apply_camera(&mut headless, args.camera);
+    if args.frames.is_some() {
+        std::fs::create_dir_all(output)
+            .with_context(|| format!("cannot create {}", output.display()))?;
+    }
+    for (seconds, frame) in frames {
+        let image = headless.render(seconds)?;
+        let path = match (args.frames, frame) {
+            (Some(_), Some(frame)) => output.join(format!("frame_{frame:05}.png")),
+            _ => output.to_owned(),
+        };
+        image
+            .save_png(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    eprintln!(
+        "kinema render: {} on {}",
+        output.display(),
+        headless.gpu.describe()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyhow::Result<()> {
+    if frame >= frame_count.max(1) {
+        bail!(
+            "{}: frame {frame} does not exist: the motion has {frame_count} frames (0 to {})",
+            file.display(),
+            frame_count.saturating_sub(1)
+        );
+    }
+    Ok(())
+}
+
+fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {
+    if let Some(camera) = camera {
+        headless.camera.yaw = camera.yaw_degrees.to_radians();
+        headless.camera.pitch = camera.pitch_degrees.to_radians();
+        headless.camera.distance = camera.distance;
+    }
+}
+
+/// Times frames at 1, 10, 100 and 1000 copies: CPU (pose evaluation and instances, then
+/// upload and encoding) and GPU (submission to completion), as medians of 30 frames.
+fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    let name = character.name.clone();
+    let joints = character.evaluator.rig().joint_count();
+    let duration = character.evaluator.duration().max(1e-3);
+    let mut headless = Headless::new(
+        AdapterPreference::Hardware,
+        Stage::new(vec![character]),
+        StageOptions::default(),
+        args.size.width,
+        args.size.height,
+        args.msaa,
+    )?;
+    println!(
+        "kinema render --bench: {name} ({joints} joints), {}x{}, {}",
+        args.size.width,
+        args.size.height,
+        headless.gpu.describe()
+    );
+    println!(
+        "{:>7} {:>10} {:>14} {:>12} {:>11} {:>10}",
+        "copies", "instances", "pose+inst ms", "encode ms", "CPU ms", "GPU ms"
+    );
+    for copies in [1usize, 10, 100, 1000] {
+        headless.options.copies = copies;
+        let bounds = headless.stage.bounds(copies);
+        headless
+            .camera
+            .frame(&bounds, args.size.width as f32 / args.size.height as f32);
+        apply_camera(&mut headless, args.camera);
+        let mut samples = Vec::new();
+        for i in 0..33 {
+            let timing = headless.draw(i as f64 * duration / 33.0)?;
+            if i >= 3 {
+                samples.push(timing);
+            }
+        }
+        let median = |pick: &dyn Fn(&crate::headless::HeadlessTiming) -> Duration| {
+            let mut values: Vec<f64> = samples
+                .iter()
+                .map(|s| pick(s).as_secs_f64() * 1e3)
+                .collect();
+            values.sort_by(f64::total_cmp);
+            values[values.len() / 2]
+        };
+        let pose = median(&|s| s.pose_and_instances);
+        let encode = median(&|s| s.encode);
+        let cpu = median(&|s| s.pose_and_instances + s.encode);
+        let gpu = median(&|s| s.gpu);
+        let instances = headless.stage.bone_count() + headless.stage.joint_count();
+        println!("{copies:>7} {instances:>10} {pose:>14.3} {encode:>12.3} {cpu:>11.3} {gpu:>10.3}");
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,121 @@
+//! Headless rendering of a stage: what `kinema render`, its benchmark and the GPU tests use.
+
+use std::time::{Duration, Instant};
+
+use glam::{Vec2, Vec3};
+
+use crate::camera::OrbitCamera;
+use crate::render::offscreen::{FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError};
+use crate::render::{AdapterPreference, Gpu, GpuError, SceneFrame, SceneRenderer};
+use crate::stage::{Stage, StageOptions};
+
+/// Background colour, linear RGB (a dark blue-grey).
+pub const BACKGROUND: Vec3 = Vec3::new(0.018, 0.02, 0.026);
+
+pub struct Headless {
+    pub gpu: Gpu,
+    renderer: SceneRenderer,
+    offscreen: Offscreen,
+    pub stage: Stage,
+    pub options: StageOptions,
+    pub camera: OrbitCamera,
+    pub show_grid: bool,
+}
+
+/// Where one frame's time went.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HeadlessTiming {
+    /// Pose evaluation and instance building.
+    pub pose_and_instances: Duration,
+    /// Upload and command recording.
+    pub encode: Duration,
+    /// Submission to completion on the GPU.
+    pub gpu: Duration,
+}
+
+impl Headless {
+    /// `samples`: 1 for predictable images (tests), 4 for MSAA where supported.
+    pub fn new(
+        preference: AdapterPreference,
+        stage: Stage,
+        options: StageOptions,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Result<Headless, GpuError> {
+        let gpu = Gpu::headless(preference)?;
+        let samples = if samples > 1 {
+            gpu.max_msaa_samples(OFFSCREEN_FORMAT)
+        } else {
+            1
+        };
+        let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, samples);
+        let offscreen = Offscreen::new(&gpu, &renderer, width, height);
+        let mut camera = OrbitCamera::default();
+        camera.frame(&stage.bounds(options.copies), offscreen.aspect());
+        Ok(Headless {
+            gpu,
+            renderer,
+            offscreen,
+            stage,
+            options,
+            camera,
+            show_grid: true,
+        })
+    }
+
+    /// Points the camera at what is shown at `times`, keeping its angles (as `kinema render`
+    /// does for the frames it writes).
+    pub fn frame_moments(&mut self, times: &[f64]) {
+        let bounds = self.stage.bounds_at(times, &self.options);
+        self.camera.frame(&bounds, self.offscreen.aspect());
+    }
+
+    /// Radius of everything shown, for the depth range.
+    pub fn scene_radius(&self) -> f32 {
+        (self.stage.bounds(self.options.copies).size().length() * 0.5)
+            .max(self.camera.distance * 0.1)
+    }
+
+    /// Where a display-space point lands in the image.
+    pub fn project(&self, point: Vec3, size: Vec2) -> Option<Vec2> {
+        self.camera.project(point, size, self.scene_radius())
+    }
+
+    /// Renders the stage at `seconds` and waits for the GPU.
+    pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
+        let started = Instant::now();
+        self.stage.build(seconds, &self.options);
+        let built = started.elapsed();
+        let (bones, joints, shadows) = (
+            self.stage.bones(),
+            self.stage.joints(),
+            self.stage.shadows(),
+        );
+        let frame = SceneFrame {
+            camera: &self.camera,
+            aspect: self.offscreen.aspect(),
+            scene_radius: self.scene_radius(),
+            floor: self.stage.floor(self.options.copies),
+            show_grid: self.show_grid,
+            bones: &bones,
+            joints: &joints,
+            shadows: &shadows,
+            joint_radius: self.stage.typical_joint_radius(),
+            viewport_height: self.offscreen.height(),
+            background: BACKGROUND,
+        };
+        let FrameTiming { encode, gpu } =
+            self.offscreen.draw(&self.gpu, &mut self.renderer, &frame)?;
+        Ok(HeadlessTiming {
+            pose_and_instances: built,
+            encode,
+            gpu,
+        })
+    }
+
+    pub fn render(&mut self, seconds: f64) -> Result<Image, OffscreenError> {
+        self.draw(seconds)?;
+        self.offscreen.read(&self.gpu)
+    }
+}

@@ -1,0 +1,237 @@
+//! Per-frame draw data: one `MeshInstance` per bone and per joint of every skeleton drawn.
+//!
+//! How it works: a bone instance's matrix maps the unit bone mesh (y from 0 to 1) onto the
+//! segment from the parent joint to the child, with the parent's own x axis fixing the roll
+//! so bones do not spin as limbs move. A joint instance is a translate-and-scale of the unit
+//! sphere. Radii come from `SkeletonStyle`, sized once from the skeleton itself.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Affine3A, Mat4, Vec3, Vec3A};
+
+use crate::pose::{Pose, Rig};
+
+/// Keep in sync with `VertexIn` (locations 2 to 5) in shaders/skeleton.wgsl. 52 bytes: a
+/// 1000-character crowd uploads about 3 MB a frame.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct MeshInstance {
+    /// Rows of the 3x4 `world_from_mesh` matrix; `w` is the translation.
+    pub rows: [[f32; 4]; 3],
+    /// Linear RGB as unorm8, alpha unused.
+    pub color: [u8; 4],
+}
+
+impl MeshInstance {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+        2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Unorm8x4
+    ];
+
+    /// The mesh's origin in the world (a joint's centre, a bone's start).
+    pub fn origin(&self) -> Vec3 {
+        Vec3::new(self.rows[0][3], self.rows[1][3], self.rows[2][3])
+    }
+
+    /// From the three columns of the linear part and the translation.
+    #[inline]
+    fn new(x: Vec3A, y: Vec3A, z: Vec3A, translation: Vec3A, color: [u8; 4]) -> MeshInstance {
+        MeshInstance {
+            rows: [
+                [x.x, y.x, z.x, translation.x],
+                [x.y, y.y, z.y, translation.y],
+                [x.z, y.z, z.z, translation.z],
+            ],
+            color,
+        }
+    }
+
+    pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<MeshInstance>() as wgpu::BufferAddress,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &Self::ATTRIBUTES,
+        }
+    }
+}
+
+/// Bone and joint sizes for one skeleton, in file units.
+#[derive(Clone, Debug)]
+pub struct SkeletonStyle {
+    /// Radius of the bone that ends at each point (joints, then End Sites); roots have none.
+    bone_radius: Vec<f32>,
+    joint_radius: Vec<f32>,
+    /// The selected joint's radius: above every other joint's, so that joints sharing its
+    /// position (zero OFFSETs are common at hips and shoulders) cannot hide it.
+    selected_radius: f32,
+}
+
+impl SkeletonStyle {
+    /// Bones are about an eighth as wide as they are long, kept between 0.3% and 2.2% of the
+    /// figure's height, so fingers stay fine and a spine stays solid at any unit scale.
+    pub fn new(rig: &Rig, reference: &Pose, figure_height: f32) -> SkeletonStyle {
+        let height = figure_height.max(1e-6);
+        let point_count = rig.point_count();
+        let mut bone_radius = vec![0.0; point_count];
+        let mut longest_from = vec![0.0f32; rig.joint_count()];
+        let mut bone_into = vec![0.0f32; rig.joint_count()];
+        for point in 0..point_count {
+            let Some(parent) = rig.parent(point) else {
+                continue;
+            };
+            let length = reference
+                .position(point)
+                .distance(reference.position(parent));
+            bone_radius[point] = (0.12 * length).clamp(0.003 * height, 0.022 * height);
+            longest_from[parent] = longest_from[parent].max(length);
+            if point < rig.joint_count() {
+                bone_into[point] = length;
+            }
+        }
+        let joint_radius = (0..rig.joint_count())
+            .map(|joint| {
+                let near = if longest_from[joint] > 0.0 {
+                    longest_from[joint]
+                } else {
+                    bone_into[joint]
+                };
+                (0.1 * near).clamp(0.004 * height, 0.016 * height)
+            })
+            .collect::<Vec<f32>>();
+        let selected_radius = joint_radius.iter().fold(0.0f32, |a, &b| a.max(b)) * 1.25;
+        SkeletonStyle {
+            bone_radius,
+            joint_radius,
+            selected_radius,
+        }
+    }
+}
+
+/// Colours in linear RGB, quantised as the instances carry them.
+#[derive(Clone, Copy, Debug)]
+pub struct SkeletonColors {
+    pub bone: [u8; 4],
+    pub joint: [u8; 4],
+    pub selected: [u8; 4],
+}
+
+impl SkeletonColors {
+    /// A tint for skeleton `index` of several (golden-angle hues, pleasant on dark grey).
+    pub fn for_skeleton(index: usize) -> SkeletonColors {
+        const TINTS: [[f32; 3]; 6] = [
+            [0.62, 0.72, 0.86],
+            [0.86, 0.55, 0.42],
+            [0.52, 0.80, 0.55],
+            [0.80, 0.62, 0.86],
+            [0.88, 0.80, 0.45],
+            [0.45, 0.80, 0.82],
+        ];
+        let tint = Vec3::from(TINTS[index % TINTS.len()]);
+        let to_linear = |c: Vec3| {
+            let linear = c.powf(2.2).clamp(Vec3::ZERO, Vec3::ONE) * 255.0;
+            [
+                linear.x.round() as u8,
+                linear.y.round() as u8,
+                linear.z.round() as u8,
+                255,
+            ]
+        };
+        SkeletonColors {
+            bone: to_linear(tint),
+            joint: to_linear(tint * 0.55 + Vec3::splat(0.45)),
+            selected: to_linear(Vec3::new(1.0, 0.62, 0.08)),
+        }
+    }
+}
+
+/// One skeleton to draw this frame.
+pub struct SkeletonDraw<'a> {
+    pub rig: &'a Rig,
+    pub style: &'a SkeletonStyle,
+    pub pose: &'a Pose,
+    /// File space to display space: the up-axis turn and any crowd offset.
+    pub display_from_file: Mat4,
+    pub colors: SkeletonColors,
+    /// Highlighted point: its sphere and the bone that ends at it.
+    pub selected: Option<usize>,
+    pub show_bones: bool,
+    pub show_joints: bool,
+}
+
+/// Appends the bones and joints of `draw`. `scratch` holds display-space positions between
+/// calls; nothing allocates once the vectors have grown to the crowd's size.
+pub fn append_instances(
+    draw: &SkeletonDraw,
+    scratch: &mut Vec<Vec3A>,
+    bones: &mut Vec<MeshInstance>,
+    joints: &mut Vec<MeshInstance>,
+) {
+    let rig = draw.rig;
+    let world = &draw.pose.world_from_point;
+    let display = Affine3A::from_mat4(draw.display_from_file);
+    scratch.clear();
+    scratch.extend(
+        world
+            .iter()
+            .map(|transform| display.transform_point3a(transform.translation)),
+    );
+    let positions = &scratch[..];
+    if draw.show_bones {
+        for point in 0..rig.point_count() {
+            let Some(parent) = rig.parent(point) else {
+                continue;
+            };
+            let (start, end) = (positions[parent], positions[point]);
+            let along = end - start;
+            let length = along.length();
+            let radius = draw.style.bone_radius[point];
+            if length <= radius * 0.05 {
+                continue;
+            }
+            let axis = along / length;
+            // Roll from the parent joint's own x axis; any perpendicular if it is parallel.
+            let parent_x = display.transform_vector3a(world[parent].matrix3.x_axis);
+            let mut side = parent_x - axis * parent_x.dot(axis);
+            if side.length_squared() < 1e-8 {
+                side = axis.any_orthonormal_vector();
+            }
+            let side = side.normalize();
+            let other = side.cross(axis);
+            let color = if draw.selected == Some(point) {
+                draw.colors.selected
+            } else {
+                draw.colors.bone
+            };
+            bones.push(MeshInstance::new(
+                side * radius,
+                along,
+                other * radius,
+                start,
+                color,
+            ));
+        }
+    }
+    if draw.show_joints {
+        for (joint, &position) in positions[..rig.joint_count()].iter().enumerate() {
+            let (radius, color) = if draw.selected == Some(joint) {
+                (draw.style.selected_radius, draw.colors.selected)
+            } else {
+                (draw.style.joint_radius[joint], draw.colors.joint)
+            };
+            joints.push(MeshInstance::new(
+                Vec3A::X * radius,
+                Vec3A::Y * radius,
+                Vec3A::Z * radius,
+                position,
+                color,
+            ));
+        }
+    }
+}
+
+impl SkeletonStyle {
+    /// The median joint radius: what decides how round spheres need to be on screen.
+    pub fn typical_joint_radius(&self) -> f32 {
+        let mut radii = self.joint_radius.clone();
+        radii.sort_by(f32::total_cmp);
+        radii.get(radii.len() / 2).copied().unwrap_or(0.0)
+    }
+}

@@ -1,0 +1,227 @@
+//! Offscreen rendering: the scene into a texture, read back as RGBA8 pixels. Used by
+//! `kinema render`, its benchmark and the GPU tests; no display needed.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use super::Gpu;
+use super::scene::{RenderTargets, SceneFrame, SceneRenderer};
+
+/// The colour format offscreen images are rendered in: sRGB, so the shaders write linear.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// How long the GPU may take to finish one frame before we call it hung. Lavapipe on two
+/// cores takes well under a second for the largest crowds the tests draw.
+const GPU_TIMEOUT: Duration = Duration::from_secs(60);
+
+#[derive(Debug, thiserror::Error)]
+pub enum OffscreenError {
+    #[error("the GPU did not finish the frame: {0}")]
+    Poll(#[from] wgpu::PollError),
+    #[error("cannot read the image back from the GPU: {0}")]
+    Map(String),
+}
+
+/// Tightly packed RGBA8 pixels, top row first.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<u8>,
+}
+
+impl Image {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.pixels[i],
+            self.pixels[i + 1],
+            self.pixels[i + 2],
+            self.pixels[i + 3],
+        ]
+    }
+
+    pub fn save_png(&self, path: &Path) -> std::io::Result<()> {
+        let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        let mut encoder = png::Encoder::new(file, self.width, self.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer
+            .write_image_data(&self.pixels)
+            .map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)
+    }
+
+    pub fn load_png(path: &Path) -> std::io::Result<Image> {
+        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path)?));
+        let mut reader = decoder.read_info().map_err(std::io::Error::other)?;
+        let mut pixels = vec![0; reader.output_buffer_size().unwrap_or(0)];
+        let info = reader
+            .next_frame(&mut pixels)
+            .map_err(std::io::Error::other)?;
+        if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+            return Err(std::io::Error::other(format!(
+                "{}: not 8-bit RGBA",
+                path.display()
+            )));
+        }
+        pixels.truncate(info.buffer_size());
+        Ok(Image {
+            width: info.width,
+            height: info.height,
+            pixels,
+        })
+    }
+}
+
+/// Where the time of one frame went.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameTiming {
+    /// Uploading instances and recording commands.
+    pub encode: Duration,
+    /// From submission until the GPU finished the frame.
+    pub gpu: Duration,
+}
+
+/// A colour texture of one size, with what it takes to render into it and read it back.
+pub struct Offscreen {
+    width: u32,
+    height: u32,
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    targets: RenderTargets,
+    readback: wgpu::Buffer,
+    padded_row_bytes: u32,
+}
+
+impl Offscreen {
+    pub fn new(gpu: &Gpu, renderer: &SceneRenderer, width: u32, height: u32) -> Offscreen {
+        let (width, height) = (width.max(1), height.max(1));
+        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen colour"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: renderer.color_format(),
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen readback"),
+            size: u64::from(padded_row_bytes) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Offscreen {
+            width,
+            height,
+            texture,
+            view,
+            targets: RenderTargets::new(&gpu.device, renderer, width, height),
+            readback,
+            padded_row_bytes,
+        }
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// Draws `frame` and waits for the GPU; the image stays on the GPU (see `read`).
+    pub fn draw(
+        &self,
+        gpu: &Gpu,
+        renderer: &mut SceneRenderer,
+        frame: &SceneFrame,
+    ) -> Result<FrameTiming, OffscreenError> {
+        let started = Instant::now();
+        renderer.prepare(&gpu.device, &gpu.queue, frame);
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer.render(&mut encoder, &self.targets, &self.view);
+        let commands = encoder.finish();
+        let encoded = Instant::now();
+        let submission = gpu.queue.submit([commands]);
+        gpu.device.poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(GPU_TIMEOUT),
+        })?;
+        Ok(FrameTiming {
+            encode: encoded - started,
+            gpu: encoded.elapsed(),
+        })
+    }
+
+    /// Copies the last drawn image back to the CPU.
+    pub fn read(&self, gpu: &Gpu) -> Result<Image, OffscreenError> {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row_bytes),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
+        let submission = gpu.queue.submit([encoder.finish()]);
+        let slice = self.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver waits below; a send cannot fail while it lives.
+            let _ = sender.send(result);
+        });
+        gpu.device.poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(GPU_TIMEOUT),
+        })?;
+        match receiver.try_recv() {
+            Ok(Ok(())) => {}
+            Ok(Err(error)) => return Err(OffscreenError::Map(error.to_string())),
+            Err(_) => return Err(OffscreenError::Map("the map callback did not run".into())),
+        }
+        let mut pixels = Vec::with_capacity((self.width * self.height * 4) as usize);
+        {
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|error| OffscreenError::Map(error.to_string()))?;
+            for row in mapped
+                .chunks(self.padded_row_bytes as usize)
+                .take(self.height as usize)
+            {
+                pixels.extend_from_slice(&row[..(self.width * 4) as usize]);
+            }
+        }
+        self.readback.unmap();
+        Ok(Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        })
+    }
+}

@@ -1,0 +1,375 @@
+//! Real GPU work on lavapipe (the test command installs `mesa-vulkan-drivers`): golden images,
+//! motion, CPU/GPU agreement on where the root is drawn, and a crowd of 100.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use glam::{Vec2, Vec3};
+use kinema::camera::OrbitCamera;
+use kinema::headless::Headless;
+use kinema::pose::{Sampling, TranslationMode, Wrap};
+use kinema::render::AdapterPreference;
+use kinema::render::offscreen::Image;
+use kinema::stage::{Character, Stage, StageOptions, UpChoice};
+
+fn stage(file: &str) -> Stage {
+    let path = common::shared_dir().join("corpus").join(file);
+    let bvh = kinema_bvh::load(&path).unwrap();
+    let character = Character::new(
+        file.into(),
+        &bvh,
+        0,
+        UpChoice::Auto,
+        TranslationMode::Replace,
+    )
+    .unwrap();
+    Stage::new(vec![character])
+}
+
+/// Single-sample, software adapter: the same pixels on every machine with this Mesa.
+fn headless(file: &str, options: StageOptions, width: u32, height: u32) -> Headless {
+    let headless = Headless::new(
+        AdapterPreference::Software,
+        stage(file),
+        options,
+        width,
+        height,
+        1,
+    )
+    .expect("a Vulkan adapter: the test command installs mesa-vulkan-drivers (lavapipe)");
+    eprintln!("adapter: {}", headless.gpu.describe());
+    headless
+}
+
+fn at_frame(headless: &Headless, frame: usize) -> f64 {
+    frame as f64 * headless.stage.characters[0].evaluator.frame_time()
+}
+
+fn clamped() -> StageOptions {
+    StageOptions {
+        wrap: Wrap::Clamp,
+        sampling: Sampling::Nearest,
+        ..StageOptions::default()
+    }
+}
+
+fn failure_dir() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden-failures");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A pixel differs when any channel differs by more than this (of 255).
+const CHANNEL_TOLERANCE: u8 = 24;
+/// The image matches when at most this fraction of pixels differ.
+const PIXEL_FRACTION_TOLERANCE: f64 = 0.005;
+
+/// Compares with tests/golden/NAME.png (`UPDATE_GOLDEN=1` rewrites it). On failure writes
+/// NAME-actual.png and NAME-diff.png (differing pixels in red) and says where.
+fn assert_matches_golden(name: &str, actual: &Image) {
+    let golden_path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::create_dir_all(golden_path.parent().unwrap()).unwrap();
+        actual.save_png(&golden_path).unwrap();
+        return;
+    }
+    let expected = Image::load_png(&golden_path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (UPDATE_GOLDEN=1 creates it)",
+            golden_path.display()
+        )
+    });
+    assert_eq!(
+        (expected.width, expected.height),
+        (actual.width, actual.height),
+        "{name}: size"
+    );
+    let mut diff = actual.clone();
+    let mut differing = 0usize;
+    for (i, (a, e)) in actual
+        .pixels
+        .chunks(4)
+        .zip(expected.pixels.chunks(4))
+        .enumerate()
+    {
+        let differs = (0..3).any(|c| a[c].abs_diff(e[c]) > CHANNEL_TOLERANCE);
+        let out = &mut diff.pixels[i * 4..i * 4 + 4];
+        if differs {
+            differing += 1;
+            out.copy_from_slice(&[255, 0, 0, 255]);
+        } else {
+            for channel in &mut out[..3] {
+                *channel /= 3;
+            }
+        }
+    }
+    let fraction = differing as f64 / (actual.width * actual.height) as f64;
+    if fraction > PIXEL_FRACTION_TOLERANCE {
+        let dir = failure_dir();
+        let actual_path = dir.join(format!("{name}-actual.png"));
+        let diff_path = dir.join(format!("{name}-diff.png"));
+        actual.save_png(&actual_path).unwrap();
+        diff.save_png(&diff_path).unwrap();
+        panic!(
+            "{name}: {:.2}% of pixels differ by more than {CHANNEL_TOLERANCE}/255 (tolerance {:.2}%); wrote {} and {}",
+            fraction * 100.0,
+            PIXEL_FRACTION_TOLERANCE * 100.0,
+            actual_path.display(),
+            diff_path.display()
+        );
+    }
+}
+
+#[test]
+fn golden_cmu_walk_y_up() {
+    let mut headless = headless("cmu_01_01_fairmotion.bvh", clamped(), 320, 180);
+    let time = at_frame(&headless, 400);
+    headless.frame_moments(&[time]);
+    let image = headless.render(time).unwrap();
+    assert_matches_golden("cmu_01_01_frame400", &image);
+}
+
+#[test]
+fn golden_motorcycle_z_up() {
+    let mut headless = headless("cmu_new2_motorcycle.bvh", clamped(), 320, 180);
+    assert_eq!(headless.stage.characters[0].up, kinema::analysis::UpAxis::Z);
+    let time = at_frame(&headless, 100);
+    headless.frame_moments(&[time]);
+    let image = headless.render(time).unwrap();
+    assert_matches_golden("motorcycle_frame100", &image);
+}
+
+#[test]
+fn golden_crab_in_metres() {
+    let mut headless = headless("truebones_crab_dance.bvh", clamped(), 320, 180);
+    let time = at_frame(&headless, 50);
+    headless.frame_moments(&[time]);
+    let image = headless.render(time).unwrap();
+    assert_matches_golden("crab_frame50", &image);
+}
+
+fn differing_pixels(a: &Image, b: &Image) -> usize {
+    a.pixels
+        .chunks(4)
+        .zip(b.pixels.chunks(4))
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > CHANNEL_TOLERANCE))
+        .count()
+}
+
+#[test]
+fn the_skeleton_moves_between_frames_and_not_within_one() {
+    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", clamped(), 240, 240);
+    let (first, later) = (at_frame(&headless, 0), at_frame(&headless, 30));
+    let a = headless.render(first).unwrap();
+    let again = headless.render(first).unwrap();
+    let b = headless.render(later).unwrap();
+    assert_eq!(
+        differing_pixels(&a, &again),
+        0,
+        "the same frame renders the same image"
+    );
+    let moved = differing_pixels(&a, &b);
+    assert!(
+        moved > 300,
+        "only {moved} pixels changed between frames 0 and 30 of jumping jacks"
+    );
+}
+
+/// Pixels of the highlight colour (orange): red high, blue low.
+fn highlight_centroid(image: &Image) -> Option<Vec2> {
+    let mut sum = Vec2::ZERO;
+    let mut count = 0.0;
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let [r, g, b, _] = image.pixel(x, y);
+            if r > 120 && f32::from(r) > 1.3 * f32::from(g) && f32::from(r) > 2.5 * f32::from(b) {
+                sum += Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                count += 1.0;
+            }
+        }
+    }
+    (count > 0.0).then(|| sum / count)
+}
+
+#[test]
+fn the_root_sphere_is_drawn_where_the_camera_projects_the_root() {
+    let options = StageOptions {
+        show_bones: false,
+        selected: Some((0, 0)),
+        ..clamped()
+    };
+    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", options, 400, 300);
+    headless.show_grid = false;
+    // Front on, slightly above: nothing stands between the camera and the hips.
+    headless.camera = OrbitCamera {
+        yaw: 0.0,
+        pitch: 0.15,
+        ..headless.camera
+    };
+    for frame in [0, 40, 90] {
+        let time = at_frame(&headless, frame);
+        let image = headless.render(time).unwrap();
+        let character = &headless.stage.characters[0];
+        let mut pose = character.evaluator.new_pose();
+        character
+            .evaluator
+            .evaluate_time(time, Wrap::Clamp, Sampling::Nearest, &mut pose);
+        let root = character
+            .display_from_file()
+            .transform_point3(pose.position(0));
+        let expected = headless.project(root, Vec2::new(400.0, 300.0)).unwrap();
+        let Some(drawn) = highlight_centroid(&image) else {
+            let path = failure_dir().join(format!("root_frame{frame}-actual.png"));
+            image.save_png(&path).unwrap();
+            panic!(
+                "frame {frame}: no highlighted root sphere in the image; wrote {}",
+                path.display()
+            );
+        };
+        let error = drawn.distance(expected);
+        assert!(
+            error <= 2.0,
+            "frame {frame}: root drawn at {drawn}, projected at {expected} ({error:.2} px apart)"
+        );
+    }
+}
+
+/// 8-connected components of `mask`, counting only those of at least `min_area` pixels.
+fn count_blobs(mask: &[bool], width: usize, height: usize, min_area: usize) -> usize {
+    let mut seen = vec![false; mask.len()];
+    let mut blobs = 0;
+    for start in 0..mask.len() {
+        if !mask[start] || seen[start] {
+            continue;
+        }
+        let mut stack = vec![start];
+        seen[start] = true;
+        let mut area = 0;
+        while let Some(index) = stack.pop() {
+            area += 1;
+            let (x, y) = ((index % width) as i64, (index / width) as i64);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height {
+                        let next = ny as usize * width + nx as usize;
+                        if mask[next] && !seen[next] {
+                            seen[next] = true;
+                            stack.push(next);
+                        }
+                    }
+                }
+            }
+        }
+        if area >= min_area {
+            blobs += 1;
+        }
+    }
+    blobs
+}
+
+/// Grows the mask by `radius` pixels so that one figure's bones join into one blob.
+fn dilate(mask: &[bool], width: usize, height: usize, radius: i64) -> Vec<bool> {
+    let mut grown = vec![false; mask.len()];
+    for y in 0..height as i64 {
+        for x in 0..width as i64 {
+            if !mask[y as usize * width + x as usize] {
+                continue;
+            }
+            for dy in -radius..=radius {
+                for dx in -radius..=radius {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx >= 0 && ny >= 0 && nx < width as i64 && ny < height as i64 {
+                        grown[ny as usize * width + nx as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+    grown
+}
+
+#[test]
+fn copies_100_draws_100_characters() {
+    let options = StageOptions {
+        copies: 100,
+        ..clamped()
+    };
+    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", options, 800, 800);
+    headless.show_grid = false;
+    // Straight down on the crowd.
+    let bounds = headless.stage.bounds(100);
+    headless.camera.pitch = 1.55;
+    headless.camera.yaw = 0.0;
+    headless.camera.frame(&bounds, 1.0);
+    let image = headless.render(0.5).unwrap();
+    let (width, height) = (image.width as usize, image.height as usize);
+    // Skeleton pixels: the blue-grey tint, lit; background and shadows are dark and grey.
+    let mask: Vec<bool> = image
+        .pixels
+        .chunks(4)
+        .map(|p| p[2] > 70 && i32::from(p[2]) - i32::from(p[0]) > 12)
+        .collect();
+    let blobs = count_blobs(&dilate(&mask, width, height, 2), width, height, 20);
+    if blobs != 100 {
+        let path = failure_dir().join("copies_100-actual.png");
+        image.save_png(&path).unwrap();
+        panic!(
+            "counted {blobs} characters, expected 100; wrote {}",
+            path.display()
+        );
+    }
+    assert_eq!(headless.stage.joint_count(), 100 * 31);
+}
+
+#[test]
+fn every_corpus_file_renders_upright_and_in_view() {
+    for path in common::corpus_files() {
+        let name = common::file_name(&path);
+        let mut headless = headless(&name, clamped(), 160, 120);
+        let time = at_frame(
+            &headless,
+            headless.stage.characters[0].evaluator.frame_count() / 2,
+        );
+        headless.frame_moments(&[time]);
+        let image = headless.render(time).unwrap();
+        // Every joint projects inside the image.
+        let character = &headless.stage.characters[0];
+        let mut pose = character.evaluator.new_pose();
+        character
+            .evaluator
+            .evaluate_time(time, Wrap::Clamp, Sampling::Nearest, &mut pose);
+        for position in pose.positions() {
+            let point: Vec3 = character.display_from_file().transform_point3(position);
+            let pixel = headless.project(point, Vec2::new(160.0, 120.0)).unwrap();
+            assert!(
+                (0.0..=160.0).contains(&pixel.x) && (0.0..=120.0).contains(&pixel.y),
+                "{name}: a joint projects outside the image at {pixel}"
+            );
+        }
+        // Something was drawn besides the background.
+        let background = image.pixel(0, 0);
+        let drawn = image
+            .pixels
+            .chunks(4)
+            .filter(|p| p[..3] != background[..3])
+            .count();
+        assert!(
+            drawn > 200,
+            "{name}: only {drawn} pixels differ from the background"
+        );
+    }
+}
+
+#[test]
+fn images_are_written_as_png_of_the_requested_size() {
+    let mut headless = headless("bvh_anim_test_simple.bvh", clamped(), 64, 48);
+    let image = headless.render(0.0).unwrap();
+    let path: &Path = &PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("simple.png");
+    image.save_png(path).unwrap();
+    let back = Image::load_png(path).unwrap();
+    assert_eq!(back, image);
+}
