@@ -14,6 +14,8 @@ pub const BACKGROUND: Vec3 = Vec3::new(0.018, 0.02, 0.026);
 
 pub struct Headless {
     pub gpu: Gpu,
+    preference: AdapterPreference,
+    requested_samples: u32,
     renderer: SceneRenderer,
     offscreen: Offscreen,
     pub stage: Stage,
@@ -43,6 +45,28 @@ impl Headless {
         height: u32,
         samples: u32,
     ) -> Result<Headless, GpuError> {
+        let (gpu, renderer, offscreen) = Self::gpu_resources(preference, samples, width, height)?;
+        let mut camera = OrbitCamera::default();
+        camera.frame(&stage.bounds(options.copies), offscreen.aspect());
+        Ok(Headless {
+            gpu,
+            preference,
+            requested_samples: samples,
+            renderer,
+            offscreen,
+            stage,
+            options,
+            camera,
+            show_grid: true,
+        })
+    }
+
+    fn gpu_resources(
+        preference: AdapterPreference,
+        samples: u32,
+        width: u32,
+        height: u32,
+    ) -> Result<(Gpu, SceneRenderer, Offscreen), GpuError> {
         let gpu = Gpu::headless(preference)?;
         let samples = if samples > 1 {
             gpu.max_msaa_samples(OFFSCREEN_FORMAT)
@@ -51,17 +75,7 @@ impl Headless {
         };
         let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, samples);
         let offscreen = Offscreen::new(&gpu, &renderer, width, height);
-        let mut camera = OrbitCamera::default();
-        camera.frame(&stage.bounds(options.copies), offscreen.aspect());
-        Ok(Headless {
-            gpu,
-            renderer,
-            offscreen,
-            stage,
-            options,
-            camera,
-            show_grid: true,
-        })
+        Ok((gpu, renderer, offscreen))
     }
 
     /// Points the camera at what is shown at `times`, keeping its angles (as `kinema render`
@@ -84,6 +98,13 @@ impl Headless {
 
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
+        if self.gpu.is_lost() {
+            // A reset driver or removed GPU: start again on whatever adapter is there now.
+            let size = (self.offscreen.width(), self.offscreen.height());
+            let (gpu, renderer, offscreen) =
+                Self::gpu_resources(self.preference, self.requested_samples, size.0, size.1)?;
+            (self.gpu, self.renderer, self.offscreen) = (gpu, renderer, offscreen);
+        }
         let started = Instant::now();
         self.stage.build(seconds, &self.options);
         let built = started.elapsed();

@@ -373,3 +373,16 @@ fn images_are_written_as_png_of_the_requested_size() {
     let back = Image::load_png(path).unwrap();
     assert_eq!(back, image);
 }
+
+#[test]
+fn a_lost_device_is_recreated_on_the_next_frame() {
+    let mut headless = headless("bvh_anim_test_simple.bvh", clamped(), 64, 48);
+    let before = headless.render(0.0).unwrap();
+    headless.gpu.device.destroy();
+    // Destroying the device fires the device-lost callback; polling delivers it.
+    let _ = headless.gpu.device.poll(wgpu::PollType::Poll);
+    assert!(headless.gpu.is_lost(), "destroy() reports the device lost");
+    let after = headless.render(0.0).expect("a new device draws the frame");
+    assert!(!headless.gpu.is_lost());
+    assert_eq!(before, after);
+}

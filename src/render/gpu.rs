@@ -6,6 +6,8 @@
 //! tried and which package provides a Vulkan driver.
 
 use std::fmt;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
@@ -63,6 +65,14 @@ pub struct Gpu {
     pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
+    health: Arc<Health>,
+}
+
+/// What the device's callbacks report, read by whoever owns the `Gpu`.
+#[derive(Default)]
+struct Health {
+    lost: AtomicBool,
+    last_error: Mutex<Option<String>>,
 }
 
 impl Gpu {
@@ -152,12 +162,42 @@ impl Gpu {
             adapter: adapter.get_info().name,
             source,
         })?;
+        // wgpu's default handler panics on any uncaptured error; record it instead, so the
+        // caller can report it, and mark the device lost so the caller can recreate it.
+        let health = Arc::new(Health::default());
+        let lost = Arc::clone(&health);
+        device.set_device_lost_callback(move |reason, message| {
+            eprintln!("kinema: the GPU device was lost ({reason:?}): {message}");
+            lost.lost.store(true, Ordering::SeqCst);
+        });
+        let errors = Arc::clone(&health);
+        device.on_uncaptured_error(Arc::new(move |error| {
+            let text = error.to_string();
+            if let Ok(mut last) = errors.last_error.lock() {
+                *last = Some(text);
+            }
+        }));
         Ok(Gpu {
             instance,
             adapter,
             device,
             queue,
+            health,
         })
+    }
+
+    /// Whether the device is gone (driver reset, GPU removed): recreate the `Gpu` then.
+    pub fn is_lost(&self) -> bool {
+        self.health.lost.load(Ordering::SeqCst)
+    }
+
+    /// The last GPU error no one captured, if any, clearing it.
+    pub fn take_error(&self) -> Option<String> {
+        self.health
+            .last_error
+            .lock()
+            .ok()
+            .and_then(|mut last| last.take())
     }
 
     /// One line for logs: name, backend, type and driver.

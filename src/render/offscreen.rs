@@ -20,6 +20,10 @@ pub enum OffscreenError {
     Poll(#[from] wgpu::PollError),
     #[error("cannot read the image back from the GPU: {0}")]
     Map(String),
+    #[error("GPU error: {0}")]
+    Gpu(String),
+    #[error(transparent)]
+    Setup(#[from] super::GpuError),
 }
 
 /// Tightly packed RGBA8 pixels, top row first.
@@ -131,6 +135,10 @@ impl Offscreen {
             readback,
             padded_row_bytes,
         }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
     }
 
     pub fn height(&self) -> u32 {
