@@ -7,6 +7,8 @@ pub mod camera;
 pub mod cli;
 pub mod headless;
 pub mod motion_file;
+pub mod playback;
 pub mod pose;
 pub mod render;
 pub mod stage;
+pub mod viewer;

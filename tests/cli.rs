@@ -211,13 +211,6 @@ fn positions_translation_add_moves_six_channel_joints() {
 }
 
 #[test]
-fn plain_kinema_says_the_viewer_is_not_built_yet() {
-    let output = kinema(&[]);
-    assert_eq!(output.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("viewer is not built yet"));
-}
-
-#[test]
 fn render_writes_a_png_of_the_requested_size() {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render");
     std::fs::create_dir_all(&dir).unwrap();

@@ -23,6 +23,9 @@ use crate::pose::TranslationMode;
 pub struct Cli {
     /// BVH files to open in the viewer (none: the embedded sample).
     pub files: Vec<PathBuf>,
+    /// In the viewer, a crowd: N copies of each motion with staggered times.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub copies: u32,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -99,11 +102,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }) => positions::run(&file, &frames, all, format, translation.into()),
         Some(Command::Render(args)) => render::run(&args),
         None => {
-            eprintln!(
-                "kinema: the viewer is not built yet. Try `kinema info FILE`, `kinema check FILE` \
-                 or `kinema positions FILE` (see `kinema --help`)."
-            );
-            Ok(ExitCode::from(2))
+            crate::viewer::app::run(cli.files, cli.copies as usize)?;
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

@@ -159,7 +159,7 @@ impl Offscreen {
         let started = Instant::now();
         renderer.prepare(&gpu.device, &gpu.queue, frame);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer.render(&mut encoder, &self.targets, &self.view);
+        renderer.render(&mut encoder, &self.targets, &self.view, None);
         let commands = encoder.finish();
         let encoded = Instant::now();
         let submission = gpu.queue.submit([commands]);

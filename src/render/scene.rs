@@ -418,11 +418,14 @@ impl SceneRenderer {
     }
 
     /// Records the frame into `encoder`: clears `targets`, draws, and resolves into `output`.
+    /// `viewport` (x, y, width, height in pixels) limits the 3D view to part of the target,
+    /// as under the viewer's panels; `None` uses all of it.
     pub fn render(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         targets: &RenderTargets,
         output: &wgpu::TextureView,
+        viewport: Option<[f32; 4]>,
     ) {
         let (view, resolve_target) = match &targets.msaa_color {
             Some(msaa) => (msaa, Some(output)),
@@ -451,6 +454,19 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Some([x, y, width, height]) = viewport {
+            let (target_width, target_height) = (targets.size.0 as f32, targets.size.1 as f32);
+            let (x, y) = (
+                x.clamp(0.0, target_width - 1.0),
+                y.clamp(0.0, target_height - 1.0),
+            );
+            let (width, height) = (
+                width.clamp(1.0, target_width - x),
+                height.clamp(1.0, target_height - y),
+            );
+            pass.set_viewport(x, y, width, height, 0.0, 1.0);
+            pass.set_scissor_rect(x as u32, y as u32, width as u32, height as u32);
+        }
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_pipeline(&self.mesh_pipeline);
         let joint_mesh = &self.joint_meshes[self.joint_detail];

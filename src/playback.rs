@@ -1,0 +1,293 @@
+//! The playback clock: pure logic, driven by real elapsed time, so a 10 s motion plays in
+//! 10 s whatever the display's refresh rate and the file's frame time.
+
+use std::time::Duration;
+
+use crate::pose::{Sampling, Wrap};
+
+/// Speeds offered by `[` and `]`.
+pub const SPEEDS: [f64; 9] = [0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0];
+pub const MIN_SPEED: f64 = 0.1;
+pub const MAX_SPEED: f64 = 4.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clock {
+    /// Current time in seconds, from the first frame.
+    time: f64,
+    duration: f64,
+    frame_time: f64,
+    pub playing: bool,
+    speed: f64,
+    pub looping: bool,
+    pub sampling: Sampling,
+}
+
+impl Clock {
+    /// A paused clock at the start of a motion of `frame_count` frames.
+    pub fn new(frame_count: usize, frame_time: f64) -> Clock {
+        Clock {
+            time: 0.0,
+            duration: frame_count.saturating_sub(1) as f64 * frame_time,
+            frame_time: if frame_time > 0.0 {
+                frame_time
+            } else {
+                1.0 / 30.0
+            },
+            playing: false,
+            speed: 1.0,
+            looping: true,
+            sampling: Sampling::Interpolate,
+        }
+    }
+
+    /// Keeps the current time (clamped) for a motion that was reloaded or replaced.
+    pub fn retime(&mut self, frame_count: usize, frame_time: f64) {
+        let time = self.time;
+        let (playing, speed, looping, sampling) =
+            (self.playing, self.speed, self.looping, self.sampling);
+        *self = Clock::new(frame_count, frame_time);
+        (self.playing, self.speed, self.looping, self.sampling) =
+            (playing, speed, looping, sampling);
+        self.seek(time);
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    pub fn frame_time(&self) -> f64 {
+        self.frame_time
+    }
+
+    pub fn frame_count(&self) -> usize {
+        (self.duration / self.frame_time).round() as usize + 1
+    }
+
+    /// The frame the clock is on (the nearest one).
+    pub fn frame(&self) -> usize {
+        ((self.time / self.frame_time).round() as usize).min(self.frame_count() - 1)
+    }
+
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    pub fn set_speed(&mut self, speed: f64) {
+        self.speed = if speed.is_finite() {
+            speed.clamp(MIN_SPEED, MAX_SPEED)
+        } else {
+            1.0
+        };
+    }
+
+    /// The next preset speed up (`]`) or down (`[`).
+    pub fn step_speed(&mut self, faster: bool) {
+        let next = if faster {
+            SPEEDS.iter().copied().find(|&s| s > self.speed + 1e-9)
+        } else {
+            SPEEDS
+                .iter()
+                .rev()
+                .copied()
+                .find(|&s| s < self.speed - 1e-9)
+        };
+        if let Some(speed) = next {
+            self.speed = speed;
+        }
+    }
+
+    pub fn wrap(&self) -> Wrap {
+        if self.looping {
+            Wrap::Loop
+        } else {
+            Wrap::Clamp
+        }
+    }
+
+    pub fn toggle_play(&mut self) {
+        if !self.playing && !self.looping && self.time >= self.duration {
+            // Play at the end of a non-looping clip starts it again.
+            self.time = 0.0;
+        }
+        self.playing = !self.playing;
+    }
+
+    /// Advances by real elapsed time while playing. Returns whether the time changed.
+    pub fn advance(&mut self, elapsed: Duration) -> bool {
+        if !self.playing || self.duration <= 0.0 {
+            return false;
+        }
+        let before = self.time;
+        let next = self.time + elapsed.as_secs_f64() * self.speed;
+        if next >= self.duration {
+            if self.looping {
+                self.time = next.rem_euclid(self.duration);
+            } else {
+                self.time = self.duration;
+                self.playing = false;
+            }
+        } else {
+            self.time = next;
+        }
+        self.time != before
+    }
+
+    /// Moves to `seconds`, clamped to the clip.
+    pub fn seek(&mut self, seconds: f64) {
+        self.time = if seconds.is_finite() {
+            seconds.clamp(0.0, self.duration)
+        } else {
+            0.0
+        };
+    }
+
+    pub fn seek_frame(&mut self, frame: usize) {
+        self.seek(frame as f64 * self.frame_time);
+    }
+
+    /// One frame back or forward from the current frame; pauses, as a step is for study.
+    pub fn step(&mut self, forward: bool) {
+        self.playing = false;
+        let frame = self.frame();
+        let last = self.frame_count() - 1;
+        let target = if forward {
+            if frame >= last && self.looping {
+                0
+            } else {
+                (frame + 1).min(last)
+            }
+        } else if frame == 0 && self.looping {
+            last
+        } else {
+            frame.saturating_sub(1)
+        };
+        self.seek_frame(target);
+    }
+
+    pub fn to_start(&mut self) {
+        self.seek(0.0);
+    }
+
+    pub fn to_end(&mut self) {
+        self.seek(self.duration);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 10 s: 301 frames at 30 fps.
+    fn ten_seconds() -> Clock {
+        Clock::new(301, 1.0 / 30.0)
+    }
+
+    #[test]
+    fn ten_seconds_play_in_ten_seconds_at_any_refresh_rate() {
+        for refresh_hz in [30.0, 60.0, 144.0, 240.0] {
+            let mut clock = ten_seconds();
+            clock.looping = false;
+            clock.toggle_play();
+            let tick = Duration::from_secs_f64(1.0 / refresh_hz);
+            let mut elapsed = 0.0;
+            while clock.playing {
+                clock.advance(tick);
+                elapsed += tick.as_secs_f64();
+            }
+            assert!(
+                (elapsed - 10.0).abs() <= 1.0 / refresh_hz + 1e-9,
+                "{refresh_hz} Hz: {elapsed}"
+            );
+            assert_eq!(clock.frame(), 300);
+        }
+    }
+
+    #[test]
+    fn speed_scales_time_and_is_clamped() {
+        let mut clock = ten_seconds();
+        clock.toggle_play();
+        clock.set_speed(2.0);
+        clock.advance(Duration::from_secs(1));
+        assert!((clock.time() - 2.0).abs() < 1e-9);
+        clock.set_speed(100.0);
+        assert_eq!(clock.speed(), MAX_SPEED);
+        clock.set_speed(0.0);
+        assert_eq!(clock.speed(), MIN_SPEED);
+        clock.set_speed(1.0);
+        clock.step_speed(true);
+        assert_eq!(clock.speed(), 1.5);
+        clock.step_speed(false);
+        clock.step_speed(false);
+        assert_eq!(clock.speed(), 0.75);
+    }
+
+    #[test]
+    fn looping_wraps_and_clamping_stops_at_the_end() {
+        let mut clock = ten_seconds();
+        clock.toggle_play();
+        clock.advance(Duration::from_secs_f64(10.5));
+        assert!((clock.time() - 0.5).abs() < 1e-9 && clock.playing);
+        clock.looping = false;
+        clock.advance(Duration::from_secs(20));
+        assert_eq!(clock.time(), 10.0);
+        assert!(!clock.playing, "a clip that does not loop stops at its end");
+        clock.toggle_play();
+        assert_eq!(clock.time(), 0.0, "play at the end starts again");
+    }
+
+    #[test]
+    fn paused_clocks_do_not_move() {
+        let mut clock = ten_seconds();
+        assert!(!clock.advance(Duration::from_secs(1)));
+        assert_eq!(clock.time(), 0.0);
+    }
+
+    #[test]
+    fn stepping_moves_one_frame_and_pauses() {
+        let mut clock = ten_seconds();
+        clock.toggle_play();
+        clock.seek_frame(10);
+        clock.step(true);
+        assert_eq!(clock.frame(), 11);
+        assert!(!clock.playing);
+        clock.step(false);
+        clock.step(false);
+        assert_eq!(clock.frame(), 9);
+        clock.to_start();
+        clock.step(false);
+        assert_eq!(clock.frame(), 300, "looping wraps back to the last frame");
+        clock.looping = false;
+        clock.step(true);
+        assert_eq!(clock.frame(), 300, "without looping the last frame stays");
+        clock.to_start();
+        assert_eq!(clock.frame(), 0);
+        clock.to_end();
+        assert_eq!(clock.frame(), 300);
+    }
+
+    #[test]
+    fn retime_keeps_the_time_and_settings() {
+        let mut clock = ten_seconds();
+        clock.seek(4.0);
+        clock.set_speed(2.0);
+        clock.retime(61, 1.0 / 30.0);
+        assert_eq!(clock.time(), 2.0, "clamped to the shorter clip");
+        assert_eq!(clock.speed(), 2.0);
+    }
+
+    #[test]
+    fn single_frame_and_empty_motions_are_still() {
+        for frames in [0, 1] {
+            let mut clock = Clock::new(frames, 0.1);
+            clock.toggle_play();
+            assert!(!clock.advance(Duration::from_secs(1)));
+            assert_eq!(clock.frame(), 0);
+            clock.step(true);
+            assert_eq!(clock.frame(), 0);
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! A loaded motion file as the viewer shows it, and background loading with progress.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, mpsc};
+
+use kinema_bvh::Bvh;
+
+use crate::analysis::{guess_units, typical_pose_size};
+use crate::motion_file::FileError;
+use crate::pose::{Rig, TranslationMode};
+
+/// The embedded sample: a short CMU clip (see assets/sample/SOURCE.md).
+pub const SAMPLE_NAME: &str = "jumping_jacks.bvh (sample)";
+pub const SAMPLE_BVH: &[u8] = include_bytes!("../../assets/sample/jumping_jacks.bvh");
+
+pub struct Document {
+    /// `None` for the embedded sample.
+    pub path: Option<PathBuf>,
+    pub name: String,
+    pub bvh: Bvh,
+    /// Compiler-style warning lines.
+    pub warnings: Vec<String>,
+    pub units: &'static str,
+}
+
+impl Document {
+    pub fn new(path: Option<PathBuf>, name: String, bvh: Bvh) -> Document {
+        let shown_path = path.clone().unwrap_or_else(|| PathBuf::from(&name));
+        let warnings = bvh
+            .warnings
+            .iter()
+            .map(|w| crate::motion_file::warning_line(&shown_path, w))
+            .collect();
+        let units = Rig::new(&bvh.skeleton, bvh.motion.channel_count)
+            .map(|rig| {
+                let size = typical_pose_size(&rig, &bvh.motion, TranslationMode::Replace);
+                guess_units(size.y.max(size.z)).name()
+            })
+            .unwrap_or("unknown");
+        Document {
+            path,
+            name,
+            bvh,
+            warnings,
+            units,
+        }
+    }
+
+    pub fn sample() -> Document {
+        // The sample is a corpus file the tests parse; it cannot fail.
+        let bvh = kinema_bvh::parse(SAMPLE_BVH).expect("the embedded sample parses");
+        Document::new(None, SAMPLE_NAME.to_owned(), bvh)
+    }
+}
+
+/// A file being read on a background thread.
+pub struct Loading {
+    pub path: PathBuf,
+    pub bytes_read: Arc<AtomicU64>,
+    pub total_bytes: u64,
+    receiver: mpsc::Receiver<Result<Bvh, FileError>>,
+    finished: Option<Result<Bvh, FileError>>,
+}
+
+impl Loading {
+    /// Starts reading `path`; `wake` runs when the result is ready (to wake the event loop).
+    pub fn start(path: PathBuf, wake: impl Fn() + Send + 'static) -> Loading {
+        let bytes_read = Arc::new(AtomicU64::new(0));
+        let total_bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        let (sender, receiver) = mpsc::channel();
+        let counter = Arc::clone(&bytes_read);
+        let thread_path = path.clone();
+        std::thread::spawn(move || {
+            let loaded = load_counting(&thread_path, counter);
+            // The viewer may have closed meanwhile; then nobody needs the result.
+            let _ = sender.send(loaded);
+            wake();
+        });
+        Loading {
+            path,
+            bytes_read,
+            total_bytes,
+            receiver,
+            finished: None,
+        }
+    }
+
+    /// Whether the result is in, checking without waiting.
+    pub fn poll(&mut self) -> bool {
+        if self.finished.is_none() {
+            match self.receiver.try_recv() {
+                Ok(result) => self.finished = Some(result),
+                Err(mpsc::TryRecvError::Empty) => {}
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    self.finished = Some(Err(FileError {
+                        path: self.path.clone(),
+                        error: std::io::Error::other("the loading thread stopped").into(),
+                    }))
+                }
+            }
+        }
+        self.finished.is_some()
+    }
+
+    /// The result, once `poll` has returned true.
+    pub fn take(self) -> Option<Result<Bvh, FileError>> {
+        self.finished
+    }
+
+    /// 0 to 1.
+    pub fn progress(&self) -> f32 {
+        if self.total_bytes == 0 {
+            return 0.0;
+        }
+        (self.bytes_read.load(Ordering::Relaxed) as f64 / self.total_bytes as f64).min(1.0) as f32
+    }
+}
+
+fn load_counting(path: &Path, counter: Arc<AtomicU64>) -> Result<Bvh, FileError> {
+    let failed = |error: kinema_bvh::LoadError| FileError {
+        path: path.to_owned(),
+        error,
+    };
+    let file = std::fs::File::open(path).map_err(|e| failed(e.into()))?;
+    let len = file.metadata().ok().map(|m| m.len());
+    kinema_bvh::read(
+        CountingReader {
+            inner: file,
+            counter,
+        },
+        len,
+    )
+    .map_err(failed)
+}
+
+/// Counts the bytes that pass, for a progress bar.
+struct CountingReader<R> {
+    inner: R,
+    counter: Arc<AtomicU64>,
+}
+
+impl<R: Read> Read for CountingReader<R> {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        let read = self.inner.read(buffer)?;
+        self.counter.fetch_add(read as u64, Ordering::Relaxed);
+        Ok(read)
+    }
+}

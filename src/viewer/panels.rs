@@ -1,0 +1,450 @@
+//! The egui UI: a timeline along the bottom, a side panel (file info, warnings, the joint
+//! tree, the selected joint's channels), view toggles, overlays for help, stats, errors and
+//! loading, and the 3D view's mouse controls. Draws from and writes to a `Viewer`; knows
+//! nothing of windows or GPUs, so tests drive it through egui_kittest.
+
+use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
+
+use super::Viewer;
+use crate::playback::{MAX_SPEED, MIN_SPEED};
+use crate::pose::{Sampling, TranslationMode};
+
+/// Draws the whole UI and handles its keys. Sets `viewer.viewport` to the free area.
+pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    handle_keys(ui.ctx(), viewer);
+    egui::Panel::top("toolbar").show(ui, |ui| toolbar(ui, viewer));
+    egui::Panel::bottom("timeline").show(ui, |ui| timeline(ui, viewer));
+    egui::Panel::left("inspector")
+        .default_size(280.0)
+        .resizable(true)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| inspector(ui, viewer));
+        });
+    egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
+    overlays(ui.ctx(), viewer);
+}
+
+fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
+    // Keys go to text fields when one has focus.
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
+    ctx.input_mut(|input| {
+        let clock = &mut viewer.clock;
+        if input.consume_key(Modifiers::NONE, Key::Space) {
+            clock.toggle_play();
+        }
+        if input.consume_key(Modifiers::NONE, Key::ArrowLeft) {
+            clock.step(false);
+        }
+        if input.consume_key(Modifiers::NONE, Key::ArrowRight) {
+            clock.step(true);
+        }
+        if input.consume_key(Modifiers::NONE, Key::Home) {
+            clock.to_start();
+        }
+        if input.consume_key(Modifiers::NONE, Key::End) {
+            clock.to_end();
+        }
+        if input.consume_key(Modifiers::NONE, Key::OpenBracket) {
+            clock.step_speed(false);
+        }
+        if input.consume_key(Modifiers::NONE, Key::CloseBracket) {
+            clock.step_speed(true);
+        }
+        if input.consume_key(Modifiers::NONE, Key::L) {
+            clock.looping = !clock.looping;
+        }
+        if input.consume_key(Modifiers::NONE, Key::F) {
+            viewer.frame_requested = true;
+        }
+        if input.consume_key(Modifiers::COMMAND, Key::O) {
+            viewer.open_requested = true;
+        }
+        if input.consume_key(Modifiers::NONE, Key::F1)
+            || input.consume_key(Modifiers::SHIFT, Key::Questionmark)
+            || input.consume_key(Modifiers::NONE, Key::Questionmark)
+        {
+            viewer.help_open = !viewer.help_open;
+        }
+        if input.consume_key(Modifiers::NONE, Key::Escape) {
+            viewer.help_open = false;
+            viewer.error = None;
+            viewer.notice = None;
+        }
+    });
+}
+
+fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Open…")
+            .on_hover_text("Open BVH files (Ctrl+O)")
+            .clicked()
+        {
+            viewer.open_requested = true;
+        }
+        ui.separator();
+        ui.checkbox(&mut viewer.view.bones, "Bones");
+        ui.checkbox(&mut viewer.view.joints, "Joints");
+        ui.checkbox(&mut viewer.view.names, "Names");
+        ui.checkbox(&mut viewer.view.grid, "Grid");
+        ui.checkbox(&mut viewer.view.follow_root, "Follow root");
+        ui.separator();
+        let mut add = viewer.view.translation == TranslationMode::Add;
+        if ui
+            .checkbox(&mut add, "Add OFFSET")
+            .on_hover_text(
+                "Position channels: replace OFFSET (off, right for real files) or add to it (on)",
+            )
+            .changed()
+        {
+            viewer.set_translation_mode(if add {
+                TranslationMode::Add
+            } else {
+                TranslationMode::Replace
+            });
+        }
+        ui.checkbox(&mut viewer.view.stats, "Stats");
+        if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
+            viewer.help_open = !viewer.help_open;
+        }
+    });
+}
+
+fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let clock = &mut viewer.clock;
+    ui.horizontal(|ui| {
+        if ui.button("Start").on_hover_text("Home").clicked() {
+            clock.to_start();
+        }
+        if ui
+            .button("Back")
+            .on_hover_text("One frame back (←)")
+            .clicked()
+        {
+            clock.step(false);
+        }
+        let play_label = if clock.playing { "Pause" } else { "Play" };
+        if ui.button(play_label).on_hover_text("Space").clicked() {
+            clock.toggle_play();
+        }
+        if ui
+            .button("Forward")
+            .on_hover_text("One frame forward (→)")
+            .clicked()
+        {
+            clock.step(true);
+        }
+        if ui.button("End").on_hover_text("End").clicked() {
+            clock.to_end();
+        }
+        ui.separator();
+        let last = clock.frame_count().saturating_sub(1);
+        let mut frame = clock.frame();
+        let slider = egui::Slider::new(&mut frame, 0..=last)
+            .text("frame")
+            .show_value(false);
+        ui.spacing_mut().slider_width = (ui.available_width() - 420.0).max(120.0);
+        if ui.add(slider).changed() {
+            clock.playing = false;
+            clock.seek_frame(frame);
+        }
+        ui.label(format!("{} / {}", clock.frame(), last));
+        ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
+        ui.separator();
+        let mut speed = clock.speed();
+        if ui
+            .add(
+                egui::DragValue::new(&mut speed)
+                    .range(MIN_SPEED..=MAX_SPEED)
+                    .speed(0.01)
+                    .suffix("×")
+                    .max_decimals(2),
+            )
+            .on_hover_text("Speed ([ and ])")
+            .changed()
+        {
+            clock.set_speed(speed);
+        }
+        ui.checkbox(&mut clock.looping, "Loop").on_hover_text("L");
+        let mut nearest = clock.sampling == Sampling::Nearest;
+        if ui
+            .checkbox(&mut nearest, "Snap")
+            .on_hover_text("Show the nearest frame instead of interpolating")
+            .changed()
+        {
+            clock.sampling = if nearest {
+                Sampling::Nearest
+            } else {
+                Sampling::Interpolate
+            };
+        }
+    });
+}
+
+fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    for (index, document) in viewer.documents.iter().enumerate() {
+        let bvh = &document.bvh;
+        let motion = &bvh.motion;
+        let character = &viewer.stage.characters[index];
+        egui::CollapsingHeader::new(RichText::new(&document.name).strong())
+            .id_salt(("file", index))
+            .default_open(true)
+            .show(ui, |ui| {
+                egui::Grid::new(("info", index))
+                    .num_columns(2)
+                    .show(ui, |ui| {
+                        let rows = [
+                            ("Joints", bvh.skeleton.joints.len().to_string()),
+                            ("End Sites", bvh.skeleton.end_sites.len().to_string()),
+                            ("Channels", motion.channel_count.to_string()),
+                            ("Frames", motion.frame_count.to_string()),
+                            (
+                                "Frame rate",
+                                format!("{:.2} fps", motion.frames_per_second()),
+                            ),
+                            ("Duration", format!("{:.2} s", motion.duration_seconds())),
+                            ("Units", document.units.to_owned()),
+                            ("Up axis", character.up.name().to_owned()),
+                        ];
+                        for (name, value) in rows {
+                            ui.label(name);
+                            ui.label(value);
+                            ui.end_row();
+                        }
+                    });
+                if !document.warnings.is_empty() {
+                    ui.label(
+                        RichText::new(format!("{} warnings", document.warnings.len()))
+                            .color(Color32::YELLOW),
+                    );
+                    for warning in &document.warnings {
+                        ui.label(RichText::new(warning).small());
+                    }
+                }
+            });
+    }
+    ui.separator();
+    ui.heading("Joints");
+    let mut clicked = None;
+    for (index, document) in viewer.documents.iter().enumerate() {
+        let skeleton = &document.bvh.skeleton;
+        let depths = skeleton.depths();
+        for (joint, (data, depth)) in skeleton.joints.iter().zip(depths).enumerate() {
+            ui.horizontal(|ui| {
+                ui.add_space(12.0 * depth.min(24) as f32);
+                let selected = viewer.selected == Some((index, joint));
+                if ui.selectable_label(selected, &data.name).clicked() {
+                    clicked = Some((index, joint));
+                }
+            });
+        }
+    }
+    if let Some(selection) = clicked {
+        viewer.selected = Some(selection);
+    }
+    if let Some((document, joint)) = viewer.selected {
+        selected_joint(ui, viewer, document, joint);
+    }
+}
+
+/// The selected joint's channels with their values at the current frame.
+fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, document: usize, joint: usize) {
+    let Some(data) = viewer
+        .documents
+        .get(document)
+        .and_then(|d| d.bvh.skeleton.joints.get(joint))
+    else {
+        return;
+    };
+    let motion = &viewer.documents[document].bvh.motion;
+    ui.separator();
+    ui.heading(format!("Selected: {}", data.name));
+    ui.label(format!(
+        "OFFSET {:.3} {:.3} {:.3}",
+        data.offset[0], data.offset[1], data.offset[2]
+    ));
+    if motion.frame_count == 0 {
+        return;
+    }
+    let frame = viewer.clock.frame().min(motion.frame_count - 1);
+    let values = motion.frame(frame);
+    egui::Grid::new("channels").num_columns(2).show(ui, |ui| {
+        for channel in &data.channels {
+            ui.label(channel.kind.name());
+            ui.label(format!("{:.4}", values[channel.motion_index]));
+            ui.end_row();
+        }
+    });
+    if let Some(position) = viewer.pose_positions(document).get(joint) {
+        ui.label(format!(
+            "World {:.3} {:.3} {:.3}",
+            position.x, position.y, position.z
+        ));
+    }
+}
+
+/// The 3D view's area: orbit (left drag), pan (right or middle drag, or Shift+left), zoom
+/// (wheel or pinch, towards the cursor), click to select a joint.
+fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let rect = ui.max_rect();
+    viewer.viewport = rect;
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let delta = response.drag_delta();
+    let shift = ui.input(|i| i.modifiers.shift);
+    let height = rect.height().max(1.0);
+    if response.dragged_by(PointerButton::Primary) && !shift {
+        viewer.camera.orbit(-delta.x * 0.01, delta.y * 0.01);
+    } else if response.dragged_by(PointerButton::Secondary)
+        || response.dragged_by(PointerButton::Middle)
+        || (response.dragged_by(PointerButton::Primary) && shift)
+    {
+        viewer.camera.pan(-delta.x / height, delta.y / height);
+        viewer.view.follow_root = false;
+    }
+    if response.hovered() {
+        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        let factor = zoom.recip() * (-scroll * 0.002).exp();
+        if (factor - 1.0).abs() > 1e-4 {
+            let toward = response
+                .hover_pos()
+                .map_or(viewer.camera.target, |pointer| point_under(viewer, pointer));
+            viewer.camera.zoom_toward(factor, toward);
+        }
+    }
+    if response.clicked()
+        && let Some(pointer) = response.interact_pointer_pos()
+    {
+        viewer.selected = viewer.pick(pointer).or(viewer.selected);
+    }
+    if viewer.view.names {
+        let painter = ui.painter_at(rect);
+        for (document, data) in viewer.documents.iter().enumerate() {
+            for (joint, position) in data
+                .bvh
+                .skeleton
+                .joints
+                .iter()
+                .zip(viewer.pose_positions(document))
+            {
+                if let Some(at) = viewer.project(*position) {
+                    painter.text(
+                        at + egui::vec2(6.0, -6.0),
+                        Align2::LEFT_BOTTOM,
+                        &joint.name,
+                        egui::FontId::proportional(11.0),
+                        Color32::from_gray(220),
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The point on the plane through the camera target, facing the camera, under `pointer`:
+/// what zooming towards the cursor moves towards.
+fn point_under(viewer: &Viewer, pointer: egui::Pos2) -> glam::Vec3 {
+    let camera = &viewer.camera;
+    let rect = viewer.viewport;
+    let ndc = glam::Vec2::new(
+        (pointer.x - rect.min.x) / rect.width().max(1.0) * 2.0 - 1.0,
+        1.0 - (pointer.y - rect.min.y) / rect.height().max(1.0) * 2.0,
+    );
+    let half_height = camera.distance * (camera.fov_y * 0.5).tan();
+    let half_width = half_height * rect.width() / rect.height().max(1.0);
+    let inverse_view = camera.view_from_world().inverse();
+    let right = inverse_view.x_axis.truncate();
+    let up = inverse_view.y_axis.truncate();
+    camera.target + right * ndc.x * half_width + up * ndc.y * half_height
+}
+
+fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
+    if let Some(error) = viewer.error.clone() {
+        egui::Window::new("Could not open")
+            .anchor(Align2::CENTER_TOP, [0.0, 40.0])
+            .collapsible(false)
+            .resizable(false)
+            .show(ctx, |ui| {
+                ui.label(
+                    RichText::new(error)
+                        .color(Color32::from_rgb(255, 140, 120))
+                        .monospace(),
+                );
+                ui.label("The motion shown before stays open.");
+                if ui.button("Dismiss").clicked() {
+                    viewer.error = None;
+                }
+            });
+    }
+    if let Some(notice) = viewer.notice.clone() {
+        egui::Window::new("Open")
+            .anchor(Align2::CENTER_TOP, [0.0, 160.0])
+            .collapsible(false)
+            .show(ctx, |ui| {
+                ui.label(notice);
+                if ui.button("OK").clicked() {
+                    viewer.notice = None;
+                }
+            });
+    }
+    if !viewer.loading.is_empty() {
+        egui::Window::new("Loading")
+            .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
+            .collapsible(false)
+            .show(ctx, |ui| {
+                for load in &viewer.loading {
+                    ui.label(load.path.display().to_string());
+                    ui.add(egui::ProgressBar::new(load.progress()).show_percentage());
+                }
+            });
+    }
+    if viewer.help_open {
+        egui::Window::new("Keys")
+            .anchor(Align2::RIGHT_TOP, [-12.0, 40.0])
+            .collapsible(false)
+            .show(ctx, |ui| {
+                egui::Grid::new("keys").num_columns(2).show(ui, |ui| {
+                    for (key, action) in KEYS {
+                        ui.label(RichText::new(*key).monospace());
+                        ui.label(*action);
+                        ui.end_row();
+                    }
+                });
+            });
+    }
+    if viewer.view.stats {
+        egui::Area::new(egui::Id::unique("kinema stats"))
+            .anchor(Align2::RIGHT_BOTTOM, [-12.0, -48.0])
+            .show(ctx, |ui| {
+                ui.label(
+                    RichText::new(format!(
+                        "{:.1} fps   CPU {:.2} ms/frame   {} bones + {} joints",
+                        viewer.stats.fps,
+                        viewer.stats.cpu.as_secs_f64() * 1e3,
+                        viewer.stage.bone_count(),
+                        viewer.stage.joint_count()
+                    ))
+                    .monospace()
+                    .background_color(Color32::from_black_alpha(160)),
+                );
+            });
+    }
+}
+
+/// The keyboard help, as the overlay and README list it.
+pub const KEYS: &[(&str, &str)] = &[
+    ("Space", "play / pause"),
+    ("← / →", "one frame back / forward"),
+    ("Home / End", "first / last frame"),
+    ("[ / ]", "slower / faster"),
+    ("L", "loop on / off"),
+    ("F", "frame the motion"),
+    ("Ctrl+O", "open files"),
+    ("F1 or ?", "this help"),
+    ("Esc", "close overlays"),
+    ("Left drag", "orbit"),
+    ("Right / middle drag, Shift+left", "pan"),
+    ("Wheel or pinch", "zoom towards the cursor"),
+    ("Click a joint", "select it"),
+];

@@ -1,0 +1,211 @@
+//! The viewer's real egui UI driven through egui_kittest: clicks, drags and keys as a user
+//! would, and snapshot images of the panels at a fixed frame (rendered with wgpu on lavapipe).
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use kinema::viewer::document::Document;
+use kinema::viewer::{Viewer, panels};
+
+const STEP: Duration = Duration::from_millis(16);
+
+fn viewer(file: &str) -> Viewer {
+    let path = common::shared_dir().join("corpus").join(file);
+    let bvh = kinema_bvh::load(&path).unwrap();
+    Viewer::new(vec![Document::new(Some(path), file.to_owned(), bvh)], 1)
+}
+
+/// The UI as the window runs it: panels, then the clock and stage, once per frame.
+fn harness(viewer: Viewer) -> Harness<'static, Viewer> {
+    Harness::builder()
+        .with_size(egui::vec2(1100.0, 700.0))
+        .build_ui_state(
+            |ui, viewer: &mut Viewer| {
+                panels::show(ui, viewer);
+                viewer.update(STEP);
+            },
+            viewer,
+        )
+}
+
+#[test]
+fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    assert!(harness.state().clock.playing, "an opened file plays");
+    harness.get_by_label("Pause").click();
+    harness.run_steps(2);
+    let stopped_at = harness.state().clock.time();
+    harness.run_steps(5);
+    assert!(!harness.state().clock.playing);
+    assert_eq!(
+        harness.state().clock.time(),
+        stopped_at,
+        "paused, the clock stands still"
+    );
+    harness.get_by_label("Play").click();
+    harness.run_steps(10);
+    let state = harness.state();
+    assert!(state.clock.playing, "Play starts the clock");
+    assert!(
+        state.clock.time() > stopped_at + 0.1,
+        "time advanced to {}",
+        state.clock.time()
+    );
+}
+
+#[test]
+fn dragging_the_slider_sets_the_frame_and_changes_the_pose() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    let before = harness.state().pose_positions(0).to_vec();
+    let slider = harness.get_by_label("frame").rect();
+    let start = slider.left_center() + egui::vec2(2.0, 0.0);
+    let target = egui::pos2(slider.left() + slider.width() * 0.5, slider.center().y);
+    harness.drag_at(start);
+    harness.run_steps(1);
+    harness.hover_at(target);
+    harness.run_steps(1);
+    harness.drop_at(target);
+    harness.run_steps(2);
+    let state = harness.state();
+    let frame = state.clock.frame();
+    assert!(
+        (50..=75).contains(&frame),
+        "dragged to the middle of 125 frames, got frame {frame}"
+    );
+    let after = state.pose_positions(0);
+    let moved = before
+        .iter()
+        .zip(after)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f32::max);
+    assert!(
+        moved > 1.0,
+        "the pose changed with the frame (largest move {moved})"
+    );
+}
+
+#[test]
+fn clicking_a_joint_in_the_tree_selects_it_and_shows_its_channels() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    harness.get_by_label("LeftHip").click();
+    harness.run_steps(2);
+    let joint = harness.state().documents[0]
+        .bvh
+        .skeleton
+        .joints
+        .iter()
+        .position(|j| j.name == "LeftHip")
+        .unwrap();
+    assert_eq!(harness.state().selected, Some((0, joint)));
+    harness.get_by_label("Selected: LeftHip");
+    harness.get_by_label("Zrotation");
+}
+
+#[test]
+fn keys_step_play_and_change_speed() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(1);
+    assert!(!harness.state().clock.playing, "Space pauses");
+    harness.key_press(egui::Key::Home);
+    harness.run_steps(1);
+    harness.key_press(egui::Key::ArrowRight);
+    harness.run_steps(1);
+    harness.key_press(egui::Key::ArrowRight);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.frame(), 2);
+    harness.key_press(egui::Key::CloseBracket);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.speed(), 1.5);
+    harness.key_press(egui::Key::End);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.frame(), 124);
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(3);
+    assert!(harness.state().clock.playing);
+    harness.key_press(egui::Key::F1);
+    harness.run_steps(1);
+    harness.get_by_label("frame the motion");
+}
+
+#[test]
+fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    let bad = common::shared_dir().join("malformed/fairmotion_01_01_merge_conflict.bvh");
+    viewer.open_paths(vec![bad.clone()], || {});
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !viewer.poll_loading() {
+        assert!(
+            Instant::now() < deadline,
+            "the bad file never finished loading"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(
+        viewer.documents[0].name, "cmu_jumping_jacks_animdraw.bvh",
+        "the motion shown stays"
+    );
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    harness.get_by_label_contains(&format!(
+        "{}:2939:1: error: expected a number, found `<<<<<<<`",
+        bad.display()
+    ));
+    harness.get_by_label("Dismiss").click();
+    harness.run_steps(2);
+    assert!(harness.state().error.is_none());
+}
+
+#[test]
+fn clicking_a_joint_in_the_3d_view_selects_it() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(3);
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(1);
+    let state = harness.state();
+    // The topmost joint: the head, clear of the others on screen.
+    let joints = state.documents[0].bvh.skeleton.joints.len();
+    let positions = &state.pose_positions(0)[..joints];
+    let head = (0..joints)
+        .max_by(|&a, &b| positions[a].y.total_cmp(&positions[b].y))
+        .unwrap();
+    let at = state.project(positions[head]).unwrap();
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().selected,
+        Some((0, head)),
+        "the clicked joint is selected"
+    );
+}
+
+#[test]
+fn snapshot_of_the_panels_at_frame_40() {
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.clock.playing = false;
+    viewer.clock.seek_frame(40);
+    viewer.selected = Some((0, 0));
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 700.0))
+        .wgpu()
+        .build_ui_state(
+            |ui, viewer: &mut Viewer| {
+                panels::show(ui, viewer);
+                viewer.update(Duration::ZERO);
+            },
+            viewer,
+        );
+    harness.run_steps(3);
+    harness.snapshot("viewer_panels_frame40");
+}

@@ -1,0 +1,251 @@
+//! The real window under Xvfb: start `kinema` on a corpus file, take screenshots, press keys
+//! with xdotool, and check that the skeleton moves while playing, stands still while paused,
+//! and that → steps exactly one frame. The test starts its own Xvfb (package `xvfb`; the
+//! test command installs it with `xdotool` and `x11-apps` for `xwd`).
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+struct Xvfb {
+    process: Child,
+    display: String,
+}
+
+impl Xvfb {
+    /// Starts Xvfb on the first free display from :91 up.
+    fn start() -> Xvfb {
+        for number in 91..120 {
+            if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
+                continue;
+            }
+            let display = format!(":{number}");
+            let process = Command::new("Xvfb")
+                .args([&display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .expect("Xvfb (package xvfb; scripts/test installs it)");
+            // From here the guard owns the process: it is killed and waited for on any exit.
+            let xvfb = Xvfb { process, display };
+            let deadline = Instant::now() + Duration::from_secs(10);
+            while Instant::now() < deadline {
+                if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
+                    return xvfb;
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        }
+        panic!("could not start Xvfb");
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.process.kill();
+        let _ = self.process.wait();
+    }
+}
+
+struct Kinema {
+    process: Child,
+    frames: mpsc::Receiver<usize>,
+}
+
+impl Drop for Kinema {
+    fn drop(&mut self) {
+        let _ = self.process.kill();
+        let _ = self.process.wait();
+    }
+}
+
+fn xdotool(display: &str, args: &[&str]) -> String {
+    let output = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", display)
+        .output()
+        .expect("xdotool (package xdotool)");
+    assert!(
+        output.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).trim().to_owned()
+}
+
+/// The id of the window titled `title`, waiting for it to appear.
+fn find_window(display: &str, title: &str, timeout: Duration) -> String {
+    let deadline = Instant::now() + timeout;
+    loop {
+        let output = Command::new("xdotool")
+            .args(["search", "--name", title])
+            .env("DISPLAY", display)
+            .output()
+            .expect("xdotool (package xdotool)");
+        if let Some(id) = String::from_utf8_lossy(&output.stdout).lines().next() {
+            return id.trim().to_owned();
+        }
+        if Instant::now() >= deadline {
+            let all = Command::new("xdotool")
+                .args(["search", "--name", "."])
+                .env("DISPLAY", display)
+                .output()
+                .unwrap();
+            panic!(
+                "no window titled {title:?} appeared within {timeout:?}; xdotool said {:?} / {:?}; windows: {}",
+                String::from_utf8_lossy(&output.stdout),
+                String::from_utf8_lossy(&output.stderr),
+                String::from_utf8_lossy(&all.stdout)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// The screen as RGB rows, from `xwd -root` (ZPixmap, 32 bits per pixel, as Xvfb gives).
+fn screenshot(display: &str) -> (u32, u32, Vec<u8>) {
+    let output = Command::new("xwd")
+        .args(["-root", "-silent"])
+        .env("DISPLAY", display)
+        .output()
+        .expect("xwd (package x11-apps)");
+    assert!(output.status.success());
+    let data = output.stdout;
+    let field =
+        |index: usize| u32::from_be_bytes(data[index * 4..index * 4 + 4].try_into().unwrap());
+    let header_size = field(0) as usize;
+    let (width, height) = (field(4), field(5));
+    let byte_order = field(7);
+    let bits_per_pixel = field(11);
+    let bytes_per_line = field(12) as usize;
+    let colormap_entries = field(19) as usize;
+    assert_eq!(bits_per_pixel, 32, "expected a 32-bit screen");
+    let pixels_start = header_size + colormap_entries * 12;
+    let mut rgb = Vec::with_capacity((width * height * 3) as usize);
+    for y in 0..height as usize {
+        let row = &data[pixels_start + y * bytes_per_line..];
+        for x in 0..width as usize {
+            let p = &row[x * 4..x * 4 + 4];
+            let value = if byte_order == 0 {
+                u32::from_le_bytes(p.try_into().unwrap())
+            } else {
+                u32::from_be_bytes(p.try_into().unwrap())
+            };
+            rgb.extend_from_slice(&[(value >> 16) as u8, (value >> 8) as u8, value as u8]);
+        }
+    }
+    (width, height, rgb)
+}
+
+/// Keeps the last screenshot as target/tmp/NAME for a look (the README's comes from it).
+fn save_screenshot(rgb: &[u8], width: u32, height: u32, name: &str) {
+    let pixels = rgb
+        .chunks(3)
+        .flat_map(|p| [p[0], p[1], p[2], 255])
+        .collect();
+    let image = kinema::render::offscreen::Image {
+        width,
+        height,
+        pixels,
+    };
+    image
+        .save_png(&std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name))
+        .unwrap();
+}
+
+fn differing_pixels(a: &[u8], b: &[u8]) -> usize {
+    a.chunks(3)
+        .zip(b.chunks(3))
+        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 8))
+        .count()
+}
+
+/// The latest frame number kinema reported, waiting up to `timeout` for one to arrive.
+fn latest_frame(kinema: &Kinema, timeout: Duration) -> Option<usize> {
+    let mut latest = kinema.frames.recv_timeout(timeout).ok();
+    while let Ok(frame) = kinema.frames.try_recv() {
+        latest = Some(frame);
+    }
+    latest
+}
+
+#[test]
+fn the_window_plays_pauses_and_steps() {
+    let xvfb = Xvfb::start();
+    let display = xvfb.display.clone();
+    let file = common::shared_dir().join("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let mut process = Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .arg(&file)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("KINEMA_LOG_FRAMES", "1")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = process.stderr.take().unwrap();
+    let (sender, frames) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if let Some(frame) = line
+                .strip_prefix("kinema: frame ")
+                .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+            {
+                let _ = sender.send(frame);
+            } else {
+                eprintln!("kinema: {line}");
+            }
+        }
+    });
+    let kinema = Kinema { process, frames };
+
+    // xdotool matches WM_NAME, where the em dash may not survive: match around it.
+    let window = find_window(
+        &display,
+        "^cmu_jumping_jacks_animdraw\\.bvh .+ Kinema$",
+        Duration::from_secs(60),
+    );
+    xdotool(&display, &["windowfocus", "--sync", &window]);
+    // A file opens playing. Let the first frames settle (load, layout).
+    std::thread::sleep(Duration::from_millis(1000));
+    let first_frame =
+        latest_frame(&kinema, Duration::from_secs(10)).expect("kinema reports its frame");
+    let (width, height, playing_a) = screenshot(&display);
+    std::thread::sleep(Duration::from_millis(400));
+    let (_, _, playing_b) = screenshot(&display);
+    let moved = differing_pixels(&playing_a, &playing_b);
+    assert!(
+        moved > 200,
+        "playing, the skeleton moves ({moved} pixels changed)"
+    );
+
+    xdotool(&display, &["key", "space"]);
+    std::thread::sleep(Duration::from_millis(500));
+    let paused_frame = latest_frame(&kinema, Duration::from_secs(5)).unwrap();
+    assert!(paused_frame != first_frame, "time advanced while playing");
+    let (_, _, stopped_a) = screenshot(&display);
+    std::thread::sleep(Duration::from_millis(400));
+    let (_, _, stopped_b) = screenshot(&display);
+    assert_eq!(
+        differing_pixels(&stopped_a, &stopped_b),
+        0,
+        "paused, nothing moves"
+    );
+
+    xdotool(&display, &["key", "Right"]);
+    let stepped = latest_frame(&kinema, Duration::from_secs(5)).unwrap();
+    assert_eq!(stepped, (paused_frame + 1) % 125, "→ steps one frame");
+    std::thread::sleep(Duration::from_millis(400));
+    let (_, _, after_step) = screenshot(&display);
+    assert!(
+        differing_pixels(&stopped_b, &after_step) > 20,
+        "the step shows a different pose"
+    );
+    save_screenshot(&after_step, width, height, "window.png");
+    drop(kinema);
+    drop(xvfb);
+}
