@@ -14,13 +14,11 @@ fn main() -> ExitCode {
     }
 }
 
-/// Mesa's Vulkan device-select layer connects to the display server to pick a GPU, and with
-/// no session (a headless `kinema render` over ssh, CI) it prints "XDG_RUNTIME_DIR is invalid"
+/// Mesa's Vulkan device-select layer probes for a Wayland session to pick a GPU, and without
+/// one (a headless `kinema render` over ssh, CI, Xvfb) it prints "XDG_RUNTIME_DIR is invalid"
 /// twice. Kinema chooses its adapter itself, so there the layer is switched off.
 fn quiet_vulkan_device_select() {
-    let no_session = std::env::var_os("XDG_RUNTIME_DIR").is_none()
-        && std::env::var_os("WAYLAND_DISPLAY").is_none()
-        && std::env::var_os("DISPLAY").is_none();
+    let no_session = std::env::var_os("XDG_RUNTIME_DIR").is_none();
     if no_session && std::env::var_os("NODEVICE_SELECT").is_none() {
         // SAFETY: called first thing in main, before any other thread exists.
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };

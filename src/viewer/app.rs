@@ -227,7 +227,12 @@ impl ApplicationHandler<Wake> for App {
         let Some(state) = &mut self.window else {
             return;
         };
-        let response = state.egui_state.on_window_event(&state.window, &event);
+        // A redraw is ours to do, not input for egui (whose answer would ask for another).
+        let repaint = !matches!(event, WindowEvent::RedrawRequested)
+            && state
+                .egui_state
+                .on_window_event(&state.window, &event)
+                .repaint;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
@@ -241,9 +246,7 @@ impl ApplicationHandler<Wake> for App {
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             _ => {}
         }
-        if response.repaint
-            && let Some(state) = &self.window
-        {
+        if repaint && let Some(state) = &self.window {
             state.window.request_redraw();
         }
     }

@@ -1,0 +1,51 @@
+//! CPU time of one viewer frame with the panels open, for a 31-joint motion: the egui UI,
+//! its tessellation, the clock, pose evaluation and instance building — everything the
+//! window does per frame except waiting for the GPU and vsync. `cargo bench --bench viewer_frame`.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kinema::viewer::document::Document;
+use kinema::viewer::{Viewer, panels};
+
+fn viewer_frame(c: &mut Criterion) {
+    let shared = std::env::var_os("KINEMA_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
+    let path = shared.join("corpus/cmu_01_01_fairmotion.bvh");
+    let bvh = kinema_bvh::load(&path).expect("../shared/corpus beside the repository");
+    let mut viewer = Viewer::new(
+        vec![Document::new(
+            Some(path),
+            "cmu_01_01_fairmotion.bvh".into(),
+            bvh,
+        )],
+        1,
+    );
+    viewer.selected = Some((0, 5));
+    viewer.view.stats = true;
+    let ctx = egui::Context::default();
+    let input = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(1280.0, 760.0),
+        )),
+        ..Default::default()
+    };
+    c.bench_function(
+        "viewer frame: UI + tessellation + pose + instances (31 joints)",
+        |b| {
+            b.iter(|| {
+                let output = ctx.run_ui(input(), |ui| panels::show(ui, &mut viewer));
+                let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
+                viewer.update(Duration::from_micros(16_667));
+                black_box(jobs);
+            })
+        },
+    );
+}
+
+criterion_group!(benches, viewer_frame);
+criterion_main!(benches);
