@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod camera;
 pub mod cli;
+pub mod desktop;
 pub mod headless;
 pub mod motion_file;
 pub mod playback;

@@ -7,48 +7,10 @@ mod common;
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
+
+use common::Xvfb;
 use std::sync::mpsc;
-use std::time::{Duration, Instant};
-
-struct Xvfb {
-    process: Child,
-    display: String,
-}
-
-impl Xvfb {
-    /// Starts Xvfb on the first free display from :91 up.
-    fn start() -> Xvfb {
-        for number in 91..120 {
-            if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
-                continue;
-            }
-            let display = format!(":{number}");
-            let process = Command::new("Xvfb")
-                .args([&display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .expect("Xvfb (package xvfb; scripts/test installs it)");
-            // From here the guard owns the process: it is killed and waited for on any exit.
-            let xvfb = Xvfb { process, display };
-            let deadline = Instant::now() + Duration::from_secs(10);
-            while Instant::now() < deadline {
-                if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
-                    return xvfb;
-                }
-                std::thread::sleep(Duration::from_millis(50));
-            }
-        }
-        panic!("could not start Xvfb");
-    }
-}
-
-impl Drop for Xvfb {
-    fn drop(&mut self) {
-        let _ = self.process.kill();
-        let _ = self.process.wait();
-    }
-}
+use std::time::Duration;
 
 struct Kinema {
     process: Child,
@@ -74,35 +36,6 @@ fn xdotool(display: &str, args: &[&str]) -> String {
         String::from_utf8_lossy(&output.stderr)
     );
     String::from_utf8_lossy(&output.stdout).trim().to_owned()
-}
-
-/// The id of the window titled `title`, waiting for it to appear.
-fn find_window(display: &str, title: &str, timeout: Duration) -> String {
-    let deadline = Instant::now() + timeout;
-    loop {
-        let output = Command::new("xdotool")
-            .args(["search", "--name", title])
-            .env("DISPLAY", display)
-            .output()
-            .expect("xdotool (package xdotool)");
-        if let Some(id) = String::from_utf8_lossy(&output.stdout).lines().next() {
-            return id.trim().to_owned();
-        }
-        if Instant::now() >= deadline {
-            let all = Command::new("xdotool")
-                .args(["search", "--name", "."])
-                .env("DISPLAY", display)
-                .output()
-                .unwrap();
-            panic!(
-                "no window titled {title:?} appeared within {timeout:?}; xdotool said {:?} / {:?}; windows: {}",
-                String::from_utf8_lossy(&output.stdout),
-                String::from_utf8_lossy(&output.stderr),
-                String::from_utf8_lossy(&all.stdout)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
 }
 
 /// The screen as RGB rows, from `xwd -root` (ZPixmap, 32 bits per pixel, as Xvfb gives).
@@ -204,7 +137,7 @@ fn the_window_plays_pauses_and_steps() {
     let kinema = Kinema { process, frames };
 
     // xdotool matches WM_NAME, where the em dash may not survive: match around it.
-    let window = find_window(
+    let window = common::find_window(
         &display,
         "^cmu_jumping_jacks_animdraw\\.bvh .+ Kinema$",
         Duration::from_secs(60),

@@ -63,6 +63,11 @@ pub enum Command {
     },
     /// The viewer's renderer, offscreen, to PNG (no display needed).
     Render(render::RenderArgs),
+    /// Register Kinema for .bvh files for this user (Linux desktops): MIME type, desktop
+    /// entry, icons, default application.
+    InstallDesktop,
+    /// Remove what install-desktop installed and restore the previous default.
+    UninstallDesktop,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -101,6 +106,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             translation,
         }) => positions::run(&file, &frames, all, format, translation.into()),
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
+        Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
         None => {
             crate::viewer::app::run(cli.files, cli.copies as usize)?;
             Ok(ExitCode::SUCCESS)
