@@ -1,19 +1,7 @@
 // The floor: a grid that fades with distance, and a soft contact shadow under each
 // character, in one instanced draw of quads (instance 0 is the grid, the rest shadows).
-// Keep in sync with src/render/scene.rs (SceneUniforms, FloorInstance).
-
-struct Scene {
-    clip_from_world: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_direction: vec4<f32>,
-    key_color: vec4<f32>,
-    sky_color: vec4<f32>,
-    ground_color: vec4<f32>,
-    floor: vec4<f32>,
-    grid_center: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> scene: Scene;
+// Compiled after shaders/scene.wgsl (the uniforms). Keep in sync with
+// src/render/scene.rs (FloorInstance).
 
 struct FloorIn {
     // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow.

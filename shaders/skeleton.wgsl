@@ -1,22 +1,6 @@
 // Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint.
-// Keep in sync with src/render/scene.rs (SceneUniforms) and src/render/instances.rs
-// (MeshInstance, Vertex).
-
-struct Scene {
-    clip_from_world: mat4x4<f32>,
-    eye: vec4<f32>,
-    // xyz: unit vector towards the key light; w unused.
-    light_direction: vec4<f32>,
-    key_color: vec4<f32>,
-    sky_color: vec4<f32>,
-    ground_color: vec4<f32>,
-    // x: floor height, y: grid spacing, z: grid fade distance, w: unused.
-    floor: vec4<f32>,
-    // xz: where the grid is centred.
-    grid_center: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> scene: Scene;
+// Compiled after shaders/scene.wgsl (the uniforms). Keep in sync with
+// src/render/instances.rs (MeshInstance) and src/render/mesh.rs (Vertex).
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -123,32 +123,30 @@ fn assert_matches_golden(name: &str, actual: &Image) {
     }
 }
 
-#[test]
-fn golden_cmu_walk_y_up() {
-    let mut headless = headless("cmu_01_01_fairmotion.bvh", clamped(), 320, 180);
-    let time = at_frame(&headless, 400);
+/// Renders `file` at `frame`, framed on that moment, and compares with golden `name`.
+fn check_golden(file: &str, frame: usize, name: &str) -> Headless {
+    let mut headless = headless(file, clamped(), 320, 180);
+    let time = at_frame(&headless, frame);
     headless.frame_moments(&[time]);
     let image = headless.render(time).unwrap();
-    assert_matches_golden("cmu_01_01_frame400", &image);
+    assert_matches_golden(name, &image);
+    headless
+}
+
+#[test]
+fn golden_cmu_walk_y_up() {
+    check_golden("cmu_01_01_fairmotion.bvh", 400, "cmu_01_01_frame400");
 }
 
 #[test]
 fn golden_motorcycle_z_up() {
-    let mut headless = headless("cmu_new2_motorcycle.bvh", clamped(), 320, 180);
+    let headless = check_golden("cmu_new2_motorcycle.bvh", 100, "motorcycle_frame100");
     assert_eq!(headless.stage.characters[0].up, kinema::analysis::UpAxis::Z);
-    let time = at_frame(&headless, 100);
-    headless.frame_moments(&[time]);
-    let image = headless.render(time).unwrap();
-    assert_matches_golden("motorcycle_frame100", &image);
 }
 
 #[test]
 fn golden_crab_in_metres() {
-    let mut headless = headless("truebones_crab_dance.bvh", clamped(), 320, 180);
-    let time = at_frame(&headless, 50);
-    headless.frame_moments(&[time]);
-    let image = headless.render(time).unwrap();
-    assert_matches_golden("crab_frame50", &image);
+    check_golden("truebones_crab_dance.bvh", 50, "crab_frame50");
 }
 
 fn differing_pixels(a: &Image, b: &Image) -> usize {

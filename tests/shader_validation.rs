@@ -1,5 +1,6 @@
-//! Every WGSL file in shaders/ parses and validates with naga, on the CPU. All failures are
-//! reported together, not just the first.
+//! Every WGSL file in shaders/ parses and validates with naga, on the CPU, as the renderer
+//! compiles it (after scene.wgsl, the shared uniforms). All failures are reported together,
+//! not just the first.
 
 use std::path::PathBuf;
 
@@ -17,10 +18,16 @@ fn every_shader_validates() {
         "expected the skeleton and grid shaders in {}",
         dir.display()
     );
+    let prelude = std::fs::read_to_string(dir.join("scene.wgsl")).expect("shaders/scene.wgsl");
     let mut failures = Vec::new();
     for path in &files {
-        let source = std::fs::read_to_string(path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy();
+        let own = std::fs::read_to_string(path).unwrap();
+        let source = if name == "scene.wgsl" {
+            own
+        } else {
+            format!("{prelude}{own}")
+        };
         let module = match naga::front::wgsl::parse_str(&source) {
             Ok(module) => module,
             Err(error) => {
@@ -54,12 +61,13 @@ fn every_shader_validates() {
 #[test]
 fn the_renderer_embeds_the_files_in_shaders() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
     assert_eq!(
         kinema::render::SKELETON_WGSL,
-        std::fs::read_to_string(dir.join("skeleton.wgsl")).unwrap()
+        read("scene.wgsl") + &read("skeleton.wgsl")
     );
     assert_eq!(
         kinema::render::GRID_WGSL,
-        std::fs::read_to_string(dir.join("grid.wgsl")).unwrap()
+        read("scene.wgsl") + &read("grid.wgsl")
     );
 }

@@ -10,5 +10,12 @@ pub mod scene;
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use scene::{ContactShadow, Floor, RenderTargets, SceneFrame, SceneRenderer};
 
-pub const SKELETON_WGSL: &str = include_str!("../../shaders/skeleton.wgsl");
-pub const GRID_WGSL: &str = include_str!("../../shaders/grid.wgsl");
+/// WGSL has no includes: the shared uniforms (scene.wgsl) are put in front of each shader.
+pub const SKELETON_WGSL: &str = concat!(
+    include_str!("../../shaders/scene.wgsl"),
+    include_str!("../../shaders/skeleton.wgsl")
+);
+pub const GRID_WGSL: &str = concat!(
+    include_str!("../../shaders/scene.wgsl"),
+    include_str!("../../shaders/grid.wgsl")
+);

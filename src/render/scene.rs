@@ -16,7 +16,7 @@ use crate::camera::OrbitCamera;
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Keep in sync with `Scene` in shaders/skeleton.wgsl and shaders/grid.wgsl.
+/// Keep in sync with `Scene` in shaders/scene.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 struct SceneUniforms {

@@ -27,6 +27,15 @@ pub enum Wake {
     FileChanged,
 }
 
+/// What a background load calls when done: wake the event loop to take the result in.
+fn waker(proxy: &EventLoopProxy<Wake>) -> impl Fn() + Clone + Send + 'static {
+    let proxy = proxy.clone();
+    move || {
+        // The event loop may already be gone (the window closed mid-load); nothing to wake.
+        let _ = proxy.send_event(Wake::Loaded);
+    }
+}
+
 /// Opens the window on `files` (none: the embedded sample) and runs until it is closed.
 pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
     let launched = Instant::now();
@@ -41,10 +50,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
     };
     let mut viewer = Viewer::new(documents, copies);
     if !files.is_empty() {
-        let wake = proxy.clone();
-        viewer.open_paths(files, move || {
-            let _ = wake.send_event(Wake::Loaded);
-        });
+        viewer.open_paths(files, waker(&proxy));
     }
     let mut app = App {
         viewer,
@@ -212,10 +218,7 @@ impl ApplicationHandler<Wake> for App {
                 .filter_map(|d| d.path.clone())
                 .collect();
             if !paths.is_empty() && self.viewer.loading.is_empty() {
-                let wake = self.proxy.clone();
-                self.viewer.open_paths(paths, move || {
-                    let _ = wake.send_event(Wake::Loaded);
-                });
+                self.viewer.open_paths(paths, waker(&self.proxy));
             }
         }
         if let Some(state) = &self.window {
@@ -258,11 +261,8 @@ impl App {
         let elapsed = started - self.last_frame;
         self.last_frame = started;
         if !self.dropped.is_empty() {
-            let wake = self.proxy.clone();
             self.viewer
-                .open_paths(std::mem::take(&mut self.dropped), move || {
-                    let _ = wake.send_event(Wake::Loaded);
-                });
+                .open_paths(std::mem::take(&mut self.dropped), waker(&self.proxy));
         }
         if self.viewer.poll_loading() {
             self.watch_files();
@@ -452,10 +452,7 @@ impl App {
             .set_title("Open BVH files")
             .pick_files();
         if let Some(paths) = picked.filter(|p| !p.is_empty()) {
-            let wake = self.proxy.clone();
-            self.viewer.open_paths(paths, move || {
-                let _ = wake.send_event(Wake::Loaded);
-            });
+            self.viewer.open_paths(paths, waker(&self.proxy));
         }
     }
 
