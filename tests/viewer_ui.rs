@@ -209,3 +209,74 @@ fn snapshot_of_the_panels_at_frame_40() {
     harness.run_steps(3);
     harness.snapshot("viewer_panels_frame40");
 }
+
+fn finish_loading(viewer: &mut Viewer) {
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while !viewer.poll_loading() {
+        assert!(Instant::now() < deadline, "loading never finished");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn files_opened_together_stand_side_by_side_on_one_timeline() {
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    let corpus = common::shared_dir().join("corpus");
+    // As a drop of two files, or Ctrl+O picking two.
+    viewer.open_paths(
+        vec![
+            corpus.join("cmu_jumping_jacks_animdraw.bvh"),
+            corpus.join("cmu_01_01_fairmotion.bvh"),
+        ],
+        || {},
+    );
+    finish_loading(&mut viewer);
+    assert_eq!(viewer.documents.len(), 2);
+    assert_eq!(
+        viewer.title(),
+        "cmu_jumping_jacks_animdraw.bvh (+1) — Kinema"
+    );
+    let characters = &viewer.stage.characters;
+    assert_ne!(
+        characters[0].colors.bone, characters[1].colors.bone,
+        "each skeleton has its own colour"
+    );
+    let first_right = characters[0].placement.x + characters[0].bounds.max.x;
+    let second_left = characters[1].placement.x + characters[1].bounds.min.x;
+    assert!(
+        second_left > first_right,
+        "the second stands to the right of the first"
+    );
+    // One timeline, as long as the longer clip (CMU 01_01: 2752 frames at 120 fps).
+    assert_eq!(viewer.clock.frame_count(), 2752);
+}
+
+#[test]
+fn reloading_a_changed_file_keeps_the_current_time() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("reload");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("walk.bvh");
+    std::fs::copy(
+        common::shared_dir().join("corpus/cmu_12_01_walk_crlf.bvh"),
+        &path,
+    )
+    .unwrap();
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_paths(vec![path.clone()], || {});
+    finish_loading(&mut viewer);
+    viewer.clock.playing = false;
+    viewer.clock.seek(2.5);
+    // The file changes on disk (the window's watcher then opens the same paths again).
+    std::fs::copy(
+        common::shared_dir().join("corpus/cmu_12_01_walk_crlf.bvh"),
+        &path,
+    )
+    .unwrap();
+    viewer.open_paths(vec![path], || {});
+    finish_loading(&mut viewer);
+    assert!(
+        (viewer.clock.time() - 2.5).abs() < 1e-9,
+        "time kept: {}",
+        viewer.clock.time()
+    );
+}
