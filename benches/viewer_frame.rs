@@ -38,7 +38,9 @@ fn viewer_frame(c: &mut Criterion) {
         "viewer frame: UI + tessellation + pose + instances (31 joints)",
         |b| {
             b.iter(|| {
-                let output = ctx.run_ui(input(), |ui| panels::show(ui, &mut viewer));
+                let mut output = ctx.run_ui(input(), |ui| panels::show(ui, &mut viewer));
+                // No renderer takes the font atlas here; egui wants deltas cleared, not dropped.
+                std::mem::take(&mut output.textures_delta).clear();
                 let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
                 viewer.update(Duration::from_micros(16_667));
                 black_box(jobs);
