@@ -103,6 +103,22 @@ impl Character {
     pub fn display_from_file(&self) -> Mat4 {
         self.display_from_file
     }
+
+    /// Where every point of this character (its first copy) is at `seconds`, in display space
+    /// with its placement: what picking, joint names and the tests compare against.
+    pub fn display_positions(
+        &self,
+        seconds: f64,
+        wrap: Wrap,
+        sampling: Sampling,
+        pose: &mut Pose,
+        out: &mut Vec<Vec3>,
+    ) {
+        self.evaluator.evaluate_time(seconds, wrap, sampling, pose);
+        let display = Mat4::from_translation(self.placement) * self.display_from_file;
+        out.clear();
+        out.extend(pose.positions().map(|p| display.transform_point3(p)));
+    }
 }
 
 /// Bounds of every point over every frame, and the largest single-frame extent per axis,

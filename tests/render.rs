@@ -54,6 +54,20 @@ fn clamped() -> StageOptions {
     }
 }
 
+/// Display-space positions of the first character's points at `time`, as drawn.
+fn display_positions(headless: &Headless, time: f64) -> Vec<Vec3> {
+    let character = &headless.stage.characters[0];
+    let mut points = Vec::new();
+    character.display_positions(
+        time,
+        Wrap::Clamp,
+        Sampling::Nearest,
+        &mut character.evaluator.new_pose(),
+        &mut points,
+    );
+    points
+}
+
 fn failure_dir() -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden-failures");
     std::fs::create_dir_all(&dir).unwrap();
@@ -210,14 +224,7 @@ fn the_root_sphere_is_drawn_where_the_camera_projects_the_root() {
     for frame in [0, 40, 90] {
         let time = at_frame(&headless, frame);
         let image = headless.render(time).unwrap();
-        let character = &headless.stage.characters[0];
-        let mut pose = character.evaluator.new_pose();
-        character
-            .evaluator
-            .evaluate_time(time, Wrap::Clamp, Sampling::Nearest, &mut pose);
-        let root = character
-            .display_from_file()
-            .transform_point3(pose.position(0));
+        let root = display_positions(&headless, time)[0];
         let expected = headless.project(root, Vec2::new(400.0, 300.0)).unwrap();
         let Some(drawn) = highlight_centroid(&image) else {
             let path = failure_dir().join(format!("root_frame{frame}-actual.png"));
@@ -335,13 +342,7 @@ fn every_corpus_file_renders_upright_and_in_view() {
         headless.frame_moments(&[time]);
         let image = headless.render(time).unwrap();
         // Every joint projects inside the image.
-        let character = &headless.stage.characters[0];
-        let mut pose = character.evaluator.new_pose();
-        character
-            .evaluator
-            .evaluate_time(time, Wrap::Clamp, Sampling::Nearest, &mut pose);
-        for position in pose.positions() {
-            let point: Vec3 = character.display_from_file().transform_point3(position);
+        for point in display_positions(&headless, time) {
             let pixel = headless.project(point, Vec2::new(160.0, 120.0)).unwrap();
             assert!(
                 (0.0..=160.0).contains(&pixel.x) && (0.0..=120.0).contains(&pixel.y),

@@ -211,12 +211,7 @@ impl ApplicationHandler<Wake> for App {
 
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: Wake) {
         if let Wake::FileChanged = event {
-            let paths: Vec<PathBuf> = self
-                .viewer
-                .documents
-                .iter()
-                .filter_map(|d| d.path.clone())
-                .collect();
+            let paths = self.viewer.document_paths();
             if !paths.is_empty() && self.viewer.loading.is_empty() {
                 self.viewer.open_paths(paths, waker(&self.proxy));
             }
@@ -459,12 +454,7 @@ impl App {
     /// Watches the open files so that a change on disk reloads them, keeping the time.
     fn watch_files(&mut self) {
         use notify::Watcher as _;
-        let paths: Vec<PathBuf> = self
-            .viewer
-            .documents
-            .iter()
-            .filter_map(|d| d.path.clone())
-            .collect();
+        let paths = self.viewer.document_paths();
         if paths == self.watched {
             return;
         }

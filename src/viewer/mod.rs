@@ -258,15 +258,11 @@ impl Viewer {
             .resize(self.stage.characters.len(), Vec::new());
         let (time, wrap, sampling) = (self.clock.time(), self.clock.wrap(), self.clock.sampling);
         for (index, character) in self.stage.characters.iter().enumerate() {
-            let pose = &mut self.pose_scratch[index];
-            character
-                .evaluator
-                .evaluate_time(time, wrap, sampling, pose);
-            let display =
-                glam::Mat4::from_translation(character.placement) * character.display_from_file();
-            let points = &mut self.pose_positions[index];
-            points.clear();
-            points.extend(pose.positions().map(|p| display.transform_point3(p)));
+            let (pose, points) = (
+                &mut self.pose_scratch[index],
+                &mut self.pose_positions[index],
+            );
+            character.display_positions(time, wrap, sampling, pose, points);
         }
     }
 
@@ -304,6 +300,14 @@ impl Viewer {
             }
         }
         best.map(|(hit, _)| hit)
+    }
+
+    /// The files shown, for reloading and watching (the sample has none).
+    pub fn document_paths(&self) -> Vec<PathBuf> {
+        self.documents
+            .iter()
+            .filter_map(|d| d.path.clone())
+            .collect()
     }
 
     pub fn title(&self) -> String {
