@@ -263,13 +263,7 @@ impl SceneRenderer {
                 cull_mode: Some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            depth_stencil: Some(depth_test(true)),
             multisample,
             fragment: Some(wgpu::FragmentState {
                 module: &skeleton_shader,
@@ -290,14 +284,8 @@ impl SceneRenderer {
                 buffers: &[Some(FloorInstance::buffer_layout())],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                // Tested against the skeletons, never hiding them.
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            // Tested against the skeletons, never hiding them.
+            depth_stencil: Some(depth_test(false)),
             multisample,
             fragment: Some(wgpu::FragmentState {
                 module: &grid_shader,
@@ -487,6 +475,17 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, self.floor_instances.buffer.slice(..));
             pass.draw(0..6, 0..self.floor_instances.len);
         }
+    }
+}
+
+/// Depth tested with `Less`; written only by opaque geometry.
+fn depth_test(write: bool) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(wgpu::CompareFunction::Less),
+        stencil: Default::default(),
+        bias: Default::default(),
     }
 }
 

@@ -7,9 +7,7 @@ use std::sync::{Arc, mpsc};
 
 use kinema_bvh::Bvh;
 
-use crate::analysis::{guess_units, typical_pose_size};
 use crate::motion_file::FileError;
-use crate::pose::{Rig, TranslationMode};
 
 /// The embedded sample: a short CMU clip (see assets/sample/SOURCE.md).
 pub const SAMPLE_NAME: &str = "jumping_jacks.bvh (sample)";
@@ -22,7 +20,6 @@ pub struct Document {
     pub bvh: Bvh,
     /// Compiler-style warning lines.
     pub warnings: Vec<String>,
-    pub units: &'static str,
 }
 
 impl Document {
@@ -33,18 +30,11 @@ impl Document {
             .iter()
             .map(|w| crate::motion_file::warning_line(&shown_path, w))
             .collect();
-        let units = Rig::new(&bvh.skeleton, bvh.motion.channel_count)
-            .map(|rig| {
-                let size = typical_pose_size(&rig, &bvh.motion, TranslationMode::Replace);
-                guess_units(size.y.max(size.z)).name()
-            })
-            .unwrap_or("unknown");
         Document {
             path,
             name,
             bvh,
             warnings,
-            units,
         }
     }
 

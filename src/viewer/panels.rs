@@ -6,6 +6,7 @@
 use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
 use super::Viewer;
+use crate::analysis::guess_units;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::{Sampling, TranslationMode};
 
@@ -205,7 +206,11 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                                 format!("{:.2} fps", motion.frames_per_second()),
                             ),
                             ("Duration", format!("{:.2} s", motion.duration_seconds())),
-                            ("Units", document.units.to_owned()),
+                            // The same guess as `kinema info`: the figure's height along its up axis.
+                            (
+                                "Units",
+                                guess_units(character.figure_size.y).name().to_owned(),
+                            ),
                             ("Up axis", character.up.name().to_owned()),
                         ];
                         for (name, value) in rows {
