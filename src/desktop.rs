@@ -45,8 +45,8 @@ fn xdg_dir(variable: &str, fallback: &str) -> anyhow::Result<PathBuf> {
     {
         return Ok(dir);
     }
-    let home =
-        std::env::var_os("HOME").context("neither $HOME nor an absolute ${variable} is set")?;
+    let home = std::env::var_os("HOME")
+        .with_context(|| format!("neither $HOME nor an absolute ${variable} is set"))?;
     Ok(PathBuf::from(home).join(fallback))
 }
 

@@ -9,7 +9,7 @@
 use glam::{Mat4, Vec3, Vec3A};
 use kinema_bvh::Bvh;
 
-use crate::analysis::{Bounds, UpAxis, guess_up_axis, typical_pose_size};
+use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
 use crate::camera::{display_from_file, transform_bounds};
 use crate::pose::{Pose, PoseEvaluator, RigError, Sampling, TranslationMode, Wrap};
 use crate::render::instances::{
@@ -41,6 +41,8 @@ pub struct Character {
     pub widest_pose: Vec3,
     /// Where this character stands relative to its own data (side by side with others).
     pub placement: Vec3,
+    /// What FK found odd in the motion (`analysis::motion_notes`), for the side panel.
+    pub motion_notes: Vec<String>,
 }
 
 impl Character {
@@ -54,7 +56,7 @@ impl Character {
         let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)?;
         let file_size = typical_pose_size(evaluator.rig(), &bvh.motion, mode);
         let up = match up {
-            UpChoice::Auto => guess_up_axis(file_size),
+            UpChoice::Auto => guess_up_axis(evaluator.rig(), &bvh.motion, mode),
             UpChoice::Fixed(axis) => axis,
         };
         let display_from_file = display_from_file(up);
@@ -79,6 +81,7 @@ impl Character {
             display_from_file,
         )
         .size();
+        let notes = motion_notes(evaluator.rig(), &bvh.motion);
         Ok(Character {
             name,
             evaluator,
@@ -90,6 +93,7 @@ impl Character {
             figure_size,
             widest_pose,
             placement: Vec3::ZERO,
+            motion_notes: notes,
         })
     }
 

@@ -16,16 +16,20 @@ fn stdout(output: &Output) -> String {
     String::from_utf8(output.stdout.clone()).unwrap()
 }
 
-fn shared(path: &str) -> String {
-    common::shared_dir().join(path).to_str().unwrap().to_owned()
+/// A test file's path as an argument: the vendored copy or the one in ../shared; the test
+/// returns early (skipped, with a line on stderr) when neither has it.
+macro_rules! shared {
+    ($path:expr) => {
+        common::require_file!($path).to_str().unwrap().to_owned()
+    };
 }
 
 #[test]
 fn check_prints_one_error_line_per_malformed_file_and_exits_1() {
     let files = [
-        shared("malformed/bvhio_a_motion_only.bvh"),
-        shared("malformed/fairmotion_01_01_merge_conflict.bvh"),
-        shared("malformed/wojtek_sword_attack_annotated.bvh"),
+        shared!("malformed/bvhio_a_motion_only.bvh"),
+        shared!("malformed/fairmotion_01_01_merge_conflict.bvh"),
+        shared!("malformed/wojtek_sword_attack_annotated.bvh"),
     ];
     let started = Instant::now();
     let output = kinema(&["check", &files[0], &files[1], &files[2]]);
@@ -50,7 +54,7 @@ fn check_prints_one_error_line_per_malformed_file_and_exits_1() {
 
 #[test]
 fn check_accepts_the_whole_corpus_with_a_summary_per_file() {
-    let files: Vec<String> = common::corpus_files()
+    let files: Vec<String> = common::valid_files()
         .iter()
         .map(|p| p.to_str().unwrap().to_owned())
         .collect();
@@ -66,16 +70,16 @@ fn check_accepts_the_whole_corpus_with_a_summary_per_file() {
             "no summary for {file}"
         );
     }
-    let cmu = shared("corpus/cmu_01_01_fairmotion.bvh");
+    assert!(text.contains(
+        "bvhio_bar_truncated.bvh:133:1: warning: `Frames: 3066` but the file holds 0 complete rows"
+    ));
+    let cmu = shared!("corpus/cmu_01_01_fairmotion.bvh");
     assert!(
         text.contains(&format!(
             "{cmu}: ok: 31 joints, 7 End Sites, 96 channels, 2752 frames at 120.0"
         )),
         "{text}"
     );
-    assert!(text.contains(
-        "bvhio_bar_truncated.bvh:133:1: warning: `Frames: 3066` but the file holds 0 complete rows"
-    ));
 }
 
 #[test]
@@ -83,7 +87,7 @@ fn check_strict_makes_warnings_errors() {
     let output = kinema(&[
         "check",
         "--strict",
-        &shared("corpus/bvhio_bar_truncated.bvh"),
+        &shared!("corpus/bvhio_bar_truncated.bvh"),
     ]);
     assert_eq!(output.status.code(), Some(1));
     assert!(
@@ -102,7 +106,7 @@ fn check_reports_a_missing_file() {
 
 #[test]
 fn info_json_describes_the_file() {
-    let output = kinema(&["info", "--json", &shared("corpus/cmu_new2_motorcycle.bvh")]);
+    let output = kinema(&["info", "--json", &shared!("corpus/cmu_new2_motorcycle.bvh")]);
     assert!(output.status.success());
     let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(info["joints"], 19);
@@ -131,7 +135,7 @@ fn info_guesses_units_and_up_axis() {
         ("corpus/pybvh_bvh_example.bvh", "in", "Z"),
         ("corpus/cmu_01_01_fairmotion.bvh", "unknown", "Y"),
     ] {
-        let output = kinema(&["info", "--json", &shared(file)]);
+        let output = kinema(&["info", "--json", &shared!(file)]);
         let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
         assert_eq!(
             (
@@ -146,7 +150,7 @@ fn info_guesses_units_and_up_axis() {
 
 #[test]
 fn info_text_lists_warnings_and_bad_files_fail_with_a_position() {
-    let output = kinema(&["info", &shared("corpus/bvhio_bar_truncated.bvh")]);
+    let output = kinema(&["info", &shared!("corpus/bvhio_bar_truncated.bvh")]);
     assert!(output.status.success());
     let text = stdout(&output);
     assert!(text.contains("joints:      22 (5 End Sites)"), "{text}");
@@ -155,7 +159,7 @@ fn info_text_lists_warnings_and_bad_files_fail_with_a_position() {
         "{text}"
     );
 
-    let bad = shared("malformed/wojtek_sword_attack_annotated.bvh");
+    let bad = shared!("malformed/wojtek_sword_attack_annotated.bvh");
     let output = kinema(&["info", &bad]);
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(
@@ -166,7 +170,7 @@ fn info_text_lists_warnings_and_bad_files_fail_with_a_position() {
 
 #[test]
 fn positions_json_and_frame_range_errors() {
-    let file = shared("corpus/bvh_anim_test_simple.bvh");
+    let file = shared!("corpus/bvh_anim_test_simple.bvh");
     let output = kinema(&["positions", &file, "--all", "--format", "json"]);
     assert!(output.status.success());
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
@@ -188,7 +192,7 @@ fn positions_json_and_frame_range_errors() {
 
 #[test]
 fn positions_translation_add_moves_six_channel_joints() {
-    let file = shared("corpus/bandai1_dash_normal_001.bvh");
+    let file = shared!("corpus/bandai1_dash_normal_001.bvh");
     let replace = stdout(&kinema(&["positions", &file]));
     let add = stdout(&kinema(&["positions", &file, "--translation", "add"]));
     let row = |csv: &str, joint: &str| -> Vec<f64> {
@@ -217,7 +221,7 @@ fn render_writes_a_png_of_the_requested_size() {
     let out = dir.join("walk.png");
     let output = kinema(&[
         "render",
-        &shared("corpus/cmu_12_01_walk_crlf.bvh"),
+        &shared!("corpus/cmu_12_01_walk_crlf.bvh"),
         "--frame",
         "10",
         "--size",
@@ -242,7 +246,7 @@ fn render_frames_writes_one_numbered_png_per_frame() {
     let _ = std::fs::remove_dir_all(&dir);
     let output = kinema(&[
         "render",
-        &shared("corpus/bvhio_example.bvh"),
+        &shared!("corpus/bvhio_example.bvh"),
         "--frames",
         "0..=1",
         "--size",
@@ -265,7 +269,7 @@ fn render_frames_writes_one_numbered_png_per_frame() {
 
 #[test]
 fn render_of_a_bad_file_exits_1_with_the_parser_position() {
-    let bad = shared("malformed/fairmotion_01_01_merge_conflict.bvh");
+    let bad = shared!("malformed/fairmotion_01_01_merge_conflict.bvh");
     let output = kinema(&["render", &bad, "-o", "/tmp/never-written.png"]);
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(
@@ -274,7 +278,7 @@ fn render_of_a_bad_file_exits_1_with_the_parser_position() {
     );
     let output = kinema(&[
         "render",
-        &shared("corpus/bvhio_example.bvh"),
+        &shared!("corpus/bvhio_example.bvh"),
         "--frame",
         "9",
         "-o",
@@ -289,7 +293,7 @@ fn render_of_a_bad_file_exits_1_with_the_parser_position() {
 
 #[test]
 fn render_rejects_malformed_options() {
-    let file = shared("corpus/bvhio_example.bvh");
+    let file = shared!("corpus/bvhio_example.bvh");
     for args in [
         ["--size", "0x10"],
         ["--size", "wide"],

@@ -138,7 +138,7 @@ fn install_open_with_xdg_open_and_uninstall() {
     );
 
     // Known by extension, and by its HIERARCHY magic without one.
-    let corpus = common::shared_dir().join("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let corpus = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
     let file = home.root.join("jumping jacks.bvh");
     std::fs::copy(&corpus, &file).unwrap();
     let bare = home.root.join("motion-without-extension");

@@ -1,12 +1,14 @@
 //! FK checked against a second, independent implementation: plain f64 4×4 matrices written
-//! from DESIGN.md §2, on every corpus file at many frames, in both translation modes, through
-//! the library and through `kinema positions`.
+//! from the rules in docs/fk.md, on every corpus and wild file at many frames, in every
+//! translation mode, through the library and through `kinema positions`. In `auto` mode the
+//! reference takes the per-joint rule the library decided (that decision has tests of its own)
+//! and checks that it is applied.
 
 mod common;
 
 use std::process::Command;
 
-use kinema::pose::{PoseEvaluator, TranslationMode};
+use kinema::pose::{PoseEvaluator, Rig, TranslationMode, TranslationRule};
 use kinema_bvh::{Bvh, ChannelKind};
 
 type Matrix = [[f64; 4]; 4];
@@ -54,11 +56,23 @@ fn rotation(kind: ChannelKind, degrees: f64) -> Matrix {
     m
 }
 
-/// Positions of joints then End Sites at `frame`.
-fn reference_positions(bvh: &Bvh, frame: usize, add: bool) -> Vec<[f64; 3]> {
+/// Per joint, whether its position channels are added to OFFSET under `mode`.
+fn adds_under(bvh: &Bvh, mode: TranslationMode) -> Vec<bool> {
+    let rig = Rig::new(&bvh.skeleton, &bvh.motion).unwrap();
+    let mut adds = vec![false; bvh.skeleton.joints.len()];
+    for (joint, rule) in rig.translation_rules(mode) {
+        adds[joint] = rule == TranslationRule::Add;
+    }
+    adds
+}
+
+/// Positions of joints then End Sites at `frame`; `adds[j]`: joint j adds its position
+/// channels to OFFSET instead of replacing it.
+fn reference_positions(bvh: &Bvh, frame: usize, adds: &[bool]) -> Vec<[f64; 3]> {
     let values = bvh.motion.frame(frame);
     let mut world: Vec<Matrix> = Vec::new();
-    for joint in &bvh.skeleton.joints {
+    for (joint, add) in bvh.skeleton.joints.iter().zip(adds) {
+        let add = *add;
         let offset = joint.offset.map(f64::from);
         let mut t = offset;
         let mut rotation_matrix = IDENTITY;
@@ -102,23 +116,24 @@ fn sample_frames(frame_count: usize) -> Vec<usize> {
 }
 
 #[test]
-fn library_fk_matches_the_reference_on_every_corpus_file() {
-    for path in common::corpus_files() {
+fn library_fk_matches_the_reference_on_every_file() {
+    for path in common::valid_files() {
         let name = common::file_name(&path);
         let bvh = kinema_bvh::load(&path).unwrap();
         if bvh.motion.frame_count == 0 {
             continue;
         }
-        for (mode, add) in [
-            (TranslationMode::Replace, false),
-            (TranslationMode::Add, true),
-        ] {
+        for mode in TranslationMode::ALL {
+            let adds = adds_under(&bvh, mode);
             let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode).unwrap();
             let mut pose = evaluator.new_pose();
             let mut worst: f64 = 0.0;
             for frame in sample_frames(bvh.motion.frame_count) {
                 evaluator.evaluate_frame(frame, &mut pose);
-                for (got, expected) in pose.positions().zip(reference_positions(&bvh, frame, add)) {
+                for (got, expected) in pose
+                    .positions()
+                    .zip(reference_positions(&bvh, frame, &adds))
+                {
                     let error = (0..3)
                         .map(|i| (f64::from(got[i]) - expected[i]).abs())
                         .fold(0.0, f64::max);
@@ -131,8 +146,8 @@ fn library_fk_matches_the_reference_on_every_corpus_file() {
 }
 
 #[test]
-fn kinema_positions_csv_matches_the_reference_on_every_corpus_file() {
-    for path in common::corpus_files() {
+fn kinema_positions_csv_matches_the_reference_on_every_file() {
+    for path in common::valid_files() {
         let name = common::file_name(&path);
         let bvh = kinema_bvh::load(&path).unwrap();
         if bvh.motion.frame_count == 0 {
@@ -168,8 +183,10 @@ fn kinema_positions_csv_matches_the_reference_on_every_corpus_file() {
             3 * points,
             "{name}: one row per point per frame"
         );
+        // `positions` defaults to `--translation auto`.
+        let adds = adds_under(&bvh, TranslationMode::Auto);
         for (block, frame) in [0, middle, last].into_iter().enumerate() {
-            let expected = reference_positions(&bvh, frame, false);
+            let expected = reference_positions(&bvh, frame, &adds);
             for (point, expected) in expected.iter().enumerate() {
                 let row = rows[block * points + point];
                 // Names may hold commas (then quoted): the numbers are the last three fields.
@@ -193,7 +210,7 @@ fn kinema_positions_csv_matches_the_reference_on_every_corpus_file() {
 
 #[test]
 fn end_sites_are_named_after_their_parent() {
-    let path = common::shared_dir().join("corpus/bvh_anim_test_simple.bvh");
+    let path = common::require_file!("corpus/bvh_anim_test_simple.bvh");
     let output = Command::new(env!("CARGO_BIN_EXE_kinema"))
         .args(["positions", path.to_str().unwrap()])
         .output()

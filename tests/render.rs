@@ -13,22 +13,16 @@ use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
 use kinema::stage::{Character, Stage, StageOptions, UpChoice};
 
-fn stage(file: &str) -> Stage {
-    let path = common::shared_dir().join("corpus").join(file);
-    let bvh = kinema_bvh::load(&path).unwrap();
-    let character = Character::new(
-        file.into(),
-        &bvh,
-        0,
-        UpChoice::Auto,
-        TranslationMode::Replace,
-    )
-    .unwrap();
+fn stage(path: &Path) -> Stage {
+    let file = common::file_name(path);
+    let bvh = kinema_bvh::load(path).unwrap();
+    let character =
+        Character::new(file.into(), &bvh, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
     Stage::new(vec![character])
 }
 
 /// Single-sample, software adapter: the same pixels on every machine with this Mesa.
-fn headless(file: &str, options: StageOptions, width: u32, height: u32) -> Headless {
+fn headless(file: &Path, options: StageOptions, width: u32, height: u32) -> Headless {
     let headless = Headless::new(
         AdapterPreference::Software,
         stage(file),
@@ -40,6 +34,11 @@ fn headless(file: &str, options: StageOptions, width: u32, height: u32) -> Headl
     .expect("a Vulkan adapter: the test command installs mesa-vulkan-drivers (lavapipe)");
     eprintln!("adapter: {}", headless.gpu.describe());
     headless
+}
+
+/// A file the vendored set (or the shipped sample) always has.
+fn always(name: &str) -> PathBuf {
+    common::file(&format!("corpus/{name}")).unwrap_or_else(|| panic!("{name} is vendored"))
 }
 
 fn at_frame(headless: &Headless, frame: usize) -> f64 {
@@ -138,7 +137,7 @@ fn assert_matches_golden(name: &str, actual: &Image) {
 }
 
 /// Renders `file` at `frame`, framed on that moment, and compares with golden `name`.
-fn check_golden(file: &str, frame: usize, name: &str) -> Headless {
+fn check_golden(file: &Path, frame: usize, name: &str) -> Headless {
     let mut headless = headless(file, clamped(), 320, 180);
     let time = at_frame(&headless, frame);
     headless.frame_moments(&[time]);
@@ -149,18 +148,21 @@ fn check_golden(file: &str, frame: usize, name: &str) -> Headless {
 
 #[test]
 fn golden_cmu_walk_y_up() {
-    check_golden("cmu_01_01_fairmotion.bvh", 400, "cmu_01_01_frame400");
+    let file = common::require_file!("corpus/cmu_01_01_fairmotion.bvh");
+    check_golden(&file, 400, "cmu_01_01_frame400");
 }
 
 #[test]
 fn golden_motorcycle_z_up() {
-    let headless = check_golden("cmu_new2_motorcycle.bvh", 100, "motorcycle_frame100");
+    let file = common::require_file!("corpus/cmu_new2_motorcycle.bvh");
+    let headless = check_golden(&file, 100, "motorcycle_frame100");
     assert_eq!(headless.stage.characters[0].up, kinema::analysis::UpAxis::Z);
 }
 
 #[test]
 fn golden_crab_in_metres() {
-    check_golden("truebones_crab_dance.bvh", 50, "crab_frame50");
+    let file = common::require_file!("corpus/truebones_crab_dance.bvh");
+    check_golden(&file, 50, "crab_frame50");
 }
 
 fn differing_pixels(a: &Image, b: &Image) -> usize {
@@ -173,7 +175,12 @@ fn differing_pixels(a: &Image, b: &Image) -> usize {
 
 #[test]
 fn the_skeleton_moves_between_frames_and_not_within_one() {
-    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", clamped(), 240, 240);
+    let mut headless = headless(
+        &always("cmu_jumping_jacks_animdraw.bvh"),
+        clamped(),
+        240,
+        240,
+    );
     let (first, later) = (at_frame(&headless, 0), at_frame(&headless, 30));
     let a = headless.render(first).unwrap();
     let again = headless.render(first).unwrap();
@@ -213,7 +220,7 @@ fn the_root_sphere_is_drawn_where_the_camera_projects_the_root() {
         selected: Some((0, 0)),
         ..clamped()
     };
-    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", options, 400, 300);
+    let mut headless = headless(&always("cmu_jumping_jacks_animdraw.bvh"), options, 400, 300);
     headless.show_grid = false;
     // Front on, slightly above: nothing stands between the camera and the hips.
     headless.camera = OrbitCamera {
@@ -303,7 +310,7 @@ fn copies_100_draws_100_characters() {
         copies: 100,
         ..clamped()
     };
-    let mut headless = headless("cmu_jumping_jacks_animdraw.bvh", options, 800, 800);
+    let mut headless = headless(&always("cmu_jumping_jacks_animdraw.bvh"), options, 800, 800);
     headless.show_grid = false;
     // Straight down on the crowd.
     let bounds = headless.stage.bounds(100);
@@ -332,9 +339,9 @@ fn copies_100_draws_100_characters() {
 
 #[test]
 fn every_corpus_file_renders_upright_and_in_view() {
-    for path in common::corpus_files() {
+    for path in common::valid_files() {
         let name = common::file_name(&path);
-        let mut headless = headless(&name, clamped(), 160, 120);
+        let mut headless = headless(&path, clamped(), 160, 120);
         let time = at_frame(
             &headless,
             headless.stage.characters[0].evaluator.frame_count() / 2,
@@ -365,7 +372,7 @@ fn every_corpus_file_renders_upright_and_in_view() {
 
 #[test]
 fn images_are_written_as_png_of_the_requested_size() {
-    let mut headless = headless("bvh_anim_test_simple.bvh", clamped(), 64, 48);
+    let mut headless = headless(&always("bvh_anim_test_simple.bvh"), clamped(), 64, 48);
     let image = headless.render(0.0).unwrap();
     let path: &Path = &PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("simple.png");
     image.save_png(path).unwrap();
@@ -375,7 +382,7 @@ fn images_are_written_as_png_of_the_requested_size() {
 
 #[test]
 fn a_lost_device_is_recreated_on_the_next_frame() {
-    let mut headless = headless("bvh_anim_test_simple.bvh", clamped(), 64, 48);
+    let mut headless = headless(&always("bvh_anim_test_simple.bvh"), clamped(), 64, 48);
     let before = headless.render(0.0).unwrap();
     headless.gpu.device.destroy();
     // Destroying the device fires the device-lost callback; polling delivers it.

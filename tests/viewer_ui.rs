@@ -13,7 +13,8 @@ use kinema::viewer::{Viewer, panels};
 const STEP: Duration = Duration::from_millis(16);
 
 fn viewer(file: &str) -> Viewer {
-    let path = common::shared_dir().join("corpus").join(file);
+    let path = common::file(&format!("corpus/{file}"))
+        .unwrap_or_else(|| panic!("{file} is vendored or shipped, so always here"));
     let bvh = kinema_bvh::load(&path).unwrap();
     Viewer::new(vec![Document::new(Some(path), file.to_owned(), bvh)], 1)
 }
@@ -138,7 +139,7 @@ fn keys_step_play_and_change_speed() {
 #[test]
 fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    let bad = common::shared_dir().join("malformed/fairmotion_01_01_merge_conflict.bvh");
+    let bad = common::require_file!("malformed/fairmotion_01_01_merge_conflict.bvh");
     viewer.open_paths(vec![bad.clone()], || {});
     let deadline = Instant::now() + Duration::from_secs(20);
     while !viewer.poll_loading() {
@@ -221,12 +222,11 @@ fn finish_loading(viewer: &mut Viewer) {
 #[test]
 fn files_opened_together_stand_side_by_side_on_one_timeline() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    let corpus = common::shared_dir().join("corpus");
     // As a drop of two files, or Ctrl+O picking two.
     viewer.open_paths(
         vec![
-            corpus.join("cmu_jumping_jacks_animdraw.bvh"),
-            corpus.join("cmu_01_01_fairmotion.bvh"),
+            common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh"),
+            common::require_file!("corpus/cmu_01_01_fairmotion.bvh"),
         ],
         || {},
     );
@@ -257,7 +257,7 @@ fn reloading_a_changed_file_keeps_the_current_time() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("walk.bvh");
     std::fs::copy(
-        common::shared_dir().join("corpus/cmu_12_01_walk_crlf.bvh"),
+        common::require_file!("corpus/cmu_12_01_walk_crlf.bvh"),
         &path,
     )
     .unwrap();
@@ -268,7 +268,7 @@ fn reloading_a_changed_file_keeps_the_current_time() {
     viewer.clock.seek(2.5);
     // The file changes on disk (the window's watcher then opens the same paths again).
     std::fs::copy(
-        common::shared_dir().join("corpus/cmu_12_01_walk_crlf.bvh"),
+        common::require_file!("corpus/cmu_12_01_walk_crlf.bvh"),
         &path,
     )
     .unwrap();

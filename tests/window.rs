@@ -109,7 +109,7 @@ fn latest_frame(kinema: &Kinema, timeout: Duration) -> Option<usize> {
 fn the_window_plays_pauses_and_steps() {
     let xvfb = Xvfb::start();
     let display = xvfb.display.clone();
-    let file = common::shared_dir().join("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let file = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
     let mut process = Command::new(env!("CARGO_BIN_EXE_kinema"))
         .arg(&file)
         .env("DISPLAY", &display)

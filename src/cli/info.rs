@@ -6,8 +6,10 @@ use std::process::ExitCode;
 use anyhow::Context;
 use serde::Serialize;
 
-use crate::analysis::{Units, guess_units, guess_up_axis, motion_bounds, typical_pose_size};
-use crate::pose::{Rig, TranslationMode};
+use crate::analysis::{
+    Units, guess_units, guess_up_axis, motion_bounds, motion_notes, typical_pose_size,
+};
+use crate::pose::{Rig, TranslationMode, TranslationRule};
 
 #[derive(Serialize)]
 struct Info {
@@ -25,7 +27,38 @@ struct Info {
     height: f32,
     units_guess: &'static str,
     up_axis_guess: &'static str,
+    translation: TranslationJson,
     warnings: Vec<WarningJson>,
+    /// What FK found odd in the motion (no line: it is about values, not text).
+    motion_warnings: Vec<String>,
+}
+
+/// How each joint with position channels combines them with OFFSET.
+#[derive(Serialize)]
+struct TranslationJson {
+    mode: &'static str,
+    /// Joints whose position channels replace OFFSET, in file order.
+    replace: Vec<String>,
+    /// Joints whose position channels are added to OFFSET, in file order.
+    add: Vec<String>,
+}
+
+impl TranslationJson {
+    fn new(rig: &Rig, mode: TranslationMode) -> TranslationJson {
+        let mut translation = TranslationJson {
+            mode: mode.name(),
+            replace: Vec::new(),
+            add: Vec::new(),
+        };
+        for (joint, rule) in rig.translation_rules(mode) {
+            let name = rig.point_names()[joint].clone();
+            match rule {
+                TranslationRule::Replace => translation.replace.push(name),
+                TranslationRule::Add => translation.add.push(name),
+            }
+        }
+        translation
+    }
 }
 
 #[derive(Serialize)]
@@ -41,16 +74,15 @@ struct WarningJson {
     message: String,
 }
 
-pub fn run(path: &Path, json: bool) -> anyhow::Result<ExitCode> {
+pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
-    let rig = Rig::new(&bvh.skeleton, bvh.motion.channel_count)
+    let rig = Rig::new(&bvh.skeleton, &bvh.motion)
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-    let mode = TranslationMode::Replace;
     let bounds = motion_bounds(&rig, &bvh.motion, mode);
     let size = typical_pose_size(&rig, &bvh.motion, mode);
-    let up = guess_up_axis(size);
+    let up = guess_up_axis(&rig, &bvh.motion, mode);
     let height = size[up.index()];
     let units = guess_units(height);
     let motion = &bvh.motion;
@@ -75,6 +107,8 @@ pub fn run(path: &Path, json: bool) -> anyhow::Result<ExitCode> {
         height,
         units_guess: units.name(),
         up_axis_guess: up.name(),
+        translation: TranslationJson::new(&rig, mode),
+        motion_warnings: motion_notes(&rig, &bvh.motion),
         warnings: bvh
             .warnings
             .iter()
@@ -119,12 +153,47 @@ fn print_text(info: &Info, units: Units) {
         "up axis:     {} (guessed from the pose)",
         info.up_axis_guess
     );
-    if info.warnings.is_empty() {
+    println!(
+        "translation: {} ({})",
+        info.translation.mode,
+        translation_summary(&info.translation)
+    );
+    let count = info.warnings.len() + info.motion_warnings.len();
+    if count == 0 {
         println!("warnings:    none");
     } else {
-        println!("warnings:    {}", info.warnings.len());
+        println!("warnings:    {count}");
         for warning in &info.warnings {
             println!("  {}:{}: {}", warning.line, warning.column, warning.message);
         }
+        for warning in &info.motion_warnings {
+            println!("  {warning}");
+        }
+    }
+}
+
+/// `replace: Hips; add: 143 joints (upperleg01.R, …)`, or `no position channels`.
+fn translation_summary(translation: &TranslationJson) -> String {
+    const NAMED: usize = 4;
+    let mut parts = Vec::new();
+    for (rule, joints) in [
+        (TranslationRule::Replace, &translation.replace),
+        (TranslationRule::Add, &translation.add),
+    ] {
+        let part = match joints.len() {
+            0 => continue,
+            1..=NAMED => format!("{}: {}", rule.name(), joints.join(", ")),
+            count => format!(
+                "{}: {count} joints ({}, …)",
+                rule.name(),
+                joints[..NAMED].join(", ")
+            ),
+        };
+        parts.push(part);
+    }
+    if parts.is_empty() {
+        "no position channels".to_owned()
+    } else {
+        parts.join("; ")
     }
 }

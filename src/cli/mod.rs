@@ -38,6 +38,8 @@ pub enum Command {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        #[arg(long, value_enum, default_value_t = Translation::Auto)]
+        translation: Translation,
     },
     /// Validate files; each problem as `path:line:col: error: message`; exit 1 if any is invalid.
     Check {
@@ -58,7 +60,7 @@ pub enum Command {
         all: bool,
         #[arg(long, value_enum, default_value_t = Format::Csv)]
         format: Format,
-        #[arg(long, value_enum, default_value_t = Translation::Replace)]
+        #[arg(long, value_enum, default_value_t = Translation::Auto)]
         translation: Translation,
     },
     /// The viewer's renderer, offscreen, to PNG (no display needed).
@@ -79,15 +81,19 @@ pub enum Format {
 /// How position channels combine with OFFSET (see README, "FK conventions").
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Translation {
-    /// Position channels replace OFFSET (the default, right for real-world files).
+    /// Per joint, what its data shows: values near OFFSET replace it, values near zero are
+    /// added to it (the default).
+    Auto,
+    /// Position channels replace OFFSET on every joint.
     Replace,
-    /// OFFSET + position channels (the textbook sum).
+    /// OFFSET + position channels on every joint (the textbook sum).
     Add,
 }
 
 impl From<Translation> for TranslationMode {
     fn from(translation: Translation) -> TranslationMode {
         match translation {
+            Translation::Auto => TranslationMode::Auto,
             Translation::Replace => TranslationMode::Replace,
             Translation::Add => TranslationMode::Add,
         }
@@ -96,7 +102,11 @@ impl From<Translation> for TranslationMode {
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        Some(Command::Info { file, json }) => info::run(&file, json),
+        Some(Command::Info {
+            file,
+            json,
+            translation,
+        }) => info::run(&file, json, translation.into()),
         Some(Command::Check { files, strict }) => Ok(check::run(&files, strict)),
         Some(Command::Positions {
             file,

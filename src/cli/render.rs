@@ -97,7 +97,11 @@ impl FromStr for FrameRange {
                 .parse::<usize>()
                 .map_err(|_| format!("`{v}` is not a frame number"))
         };
-        let (start, end) = (number(start)?, number(end)? + usize::from(inclusive));
+        let start = number(start)?;
+        // `A..=usize::MAX` has no exclusive end that fits.
+        let end = number(end)?
+            .checked_add(usize::from(inclusive))
+            .ok_or_else(|| format!("`{}` is too large a frame number", end.trim()))?;
         if end <= start {
             return Err("the range is empty".into());
         }
@@ -150,7 +154,7 @@ pub struct RenderArgs {
     /// Multisampling: 4 where the GPU supports it, or 1 for exact, repeatable images.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub msaa: u32,
-    #[arg(long, value_enum, default_value_t = super::Translation::Replace)]
+    #[arg(long, value_enum, default_value_t = super::Translation::Auto)]
     pub translation: super::Translation,
     /// Output PNG (or directory, with --frames).
     #[arg(
@@ -312,4 +316,23 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         println!("{copies:>7} {instances:>10} {pose:>14.3} {encode:>12.3} {cpu:>11.3} {gpu:>10.3}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_ranges_parse_and_reject_overflow() {
+        let range: FrameRange = "2..=4".parse().unwrap();
+        assert_eq!((range.start, range.end_exclusive), (2, 5));
+        let range: FrameRange = "0..3".parse().unwrap();
+        assert_eq!((range.start, range.end_exclusive), (0, 3));
+        let error = "0..=18446744073709551615"
+            .parse::<FrameRange>()
+            .unwrap_err();
+        assert!(error.contains("too large"), "{error}");
+        assert!("5..5".parse::<FrameRange>().is_err());
+        assert!("3..1".parse::<FrameRange>().is_err());
+    }
 }

@@ -8,9 +8,11 @@
 
 mod rig;
 mod slerp;
+mod translation;
 
-pub use rig::{Rig, RigError, TranslationMode};
+pub use rig::{Rig, RigError};
 pub use slerp::SlerpWeights;
+pub use translation::{TranslationMode, TranslationRule};
 
 use glam::{Affine3A, Quat, Vec3};
 use kinema_bvh::{Motion, Skeleton};
@@ -85,7 +87,7 @@ impl PoseEvaluator {
         motion: &Motion,
         mode: TranslationMode,
     ) -> Result<PoseEvaluator, RigError> {
-        let rig = Rig::new(skeleton, motion.channel_count)?;
+        let rig = Rig::new(skeleton, motion)?;
         let joint_count = rig.joint_count();
         let frame_count = motion.frame_count;
 

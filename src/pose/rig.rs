@@ -4,19 +4,10 @@
 //! the FK rules of DESIGN.md §2 live in exactly one place.
 
 use glam::{Affine3A, DQuat, DVec3, Quat, Vec3};
-use kinema_bvh::{Axis, Skeleton};
+use kinema_bvh::{Axis, Motion, Skeleton};
 
 use super::Pose;
-
-/// How position channels combine with OFFSET (DESIGN.md §2).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum TranslationMode {
-    /// Position channels are the whole local translation; missing axes come from OFFSET.
-    #[default]
-    Replace,
-    /// The textbook sum `OFFSET + channels`.
-    Add,
-}
+use super::translation::{self, PositionColumns, TranslationMode, TranslationRule};
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum RigError {
@@ -35,7 +26,9 @@ pub(crate) struct JointDrive {
     rotations: [(Axis, u32); 3],
     rotation_count: u8,
     /// Motion column of the X, Y and Z position channels, where present.
-    positions: [Option<u32>; 3],
+    positions: PositionColumns,
+    /// The rule `TranslationMode::Auto` applies, decided from the data at load.
+    auto_rule: TranslationRule,
 }
 
 impl JointDrive {
@@ -57,7 +50,10 @@ pub struct Rig {
 }
 
 impl Rig {
-    pub fn new(skeleton: &Skeleton, channel_count: usize) -> Result<Rig, RigError> {
+    /// The skeleton's static data, with each joint's `Auto` translation rule decided from
+    /// `motion` (see `translation`).
+    pub fn new(skeleton: &Skeleton, motion: &Motion) -> Result<Rig, RigError> {
+        let channel_count = motion.channel_count;
         let joint_count = skeleton.joints.len();
         let point_count = joint_count + skeleton.end_sites.len();
         let mut parents = Vec::with_capacity(point_count);
@@ -106,6 +102,19 @@ impl Rig {
             parents.push(Some(site.parent as u32));
             offsets.push(Vec3::from(site.offset));
         }
+        let largest_offset = offsets
+            .iter()
+            .map(|offset| offset.length())
+            .fold(0.0, f32::max);
+        for (joint, drive) in drives.iter_mut().enumerate() {
+            // A ROOT's channels place the figure in the world: every real file restates or
+            // replaces its OFFSET there (MakeHuman's root included; Kinect v2 writes an OFFSET
+            // that only its children's OFFSETs undo). Only joints below decide from data.
+            if drive.has_position_channels() && parents[joint].is_some() {
+                drive.auto_rule =
+                    translation::decide(offsets[joint], &drive.positions, motion, largest_offset);
+            }
+        }
         let mut names: Vec<String> = skeleton.joints.iter().map(|j| j.name.clone()).collect();
         names.extend(skeleton.end_site_names());
         Ok(Rig {
@@ -134,6 +143,57 @@ impl Rig {
 
     pub fn parent(&self, point: usize) -> Option<usize> {
         self.parents[point].map(|parent| parent as usize)
+    }
+
+    /// Every joint with position channels and the rule it follows under `mode`.
+    pub fn translation_rules(
+        &self,
+        mode: TranslationMode,
+    ) -> impl Iterator<Item = (usize, TranslationRule)> + '_ {
+        self.drives
+            .iter()
+            .enumerate()
+            .filter(|(_, drive)| drive.has_position_channels())
+            .map(move |(joint, drive)| (joint, TranslationRule::under(mode, drive.auto_rule)))
+    }
+
+    /// The root of `point`'s tree.
+    pub fn root_of(&self, mut point: usize) -> usize {
+        while let Some(parent) = self.parent(point) {
+            point = parent;
+        }
+        point
+    }
+
+    /// Non-root joints whose position channels hold world-space positions rather than a
+    /// local translation: far from both their OFFSET and zero (more than twice the OFFSET's
+    /// length), and nearer their root's own position channels than either, which they follow
+    /// (`thorax` and `head` in CMU's motorcycle take).
+    /// BVH has no such channels; FK still reads them as local, so the user gets a warning.
+    pub fn world_space_position_joints(&self, motion: &Motion) -> Vec<usize> {
+        let mut joints = Vec::new();
+        for (joint, drive) in self.drives.iter().enumerate() {
+            let root = self.root_of(joint);
+            if root == joint || !drive.has_position_channels() {
+                continue;
+            }
+            let root_drive = &self.drives[root];
+            if !root_drive.has_position_channels() {
+                continue;
+            }
+            let offset = self.offsets[joint];
+            let spread = translation::position_spread(offset, &drive.positions, motion);
+            let local_miss = spread.to_offset.min(spread.to_zero);
+            let to_root = translation::distance_between_columns(
+                &drive.positions,
+                &root_drive.positions,
+                motion,
+            );
+            if local_miss > 2.0 * offset.length() && to_root < local_miss {
+                joints.push(joint);
+            }
+        }
+        joints
     }
 
     /// Local rotation of `joint` for one frame's values (empty for the rest pose): the
@@ -169,12 +229,14 @@ impl Rig {
         if frame.is_empty() {
             return translation;
         }
-        for (axis, column) in self.drives[joint].positions.iter().enumerate() {
+        let drive = &self.drives[joint];
+        let rule = TranslationRule::under(mode, drive.auto_rule);
+        for (axis, column) in drive.positions.iter().enumerate() {
             if let Some(column) = column {
                 let value = frame[*column as usize];
-                translation[axis] = match mode {
-                    TranslationMode::Replace => value,
-                    TranslationMode::Add => offset[axis] + value,
+                translation[axis] = match rule {
+                    TranslationRule::Replace => value,
+                    TranslationRule::Add => offset[axis] + value,
                 };
             }
         }

@@ -129,6 +129,38 @@ fn six_channel_child_adds_offset_in_add_mode() {
 }
 
 #[test]
+fn auto_mode_picks_the_rule_each_joint_shows() {
+    // Spine's channels (0 10 0 … then 0 10.2 0) repeat its OFFSET: replace.
+    let repeated = SIX_CHANNEL_CHILD.replace(
+        "Frames: 1\nFrame Time: 0.1\n1 2 3 0 10 0 0 0 90\n",
+        "Frames: 2\nFrame Time: 0.1\n1 2 3 0 10 0 0 0 90\n1 2 3 0 10.2 0 0 0 90\n",
+    );
+    let replacing = evaluator(&repeated, TranslationMode::Auto);
+    assert_close(
+        positions_at(&replacing, 0)[1],
+        DVec3::new(1.0, 12.0, 3.0),
+        "replace",
+    );
+    // Deltas near zero (MakeHuman's convention): added to OFFSET.
+    let deltas = SIX_CHANNEL_CHILD.replace("1 2 3 0 10 0 0 0 90", "1 2 3 0.01 -0.02 0 0 0 90");
+    let adding = evaluator(&deltas, TranslationMode::Auto);
+    assert_close(
+        positions_at(&adding, 0)[1],
+        DVec3::new(1.01, 11.98, 3.0),
+        "add",
+    );
+    let rules: Vec<_> = adding
+        .rig()
+        .translation_rules(TranslationMode::Auto)
+        .collect();
+    // Hips has OFFSET 0: indistinguishable, so replace.
+    assert_eq!(
+        rules,
+        [(0, TranslationRule::Replace), (1, TranslationRule::Add)]
+    );
+}
+
+#[test]
 fn partial_position_channels_take_missing_axes_from_offset() {
     let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 7 8 9\n CHANNELS 1 Yposition\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n100\n";
     assert_close(

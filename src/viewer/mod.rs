@@ -37,7 +37,7 @@ impl Default for ViewToggles {
             names: false,
             grid: true,
             follow_root: false,
-            translation: TranslationMode::Replace,
+            translation: TranslationMode::Auto,
             stats: false,
         }
     }

@@ -8,7 +8,8 @@ use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 use super::Viewer;
 use crate::analysis::guess_units;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
-use crate::pose::{Sampling, TranslationMode};
+use crate::pose::{Sampling, TranslationMode, TranslationRule};
+use crate::stage::Character;
 
 /// Draws the whole UI and handles its keys. Sets `viewer.viewport` to the free area.
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -92,25 +93,55 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.grid, "Grid");
         ui.checkbox(&mut viewer.view.follow_root, "Follow root");
         ui.separator();
-        let mut add = viewer.view.translation == TranslationMode::Add;
-        if ui
-            .checkbox(&mut add, "Add OFFSET")
-            .on_hover_text(
-                "Position channels: replace OFFSET (off, right for real files) or add to it (on)",
-            )
-            .changed()
-        {
-            viewer.set_translation_mode(if add {
-                TranslationMode::Add
-            } else {
-                TranslationMode::Replace
-            });
-        }
+        translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
         if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
             viewer.help_open = !viewer.help_open;
         }
     });
+}
+
+/// `replace 1, add 143` under the current mode, or `none`.
+fn translation_counts(character: &Character, mode: TranslationMode) -> String {
+    let (mut replace, mut add) = (0, 0);
+    for (_, rule) in character.evaluator.rig().translation_rules(mode) {
+        match rule {
+            TranslationRule::Replace => replace += 1,
+            TranslationRule::Add => add += 1,
+        }
+    }
+    match (replace, add) {
+        (0, 0) => "none".to_owned(),
+        (replace, 0) => format!("replace OFFSET ({replace})"),
+        (0, add) => format!("add to OFFSET ({add})"),
+        (replace, add) => format!("replace {replace}, add {add}"),
+    }
+}
+
+/// Auto / Replace / Add: how position channels combine with OFFSET.
+fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.label("Position channels:");
+    for mode in TranslationMode::ALL {
+        let (label, hover) = match mode {
+            TranslationMode::Auto => (
+                "Auto",
+                "Per joint, what its data shows: values near OFFSET replace it, values near zero are added",
+            ),
+            TranslationMode::Replace => {
+                ("Replace", "Position channels replace OFFSET on every joint")
+            }
+            TranslationMode::Add => ("Add", "OFFSET + position channels on every joint"),
+        };
+        let selected = viewer.view.translation == mode;
+        if ui
+            .selectable_label(selected, label)
+            .on_hover_text(hover)
+            .clicked()
+            && !selected
+        {
+            viewer.set_translation_mode(mode);
+        }
+    }
 }
 
 fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -212,6 +243,10 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                                 guess_units(character.figure_size.y).name().to_owned(),
                             ),
                             ("Up axis", character.up.name().to_owned()),
+                            (
+                                "Position channels",
+                                translation_counts(character, viewer.view.translation),
+                            ),
                         ];
                         for (name, value) in rows {
                             ui.label(name);
@@ -219,12 +254,17 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             ui.end_row();
                         }
                     });
-                if !document.warnings.is_empty() {
+                let warnings: Vec<&String> = document
+                    .warnings
+                    .iter()
+                    .chain(&character.motion_notes)
+                    .collect();
+                if !warnings.is_empty() {
                     ui.label(
-                        RichText::new(format!("{} warnings", document.warnings.len()))
+                        RichText::new(format!("{} warnings", warnings.len()))
                             .color(Color32::YELLOW),
                     );
-                    for warning in &document.warnings {
+                    for warning in warnings {
                         ui.label(RichText::new(warning).small());
                     }
                 }

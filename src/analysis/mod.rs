@@ -1,5 +1,12 @@
 //! What a motion is like as a whole: bounds over all frames, rest-pose size, a units guess and
-//! an up-axis guess. Shared by `kinema info`, the camera's framing and the renderer's floor.
+//! an up-axis guess, and the warnings FK alone cannot give. Shared by `kinema info`, the
+//! viewer, the camera's framing and the renderer's floor.
+
+mod notes;
+mod up_axis;
+
+pub use notes::motion_notes;
+pub use up_axis::{UpAxis, guess_up_axis};
 
 use glam::Vec3;
 use kinema_bvh::Motion;
@@ -77,28 +84,6 @@ pub fn motion_bounds(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Bound
     bounds.unwrap_or_else(|| rest_pose_bounds(rig))
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UpAxis {
-    Y,
-    Z,
-}
-
-impl UpAxis {
-    pub fn name(self) -> &'static str {
-        match self {
-            UpAxis::Y => "Y",
-            UpAxis::Z => "Z",
-        }
-    }
-
-    pub fn index(self) -> usize {
-        match self {
-            UpAxis::Y => 1,
-            UpAxis::Z => 2,
-        }
-    }
-}
-
 /// The size of the figure itself, without its travel: the per-axis median of each sampled
 /// frame's extent. A walk's path does not count, and neither does a rest pose that lies down
 /// (several exporters write OFFSETs along Z and stand the figure up with the root rotation).
@@ -128,16 +113,6 @@ pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> V
     };
     let [x, y, z] = &mut sizes;
     Vec3::new(median(x), median(y), median(z))
-}
-
-/// Y-up, the BVH norm, unless the figure is clearly taller along Z than along Y and at least
-/// as long along Z as along X (so a flat, wide creature stays Y-up).
-pub fn guess_up_axis(typical_size: Vec3) -> UpAxis {
-    if typical_size.z > 1.2 * typical_size.y && typical_size.z >= typical_size.x {
-        UpAxis::Z
-    } else {
-        UpAxis::Y
-    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

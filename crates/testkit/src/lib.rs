@@ -1,0 +1,147 @@
+//! Where the tests' real BVH files are, for every test and bench in the workspace.
+//!
+//! Two sets exist. The **full** set is `../shared` beside the repository (CI lays it there;
+//! `KINEMA_SHARED` points elsewhere): `corpus/` and `wild/` (valid files), `malformed/` and
+//! `wild/malformed/` (broken ones). The **vendored** set is `tests/data/` in the repository: a
+//! small subset under MIT, BSD or CMU's free-use terms (`tests/data/LICENSES.md`), so that a
+//! clone passes its own tests. Tests of every file use the full set when it is there and the
+//! vendored one otherwise; tests of one particular file look for it in both and, when neither
+//! has it, say so and skip.
+
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn repo_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `tests/data`: the vendored subset.
+pub fn vendored_dir() -> PathBuf {
+    repo_dir().join("tests/data")
+}
+
+/// Corpus files the repository ships elsewhere, byte for byte: the viewer's embedded sample.
+const SHIPPED: [(&str, &str); 1] = [(
+    "cmu_jumping_jacks_animdraw.bvh",
+    "assets/sample/jumping_jacks.bvh",
+)];
+
+/// The full set, when it is present.
+pub fn shared_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("KINEMA_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo_dir().join("../shared"));
+    dir.join("corpus/MANIFEST.tsv").is_file().then_some(dir)
+}
+
+/// Which set the corpus-wide tests read, for their output and `scripts/test`.
+pub fn set_name() -> &'static str {
+    if shared_dir().is_some() {
+        "full (../shared: corpus + wild)"
+    } else {
+        "vendored subset (tests/data)"
+    }
+}
+
+/// Every valid BVH file of the set in use, sorted by name within each folder: the full
+/// set's `corpus/` then `wild/`, or the vendored `tests/data/`.
+pub fn valid_files() -> Vec<PathBuf> {
+    let files = match shared_dir() {
+        Some(shared) => [
+            bvh_files_in(&shared.join("corpus")),
+            bvh_files_in(&shared.join("wild")),
+        ]
+        .concat(),
+        None => {
+            let mut files = bvh_files_in(&vendored_dir());
+            files.extend(SHIPPED.iter().map(|(_, path)| repo_dir().join(path)));
+            files
+        }
+    };
+    assert!(!files.is_empty(), "no BVH files in the {} set", set_name());
+    eprintln!(
+        "testkit: {} valid files from the {} set",
+        files.len(),
+        set_name()
+    );
+    files
+}
+
+/// Every broken BVH file of the set in use: `malformed/` and `wild/malformed/`, or the
+/// vendored `tests/data/malformed/`.
+pub fn malformed_files() -> Vec<PathBuf> {
+    match shared_dir() {
+        Some(shared) => [
+            bvh_files_in(&shared.join("malformed")),
+            bvh_files_in(&shared.join("wild/malformed")),
+        ]
+        .concat(),
+        None => bvh_files_in(&vendored_dir().join("malformed")),
+    }
+}
+
+/// One named file, as a path relative to the full set (`corpus/x.bvh`, `wild/malformed/y.bvh`):
+/// the vendored copy when there is one, else the full set's, else `None` (then the caller
+/// skips; see [`require_file!`]).
+pub fn file(relative: &str) -> Option<PathBuf> {
+    let relative = Path::new(relative);
+    let name = relative.file_name()?;
+    let in_malformed = relative
+        .parent()
+        .is_some_and(|parent| parent.ends_with("malformed"));
+    let vendored = if in_malformed {
+        vendored_dir().join("malformed").join(name)
+    } else {
+        vendored_dir().join(name)
+    };
+    if vendored.is_file() {
+        return Some(vendored);
+    }
+    if let Some((_, shipped)) = SHIPPED.iter().find(|(corpus_name, _)| *corpus_name == name) {
+        return Some(repo_dir().join(shipped));
+    }
+    shared_dir()
+        .map(|shared| shared.join(relative))
+        .filter(|path| path.is_file())
+}
+
+/// The file's name, for messages.
+pub fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map_or_else(String::new, |name| name.to_string_lossy().into_owned())
+}
+
+/// `let path = require_file!("corpus/x.bvh");` in a test: the file's path, or a line on
+/// stderr and an early return when neither set has it.
+#[macro_export]
+macro_rules! require_file {
+    ($relative:expr) => {
+        match $crate::file($relative) {
+            Some(path) => path,
+            None => {
+                eprintln!(
+                    "skipped: {} is only in ../shared, which is not here",
+                    $relative
+                );
+                return;
+            }
+        }
+    };
+}
+
+fn bvh_files_in(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .filter(|path| {
+            path.is_file()
+                && path
+                    .extension()
+                    .is_some_and(|ext| ext.eq_ignore_ascii_case("bvh"))
+        })
+        .collect();
+    files.sort();
+    files
+}
