@@ -338,7 +338,7 @@ fn copies_100_draws_100_characters() {
 }
 
 #[test]
-fn every_corpus_file_renders_upright_and_in_view() {
+fn every_file_renders_in_view() {
     for path in common::valid_files() {
         let name = common::file_name(&path);
         let mut headless = headless(&path, clamped(), 160, 120);

@@ -223,18 +223,14 @@ fn finish_loading(viewer: &mut Viewer) {
 fn files_opened_together_stand_side_by_side_on_one_timeline() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     // As a drop of two files, or Ctrl+O picking two.
-    viewer.open_paths(
-        vec![
-            common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh"),
-            common::require_file!("corpus/cmu_01_01_fairmotion.bvh"),
-        ],
-        || {},
-    );
+    let first = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let second = common::require_file!("corpus/cmu_01_01_fairmotion.bvh");
+    viewer.open_paths(vec![first.clone(), second], || {});
     finish_loading(&mut viewer);
     assert_eq!(viewer.documents.len(), 2);
     assert_eq!(
         viewer.title(),
-        "cmu_jumping_jacks_animdraw.bvh (+1) — Kinema"
+        format!("{} (+1) — Kinema", common::file_name(&first))
     );
     let characters = &viewer.stage.characters;
     assert_ne!(
@@ -279,4 +275,27 @@ fn reloading_a_changed_file_keeps_the_current_time() {
         "time kept: {}",
         viewer.clock.time()
     );
+}
+
+#[test]
+fn the_translation_toggle_switches_auto_replace_and_add() {
+    use kinema::pose::TranslationMode;
+    let mut viewer = viewer("synthetic_add_deltas.bvh");
+    viewer.clock.playing = false;
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    assert_eq!(harness.state().view.translation, TranslationMode::Auto);
+    harness.get_by_label("replace 1, add 7");
+    let auto = harness.state().pose_positions(0).to_vec();
+
+    harness.get_by_label("Replace").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().view.translation, TranslationMode::Replace);
+    harness.get_by_label("replace OFFSET (8)");
+    let replaced = harness.state().pose_positions(0).to_vec();
+    assert_ne!(auto, replaced, "replacing the deltas moves the joints");
+
+    harness.get_by_label("Auto").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().pose_positions(0), &auto[..]);
 }

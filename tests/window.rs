@@ -137,11 +137,11 @@ fn the_window_plays_pauses_and_steps() {
     let kinema = Kinema { process, frames };
 
     // xdotool matches WM_NAME, where the em dash may not survive: match around it.
-    let window = common::find_window(
-        &display,
-        "^cmu_jumping_jacks_animdraw\\.bvh .+ Kinema$",
-        Duration::from_secs(60),
+    let title = format!(
+        "^{} .+ Kinema$",
+        common::file_name(&file).replace('.', "\\.")
     );
+    let window = common::find_window(&display, &title, Duration::from_secs(60));
     xdotool(&display, &["windowfocus", "--sync", &window]);
     // A file opens playing. Let the first frames settle (load, layout).
     std::thread::sleep(Duration::from_millis(1000));
