@@ -16,8 +16,7 @@ use kinema::stage::{Character, Stage, StageOptions, UpChoice};
 fn stage(path: &Path) -> Stage {
     let file = common::file_name(path);
     let bvh = kinema_bvh::load(path).unwrap();
-    let character =
-        Character::new(file.into(), &bvh, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+    let character = Character::new(file, &bvh, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
     Stage::new(vec![character])
 }
 

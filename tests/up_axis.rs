@@ -64,6 +64,8 @@ const EXPECTED: &[(&str, UpAxis)] = &[
     ("xsens_mvn_boxlift_prop1_60fps.bvh", UpAxis::Y),
     ("zeggs_067_speech_2_75j.bvh", UpAxis::Y),
     ("synthetic_add_deltas.bvh", UpAxis::Y),
+    // The embedded sample, which the vendored set uses as cmu_jumping_jacks_animdraw.bvh.
+    ("jumping_jacks.bvh", UpAxis::Y),
 ];
 
 #[test]

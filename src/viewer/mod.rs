@@ -5,6 +5,7 @@
 pub mod app;
 pub mod document;
 pub mod panels;
+pub mod settings;
 
 use std::path::PathBuf;
 use std::time::Duration;

@@ -5,6 +5,7 @@
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::number::{is_space, token_end};
 
+#[derive(Clone)]
 pub(crate) struct Cursor<'a> {
     pub bytes: &'a [u8],
     pub pos: usize,

@@ -1,12 +1,15 @@
-//! The HIERARCHY section and the MOTION header (`Frames:`, `Frame Time:`).
+//! The HIERARCHY section (the MOTION header is `motion_header`).
 //!
 //! How it works: one loop over tokens with an explicit stack of open joints and End Sites, so
 //! nesting depth costs heap, not call stack. Joints are appended as they open, which makes the
-//! joint list a depth-first pre-order with parents first.
+//! joint list a depth-first pre-order with parents first. What it tolerates beyond the format
+//! (unknown keyword lines, a second OFFSET/CHANNELS pair) is described in `lenient`.
 
 use crate::cursor::{Cursor, Token};
 use crate::error::{Found, ParseError, ParseErrorKind};
+use crate::lenient::Lenient;
 use crate::model::{Channel, ChannelKind, EndSite, Joint, Skeleton, Warning, WarningKind};
+use crate::motion_header::parse_motion_header;
 use crate::number::{Scanned, is_space, parse_f32_token};
 
 /// Everything before the first motion value.
@@ -15,6 +18,24 @@ pub(crate) struct Header {
     pub warnings: Vec<Warning>,
     /// `None` when the file ends after the hierarchy.
     pub motion: Option<MotionHeader>,
+    /// When the hierarchy holds implicit joints (see `lenient`): the `RepeatedChannels` error
+    /// of the first, which stands unless the motion proves them.
+    pub implicit_joint_error: Option<ParseError>,
+}
+
+/// A header error, and the earlier error of an implicit joint that no motion can prove now
+/// that the header has failed.
+pub(crate) struct HeaderError {
+    pub error: ParseError,
+    /// Boxed: rare, and it keeps the error small.
+    pub implicit_joint_error: Option<Box<ParseError>>,
+}
+
+impl HeaderError {
+    /// The error to report: the first in file order.
+    pub fn first(self) -> ParseError {
+        self.implicit_joint_error.map_or(self.error, |error| *error)
+    }
 }
 
 pub(crate) struct MotionHeader {
@@ -39,9 +60,59 @@ struct Open {
     opened_column: usize,
     has_offset: bool,
     has_channels: bool,
+    /// A JOINT or End Site has opened in this block: a later OFFSET/CHANNELS cannot start an
+    /// implicit joint, since the children before it would have no consistent parent.
+    has_children: bool,
+    /// A second OFFSET after this block's CHANNELS, held until it is known whether a second
+    /// CHANNELS line pairs with it (an implicit joint) or not (it replaces the first OFFSET).
+    second_offset: Option<HeldOffset>,
+    /// The block of an implicit joint: it has no braces of its own, so the `}` that closes it
+    /// closes its owner too.
+    implicit: bool,
 }
 
-pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
+struct HeldOffset {
+    offset: [f32; 3],
+    line: usize,
+    column: usize,
+}
+
+/// What the hierarchy loop builds, kept outside it so that an error can still be paired
+/// with the implicit joints read before it.
+#[derive(Default)]
+struct Built {
+    skeleton: Skeleton,
+    warnings: Vec<Warning>,
+    lenient: Lenient,
+    implicit_joint_error: Option<ParseError>,
+}
+
+pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, HeaderError> {
+    let mut built = Built::default();
+    match parse_hierarchy(bytes, &mut built) {
+        Ok(motion) => {
+            let Built {
+                mut skeleton,
+                mut warnings,
+                lenient,
+                implicit_joint_error,
+            } = built;
+            lenient.finish(&mut skeleton, &mut warnings);
+            Ok(Header {
+                skeleton,
+                warnings,
+                motion,
+                implicit_joint_error,
+            })
+        }
+        Err(error) => Err(HeaderError {
+            error,
+            implicit_joint_error: built.implicit_joint_error.map(Box::new),
+        }),
+    }
+}
+
+fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeader>, ParseError> {
     let mut cursor = Cursor::new(bytes);
     match cursor.token() {
         Some(token) if token.is("HIERARCHY") => {}
@@ -49,8 +120,12 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
         None => return Err(cursor.expected_here("`HIERARCHY`")),
     }
 
-    let mut skeleton = Skeleton::default();
-    let mut warnings = Vec::new();
+    let Built {
+        skeleton,
+        warnings,
+        lenient,
+        implicit_joint_error,
+    } = built;
     let mut stack: Vec<Open> = Vec::new();
     let mut next_motion_index = 0;
 
@@ -70,24 +145,15 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                 column: 1,
                 kind: WarningKind::NoMotionSection,
             });
-            return Ok(Header {
-                skeleton,
-                warnings,
-                motion: None,
-            });
+            return Ok(None);
         };
 
         let Some(top) = stack.last_mut() else {
             if token.is("ROOT") {
-                let open = open_joint(&mut cursor, token, None, &mut skeleton)?;
+                let open = open_joint(&mut cursor, token, None, skeleton)?;
                 stack.push(open);
             } else if token.is("MOTION") && !skeleton.joints.is_empty() {
-                let motion = parse_motion_header(&mut cursor, &mut warnings)?;
-                return Ok(Header {
-                    skeleton,
-                    warnings,
-                    motion: Some(motion),
-                });
+                return parse_motion_header(&mut cursor, warnings).map(Some);
             } else if skeleton.joints.is_empty() {
                 return Err(token.unexpected(bytes, "`ROOT`"));
             } else {
@@ -99,25 +165,84 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
         match top.node {
             Node::Joint(joint) => {
                 if token.is("OFFSET") {
-                    skeleton.joints[joint].offset = read_offset(&mut cursor)?;
-                    top.has_offset = true;
-                } else if token.is("CHANNELS") {
-                    // A second list would leave the first one's motion columns orphaned.
-                    if top.has_channels {
-                        return Err(token.error(
-                            bytes,
-                            ParseErrorKind::RepeatedChannels {
-                                joint: top.name.clone(),
-                            },
-                        ));
+                    let offset = read_offset(&mut cursor)?;
+                    let here = HeldOffset {
+                        offset,
+                        line: token.line,
+                        column: token.column(bytes),
+                    };
+                    if !top.has_offset {
+                        skeleton.joints[joint].offset = offset;
+                        top.has_offset = true;
+                    } else if top.has_channels
+                        && !top.has_children
+                        && !top.implicit
+                        && top.second_offset.is_none()
+                    {
+                        // Perhaps a second declaration: wait for its CHANNELS line.
+                        top.second_offset = Some(here);
+                    } else {
+                        flush_second_offset(top, skeleton, warnings);
+                        replace_offset(top, skeleton, warnings, here);
                     }
-                    top.has_channels = true;
-                    let channels = read_channels(&mut cursor, &top.name, &mut next_motion_index)?;
-                    skeleton.joints[joint].channels = channels;
+                } else if token.is("CHANNELS") {
+                    if !top.has_channels {
+                        top.has_channels = true;
+                        let channels =
+                            read_channels(&mut cursor, &top.name, &mut next_motion_index)?;
+                        skeleton.joints[joint].channels = channels;
+                    } else if top.has_children || top.implicit {
+                        // A second list would leave the first one's motion columns orphaned.
+                        return Err(repeated_channels(bytes, token, &top.name));
+                    } else {
+                        let error = repeated_channels(bytes, token, &top.name);
+                        let held = top.second_offset.take();
+                        let channels =
+                            read_channels(&mut cursor, &top.name, &mut next_motion_index)?;
+                        let (line, column) = held
+                            .as_ref()
+                            .map_or((token.line, token.column(bytes)), |h| (h.line, h.column));
+                        warnings.push(Warning {
+                            line,
+                            column,
+                            kind: WarningKind::ImplicitJoint {
+                                joint: top.name.clone(),
+                                // Named once the whole hierarchy is known (`Lenient::finish`).
+                                implicit: String::new(),
+                                channels: skeleton.joints[joint].channels.len() + channels.len(),
+                                second_offset: held.is_some(),
+                            },
+                        });
+                        let implicit = skeleton.joints.len();
+                        lenient.add_implicit_joint(implicit, joint, warnings.len() - 1);
+                        implicit_joint_error.get_or_insert(error);
+                        skeleton.joints.push(Joint {
+                            name: String::new(),
+                            parent: Some(joint),
+                            offset: held.as_ref().map_or([0.0; 3], |h| h.offset),
+                            channels,
+                        });
+                        let open = Open {
+                            node: Node::Joint(implicit),
+                            name: top.name.clone(),
+                            opened_line: top.opened_line,
+                            opened_column: top.opened_column,
+                            has_offset: held.is_some(),
+                            has_channels: true,
+                            has_children: false,
+                            second_offset: None,
+                            implicit: true,
+                        };
+                        stack.push(open);
+                    }
                 } else if token.is("JOINT") {
-                    let open = open_joint(&mut cursor, token, Some(joint), &mut skeleton)?;
+                    flush_second_offset(top, skeleton, warnings);
+                    top.has_children = true;
+                    let open = open_joint(&mut cursor, token, Some(joint), skeleton)?;
                     stack.push(open);
                 } else if token.is("End") {
+                    flush_second_offset(top, skeleton, warnings);
+                    top.has_children = true;
                     match cursor.token() {
                         Some(site) if site.is("Site") => {}
                         Some(site) => return Err(site.unexpected(bytes, "`Site` after `End`")),
@@ -137,20 +262,33 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
                         opened_column: token.column(bytes),
                         has_offset: false,
                         has_channels: false,
+                        has_children: false,
+                        second_offset: None,
+                        implicit: false,
                     });
                 } else if token.is("}") {
-                    close(&mut stack, &mut warnings);
-                } else {
+                    flush_second_offset(top, skeleton, warnings);
+                    close(&mut stack, warnings);
+                } else if !lenient.skip_unknown_line(&mut cursor, token, warnings) {
                     return Err(token.unexpected(bytes, "OFFSET, CHANNELS, JOINT, End Site or `}`"));
                 }
             }
             Node::EndSite(site) => {
                 if token.is("OFFSET") {
-                    skeleton.end_sites[site].offset = read_offset(&mut cursor)?;
+                    let offset = read_offset(&mut cursor)?;
+                    if top.has_offset {
+                        let here = HeldOffset {
+                            offset,
+                            line: token.line,
+                            column: token.column(bytes),
+                        };
+                        warnings.push(repeated_offset_warning(top, &here));
+                    }
+                    skeleton.end_sites[site].offset = offset;
                     top.has_offset = true;
                 } else if token.is("}") {
-                    close(&mut stack, &mut warnings);
-                } else {
+                    close(&mut stack, warnings);
+                } else if !lenient.skip_unknown_line(&mut cursor, token, warnings) {
                     return Err(token.unexpected(bytes, "OFFSET or `}` in an End Site"));
                 }
             }
@@ -158,10 +296,57 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, ParseError> {
     }
 }
 
+fn repeated_channels(bytes: &[u8], token: Token, joint: &str) -> ParseError {
+    token.error(
+        bytes,
+        ParseErrorKind::RepeatedChannels {
+            joint: joint.to_owned(),
+        },
+    )
+}
+
+/// A held second OFFSET that no CHANNELS line paired with replaces the first, as a repeated
+/// OFFSET always did.
+fn flush_second_offset(top: &mut Open, skeleton: &mut Skeleton, warnings: &mut Vec<Warning>) {
+    if let Some(held) = top.second_offset.take() {
+        replace_offset(top, skeleton, warnings, held);
+    }
+}
+
+fn replace_offset(
+    top: &Open,
+    skeleton: &mut Skeleton,
+    warnings: &mut Vec<Warning>,
+    offset: HeldOffset,
+) {
+    if let Node::Joint(joint) = top.node {
+        skeleton.joints[joint].offset = offset.offset;
+    }
+    warnings.push(repeated_offset_warning(top, &offset));
+}
+
+fn repeated_offset_warning(top: &Open, at: &HeldOffset) -> Warning {
+    Warning {
+        line: at.line,
+        column: at.column,
+        kind: WarningKind::RepeatedOffset {
+            joint: top.name.clone(),
+        },
+    }
+}
+
 fn close(stack: &mut Vec<Open>, warnings: &mut Vec<Warning>) {
-    if let Some(open) = stack.pop()
-        && !open.has_offset
-    {
+    let Some(mut open) = stack.pop() else {
+        return;
+    };
+    if open.implicit {
+        // An implicit joint always sits on its owner, whose `}` this is.
+        match stack.pop() {
+            Some(owner) => open = owner,
+            None => return,
+        }
+    }
+    if !open.has_offset {
         warnings.push(Warning {
             line: open.opened_line,
             column: open.opened_column,
@@ -183,7 +368,14 @@ fn open_joint(
     let mut name = name_token.text;
     let brace_on_same_line = name.ends_with(b"{");
     if brace_on_same_line {
-        name = name[..name.len() - 1].trim_ascii_end();
+        // Trimmed as `rest_of_line` trims (vertical tab and form feed too), so that every
+        // name read here is one the writer can put back.
+        let before_brace = &name[..name.len() - 1];
+        let kept = before_brace
+            .iter()
+            .rposition(|&b| !is_space(b))
+            .map_or(0, |i| i + 1);
+        name = &before_brace[..kept];
     }
     if name.is_empty() {
         return Err(if brace_on_same_line {
@@ -209,6 +401,9 @@ fn open_joint(
         opened_column: keyword.column(bytes),
         has_offset: false,
         has_channels: false,
+        has_children: false,
+        second_offset: None,
+        implicit: false,
     })
 }
 
@@ -293,100 +488,3 @@ fn read_channels(
 
 const CHANNEL_NAMES: &str =
     "a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)";
-
-/// `Frames: N` and `Frame Time: S`, in either order. Real files vary the spacing
-/// (`Frame Time:\t.0333`, `Frames:10`, `FRAME TIME : 0.01`), so each line is compared with its
-/// whitespace removed.
-fn parse_motion_header(
-    cursor: &mut Cursor,
-    warnings: &mut Vec<Warning>,
-) -> Result<MotionHeader, ParseError> {
-    let bytes = cursor.bytes;
-    let mut frames: Option<(u64, usize)> = None;
-    let mut frame_time: Option<f64> = None;
-    while frames.is_none() || frame_time.is_none() {
-        let expected = if frames.is_none() {
-            "`Frames: N`"
-        } else {
-            "`Frame Time: SECONDS`"
-        };
-        cursor.skip_space();
-        if cursor.at_end() {
-            return Err(cursor.expected_here(expected));
-        }
-        let line = cursor.rest_of_line();
-        let compact: Vec<u8> = line
-            .text
-            .iter()
-            .filter(|byte| !is_space(**byte))
-            .map(u8::to_ascii_lowercase)
-            .collect();
-        let value = value_after_colon(line);
-        if frames.is_none() && compact.starts_with(b"frames:") {
-            let count = std::str::from_utf8(value.text)
-                .ok()
-                .filter(|text| !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit()))
-                // A count too big for u64 is as untrustworthy as any other: rows decide.
-                .map(|text| text.parse::<u64>().unwrap_or(u64::MAX))
-                .ok_or_else(|| value_error(bytes, value, "a frame count after `Frames:`"))?;
-            frames = Some((count, line.line));
-        } else if frame_time.is_none() && compact.starts_with(b"frametime:") {
-            let seconds = std::str::from_utf8(value.text)
-                .ok()
-                .and_then(|text| text.parse::<f64>().ok())
-                .ok_or_else(|| value_error(bytes, value, "seconds after `Frame Time:`"))?;
-            if seconds.is_finite() && seconds > 0.0 {
-                frame_time = Some(seconds);
-            } else {
-                warnings.push(Warning {
-                    line: value.line,
-                    column: value.column(bytes),
-                    kind: WarningKind::InvalidFrameTime { found: seconds },
-                });
-                frame_time = Some(1.0 / 30.0);
-            }
-        } else {
-            let first_word = &line.text[..crate::number::token_end(line.text, 0)];
-            let token = Token {
-                text: first_word,
-                ..line
-            };
-            return Err(token.unexpected(bytes, expected));
-        }
-    }
-    let (declared_frames, declared_frames_line) = frames.unwrap_or_default();
-    Ok(MotionHeader {
-        declared_frames,
-        declared_frames_line,
-        frame_time: frame_time.unwrap_or(1.0 / 30.0),
-        data_start: cursor.pos,
-        data_line: cursor.line,
-    })
-}
-
-/// The trimmed text after the first `:` of a header line.
-fn value_after_colon(line: Token<'_>) -> Token<'_> {
-    let colon = line.text.iter().position(|&b| b == b':');
-    let after = colon.map_or(line.text.len(), |index| index + 1);
-    let rest = &line.text[after..];
-    let leading = rest.len() - rest.trim_ascii_start().len();
-    Token {
-        text: rest.trim_ascii(),
-        start: line.start + after + leading,
-        ..line
-    }
-}
-
-fn value_error(bytes: &[u8], value: Token, expected: &'static str) -> ParseError {
-    if value.text.is_empty() {
-        value.error(
-            bytes,
-            ParseErrorKind::Unexpected {
-                expected,
-                found: Found::EndOfLine,
-            },
-        )
-    } else {
-        value.unexpected(bytes, expected)
-    }
-}

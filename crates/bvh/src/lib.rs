@@ -15,12 +15,15 @@
 mod cursor;
 mod error;
 mod header;
+mod lenient;
 mod model;
 mod motion;
+mod motion_header;
 mod number;
 mod reader;
 #[doc(hidden)]
 pub mod synthetic;
+mod trailing;
 mod writer;
 
 pub use error::{Found, LoadError, ParseError, ParseErrorKind};
@@ -28,9 +31,9 @@ pub use model::{
     Axis, Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton, Warning, WarningKind,
 };
 pub use reader::{load, read, read_in_chunks};
-pub use writer::{to_string, write};
+pub use writer::{WriteError, to_string, write};
 
-use motion::{ChunkStart, finish_motion, plausible_value_count, scan_values_parallel};
+use motion::MotionBuilder;
 
 /// Parses a whole BVH file held in memory. Large motion sections use two threads.
 pub fn parse(bytes: &[u8]) -> Result<Bvh, ParseError> {
@@ -44,11 +47,15 @@ pub fn parse_single_threaded(bytes: &[u8]) -> Result<Bvh, ParseError> {
 }
 
 fn parse_with_threads(bytes: &[u8], allow_threads: bool) -> Result<Bvh, ParseError> {
-    let header = header::parse_header(bytes)?;
+    let header = header::parse_header(bytes).map_err(header::HeaderError::first)?;
     let mut warnings = header.warnings;
     let skeleton = header.skeleton;
     let channel_count = skeleton.channel_count();
     let Some(motion_header) = header.motion else {
+        // Implicit joints need motion rows to prove them.
+        if let Some(error) = header.implicit_joint_error {
+            return Err(error);
+        }
         return Ok(Bvh {
             skeleton,
             motion: Motion::empty(channel_count),
@@ -56,23 +63,14 @@ fn parse_with_threads(bytes: &[u8], allow_threads: bool) -> Result<Bvh, ParseErr
         });
     };
     let data = &bytes[motion_header.data_start..];
-    let mut values = Vec::with_capacity(plausible_value_count(
-        motion_header.declared_frames,
-        channel_count,
-        data.len() as u64,
-    ));
-    let start = ChunkStart {
-        line: motion_header.data_line,
-        line_start: 0,
-    };
-    let last_line = scan_values_parallel(data, start, &mut values, allow_threads)?;
-    let motion = finish_motion(
+    let mut builder = MotionBuilder::new(
         &motion_header,
         channel_count,
-        values,
-        last_line,
-        &mut warnings,
+        header.implicit_joint_error,
+        data.len() as u64,
     );
+    builder.feed(data, allow_threads)?;
+    let motion = builder.finish(&mut warnings)?;
     Ok(Bvh {
         skeleton,
         motion,

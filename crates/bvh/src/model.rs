@@ -95,8 +95,38 @@ pub enum WarningKind {
     NoMotionSection,
     /// A joint or End Site without OFFSET; zero was used.
     MissingOffset { joint: String },
-    /// `Frame Time:` was zero, negative or not finite; 1/30 s was used.
-    InvalidFrameTime { found: f64 },
+    /// `Frame Time:` was zero, negative or not finite; 1/30 s was used. `found` is the value
+    /// as written (text, so that `nan` compares equal to itself).
+    InvalidFrameTime { found: String },
+    /// Lines that start with a word BVH does not define and hold only numbers after it
+    /// (Kinect's `ROT qx qy qz qw`) were skipped. One warning per word, at its first line.
+    UnknownLinesSkipped { keyword: String, lines: usize },
+    /// A joint block declared OFFSET and CHANNELS a second time (MocapNET's `head`) and the
+    /// motion rows hold both channel lists: the second declaration was read as joint
+    /// `implicit`, nested in `joint`, holding what followed in the block. The warning points
+    /// at the second declaration.
+    ImplicitJoint {
+        joint: String,
+        implicit: String,
+        /// Channels of both declarations together.
+        channels: usize,
+        /// Whether the second declaration had its own OFFSET (else the new joint's is zero).
+        second_offset: bool,
+    },
+    /// A block had a second OFFSET line with no second CHANNELS line to pair with; the last
+    /// OFFSET was used, as before.
+    RepeatedOffset { joint: String },
+    /// After the declared frames came numeric lines not shaped like motion rows (QAvimator's
+    /// keyframe lists); they were ignored. The warning points at where they start.
+    TrailingData {
+        frames: usize,
+        lines: usize,
+        values: usize,
+    },
+    /// Motion values spelled `nan`/`inf`/`infinity` or beyond f32 range; each was replaced by
+    /// the same channel's value in the previous frame (0 in the first). The warning points at
+    /// the first one; `count` is all of them.
+    NonFiniteValues { count: usize, first: String },
 }
 
 impl ChannelKind {
@@ -241,7 +271,64 @@ impl fmt::Display for WarningKind {
                     "`Frame Time: {found}` is not a positive time; using 1/30 s"
                 )
             }
+            WarningKind::UnknownLinesSkipped { keyword, lines } => write!(
+                f,
+                "`{keyword}` is not a BVH keyword: skipped {} that start with it and hold only \
+                 numbers (the first is here)",
+                plural(*lines, "line", "lines")
+            ),
+            WarningKind::ImplicitJoint {
+                joint,
+                implicit,
+                channels,
+                second_offset,
+            } => {
+                let what = if *second_offset {
+                    "OFFSET and CHANNELS"
+                } else {
+                    "CHANNELS"
+                };
+                write!(
+                    f,
+                    "`{joint}` declares {what} a second time: read as joint `{implicit}` nested \
+                     in `{joint}`: the motion rows hold both declarations' {channels} channels"
+                )
+            }
+            WarningKind::RepeatedOffset { joint } => write!(
+                f,
+                "`{joint}` has a second OFFSET line and no second CHANNELS line; the last \
+                 OFFSET is used"
+            ),
+            WarningKind::TrailingData {
+                frames,
+                lines,
+                values,
+            } => write!(
+                f,
+                "{} ({}) follow the {} but are not shaped like motion rows; ignored",
+                plural(*lines, "line", "lines"),
+                plural(*values, "value", "values"),
+                plural(*frames, "frame", "frames"),
+            ),
+            WarningKind::NonFiniteValues { count, first } => write!(
+                f,
+                "{} not a finite 32-bit number (the first is `{first}`); each was replaced \
+                 by its channel's value in the previous frame (0 in the first frame)",
+                if *count == 1 {
+                    "1 motion value is".to_owned()
+                } else {
+                    format!("{count} motion values are")
+                }
+            ),
         }
+    }
+}
+
+fn plural(count: usize, one: &str, many: &str) -> String {
+    if count == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{count} {many}")
     }
 }
 

@@ -2,12 +2,21 @@
 //!
 //! Rows are not lines: exporters wrap long rows, so values are read as one stream and cut
 //! into rows afterwards. Large inputs are split at a line break and scanned on two threads.
+//!
+//! How it works: `MotionBuilder` is fed the motion text in chunks of whole lines (one chunk
+//! for an in-memory parse, many for a streaming one) and then finished, so both paths share
+//! every rule: a value that is `nan`, infinite or beyond f32 goes in as a NaN placeholder
+//! (real values are always finite) and is replaced by the previous frame's value at the end;
+//! values past the declared frames go to `trailing` to tell more rows from trailing data; a
+//! hierarchy's implicit joints stand or fall by the motion (`lenient`).
 
 use crate::cursor::column;
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::header::MotionHeader;
+use crate::lenient::implicit_joints_proven;
 use crate::model::{Motion, Warning, WarningKind};
 use crate::number::{Scanned, scan_f32};
+use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
 
 /// Where a chunk of motion text begins: its first line and that line's start, which may lie
 /// before the chunk (the motion header's last line).
@@ -18,14 +27,25 @@ pub(crate) struct ChunkStart {
     pub line_start: usize,
 }
 
+/// Where the first value that is not a finite f32 stands, and how it was spelled.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct FirstNonFinite {
+    pub line: usize,
+    pub column: usize,
+    pub token: String,
+}
+
 /// Below this many bytes a second thread costs more than it saves.
 const PARALLEL_MIN_BYTES: usize = 1 << 20;
 
-/// Appends every value in `bytes` to `out`; returns the line the chunk ends on.
+/// Appends every value in `bytes` to `out`, a NaN for each one that is not a finite f32
+/// (noting the first in `non_finite` if it holds none yet); returns the line the chunk ends
+/// on.
 pub(crate) fn scan_values(
     bytes: &[u8],
     start: ChunkStart,
     out: &mut Vec<f32>,
+    non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
     let mut line = start.line;
     let mut line_start = start.line_start;
@@ -59,10 +79,13 @@ pub(crate) fn scan_values(
         match scanned {
             Scanned::Value(value) => out.push(value),
             Scanned::NotANumber => {
-                return Err(value_error(bytes, line, line_start, i, end, false));
+                return Err(value_error(bytes, line, line_start, i, end));
             }
             Scanned::OutOfRange => {
-                return Err(value_error(bytes, line, line_start, i, end, true));
+                out.push(f32::NAN);
+                if non_finite.is_none() {
+                    *non_finite = Some(first_non_finite(bytes, line, line_start, i, end));
+                }
             }
         }
         i = end;
@@ -76,21 +99,34 @@ fn value_error(
     line_start: usize,
     start: usize,
     end: usize,
-    out_of_range: bool,
 ) -> ParseError {
-    let found = Found::token(&bytes[start..end]);
     ParseError {
         line,
         // A chunk that starts mid-line (rare) reports columns from the chunk start.
         column: column(bytes, line_start.min(start), start),
-        kind: if out_of_range {
-            ParseErrorKind::NumberOutOfRange { found }
-        } else {
-            ParseErrorKind::Unexpected {
-                expected: "a number",
-                found,
-            }
+        kind: ParseErrorKind::Unexpected {
+            expected: "a number",
+            found: Found::token(&bytes[start..end]),
         },
+    }
+}
+
+#[cold]
+fn first_non_finite(
+    bytes: &[u8],
+    line: usize,
+    line_start: usize,
+    start: usize,
+    end: usize,
+) -> FirstNonFinite {
+    let token = match Found::token(&bytes[start..end]) {
+        Found::Token(text) => text,
+        Found::EndOfLine | Found::EndOfFile => String::new(),
+    };
+    FirstNonFinite {
+        line,
+        column: column(bytes, line_start.min(start), start),
+        token,
     }
 }
 
@@ -100,6 +136,7 @@ pub(crate) fn scan_values_parallel(
     bytes: &[u8],
     start: ChunkStart,
     out: &mut Vec<f32>,
+    non_finite: &mut Option<FirstNonFinite>,
     allow_threads: bool,
 ) -> Result<usize, ParseError> {
     let parallel = allow_threads
@@ -111,10 +148,11 @@ pub(crate) fn scan_values_parallel(
         None
     };
     let Some(split) = split else {
-        return scan_values(bytes, start, out);
+        return scan_values(bytes, start, out, non_finite);
     };
     let (first, second) = bytes.split_at(split);
     let mut second_values = Vec::new();
+    let mut second_non_finite = None;
     let (first_result, second_result) = std::thread::scope(|scope| {
         let worker = scope.spawn(|| {
             // Room for the densest plausible text: one digit and one separator per value.
@@ -126,9 +164,10 @@ pub(crate) fn scan_values_parallel(
                     line_start: 0,
                 },
                 &mut second_values,
+                &mut second_non_finite,
             )
         });
-        let first_result = scan_values(first, start, out);
+        let first_result = scan_values(first, start, out, non_finite);
         // The worker only scans; a panic there is a bug in this module.
         let second_result = worker.join().expect("motion scanner thread panicked");
         (first_result, second_result)
@@ -140,6 +179,13 @@ pub(crate) fn scan_values_parallel(
         error
     })?;
     out.extend_from_slice(&second_values);
+    // The first half's first non-finite value comes first in the file.
+    if non_finite.is_none()
+        && let Some(mut second) = second_non_finite
+    {
+        second.line += first_end_line;
+        *non_finite = Some(second);
+    }
     Ok(first_end_line + second_end_line)
 }
 
@@ -172,50 +218,215 @@ pub(crate) fn plausible_value_count(
     usize::try_from(declared.min(plausible)).unwrap_or(0)
 }
 
-/// Cuts the value stream into rows and records what did not match the header.
-pub(crate) fn finish_motion(
-    header: &MotionHeader,
+/// Gathers the motion values chunk by chunk and applies the rules that need all of them.
+pub(crate) struct MotionBuilder {
+    declared_frames: u64,
+    declared_frames_line: usize,
+    frame_time: f64,
+    data_line: usize,
     channel_count: usize,
-    mut values: Vec<f32>,
-    last_line: usize,
-    warnings: &mut Vec<Warning>,
-) -> Motion {
-    let frame_count = if let Some(complete) = values.len().checked_div(channel_count) {
+    /// `declared_frames × channel_count`, saturated.
+    declared_values: u64,
+    /// The hierarchy's unproven implicit joints, as the error they stand for.
+    implicit_joint_error: Option<ParseError>,
+    values: Vec<f32>,
+    /// The line the text fed so far ends on.
+    line: usize,
+    non_finite: Option<FirstNonFinite>,
+    /// Lines of the first row, and whether they are all in.
+    first_row: Vec<LineRecord>,
+    first_row_done: bool,
+    /// Lines holding values past the declared ones.
+    tail: Vec<LineRecord>,
+}
+
+impl MotionBuilder {
+    /// `data_bytes` (the motion text's length, or 0 if unknown) only bounds the reservation.
+    pub fn new(
+        header: &MotionHeader,
+        channel_count: usize,
+        implicit_joint_error: Option<ParseError>,
+        data_bytes: u64,
+    ) -> MotionBuilder {
+        let capacity = plausible_value_count(header.declared_frames, channel_count, data_bytes);
+        MotionBuilder {
+            declared_frames: header.declared_frames,
+            declared_frames_line: header.declared_frames_line,
+            frame_time: header.frame_time,
+            data_line: header.data_line,
+            channel_count,
+            declared_values: header.declared_frames.saturating_mul(channel_count as u64),
+            implicit_joint_error,
+            values: Vec::with_capacity(capacity),
+            line: header.data_line,
+            non_finite: None,
+            first_row: Vec::new(),
+            first_row_done: channel_count == 0,
+            tail: Vec::new(),
+        }
+    }
+
+    /// Scans the next chunk of motion text, which must end at a line break (or the file's
+    /// end) so that no line straddles two chunks.
+    pub fn feed(&mut self, chunk: &[u8], allow_threads: bool) -> Result<(), ParseError> {
+        let start = ChunkStart {
+            line: self.line,
+            line_start: 0,
+        };
+        let before = self.values.len() as u64;
+        if !self.first_row_done {
+            // Before scanning, so that an error in the first line still knows its length.
+            let row = 0..self.channel_count as u64;
+            self.first_row_done = record_lines(chunk, start, before, row, &mut self.first_row);
+        }
+        let scanned = scan_values_parallel(
+            chunk,
+            start,
+            &mut self.values,
+            &mut self.non_finite,
+            allow_threads,
+        );
+        match scanned {
+            Ok(line) => self.line = line,
+            Err(error) => return Err(self.first_error(error)),
+        }
+        // A look at lines, only at values past what the header announced.
+        let end_value = self.values.len() as u64;
+        if end_value > self.declared_values && self.channel_count > 0 {
+            let from = self.declared_values.max(before);
+            record_last_lines(chunk, self.line, end_value, from, &mut self.tail);
+        }
+        Ok(())
+    }
+
+    /// A motion error, unless an implicit joint before it stands unproven: then that one.
+    fn first_error(&mut self, error: ParseError) -> ParseError {
+        match self.implicit_joint_error.take() {
+            Some(earlier) if !self.implicit_joints_proven(None) => earlier,
+            _ => error,
+        }
+    }
+
+    fn implicit_joints_proven(&self, total_values: Option<usize>) -> bool {
+        let first_line = self.first_row.first().map(|record| record.values);
+        implicit_joints_proven(
+            self.channel_count,
+            self.declared_frames,
+            total_values,
+            first_line,
+        )
+    }
+
+    /// Cuts the value stream into rows and records what did not match the header.
+    pub fn finish(mut self, warnings: &mut Vec<Warning>) -> Result<Motion, ParseError> {
+        if let Some(error) = self.implicit_joint_error.take()
+            && !self.implicit_joints_proven(Some(self.values.len()))
+        {
+            return Err(error);
+        }
+        let channel_count = self.channel_count;
+        let mut values = std::mem::take(&mut self.values);
+        if channel_count == 0 {
+            // No channels: rows are empty, so the header is all there is. Bound it by the
+            // lines present so that nothing sized by it can explode.
+            let lines = (self.line - self.data_line) as u64;
+            return Ok(Motion {
+                frame_time: self.frame_time,
+                frame_count: usize::try_from(self.declared_frames.min(lines)).unwrap_or(0),
+                channel_count,
+                values: Vec::new(),
+            });
+        }
+        let mut trailing = None;
+        if values.len() as u64 > self.declared_values {
+            let tail = classify_tail(
+                &self.first_row,
+                &self.tail,
+                channel_count,
+                self.declared_values,
+                values.len(),
+            );
+            if let Tail::Trailing {
+                keep,
+                line,
+                column,
+                lines,
+                values: ignored,
+            } = tail
+            {
+                values.truncate(keep);
+                trailing = Some(Warning {
+                    line,
+                    column,
+                    kind: WarningKind::TrailingData {
+                        frames: keep / channel_count,
+                        lines,
+                        values: ignored,
+                    },
+                });
+            }
+        }
+        let complete = values.len() / channel_count;
         let leftover = values.len() % channel_count;
+        values.truncate(complete * channel_count);
+        if let Some(first) = self.non_finite.take() {
+            let count = hold_non_finite(&mut values, channel_count);
+            // The first non-finite value in the stream is among the kept ones whenever any
+            // is, since only a suffix of the stream is ever dropped.
+            if count > 0 {
+                warnings.push(Warning {
+                    line: first.line,
+                    column: first.column,
+                    kind: WarningKind::NonFiniteValues {
+                        count,
+                        first: first.token,
+                    },
+                });
+            }
+        }
+        warnings.extend(trailing);
         if leftover != 0 {
             warnings.push(Warning {
-                line: last_line,
+                line: self.line,
                 column: 1,
                 kind: WarningKind::IncompleteLastRow {
                     values: leftover,
                     expected: channel_count,
                 },
             });
-            values.truncate(complete * channel_count);
         }
-        if complete as u64 != header.declared_frames {
+        if complete as u64 != self.declared_frames {
             warnings.push(Warning {
-                line: header.declared_frames_line,
+                line: self.declared_frames_line,
                 column: 1,
                 kind: WarningKind::FrameCountMismatch {
-                    declared: header.declared_frames,
+                    declared: self.declared_frames,
                     found: complete,
                 },
             });
         }
-        complete
-    } else {
-        // No channels: rows are empty, so the header is all there is. Bound it by the lines
-        // present so that nothing sized by it can explode.
-        let lines = (last_line - header.data_line) as u64;
-        values.clear();
-        usize::try_from(header.declared_frames.min(lines)).unwrap_or(0)
-    };
-    values.shrink_to_fit();
-    Motion {
-        frame_time: header.frame_time,
-        frame_count,
-        channel_count,
-        values,
+        values.shrink_to_fit();
+        Ok(Motion {
+            frame_time: self.frame_time,
+            frame_count: complete,
+            channel_count,
+            values,
+        })
     }
+}
+
+/// Replaces each NaN placeholder by the value of the same channel one frame earlier (0 in
+/// the first frame); returns how many there were. Front to back, so a run of them in one
+/// channel holds the last real value.
+fn hold_non_finite(values: &mut [f32], channel_count: usize) -> usize {
+    let mut count = 0;
+    for index in 0..values.len() {
+        if values[index].is_nan() {
+            count += 1;
+            values[index] = index
+                .checked_sub(channel_count)
+                .map_or(0.0, |previous| values[previous]);
+        }
+    }
+    count
 }

@@ -13,9 +13,7 @@ use std::path::Path;
 use crate::error::{Found, LoadError, ParseErrorKind};
 use crate::header::{Header, parse_header};
 use crate::model::{Bvh, Motion};
-use crate::motion::{
-    ChunkStart, after_last_line_break, finish_motion, plausible_value_count, scan_values_parallel,
-};
+use crate::motion::{MotionBuilder, after_last_line_break};
 
 const FIRST_READ_BYTES: usize = 64 * 1024;
 const MOTION_READ_BYTES: usize = 8 * 1024 * 1024;
@@ -57,20 +55,25 @@ pub fn read_in_chunks(
                 at_end = fill(&mut reader, &mut buffer, more)?;
             }
             Ok(header) => break (header, usable),
-            Err(error) if !at_end && ran_out(&error.kind) => {
+            Err(error) if !at_end && ran_out(&error.error.kind) => {
                 let more = buffer.len().max(first_read_bytes);
                 at_end = fill(&mut reader, &mut buffer, more)?;
             }
-            Err(error) => return Err(error.into()),
+            Err(error) => return Err(error.first().into()),
         }
     };
     let Header {
         skeleton,
         mut warnings,
         motion: motion_header,
+        implicit_joint_error,
     } = header;
     let channel_count = skeleton.channel_count();
     let Some(motion_header) = motion_header else {
+        // Implicit joints need motion rows to prove them.
+        if let Some(error) = implicit_joint_error {
+            return Err(error.into());
+        }
         return Ok(Bvh {
             skeleton,
             motion: Motion::empty(channel_count),
@@ -79,12 +82,12 @@ pub fn read_in_chunks(
     };
 
     let data_bytes = len.map_or(0, |len| len.saturating_sub(motion_header.data_start as u64));
-    let mut values = Vec::with_capacity(plausible_value_count(
-        motion_header.declared_frames,
+    let mut builder = MotionBuilder::new(
+        &motion_header,
         channel_count,
+        implicit_joint_error,
         data_bytes,
-    ));
-    let mut line = motion_header.data_line;
+    );
     // What was read past the header but not yet scanned.
     buffer.drain(..motion_header.data_start.min(header_end));
     loop {
@@ -104,17 +107,13 @@ pub fn read_in_chunks(
                 }
             }
         };
-        let start = ChunkStart {
-            line,
-            line_start: 0,
-        };
-        line = scan_values_parallel(&buffer[..usable], start, &mut values, true)?;
+        builder.feed(&buffer[..usable], true)?;
         buffer.drain(..usable);
         if at_end {
             break;
         }
     }
-    let motion = finish_motion(&motion_header, channel_count, values, line, &mut warnings);
+    let motion = builder.finish(&mut warnings)?;
     Ok(Bvh {
         skeleton,
         motion,

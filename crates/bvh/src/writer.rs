@@ -3,15 +3,88 @@
 //! Values are written with Rust's shortest round-trip formatting, so `parse(write(x)) == x`
 //! bit for bit. Indentation stops deepening past `MAX_INDENT` so that a 100,000-deep
 //! hierarchy stays linear in size.
+//!
+//! How it works: `check` first proves the data writable, so nothing is written for data that
+//! would read back different (a name the parser would trim or cut, a joint out of pre-order,
+//! a NaN); then the hierarchy is walked with an explicit stack. Every model `parse` returns
+//! passes `check`.
 
 use std::io::{self, Write};
 
-use crate::model::{Bvh, Skeleton};
+use crate::model::{Bvh, ChannelKind, Skeleton};
+use crate::number::is_space;
 
 const MAX_INDENT: usize = 32;
 
-/// Writes `bvh` (skeleton and motion; warnings are not part of a file).
+/// Why a `Bvh` cannot be written as text that reads back the same.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WriteError {
+    #[error("joint {index} has an empty name")]
+    EmptyName { index: usize },
+    #[error("joint {index} `{name}` has a line break in its name")]
+    LineBreakInName { index: usize, name: String },
+    #[error(
+        "joint {index} `{name}` starts or ends with whitespace, which a reader drops from names"
+    )]
+    SpaceAroundName { index: usize, name: String },
+    #[error(
+        "joint {index} `{name}` does not follow its parent in pre-order (parents first, each \
+         subtree contiguous)"
+    )]
+    OutOfOrder { index: usize, name: String },
+    #[error(
+        "End Site {index} under joint {parent} does not stand inside its parent's subtree, in \
+         file order"
+    )]
+    EndSiteOutOfPlace { index: usize, parent: usize },
+    #[error("joint `{joint}` lists channel {channel} twice")]
+    DuplicateChannel { joint: String, channel: ChannelKind },
+    #[error(
+        "the channels' motion columns are not each of 0..{channel_count} once (joint `{joint}`)"
+    )]
+    MotionColumns { joint: String, channel_count: usize },
+    #[error("the skeleton has {skeleton} channels but the motion {motion}")]
+    ChannelCount { skeleton: usize, motion: usize },
+    #[error("the motion holds {values} values, not {frames} frames of {channels}")]
+    MotionSize {
+        values: usize,
+        frames: usize,
+        channels: usize,
+    },
+    #[error("`{joint}` has a non-finite OFFSET")]
+    NonFiniteOffset { joint: String },
+    #[error("frame {frame}, motion column {column} is {value}, not a finite number")]
+    NonFiniteValue {
+        frame: usize,
+        column: usize,
+        value: f32,
+    },
+    #[error("frame time {0} is not a positive finite number of seconds")]
+    FrameTime(f64),
+}
+
+/// Writes `bvh` (skeleton and motion; warnings are not part of a file). Data that would not
+/// read back the same fails with `io::ErrorKind::InvalidInput` wrapping a [`WriteError`],
+/// before anything is written.
 pub fn write(bvh: &Bvh, out: impl Write) -> io::Result<()> {
+    let columns = check(bvh).map_err(|error| io::Error::new(io::ErrorKind::InvalidInput, error))?;
+    write_checked(bvh, &columns, out)
+}
+
+/// The whole file as a string.
+pub fn to_string(bvh: &Bvh) -> Result<String, WriteError> {
+    let columns = check(bvh)?;
+    let mut bytes = Vec::new();
+    // Writing to a Vec cannot fail, and checked data writes whole.
+    write_checked(bvh, &columns, &mut bytes).expect("writing checked data to memory");
+    Ok(String::from_utf8(bytes).expect("the writer emits UTF-8"))
+}
+
+/// The motion column of each channel in written (file) order, when that is not simply
+/// 0, 1, 2, ...
+type Columns = Option<Vec<usize>>;
+
+fn write_checked(bvh: &Bvh, columns: &Columns, out: impl Write) -> io::Result<()> {
     let mut out = io::BufWriter::new(out);
     out.write_all(b"HIERARCHY\n")?;
     write_hierarchy(&bvh.skeleton, &mut out)?;
@@ -22,9 +95,14 @@ pub fn write(bvh: &Bvh, out: impl Write) -> io::Result<()> {
     if motion.channel_count > 0 {
         for row in motion.values.chunks_exact(motion.channel_count) {
             let mut separator = "";
-            for value in row {
-                write!(out, "{separator}{value}")?;
+            let mut put = |value: f32| {
+                let result = write!(out, "{separator}{value}");
                 separator = " ";
+                result
+            };
+            match columns {
+                None => row.iter().try_for_each(|&value| put(value))?,
+                Some(columns) => columns.iter().try_for_each(|&column| put(row[column]))?,
             }
             out.write_all(b"\n")?;
         }
@@ -36,16 +114,174 @@ pub fn write(bvh: &Bvh, out: impl Write) -> io::Result<()> {
     out.flush()
 }
 
-/// The whole file as a string.
-pub fn to_string(bvh: &Bvh) -> String {
-    let mut bytes = Vec::new();
-    // Writing to a Vec cannot fail.
-    write(bvh, &mut bytes).expect("writing to memory");
-    String::from_utf8(bytes).expect("the writer emits UTF-8")
+/// Whether a name reads back as itself from `ROOT name` / `JOINT name`: the parser takes the
+/// rest of the line and trims whitespace (a final `{` is handled by the writer).
+fn check_name(index: usize, name: &str) -> Result<(), WriteError> {
+    let bytes = name.as_bytes();
+    if bytes.is_empty() {
+        return Err(WriteError::EmptyName { index });
+    }
+    let name = || name.to_owned();
+    if bytes.iter().any(|&b| b == b'\n' || b == b'\r') {
+        return Err(WriteError::LineBreakInName {
+            index,
+            name: name(),
+        });
+    }
+    if is_space(bytes[0]) || is_space(bytes[bytes.len() - 1]) {
+        return Err(WriteError::SpaceAroundName {
+            index,
+            name: name(),
+        });
+    }
+    Ok(())
+}
+
+/// Everything that must hold for the written text to parse back to `bvh`; returns the motion
+/// column order.
+fn check(bvh: &Bvh) -> Result<Columns, WriteError> {
+    let skeleton = &bvh.skeleton;
+    for (index, joint) in skeleton.joints.iter().enumerate() {
+        check_name(index, &joint.name)?;
+        if !joint.offset.iter().all(|v| v.is_finite()) {
+            return Err(WriteError::NonFiniteOffset {
+                joint: joint.name.clone(),
+            });
+        }
+        let mut listed = [false; ChannelKind::ALL.len()];
+        for channel in &joint.channels {
+            let seen = &mut listed[channel.kind as usize];
+            if *seen {
+                return Err(WriteError::DuplicateChannel {
+                    joint: joint.name.clone(),
+                    channel: channel.kind,
+                });
+            }
+            *seen = true;
+        }
+    }
+    // Before naming End Sites, which needs their parents in range.
+    check_order(skeleton)?;
+    let names = skeleton.end_site_names();
+    for (site, name) in skeleton.end_sites.iter().zip(names) {
+        if !site.offset.iter().all(|v| v.is_finite()) {
+            return Err(WriteError::NonFiniteOffset { joint: name });
+        }
+    }
+    let columns = check_columns(bvh)?;
+    let motion = &bvh.motion;
+    let expected = motion.frame_count.checked_mul(motion.channel_count);
+    if expected != Some(motion.values.len()) {
+        return Err(WriteError::MotionSize {
+            values: motion.values.len(),
+            frames: motion.frame_count,
+            channels: motion.channel_count,
+        });
+    }
+    if let Some(index) = motion.values.iter().position(|v| !v.is_finite()) {
+        return Err(WriteError::NonFiniteValue {
+            frame: index / motion.channel_count,
+            column: index % motion.channel_count,
+            value: motion.values[index],
+        });
+    }
+    if !(motion.frame_time.is_finite() && motion.frame_time > 0.0) {
+        return Err(WriteError::FrameTime(motion.frame_time));
+    }
+    Ok(columns)
+}
+
+/// Joints in pre-order and End Sites in file order, each inside its parent's subtree: what
+/// the writer's walk needs to put every node back under its own parent.
+fn check_order(skeleton: &Skeleton) -> Result<(), WriteError> {
+    let joints = &skeleton.joints;
+    let mut open: Vec<usize> = Vec::new();
+    // Pops down to `parent`; false if it is not on the open path.
+    let close_to =
+        |open: &mut Vec<usize>, parent: usize| match open.iter().rposition(|&j| j == parent) {
+            Some(depth) => {
+                open.truncate(depth + 1);
+                true
+            }
+            None => false,
+        };
+    let mut sites = skeleton.end_sites.iter().enumerate().peekable();
+    let mut previous_site = 0;
+    for index in 0..=joints.len() {
+        while let Some((site_index, site)) = sites.next_if(|(_, site)| site.joints_before <= index)
+        {
+            let in_order = site.joints_before >= previous_site;
+            previous_site = site.joints_before;
+            if !in_order || !close_to(&mut open, site.parent) {
+                return Err(WriteError::EndSiteOutOfPlace {
+                    index: site_index,
+                    parent: site.parent,
+                });
+            }
+        }
+        let Some(joint) = joints.get(index) else {
+            break;
+        };
+        match joint.parent {
+            None => open.clear(),
+            Some(parent) => {
+                if !close_to(&mut open, parent) {
+                    return Err(WriteError::OutOfOrder {
+                        index,
+                        name: joint.name.clone(),
+                    });
+                }
+            }
+        }
+        open.push(index);
+    }
+    if let Some((index, site)) = sites.next() {
+        return Err(WriteError::EndSiteOutOfPlace {
+            index,
+            parent: site.parent,
+        });
+    }
+    Ok(())
+}
+
+/// The parser numbers motion columns in file order; data numbered otherwise is written with
+/// each row reordered to match, which needs every column exactly once.
+fn check_columns(bvh: &Bvh) -> Result<Columns, WriteError> {
+    let skeleton = &bvh.skeleton;
+    let channel_count = bvh.motion.channel_count;
+    if skeleton.channel_count() != channel_count {
+        return Err(WriteError::ChannelCount {
+            skeleton: skeleton.channel_count(),
+            motion: channel_count,
+        });
+    }
+    let channels = || {
+        skeleton
+            .joints
+            .iter()
+            .flat_map(|joint| joint.channels.iter().map(move |c| (joint, c.motion_index)))
+    };
+    if channels().enumerate().all(|(n, (_, column))| n == column) {
+        return Ok(None);
+    }
+    let mut seen = vec![false; channel_count];
+    for (joint, column) in channels() {
+        match seen.get_mut(column) {
+            Some(seen) if !*seen => *seen = true,
+            _ => {
+                return Err(WriteError::MotionColumns {
+                    joint: joint.name.clone(),
+                    channel_count,
+                });
+            }
+        }
+    }
+    Ok(Some(channels().map(|(_, column)| column).collect()))
 }
 
 /// Walks joints in stored (pre-)order with an explicit stack of open joints, putting each
-/// End Site back between the same joints it stood between in the source.
+/// End Site back between the same joints it stood between in the source. `check_order`
+/// has made sure every parent is on the stack when its child comes.
 fn write_hierarchy(skeleton: &Skeleton, out: &mut impl Write) -> io::Result<()> {
     let mut open: Vec<usize> = Vec::new();
     let mut sites = skeleton.end_sites.iter().peekable();
@@ -73,9 +309,15 @@ fn write_hierarchy(skeleton: &Skeleton, out: &mut impl Write) -> io::Result<()> 
         } else {
             "JOINT"
         };
-        writeln!(out, "{keyword} {}", joint.name)?;
-        indent(out, depth)?;
-        out.write_all(b"{\n")?;
+        if joint.name.ends_with('{') {
+            // On its own line the brace would be read as part of the name; after a space on
+            // the name's line, the parser strips it and keeps the name's own `{`.
+            writeln!(out, "{keyword} {} {{", joint.name)?;
+        } else {
+            writeln!(out, "{keyword} {}", joint.name)?;
+            indent(out, depth)?;
+            out.write_all(b"{\n")?;
+        }
         indent(out, depth + 1)?;
         write_offset(out, joint.offset)?;
         indent(out, depth + 1)?;

@@ -1,17 +1,23 @@
-//! Every real file in ../shared/corpus parses as MANIFEST.tsv describes; every file in
-//! ../shared/malformed fails with the right line; writing and reading back is exact.
+//! Every real file in ../shared/corpus (or, without it, the vendored tests/data) parses as
+//! its MANIFEST.tsv describes; every file in ../shared/malformed fails with the right line;
+//! writing and reading back is exact.
 
 mod common;
 
-use common::{corpus, manifest, shared_dir};
+use common::{corpus, manifest, shared_dir, shared_or_skip};
 use kinema_bvh::{LoadError, WarningKind};
 
 #[test]
 fn every_corpus_file_matches_the_manifest() {
     let rows = corpus();
+    let expected = if common::shared_or_skip("the whole corpus").is_some() {
+        29
+    } else {
+        12
+    };
     assert!(
-        rows.len() >= 29,
-        "expected the whole corpus, found {} files",
+        rows.len() >= expected,
+        "expected at least {expected} files, found {}",
         rows.len()
     );
     for row in rows {
@@ -51,6 +57,9 @@ fn every_corpus_file_matches_the_manifest() {
 
 #[test]
 fn the_truncated_capture_loads_as_a_skeleton_with_a_warning() {
+    if shared_or_skip("the_truncated_capture_loads_as_a_skeleton_with_a_warning").is_none() {
+        return;
+    }
     let path = shared_dir().join("corpus/bvhio_bar_truncated.bvh");
     let bvh = kinema_bvh::load(path).unwrap();
     assert_eq!(bvh.motion.frame_count, 0);
@@ -76,6 +85,9 @@ fn clean_corpus_files_give_no_warnings() {
 
 #[test]
 fn every_malformed_file_fails_at_the_right_line() {
+    if shared_or_skip("every_malformed_file_fails_at_the_right_line").is_none() {
+        return;
+    }
     let expected = [
         (
             "bvhio_a_motion_only.bvh",
@@ -141,6 +153,9 @@ fn streaming_and_in_memory_parses_agree_whatever_the_chunk_size() {
 
 #[test]
 fn streaming_reports_the_same_error_lines() {
+    if shared_or_skip("streaming_reports_the_same_error_lines").is_none() {
+        return;
+    }
     for name in [
         "fairmotion_01_01_merge_conflict.bvh",
         "wojtek_sword_attack_annotated.bvh",
@@ -160,7 +175,7 @@ fn streaming_reports_the_same_error_lines() {
 fn writing_and_parsing_back_gives_the_same_skeleton_and_motion() {
     for row in corpus() {
         let original = kinema_bvh::load(row.path()).unwrap();
-        let text = kinema_bvh::to_string(&original);
+        let text = kinema_bvh::to_string(&original).unwrap();
         let reparsed = kinema_bvh::parse(text.as_bytes())
             .unwrap_or_else(|e| panic!("{}: written file does not parse: {e}", row.file));
         assert!(

@@ -238,7 +238,7 @@ fn hundred_thousand_deep_hierarchy_parses_and_writes_without_recursion() {
     let bvh = parse(text.as_bytes()).unwrap();
     assert_eq!(bvh.skeleton.joints.len(), DEPTH);
     assert_eq!(bvh.skeleton.joints[DEPTH - 1].parent, Some(DEPTH - 2));
-    let written = kinema_bvh::to_string(&bvh);
+    let written = kinema_bvh::to_string(&bvh).unwrap();
     assert!(
         written.len() < 100 * text.len(),
         "indentation must not grow without bound"
@@ -269,4 +269,304 @@ fn missing_offset_warns_and_uses_zero() {
         }
     );
     assert_eq!((bvh.warnings[0].line, bvh.warnings[0].column), (6, 2));
+}
+
+/// Parses `text` in memory and streaming (at odd chunk sizes); both must agree.
+fn parse_both_ways(text: &str) -> kinema_bvh::Bvh {
+    let bvh = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    for (first, motion) in [(1, 1), (5, 17), (13, 7), (64, 3)] {
+        let streamed = kinema_bvh::read_in_chunks(text.as_bytes(), None, first, motion)
+            .unwrap_or_else(|e| panic!("chunks {first}/{motion}: {e}"));
+        assert!(
+            streamed == bvh,
+            "streaming in chunks of {first}/{motion} differs"
+        );
+    }
+    bvh
+}
+
+fn printed(bvh: &kinema_bvh::Bvh) -> Vec<String> {
+    bvh.warnings.iter().map(|w| w.to_string()).collect()
+}
+
+/// Writing the parse and reading it back gives the same skeleton and motion, cleanly.
+fn assert_writes_back(bvh: &kinema_bvh::Bvh) {
+    let text = kinema_bvh::to_string(bvh).unwrap();
+    let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert_eq!(back.skeleton, bvh.skeleton, "{text}");
+    assert_eq!(back.motion, bvh.motion, "{text}");
+    assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+}
+
+#[test]
+fn unknown_keyword_lines_of_numbers_are_skipped_with_one_warning_per_keyword() {
+    let text = BASE
+        .replace(
+            "\tOFFSET 0 0 0\n",
+            "\tOFFSET 0 0 0\n\tROT 0.68 0 0 0.72\n\tScale 1\n",
+        )
+        .replace(
+            "\t\tOFFSET 0 10 0\n",
+            "\t\tOFFSET 0 10 0\n\t\trot -1 2e3 nan 4\n",
+        )
+        .replace(
+            "\t\t\tOFFSET 0 5 0\n",
+            "\t\t\tROT 1 2 3 4\n\t\t\tOFFSET 0 5 0\n",
+        );
+    let bvh = parse_both_ways(&text);
+    let clean = parse(BASE.as_bytes()).unwrap();
+    assert_eq!(bvh.skeleton, clean.skeleton);
+    assert_eq!(bvh.motion, clean.motion);
+    assert_eq!(
+        printed(&bvh),
+        [
+            "5:2: `ROT` is not a BVH keyword: skipped 3 lines that start with it and hold only \
+             numbers (the first is here)",
+            "6:2: `Scale` is not a BVH keyword: skipped 1 line that start with it and hold \
+             only numbers (the first is here)",
+        ]
+    );
+}
+
+#[test]
+fn a_second_offset_and_channels_pair_is_a_nested_joint_when_the_rows_hold_both() {
+    let text = BASE
+        .replace(
+            "Yrotation\n\tJOINT Chest",
+            "Yrotation\n\n\tOFFSET 1 2 3\n\tCHANNELS 2 Yrotation Xrotation\n\tJOINT Chest",
+        )
+        .replace("7 8 9\n", "7 8 9 -1 -2\n")
+        .replace("80 90\n", "80 90 -10 -20\n");
+    let bvh = parse_both_ways(&text);
+    let joints = &bvh.skeleton.joints;
+    let names: Vec<_> = joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["Hips", "Hips.2", "Chest"]);
+    assert_eq!(joints[1].parent, Some(0));
+    assert_eq!(joints[1].offset, [1.0, 2.0, 3.0]);
+    assert_eq!(joints[1].channels[0].kind, ChannelKind::Yrotation);
+    assert_eq!(joints[1].channels[0].motion_index, 6);
+    // The rest of the block hangs from the implicit joint; motion columns follow file order.
+    assert_eq!(joints[2].parent, Some(1));
+    assert_eq!(joints[2].channels[0].motion_index, 8);
+    assert_eq!(bvh.skeleton.end_sites[0].parent, 2);
+    // Columns are in file order: the implicit joint's are the row's 7th and 8th values.
+    assert_eq!(bvh.motion.frame(1)[6..8], [70.0, 80.0]);
+    assert_eq!(bvh.motion.frame(1)[8..], [90.0, -10.0, -20.0]);
+    assert_eq!(
+        printed(&bvh),
+        [
+            "7:2: `Hips` declares OFFSET and CHANNELS a second time: read as joint `Hips.2` \
+             nested in `Hips`: the motion rows hold both declarations' 8 channels"
+        ]
+    );
+    assert_writes_back(&bvh);
+}
+
+#[test]
+fn a_second_channels_line_alone_nests_a_joint_at_zero_offset_and_avoids_taken_names() {
+    // Frames: 3 but 2 rows: only the first line proves the second declaration.
+    let text = BASE
+        .replace(
+            "Yrotation\n\tJOINT Chest",
+            "Yrotation\n\tCHANNELS 1 Zrotation\n\tJOINT Chest",
+        )
+        .replace("JOINT Chest", "JOINT Hips.2")
+        .replace("Frames: 2", "Frames: 3")
+        .replace("7 8 9\n", "7 8 9 -1\n")
+        .replace("80 90\n", "80 90 -10\n");
+    let bvh = parse_both_ways(&text);
+    let joints = &bvh.skeleton.joints;
+    assert_eq!(joints[1].name, "Hips.3");
+    assert_eq!(joints[1].offset, [0.0; 3]);
+    assert_eq!(joints[2].name, "Hips.2");
+    let kinds: Vec<_> = bvh.warnings.iter().map(|w| &w.kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            &WarningKind::ImplicitJoint {
+                joint: "Hips".into(),
+                implicit: "Hips.3".into(),
+                channels: 7,
+                second_offset: false
+            },
+            &WarningKind::FrameCountMismatch {
+                declared: 3,
+                found: 2
+            }
+        ]
+    );
+    assert_eq!((bvh.warnings[0].line, bvh.warnings[0].column), (6, 2));
+    assert_writes_back(&bvh);
+}
+
+#[test]
+fn a_second_offset_without_a_second_channels_line_replaces_the_first() {
+    let text = BASE.replace(
+        "Yrotation\n\tJOINT Chest",
+        "Yrotation\n\tOFFSET 4 5 6\n\tJOINT Chest",
+    );
+    let bvh = parse_both_ways(&text);
+    assert_eq!(bvh.skeleton.joints.len(), 2);
+    assert_eq!(bvh.skeleton.joints[0].offset, [4.0, 5.0, 6.0]);
+    assert_eq!(
+        printed(&bvh),
+        [
+            "6:2: `Hips` has a second OFFSET line and no second CHANNELS line; the last OFFSET is used"
+        ]
+    );
+}
+
+#[test]
+fn values_past_the_declared_frames_shaped_like_rows_are_frames() {
+    let text = BASE
+        .replace("Frames: 2", "Frames: 1")
+        .replace("70 80 90\n", "70 80 90\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n");
+    let bvh = parse_both_ways(&text);
+    assert_eq!(bvh.motion.frame_count, 3);
+    assert_eq!(
+        bvh.warnings.iter().map(|w| &w.kind).collect::<Vec<_>>(),
+        [&WarningKind::FrameCountMismatch {
+            declared: 1,
+            found: 3
+        }]
+    );
+}
+
+#[test]
+fn values_past_the_declared_frames_of_another_shape_are_ignored() {
+    let text = BASE.replace("70 80 90\n", "70 80 90\n8 1 9 39 59\n7 9 39\n");
+    let bvh = parse_both_ways(&text);
+    assert_eq!(bvh.motion, parse(BASE.as_bytes()).unwrap().motion);
+    assert_eq!(
+        printed(&bvh),
+        [
+            "21:1: 2 lines (8 values) follow the 2 frames but are not shaped like motion rows; ignored"
+        ]
+    );
+    assert_writes_back(&bvh);
+}
+
+#[test]
+fn wrapped_rows_set_the_shape_that_extra_lines_are_compared_with() {
+    let wrapped = BASE
+        .replace("1 2 3 4 5 6 7 8 9\n", "1 2 3 4 5\n6 7 8 9\n")
+        .replace(
+            "10 20 30 40 50 60 70 80 90\n",
+            "10 20 30 40 50\n60 70 80 90\n",
+        );
+    // One more row, wrapped alike: a frame.
+    let more = wrapped.replace("60 70 80 90\n", "60 70 80 90\n1 1 1 1 1\n2 2 2 2\n");
+    let bvh = parse_both_ways(&more);
+    assert_eq!(bvh.motion.frame_count, 3);
+    // The same nine values as one line: not the file's shape.
+    let other = wrapped.replace("60 70 80 90\n", "60 70 80 90\n1 1 1 1 1 2 2 2 2\n");
+    let bvh = parse_both_ways(&other);
+    assert_eq!(bvh.motion.frame_count, 2);
+    assert!(matches!(
+        bvh.warnings[..],
+        [kinema_bvh::Warning {
+            line: 23,
+            column: 1,
+            kind: WarningKind::TrailingData {
+                frames: 2,
+                lines: 1,
+                values: 9
+            }
+        }]
+    ));
+}
+
+#[test]
+fn nan_inf_and_out_of_range_motion_values_hold_the_previous_frame() {
+    let text = BASE
+        .replace("Frames: 2", "Frames: 3")
+        .replace("1 2 3 4 5 6 7 8 9\n", "1 2 NaN 4 5 6 7 8 9\n")
+        .replace(
+            "10 20 30 40 50 60 70 80 90\n",
+            "10 20 -inf 40 +Infinity 60 70 80 1e39\n11 21 31 41 51 61 71 81 nan\n",
+        );
+    let bvh = parse_both_ways(&text);
+    assert_eq!(
+        bvh.motion.frame(0),
+        [1.0, 2.0, 0.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    );
+    assert_eq!(
+        bvh.motion.frame(1),
+        [10.0, 20.0, 0.0, 40.0, 5.0, 60.0, 70.0, 80.0, 9.0]
+    );
+    assert_eq!(
+        bvh.motion.frame(2)[8],
+        9.0,
+        "a run holds the last real value"
+    );
+    assert_eq!(
+        printed(&bvh),
+        [
+            "19:5: 5 motion values are not a finite 32-bit number (the first is `NaN`); each \
+             was replaced by its channel's value in the previous frame (0 in the first frame)"
+        ]
+    );
+    assert_writes_back(&bvh);
+}
+
+#[test]
+fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunking() {
+    // Over a mebibyte of rows, so that `parse` splits the motion between two threads (near
+    // row 40,000); once with a non-finite value in each half, once only in the second.
+    let rows = 80_000;
+    for (specials, first_row, first_column, first) in [
+        (&[(10_000, 0), (60_000, 7)][..], 10_000, 1, "nan"),
+        (&[(60_000, 7), (70_000, 0)][..], 60_000, 15, "nan"),
+    ] {
+        let body: String = (0..rows)
+            .map(|i| {
+                let mut row: Vec<&str> = "1 2 3 4 5 6 7 8 9".split(' ').collect();
+                if let Some(&(_, column)) = specials.iter().find(|(r, _)| *r == i) {
+                    row[column] = "nan";
+                }
+                row.join(" ") + "\n"
+            })
+            .collect();
+        let header_end = BASE.find("1 2 3").unwrap();
+        let text = format!("{}{body}", &BASE[..header_end]).replace("Frames: 2", "Frames: 80000");
+        let bvh = parse(text.as_bytes()).unwrap();
+        assert_eq!(
+            bvh,
+            kinema_bvh::parse_single_threaded(text.as_bytes()).unwrap()
+        );
+        for (first_read, motion_read) in [(100, 4099), (1 << 16, 1 << 20)] {
+            let streamed =
+                kinema_bvh::read_in_chunks(text.as_bytes(), None, first_read, motion_read).unwrap();
+            assert!(streamed == bvh, "chunks {first_read}/{motion_read}");
+        }
+        let first_row_line = 19;
+        let warning = &bvh.warnings[0];
+        assert_eq!(
+            (warning.line, warning.column),
+            (first_row_line + first_row, first_column)
+        );
+        assert_eq!(
+            warning.kind,
+            WarningKind::NonFiniteValues {
+                count: 2,
+                first: first.into()
+            }
+        );
+        for &(row, column) in specials {
+            let expected = (column + 1) as f32;
+            assert_eq!(
+                bvh.motion.frame(row)[column],
+                expected,
+                "held from the row before"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_name_ending_in_a_brace_writes_back() {
+    let text = BASE.replace("JOINT Chest\n\t{", "JOINT LeftHandIndex2{ {");
+    let bvh = parse_both_ways(&text);
+    assert_eq!(bvh.skeleton.joints[1].name, "LeftHandIndex2{");
+    assert_writes_back(&bvh);
 }

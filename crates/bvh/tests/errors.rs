@@ -130,19 +130,21 @@ fn each_broken_input_points_at_the_problem() {
             GOOD.replace("1 2 3\n", "1 2,5 3\n"),
             (14, 3, "expected a number, found `2,5`"),
         ),
+        // In MOTION rows such values are held from the previous frame (dialects.rs); in an
+        // OFFSET they stay errors.
         (
-            GOOD.replace("1 2 3\n", "1 2 1e39\n"),
+            GOOD.replace("OFFSET 0 1 0", "OFFSET 0 1 1e39"),
             (
-                14,
-                5,
+                8,
+                16,
                 "expected a finite number that fits in 32 bits, found `1e39`",
             ),
         ),
         (
-            GOOD.replace("1 2 3\n", "1 nan 3\n"),
+            GOOD.replace("OFFSET 0 0 0", "OFFSET 0 nan 0"),
             (
-                14,
-                3,
+                4,
+                12,
                 "expected a finite number that fits in 32 bits, found `nan`",
             ),
         ),
@@ -186,4 +188,108 @@ fn long_or_binary_tokens_are_shortened_and_escaped() {
 fn display_is_line_colon_column_then_message() {
     let error = parse(b"HIERARCHY\nJOINT X\n").unwrap_err();
     assert_eq!(error.to_string(), "2:1: expected `ROOT`, found `JOINT`");
+}
+
+/// The error of `text`, which the streaming reader must give too.
+fn error_both_ways(text: &str) -> (usize, usize, String) {
+    let error = error_of(text);
+    for (first, motion) in [(1, 1), (5, 17), (64, 3)] {
+        match kinema_bvh::read_in_chunks(text.as_bytes(), None, first, motion) {
+            Err(kinema_bvh::LoadError::Parse(e)) => assert_eq!(
+                (e.line, e.column, e.kind.to_string()),
+                error,
+                "chunks {first}/{motion}"
+            ),
+            other => panic!("chunks {first}/{motion}: {other:?}\n{text}"),
+        }
+    }
+    error
+}
+
+#[test]
+fn what_the_lenient_rules_do_not_cover_stays_an_error() {
+    const IN_JOINT: &str = "expected OFFSET, CHANNELS, JOINT, End Site or `}`, found `ROT`";
+    const SECOND_CHANNELS: &str = "`Hips` has a second CHANNELS line; expected one per joint";
+    let second_channels = "  CHANNELS 1 Xrotation\n  End Site";
+    let cases: Vec<(String, (usize, usize, &str))> = vec![
+        // An unknown word not followed by numbers only.
+        (
+            GOOD.replace("  End Site", "  ROT\n  End Site"),
+            (6, 3, IN_JOINT),
+        ),
+        (
+            GOOD.replace("  End Site", "  ROT 1 x\n  End Site"),
+            (6, 3, IN_JOINT),
+        ),
+        // Not at the start of its line.
+        (
+            GOOD.replace("OFFSET 0 0 0", "OFFSET 0 0 0 ROT 1"),
+            (4, 16, IN_JOINT),
+        ),
+        (
+            GOOD.replace("    OFFSET 0 1 0", "    OFFSET 0 1 0\n    ROT"),
+            (9, 5, "expected OFFSET or `}` in an End Site, found `ROT`"),
+        ),
+        // A BVH keyword is never skipped, numbers or not.
+        (
+            GOOD.replace("  End Site", "  ROOT 1 2\n  End Site"),
+            (
+                6,
+                3,
+                "expected OFFSET, CHANNELS, JOINT, End Site or `}`, found `ROOT`",
+            ),
+        ),
+        // A second declaration after a child of the block.
+        (
+            GOOD.replace("  }\n}", "  }\n  CHANNELS 1 Xrotation\n}")
+                .replace("1 2 3\n", "1 2 3 4\n"),
+            (10, 3, SECOND_CHANNELS),
+        ),
+        // A second declaration the rows do not prove: the error points at its CHANNELS.
+        (
+            GOOD.replace(
+                "  End Site",
+                "  OFFSET 1 1 1\n  CHANNELS 1 Xrotation\n  End Site",
+            ),
+            (7, 3, SECOND_CHANNELS),
+        ),
+        // ... even when the header or the motion fails later, or there is no motion.
+        (
+            GOOD.replace("  End Site", second_channels)
+                .replace("Frames: 1", "Frames: x"),
+            (6, 3, SECOND_CHANNELS),
+        ),
+        (
+            GOOD.replace("  End Site", second_channels)
+                .replace("1 2 3\n", "1 2 3\n4 5 x\n"),
+            (6, 3, SECOND_CHANNELS),
+        ),
+        (
+            GOOD[..GOOD.find("MOTION").unwrap()].replace("  End Site", second_channels),
+            (6, 3, SECOND_CHANNELS),
+        ),
+        // Proven by the first line: the later motion error stands.
+        (
+            GOOD.replace("  End Site", second_channels)
+                .replace("1 2 3\n", "1 2 3 4\n5 6 x\n"),
+            (16, 5, "expected a number, found `x`"),
+        ),
+        // A third CHANNELS line fails the header, so the second one is unproven and, being
+        // first in the file, is the error (as it was before second declarations were read).
+        (
+            GOOD.replace(
+                "  End Site",
+                "  CHANNELS 1 Xrotation\n  CHANNELS 1 Yrotation\n  End Site",
+            )
+            .replace("1 2 3\n", "1 2 3 4 5\n"),
+            (6, 3, SECOND_CHANNELS),
+        ),
+    ];
+    for (text, (line, column, message)) in cases {
+        assert_eq!(
+            error_both_ways(&text),
+            (line, column, message.to_owned()),
+            "for input:\n{text}"
+        );
+    }
 }

@@ -3,9 +3,14 @@
 mod common;
 
 use kinema_bvh::{Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton, parse};
+use std::sync::OnceLock;
+
 use proptest::prelude::*;
 
 fn small_corpus_files() -> Vec<Vec<u8>> {
+    if common::shared_or_skip("mutated_corpus_files_never_panic").is_none() {
+        return Vec::new();
+    }
     [
         "bvh_anim_test_simple.bvh",
         "bvhio_example.bvh",
@@ -15,6 +20,228 @@ fn small_corpus_files() -> Vec<Vec<u8>> {
     .iter()
     .map(|name| std::fs::read(common::shared_dir().join("corpus").join(name)).unwrap())
     .collect()
+}
+
+/// The small corpus files, and every wild file (the valid and the malformed) cut to its
+/// first `WILD_PREFIX` bytes at a line break, so that each case stays quick: the hierarchy
+/// and some rows are where the dialects differ. Read once.
+fn real_files() -> &'static [Vec<u8>] {
+    const WILD_PREFIX: usize = 24 * 1024;
+    static FILES: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
+    FILES.get_or_init(|| {
+        if common::shared_or_skip("mutated_real_files_round_trip").is_none() {
+            return Vec::new();
+        }
+        let mut files = small_corpus_files();
+        for row in common::wild_manifest() {
+            let mut bytes = std::fs::read(row.path()).unwrap();
+            if bytes.len() > WILD_PREFIX {
+                let cut = bytes[..WILD_PREFIX]
+                    .iter()
+                    .rposition(|&b| b == b'\n' || b == b'\r')
+                    .map_or(WILD_PREFIX, |i| i + 1);
+                bytes.truncate(cut);
+            }
+            files.push(bytes);
+        }
+        files
+    })
+}
+
+/// Edits by whole lines and tokens, where the lenient rules look: mostly in the hierarchy
+/// (`in_hierarchy`), else among the motion rows.
+#[derive(Debug, Clone)]
+enum LineEdit {
+    Delete {
+        in_hierarchy: bool,
+        line: usize,
+    },
+    Duplicate {
+        in_hierarchy: bool,
+        line: usize,
+    },
+    InsertLine {
+        in_hierarchy: bool,
+        line: usize,
+        text: &'static str,
+    },
+    ReplaceToken {
+        in_hierarchy: bool,
+        line: usize,
+        token: usize,
+        text: &'static str,
+    },
+    AppendLines {
+        text: &'static str,
+        times: usize,
+    },
+    /// After the `channels`th CHANNELS line, a second OFFSET + CHANNELS 1 pair, and one more
+    /// value on every motion line, so that one-row-per-line files prove it.
+    SecondDeclaration {
+        channels: usize,
+    },
+    Flip {
+        at: usize,
+        byte: u8,
+    },
+}
+
+fn line_edit() -> impl Strategy<Value = LineEdit> {
+    // Mostly lines a lenient rule accepts, so that many cases parse and round trip.
+    let lines = || {
+        prop::sample::select(vec![
+            "ROT 1 2",
+            "\tROT 0.68 0 0 0.72",
+            "\trot -1",
+            "Scale 1e39",
+            "OFFSET 1 2 3",
+            "8 1 9 39 59 74 84 89 99",
+            "7 9 39 59",
+            "nan inf -Infinity 1e39",
+            "",
+            "CHANNELS 1 Xposition",
+            "JOINT LeftHandIndex2{ {",
+            "}",
+        ])
+    };
+    let tokens = prop::sample::select(vec![
+        "{", "}", "{ {", "nan", "-inf", "1e39", "ROT 1 2", "\n", "0", "-0", "1 2",
+    ]);
+    let region = || prop::bool::weighted(0.75);
+    prop_oneof![
+        1 => (region(), any::<usize>())
+            .prop_map(|(in_hierarchy, line)| LineEdit::Delete { in_hierarchy, line }),
+        1 => (region(), any::<usize>())
+            .prop_map(|(in_hierarchy, line)| LineEdit::Duplicate { in_hierarchy, line }),
+        2 => (region(), any::<usize>(), lines()).prop_map(|(in_hierarchy, line, text)| {
+            LineEdit::InsertLine { in_hierarchy, line, text }
+        }),
+        2 => (region(), any::<usize>(), any::<usize>(), tokens).prop_map(
+            |(in_hierarchy, line, token, text)| LineEdit::ReplaceToken { in_hierarchy, line, token, text }
+        ),
+        1 => (lines(), 1usize..30).prop_map(|(text, times)| LineEdit::AppendLines { text, times }),
+        1 => any::<usize>().prop_map(|channels| LineEdit::SecondDeclaration { channels }),
+        1 => (any::<usize>(), any::<u8>()).prop_map(|(at, byte)| LineEdit::Flip { at, byte }),
+    ]
+}
+
+fn apply_line_edit(bytes: &mut Vec<u8>, edit: &LineEdit) {
+    // Where each line starts, and how many lines come before the MOTION line.
+    let mut starts = vec![0];
+    starts.extend(
+        bytes
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| **b == b'\n')
+            .map(|(i, _)| i + 1),
+    );
+    let hierarchy_lines = starts
+        .iter()
+        .position(|&start| bytes[start..].starts_with(b"MOTION"))
+        .unwrap_or(starts.len())
+        .max(1);
+    let line_range = |in_hierarchy: bool, line: usize| {
+        let n = if in_hierarchy || hierarchy_lines >= starts.len() {
+            line % hierarchy_lines
+        } else {
+            hierarchy_lines + line % (starts.len() - hierarchy_lines)
+        };
+        let end = starts.get(n + 1).copied().unwrap_or(bytes.len());
+        starts[n]..end
+    };
+    match *edit {
+        LineEdit::Delete { in_hierarchy, line } => {
+            let range = line_range(in_hierarchy, line);
+            bytes.drain(range);
+        }
+        LineEdit::Duplicate { in_hierarchy, line } => {
+            let range = line_range(in_hierarchy, line);
+            let copy = bytes[range.clone()].to_vec();
+            bytes.splice(range.end..range.end, copy);
+        }
+        LineEdit::InsertLine {
+            in_hierarchy,
+            line,
+            text,
+        } => {
+            let at = line_range(in_hierarchy, line).start;
+            bytes.splice(at..at, format!("{text}\n").into_bytes());
+        }
+        LineEdit::ReplaceToken {
+            in_hierarchy,
+            line,
+            token,
+            text,
+        } => {
+            let range = line_range(in_hierarchy, line);
+            let tokens: Vec<(usize, usize)> = {
+                let line = &bytes[range.clone()];
+                let mut found = Vec::new();
+                let mut i = 0;
+                while i < line.len() {
+                    if line[i].is_ascii_whitespace() {
+                        i += 1;
+                        continue;
+                    }
+                    let start = i;
+                    while i < line.len() && !line[i].is_ascii_whitespace() {
+                        i += 1;
+                    }
+                    found.push((range.start + start, range.start + i));
+                }
+                found
+            };
+            if !tokens.is_empty() {
+                let (start, end) = tokens[token % tokens.len()];
+                bytes.splice(start..end, text.bytes());
+            }
+        }
+        LineEdit::AppendLines { text, times } => {
+            if !bytes.ends_with(b"\n") {
+                bytes.push(b'\n');
+            }
+            for _ in 0..times {
+                bytes.extend_from_slice(text.as_bytes());
+                bytes.push(b'\n');
+            }
+        }
+        LineEdit::SecondDeclaration { channels } => {
+            let declarations: Vec<usize> = (0..hierarchy_lines)
+                .filter(|&n| {
+                    let line = bytes[starts[n]..].trim_ascii_start();
+                    line.len() >= 8 && line[..8].eq_ignore_ascii_case(b"CHANNELS")
+                })
+                .collect();
+            if declarations.is_empty() {
+                return;
+            }
+            let n = declarations[channels % declarations.len()];
+            let mut edited = Vec::with_capacity(bytes.len() + 64);
+            for (index, &start) in starts.iter().enumerate() {
+                let end = starts.get(index + 1).copied().unwrap_or(bytes.len());
+                let line = &bytes[start..end];
+                let body = line.trim_ascii_end();
+                let in_motion = index > hierarchy_lines + 2 && !body.is_empty();
+                if in_motion {
+                    edited.extend_from_slice(body);
+                    edited.extend_from_slice(b" 0");
+                    edited.extend_from_slice(&line[body.len()..]);
+                } else {
+                    edited.extend_from_slice(line);
+                }
+                if index == n {
+                    edited.extend_from_slice(b"OFFSET 1 2 3\nCHANNELS 1 Zrotation\n");
+                }
+            }
+            *bytes = edited;
+        }
+        LineEdit::Flip { at, byte } => {
+            if !bytes.is_empty() {
+                let at = at % bytes.len();
+                bytes[at] = byte;
+            }
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -102,15 +329,27 @@ fn check_parse(bytes: &[u8]) {
     }
 }
 
+/// `parse(write(bvh))` equals `bvh`, skeleton and motion bit for bit (Debug prints every
+/// f32 so that distinct values, `-0` included, print differently). Parsed motion is NaN-free:
+/// non-finite input values are held from the previous frame.
 fn assert_round_trip(bvh: &Bvh) {
-    let text = kinema_bvh::to_string(bvh);
+    assert!(
+        bvh.motion.values.iter().all(|v| v.is_finite()),
+        "parsed motion holds a non-finite value"
+    );
+    let text = kinema_bvh::to_string(bvh)
+        .unwrap_or_else(|e| panic!("the writer refuses parsed data: {e}"));
     let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("written text fails: {e}\n{text}"));
     assert!(
-        back.skeleton == bvh.skeleton,
+        format!("{:?}", back.skeleton) == format!("{:?}", bvh.skeleton),
         "skeleton differs after round trip:\n{text}"
     );
     assert_eq!(back.motion.frame_count, bvh.motion.frame_count);
-    assert_eq!(back.motion.frame_time, bvh.motion.frame_time);
+    assert_eq!(back.motion.channel_count, bvh.motion.channel_count);
+    assert_eq!(
+        back.motion.frame_time.to_bits(),
+        bvh.motion.frame_time.to_bits()
+    );
     let bits = |m: &Motion| m.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&back.motion), bits(&bvh.motion));
 }
@@ -241,7 +480,10 @@ proptest! {
         file in 0usize..4,
         mutations in prop::collection::vec(mutation(), 1..6),
     ) {
-        let mut bytes = small_corpus_files()[file].clone();
+        let Some(bytes) = real_files().get(file) else {
+            return Ok(());
+        };
+        let mut bytes = bytes.clone();
         for mutation in &mutations {
             apply(&mut bytes, mutation);
         }
@@ -260,5 +502,30 @@ proptest! {
         all.extend(steps);
         let bvh = build(&all, frame_time, frame_count, &seed_values);
         assert_round_trip(&bvh);
+    }
+}
+
+proptest! {
+    // Cheap cases (the files are cut short), and most mutants fail to parse: many cases, so
+    // that a few hundred parse and round trip. About a second in the dev profile.
+    #![proptest_config(ProptestConfig { cases: 2048, ..ProptestConfig::default() })]
+
+    /// Corpus and wild files with lines deleted, duplicated or inserted (unknown keywords,
+    /// second declarations, keyframe lists, nan) and tokens or bytes changed: whatever
+    /// parses writes back to the same data, and the streaming reader agrees.
+    #[test]
+    fn mutated_real_files_round_trip(
+        file in any::<prop::sample::Index>(),
+        edits in prop::collection::vec(line_edit(), 1..4),
+    ) {
+        let files = real_files();
+        if files.is_empty() {
+            return Ok(());
+        }
+        let mut bytes = files[file.index(files.len())].clone();
+        for edit in &edits {
+            apply_line_edit(&mut bytes, edit);
+        }
+        check_parse(&bytes);
     }
 }

@@ -1,0 +1,567 @@
+//! What the viewer remembers between launches: window size, view toggles, speed, loop and the
+//! recent files, as pretty JSON in the XDG config directory.
+//!
+//! How it works: `Settings` is plain data with `#[serde(default)]`, so a file written by an
+//! older or newer Kinema (fields missing or extra) still loads. Values that could upset the
+//! viewer (a speed out of range, a zero window size) are corrected after reading rather than
+//! rejected. A file that cannot be parsed at all is moved aside to `settings.json.broken`
+//! and the viewer starts with defaults and a notice: settings are a convenience, and losing
+//! them must never stop the viewer from starting, nor silently destroy what the user had.
+//! Saving writes a temporary file beside the target and renames it over, so a crash mid-write
+//! leaves either the old file or the new one, never a truncated one.
+
+use std::ffi::OsString;
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::playback::{MAX_SPEED, MIN_SPEED};
+use crate::pose::TranslationMode;
+
+/// How many recent files the Recent menu keeps.
+pub const MAX_RECENT: usize = 10;
+
+/// The file name inside the config directory.
+const FILE_NAME: &str = "settings.json";
+
+/// Everything the viewer persists. Fields are public plain data; the viewer copies them in
+/// at start and out before saving.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(default)]
+pub struct Settings {
+    /// The window's inner size in logical pixels, so it survives a change of display scale;
+    /// `None` lets the window system choose.
+    pub window_size: Option<[u32; 2]>,
+    pub bones: bool,
+    pub joints: bool,
+    pub names: bool,
+    pub grid: bool,
+    pub follow_root: bool,
+    pub stats: bool,
+    /// A [`TranslationMode::name`]. Kept as a string, not the enum, so a mode this version
+    /// does not know (from a newer one) reads as `Auto` instead of breaking the whole file.
+    pub translation: String,
+    /// Playback speed; clamped to `MIN_SPEED..=MAX_SPEED` when read.
+    pub speed: f64,
+    pub looping: bool,
+    /// Most recent first, absolute, at most [`MAX_RECENT`].
+    pub recent: Vec<PathBuf>,
+}
+
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings {
+            window_size: None,
+            bones: true,
+            joints: true,
+            names: false,
+            grid: true,
+            follow_root: false,
+            stats: false,
+            translation: TranslationMode::Auto.name().to_owned(),
+            speed: 1.0,
+            looping: true,
+            recent: Vec::new(),
+        }
+    }
+}
+
+/// What [`load`] found: the settings to use, and a message for the user when the file was
+/// there but unusable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    pub settings: Settings,
+    pub notice: Option<String>,
+}
+
+impl Settings {
+    /// The stored translation mode; an unknown name means `Auto`.
+    pub fn translation_mode(&self) -> TranslationMode {
+        TranslationMode::ALL
+            .into_iter()
+            .find(|mode| mode.name() == self.translation)
+            .unwrap_or_default()
+    }
+
+    pub fn set_translation_mode(&mut self, mode: TranslationMode) {
+        self.translation = mode.name().to_owned();
+    }
+
+    /// Puts `path` at the front of the recent list. The path is made absolute first, so the
+    /// entry still opens when the viewer is next started from another directory, and so the
+    /// same file opened by two spellings is one entry.
+    pub fn add_recent(&mut self, path: &Path) {
+        let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        self.recent.retain(|entry| *entry != path);
+        self.recent.insert(0, path);
+        self.recent.truncate(MAX_RECENT);
+    }
+
+    /// The recent files that still exist, for the Recent menu. Missing ones stay in the list
+    /// (a disconnected drive may come back) but are not offered.
+    pub fn recent_existing(&self) -> impl Iterator<Item = &Path> {
+        self.recent
+            .iter()
+            .map(PathBuf::as_path)
+            .filter(|path| path.is_file())
+    }
+
+    /// Writes the settings as pretty JSON, creating the directory if needed. The data goes to
+    /// a temporary file beside `path` that is then renamed over it: a rename within one
+    /// directory is atomic, so a crash never leaves a half-written settings file.
+    pub fn save(&self, path: &Path) -> io::Result<()> {
+        let dir = path.parent().filter(|dir| !dir.as_os_str().is_empty());
+        if let Some(dir) = dir {
+            fs::create_dir_all(dir)?;
+        }
+        // serde_json writes NaN as `null`, which would not read back as an f64 and would make
+        // the next start discard the whole file; store only values that read back.
+        let json =
+            serde_json::to_string_pretty(&self.clone().sanitized()).map_err(io::Error::other)?;
+
+        let mut tmp_name = path
+            .file_name()
+            .map(OsString::from)
+            .unwrap_or_else(|| FILE_NAME.into());
+        tmp_name.push(format!(".tmp{}", std::process::id()));
+        let tmp = path.with_file_name(tmp_name);
+        let written = (|| {
+            let mut file = fs::File::create(&tmp)?;
+            file.write_all(json.as_bytes())?;
+            file.write_all(b"\n")?;
+            file.sync_all()?;
+            fs::rename(&tmp, path)
+        })();
+        if written.is_err() {
+            // Best effort: the temporary file is of no use to anyone.
+            let _ = fs::remove_file(&tmp);
+        }
+        written
+    }
+
+    /// Corrects values that parsed but that the viewer cannot use.
+    fn sanitized(mut self) -> Settings {
+        self.speed = if self.speed.is_finite() {
+            self.speed.clamp(MIN_SPEED, MAX_SPEED)
+        } else {
+            Settings::default().speed
+        };
+        if self.window_size.is_some_and(|[w, h]| w == 0 || h == 0) {
+            self.window_size = None;
+        }
+        self.recent.truncate(MAX_RECENT);
+        self
+    }
+}
+
+/// Where the settings live: `$KINEMA_CONFIG` (a full file path) if set, else
+/// `$XDG_CONFIG_HOME/kinema/settings.json`, else `$HOME/.config/kinema/settings.json`;
+/// `None` when none of these is usable (then the viewer simply does not persist).
+pub fn default_path() -> Option<PathBuf> {
+    path_from(
+        std::env::var_os("KINEMA_CONFIG"),
+        std::env::var_os("XDG_CONFIG_HOME"),
+        std::env::var_os("HOME"),
+    )
+}
+
+/// [`default_path`]'s rule on given values, so it can be tested without touching the
+/// process-wide environment. Empty values count as unset. A relative `XDG_CONFIG_HOME` is
+/// ignored, as the XDG Base Directory spec requires; a relative `HOME` likewise, since the
+/// settings would then depend on the directory the viewer was started from.
+fn path_from(
+    kinema_config: Option<OsString>,
+    xdg: Option<OsString>,
+    home: Option<OsString>,
+) -> Option<PathBuf> {
+    let set = |value: Option<OsString>| value.filter(|value| !value.is_empty()).map(PathBuf::from);
+    if let Some(path) = set(kinema_config) {
+        return Some(path);
+    }
+    if let Some(xdg) = set(xdg).filter(|xdg| xdg.is_absolute()) {
+        return Some(xdg.join("kinema").join(FILE_NAME));
+    }
+    let home = set(home).filter(|home| home.is_absolute())?;
+    Some(home.join(".config").join("kinema").join(FILE_NAME))
+}
+
+/// Reads the settings at `path`. Never fails: a missing file gives defaults quietly; an
+/// unreadable or unparsable one gives defaults and a notice, and an unparsable one is renamed
+/// to `<name>.broken` first, so the next save does not overwrite what the user had.
+pub fn load(path: &Path) -> Loaded {
+    let bytes = match fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(error) if error.kind() == io::ErrorKind::NotFound => {
+            return Loaded {
+                settings: Settings::default(),
+                notice: None,
+            };
+        }
+        // Not a problem with the contents (permissions, a directory): leave the file alone,
+        // it may be fine once the user fixes the cause.
+        Err(error) => {
+            return Loaded {
+                settings: Settings::default(),
+                notice: Some(format!(
+                    "Settings in {} could not be read ({error}); using defaults.",
+                    path.display()
+                )),
+            };
+        }
+    };
+    // `from_slice` checks UTF-8 itself, so a binary file is just another broken one.
+    match serde_json::from_slice::<Settings>(&bytes) {
+        Ok(settings) => Loaded {
+            settings: settings.sanitized(),
+            notice: None,
+        },
+        Err(error) => broken(path, &error.to_string()),
+    }
+}
+
+/// Moves an unparsable settings file aside and says so.
+fn broken(path: &Path, reason: &str) -> Loaded {
+    let mut kept_name = path
+        .file_name()
+        .map(OsString::from)
+        .unwrap_or_else(|| FILE_NAME.into());
+    kept_name.push(".broken");
+    let kept = path.with_file_name(&kept_name);
+    let fate = match fs::rename(path, &kept) {
+        Ok(()) => format!("The old file was kept as {}.", kept_name.to_string_lossy()),
+        Err(error) => format!("It could not be moved aside ({error}) and will be overwritten."),
+    };
+    Loaded {
+        settings: Settings::default(),
+        notice: Some(format!(
+            "Settings in {} could not be read ({reason}); using defaults. {fate}",
+            path.display()
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A fresh directory under the system temp dir, removed on drop.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn new() -> TempDir {
+            static COUNTER: AtomicUsize = AtomicUsize::new(0);
+            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+            let dir = std::env::temp_dir()
+                .join(format!("kinema-settings-test-{}-{n}", std::process::id()));
+            let _ = fs::remove_dir_all(&dir);
+            fs::create_dir_all(&dir).unwrap();
+            TempDir(dir)
+        }
+
+        fn file(&self) -> PathBuf {
+            self.0.join("kinema").join(FILE_NAME)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = fs::remove_dir_all(&self.0);
+        }
+    }
+
+    #[test]
+    fn defaults_match_the_viewer() {
+        let s = Settings::default();
+        assert_eq!(s.window_size, None);
+        assert!(s.bones && s.joints && s.grid && s.looping);
+        assert!(!s.names && !s.follow_root && !s.stats);
+        assert_eq!(s.translation_mode(), TranslationMode::Auto);
+        assert_eq!(s.speed, 1.0);
+        assert!(s.recent.is_empty());
+    }
+
+    #[test]
+    fn every_field_round_trips() {
+        let dir = TempDir::new();
+        let path = dir.file(); // parent does not exist yet: save creates it
+        let settings = Settings {
+            window_size: Some([1280, 720]),
+            bones: false,
+            joints: false,
+            names: true,
+            grid: false,
+            follow_root: true,
+            stats: true,
+            translation: "add".into(),
+            speed: 2.5,
+            looping: false,
+            recent: vec![PathBuf::from("/a/b.bvh"), PathBuf::from("/c d/é.bvh")],
+        };
+        settings.save(&path).unwrap();
+        let loaded = load(&path);
+        assert_eq!(loaded.notice, None);
+        assert_eq!(loaded.settings, settings);
+        // Pretty JSON, and no temporary file left behind.
+        assert!(
+            fs::read_to_string(&path)
+                .unwrap()
+                .contains("\n  \"bones\": false")
+        );
+        let names: Vec<_> = fs::read_dir(path.parent().unwrap())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, [OsString::from(FILE_NAME)]);
+    }
+
+    #[test]
+    fn save_replaces_an_existing_file() {
+        let dir = TempDir::new();
+        let path = dir.file();
+        Settings {
+            speed: 3.0,
+            ..Settings::default()
+        }
+        .save(&path)
+        .unwrap();
+        Settings {
+            speed: 0.5,
+            ..Settings::default()
+        }
+        .save(&path)
+        .unwrap();
+        assert_eq!(load(&path).settings.speed, 0.5);
+    }
+
+    #[test]
+    fn missing_file_gives_defaults_quietly() {
+        let dir = TempDir::new();
+        let loaded = load(&dir.file());
+        assert_eq!(
+            loaded,
+            Loaded {
+                settings: Settings::default(),
+                notice: None
+            }
+        );
+    }
+
+    #[test]
+    fn garbage_is_kept_aside_with_a_notice() {
+        let dir = TempDir::new();
+        let path = dir.0.join(FILE_NAME);
+        fs::write(&path, "{ not json").unwrap();
+        let loaded = load(&path);
+        assert_eq!(loaded.settings, Settings::default());
+        let notice = loaded.notice.unwrap();
+        assert!(
+            notice.starts_with(&format!(
+                "Settings in {} could not be read (",
+                path.display()
+            )),
+            "{notice}"
+        );
+        assert!(notice.contains("line 1 column"), "{notice}");
+        assert!(
+            notice.ends_with("using defaults. The old file was kept as settings.json.broken."),
+            "{notice}"
+        );
+        assert!(!path.exists());
+        assert_eq!(
+            fs::read_to_string(dir.0.join("settings.json.broken")).unwrap(),
+            "{ not json"
+        );
+        // The next start is quiet again, and saving works.
+        assert_eq!(load(&path).notice, None);
+        Settings::default().save(&path).unwrap();
+        assert_eq!(load(&path).notice, None);
+    }
+
+    #[test]
+    fn wrong_shape_and_non_utf8_count_as_broken() {
+        for contents in [
+            &b"[1, 2, 3]"[..],
+            b"{\"bones\": \"yes\"}",
+            b"",
+            b"\xff\xfe{}",
+        ] {
+            let dir = TempDir::new();
+            let path = dir.0.join(FILE_NAME);
+            fs::write(&path, contents).unwrap();
+            let loaded = load(&path);
+            assert_eq!(loaded.settings, Settings::default());
+            assert!(loaded.notice.is_some());
+            assert_eq!(
+                fs::read(dir.0.join("settings.json.broken")).unwrap(),
+                contents
+            );
+        }
+    }
+
+    #[test]
+    fn unreadable_file_is_left_alone() {
+        let dir = TempDir::new();
+        let path = dir.0.join(FILE_NAME);
+        fs::create_dir(&path).unwrap(); // exists, but cannot be read as a file
+        let loaded = load(&path);
+        assert_eq!(loaded.settings, Settings::default());
+        assert!(loaded.notice.unwrap().ends_with("; using defaults."));
+        assert!(path.is_dir());
+        assert!(!dir.0.join("settings.json.broken").exists());
+    }
+
+    #[test]
+    fn unknown_and_missing_fields_load() {
+        let dir = TempDir::new();
+        let path = dir.0.join(FILE_NAME);
+        fs::write(
+            &path,
+            r#"{ "names": true, "from_the_future": [1, 2], "speed": 2.0 }"#,
+        )
+        .unwrap();
+        let loaded = load(&path);
+        assert_eq!(loaded.notice, None);
+        assert_eq!(
+            loaded.settings,
+            Settings {
+                names: true,
+                speed: 2.0,
+                ..Settings::default()
+            }
+        );
+    }
+
+    #[test]
+    fn recent_dedupes_orders_and_truncates() {
+        let mut s = Settings::default();
+        for i in 0..12 {
+            s.add_recent(Path::new(&format!("/m/{i}.bvh")));
+        }
+        s.add_recent(Path::new("/m/5.bvh"));
+        assert_eq!(s.recent.len(), MAX_RECENT);
+        assert_eq!(s.recent[0], Path::new("/m/5.bvh"));
+        assert_eq!(s.recent[1], Path::new("/m/11.bvh"));
+        assert_eq!(
+            s.recent
+                .iter()
+                .filter(|p| *p == Path::new("/m/5.bvh"))
+                .count(),
+            1
+        );
+        // 0 and 1 fell off the end; 5 moved instead of being repeated, so 2 is still there.
+        assert_eq!(s.recent.last().unwrap(), Path::new("/m/2.bvh"));
+    }
+
+    #[test]
+    fn recent_paths_are_made_absolute() {
+        let mut s = Settings::default();
+        s.add_recent(Path::new("walk.bvh"));
+        s.add_recent(&std::env::current_dir().unwrap().join("walk.bvh"));
+        assert_eq!(
+            s.recent,
+            [std::env::current_dir().unwrap().join("walk.bvh")]
+        );
+    }
+
+    #[test]
+    fn recent_existing_skips_missing_files() {
+        let dir = TempDir::new();
+        let there = dir.0.join("there.bvh");
+        fs::write(&there, "HIERARCHY").unwrap();
+        let mut s = Settings::default();
+        s.add_recent(&dir.0.join("gone.bvh"));
+        s.add_recent(&there);
+        s.add_recent(&dir.0); // a directory is not a file to open
+        assert_eq!(s.recent_existing().collect::<Vec<_>>(), [there.as_path()]);
+        assert_eq!(s.recent.len(), 3);
+    }
+
+    #[test]
+    fn translation_round_trips_and_unknown_is_auto() {
+        let mut s = Settings::default();
+        for mode in TranslationMode::ALL {
+            s.set_translation_mode(mode);
+            assert_eq!(s.translation, mode.name());
+            assert_eq!(s.translation_mode(), mode);
+        }
+        s.translation = "sideways".into();
+        assert_eq!(s.translation_mode(), TranslationMode::Auto);
+    }
+
+    #[test]
+    fn out_of_range_values_are_corrected_when_read() {
+        let dir = TempDir::new();
+        let path = dir.0.join(FILE_NAME);
+        for (speed, expected) in [
+            ("100.0", MAX_SPEED),
+            ("0", MIN_SPEED),
+            ("-3", MIN_SPEED),
+            ("1.5", 1.5),
+        ] {
+            fs::write(
+                &path,
+                format!(r#"{{ "speed": {speed}, "window_size": [0, 600] }}"#),
+            )
+            .unwrap();
+            let loaded = load(&path);
+            assert_eq!(loaded.notice, None);
+            assert_eq!(loaded.settings.speed, expected);
+            assert_eq!(loaded.settings.window_size, None);
+        }
+    }
+
+    #[test]
+    fn nan_speed_saves_as_something_that_reads_back() {
+        let dir = TempDir::new();
+        let path = dir.file();
+        Settings {
+            speed: f64::NAN,
+            ..Settings::default()
+        }
+        .save(&path)
+        .unwrap();
+        let loaded = load(&path);
+        assert_eq!(loaded.notice, None);
+        assert_eq!(loaded.settings.speed, 1.0);
+    }
+
+    #[test]
+    fn path_rules() {
+        let os = |s: &str| Some(OsString::from(s));
+        let expected = |s: &str| Some(PathBuf::from(s));
+        // KINEMA_CONFIG wins, taken as the full file path.
+        assert_eq!(
+            path_from(os("/tmp/k.json"), os("/xdg"), os("/home/u")),
+            expected("/tmp/k.json")
+        );
+        // Then an absolute XDG_CONFIG_HOME.
+        assert_eq!(
+            path_from(None, os("/xdg"), os("/home/u")),
+            expected("/xdg/kinema/settings.json")
+        );
+        assert_eq!(
+            path_from(os(""), os("/xdg"), None),
+            expected("/xdg/kinema/settings.json")
+        );
+        // A relative or empty XDG_CONFIG_HOME is ignored.
+        assert_eq!(
+            path_from(None, os("rel"), os("/home/u")),
+            expected("/home/u/.config/kinema/settings.json")
+        );
+        assert_eq!(
+            path_from(None, os(""), os("/home/u")),
+            expected("/home/u/.config/kinema/settings.json")
+        );
+        assert_eq!(
+            path_from(None, None, os("/home/u")),
+            expected("/home/u/.config/kinema/settings.json")
+        );
+        // Nothing usable: no persistence.
+        assert_eq!(path_from(None, None, None), None);
+        assert_eq!(path_from(None, os("rel"), os("")), None);
+        assert_eq!(path_from(None, None, os("relative-home")), None);
+    }
+}
