@@ -1,5 +1,5 @@
-//! The command line (DESIGN.md §3). Each subcommand lives in its own module and returns the
-//! process exit code; `main` only parses arguments.
+//! The command line (README, "Command line"). Each subcommand lives in its own module and
+//! returns the process exit code; `main` only parses arguments.
 
 mod check;
 mod info;

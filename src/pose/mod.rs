@@ -1,5 +1,5 @@
 //! Forward kinematics: Skeleton + Motion + time → `world_from_point` for every joint and
-//! End Site (DESIGN.md §2).
+//! End Site (the rules: docs/fk.md).
 //!
 //! How it works: at load, every frame's local rotations become quaternions and every
 //! animated translation a vector, so that a pose at time t is one slerp (or copy), one

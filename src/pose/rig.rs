@@ -1,7 +1,7 @@
 //! The skeleton as the evaluator sees it: parents, offsets and which motion columns drive
 //! each joint, plus the two functions that turn one frame's values into a local transform.
 //! Both the cached evaluator and the streaming one (bounds over huge files) use them, so
-//! the FK rules of DESIGN.md §2 live in exactly one place.
+//! the FK rules of docs/fk.md live in exactly one place.
 
 use glam::{Affine3A, DQuat, DVec3, Quat, Vec3};
 use kinema_bvh::{Axis, Motion, Skeleton};

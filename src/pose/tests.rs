@@ -1,4 +1,4 @@
-//! FK against values worked out by hand (DESIGN.md §2).
+//! FK against values worked out by hand (docs/fk.md).
 
 use super::*;
 use glam::{DMat3, DVec3};

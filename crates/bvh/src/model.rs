@@ -194,7 +194,7 @@ impl Skeleton {
     }
 
     /// Names of the End Sites as reported to users: `<parent>_End`, then `_End2`, `_End3` for
-    /// further End Sites under the same joint (DESIGN.md §2).
+    /// further End Sites under the same joint (docs/fk.md in the repository).
     pub fn end_site_names(&self) -> Vec<String> {
         let mut seen_under = vec![0usize; self.joints.len()];
         self.end_sites
