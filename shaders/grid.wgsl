@@ -1,7 +1,7 @@
 // The floor: a grid that fades with distance, and a soft contact shadow under each
 // character, in one instanced draw of quads (instance 0 is the grid, the rest shadows).
-// Compiled after shaders/scene.wgsl (the uniforms). Keep in sync with
-// src/render/scene.rs (FloorInstance).
+// Compiled after shaders/scene.wgsl (the uniforms). The layout of FloorIn is checked against
+// src/render/gpu_data.rs (FloorInstance) by tests/gpu_layout.rs.
 
 struct FloorIn {
     // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow.

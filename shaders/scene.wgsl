@@ -1,5 +1,6 @@
 // The per-frame uniforms every scene shader reads; the renderer puts this file in front of
-// skeleton.wgsl and grid.wgsl. Keep in sync with src/render/scene.rs (SceneUniforms).
+// skeleton.wgsl, grid.wgsl and lines.wgsl. Checked against src/render/gpu_data.rs
+// (SceneUniforms) by tests/gpu_layout.rs.
 
 struct Scene {
     clip_from_world: mat4x4<f32>,

@@ -1,6 +1,7 @@
-// Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint.
-// Compiled after shaders/scene.wgsl (the uniforms). Keep in sync with
-// src/render/instances.rs (MeshInstance) and src/render/mesh.rs (Vertex).
+// Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint, and
+// the same two for translucent ghosts. Compiled after shaders/scene.wgsl (the uniforms). The
+// layout of VertexIn is checked against src/render/gpu_data.rs (Vertex, MeshInstance) by
+// tests/gpu_layout.rs.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -47,6 +48,7 @@ fn fs_mesh(in: VertexOut) -> @location(0) vec4<f32> {
     let ambient = mix(scene.ground_color.rgb, scene.sky_color.rgb, n.y * 0.5 + 0.5);
     let diffuse = max(dot(n, l), 0.0) * scene.key_color.rgb;
     let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.18 * scene.key_color.rgb;
-    // Output is linear; the sRGB target encodes it.
-    return vec4<f32>(in.color.rgb * (ambient + diffuse) + specular, 1.0);
+    // Output is linear; the sRGB target encodes it. Alpha is 1 for the opaque skeletons and
+    // the ghosts' opacity in the translucent pass (blended there).
+    return vec4<f32>(in.color.rgb * (ambient + diffuse) + specular, in.color.a);
 }

@@ -66,6 +66,12 @@ impl OrbitCamera {
     }
 
     /// Where `point` lands in a `size` pixel image (origin top left), or `None` behind the eye.
+    /// How many pixels one unit at the target spans, in a view `view_height` pixels tall.
+    pub fn pixels_per_unit_at_target(&self, view_height: f32) -> f32 {
+        let distance = (self.eye() - self.target).length().max(1e-6);
+        view_height * 0.5 / (distance * (self.fov_y * 0.5).tan())
+    }
+
     pub fn project(&self, point: Vec3, size: Vec2, scene_radius: f32) -> Option<Vec2> {
         let clip = self.clip_from_world(size.x / size.y, scene_radius) * point.extend(1.0);
         if clip.w <= 0.0 {
@@ -81,7 +87,7 @@ impl OrbitCamera {
     /// Moves target and distance so that the whole of `bounds` is in view at `aspect`,
     /// keeping the viewing angles: the nearest distance at which all eight corners of the box
     /// are inside both fields of view, with a small margin.
-    pub fn frame(&mut self, bounds: &Bounds, aspect: f32) {
+    pub fn fit(&mut self, bounds: &Bounds, aspect: f32) {
         const MARGIN: f32 = 1.06;
         self.target = bounds.center();
         let tan_vertical = (self.fov_y * 0.5).tan();
@@ -171,7 +177,7 @@ mod tests {
     fn framing_keeps_every_corner_inside_the_image() {
         for aspect in [0.5f32, 1.0, 16.0 / 9.0, 3.0] {
             let mut camera = OrbitCamera::default();
-            camera.frame(&unit_box(), aspect);
+            camera.fit(&unit_box(), aspect);
             let size = Vec2::new(1000.0 * aspect, 1000.0);
             let bounds = unit_box();
             for i in 0..8 {
@@ -206,13 +212,13 @@ mod tests {
     #[test]
     fn framing_scales_with_the_motion_so_units_do_not_matter() {
         let mut metres = OrbitCamera::default();
-        metres.frame(&unit_box(), 1.5);
+        metres.fit(&unit_box(), 1.5);
         let centimetres_box = Bounds {
             min: unit_box().min * 100.0,
             max: unit_box().max * 100.0,
         };
         let mut centimetres = OrbitCamera::default();
-        centimetres.frame(&centimetres_box, 1.5);
+        centimetres.fit(&centimetres_box, 1.5);
         assert!((centimetres.distance / metres.distance - 100.0).abs() < 1e-3);
     }
 

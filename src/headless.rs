@@ -1,4 +1,5 @@
 //! Headless rendering of a stage: what `kinema render`, its benchmark and the GPU tests use.
+//! A frame goes through `stage::draw_data`, exactly as in the window.
 
 use std::time::{Duration, Instant};
 
@@ -6,11 +7,8 @@ use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
 use crate::render::offscreen::{FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError};
-use crate::render::{AdapterPreference, Gpu, GpuError, SceneFrame, SceneRenderer};
-use crate::stage::{Stage, StageOptions};
-
-/// Background colour, linear RGB (a dark blue-grey).
-pub const BACKGROUND: Vec3 = Vec3::new(0.018, 0.02, 0.026);
+use crate::render::{AdapterPreference, Gpu, GpuError, SceneRenderer};
+use crate::stage::{FrameSettings, FrameTarget, Stage, StageOptions, draw_data};
 
 pub struct Headless {
     pub gpu: Gpu,
@@ -47,7 +45,7 @@ impl Headless {
     ) -> Result<Headless, GpuError> {
         let (gpu, renderer, offscreen) = Self::gpu_resources(preference, samples, width, height)?;
         let mut camera = OrbitCamera::default();
-        camera.frame(&stage.bounds(options.copies), offscreen.aspect());
+        camera.fit(&stage.bounds(options.copies), offscreen.aspect());
         Ok(Headless {
             gpu,
             preference,
@@ -80,20 +78,15 @@ impl Headless {
 
     /// Points the camera at what is shown at `times`, keeping its angles (as `kinema render`
     /// does for the frames it writes).
-    pub fn frame_moments(&mut self, times: &[f64]) {
+    pub fn fit_moments(&mut self, times: &[f64]) {
         let bounds = self.stage.bounds_at(times, &self.options);
-        self.camera.frame(&bounds, self.offscreen.aspect());
-    }
-
-    /// Radius of everything shown, for the depth range.
-    pub fn scene_radius(&self) -> f32 {
-        (self.stage.bounds(self.options.copies).size().length() * 0.5)
-            .max(self.camera.distance * 0.1)
+        self.camera.fit(&bounds, self.offscreen.aspect());
     }
 
     /// Where a display-space point lands in the image.
     pub fn project(&self, point: Vec3, size: Vec2) -> Option<Vec2> {
-        self.camera.project(point, size, self.scene_radius())
+        let radius = self.stage.scene_radius(self.options.copies, &self.camera);
+        self.camera.project(point, size, radius)
     }
 
     /// Renders the stage at `seconds` and waits for the GPU.
@@ -108,26 +101,17 @@ impl Headless {
         let started = Instant::now();
         self.stage.build(seconds, &self.options);
         let built = started.elapsed();
-        let (bones, joints, shadows) = (
-            self.stage.bones(),
-            self.stage.joints(),
-            self.stage.shadows(),
+        let draw = draw_data(
+            &self.stage,
+            &self.camera,
+            FrameTarget::whole(self.offscreen.width(), self.offscreen.height()),
+            &FrameSettings {
+                copies: self.options.copies,
+                show_grid: self.show_grid,
+                ..FrameSettings::default()
+            },
         );
-        let frame = SceneFrame {
-            camera: &self.camera,
-            aspect: self.offscreen.aspect(),
-            scene_radius: self.scene_radius(),
-            floor: self.stage.floor(self.options.copies),
-            show_grid: self.show_grid,
-            bones: &bones,
-            joints: &joints,
-            shadows: &shadows,
-            joint_radius: self.stage.typical_joint_radius(),
-            viewport_height: self.offscreen.height(),
-            background: BACKGROUND,
-        };
-        let FrameTiming { encode, gpu } =
-            self.offscreen.draw(&self.gpu, &mut self.renderer, &frame)?;
+        let FrameTiming { encode, gpu } = self.offscreen.draw(&self.gpu, &self.renderer, &draw)?;
         Ok(HeadlessTiming {
             pose_and_instances: built,
             encode,

@@ -4,6 +4,8 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     quiet_vulkan_device_select();
+    // Warnings and errors (wgpu's own included) by default; `RUST_LOG` says otherwise.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = kinema::cli::Cli::parse();
     match kinema::cli::run(cli) {
         Ok(code) => code,

@@ -139,7 +139,7 @@ fn assert_matches_golden(name: &str, actual: &Image) {
 fn check_golden(file: &Path, frame: usize, name: &str) -> Headless {
     let mut headless = headless(file, clamped(), 320, 180);
     let time = at_frame(&headless, frame);
-    headless.frame_moments(&[time]);
+    headless.fit_moments(&[time]);
     let image = headless.render(time).unwrap();
     assert_matches_golden(name, &image);
     headless
@@ -315,7 +315,7 @@ fn copies_100_draws_100_characters() {
     let bounds = headless.stage.bounds(100);
     headless.camera.pitch = 1.55;
     headless.camera.yaw = 0.0;
-    headless.camera.frame(&bounds, 1.0);
+    headless.camera.fit(&bounds, 1.0);
     let image = headless.render(0.5).unwrap();
     let (width, height) = (image.width as usize, image.height as usize);
     // Skeleton pixels: the blue-grey tint, lit; background and shadows are dark and grey.
@@ -333,7 +333,7 @@ fn copies_100_draws_100_characters() {
             path.display()
         );
     }
-    assert_eq!(headless.stage.joint_count(), 100 * 31);
+    assert_eq!(headless.stage.joint_instance_count(), 100 * 31);
 }
 
 #[test]
@@ -345,7 +345,7 @@ fn every_file_renders_in_view() {
             &headless,
             headless.stage.characters[0].evaluator.frame_count() / 2,
         );
-        headless.frame_moments(&[time]);
+        headless.fit_moments(&[time]);
         let image = headless.render(time).unwrap();
         // Every joint projects inside the image.
         for point in display_positions(&headless, time) {
@@ -390,4 +390,69 @@ fn a_lost_device_is_recreated_on_the_next_frame() {
     let after = headless.render(0.0).expect("a new device draws the frame");
     assert!(!headless.gpu.is_lost());
     assert_eq!(before, after);
+}
+
+/// The renderer's room for the next features: translucent ghosts blend over the background
+/// and lines draw, from draw data alone (no stage), in the same passes as everything else.
+#[test]
+fn ghosts_blend_and_lines_draw_from_draw_data() {
+    use kinema::render::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{DrawData, Gpu, LineVertex, MeshInstance, SceneRenderer, View};
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let mut offscreen = Offscreen::new(&gpu, &renderer, 64, 64);
+    let camera = OrbitCamera {
+        target: Vec3::ZERO,
+        distance: 5.0,
+        ..OrbitCamera::default()
+    };
+    let view = View {
+        clip_from_world: camera.clip_from_world(1.0, 3.0),
+        eye: camera.eye(),
+        light_direction: Vec3::Y,
+        viewport: None,
+    };
+    // A white sphere at half opacity on the left, a white line on the right.
+    let ghost = MeshInstance::from_columns(
+        Vec3::X * 0.6,
+        Vec3::Y * 0.6,
+        Vec3::Z * 0.6,
+        Vec3::new(-0.9, 0.0, 0.0),
+        [255, 255, 255, 128],
+    );
+    let line = [
+        LineVertex {
+            position: [1.0, -1.0, 0.0],
+            color: [255, 255, 255, 255],
+        },
+        LineVertex {
+            position: [1.0, 1.0, 0.0],
+            color: [255, 255, 255, 255],
+        },
+    ];
+    let ghosts = [ghost];
+    let draw = DrawData {
+        view,
+        ghost_joints: vec![&ghosts[..]],
+        lines: vec![&line[..]],
+        ..DrawData::default()
+    };
+    offscreen.draw(&gpu, &renderer, &draw).unwrap();
+    let image = offscreen.read(&gpu).unwrap();
+    let project = |p: Vec3| {
+        camera
+            .project(p, Vec2::new(64.0, 64.0), 3.0)
+            .map(|q| (q.x as u32, q.y as u32))
+            .unwrap()
+    };
+    let background = image.pixel(2, 2);
+    let (gx, gy) = project(Vec3::new(-0.9, 0.0, 0.0));
+    let ghost_pixel = image.pixel(gx, gy);
+    assert!(
+        ghost_pixel[0] > background[0] + 40 && ghost_pixel[0] < 250,
+        "the ghost blends between background {background:?} and white: {ghost_pixel:?}"
+    );
+    let (lx, ly) = project(Vec3::new(1.0, 0.0, 0.0));
+    let near_line = (lx.saturating_sub(1)..=lx + 1).any(|x| image.pixel(x, ly)[0] > 200);
+    assert!(near_line, "a line pixel near ({lx}, {ly})");
 }

@@ -1,39 +1,19 @@
-//! Every WGSL file in shaders/ parses and validates with naga, on the CPU, as the renderer
-//! compiles it (after scene.wgsl, the shared uniforms). All failures are reported together,
-//! not just the first.
+//! Every shader the renderer compiles (`kinema::render::SHADERS`: the exact strings, scene.wgsl
+//! in front of each file) parses and validates with naga, on the CPU. All failures are
+//! reported together, not just the first. And every .wgsl file in shaders/ is one of them.
 
 use std::path::PathBuf;
 
 #[test]
-fn every_shader_validates() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|entry| entry.unwrap().path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "wgsl"))
-        .collect();
-    files.sort();
-    assert!(
-        files.len() >= 2,
-        "expected the skeleton and grid shaders in {}",
-        dir.display()
-    );
-    let prelude = std::fs::read_to_string(dir.join("scene.wgsl")).expect("shaders/scene.wgsl");
+fn every_shader_the_renderer_compiles_validates() {
     let mut failures = Vec::new();
-    for path in &files {
-        let name = path.file_name().unwrap().to_string_lossy();
-        let own = std::fs::read_to_string(path).unwrap();
-        let source = if name == "scene.wgsl" {
-            own
-        } else {
-            format!("{prelude}{own}")
-        };
-        let module = match naga::front::wgsl::parse_str(&source) {
+    for (name, source) in kinema::render::SHADERS {
+        let module = match naga::front::wgsl::parse_str(source) {
             Ok(module) => module,
             Err(error) => {
                 failures.push(format!(
                     "{name}: parse error:\n{}",
-                    error.emit_to_string(&source)
+                    error.emit_to_string(source)
                 ));
                 continue;
             }
@@ -45,7 +25,7 @@ fn every_shader_validates() {
         if let Err(error) = validator.validate(&module) {
             failures.push(format!(
                 "{name}: validation error:\n{}",
-                error.emit_to_string(&source)
+                error.emit_to_string(source)
             ));
         }
     }
@@ -53,21 +33,27 @@ fn every_shader_validates() {
         failures.is_empty(),
         "{} of {} shaders failed:\n\n{}",
         failures.len(),
-        files.len(),
+        kinema::render::SHADERS.len(),
         failures.join("\n\n")
     );
 }
 
 #[test]
-fn the_renderer_embeds_the_files_in_shaders() {
+fn every_file_in_shaders_is_compiled() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
-    assert_eq!(
-        kinema::render::SKELETON_WGSL,
-        read("scene.wgsl") + &read("skeleton.wgsl")
-    );
-    assert_eq!(
-        kinema::render::GRID_WGSL,
-        read("scene.wgsl") + &read("grid.wgsl")
-    );
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".wgsl"))
+        .collect();
+    files.sort();
+    let prelude = std::fs::read_to_string(dir.join("scene.wgsl")).unwrap();
+    for file in files.iter().filter(|file| *file != "scene.wgsl") {
+        let (_, source) = kinema::render::SHADERS
+            .iter()
+            .find(|(name, _)| name == file)
+            .unwrap_or_else(|| panic!("shaders/{file} is not in kinema::render::SHADERS"));
+        let own = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert_eq!(*source, prelude.clone() + &own, "{file}: compiled text");
+    }
 }

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use kinema::viewer::document::Document;
+use kinema::viewer::scene_view::SceneView;
 use kinema::viewer::{Viewer, panels};
 
 const STEP: Duration = Duration::from_millis(16);
@@ -197,13 +198,31 @@ fn snapshot_of_the_panels_at_frame_40() {
     viewer.clock.playing = false;
     viewer.clock.seek_frame(40);
     viewer.selected = Some((0, 0));
+    // The 3D view is an egui widget: painted here as the window paints it, on the test
+    // renderer's own device, so the snapshot holds the skeleton too.
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state.clone());
+    let mut scene = SceneView::new(&render_state.device, 1);
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1100.0, 700.0))
-        .wgpu()
+        .renderer(renderer)
         .build_ui_state(
-            |ui, viewer: &mut Viewer| {
+            move |ui, viewer: &mut Viewer| {
+                viewer.scene_texture = scene.texture_id();
                 panels::show(ui, viewer);
                 viewer.update(Duration::ZERO);
+                let (draw, size) = viewer.scene_draw_data(ui.ctx().pixels_per_point());
+                let commands = scene.paint(
+                    &render_state.device,
+                    &render_state.queue,
+                    &mut render_state.renderer.write(),
+                    size,
+                    &draw,
+                );
+                render_state.queue.submit([commands]);
             },
             viewer,
         );

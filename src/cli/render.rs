@@ -219,7 +219,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.msaa,
     )?;
     let times: Vec<f64> = frames.iter().map(|(seconds, _)| *seconds).collect();
-    headless.frame_moments(&times);
+    headless.fit_moments(&times);
     apply_camera(&mut headless, args.camera);
     if args.frames.is_some() {
         std::fs::create_dir_all(output)
@@ -291,7 +291,7 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         let bounds = headless.stage.bounds(copies);
         headless
             .camera
-            .frame(&bounds, args.size.width as f32 / args.size.height as f32);
+            .fit(&bounds, args.size.width as f32 / args.size.height as f32);
         apply_camera(&mut headless, args.camera);
         let mut samples = Vec::new();
         for i in 0..33 {
@@ -312,7 +312,8 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         let encode = median(&|s| s.encode);
         let cpu = median(&|s| s.pose_and_instances + s.encode);
         let gpu = median(&|s| s.gpu);
-        let instances = headless.stage.bone_count() + headless.stage.joint_count();
+        let instances =
+            headless.stage.bone_instance_count() + headless.stage.joint_instance_count();
         println!("{copies:>7} {instances:>10} {pose:>14.3} {encode:>12.3} {cpu:>11.3} {gpu:>10.3}");
     }
     Ok(ExitCode::SUCCESS)

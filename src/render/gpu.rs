@@ -167,12 +167,13 @@ impl Gpu {
         let health = Arc::new(Health::default());
         let lost = Arc::clone(&health);
         device.set_device_lost_callback(move |reason, message| {
-            eprintln!("kinema: the GPU device was lost ({reason:?}): {message}");
+            log::error!("the GPU device was lost ({reason:?}): {message}");
             lost.lost.store(true, Ordering::SeqCst);
         });
         let errors = Arc::clone(&health);
         device.on_uncaptured_error(Arc::new(move |error| {
             let text = error.to_string();
+            log::error!("GPU error: {text}");
             if let Ok(mut last) = errors.last_error.lock() {
                 *last = Some(text);
             }

@@ -1,29 +1,9 @@
 //! The two meshes every skeleton is drawn with: a tapered octahedron for bones (from y = 0 to
 //! y = 1, widest at y = 0.18) and a low-poly sphere for joints (radius 1).
 
-use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-/// Keep in sync with `VertexIn` (locations 0 and 1) in shaders/skeleton.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-}
-
-impl Vertex {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-
-    pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Vertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &Self::ATTRIBUTES,
-        }
-    }
-}
+use super::gpu_data::Vertex;
 
 pub struct Mesh {
     pub vertices: Vec<Vertex>,

@@ -1,16 +1,22 @@
-//! Rendering: the GPU context, the scene renderer, per-frame instance data and the offscreen
-//! path (`kinema render`, tests).
+//! Rendering, knowing only the GPU: the context (`gpu`), the Pod data the shaders read
+//! (`gpu_data`), per-frame draw data (`draw_data`), the long-lived `SceneRenderer` and the
+//! offscreen target (`offscreen`). It names no skeleton, camera or file: `stage` turns motion
+//! into `DrawData`, and the window, `kinema render` and the tests hand that in.
 
+pub mod draw_data;
 pub mod gpu;
-pub mod instances;
+pub mod gpu_data;
 pub mod mesh;
 pub mod offscreen;
 pub mod scene;
 
+pub use draw_data::{ContactShadow, DrawData, Floor, Parts, SphereDetail, View};
 pub use gpu::{AdapterPreference, Gpu, GpuError};
-pub use scene::{ContactShadow, Floor, RenderTargets, SceneFrame, SceneRenderer};
+pub use gpu_data::{LineVertex, MeshInstance};
+pub use scene::{FrameBuffers, RenderTargets, SceneRenderer};
 
 /// WGSL has no includes: the shared uniforms (scene.wgsl) are put in front of each shader.
+/// These exact strings are what the renderer compiles and what the shader tests validate.
 pub const SKELETON_WGSL: &str = concat!(
     include_str!("../../shaders/scene.wgsl"),
     include_str!("../../shaders/skeleton.wgsl")
@@ -19,3 +25,14 @@ pub const GRID_WGSL: &str = concat!(
     include_str!("../../shaders/scene.wgsl"),
     include_str!("../../shaders/grid.wgsl")
 );
+pub const LINES_WGSL: &str = concat!(
+    include_str!("../../shaders/scene.wgsl"),
+    include_str!("../../shaders/lines.wgsl")
+);
+
+/// Every shader the renderer compiles: its file name and the exact source.
+pub const SHADERS: [(&str, &str); 3] = [
+    ("skeleton.wgsl", SKELETON_WGSL),
+    ("grid.wgsl", GRID_WGSL),
+    ("lines.wgsl", LINES_WGSL),
+];

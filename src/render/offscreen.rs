@@ -4,8 +4,9 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use super::DrawData;
 use super::Gpu;
-use super::scene::{RenderTargets, SceneFrame, SceneRenderer};
+use super::scene::{FrameBuffers, RenderTargets, SceneRenderer};
 
 /// The colour format offscreen images are rendered in: sRGB, so the shaders write linear.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -96,6 +97,7 @@ pub struct Offscreen {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     targets: RenderTargets,
+    buffers: FrameBuffers,
     readback: wgpu::Buffer,
     padded_row_bytes: u32,
 }
@@ -132,6 +134,7 @@ impl Offscreen {
             texture,
             view,
             targets: RenderTargets::new(&gpu.device, renderer, width, height),
+            buffers: renderer.frame_buffers(&gpu.device),
             readback,
             padded_row_bytes,
         }
@@ -149,17 +152,17 @@ impl Offscreen {
         self.width as f32 / self.height as f32
     }
 
-    /// Draws `frame` and waits for the GPU; the image stays on the GPU (see `read`).
+    /// Draws `draw` and waits for the GPU; the image stays on the GPU (see `read`).
     pub fn draw(
-        &self,
+        &mut self,
         gpu: &Gpu,
-        renderer: &mut SceneRenderer,
-        frame: &SceneFrame,
+        renderer: &SceneRenderer,
+        draw: &DrawData,
     ) -> Result<FrameTiming, OffscreenError> {
         let started = Instant::now();
-        renderer.prepare(&gpu.device, &gpu.queue, frame);
+        renderer.prepare(&gpu.device, &gpu.queue, draw, &mut self.buffers);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer.render(&mut encoder, &self.targets, &self.view, None);
+        renderer.render(&mut encoder, &self.targets, &self.view, draw, &self.buffers);
         let commands = encoder.finish();
         let encoded = Instant::now();
         let submission = gpu.queue.submit([commands]);

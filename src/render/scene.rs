@@ -1,113 +1,23 @@
-//! `SceneRenderer`: long-lived pipelines and meshes, and the per-frame buffers they draw from.
+//! `SceneRenderer`: long-lived pipelines and meshes, immutable once made; `FrameBuffers`: the
+//! GPU copy of one frame's draw data, reused from frame to frame.
 //!
-//! Every skeleton is drawn in exactly two instanced draws (bones, joints) plus one for the
-//! floor (grid and contact shadows), however many joints or characters there are. Instance
-//! buffers grow (doubling) when a frame needs more room and are otherwise reused, so a frame
-//! creates no buffers. It renders into any `&wgpu::TextureView`: a window's surface texture
-//! or an offscreen one, through the same code.
+//! How it works: `prepare` uploads a `DrawData` (uniforms and instance lists) into a
+//! `FrameBuffers`; `render` records the passes that draw it into any `&wgpu::TextureView` (a
+//! window's surface, an egui texture, an offscreen image), through the same code. Every
+//! skeleton is drawn in exactly two instanced draws (bones, joints) however many joints or
+//! characters there are, plus one for the floor (grid and contact shadows), two for
+//! translucent ghosts and one for lines. Instance buffers grow (doubling) when a frame needs
+//! more room and are otherwise reused, so a frame creates no buffers.
 
-use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec3, Vec4};
+use bytemuck::Pod;
+use glam::Vec4;
 use wgpu::util::DeviceExt;
 
-use super::instances::MeshInstance;
-use super::mesh::{self, Mesh, Vertex};
-use crate::camera::OrbitCamera;
+use super::draw_data::DrawData;
+use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
+use super::mesh::{self, Mesh};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// Keep in sync with `Scene` in shaders/scene.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-struct SceneUniforms {
-    clip_from_world: [[f32; 4]; 4],
-    eye: [f32; 4],
-    light_direction: [f32; 4],
-    key_color: [f32; 4],
-    sky_color: [f32; 4],
-    ground_color: [f32; 4],
-    floor: [f32; 4],
-    grid_center: [f32; 4],
-}
-
-/// Keep in sync with `FloorIn` in shaders/grid.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct FloorInstance {
-    /// x, z: centre; half size (grid) or radius (shadow); kind: 0 grid, 1 shadow.
-    pub center_size_kind: [f32; 4],
-    pub strength: f32,
-}
-
-impl FloorInstance {
-    const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
-        wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32];
-
-    fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<FloorInstance>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &Self::ATTRIBUTES,
-        }
-    }
-}
-
-/// A soft dark disc on the floor under one character.
-#[derive(Clone, Copy, Debug)]
-pub struct ContactShadow {
-    pub center_xz: [f32; 2],
-    pub radius: f32,
-    pub strength: f32,
-}
-
-/// The floor: where it is and how its grid is spaced.
-#[derive(Clone, Copy, Debug)]
-pub struct Floor {
-    pub height: f32,
-    pub spacing: f32,
-    /// Distance from `center_xz` at which the grid has faded out.
-    pub fade_distance: f32,
-    pub center_xz: [f32; 2],
-}
-
-impl Floor {
-    /// A grid in round numbers of the file's units (1, 10, 100…), about a quarter of the
-    /// figure's height, reaching well past the motion.
-    pub fn around(
-        height: f32,
-        figure_height: f32,
-        center_xz: [f32; 2],
-        scene_radius: f32,
-    ) -> Floor {
-        let spacing = 10f32.powf((figure_height.max(1e-6) / 4.0).log10().round());
-        Floor {
-            height,
-            spacing,
-            fade_distance: (scene_radius * 2.5).max(figure_height * 3.0),
-            center_xz,
-        }
-    }
-}
-
-/// Everything one frame draws.
-pub struct SceneFrame<'a> {
-    pub camera: &'a OrbitCamera,
-    pub aspect: f32,
-    /// Radius of the scene around the camera target, for the depth range.
-    pub scene_radius: f32,
-    pub floor: Floor,
-    pub show_grid: bool,
-    /// Instances in draw order, in as many pieces as they were built in.
-    pub bones: &'a [&'a [MeshInstance]],
-    pub joints: &'a [&'a [MeshInstance]],
-    pub shadows: &'a [&'a [ContactShadow]],
-    /// A typical joint radius (display units) and the image height in pixels: together they
-    /// decide how many triangles a sphere needs to look round.
-    pub joint_radius: f32,
-    pub viewport_height: u32,
-    /// Linear RGB.
-    pub background: Vec3,
-}
 
 /// A vertex buffer that grows when a frame needs more room and is otherwise reused.
 struct GrowingBuffer {
@@ -178,21 +88,31 @@ impl GpuMesh {
     }
 }
 
+/// Pipelines, meshes and layouts: made once per device and colour format, never changed.
 pub struct SceneRenderer {
     color_format: wgpu::TextureFormat,
     sample_count: u32,
+    scene_layout: wgpu::BindGroupLayout,
     mesh_pipeline: wgpu::RenderPipeline,
+    ghost_pipeline: wgpu::RenderPipeline,
     floor_pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
+    bone_mesh: GpuMesh,
+    /// Icospheres of 20, 80 and 320 triangles, by `SphereDetail`.
+    joint_meshes: [GpuMesh; 3],
+}
+
+/// One frame's draw data on the GPU. Each view (a window, an offscreen target, one of several
+/// 3D views) keeps its own, so views never overwrite each other's frames.
+pub struct FrameBuffers {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    bone_mesh: GpuMesh,
-    /// Icospheres of 20, 80 and 320 triangles; `joint_detail` picks one per frame.
-    joint_meshes: [GpuMesh; 3],
-    joint_detail: usize,
-    bone_instances: GrowingBuffer,
-    joint_instances: GrowingBuffer,
-    floor_instances: GrowingBuffer,
-    background: wgpu::Color,
+    bones: GrowingBuffer,
+    joints: GrowingBuffer,
+    ghost_bones: GrowingBuffer,
+    ghost_joints: GrowingBuffer,
+    floor: GrowingBuffer,
+    lines: GrowingBuffer,
 }
 
 impl SceneRenderer {
@@ -202,13 +122,7 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> SceneRenderer {
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("scene uniforms"),
-            size: std::mem::size_of::<SceneUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("scene"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
@@ -221,106 +135,120 @@ impl SceneRenderer {
                 count: None,
             }],
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[Some(&layout)],
+            bind_group_layouts: &[Some(&scene_layout)],
             immediate_size: 0,
         });
-        let skeleton_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("skeleton.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(super::SKELETON_WGSL.into()),
-        });
-        let grid_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("grid.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(super::GRID_WGSL.into()),
-        });
-        let multisample = wgpu::MultisampleState {
-            count: sample_count,
-            mask: !0,
-            alpha_to_coverage_enabled: false,
+        let shader = |label, source: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
         };
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("bones and joints"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &skeleton_shader,
-                entry_point: Some("vs_mesh"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(Vertex::buffer_layout()),
-                    Some(MeshInstance::buffer_layout()),
-                ],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
+        let skeleton_shader = shader("skeleton.wgsl", super::SKELETON_WGSL);
+        let grid_shader = shader("grid.wgsl", super::GRID_WGSL);
+        let line_shader = shader("lines.wgsl", super::LINES_WGSL);
+        let blended = Some(wgpu::ColorTargetState {
+            format: color_format,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let pipeline = |label,
+                        module: &wgpu::ShaderModule,
+                        entry: (&str, &str),
+                        buffers: &[Option<wgpu::VertexBufferLayout>],
+                        primitive: wgpu::PrimitiveState,
+                        depth_write: bool,
+                        target: Option<wgpu::ColorTargetState>| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(entry.0),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive,
+                depth_stencil: Some(depth_test(depth_write)),
+                multisample: wgpu::MultisampleState {
+                    count: sample_count,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(entry.1),
+                    compilation_options: Default::default(),
+                    targets: &[target],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mesh_buffers = [
+            Some(Vertex::buffer_layout()),
+            Some(MeshInstance::buffer_layout()),
+        ];
+        let back_faces_culled = wgpu::PrimitiveState {
+            cull_mode: Some(wgpu::Face::Back),
+            ..Default::default()
+        };
+        let mesh_pipeline = pipeline(
+            "bones and joints",
+            &skeleton_shader,
+            ("vs_mesh", "fs_mesh"),
+            &mesh_buffers,
+            back_faces_culled,
+            true,
+            Some(color_format.into()),
+        );
+        // Ghosts are tested against the skeletons but write no depth, so that overlapping
+        // ghosts all show and none hides the current pose.
+        let ghost_pipeline = pipeline(
+            "ghosts",
+            &skeleton_shader,
+            ("vs_mesh", "fs_mesh"),
+            &mesh_buffers,
+            back_faces_culled,
+            false,
+            blended.clone(),
+        );
+        // Tested against the skeletons, never hiding them.
+        let floor_pipeline = pipeline(
+            "floor",
+            &grid_shader,
+            ("vs_floor", "fs_floor"),
+            &[Some(FloorInstance::buffer_layout())],
+            wgpu::PrimitiveState::default(),
+            false,
+            blended.clone(),
+        );
+        let line_pipeline = pipeline(
+            "lines",
+            &line_shader,
+            ("vs_line", "fs_line"),
+            &[Some(LineVertex::buffer_layout())],
+            wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
                 ..Default::default()
             },
-            depth_stencil: Some(depth_test(true)),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &skeleton_shader,
-                entry_point: Some("fs_mesh"),
-                compilation_options: Default::default(),
-                targets: &[Some(color_format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let floor_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("floor"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &grid_shader,
-                entry_point: Some("vs_floor"),
-                compilation_options: Default::default(),
-                buffers: &[Some(FloorInstance::buffer_layout())],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            // Tested against the skeletons, never hiding them.
-            depth_stencil: Some(depth_test(false)),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &grid_shader,
-                entry_point: Some("fs_floor"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: color_format,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let instance_size = std::mem::size_of::<MeshInstance>() as u64;
+            false,
+            blended,
+        );
         SceneRenderer {
             color_format,
             sample_count,
+            scene_layout,
             mesh_pipeline,
+            ghost_pipeline,
             floor_pipeline,
-            uniforms,
-            bind_group,
+            line_pipeline,
             bone_mesh: GpuMesh::new(device, "bone mesh", &mesh::bone()),
             joint_meshes: [0, 1, 2].map(|subdivisions| {
                 GpuMesh::new(device, "joint mesh", &mesh::sphere(subdivisions))
             }),
-            joint_detail: 1,
-            bone_instances: GrowingBuffer::new(device, "bone instances", 64 * instance_size),
-            joint_instances: GrowingBuffer::new(device, "joint instances", 64 * instance_size),
-            floor_instances: GrowingBuffer::new(
-                device,
-                "floor instances",
-                16 * std::mem::size_of::<FloorInstance>() as u64,
-            ),
-            background: wgpu::Color::BLACK,
         }
     }
 
@@ -332,44 +260,74 @@ impl SceneRenderer {
         self.sample_count
     }
 
-    /// Uploads this frame's uniforms and instances.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &SceneFrame) {
-        let camera = frame.camera;
-        let clip_from_world: Mat4 = camera.clip_from_world(frame.aspect, frame.scene_radius);
-        // Key light from above, front-left of the camera, so faces towards the viewer are lit.
-        let view_right = Vec3::new(camera.yaw.cos(), 0.0, -camera.yaw.sin());
-        let toward_camera = (camera.eye() - camera.target).normalize_or(Vec3::Z);
-        let light = (toward_camera * 0.6 + Vec3::Y * 1.0 - view_right * 0.45).normalize();
-        let floor = frame.floor;
+    /// Buffers for one view's frames, sized small; they grow as frames need.
+    pub fn frame_buffers(&self, device: &wgpu::Device) -> FrameBuffers {
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("scene uniforms"),
+            size: std::mem::size_of::<SceneUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("scene"),
+            layout: &self.scene_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        let mesh_bytes = 64 * std::mem::size_of::<MeshInstance>() as u64;
+        FrameBuffers {
+            uniforms,
+            bind_group,
+            bones: GrowingBuffer::new(device, "bone instances", mesh_bytes),
+            joints: GrowingBuffer::new(device, "joint instances", mesh_bytes),
+            ghost_bones: GrowingBuffer::new(device, "ghost bone instances", mesh_bytes),
+            ghost_joints: GrowingBuffer::new(device, "ghost joint instances", mesh_bytes),
+            floor: GrowingBuffer::new(
+                device,
+                "floor instances",
+                16 * std::mem::size_of::<FloorInstance>() as u64,
+            ),
+            lines: GrowingBuffer::new(
+                device,
+                "line vertices",
+                256 * std::mem::size_of::<LineVertex>() as u64,
+            ),
+        }
+    }
+
+    /// Uploads `draw` into `buffers`.
+    pub fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        draw: &DrawData,
+        buffers: &mut FrameBuffers,
+    ) {
+        let view = &draw.view;
+        let floor = draw.floor;
         let uniforms = SceneUniforms {
-            clip_from_world: clip_from_world.to_cols_array_2d(),
-            eye: camera.eye().extend(1.0).to_array(),
-            light_direction: light.extend(0.0).to_array(),
+            clip_from_world: view.clip_from_world.to_cols_array_2d(),
+            eye: view.eye.extend(1.0).to_array(),
+            light_direction: view.light_direction.extend(0.0).to_array(),
             key_color: [0.85, 0.82, 0.76, 1.0],
             sky_color: [0.30, 0.33, 0.38, 1.0],
             ground_color: [0.09, 0.085, 0.08, 1.0],
             floor: [floor.height, floor.spacing, floor.fade_distance, 0.0],
             grid_center: Vec4::new(floor.center_xz[0], 0.0, floor.center_xz[1], 0.0).to_array(),
         };
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        self.bone_instances.write(device, queue, frame.bones);
-        self.joint_instances.write(device, queue, frame.joints);
-        // Sphere detail from the on-screen radius: a crowd's joints are a few pixels across
-        // and need no more than an icosahedron; a close-up gets 320 triangles.
-        let distance = (camera.eye() - camera.target).length().max(1e-6);
-        let pixels_per_unit =
-            frame.viewport_height as f32 * 0.5 / (distance * (camera.fov_y * 0.5).tan());
-        let radius_pixels = frame.joint_radius * pixels_per_unit;
-        self.joint_detail = if radius_pixels < 3.0 {
-            0
-        } else if radius_pixels < 12.0 {
-            1
-        } else {
-            2
-        };
-        let shadow_count: usize = frame.shadows.iter().map(|part| part.len()).sum();
+        queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        buffers.bones.write(device, queue, &draw.bones);
+        buffers.joints.write(device, queue, &draw.joints);
+        buffers.ghost_bones.write(device, queue, &draw.ghost_bones);
+        buffers
+            .ghost_joints
+            .write(device, queue, &draw.ghost_joints);
+        buffers.lines.write(device, queue, &draw.lines);
+        let shadow_count: usize = draw.shadows.iter().map(|part| part.len()).sum();
         let mut floor_items = Vec::with_capacity(shadow_count + 1);
-        if frame.show_grid {
+        if draw.show_grid {
             floor_items.push(FloorInstance {
                 center_size_kind: [
                     floor.center_xz[0],
@@ -381,8 +339,7 @@ impl SceneRenderer {
             });
         }
         floor_items.extend(
-            frame
-                .shadows
+            draw.shadows
                 .iter()
                 .flat_map(|part| part.iter())
                 .map(|shadow| FloorInstance {
@@ -395,30 +352,24 @@ impl SceneRenderer {
                     strength: shadow.strength,
                 }),
         );
-        self.floor_instances.write(device, queue, &[&floor_items]);
-        let b = frame.background;
-        self.background = wgpu::Color {
-            r: f64::from(b.x),
-            g: f64::from(b.y),
-            b: f64::from(b.z),
-            a: 1.0,
-        };
+        buffers.floor.write(device, queue, &[&floor_items[..]]);
     }
 
-    /// Records the frame into `encoder`: clears `targets`, draws, and resolves into `output`.
-    /// `viewport` (x, y, width, height in pixels) limits the 3D view to part of the target,
-    /// as under the viewer's panels; `None` uses all of it.
+    /// Records the frame `buffers` holds (uploaded from `draw` by `prepare`) into `encoder`:
+    /// clears `targets`, draws, and resolves into `output`.
     pub fn render(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         targets: &RenderTargets,
         output: &wgpu::TextureView,
-        viewport: Option<[f32; 4]>,
+        draw: &DrawData,
+        buffers: &FrameBuffers,
     ) {
         let (view, resolve_target) = match &targets.msaa_color {
             Some(msaa) => (msaa, Some(output)),
             None => (output, None),
         };
+        let background = draw.background;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -426,7 +377,12 @@ impl SceneRenderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(self.background),
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: f64::from(background.x),
+                        g: f64::from(background.y),
+                        b: f64::from(background.z),
+                        a: 1.0,
+                    }),
                     store: wgpu::StoreOp::Store,
                 },
             })],
@@ -442,7 +398,7 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if let Some([x, y, width, height]) = viewport {
+        if let Some([x, y, width, height]) = draw.view.viewport {
             let (target_width, target_height) = (targets.size.0 as f32, targets.size.1 as f32);
             let (x, y) = (
                 x.clamp(0.0, target_width - 1.0),
@@ -455,26 +411,56 @@ impl SceneRenderer {
             pass.set_viewport(x, y, width, height, 0.0, 1.0);
             pass.set_scissor_rect(x as u32, y as u32, width as u32, height as u32);
         }
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_pipeline(&self.mesh_pipeline);
-        let joint_mesh = &self.joint_meshes[self.joint_detail];
-        for (mesh, instances) in [
-            (&self.bone_mesh, &self.bone_instances),
-            (joint_mesh, &self.joint_instances),
-        ] {
-            if instances.len == 0 {
-                continue;
-            }
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_vertex_buffer(1, instances.buffer.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..instances.len);
-        }
-        if self.floor_instances.len > 0 {
+        pass.set_bind_group(0, &buffers.bind_group, &[]);
+        let joint_mesh = &self.joint_meshes[draw.sphere_detail.index()];
+        draw_meshes(
+            &mut pass,
+            &self.mesh_pipeline,
+            [
+                (&self.bone_mesh, &buffers.bones),
+                (joint_mesh, &buffers.joints),
+            ],
+        );
+        // Blended passes after everything opaque, nearest last: the floor (under all), the
+        // ghosts, then lines on top of the ghosts.
+        if buffers.floor.len > 0 {
             pass.set_pipeline(&self.floor_pipeline);
-            pass.set_vertex_buffer(0, self.floor_instances.buffer.slice(..));
-            pass.draw(0..6, 0..self.floor_instances.len);
+            pass.set_vertex_buffer(0, buffers.floor.buffer.slice(..));
+            pass.draw(0..6, 0..buffers.floor.len);
         }
+        if buffers.ghost_bones.len + buffers.ghost_joints.len > 0 {
+            draw_meshes(
+                &mut pass,
+                &self.ghost_pipeline,
+                [
+                    (&self.bone_mesh, &buffers.ghost_bones),
+                    (joint_mesh, &buffers.ghost_joints),
+                ],
+            );
+        }
+        if buffers.lines.len > 0 {
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_vertex_buffer(0, buffers.lines.buffer.slice(..));
+            pass.draw(0..buffers.lines.len, 0..1);
+        }
+    }
+}
+
+/// One instanced draw per (mesh, instances) pair that has instances.
+fn draw_meshes(
+    pass: &mut wgpu::RenderPass,
+    pipeline: &wgpu::RenderPipeline,
+    pairs: [(&GpuMesh, &GrowingBuffer); 2],
+) {
+    pass.set_pipeline(pipeline);
+    for (mesh, instances) in pairs {
+        if instances.len == 0 {
+            continue;
+        }
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_vertex_buffer(1, instances.buffer.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..instances.len);
     }
 }
 

@@ -1,6 +1,7 @@
-//! The window: winit 0.30's `ApplicationHandler`, the wgpu surface, egui through egui-winit
-//! and egui-wgpu on the renderer's device. Each frame the 3D scene is drawn into the part of
-//! the window the panels leave free, and egui on top.
+//! The window: winit 0.30's `ApplicationHandler`, the surface (`surface`), egui through
+//! egui-winit and egui-wgpu on the renderer's device, and the 3D view as an egui widget
+//! (`scene_view`). A frame is a short list of steps (`redraw`): take in files, run the UI,
+//! advance the clock and stage, paint the 3D view and egui, present, report.
 //!
 //! Idle and paused, the window only redraws on input (no busy loop); playing, it redraws
 //! every vsync (Fifo presentation).
@@ -16,9 +17,11 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy}
 use winit::window::{Window, WindowId};
 
 use super::document::Document;
+use super::scene_view::SceneView;
+use super::settings::{self, Settings};
+use super::surface::WindowSurface;
 use super::{Viewer, panels};
-use crate::headless::BACKGROUND;
-use crate::render::{AdapterPreference, Gpu, RenderTargets, SceneFrame, SceneRenderer};
+use crate::render::{AdapterPreference, Gpu};
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
 #[derive(Debug, Clone, Copy)]
@@ -43,17 +46,29 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
         .build()
         .context("cannot open a window: no display?")?;
     let proxy = event_loop.create_proxy();
+    let settings_path = settings::default_path();
+    let loaded = settings_path
+        .as_deref()
+        .map(settings::load)
+        .unwrap_or_else(|| settings::Loaded {
+            settings: Settings::default(),
+            notice: None,
+        });
     let documents = if files.is_empty() {
         vec![Document::sample()]
     } else {
         Vec::new()
     };
     let mut viewer = Viewer::new(documents, copies);
+    viewer.apply_settings(&loaded.settings);
+    viewer.notice = loaded.notice;
     if !files.is_empty() {
         viewer.open_paths(files, waker(&proxy));
     }
     let mut app = App {
         viewer,
+        settings: loaded.settings,
+        settings_path,
         proxy,
         window: None,
         last_frame: Instant::now(),
@@ -69,6 +84,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
     event_loop
         .run_app(&mut app)
         .context("the window's event loop failed")?;
+    app.save_settings();
     match app.failure {
         Some(error) => Err(error),
         None => Ok(()),
@@ -77,6 +93,10 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
 
 struct App {
     viewer: Viewer,
+    /// What is saved at exit: the viewer's toggles, speed and loop, the window size and the
+    /// recent files.
+    settings: Settings,
+    settings_path: Option<PathBuf>,
     proxy: EventLoopProxy<Wake>,
     window: Option<WindowState>,
     last_frame: Instant,
@@ -95,20 +115,31 @@ struct App {
 
 struct WindowState {
     window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    surface: WindowSurface,
     gpu: Gpu,
-    scene: SceneRenderer,
-    targets: RenderTargets,
+    scene: SceneView,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
 }
 
+/// The UI's output for one frame, ready to paint.
+struct UiFrame {
+    shapes: Vec<egui::epaint::ClippedShape>,
+    pixels_per_point: f32,
+    free_after_paint: Vec<egui::TextureId>,
+    wants_repaint: bool,
+}
+
 impl WindowState {
-    fn new(event_loop: &ActiveEventLoop, title: &str) -> anyhow::Result<WindowState> {
+    fn new(
+        event_loop: &ActiveEventLoop,
+        title: &str,
+        size: Option<[u32; 2]>,
+    ) -> anyhow::Result<WindowState> {
+        let [width, height] = size.unwrap_or([1280, 760]);
         let attributes = Window::default_attributes()
             .with_title(title)
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 760.0));
+            .with_inner_size(winit::dpi::LogicalSize::new(width, height));
         let window = Arc::new(
             event_loop
                 .create_window(attributes)
@@ -129,66 +160,122 @@ impl WindowState {
             Some(&surface),
             AdapterPreference::Hardware,
         )?;
-        let capabilities = surface.get_capabilities(&gpu.adapter);
-        let format = capabilities
-            .formats
-            .iter()
-            .copied()
-            .find(wgpu::TextureFormat::is_srgb)
-            .or(capabilities.formats.first().copied())
-            .context("the window's surface offers no format")?;
-        let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: capabilities
-                .alpha_modes
-                .first()
-                .copied()
-                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&gpu.device, &config);
-        let samples = gpu.max_msaa_samples(format);
-        let scene = SceneRenderer::new(&gpu.device, format, samples);
-        let targets = RenderTargets::new(&gpu.device, &scene, config.width, config.height);
-        let egui_ctx = egui::Context::default();
+        let inner = window.inner_size();
+        let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
+        let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
+        let scene = SceneView::new(&gpu.device, samples);
         let egui_state = egui_winit::State::new(
-            egui_ctx,
+            egui::Context::default(),
             egui::ViewportId::ROOT,
             &window,
             Some(window.scale_factor() as f32),
             None,
             Some(gpu.device.limits().max_texture_dimension_2d as usize),
         );
-        let egui_renderer =
-            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        let egui_renderer = egui_wgpu::Renderer::new(
+            &gpu.device,
+            surface.format(),
+            egui_wgpu::RendererOptions::default(),
+        );
         Ok(WindowState {
             window,
             surface,
-            config,
             gpu,
             scene,
-            targets,
             egui_state,
             egui_renderer,
         })
     }
 
-    fn resize(&mut self, width: u32, height: u32) {
-        if width == 0 || height == 0 {
-            // Minimised: keep the old configuration and draw nothing until restored.
-            return;
+    /// Runs the UI, hands its platform output to the window and applies its texture
+    /// changes now, whether or not this frame gets drawn: egui counts on every delta reaching
+    /// the renderer.
+    fn run_ui(&mut self, viewer: &mut Viewer) -> UiFrame {
+        viewer.scene_texture = self.scene.texture_id();
+        let raw_input = self.egui_state.take_egui_input(&self.window);
+        let ctx = self.egui_state.egui_ctx().clone();
+        let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
+        self.egui_state
+            .handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
+        let mut textures = std::mem::take(&mut output.textures_delta);
+        for (id, deltas) in &textures.set {
+            for delta in deltas {
+                self.egui_renderer
+                    .update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
+            }
         }
-        self.config.width = width;
-        self.config.height = height;
-        self.surface.configure(&self.gpu.device, &self.config);
-        self.targets = RenderTargets::new(&self.gpu.device, &self.scene, width, height);
+        let free_after_paint: Vec<egui::TextureId> = textures.free.iter().copied().collect();
+        textures.clear();
+        UiFrame {
+            shapes: output.shapes,
+            pixels_per_point: ctx.pixels_per_point(),
+            free_after_paint,
+            wants_repaint: output
+                .viewport_output
+                .get(&egui::ViewportId::ROOT)
+                .is_some_and(|v| v.repaint_delay.is_zero()),
+        }
+    }
+
+    /// Paints the 3D view into its texture, then egui into the surface, and presents.
+    /// Returns false when there was no surface texture to draw into this time.
+    fn paint(&mut self, viewer: &Viewer, ui: UiFrame) -> bool {
+        let Some(frame) = self.surface.next_texture(&self.gpu.device) else {
+            self.window.request_redraw();
+            return false;
+        };
+        let view = frame.texture.create_view(&Default::default());
+        let (draw, view_size) = viewer.scene_draw_data(ui.pixels_per_point);
+        let scene_commands = self.scene.paint(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &mut self.egui_renderer,
+            view_size,
+            &draw,
+        );
+        let (width, height) = self.surface.size();
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [width, height],
+            pixels_per_point: ui.pixels_per_point,
+        };
+        let ctx = self.egui_state.egui_ctx();
+        let paint_jobs = ctx.tessellate(ui.shapes, ui.pixels_per_point);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let mut commands = vec![scene_commands];
+        commands.extend(self.egui_renderer.update_buffers(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &mut encoder,
+            &paint_jobs,
+            &screen,
+        ));
+        {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("egui"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.egui_renderer
+                .render(&mut pass.forget_lifetime(), &paint_jobs, &screen);
+        }
+        for id in &ui.free_after_paint {
+            self.egui_renderer.free_texture(id);
+        }
+        commands.push(encoder.finish());
+        self.gpu.queue.submit(commands);
+        self.gpu.queue.present(frame);
+        true
     }
 }
 
@@ -197,7 +284,7 @@ impl ApplicationHandler<Wake> for App {
         if self.window.is_some() {
             return;
         }
-        match WindowState::new(event_loop, &self.viewer.title()) {
+        match WindowState::new(event_loop, &self.viewer.title(), self.settings.window_size) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.window = Some(state);
@@ -234,7 +321,14 @@ impl ApplicationHandler<Wake> for App {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
-                state.resize(size.width, size.height);
+                state
+                    .surface
+                    .resize(&state.gpu.device, size.width, size.height);
+                if size.width > 0 && size.height > 0 {
+                    let logical = size.to_logical::<f64>(state.window.scale_factor());
+                    self.settings.window_size =
+                        Some([logical.width.round() as u32, logical.height.round() as u32]);
+                }
                 state.window.request_redraw();
             }
             WindowEvent::DroppedFile(path) => {
@@ -255,139 +349,63 @@ impl App {
         let started = Instant::now();
         let elapsed = started - self.last_frame;
         self.last_frame = started;
-        if !self.dropped.is_empty() {
-            self.viewer
-                .open_paths(std::mem::take(&mut self.dropped), waker(&self.proxy));
+        self.take_in_files();
+        let Some(state) = &mut self.window else {
+            return;
+        };
+        let size = state.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            return;
+        }
+        state.window.set_title(&self.viewer.title());
+        let ui = state.run_ui(&mut self.viewer);
+        let wants_repaint = ui.wants_repaint;
+        let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
+        let drawn = state.paint(&self.viewer, ui);
+        self.viewer.stats.cpu = started.elapsed();
+        self.viewer.stats.fps = if elapsed.as_secs_f32() > 0.0 {
+            1.0 / elapsed.as_secs_f32()
+        } else {
+            0.0
+        };
+        if drawn {
+            self.report_frame();
+        }
+        if !self.check_gpu(event_loop) {
+            return;
+        }
+        let Some(state) = &self.window else { return };
+        if keep_going || wants_repaint {
+            state.window.request_redraw();
+            event_loop.set_control_flow(ControlFlow::Poll);
+        } else {
+            event_loop.set_control_flow(ControlFlow::Wait);
+        }
+    }
+
+    /// Dropped files, finished loads (then watched, and remembered as recent), the Open
+    /// dialog and the Recent menu.
+    fn take_in_files(&mut self) {
+        let mut requested = std::mem::take(&mut self.dropped);
+        requested.append(&mut self.viewer.requested_paths);
+        if !requested.is_empty() {
+            self.viewer.open_paths(requested, waker(&self.proxy));
         }
         if self.viewer.poll_loading() {
+            for path in self.viewer.document_paths() {
+                self.settings.add_recent(&path);
+            }
+            self.viewer.recent = self.settings.recent_existing().map(Into::into).collect();
             self.watch_files();
         }
         if std::mem::take(&mut self.viewer.open_requested) {
             self.open_dialog();
         }
-        let Some(state) = &mut self.window else {
-            return;
-        };
-        state.window.set_title(&self.viewer.title());
-        let size = state.window.inner_size();
-        if size.width == 0 || size.height == 0 {
-            return;
-        }
+    }
 
-        let raw_input = state.egui_state.take_egui_input(&state.window);
-        let ctx = state.egui_state.egui_ctx().clone();
-        let viewer = &mut self.viewer;
-        let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
-        state
-            .egui_state
-            .handle_platform_output(&state.window, std::mem::take(&mut output.platform_output));
-        // Texture changes are applied now, whether or not this frame gets drawn: egui counts on
-        // every delta reaching the renderer.
-        let mut textures = std::mem::take(&mut output.textures_delta);
-        for (id, deltas) in &textures.set {
-            for delta in deltas {
-                state
-                    .egui_renderer
-                    .update_texture(&state.gpu.device, &state.gpu.queue, *id, delta);
-            }
-        }
-        let free_after_paint = textures.free.clone();
-        textures.clear();
-        let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
-        let before_acquire = Instant::now();
-
-        let frame = match state.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(frame)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                // The window changed under us: configure again and draw on the next frame.
-                state.surface.configure(&state.gpu.device, &state.config);
-                state.window.request_redraw();
-                return;
-            }
-            wgpu::CurrentSurfaceTexture::Timeout
-            | wgpu::CurrentSurfaceTexture::Occluded
-            | wgpu::CurrentSurfaceTexture::Validation => {
-                state.window.request_redraw();
-                return;
-            }
-        };
-        let acquired = Instant::now();
-        let view = frame.texture.create_view(&Default::default());
-        let pixels_per_point = ctx.pixels_per_point();
-        let rect = self.viewer.viewport;
-        let viewport = [
-            rect.min.x * pixels_per_point,
-            rect.min.y * pixels_per_point,
-            rect.width() * pixels_per_point,
-            rect.height() * pixels_per_point,
-        ];
-        let (bones, joints, shadows) = (
-            self.viewer.stage.bones(),
-            self.viewer.stage.joints(),
-            self.viewer.stage.shadows(),
-        );
-        let scene_frame = SceneFrame {
-            camera: &self.viewer.camera,
-            aspect: rect.width() / rect.height().max(1.0),
-            scene_radius: self.viewer.scene_radius(),
-            floor: self.viewer.stage.floor(self.viewer.copies),
-            show_grid: self.viewer.view.grid,
-            bones: &bones,
-            joints: &joints,
-            shadows: &shadows,
-            joint_radius: self.viewer.stage.typical_joint_radius(),
-            viewport_height: viewport[3] as u32,
-            background: BACKGROUND,
-        };
-        state
-            .scene
-            .prepare(&state.gpu.device, &state.gpu.queue, &scene_frame);
-        let mut encoder = state.gpu.device.create_command_encoder(&Default::default());
-        state
-            .scene
-            .render(&mut encoder, &state.targets, &view, Some(viewport));
-
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [state.config.width, state.config.height],
-            pixels_per_point,
-        };
-        let paint_jobs = ctx.tessellate(output.shapes, pixels_per_point);
-        let mut commands = state.egui_renderer.update_buffers(
-            &state.gpu.device,
-            &state.gpu.queue,
-            &mut encoder,
-            &paint_jobs,
-            &screen,
-        );
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            state
-                .egui_renderer
-                .render(&mut pass.forget_lifetime(), &paint_jobs, &screen);
-        }
-        for id in &free_after_paint {
-            state.egui_renderer.free_texture(id);
-        }
-        commands.push(encoder.finish());
-        state.gpu.queue.submit(commands);
-        state.gpu.queue.present(frame);
-
+    /// `KINEMA_LOG_FRAMES` and `KINEMA_REPORT_STARTUP`, for the window test and the
+    /// start-up measurement.
+    fn report_frame(&mut self) {
         if self.log_frames && !self.viewer.documents.is_empty() {
             let frame = self.viewer.clock.frame();
             if self.logged_frame != Some(frame) {
@@ -395,13 +413,6 @@ impl App {
                 eprintln!("kinema: frame {frame}");
             }
         }
-        let cpu = (before_acquire - started) + acquired.elapsed();
-        self.viewer.stats.cpu = cpu;
-        self.viewer.stats.fps = if elapsed.as_secs_f32() > 0.0 {
-            1.0 / elapsed.as_secs_f32()
-        } else {
-            0.0
-        };
         if !self.first_frame_reported
             && !self.viewer.documents.is_empty()
             && self.viewer.loading.is_empty()
@@ -414,20 +425,34 @@ impl App {
                 );
             }
         }
+    }
+
+    /// Shows a GPU error no one captured in the UI (it is logged too, by `Gpu`); a lost
+    /// device ends the session with an error. Returns whether to go on.
+    fn check_gpu(&mut self, event_loop: &ActiveEventLoop) -> bool {
+        let Some(state) = &self.window else {
+            return false;
+        };
+        if let Some(error) = state.gpu.take_error() {
+            self.viewer.error = Some(format!("GPU error: {error}"));
+            state.window.request_redraw();
+        }
         if state.gpu.is_lost() {
             self.failure = Some(anyhow::anyhow!("the GPU device was lost"));
             event_loop.exit();
-            return;
+            return false;
         }
-        let egui_wants_more = output
-            .viewport_output
-            .get(&egui::ViewportId::ROOT)
-            .is_some_and(|v| v.repaint_delay.is_zero());
-        if keep_going || egui_wants_more {
-            state.window.request_redraw();
-            event_loop.set_control_flow(ControlFlow::Poll);
-        } else {
-            event_loop.set_control_flow(ControlFlow::Wait);
+        true
+    }
+
+    /// Writes the settings back, where there is a place for them; a failure is logged, never
+    /// fatal.
+    fn save_settings(&mut self) {
+        self.viewer.store_settings(&mut self.settings);
+        if let Some(path) = &self.settings_path
+            && let Err(error) = self.settings.save(path)
+        {
+            log::warn!("cannot save settings to {}: {error}", path.display());
         }
     }
 

@@ -5,7 +5,9 @@
 pub mod app;
 pub mod document;
 pub mod panels;
+pub mod scene_view;
 pub mod settings;
+pub mod surface;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -14,9 +16,13 @@ use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
 use crate::playback::Clock;
-use crate::pose::{Pose, TranslationMode};
-use crate::stage::{Character, Stage, StageOptions, UpChoice};
+use crate::pose::TranslationMode;
+use crate::render::DrawData;
+use crate::stage::{
+    Character, FrameSettings, FrameTarget, Stage, StageOptions, UpChoice, draw_data,
+};
 use document::{Document, Loading};
+use settings::Settings;
 
 /// What the view shows besides the motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,13 +76,17 @@ pub struct Viewer {
     pub stats: FrameStats,
     /// Where the 3D view is, in points; set by `panels::show`.
     pub viewport: egui::Rect,
+    /// The texture the 3D view shows (`scene_view::SceneView::texture_id`), set by whoever
+    /// paints it: the window, or a UI test.
+    pub scene_texture: Option<egui::TextureId>,
     /// Set when files should be chosen in a dialog (Ctrl+O, the Open button).
     pub open_requested: bool,
+    /// Files to open, chosen in the UI (the Recent menu); the window opens them.
+    pub requested_paths: Vec<PathBuf>,
+    /// Recently opened files that still exist, most recent first, for the Recent menu.
+    pub recent: Vec<PathBuf>,
     /// Set when the camera should be fitted to the motion before the next frame.
-    pub frame_requested: bool,
-    /// World positions of the shown pose, display space, for names and picking.
-    pose_positions: Vec<Vec<Vec3>>,
-    pose_scratch: Vec<Pose>,
+    pub fit_requested: bool,
 }
 
 impl Viewer {
@@ -95,10 +105,11 @@ impl Viewer {
             loading: Vec::new(),
             stats: FrameStats::default(),
             viewport: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+            scene_texture: None,
+            requested_paths: Vec::new(),
+            recent: Vec::new(),
             open_requested: false,
-            frame_requested: true,
-            pose_positions: Vec::new(),
-            pose_scratch: Vec::new(),
+            fit_requested: true,
         };
         viewer.replace_documents(documents);
         viewer
@@ -146,9 +157,8 @@ impl Viewer {
             self.clock.to_start();
             self.clock.playing = playing;
             self.selected = None;
-            self.frame_requested = true;
+            self.fit_requested = true;
         }
-        self.pose_scratch.clear();
     }
 
     /// Frame count and frame time of the longest motion: the shared timeline.
@@ -228,65 +238,87 @@ impl Viewer {
         self.clock.advance(elapsed);
         let options = self.stage_options();
         self.stage.build(self.clock.time(), &options);
-        self.update_pose_positions();
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
-        if self.frame_requested {
-            self.camera.frame(&self.stage.bounds(self.copies), aspect);
-            self.frame_requested = false;
+        if self.fit_requested {
+            self.camera.fit(&self.stage.bounds(self.copies), aspect);
+            self.fit_requested = false;
         }
         if self.view.follow_root
-            && let Some(root) = self
-                .pose_positions
-                .first()
-                .and_then(|points| points.first())
+            && let Some(root) = self.stage.shown_positions(0).first()
         {
             self.camera.target = *root;
         }
         self.clock.playing || !self.loading.is_empty()
     }
 
-    /// Display-space positions of every point of each character (first copy).
-    fn update_pose_positions(&mut self) {
-        if self.pose_scratch.len() != self.stage.characters.len() {
-            self.pose_scratch = self
-                .stage
-                .characters
-                .iter()
-                .map(|c| c.evaluator.new_pose())
-                .collect();
-        }
-        self.pose_positions
-            .resize(self.stage.characters.len(), Vec::new());
-        let (time, wrap, sampling) = (self.clock.time(), self.clock.wrap(), self.clock.sampling);
-        for (index, character) in self.stage.characters.iter().enumerate() {
-            let (pose, points) = (
-                &mut self.pose_scratch[index],
-                &mut self.pose_positions[index],
-            );
-            character.display_positions(time, wrap, sampling, pose, points);
-        }
-    }
-
+    /// Display-space positions of every point of `document`'s character (its first copy) as
+    /// the last `update` drew them: the stage's own, so FK runs once per frame.
     pub fn pose_positions(&self, document: usize) -> &[Vec3] {
-        self.pose_positions.get(document).map_or(&[], Vec::as_slice)
+        self.stage.shown_positions(document)
     }
 
-    /// Radius of the scene, for the depth range and projections.
-    pub fn scene_radius(&self) -> f32 {
-        (self.stage.bounds(self.copies).size().length() * 0.5).max(self.camera.distance * 0.1)
+    /// Takes the remembered view toggles, speed, loop and recent files.
+    pub fn apply_settings(&mut self, settings: &Settings) {
+        self.view.bones = settings.bones;
+        self.view.joints = settings.joints;
+        self.view.names = settings.names;
+        self.view.grid = settings.grid;
+        self.view.follow_root = settings.follow_root;
+        self.view.stats = settings.stats;
+        self.set_translation_mode(settings.translation_mode());
+        self.clock.set_speed(settings.speed);
+        self.clock.looping = settings.looping;
+        self.recent = settings.recent_existing().map(Into::into).collect();
+    }
+
+    /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
+    /// there as files are opened).
+    pub fn store_settings(&self, settings: &mut Settings) {
+        settings.bones = self.view.bones;
+        settings.joints = self.view.joints;
+        settings.names = self.view.names;
+        settings.grid = self.view.grid;
+        settings.follow_root = self.view.follow_root;
+        settings.stats = self.view.stats;
+        settings.set_translation_mode(self.view.translation);
+        settings.speed = self.clock.speed();
+        settings.looping = self.clock.looping;
+    }
+
+    /// This frame's draw data for the 3D view (through the one frame path, as headless), and
+    /// the view's size in pixels.
+    pub fn scene_draw_data(&self, pixels_per_point: f32) -> (DrawData<'_>, (u32, u32)) {
+        let size = (
+            (self.viewport.width() * pixels_per_point).round().max(1.0) as u32,
+            (self.viewport.height() * pixels_per_point).round().max(1.0) as u32,
+        );
+        let settings = FrameSettings {
+            copies: self.copies,
+            show_grid: self.view.grid,
+            ..FrameSettings::default()
+        };
+        let draw = draw_data(
+            &self.stage,
+            &self.camera,
+            FrameTarget::whole(size.0, size.1),
+            &settings,
+        );
+        (draw, size)
     }
 
     /// Where a display-space point lands in the viewport, in points.
     pub fn project(&self, point: Vec3) -> Option<egui::Pos2> {
         let size = Vec2::new(self.viewport.width(), self.viewport.height());
-        let pixel = self.camera.project(point, size, self.scene_radius())?;
+        let radius = self.stage.scene_radius(self.copies, &self.camera);
+        let pixel = self.camera.project(point, size, radius)?;
         Some(self.viewport.min + egui::vec2(pixel.x, pixel.y))
     }
 
     /// The point drawn nearest to `pointer` (within 12 points), if any.
     pub fn pick(&self, pointer: egui::Pos2) -> Option<(usize, usize)> {
         let mut best: Option<((usize, usize), f32)> = None;
-        for (document, points) in self.pose_positions.iter().enumerate() {
+        for document in 0..self.stage.characters.len() {
+            let points = self.stage.shown_positions(document);
             let joints = self.stage.characters[document]
                 .evaluator
                 .rig()

@@ -58,7 +58,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             clock.looping = !clock.looping;
         }
         if input.consume_key(Modifiers::NONE, Key::F) {
-            viewer.frame_requested = true;
+            viewer.fit_requested = true;
         }
         if input.consume_key(Modifiers::COMMAND, Key::O) {
             viewer.open_requested = true;
@@ -86,6 +86,7 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         {
             viewer.open_requested = true;
         }
+        recent_menu(ui, viewer);
         ui.separator();
         ui.checkbox(&mut viewer.view.bones, "Bones");
         ui.checkbox(&mut viewer.view.joints, "Joints");
@@ -98,6 +99,35 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
             viewer.help_open = !viewer.help_open;
         }
+    });
+}
+
+/// Recent ▾: the files opened lately that still exist; a click opens one again.
+fn recent_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.add_enabled_ui(!viewer.recent.is_empty(), |ui| {
+        ui.menu_button("Recent", |ui| {
+            let mut chosen = None;
+            for path in &viewer.recent {
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into(),
+                );
+                if ui
+                    .button(name)
+                    .on_hover_text(path.display().to_string())
+                    .clicked()
+                {
+                    chosen = Some(path.clone());
+                }
+            }
+            if let Some(path) = chosen {
+                viewer.requested_paths.push(path);
+                ui.close();
+            }
+        })
+        .response
+        .on_hover_text("Files opened lately")
+        .on_disabled_hover_text("No files opened yet");
     });
 }
 
@@ -336,6 +366,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let rect = ui.max_rect();
     viewer.viewport = rect;
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    super::scene_view::show(ui, rect, viewer.scene_texture);
     let delta = response.drag_delta();
     let shift = ui.input(|i| i.modifiers.shift);
     let height = rect.height().max(1.0);
@@ -467,8 +498,8 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
                         "{:.1} fps   CPU {:.2} ms/frame   {} bones + {} joints",
                         viewer.stats.fps,
                         viewer.stats.cpu.as_secs_f64() * 1e3,
-                        viewer.stage.bone_count(),
-                        viewer.stage.joint_count()
+                        viewer.stage.bone_instance_count(),
+                        viewer.stage.joint_instance_count()
                     ))
                     .monospace()
                     .background_color(Color32::from_black_alpha(160)),

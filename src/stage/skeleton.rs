@@ -1,57 +1,16 @@
-//! Per-frame draw data: one `MeshInstance` per bone and per joint of every skeleton drawn.
+//! How a skeleton looks: bone and joint sizes, colours, and the bone and joint instances of
+//! one posed skeleton. This is where "a skeleton" becomes meshes; the renderer below only
+//! sees `MeshInstance`s.
 //!
 //! How it works: a bone instance's matrix maps the unit bone mesh (y from 0 to 1) onto the
 //! segment from the parent joint to the child, with the parent's own x axis fixing the roll
 //! so bones do not spin as limbs move. A joint instance is a translate-and-scale of the unit
 //! sphere. Radii come from `SkeletonStyle`, sized once from the skeleton itself.
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
 use crate::pose::{Pose, Rig};
-
-/// Keep in sync with `VertexIn` (locations 2 to 5) in shaders/skeleton.wgsl. 52 bytes: a
-/// 1000-character crowd uploads about 3 MB a frame.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct MeshInstance {
-    /// Rows of the 3x4 `world_from_mesh` matrix; `w` is the translation.
-    pub rows: [[f32; 4]; 3],
-    /// Linear RGB as unorm8, alpha unused.
-    pub color: [u8; 4],
-}
-
-impl MeshInstance {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
-        2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Unorm8x4
-    ];
-
-    /// The mesh's origin in the world (a joint's centre, a bone's start).
-    pub fn origin(&self) -> Vec3 {
-        Vec3::new(self.rows[0][3], self.rows[1][3], self.rows[2][3])
-    }
-
-    /// From the three columns of the linear part and the translation.
-    #[inline]
-    fn new(x: Vec3A, y: Vec3A, z: Vec3A, translation: Vec3A, color: [u8; 4]) -> MeshInstance {
-        MeshInstance {
-            rows: [
-                [x.x, y.x, z.x, translation.x],
-                [x.y, y.y, z.y, translation.y],
-                [x.z, y.z, z.z, translation.z],
-            ],
-            color,
-        }
-    }
-
-    pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<MeshInstance>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &Self::ATTRIBUTES,
-        }
-    }
-}
+use crate::render::MeshInstance;
 
 /// Bone and joint sizes for one skeleton, in file units.
 #[derive(Clone, Debug)]
@@ -200,11 +159,11 @@ pub fn append_instances(
             } else {
                 draw.colors.bone
             };
-            bones.push(MeshInstance::new(
-                side * radius,
-                along,
-                other * radius,
-                start,
+            bones.push(MeshInstance::from_columns(
+                (side * radius).into(),
+                along.into(),
+                (other * radius).into(),
+                start.into(),
                 color,
             ));
         }
@@ -216,11 +175,11 @@ pub fn append_instances(
             } else {
                 (draw.style.joint_radius[joint], draw.colors.joint)
             };
-            joints.push(MeshInstance::new(
-                Vec3A::X * radius,
-                Vec3A::Y * radius,
-                Vec3A::Z * radius,
-                position,
+            joints.push(MeshInstance::from_columns(
+                Vec3::X * radius,
+                Vec3::Y * radius,
+                Vec3::Z * radius,
+                position.into(),
                 color,
             ));
         }

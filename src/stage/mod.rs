@@ -5,144 +5,24 @@
 //! bounds over all frames in display space (Y-up, file units). Several characters stand side
 //! by side; `copies` repeats each one in a grid on the floor with staggered times (a crowd),
 //! still drawn in two instanced draws.
+//!
+//! `frame` builds a frame's `DrawData` from the stage and a camera: the one function the
+//! window, `kinema render`, the benches and the tests all draw through.
+
+mod character;
+mod frame;
+mod skeleton;
+
+pub use character::{Character, UpChoice};
+pub use frame::{BACKGROUND, FrameSettings, FrameTarget, draw_data};
+pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances};
 
 use glam::{Mat4, Vec3, Vec3A};
-use kinema_bvh::Bvh;
 
-use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
-use crate::camera::{display_from_file, transform_bounds};
-use crate::pose::{Pose, PoseEvaluator, RigError, Sampling, TranslationMode, Wrap};
-use crate::render::instances::{
-    MeshInstance, SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances,
-};
-use crate::render::{ContactShadow, Floor};
-
-/// How the up axis is chosen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum UpChoice {
-    #[default]
-    Auto,
-    Fixed(UpAxis),
-}
-
-pub struct Character {
-    pub name: String,
-    pub evaluator: PoseEvaluator,
-    pub up: UpAxis,
-    style: SkeletonStyle,
-    pub colors: SkeletonColors,
-    display_from_file: Mat4,
-    /// Bounds over all frames, display space, before any placement offset.
-    pub bounds: Bounds,
-    /// The figure's height (display Y) and footprint (display X and Z) without its travel:
-    /// the median over frames.
-    pub figure_size: Vec3,
-    /// The largest extent any one frame reaches along each display axis (arms flung out).
-    pub widest_pose: Vec3,
-    /// Where this character stands relative to its own data (side by side with others).
-    pub placement: Vec3,
-    /// What FK found odd in the motion (`analysis::motion_notes`), for the side panel.
-    pub motion_notes: Vec<String>,
-}
-
-impl Character {
-    pub fn new(
-        name: String,
-        bvh: &Bvh,
-        index: usize,
-        up: UpChoice,
-        mode: TranslationMode,
-    ) -> Result<Character, RigError> {
-        let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)?;
-        let file_size = typical_pose_size(evaluator.rig(), &bvh.motion, mode);
-        let up = match up {
-            UpChoice::Auto => guess_up_axis(evaluator.rig(), &bvh.motion, mode),
-            UpChoice::Fixed(axis) => axis,
-        };
-        let display_from_file = display_from_file(up);
-        let figure_size = transform_bounds(
-            &Bounds {
-                min: Vec3::ZERO,
-                max: file_size,
-            },
-            display_from_file,
-        )
-        .size();
-        let mut pose = evaluator.new_pose();
-        evaluator.evaluate_frame(0, &mut pose);
-        let style = SkeletonStyle::new(evaluator.rig(), &pose, figure_size.y);
-        let (file_bounds, widest_file_pose) = bounds_over_frames(&evaluator, &mut pose);
-        let bounds = transform_bounds(&file_bounds, display_from_file);
-        let widest_pose = transform_bounds(
-            &Bounds {
-                min: Vec3::ZERO,
-                max: widest_file_pose,
-            },
-            display_from_file,
-        )
-        .size();
-        let notes = motion_notes(evaluator.rig(), &bvh.motion);
-        Ok(Character {
-            name,
-            evaluator,
-            up,
-            style,
-            colors: SkeletonColors::for_skeleton(index),
-            display_from_file,
-            bounds,
-            figure_size,
-            widest_pose,
-            placement: Vec3::ZERO,
-            motion_notes: notes,
-        })
-    }
-
-    pub fn set_translation_mode(&mut self, mode: TranslationMode) {
-        self.evaluator.set_translation_mode(mode);
-        let mut pose = self.evaluator.new_pose();
-        let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose);
-        self.bounds = transform_bounds(&file_bounds, self.display_from_file);
-    }
-
-    pub fn display_from_file(&self) -> Mat4 {
-        self.display_from_file
-    }
-
-    /// Where every point of this character (its first copy) is at `seconds`, in display space
-    /// with its placement: what picking, joint names and the tests compare against.
-    pub fn display_positions(
-        &self,
-        seconds: f64,
-        wrap: Wrap,
-        sampling: Sampling,
-        pose: &mut Pose,
-        out: &mut Vec<Vec3>,
-    ) {
-        self.evaluator.evaluate_time(seconds, wrap, sampling, pose);
-        let display = Mat4::from_translation(self.placement) * self.display_from_file;
-        out.clear();
-        out.extend(pose.positions().map(|p| display.transform_point3(p)));
-    }
-}
-
-/// Bounds of every point over every frame, and the largest single-frame extent per axis,
-/// from the evaluator's cache.
-fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose) -> (Bounds, Vec3) {
-    let mut bounds: Option<Bounds> = None;
-    let mut widest = Vec3::ZERO;
-    for frame in 0..evaluator.frame_count().max(1) {
-        evaluator.evaluate_frame(frame, pose);
-        if let Some(frame_bounds) = Bounds::of_points(pose.positions()) {
-            widest = widest.max(frame_bounds.size());
-            bounds = Some(bounds.map_or(frame_bounds, |all| all.union(frame_bounds)));
-        }
-    }
-    let bounds = bounds.unwrap_or(Bounds {
-        min: Vec3::ZERO,
-        max: Vec3::ZERO,
-    });
-    (bounds, widest)
-}
+use crate::analysis::Bounds;
+use crate::camera::OrbitCamera;
+use crate::pose::{Pose, Sampling, Wrap};
+use crate::render::{ContactShadow, Floor, MeshInstance};
 
 /// What to draw besides the pose.
 #[derive(Clone, Copy, Debug)]
@@ -171,12 +51,15 @@ impl Default for StageOptions {
 
 /// One thread's share of a frame: its scratch poses and the instances it built.
 #[derive(Default)]
-struct Worker {
+struct ThreadOutput {
     poses: Vec<Pose>,
     positions: Vec<Vec3A>,
     bones: Vec<MeshInstance>,
     joints: Vec<MeshInstance>,
     shadows: Vec<ContactShadow>,
+    /// Display-space points of copy 0 of each character this thread built (others stay
+    /// empty): what the viewer labels and picks, so it need not evaluate the pose again.
+    first_copy_positions: Vec<Vec<Vec3>>,
 }
 
 /// Below this many characters (all copies counted) a second thread costs more than it saves.
@@ -186,7 +69,10 @@ const PARALLEL_MIN_FIGURES: usize = 64;
 pub struct Stage {
     pub characters: Vec<Character>,
     /// Two halves of the crowd, built on two threads; drawn in order, as if one list.
-    workers: [Worker; 2],
+    per_thread: [ThreadOutput; 2],
+    /// The first figure the second thread built in the last `build`, and the copies then.
+    split: usize,
+    copies: usize,
 }
 
 impl Stage {
@@ -206,34 +92,49 @@ impl Stage {
         }
         Stage {
             characters,
-            workers: Default::default(),
+            per_thread: Default::default(),
+            split: 0,
+            copies: 1,
         }
     }
 
     /// The instances built by the last `build`, in draw order (one slice per thread).
     pub fn bones(&self) -> [&[MeshInstance]; 2] {
-        [&self.workers[0].bones, &self.workers[1].bones]
+        [&self.per_thread[0].bones, &self.per_thread[1].bones]
     }
 
     pub fn joints(&self) -> [&[MeshInstance]; 2] {
-        [&self.workers[0].joints, &self.workers[1].joints]
+        [&self.per_thread[0].joints, &self.per_thread[1].joints]
     }
 
     pub fn shadows(&self) -> [&[ContactShadow]; 2] {
-        [&self.workers[0].shadows, &self.workers[1].shadows]
+        [&self.per_thread[0].shadows, &self.per_thread[1].shadows]
     }
 
-    pub fn joint_count(&self) -> usize {
-        self.workers.iter().map(|w| w.joints.len()).sum()
+    /// Joint instances built by the last `build` (every copy of every character).
+    pub fn joint_instance_count(&self) -> usize {
+        self.per_thread.iter().map(|w| w.joints.len()).sum()
     }
 
-    pub fn bone_count(&self) -> usize {
-        self.workers.iter().map(|w| w.bones.len()).sum()
+    /// Bone instances built by the last `build`.
+    pub fn bone_instance_count(&self) -> usize {
+        self.per_thread.iter().map(|w| w.bones.len()).sum()
+    }
+
+    /// Display-space positions of every point (joints, then End Sites) of copy 0 of
+    /// `character` as the last `build` drew it; empty before the first build.
+    pub fn shown_positions(&self, character: usize) -> &[Vec3] {
+        let figure = character * self.copies;
+        let output = &self.per_thread[usize::from(figure >= self.split)];
+        output
+            .first_copy_positions
+            .get(character)
+            .map_or(&[], Vec::as_slice)
     }
 
     /// The first joint instance of the last build (character 0, copy 0, its root).
     pub fn first_joint(&self) -> Option<&MeshInstance> {
-        self.workers.iter().find_map(|w| w.joints.first())
+        self.per_thread.iter().find_map(|w| w.joints.first())
     }
 
     /// The median joint radius of the largest character, for choosing sphere detail.
@@ -326,6 +227,12 @@ impl Stage {
         bounds
     }
 
+    /// Radius of everything shown around the camera's target, for the depth range and for
+    /// projecting points: the stage's extent, and never under a tenth of the camera distance.
+    pub fn scene_radius(&self, copies: usize, camera: &OrbitCamera) -> f32 {
+        (self.bounds(copies).size().length() * 0.5).max(camera.distance * 0.1)
+    }
+
     /// The lowest point any character reaches: where the floor goes.
     pub fn floor_height(&self) -> f32 {
         self.characters
@@ -361,9 +268,11 @@ impl Stage {
         let figures = self.characters.len() * copies;
         let floor = self.floor_height();
         let characters = &self.characters;
-        let [first, second] = &mut self.workers;
+        let [first, second] = &mut self.per_thread;
         let parallel = figures >= PARALLEL_MIN_FIGURES
             && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
+        self.copies = copies;
+        self.split = if parallel { figures / 2 } else { figures };
         if parallel {
             let half = figures / 2;
             std::thread::scope(|scope| {
@@ -395,7 +304,7 @@ impl Stage {
     }
 }
 
-/// Builds figures `range` (character-major: figure = character * copies + copy) into `worker`.
+/// Builds figures `range` (character-major: figure = character * copies + copy) into `output`.
 fn build_figures(
     characters: &[Character],
     range: std::ops::Range<usize>,
@@ -403,18 +312,21 @@ fn build_figures(
     seconds: f64,
     floor: f32,
     options: &StageOptions,
-    worker: &mut Worker,
+    output: &mut ThreadOutput,
 ) {
-    worker.bones.clear();
-    worker.joints.clear();
-    worker.shadows.clear();
-    if worker.poses.len() != characters.len() {
-        worker.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
+    output.bones.clear();
+    output.joints.clear();
+    output.shadows.clear();
+    if output.poses.len() != characters.len() {
+        output.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
     }
+    output
+        .first_copy_positions
+        .resize_with(characters.len(), Vec::new);
     for figure in range {
         let (index, copy) = (figure / copies, figure % copies);
         let character = &characters[index];
-        let pose = &mut worker.poses[index];
+        let pose = &mut output.poses[index];
         let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
         let time = seconds + time_fraction * character.evaluator.duration();
         character
@@ -437,15 +349,20 @@ fn build_figures(
                 show_bones: options.show_bones,
                 show_joints: options.show_joints,
             },
-            &mut worker.positions,
-            &mut worker.bones,
-            &mut worker.joints,
+            &mut output.positions,
+            &mut output.bones,
+            &mut output.joints,
         );
-        worker.shadows.push(contact_shadow(
-            &worker.positions,
+        output.shadows.push(contact_shadow(
+            &output.positions,
             floor,
             character.figure_size.y,
         ));
+        if copy == 0 {
+            let shown = &mut output.first_copy_positions[index];
+            shown.clear();
+            shown.extend(output.positions.iter().map(|&p| Vec3::from(p)));
+        }
     }
 }
 

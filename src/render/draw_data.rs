@@ -1,0 +1,133 @@
+//! What one frame draws, as plain data the caller builds: a `View` and instance lists. The
+//! renderer knows nothing else about the frame (no skeleton, camera or file), so the window,
+//! `kinema render`, the benches and the tests all hand it the same thing.
+
+use glam::{Mat4, Vec3};
+
+use super::gpu_data::{LineVertex, MeshInstance};
+
+/// Where the frame is seen from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub clip_from_world: Mat4,
+    /// The eye, for specular highlights.
+    pub eye: Vec3,
+    /// Unit vector towards the key light.
+    pub light_direction: Vec3,
+    /// The part of the target drawn into, in pixels (x, y, width, height); `None`: all of it.
+    pub viewport: Option<[f32; 4]>,
+}
+
+/// The floor: where it is and how its grid is spaced.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Floor {
+    pub height: f32,
+    pub spacing: f32,
+    /// Distance from `center_xz` at which the grid has faded out.
+    pub fade_distance: f32,
+    pub center_xz: [f32; 2],
+}
+
+impl Floor {
+    /// A grid in round numbers of the scene's units (1, 10, 100…), about a quarter of the
+    /// figure's height, reaching well past what is shown.
+    pub fn around(
+        height: f32,
+        figure_height: f32,
+        center_xz: [f32; 2],
+        scene_radius: f32,
+    ) -> Floor {
+        let spacing = 10f32.powf((figure_height.max(1e-6) / 4.0).log10().round());
+        Floor {
+            height,
+            spacing,
+            fade_distance: (scene_radius * 2.5).max(figure_height * 3.0),
+            center_xz,
+        }
+    }
+}
+
+/// A soft dark disc on the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactShadow {
+    pub center_xz: [f32; 2],
+    pub radius: f32,
+    pub strength: f32,
+}
+
+/// How finely spheres are tessellated: 20, 80 or 320 triangles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SphereDetail {
+    Low,
+    #[default]
+    Medium,
+    High,
+}
+
+impl SphereDetail {
+    /// Enough triangles to look round at `radius_pixels` on screen: a crowd's joints are a
+    /// few pixels across and need no more than an icosahedron; a close-up gets 320.
+    pub fn for_radius_pixels(radius_pixels: f32) -> SphereDetail {
+        if radius_pixels < 3.0 {
+            SphereDetail::Low
+        } else if radius_pixels < 12.0 {
+            SphereDetail::Medium
+        } else {
+            SphereDetail::High
+        }
+    }
+
+    pub(crate) fn index(self) -> usize {
+        match self {
+            SphereDetail::Low => 0,
+            SphereDetail::Medium => 1,
+            SphereDetail::High => 2,
+        }
+    }
+}
+
+/// Instances in draw order, in as many pieces as they were built in (one per thread).
+pub type Parts<'a, T> = Vec<&'a [T]>;
+
+/// Everything one frame draws.
+#[derive(Clone, Debug, Default)]
+pub struct DrawData<'a> {
+    pub view: View,
+    /// Linear RGB.
+    pub background: Vec3,
+    pub floor: Floor,
+    pub show_grid: bool,
+    /// Opaque bone meshes (the unit bone from y = 0 to 1) and joint spheres (radius 1).
+    pub bones: Parts<'a, MeshInstance>,
+    pub joints: Parts<'a, MeshInstance>,
+    /// Translucent bones and joints (colour alpha below 255), blended after the opaque ones
+    /// without writing depth: onion-skin ghosts.
+    pub ghost_bones: Parts<'a, MeshInstance>,
+    pub ghost_joints: Parts<'a, MeshInstance>,
+    /// Line segments: vertices in pairs.
+    pub lines: Parts<'a, LineVertex>,
+    pub shadows: Parts<'a, ContactShadow>,
+    pub sphere_detail: SphereDetail,
+}
+
+impl Default for View {
+    fn default() -> View {
+        View {
+            clip_from_world: Mat4::IDENTITY,
+            eye: Vec3::Z,
+            light_direction: Vec3::Y,
+            viewport: None,
+        }
+    }
+}
+
+impl Default for Floor {
+    fn default() -> Floor {
+        Floor {
+            height: 0.0,
+            spacing: 1.0,
+            fade_distance: 10.0,
+            center_xz: [0.0, 0.0],
+        }
+    }
+}

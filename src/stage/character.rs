@@ -1,0 +1,137 @@
+//! One loaded motion as the stage shows it: its evaluator, its up-axis turn, its bone sizes
+//! and its bounds over all frames in display space (Y-up, file units).
+
+use glam::{Mat4, Vec3};
+use kinema_bvh::Bvh;
+
+use super::skeleton::{SkeletonColors, SkeletonStyle};
+use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
+use crate::camera::{display_from_file, transform_bounds};
+use crate::pose::{Pose, PoseEvaluator, RigError, Sampling, TranslationMode, Wrap};
+
+/// How the up axis is chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum UpChoice {
+    #[default]
+    Auto,
+    Fixed(UpAxis),
+}
+
+pub struct Character {
+    pub name: String,
+    pub evaluator: PoseEvaluator,
+    pub up: UpAxis,
+    pub(super) style: SkeletonStyle,
+    pub colors: SkeletonColors,
+    pub(super) display_from_file: Mat4,
+    /// Bounds over all frames, display space, before any placement offset.
+    pub bounds: Bounds,
+    /// The figure's height (display Y) and footprint (display X and Z) without its travel:
+    /// the median over frames.
+    pub figure_size: Vec3,
+    /// The largest extent any one frame reaches along each display axis (arms flung out).
+    pub widest_pose: Vec3,
+    /// Where this character stands relative to its own data (side by side with others).
+    pub placement: Vec3,
+    /// What FK found odd in the motion (`analysis::motion_notes`), for the side panel.
+    pub motion_notes: Vec<String>,
+}
+
+impl Character {
+    pub fn new(
+        name: String,
+        bvh: &Bvh,
+        index: usize,
+        up: UpChoice,
+        mode: TranslationMode,
+    ) -> Result<Character, RigError> {
+        let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)?;
+        let file_size = typical_pose_size(evaluator.rig(), &bvh.motion, mode);
+        let up = match up {
+            UpChoice::Auto => guess_up_axis(evaluator.rig(), &bvh.motion, mode),
+            UpChoice::Fixed(axis) => axis,
+        };
+        let display_from_file = display_from_file(up);
+        let figure_size = transform_bounds(
+            &Bounds {
+                min: Vec3::ZERO,
+                max: file_size,
+            },
+            display_from_file,
+        )
+        .size();
+        let mut pose = evaluator.new_pose();
+        evaluator.evaluate_frame(0, &mut pose);
+        let style = SkeletonStyle::new(evaluator.rig(), &pose, figure_size.y);
+        let (file_bounds, widest_file_pose) = bounds_over_frames(&evaluator, &mut pose);
+        let bounds = transform_bounds(&file_bounds, display_from_file);
+        let widest_pose = transform_bounds(
+            &Bounds {
+                min: Vec3::ZERO,
+                max: widest_file_pose,
+            },
+            display_from_file,
+        )
+        .size();
+        let notes = motion_notes(evaluator.rig(), &bvh.motion);
+        Ok(Character {
+            name,
+            evaluator,
+            up,
+            style,
+            colors: SkeletonColors::for_skeleton(index),
+            display_from_file,
+            bounds,
+            figure_size,
+            widest_pose,
+            placement: Vec3::ZERO,
+            motion_notes: notes,
+        })
+    }
+
+    pub fn set_translation_mode(&mut self, mode: TranslationMode) {
+        self.evaluator.set_translation_mode(mode);
+        let mut pose = self.evaluator.new_pose();
+        let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose);
+        self.bounds = transform_bounds(&file_bounds, self.display_from_file);
+    }
+
+    pub fn display_from_file(&self) -> Mat4 {
+        self.display_from_file
+    }
+
+    /// Where every point of this character (its first copy) is at `seconds`, in display space
+    /// with its placement: what picking, joint names and the tests compare against.
+    pub fn display_positions(
+        &self,
+        seconds: f64,
+        wrap: Wrap,
+        sampling: Sampling,
+        pose: &mut Pose,
+        out: &mut Vec<Vec3>,
+    ) {
+        self.evaluator.evaluate_time(seconds, wrap, sampling, pose);
+        let display = Mat4::from_translation(self.placement) * self.display_from_file;
+        out.clear();
+        out.extend(pose.positions().map(|p| display.transform_point3(p)));
+    }
+}
+
+/// Bounds of every point over every frame, and the largest single-frame extent per axis,
+/// from the evaluator's cache.
+fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose) -> (Bounds, Vec3) {
+    let mut bounds: Option<Bounds> = None;
+    let mut widest = Vec3::ZERO;
+    for frame in 0..evaluator.frame_count().max(1) {
+        evaluator.evaluate_frame(frame, pose);
+        if let Some(frame_bounds) = Bounds::of_points(pose.positions()) {
+            widest = widest.max(frame_bounds.size());
+            bounds = Some(bounds.map_or(frame_bounds, |all| all.union(frame_bounds)));
+        }
+    }
+    let bounds = bounds.unwrap_or(Bounds {
+        min: Vec3::ZERO,
+        max: Vec3::ZERO,
+    });
+    (bounds, widest)
+}

@@ -1,0 +1,100 @@
+//! The one frame path: a built `Stage` and a camera in, the renderer's `DrawData` out. The
+//! window's 3D view, `kinema render`, its benchmark and the GPU tests all call `draw_data`, so
+//! what one shows the others show.
+
+use glam::Vec3;
+
+use super::Stage;
+use crate::camera::OrbitCamera;
+use crate::render::{DrawData, SphereDetail, View};
+
+/// Background colour, linear RGB (a dark blue-grey).
+pub const BACKGROUND: Vec3 = Vec3::new(0.018, 0.02, 0.026);
+
+/// What the frame is drawn into, in pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTarget {
+    pub width: u32,
+    pub height: u32,
+    /// The part of the target the 3D view covers (x, y, width, height); `None`: all of it.
+    pub viewport: Option<[f32; 4]>,
+}
+
+impl FrameTarget {
+    /// The whole of a `width` × `height` target.
+    pub fn whole(width: u32, height: u32) -> FrameTarget {
+        FrameTarget {
+            width,
+            height,
+            viewport: None,
+        }
+    }
+
+    /// Width and height of the 3D view in pixels.
+    pub fn view_size(&self) -> (f32, f32) {
+        match self.viewport {
+            Some([_, _, width, height]) => (width.max(1.0), height.max(1.0)),
+            None => (self.width.max(1) as f32, self.height.max(1) as f32),
+        }
+    }
+
+    pub fn aspect(&self) -> f32 {
+        let (width, height) = self.view_size();
+        width / height
+    }
+}
+
+/// How the frame looks beyond the stage's own options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameSettings {
+    pub copies: usize,
+    pub show_grid: bool,
+    /// Linear RGB.
+    pub background: Vec3,
+}
+
+impl Default for FrameSettings {
+    fn default() -> FrameSettings {
+        FrameSettings {
+            copies: 1,
+            show_grid: true,
+            background: BACKGROUND,
+        }
+    }
+}
+
+/// The frame `stage` holds since its last `build`, seen by `camera` in `target`.
+pub fn draw_data<'a>(
+    stage: &'a Stage,
+    camera: &OrbitCamera,
+    target: FrameTarget,
+    settings: &FrameSettings,
+) -> DrawData<'a> {
+    let scene_radius = stage.scene_radius(settings.copies, camera);
+    let (_, view_height) = target.view_size();
+    DrawData {
+        view: View {
+            clip_from_world: camera.clip_from_world(target.aspect(), scene_radius),
+            eye: camera.eye(),
+            light_direction: key_light(camera),
+            viewport: target.viewport,
+        },
+        background: settings.background,
+        floor: stage.floor(settings.copies),
+        show_grid: settings.show_grid,
+        bones: stage.bones().to_vec(),
+        joints: stage.joints().to_vec(),
+        shadows: stage.shadows().to_vec(),
+        sphere_detail: SphereDetail::for_radius_pixels(
+            stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
+        ),
+        ..DrawData::default()
+    }
+}
+
+/// The key light: from above, front-left of the camera, so faces towards the viewer are lit.
+fn key_light(camera: &OrbitCamera) -> Vec3 {
+    let view_right = Vec3::new(camera.yaw.cos(), 0.0, -camera.yaw.sin());
+    let toward_camera = (camera.eye() - camera.target).normalize_or(Vec3::Z);
+    (toward_camera * 0.6 + Vec3::Y * 1.0 - view_right * 0.45).normalize()
+}

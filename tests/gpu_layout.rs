@@ -1,0 +1,142 @@
+//! The Pod structs the CPU uploads (`kinema::render::gpu_data`) against the structs the WGSL
+//! declares, read with naga from the exact shader strings the renderer compiles: uniform
+//! structs by size and member offsets, vertex inputs by location, type and byte offset.
+
+use kinema::render::gpu_data::{StructLayout, layouts};
+use naga::{ScalarKind, TypeInner, VectorSize};
+
+fn module(source: &str) -> naga::Module {
+    naga::front::wgsl::parse_str(source).expect("the shader parses (see shader_validation)")
+}
+
+/// One member of a WGSL struct: name, byte offset, `@location` and type.
+type Member = (String, u32, Option<u32>, TypeInner);
+
+/// The WGSL struct `name`: its span and members.
+fn wgsl_struct(module: &naga::Module, name: &str) -> (u32, Vec<Member>) {
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, ty)| ty.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("no struct {name} in the shader"));
+    let TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{name} is not a struct");
+    };
+    let members = members
+        .iter()
+        .map(|member| {
+            let location = match member.binding {
+                Some(naga::Binding::Location { location, .. }) => Some(location),
+                _ => None,
+            };
+            (
+                member.name.clone().unwrap_or_default(),
+                member.offset,
+                location,
+                module.types[member.ty].inner.clone(),
+            )
+        })
+        .collect();
+    (*span, members)
+}
+
+/// The WGSL type a vertex format arrives as.
+fn matches(format: wgpu::VertexFormat, inner: &TypeInner) -> bool {
+    let float_vector = |size| matches!(inner, TypeInner::Vector { size: s, scalar } if *s == size && scalar.kind == ScalarKind::Float && scalar.width == 4);
+    match format {
+        wgpu::VertexFormat::Float32 => {
+            matches!(inner, TypeInner::Scalar(scalar) if scalar.kind == ScalarKind::Float && scalar.width == 4)
+        }
+        wgpu::VertexFormat::Float32x3 => float_vector(VectorSize::Tri),
+        wgpu::VertexFormat::Float32x4 | wgpu::VertexFormat::Unorm8x4 => {
+            float_vector(VectorSize::Quad)
+        }
+        other => panic!("add {other:?} to this test"),
+    }
+}
+
+fn check(layout: &StructLayout) -> Vec<String> {
+    let module = module(layout.wgsl_source);
+    let (span, members) = wgsl_struct(&module, layout.wgsl_name);
+    let name = layout.wgsl_name;
+    let mut problems = Vec::new();
+    match layout.attributes {
+        None => {
+            if span as usize != layout.size {
+                problems.push(format!("{name}: WGSL size {span}, Rust {}", layout.size));
+            }
+            let wgsl: Vec<(&str, u32)> = members
+                .iter()
+                .map(|(field, offset, _, _)| (field.as_str(), *offset))
+                .collect();
+            let rust: Vec<(&str, u32)> = layout
+                .fields
+                .iter()
+                .map(|(field, offset)| (*field, *offset as u32))
+                .collect();
+            if wgsl != rust {
+                problems.push(format!("{name}: WGSL members {wgsl:?}, Rust {rust:?}"));
+            }
+        }
+        Some(attributes) => {
+            for attribute in attributes {
+                let Some((field, _, _, inner)) = members
+                    .iter()
+                    .find(|(_, _, location, _)| *location == Some(attribute.shader_location))
+                else {
+                    problems.push(format!(
+                        "{name}: no member at @location({})",
+                        attribute.shader_location
+                    ));
+                    continue;
+                };
+                if !matches(attribute.format, inner) {
+                    problems.push(format!(
+                        "{name}.{field}: {:?} does not arrive as {inner:?}",
+                        attribute.format
+                    ));
+                }
+                let rust_offset = layout
+                    .fields
+                    .iter()
+                    .find(|(rust_field, _)| rust_field == field)
+                    .map(|(_, offset)| *offset as u64);
+                if rust_offset != Some(attribute.offset) {
+                    problems.push(format!(
+                        "{name}.{field}: the attribute reads offset {}, the Rust field is at {rust_offset:?}",
+                        attribute.offset
+                    ));
+                }
+            }
+            let end = attributes
+                .iter()
+                .map(|a| a.offset + a.format.size())
+                .max()
+                .unwrap_or(0);
+            if end as usize > layout.size {
+                problems.push(format!(
+                    "{name}: attributes reach byte {end}, the struct has {}",
+                    layout.size
+                ));
+            }
+        }
+    }
+    problems
+}
+
+#[test]
+fn every_pod_struct_matches_its_wgsl_struct() {
+    let layouts = layouts();
+    assert!(layouts.len() >= 5);
+    let problems: Vec<String> = layouts.iter().flat_map(check).collect();
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn the_check_notices_a_wrong_offset() {
+    // The test itself can fail: shift one field of the uniforms and it must say so.
+    let mut layout = layouts().remove(0);
+    layout.fields[2].1 += 4;
+    let problems = check(&layout);
+    assert_eq!(problems.len(), 1, "{problems:?}");
+}
