@@ -1,13 +1,13 @@
 //! CPU time of one viewer frame with the panels open, for a 31-joint motion: the egui UI,
-//! its tessellation, the clock, pose evaluation and instance building — everything the
-//! window does per frame except waiting for the GPU and vsync. `cargo bench --bench viewer_frame`.
+//! its tessellation, the clock, pose evaluation, instance building and the frame's draw data —
+//! everything the window does per frame except uploading, waiting for the GPU and vsync. `cargo bench --bench viewer_frame`.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinema::viewer::document::Document;
+use kinema::motion_file::MotionFile;
 use kinema::viewer::{Viewer, panels};
 
 fn viewer_frame(c: &mut Criterion) {
@@ -17,7 +17,7 @@ fn viewer_frame(c: &mut Criterion) {
     let path = shared.join("corpus/cmu_01_01_fairmotion.bvh");
     let bvh = kinema_bvh::load(&path).expect("../shared/corpus beside the repository");
     let mut viewer = Viewer::new(
-        vec![Document::new(
+        vec![MotionFile::new(
             Some(path),
             "cmu_01_01_fairmotion.bvh".into(),
             bvh,
@@ -43,6 +43,8 @@ fn viewer_frame(c: &mut Criterion) {
                 std::mem::take(&mut output.textures_delta).clear();
                 let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
                 viewer.update(Duration::from_micros(16_667));
+                // The 3D view's draw data, through the one frame path.
+                black_box(viewer.scene_draw_data(1.0));
                 black_box(jobs);
             })
         },

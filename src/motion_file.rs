@@ -6,6 +6,43 @@ use std::path::{Path, PathBuf};
 
 use kinema_bvh::{Bvh, LoadError, Warning};
 
+/// A loaded motion: where it came from (`None`: the embedded sample), the name shown for it,
+/// what the parser read, and the parser's warnings spelled the compiler way.
+#[derive(Debug, Clone)]
+pub struct MotionFile {
+    pub path: Option<PathBuf>,
+    pub name: String,
+    pub bvh: Bvh,
+    /// `path:line:col: warning: message`, one per parser warning.
+    pub warnings: Vec<String>,
+}
+
+impl MotionFile {
+    pub fn new(path: Option<PathBuf>, name: String, bvh: Bvh) -> MotionFile {
+        let shown_path = path.clone().unwrap_or_else(|| PathBuf::from(&name));
+        let warnings = bvh
+            .warnings
+            .iter()
+            .map(|warning| warning_line(&shown_path, warning))
+            .collect();
+        MotionFile {
+            path,
+            name,
+            bvh,
+            warnings,
+        }
+    }
+
+    /// Named after the file.
+    pub fn from_path(path: PathBuf, bvh: Bvh) -> MotionFile {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |name| name.to_string_lossy().into_owned(),
+        );
+        MotionFile::new(Some(path), name, bvh)
+    }
+}
+
 /// A file that failed to open or parse.
 #[derive(Debug, thiserror::Error)]
 pub struct FileError {

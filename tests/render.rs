@@ -8,15 +8,16 @@ use std::path::{Path, PathBuf};
 use glam::{Vec2, Vec3};
 use kinema::camera::OrbitCamera;
 use kinema::headless::Headless;
+use kinema::motion_file::MotionFile;
 use kinema::pose::{Sampling, TranslationMode, Wrap};
 use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
 use kinema::stage::{Character, Stage, StageOptions, UpChoice};
 
 fn stage(path: &Path) -> Stage {
-    let file = common::file_name(path);
     let bvh = kinema_bvh::load(path).unwrap();
-    let character = Character::new(file, &bvh, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+    let file = MotionFile::from_path(path.to_owned(), bvh);
+    let character = Character::new(file, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
     Stage::new(vec![character])
 }
 
@@ -455,4 +456,20 @@ fn ghosts_blend_and_lines_draw_from_draw_data() {
     let (lx, ly) = project(Vec3::new(1.0, 0.0, 0.0));
     let near_line = (lx.saturating_sub(1)..=lx + 1).any(|x| image.pixel(x, ly)[0] > 200);
     assert!(near_line, "a line pixel near ({lx}, {ly})");
+}
+
+#[test]
+fn an_uncaptured_gpu_error_is_recorded_not_a_panic() {
+    let gpu = kinema::render::Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    // A mapped-at-creation buffer must be a multiple of 4 bytes: a validation error.
+    let _buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("invalid on purpose"),
+        size: 3,
+        usage: wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: true,
+    });
+    let _ = gpu.device.poll(wgpu::PollType::Poll);
+    let error = gpu.take_error().expect("the error is kept for the caller");
+    assert!(error.contains("invalid on purpose"), "{error}");
+    assert!(gpu.take_error().is_none(), "taken once");
 }

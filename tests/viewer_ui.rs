@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use kinema::viewer::document::Document;
+use kinema::motion_file::MotionFile;
 use kinema::viewer::scene_view::SceneView;
 use kinema::viewer::{Viewer, panels};
 
@@ -17,7 +17,7 @@ fn viewer(file: &str) -> Viewer {
     let path = common::file(&format!("corpus/{file}"))
         .unwrap_or_else(|| panic!("{file} is vendored or shipped, so always here"));
     let bvh = kinema_bvh::load(&path).unwrap();
-    Viewer::new(vec![Document::new(Some(path), file.to_owned(), bvh)], 1)
+    Viewer::new(vec![MotionFile::new(Some(path), file.to_owned(), bvh)], 1)
 }
 
 /// The UI as the window runs it: panels, then the clock and stage, once per frame.
@@ -97,7 +97,8 @@ fn clicking_a_joint_in_the_tree_selects_it_and_shows_its_channels() {
     harness.run_steps(2);
     harness.get_by_label("LeftHip").click();
     harness.run_steps(2);
-    let joint = harness.state().documents[0]
+    let joint = harness.state().stage.characters[0]
+        .file
         .bvh
         .skeleton
         .joints
@@ -151,7 +152,8 @@ fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
         std::thread::sleep(Duration::from_millis(10));
     }
     assert_eq!(
-        viewer.documents[0].name, "cmu_jumping_jacks_animdraw.bvh",
+        viewer.stage.characters[0].name(),
+        "cmu_jumping_jacks_animdraw.bvh",
         "the motion shown stays"
     );
     let mut harness = harness(viewer);
@@ -173,7 +175,7 @@ fn clicking_a_joint_in_the_3d_view_selects_it() {
     harness.run_steps(1);
     let state = harness.state();
     // The topmost joint: the head, clear of the others on screen.
-    let joints = state.documents[0].bvh.skeleton.joints.len();
+    let joints = state.stage.characters[0].file.bvh.skeleton.joints.len();
     let positions = &state.pose_positions(0)[..joints];
     let head = (0..joints)
         .max_by(|&a, &b| positions[a].y.total_cmp(&positions[b].y))
@@ -246,7 +248,7 @@ fn files_opened_together_stand_side_by_side_on_one_timeline() {
     let second = common::require_file!("corpus/cmu_01_01_fairmotion.bvh");
     viewer.open_paths(vec![first.clone(), second], || {});
     finish_loading(&mut viewer);
-    assert_eq!(viewer.documents.len(), 2);
+    assert_eq!(viewer.stage.characters.len(), 2);
     assert_eq!(
         viewer.title(),
         format!("{} (+1) — Kinema", common::file_name(&first))
@@ -317,4 +319,53 @@ fn the_translation_toggle_switches_auto_replace_and_add() {
     harness.get_by_label("Auto").click();
     harness.run_steps(2);
     assert_eq!(harness.state().pose_positions(0), &auto[..]);
+}
+
+#[test]
+fn settings_round_trip_through_the_viewer_and_recent_files_reopen_from_the_menu() {
+    use kinema::pose::TranslationMode;
+    use kinema::viewer::settings::Settings;
+    let walk = common::file("corpus/cmu_12_01_walk_crlf.bvh").expect("vendored");
+    let mut settings = Settings {
+        grid: false,
+        names: true,
+        speed: 2.0,
+        looping: false,
+        ..Settings::default()
+    };
+    settings.set_translation_mode(TranslationMode::Add);
+    settings.add_recent(&walk);
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.apply_settings(&settings);
+    assert!(!viewer.view.grid && viewer.view.names);
+    assert_eq!(viewer.view.translation, TranslationMode::Add);
+    assert_eq!((viewer.clock.speed(), viewer.clock.looping), (2.0, false));
+    let mut stored = Settings::default();
+    viewer.store_settings(&mut stored);
+    stored.recent = settings.recent.clone();
+    assert_eq!(
+        stored, settings,
+        "what the viewer stores is what it was given"
+    );
+
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    harness.get_by_label("Recent").click();
+    harness.run_steps(2);
+    harness.get_by_label("cmu_12_01_walk_crlf.bvh").click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().requested_paths,
+        [std::path::absolute(&walk).unwrap()]
+    );
+}
+
+#[test]
+fn a_gpu_error_reaches_the_error_banner() {
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    // What the window does with `Gpu::take_error` (tests/render.rs checks that it is recorded).
+    viewer.show_gpu_error("Validation Error: buffer too large");
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    harness.get_by_label_contains("GPU error: Validation Error: buffer too large");
 }

@@ -9,6 +9,7 @@ use anyhow::{Context, bail};
 
 use crate::analysis::UpAxis;
 use crate::headless::Headless;
+use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
 use crate::render::AdapterPreference;
 use crate::stage::{Character, Stage, StageOptions, UpChoice};
@@ -173,16 +174,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(&args.file) else {
         return Ok(ExitCode::FAILURE);
     };
-    let name = args
-        .file
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let mode: TranslationMode = args.translation.into();
-    let character = Character::new(name, &bvh, 0, args.up.into(), mode)
+    let file = MotionFile::from_path(args.file.clone(), bvh);
+    let character = Character::new(file, 0, args.up.into(), mode)
         .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?;
     let frame_time = character.evaluator.frame_time();
     let frame_count = character.evaluator.frame_count();
-    drop(bvh);
     if args.bench {
         return bench(character, args);
     }
@@ -265,7 +262,7 @@ fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {
 /// Times frames at 1, 10, 100 and 1000 copies: CPU (pose evaluation and instances, then
 /// upload and encoding) and GPU (submission to completion), as medians of 30 frames.
 fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    let name = character.name.clone();
+    let name = character.name().to_owned();
     let joints = character.evaluator.rig().joint_count();
     let duration = character.evaluator.duration().max(1e-3);
     let mut headless = Headless::new(

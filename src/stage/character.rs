@@ -1,12 +1,14 @@
-//! One loaded motion as the stage shows it: its evaluator, its up-axis turn, its bone sizes
-//! and its bounds over all frames in display space (Y-up, file units).
+//! One loaded motion as everything shows it: the file it came from (path, parsed data,
+//! warnings), its evaluator, its up-axis turn, its bone sizes and its bounds over all frames in
+//! display space (Y-up, file units). The viewer's panels, the 3D view and `kinema render` all
+//! read this one type.
 
 use glam::{Mat4, Vec3};
-use kinema_bvh::Bvh;
 
 use super::skeleton::{SkeletonColors, SkeletonStyle};
 use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
 use crate::camera::{display_from_file, transform_bounds};
+use crate::motion_file::MotionFile;
 use crate::pose::{Pose, PoseEvaluator, RigError, Sampling, TranslationMode, Wrap};
 
 /// How the up axis is chosen.
@@ -18,7 +20,9 @@ pub enum UpChoice {
 }
 
 pub struct Character {
-    pub name: String,
+    /// The file: path, name, the parsed skeleton and motion (the joint tree and channel
+    /// values in the side panel), the parser's warnings.
+    pub file: MotionFile,
     pub evaluator: PoseEvaluator,
     pub up: UpAxis,
     pub(super) style: SkeletonStyle,
@@ -38,13 +42,14 @@ pub struct Character {
 }
 
 impl Character {
+    /// `index`: its place among the characters shown, which picks its colour.
     pub fn new(
-        name: String,
-        bvh: &Bvh,
+        file: MotionFile,
         index: usize,
         up: UpChoice,
         mode: TranslationMode,
     ) -> Result<Character, RigError> {
+        let bvh = &file.bvh;
         let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)?;
         let file_size = typical_pose_size(evaluator.rig(), &bvh.motion, mode);
         let up = match up {
@@ -75,7 +80,7 @@ impl Character {
         .size();
         let notes = motion_notes(evaluator.rig(), &bvh.motion);
         Ok(Character {
-            name,
+            file,
             evaluator,
             up,
             style,
@@ -87,6 +92,11 @@ impl Character {
             placement: Vec3::ZERO,
             motion_notes: notes,
         })
+    }
+
+    /// The name shown for it (the file name, or the sample's).
+    pub fn name(&self) -> &str {
+        &self.file.name
     }
 
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {

@@ -16,7 +16,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use super::document::Document;
+use super::document;
 use super::scene_view::SceneView;
 use super::settings::{self, Settings};
 use super::surface::WindowSurface;
@@ -54,12 +54,12 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
             settings: Settings::default(),
             notice: None,
         });
-    let documents = if files.is_empty() {
-        vec![Document::sample()]
+    let shown = if files.is_empty() {
+        vec![document::sample()]
     } else {
         Vec::new()
     };
-    let mut viewer = Viewer::new(documents, copies);
+    let mut viewer = Viewer::new(shown, copies);
     viewer.apply_settings(&loaded.settings);
     viewer.notice = loaded.notice;
     if !files.is_empty() {
@@ -298,7 +298,7 @@ impl ApplicationHandler<Wake> for App {
 
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: Wake) {
         if let Wake::FileChanged = event {
-            let paths = self.viewer.document_paths();
+            let paths = self.viewer.file_paths();
             if !paths.is_empty() && self.viewer.loading.is_empty() {
                 self.viewer.open_paths(paths, waker(&self.proxy));
             }
@@ -392,7 +392,7 @@ impl App {
             self.viewer.open_paths(requested, waker(&self.proxy));
         }
         if self.viewer.poll_loading() {
-            for path in self.viewer.document_paths() {
+            for path in self.viewer.file_paths() {
                 self.settings.add_recent(&path);
             }
             self.viewer.recent = self.settings.recent_existing().map(Into::into).collect();
@@ -406,7 +406,7 @@ impl App {
     /// `KINEMA_LOG_FRAMES` and `KINEMA_REPORT_STARTUP`, for the window test and the
     /// start-up measurement.
     fn report_frame(&mut self) {
-        if self.log_frames && !self.viewer.documents.is_empty() {
+        if self.log_frames && !self.viewer.stage.characters.is_empty() {
             let frame = self.viewer.clock.frame();
             if self.logged_frame != Some(frame) {
                 self.logged_frame = Some(frame);
@@ -414,7 +414,7 @@ impl App {
             }
         }
         if !self.first_frame_reported
-            && !self.viewer.documents.is_empty()
+            && !self.viewer.stage.characters.is_empty()
             && self.viewer.loading.is_empty()
         {
             self.first_frame_reported = true;
@@ -434,7 +434,7 @@ impl App {
             return false;
         };
         if let Some(error) = state.gpu.take_error() {
-            self.viewer.error = Some(format!("GPU error: {error}"));
+            self.viewer.show_gpu_error(&error);
             state.window.request_redraw();
         }
         if state.gpu.is_lost() {
@@ -479,7 +479,7 @@ impl App {
     /// Watches the open files so that a change on disk reloads them, keeping the time.
     fn watch_files(&mut self) {
         use notify::Watcher as _;
-        let paths = self.viewer.document_paths();
+        let paths = self.viewer.file_paths();
         if paths == self.watched {
             return;
         }

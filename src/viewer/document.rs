@@ -1,4 +1,4 @@
-//! A loaded motion file as the viewer shows it, and background loading with progress.
+//! The embedded sample, and loading files on a background thread with progress.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -7,42 +7,17 @@ use std::sync::{Arc, mpsc};
 
 use kinema_bvh::Bvh;
 
-use crate::motion_file::FileError;
+use crate::motion_file::{FileError, MotionFile};
 
 /// The embedded sample: a short CMU clip (see assets/sample/SOURCE.md).
 pub const SAMPLE_NAME: &str = "jumping_jacks.bvh (sample)";
 pub const SAMPLE_BVH: &[u8] = include_bytes!("../../assets/sample/jumping_jacks.bvh");
 
-pub struct Document {
-    /// `None` for the embedded sample.
-    pub path: Option<PathBuf>,
-    pub name: String,
-    pub bvh: Bvh,
-    /// Compiler-style warning lines.
-    pub warnings: Vec<String>,
-}
-
-impl Document {
-    pub fn new(path: Option<PathBuf>, name: String, bvh: Bvh) -> Document {
-        let shown_path = path.clone().unwrap_or_else(|| PathBuf::from(&name));
-        let warnings = bvh
-            .warnings
-            .iter()
-            .map(|w| crate::motion_file::warning_line(&shown_path, w))
-            .collect();
-        Document {
-            path,
-            name,
-            bvh,
-            warnings,
-        }
-    }
-
-    pub fn sample() -> Document {
-        // The sample is a corpus file the tests parse; it cannot fail.
-        let bvh = kinema_bvh::parse(SAMPLE_BVH).expect("the embedded sample parses");
-        Document::new(None, SAMPLE_NAME.to_owned(), bvh)
-    }
+/// The embedded sample as a motion file.
+pub fn sample() -> MotionFile {
+    // The sample is a corpus file the tests parse; it cannot fail.
+    let bvh = kinema_bvh::parse(SAMPLE_BVH).expect("the embedded sample parses");
+    MotionFile::new(None, SAMPLE_NAME.to_owned(), bvh)
 }
 
 /// A file being read on a background thread.

@@ -15,13 +15,14 @@ use std::time::Duration;
 use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
+use crate::motion_file::MotionFile;
 use crate::playback::Clock;
 use crate::pose::TranslationMode;
 use crate::render::DrawData;
 use crate::stage::{
     Character, FrameSettings, FrameTarget, Stage, StageOptions, UpChoice, draw_data,
 };
-use document::{Document, Loading};
+use document::Loading;
 use settings::Settings;
 
 /// What the view shows besides the motion.
@@ -59,13 +60,12 @@ pub struct FrameStats {
 }
 
 pub struct Viewer {
-    pub documents: Vec<Document>,
     pub stage: Stage,
     pub clock: Clock,
     pub camera: OrbitCamera,
     pub view: ViewToggles,
     pub copies: usize,
-    /// (document, point) selected in the tree or the 3D view.
+    /// (character, point) selected in the tree or the 3D view.
     pub selected: Option<(usize, usize)>,
     /// The last load error, shown until dismissed; the motion shown stays.
     pub error: Option<String>,
@@ -90,9 +90,8 @@ pub struct Viewer {
 }
 
 impl Viewer {
-    pub fn new(documents: Vec<Document>, copies: usize) -> Viewer {
+    pub fn new(files: Vec<MotionFile>, copies: usize) -> Viewer {
         let mut viewer = Viewer {
-            documents: Vec::new(),
             stage: Stage::new(Vec::new()),
             clock: Clock::new(0, 1.0 / 30.0),
             camera: OrbitCamera::default(),
@@ -111,42 +110,35 @@ impl Viewer {
             open_requested: false,
             fit_requested: true,
         };
-        viewer.replace_documents(documents);
+        viewer.replace_files(files);
         viewer
     }
 
-    /// Shows `documents` instead of what was shown, side by side on one timeline. The clock
-    /// keeps its time when the motion stays the same length (a reload).
-    pub fn replace_documents(&mut self, documents: Vec<Document>) {
+    /// Shows `files` instead of what was shown, side by side on one timeline. The clock
+    /// keeps its time when the same files come back (a reload).
+    pub fn replace_files(&mut self, files: Vec<MotionFile>) {
         let mut characters = Vec::new();
-        let mut kept = Vec::new();
-        for document in documents {
-            let index = characters.len();
+        for file in files {
+            let name = file.name.clone();
             match Character::new(
-                document.name.clone(),
-                &document.bvh,
-                index,
+                file,
+                characters.len(),
                 UpChoice::Auto,
                 self.view.translation,
             ) {
-                Ok(character) => {
-                    characters.push(character);
-                    kept.push(document);
-                }
-                Err(error) => {
-                    self.error = Some(format!("{}: inconsistent skeleton: {error}", document.name))
-                }
+                Ok(character) => characters.push(character),
+                Err(error) => self.error = Some(format!("{name}: inconsistent skeleton: {error}")),
             }
         }
-        if kept.is_empty() {
+        if characters.is_empty() {
             return;
         }
-        let reload = kept.len() == self.documents.len()
-            && kept
+        let shown = &self.stage.characters;
+        let reload = characters.len() == shown.len()
+            && characters
                 .iter()
-                .zip(&self.documents)
-                .all(|(a, b)| a.path == b.path);
-        self.documents = kept;
+                .zip(shown)
+                .all(|(a, b)| a.file.path == b.file.path);
         self.stage = Stage::new(characters);
         let (frames, frame_time) = self.longest_clip();
         if reload {
@@ -191,25 +183,19 @@ impl Viewer {
             return false;
         }
         let loads = std::mem::take(&mut self.loading);
-        let mut documents = Vec::new();
+        let mut files = Vec::new();
         let mut errors = Vec::new();
         for load in loads {
             let path = load.path.clone();
             match load.take() {
-                Some(Ok(bvh)) => {
-                    let name = path.file_name().map_or_else(
-                        || path.display().to_string(),
-                        |n| n.to_string_lossy().into_owned(),
-                    );
-                    documents.push(Document::new(Some(path), name, bvh));
-                }
+                Some(Ok(bvh)) => files.push(MotionFile::from_path(path, bvh)),
                 Some(Err(error)) => errors.push(error.to_string()),
                 None => {}
             }
         }
         self.error = (!errors.is_empty()).then(|| errors.join("\n"));
-        if !documents.is_empty() {
-            self.replace_documents(documents);
+        if !files.is_empty() {
+            self.replace_files(files);
         }
         true
     }
@@ -251,10 +237,15 @@ impl Viewer {
         self.clock.playing || !self.loading.is_empty()
     }
 
-    /// Display-space positions of every point of `document`'s character (its first copy) as
+    /// Display-space positions of every point of character `index` (its first copy) as
     /// the last `update` drew them: the stage's own, so FK runs once per frame.
-    pub fn pose_positions(&self, document: usize) -> &[Vec3] {
-        self.stage.shown_positions(document)
+    pub fn pose_positions(&self, index: usize) -> &[Vec3] {
+        self.stage.shown_positions(index)
+    }
+
+    /// Puts a GPU error no one captured in the error banner (it is logged where it happens).
+    pub fn show_gpu_error(&mut self, error: &str) {
+        self.error = Some(format!("GPU error: {error}"));
     }
 
     /// Takes the remembered view toggles, speed, loop and recent files.
@@ -336,18 +327,19 @@ impl Viewer {
     }
 
     /// The files shown, for reloading and watching (the sample has none).
-    pub fn document_paths(&self) -> Vec<PathBuf> {
-        self.documents
+    pub fn file_paths(&self) -> Vec<PathBuf> {
+        self.stage
+            .characters
             .iter()
-            .filter_map(|d| d.path.clone())
+            .filter_map(|c| c.file.path.clone())
             .collect()
     }
 
     pub fn title(&self) -> String {
-        match self.documents.as_slice() {
+        match self.stage.characters.as_slice() {
             [] => "Kinema".to_owned(),
-            [one] => format!("{} — Kinema", one.name),
-            [first, rest @ ..] => format!("{} (+{}) — Kinema", first.name, rest.len()),
+            [one] => format!("{} — Kinema", one.name()),
+            [first, rest @ ..] => format!("{} (+{}) — Kinema", first.name(), rest.len()),
         }
     }
 }

@@ -246,11 +246,10 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
 }
 
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    for (index, document) in viewer.documents.iter().enumerate() {
-        let bvh = &document.bvh;
+    for (index, character) in viewer.stage.characters.iter().enumerate() {
+        let bvh = &character.file.bvh;
         let motion = &bvh.motion;
-        let character = &viewer.stage.characters[index];
-        egui::CollapsingHeader::new(RichText::new(&document.name).strong())
+        egui::CollapsingHeader::new(RichText::new(character.name()).strong())
             .id_salt(("file", index))
             .default_open(true)
             .show(ui, |ui| {
@@ -284,7 +283,8 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             ui.end_row();
                         }
                     });
-                let warnings: Vec<&String> = document
+                let warnings: Vec<&String> = character
+                    .file
                     .warnings
                     .iter()
                     .chain(&character.motion_notes)
@@ -303,8 +303,8 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
-    for (index, document) in viewer.documents.iter().enumerate() {
-        let skeleton = &document.bvh.skeleton;
+    for (index, character) in viewer.stage.characters.iter().enumerate() {
+        let skeleton = &character.file.bvh.skeleton;
         let depths = skeleton.depths();
         for (joint, (data, depth)) in skeleton.joints.iter().zip(depths).enumerate() {
             ui.horizontal(|ui| {
@@ -319,21 +319,20 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     if let Some(selection) = clicked {
         viewer.selected = Some(selection);
     }
-    if let Some((document, joint)) = viewer.selected {
-        selected_joint(ui, viewer, document, joint);
+    if let Some((index, joint)) = viewer.selected {
+        selected_joint(ui, viewer, index, joint);
     }
 }
 
 /// The selected joint's channels with their values at the current frame.
-fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, document: usize, joint: usize) {
-    let Some(data) = viewer
-        .documents
-        .get(document)
-        .and_then(|d| d.bvh.skeleton.joints.get(joint))
-    else {
+fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize) {
+    let Some(character) = viewer.stage.characters.get(index) else {
         return;
     };
-    let motion = &viewer.documents[document].bvh.motion;
+    let Some(data) = character.file.bvh.skeleton.joints.get(joint) else {
+        return;
+    };
+    let motion = &character.file.bvh.motion;
     ui.separator();
     ui.heading(format!("Selected: {}", data.name));
     ui.label(format!(
@@ -352,7 +351,7 @@ fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, document: usize, joint: us
             ui.end_row();
         }
     });
-    if let Some(position) = viewer.pose_positions(document).get(joint) {
+    if let Some(position) = viewer.pose_positions(index).get(joint) {
         ui.label(format!(
             "World {:.3} {:.3} {:.3}",
             position.x, position.y, position.z
@@ -396,13 +395,14 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     if viewer.view.names {
         let painter = ui.painter_at(rect);
-        for (document, data) in viewer.documents.iter().enumerate() {
-            for (joint, position) in data
+        for (index, character) in viewer.stage.characters.iter().enumerate() {
+            for (joint, position) in character
+                .file
                 .bvh
                 .skeleton
                 .joints
                 .iter()
-                .zip(viewer.pose_positions(document))
+                .zip(viewer.pose_positions(index))
             {
                 if let Some(at) = viewer.project(*position) {
                     painter.text(
