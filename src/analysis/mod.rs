@@ -84,15 +84,21 @@ pub fn motion_bounds(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Bound
     bounds.unwrap_or_else(|| rest_pose_bounds(rig))
 }
 
-/// The size of the figure itself, without its travel: the per-axis median of each sampled
-/// frame's extent. A walk's path does not count, and neither does a rest pose that lies down
-/// (several exporters write OFFSETs along Z and stand the figure up with the root rotation).
-pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Vec3 {
-    const SAMPLES: usize = 64;
+/// Frames sampled when a guess looks at the whole clip: enough to see its character, few
+/// enough to cost nothing next to loading.
+const SAMPLED_POSES: usize = 64;
+
+/// Calls `visit` with the pose at up to `SAMPLED_POSES` evenly spaced frames (the rest pose
+/// when there are none), evaluated straight from the values with one reused pose.
+pub(crate) fn for_sampled_poses(
+    rig: &Rig,
+    motion: &Motion,
+    mode: TranslationMode,
+    mut visit: impl FnMut(&crate::pose::Pose),
+) {
     let mut pose = rig.new_pose();
     let frame_count = motion.frame_count.max(1);
-    let step = frame_count.div_ceil(SAMPLES);
-    let mut sizes: [Vec<f32>; 3] = Default::default();
+    let step = frame_count.div_ceil(SAMPLED_POSES);
     for frame in (0..frame_count).step_by(step) {
         let values = if motion.frame_count == 0 {
             &[][..]
@@ -100,13 +106,23 @@ pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> V
             motion.frame(frame)
         };
         rig.evaluate_values(values, mode, &mut pose);
+        visit(&pose);
+    }
+}
+
+/// The size of the figure itself, without its travel: the per-axis median of each sampled
+/// frame's extent. A walk's path does not count, and neither does a rest pose that lies down
+/// (several exporters write OFFSETs along Z and stand the figure up with the root rotation).
+pub fn typical_pose_size(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Vec3 {
+    let mut sizes: [Vec<f32>; 3] = Default::default();
+    for_sampled_poses(rig, motion, mode, |pose| {
         if let Some(bounds) = Bounds::of_points(pose.positions()) {
             let size = bounds.size();
             for (axis, samples) in sizes.iter_mut().enumerate() {
                 samples.push(size[axis]);
             }
         }
-    }
+    });
     let median = |samples: &mut Vec<f32>| {
         samples.sort_by(f32::total_cmp);
         samples.get(samples.len() / 2).copied().unwrap_or(0.0)

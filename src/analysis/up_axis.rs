@@ -11,7 +11,7 @@ use kinema_bvh::Motion;
 
 use crate::pose::{Rig, TranslationMode};
 
-use super::typical_pose_size;
+use super::{for_sampled_poses, typical_pose_size};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum UpAxis {
@@ -34,9 +34,6 @@ impl UpAxis {
         }
     }
 }
-
-/// Frames sampled for the feet-to-head direction.
-const SAMPLES: usize = 64;
 
 /// The up axis of a motion: from feet to head where the skeleton names them, else from its
 /// typical extent.
@@ -69,21 +66,12 @@ pub fn guess_up_axis_from_size(typical_size: Vec3) -> UpAxis {
 /// `None` when the skeleton names no head or no foot.
 fn body_up_direction(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Option<Vec3> {
     let (head, feet) = head_and_feet(rig)?;
-    let mut pose = rig.new_pose();
-    let frame_count = motion.frame_count.max(1);
-    let step = frame_count.div_ceil(SAMPLES);
     let mut sum = Vec3::ZERO;
-    for frame in (0..frame_count).step_by(step) {
-        let values = if motion.frame_count == 0 {
-            &[][..]
-        } else {
-            motion.frame(frame)
-        };
-        rig.evaluate_values(values, mode, &mut pose);
+    for_sampled_poses(rig, motion, mode, |pose| {
         let feet_center =
             feet.iter().map(|&foot| pose.position(foot)).sum::<Vec3>() / feet.len() as f32;
         sum += (pose.position(head) - feet_center).normalize_or_zero();
-    }
+    });
     (sum != Vec3::ZERO).then_some(sum)
 }
 

@@ -41,11 +41,7 @@ impl Vertex {
         wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: size_of::<Vertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &Self::ATTRIBUTES,
-        }
+        buffer_layout::<Vertex>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Vertex)
     }
 }
 
@@ -86,11 +82,7 @@ impl MeshInstance {
     }
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: size_of::<MeshInstance>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &Self::ATTRIBUTES,
-        }
+        buffer_layout::<MeshInstance>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Instance)
     }
 }
 
@@ -110,11 +102,7 @@ impl FloorInstance {
         wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32];
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: size_of::<FloorInstance>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &Self::ATTRIBUTES,
-        }
+        buffer_layout::<FloorInstance>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Instance)
     }
 }
 
@@ -135,11 +123,19 @@ impl LineVertex {
         wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-        wgpu::VertexBufferLayout {
-            array_stride: size_of::<LineVertex>() as wgpu::BufferAddress,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &Self::ATTRIBUTES,
-        }
+        buffer_layout::<LineVertex>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Vertex)
+    }
+}
+
+/// A vertex buffer of `T`s read through `attributes`.
+fn buffer_layout<T>(
+    attributes: &'static [wgpu::VertexAttribute],
+    step_mode: wgpu::VertexStepMode,
+) -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<T>() as wgpu::BufferAddress,
+        step_mode,
+        attributes,
     }
 }
 
