@@ -369,3 +369,47 @@ fn a_gpu_error_reaches_the_error_banner() {
     harness.run_steps(2);
     harness.get_by_label_contains("GPU error: Validation Error: buffer too large");
 }
+
+#[test]
+fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
+    use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT};
+    use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("screenshot");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("walk.bvh");
+    std::fs::copy(
+        common::file("corpus/cmu_12_01_walk_crlf.bvh").unwrap(),
+        &path,
+    )
+    .unwrap();
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_paths(vec![path.clone()], || {});
+    finish_loading(&mut viewer);
+    viewer.clock.playing = false;
+    viewer.clock.seek_frame(12);
+    // F12 asks for one (the window then takes it).
+    let mut harness = harness(viewer);
+    harness.run_steps(1);
+    harness.key_press(egui::Key::F12);
+    harness.run_steps(1);
+    assert!(harness.state().screenshot_requested);
+    let viewer = harness.state();
+
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let saved = kinema::viewer::screenshot::take(&gpu, &renderer, viewer, (200, 150)).unwrap();
+    assert_eq!(saved, dir.join("walk_frame00012.png"));
+    let image = Image::load_png(&saved).unwrap();
+    assert_eq!((image.width, image.height), (200, 150));
+    let background = image.pixel(0, 0);
+    let drawn = image
+        .pixels
+        .chunks(4)
+        .filter(|p| p[..3] != background[..3])
+        .count();
+    assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
+    // A second one does not overwrite the first.
+    let second = kinema::viewer::screenshot::take(&gpu, &renderer, viewer, (200, 150)).unwrap();
+    assert_eq!(second, dir.join("walk_frame00012-2.png"));
+}

@@ -360,8 +360,12 @@ impl App {
         state.window.set_title(&self.viewer.title());
         let ui = state.run_ui(&mut self.viewer);
         let wants_repaint = ui.wants_repaint;
+        let pixels_per_point = ui.pixels_per_point;
         let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
         let drawn = state.paint(&self.viewer, ui);
+        if std::mem::take(&mut self.viewer.screenshot_requested) {
+            self.take_screenshot(pixels_per_point);
+        }
         self.viewer.stats.cpu = started.elapsed();
         self.viewer.stats.fps = if elapsed.as_secs_f32() > 0.0 {
             1.0 / elapsed.as_secs_f32()
@@ -400,6 +404,24 @@ impl App {
         }
         if std::mem::take(&mut self.viewer.open_requested) {
             self.open_dialog();
+        }
+    }
+
+    /// F12 or the Screenshot button: the 3D view at its size on screen, to a PNG; the path
+    /// (or what went wrong) is shown.
+    fn take_screenshot(&mut self, pixels_per_point: f32) {
+        let Some(state) = &self.window else { return };
+        let size = (
+            (self.viewer.viewport.width() * pixels_per_point)
+                .round()
+                .max(1.0) as u32,
+            (self.viewer.viewport.height() * pixels_per_point)
+                .round()
+                .max(1.0) as u32,
+        );
+        match super::screenshot::take(&state.gpu, state.scene.renderer(), &self.viewer, size) {
+            Ok(path) => self.viewer.notice = Some(format!("Screenshot saved: {}", path.display())),
+            Err(error) => self.viewer.error = Some(format!("{error:#}")),
         }
     }
 

@@ -6,6 +6,7 @@ pub mod app;
 pub mod document;
 pub mod panels;
 pub mod scene_view;
+pub mod screenshot;
 pub mod settings;
 pub mod surface;
 
@@ -85,6 +86,8 @@ pub struct Viewer {
     pub requested_paths: Vec<PathBuf>,
     /// Recently opened files that still exist, most recent first, for the Recent menu.
     pub recent: Vec<PathBuf>,
+    /// Set by F12 and the Screenshot button; the window takes it (`screenshot::take`).
+    pub screenshot_requested: bool,
     /// Set when the camera should be fitted to the motion before the next frame.
     pub fit_requested: bool,
 }
@@ -107,6 +110,7 @@ impl Viewer {
             scene_texture: None,
             requested_paths: Vec::new(),
             recent: Vec::new(),
+            screenshot_requested: false,
             open_requested: false,
             fit_requested: true,
         };
@@ -279,10 +283,14 @@ impl Viewer {
     /// This frame's draw data for the 3D view (through the one frame path, as headless), and
     /// the view's size in pixels.
     pub fn scene_draw_data(&self, pixels_per_point: f32) -> (DrawData<'_>, (u32, u32)) {
-        let size = (
+        self.scene_draw_data_sized((
             (self.viewport.width() * pixels_per_point).round().max(1.0) as u32,
             (self.viewport.height() * pixels_per_point).round().max(1.0) as u32,
-        );
+        ))
+    }
+
+    /// The same for a view of `size` pixels (a screenshot, an export).
+    pub fn scene_draw_data_sized(&self, size: (u32, u32)) -> (DrawData<'_>, (u32, u32)) {
         let settings = FrameSettings {
             copies: self.copies,
             show_grid: self.view.grid,

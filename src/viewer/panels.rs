@@ -63,6 +63,9 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::COMMAND, Key::O) {
             viewer.open_requested = true;
         }
+        if input.consume_key(Modifiers::NONE, Key::F12) {
+            viewer.screenshot_requested = true;
+        }
         if input.consume_key(Modifiers::NONE, Key::F1)
             || input.consume_key(Modifiers::SHIFT, Key::Questionmark)
             || input.consume_key(Modifiers::NONE, Key::Questionmark)
@@ -96,6 +99,13 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.separator();
         translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
+        if ui
+            .button("Screenshot")
+            .on_hover_text("The 3D view to a PNG beside the file (F12)")
+            .clicked()
+        {
+            viewer.screenshot_requested = true;
+        }
         if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
             viewer.help_open = !viewer.help_open;
         }
@@ -517,6 +527,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("L", "loop on / off"),
     ("F", "frame the motion"),
     ("Ctrl+O", "open files"),
+    ("F12", "screenshot of the 3D view"),
     ("F1 or ?", "this help"),
     ("Esc", "close overlays"),
     ("Left drag", "orbit"),

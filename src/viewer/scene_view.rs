@@ -47,6 +47,11 @@ impl SceneView {
         }
     }
 
+    /// The scene renderer (offscreen format), for screenshots on the same device.
+    pub fn renderer(&self) -> &SceneRenderer {
+        &self.renderer
+    }
+
     /// The texture egui shows for this view, once the first frame is painted.
     pub fn texture_id(&self) -> Option<egui::TextureId> {
         self.texture_id
