@@ -315,3 +315,86 @@ fn render_rejects_malformed_options() {
         );
     }
 }
+
+/// Reads a float32 C-order NPY file: its shape and values.
+fn read_npy(path: &std::path::Path) -> (Vec<usize>, Vec<f32>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "NPY v1.0 magic");
+    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
+    assert!(header.contains("'descr': '<f4'") && header.contains("'fortran_order': False"));
+    let shape_text = header
+        .split("'shape': (")
+        .nth(1)
+        .unwrap()
+        .split(')')
+        .next()
+        .unwrap();
+    let shape: Vec<usize> = shape_text
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| s.trim().parse().unwrap())
+        .collect();
+    let values = bytes[10 + header_len..]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    (shape, values)
+}
+
+#[test]
+fn positions_npy_has_the_shape_and_the_values_of_the_csv() {
+    let file = shared!("corpus/pybvh_bvh_example.bvh");
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("npy");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("walk.npy");
+    let _ = std::fs::remove_file(&out);
+    let output = kinema(&[
+        "positions",
+        &file,
+        "--format",
+        "npy",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (shape, values) = read_npy(&out);
+    let names: Vec<String> =
+        serde_json::from_slice(&std::fs::read(dir.join("walk.json")).unwrap()).unwrap();
+    let csv = stdout(&kinema(&["positions", &file, "--all"]));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(shape, [75, names.len(), 3], "every frame, every point");
+    assert_eq!(rows.len(), 75 * names.len());
+    for (row, xyz) in rows.iter().zip(values.chunks_exact(3)) {
+        let fields: Vec<f32> = row
+            .rsplitn(4, ',')
+            .take(3)
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!([fields[2], fields[1], fields[0]], xyz, "{row}");
+    }
+    assert!(!dir.join(".walk.npy.partial").exists());
+    // Selected frames only, and no -o is an error.
+    let two = dir.join("two.npy");
+    let output = kinema(&[
+        "positions",
+        &file,
+        "--format",
+        "npy",
+        "--frame",
+        "3",
+        "--frame",
+        "9",
+        "-o",
+        two.to_str().unwrap(),
+    ]);
+    assert!(output.status.success());
+    assert_eq!(read_npy(&two).0, [2, names.len(), 3]);
+    let output = kinema(&["positions", &file, "--format", "npy"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("needs -o"));
+}

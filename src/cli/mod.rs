@@ -3,6 +3,7 @@
 
 mod check;
 mod info;
+mod npy;
 mod positions;
 pub mod render;
 
@@ -62,6 +63,9 @@ pub enum Command {
         format: Format,
         #[arg(long, value_enum, default_value_t = Translation::Auto)]
         translation: Translation,
+        /// Write to this file instead of standard output (needed for `--format npy`).
+        #[arg(short = 'o', long = "output", value_name = "OUT")]
+        output: Option<PathBuf>,
     },
     /// The viewer's renderer, offscreen, to PNG (no display needed).
     Render(render::RenderArgs),
@@ -72,10 +76,13 @@ pub enum Command {
     UninstallDesktop,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Csv,
     Json,
+    /// A NumPy array, float32 `[frames, points, 3]` (every frame unless `--frame` is given),
+    /// with the point names in OUT.json.
+    Npy,
 }
 
 /// How position channels combine with OFFSET (see README, "FK conventions").
@@ -114,7 +121,14 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             all,
             format,
             translation,
-        }) => positions::run(&file, &frames, all, format, translation.into()),
+            output,
+        }) => positions::run(
+            &file,
+            &positions::Selection { frames, all },
+            format,
+            translation.into(),
+            output.as_deref(),
+        ),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),

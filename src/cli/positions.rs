@@ -1,4 +1,5 @@
-//! `kinema positions FILE`: world positions of every joint and End Site, as CSV or JSON.
+//! `kinema positions FILE`: world positions of every joint and End Site, as CSV, JSON or a
+//! NumPy array (`npy`).
 
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
@@ -7,27 +8,32 @@ use std::process::ExitCode;
 use anyhow::Context;
 
 use super::Format;
-use crate::pose::{PoseEvaluator, TranslationMode};
+use crate::pose::{PoseEvaluator, Rig, TranslationMode};
+
+/// Which frames: `--frame N`… or `--all`; neither means frame 0 (every frame for `npy`).
+pub struct Selection {
+    pub frames: Vec<usize>,
+    pub all: bool,
+}
 
 pub fn run(
     path: &Path,
-    frames: &[usize],
-    all: bool,
+    selection: &Selection,
     format: Format,
     mode: TranslationMode,
+    output: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
-    let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)
-        .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-    let frame_count = evaluator.frame_count();
-    let frames: Vec<usize> = if all {
-        (0..frame_count).collect()
-    } else if frames.is_empty() {
+    let frame_count = bvh.motion.frame_count;
+    let everything = selection.all || (format == Format::Npy && selection.frames.is_empty());
+    let frames: Vec<usize> = if everything {
+        (0..frame_count.max(1)).collect()
+    } else if selection.frames.is_empty() {
         vec![0]
     } else {
-        frames.to_vec()
+        selection.frames.clone()
     };
     if let Some(&bad) = frames.iter().find(|&&frame| frame >= frame_count.max(1)) {
         eprintln!(
@@ -37,11 +43,39 @@ pub fn run(
         );
         return Ok(ExitCode::FAILURE);
     }
-    let stdout = io::stdout().lock();
-    let mut out = BufWriter::new(stdout);
+    if format == Format::Npy {
+        let Some(output) = output else {
+            eprintln!("kinema positions: --format npy needs -o OUT.npy");
+            return Ok(ExitCode::FAILURE);
+        };
+        // Straight from the values, one pose reused: no per-frame cache for a big file.
+        let rig = Rig::new(&bvh.skeleton, &bvh.motion)
+            .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
+        let names = super::npy::write(output, &rig, &bvh.motion, &frames, mode)
+            .with_context(|| format!("cannot write {}", output.display()))?;
+        eprintln!(
+            "kinema positions: {} ({} frames × {} points × 3, float32) and {}",
+            output.display(),
+            frames.len(),
+            rig.point_count(),
+            names.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)
+        .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
+    let mut out: BufWriter<Box<dyn Write>> = BufWriter::new(match output {
+        Some(output) => Box::new(
+            std::fs::File::create(output)
+                .with_context(|| format!("cannot write {}", output.display()))?,
+        ),
+        None => Box::new(io::stdout().lock()),
+    });
     let written = match format {
         Format::Csv => write_csv(&evaluator, &frames, &mut out),
         Format::Json => write_json(path, &evaluator, &frames, &mut out),
+        // Written and returned above.
+        Format::Npy => Ok(()),
     };
     match written.and_then(|()| out.flush()) {
         Ok(()) => Ok(ExitCode::SUCCESS),
