@@ -34,7 +34,7 @@ fn main() {
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cmu_repeated_100mb.bvh");
     std::fs::write(&path, &big).unwrap();
     let bvh = kinema_bvh::parse(&big).unwrap();
-    let motion_mb = (bvh.motion.values.len() * 4) as f64 / 1e6;
+    let motion_mb = (bvh.motion().values().len() * 4) as f64 / 1e6;
     drop(bvh);
     drop(big);
 

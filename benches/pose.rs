@@ -78,7 +78,7 @@ fn pose_benches(c: &mut Criterion) {
     for (label, bytes) in &motions {
         let bvh = kinema_bvh::parse(bytes).unwrap();
         let evaluator =
-            PoseEvaluator::new(&bvh.skeleton, &bvh.motion, TranslationMode::Replace).unwrap();
+            PoseEvaluator::new(bvh.skeleton(), bvh.motion(), TranslationMode::Replace).unwrap();
         let mut pose = evaluator.new_pose();
         let frame_count = evaluator.frame_count();
         let frame_time = evaluator.frame_time();

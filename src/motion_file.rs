@@ -21,7 +21,7 @@ impl MotionFile {
     pub fn new(path: Option<PathBuf>, name: String, bvh: Bvh) -> MotionFile {
         let shown_path = path.clone().unwrap_or_else(|| PathBuf::from(&name));
         let warnings = bvh
-            .warnings
+            .warnings()
             .iter()
             .map(|warning| warning_line(&shown_path, warning))
             .collect();
@@ -58,10 +58,14 @@ impl fmt::Display for FileError {
                 write!(
                     f,
                     "{path}:{}:{}: error: {}",
-                    error.line, error.column, error.kind
+                    error.line(),
+                    error.column(),
+                    error.kind()
                 )
             }
             LoadError::Io(error) => write!(f, "{path}: error: cannot read: {error}"),
+            // Kinds added later print as the library words them.
+            other => write!(f, "{path}: error: {other}"),
         }
     }
 }
@@ -78,8 +82,8 @@ pub fn warning_line(path: &Path, warning: &Warning) -> String {
     format!(
         "{}:{}:{}: warning: {}",
         path.display(),
-        warning.line,
-        warning.column,
-        warning.kind
+        warning.line(),
+        warning.column(),
+        warning.kind()
     )
 }

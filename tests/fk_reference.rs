@@ -58,8 +58,8 @@ fn rotation(kind: ChannelKind, degrees: f64) -> Matrix {
 
 /// Per joint, whether its position channels are added to OFFSET under `mode`.
 fn adds_under(bvh: &Bvh, mode: TranslationMode) -> Vec<bool> {
-    let rig = Rig::new(&bvh.skeleton, &bvh.motion).unwrap();
-    let mut adds = vec![false; bvh.skeleton.joints.len()];
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+    let mut adds = vec![false; bvh.skeleton().joints().len()];
     for (joint, rule) in rig.translation_rules(mode) {
         adds[joint] = rule == TranslationRule::Add;
     }
@@ -69,16 +69,16 @@ fn adds_under(bvh: &Bvh, mode: TranslationMode) -> Vec<bool> {
 /// Positions of joints then End Sites at `frame`; `adds[j]`: joint j adds its position
 /// channels to OFFSET instead of replacing it.
 fn reference_positions(bvh: &Bvh, frame: usize, adds: &[bool]) -> Vec<[f64; 3]> {
-    let values = bvh.motion.frame(frame);
+    let values = bvh.motion().frame(frame).expect("a frame of the file");
     let mut world: Vec<Matrix> = Vec::new();
-    for (joint, add) in bvh.skeleton.joints.iter().zip(adds) {
+    for (joint, add) in bvh.skeleton().joints().iter().zip(adds) {
         let add = *add;
-        let offset = joint.offset.map(f64::from);
+        let offset = joint.offset().map(f64::from);
         let mut t = offset;
         let mut rotation_matrix = IDENTITY;
-        for channel in &joint.channels {
-            let value = f64::from(values[channel.motion_index]);
-            let axis = match channel.kind {
+        for channel in joint.channels() {
+            let value = f64::from(values[channel.motion_index()]);
+            let axis = match channel.kind() {
                 ChannelKind::Xposition => Some(0),
                 ChannelKind::Yposition => Some(1),
                 ChannelKind::Zposition => Some(2),
@@ -88,19 +88,19 @@ fn reference_positions(bvh: &Bvh, frame: usize, adds: &[bool]) -> Vec<[f64; 3]> 
                 Some(axis) if add => t[axis] = offset[axis] + value,
                 Some(axis) => t[axis] = value,
                 None => {
-                    rotation_matrix = multiply(&rotation_matrix, &rotation(channel.kind, value))
+                    rotation_matrix = multiply(&rotation_matrix, &rotation(channel.kind(), value))
                 }
             }
         }
         let local = multiply(&translation(t), &rotation_matrix);
-        let parent = joint.parent.map_or(IDENTITY, |p| world[p]);
+        let parent = joint.parent().map_or(IDENTITY, |p| world[p]);
         world.push(multiply(&parent, &local));
     }
     let mut positions: Vec<[f64; 3]> = world.iter().map(|m| [m[0][3], m[1][3], m[2][3]]).collect();
-    for site in &bvh.skeleton.end_sites {
+    for site in bvh.skeleton().end_sites() {
         let m = multiply(
-            &world[site.parent],
-            &translation(site.offset.map(f64::from)),
+            &world[site.parent()],
+            &translation(site.offset().map(f64::from)),
         );
         positions.push([m[0][3], m[1][3], m[2][3]]);
     }
@@ -120,15 +120,15 @@ fn library_fk_matches_the_reference_on_every_file() {
     for path in common::valid_files() {
         let name = common::file_name(&path);
         let bvh = kinema_bvh::load(&path).unwrap();
-        if bvh.motion.frame_count == 0 {
+        if bvh.motion().frame_count() == 0 {
             continue;
         }
         for mode in TranslationMode::ALL {
             let adds = adds_under(&bvh, mode);
-            let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode).unwrap();
+            let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode).unwrap();
             let mut pose = evaluator.new_pose();
             let mut worst: f64 = 0.0;
-            for frame in sample_frames(bvh.motion.frame_count) {
+            for frame in sample_frames(bvh.motion().frame_count()) {
                 evaluator.evaluate_frame(frame, &mut pose);
                 for (got, expected) in pose
                     .positions()
@@ -150,10 +150,10 @@ fn kinema_positions_csv_matches_the_reference_on_every_file() {
     for path in common::valid_files() {
         let name = common::file_name(&path);
         let bvh = kinema_bvh::load(&path).unwrap();
-        if bvh.motion.frame_count == 0 {
+        if bvh.motion().frame_count() == 0 {
             continue;
         }
-        let last = bvh.motion.frame_count - 1;
+        let last = bvh.motion().frame_count() - 1;
         let middle = last / 2;
         let output = Command::new(env!("CARGO_BIN_EXE_kinema"))
             .args([
@@ -177,7 +177,7 @@ fn kinema_positions_csv_matches_the_reference_on_every_file() {
         let mut lines = csv.lines();
         assert_eq!(lines.next(), Some("frame,joint,x,y,z"), "{name}");
         let rows: Vec<&str> = lines.collect();
-        let points = bvh.skeleton.joints.len() + bvh.skeleton.end_sites.len();
+        let points = bvh.skeleton().joints().len() + bvh.skeleton().end_sites().len();
         assert_eq!(
             rows.len(),
             3 * points,

@@ -10,23 +10,23 @@ use kinema::pose::{PoseEvaluator, TranslationMode, TranslationRule};
 
 fn evaluator(path: &Path, mode: TranslationMode) -> PoseEvaluator {
     let bvh = kinema_bvh::load(path).unwrap();
-    PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode).unwrap()
+    PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode).unwrap()
 }
 
 /// The worst ratio, over every point with a non-zero OFFSET, of the drawn bone length at
 /// frame 0 to the OFFSET's length, as |ratio - 1|, and the point it happens at.
 fn worst_bone_length_error(path: &Path, mode: TranslationMode) -> (f32, String) {
     let bvh = kinema_bvh::load(path).unwrap();
-    let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode).unwrap();
+    let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode).unwrap();
     let rig = evaluator.rig();
     let mut pose = evaluator.new_pose();
     evaluator.evaluate_frame(0, &mut pose);
     let offsets: Vec<[f32; 3]> = bvh
-        .skeleton
-        .joints
+        .skeleton()
+        .joints()
         .iter()
-        .map(|joint| joint.offset)
-        .chain(bvh.skeleton.end_sites.iter().map(|site| site.offset))
+        .map(|joint| joint.offset())
+        .chain(bvh.skeleton().end_sites().iter().map(|site| site.offset()))
         .collect();
     let longest = offsets
         .iter()

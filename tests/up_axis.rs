@@ -78,8 +78,8 @@ fn every_file_gets_the_up_axis_it_stands_along() {
             .map(|(_, axis)| *axis)
             .unwrap_or_else(|| panic!("{name} is not listed: render it, look, and add it"));
         let bvh = kinema_bvh::load(&path).unwrap();
-        let rig = Rig::new(&bvh.skeleton, &bvh.motion).unwrap();
-        let guessed = guess_up_axis(&rig, &bvh.motion, TranslationMode::Auto);
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        let guessed = guess_up_axis(&rig, bvh.motion(), TranslationMode::Auto);
         assert_eq!(guessed, expected, "{name}");
     }
 }
@@ -88,10 +88,10 @@ fn every_file_gets_the_up_axis_it_stands_along() {
 fn a_prop_held_far_out_does_not_lay_the_figure_down() {
     let path = common::require_file!("wild/xsens_mvn_boxlift_prop1_60fps.bvh");
     let bvh = kinema_bvh::load(&path).unwrap();
-    let rig = Rig::new(&bvh.skeleton, &bvh.motion).unwrap();
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
     assert!(rig.point_names().iter().any(|name| name == "Prop1"));
     assert_eq!(
-        guess_up_axis(&rig, &bvh.motion, TranslationMode::Auto),
+        guess_up_axis(&rig, bvh.motion(), TranslationMode::Auto),
         UpAxis::Y
     );
 }

@@ -100,10 +100,10 @@ fn clicking_a_joint_in_the_tree_selects_it_and_shows_its_channels() {
     let joint = harness.state().stage.characters[0]
         .file
         .bvh
-        .skeleton
-        .joints
+        .skeleton()
+        .joints()
         .iter()
-        .position(|j| j.name == "LeftHip")
+        .position(|j| j.name() == "LeftHip")
         .unwrap();
     assert_eq!(harness.state().selected, Some((0, joint)));
     harness.get_by_label("Selected: LeftHip");
@@ -175,7 +175,7 @@ fn clicking_a_joint_in_the_3d_view_selects_it() {
     harness.run_steps(1);
     let state = harness.state();
     // The topmost joint: the head, clear of the others on screen.
-    let joints = state.stage.characters[0].file.bvh.skeleton.joints.len();
+    let joints = state.stage.characters[0].file.bvh.skeleton().joints().len();
     let positions = &state.pose_positions(0)[..joints];
     let head = (0..joints)
         .max_by(|&a, &b| positions[a].y.total_cmp(&positions[b].y))

@@ -68,13 +68,13 @@ pub fn rest_pose_bounds(rig: &Rig) -> Bounds {
 /// Bounds of every joint and End Site over every frame, evaluated straight from the motion
 /// values with one reused buffer, so files too big to cache cost no extra memory.
 pub fn motion_bounds(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Bounds {
-    if motion.frame_count == 0 {
+    if motion.frame_count() == 0 {
         return rest_pose_bounds(rig);
     }
     let mut pose = rig.new_pose();
     let mut bounds: Option<Bounds> = None;
-    for frame in 0..motion.frame_count {
-        rig.evaluate_values(motion.frame(frame), mode, &mut pose);
+    for values in motion.frames() {
+        rig.evaluate_values(values, mode, &mut pose);
         let frame_bounds = Bounds::of_points(pose.positions());
         bounds = match (bounds, frame_bounds) {
             (Some(all), Some(this)) => Some(all.union(this)),
@@ -97,14 +97,11 @@ pub(crate) fn for_sampled_poses(
     mut visit: impl FnMut(&crate::pose::Pose),
 ) {
     let mut pose = rig.new_pose();
-    let frame_count = motion.frame_count.max(1);
+    let frame_count = motion.frame_count().max(1);
     let step = frame_count.div_ceil(SAMPLED_POSES);
     for frame in (0..frame_count).step_by(step) {
-        let values = if motion.frame_count == 0 {
-            &[][..]
-        } else {
-            motion.frame(frame)
-        };
+        // Without frames, the one sample is the rest pose.
+        let values = motion.frame(frame).unwrap_or(&[]);
         rig.evaluate_values(values, mode, &mut pose);
         visit(&pose);
     }

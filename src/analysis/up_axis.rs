@@ -101,8 +101,9 @@ mod tests {
 
     fn rig_and_motion(text: &str) -> (Rig, Motion) {
         let bvh = kinema_bvh::parse(text.as_bytes()).expect("test BVH parses");
-        let rig = Rig::new(&bvh.skeleton, &bvh.motion).expect("rig builds");
-        (rig, bvh.motion)
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).expect("rig builds");
+        let (_, motion, _) = bvh.into_parts();
+        (rig, motion)
     }
 
     /// A stick figure standing along `up`, holding a prop far out along X.

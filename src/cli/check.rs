@@ -10,7 +10,7 @@ pub fn run(files: &[PathBuf], strict: bool) -> ExitCode {
     for path in files {
         match open(path) {
             Ok(bvh) => {
-                for warning in &bvh.warnings {
+                for warning in bvh.warnings() {
                     let line = warning_line(path, warning);
                     if strict {
                         println!("{}", line.replacen(": warning: ", ": error: ", 1));
@@ -18,18 +18,18 @@ pub fn run(files: &[PathBuf], strict: bool) -> ExitCode {
                         println!("{line}");
                     }
                 }
-                if strict && !bvh.warnings.is_empty() {
+                if strict && !bvh.warnings().is_empty() {
                     failed = true;
                     continue;
                 }
-                let motion = &bvh.motion;
+                let motion = bvh.motion();
                 println!(
                     "{}: ok: {} joints, {} End Sites, {} channels, {} frames at {:.4} fps ({:.2} s)",
                     path.display(),
-                    bvh.skeleton.joints.len(),
-                    bvh.skeleton.end_sites.len(),
-                    motion.channel_count,
-                    motion.frame_count,
+                    bvh.skeleton().joints().len(),
+                    bvh.skeleton().end_sites().len(),
+                    motion.channel_count(),
+                    motion.frame_count(),
                     motion.frames_per_second(),
                     motion.duration_seconds()
                 );

@@ -78,27 +78,27 @@ pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<Exi
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
-    let rig = Rig::new(&bvh.skeleton, &bvh.motion)
+    let rig = Rig::new(bvh.skeleton(), bvh.motion())
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-    let bounds = motion_bounds(&rig, &bvh.motion, mode);
-    let size = typical_pose_size(&rig, &bvh.motion, mode);
-    let up = guess_up_axis(&rig, &bvh.motion, mode);
+    let bounds = motion_bounds(&rig, bvh.motion(), mode);
+    let size = typical_pose_size(&rig, bvh.motion(), mode);
+    let up = guess_up_axis(&rig, bvh.motion(), mode);
     let height = size[up.index()];
     let units = guess_units(height);
-    let motion = &bvh.motion;
+    let motion = bvh.motion();
     let info = Info {
         file: path.display().to_string(),
-        joints: bvh.skeleton.joints.len(),
-        end_sites: bvh.skeleton.end_sites.len(),
-        channels: motion.channel_count,
-        frames: motion.frame_count,
-        frame_time: motion.frame_time,
+        joints: bvh.skeleton().joints().len(),
+        end_sites: bvh.skeleton().end_sites().len(),
+        channels: motion.channel_count(),
+        frames: motion.frame_count(),
+        frame_time: motion.frame_time(),
         fps: motion.frames_per_second(),
         duration_seconds: motion.duration_seconds(),
         roots: bvh
-            .skeleton
+            .skeleton()
             .roots()
-            .map(|root| bvh.skeleton.joints[root].name.clone())
+            .map(|root| bvh.skeleton().joints()[root].name().to_owned())
             .collect(),
         bounds: BoundsJson {
             min: bounds.min.to_array(),
@@ -108,14 +108,14 @@ pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<Exi
         units_guess: units.name(),
         up_axis_guess: up.name(),
         translation: TranslationJson::new(&rig, mode),
-        motion_warnings: motion_notes(&rig, &bvh.motion),
+        motion_warnings: motion_notes(&rig, bvh.motion()),
         warnings: bvh
-            .warnings
+            .warnings()
             .iter()
             .map(|warning| WarningJson {
-                line: warning.line,
-                column: warning.column,
-                message: warning.kind.to_string(),
+                line: warning.line(),
+                column: warning.column(),
+                message: warning.kind().to_string(),
             })
             .collect(),
     };

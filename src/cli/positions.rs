@@ -19,7 +19,7 @@ pub fn run(
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
-    let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)
+    let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
     let frame_count = evaluator.frame_count();
     let frames: Vec<usize> = if all {

@@ -89,11 +89,10 @@ impl PoseEvaluator {
     ) -> Result<PoseEvaluator, RigError> {
         let rig = Rig::new(skeleton, motion)?;
         let joint_count = rig.joint_count();
-        let frame_count = motion.frame_count;
+        let frame_count = motion.frame_count();
 
         let mut rotations = Vec::with_capacity(frame_count * joint_count);
-        for frame in 0..frame_count {
-            let values = motion.frame(frame);
+        for values in motion.frames() {
             rotations.extend((0..joint_count).map(|joint| rig.local_rotation(joint, values)));
         }
 
@@ -106,22 +105,21 @@ impl PoseEvaluator {
             }
         }
         let position_columns: Vec<usize> = skeleton
-            .joints
+            .joints()
             .iter()
-            .flat_map(|joint| joint.channels.iter())
-            .filter(|channel| !channel.kind.is_rotation())
-            .map(|channel| channel.motion_index)
+            .flat_map(|joint| joint.channels())
+            .filter(|channel| !channel.kind().is_rotation())
+            .map(|channel| channel.motion_index())
             .collect();
         let mut motion_positions = Vec::with_capacity(frame_count * position_columns.len());
-        for frame in 0..frame_count {
-            let values = motion.frame(frame);
+        for values in motion.frames() {
             motion_positions.extend(position_columns.iter().map(|&column| values[column]));
         }
 
         let mut evaluator = PoseEvaluator {
             rig,
             frame_count,
-            frame_time: motion.frame_time,
+            frame_time: motion.frame_time(),
             mode,
             rotations,
             translated_slot,

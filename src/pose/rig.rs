@@ -53,14 +53,14 @@ impl Rig {
     /// The skeleton's static data, with each joint's `Auto` translation rule decided from
     /// `motion` (see `translation`).
     pub fn new(skeleton: &Skeleton, motion: &Motion) -> Result<Rig, RigError> {
-        let channel_count = motion.channel_count;
-        let joint_count = skeleton.joints.len();
-        let point_count = joint_count + skeleton.end_sites.len();
+        let channel_count = motion.channel_count();
+        let joint_count = skeleton.joints().len();
+        let point_count = joint_count + skeleton.end_sites().len();
         let mut parents = Vec::with_capacity(point_count);
         let mut offsets = Vec::with_capacity(point_count);
         let mut drives = Vec::with_capacity(joint_count);
-        for (index, joint) in skeleton.joints.iter().enumerate() {
-            if let Some(parent) = joint.parent
+        for (index, joint) in skeleton.joints().iter().enumerate() {
+            if let Some(parent) = joint.parent()
                 && parent >= index
             {
                 return Err(RigError::ParentNotBeforeChild {
@@ -68,19 +68,19 @@ impl Rig {
                     parent,
                 });
             }
-            parents.push(joint.parent.map(|parent| parent as u32));
-            offsets.push(Vec3::from(joint.offset));
+            parents.push(joint.parent().map(|parent| parent as u32));
+            offsets.push(Vec3::from(joint.offset()));
             let mut drive = JointDrive::default();
-            for channel in &joint.channels {
-                if channel.motion_index >= channel_count {
+            for channel in joint.channels() {
+                if channel.motion_index() >= channel_count {
                     return Err(RigError::ChannelOutOfRange {
-                        index: channel.motion_index,
+                        index: channel.motion_index(),
                         channel_count,
                     });
                 }
-                let column = channel.motion_index as u32;
-                let axis = channel.kind.axis();
-                if channel.kind.is_rotation() {
+                let column = channel.motion_index() as u32;
+                let axis = channel.kind().axis();
+                if channel.kind().is_rotation() {
                     // The parser rejects repeated channels, so at most three rotations exist.
                     if usize::from(drive.rotation_count) < 3 {
                         drive.rotations[usize::from(drive.rotation_count)] = (axis, column);
@@ -92,15 +92,15 @@ impl Rig {
             }
             drives.push(drive);
         }
-        for (site_index, site) in skeleton.end_sites.iter().enumerate() {
-            if site.parent >= joint_count {
+        for (site_index, site) in skeleton.end_sites().iter().enumerate() {
+            if site.parent() >= joint_count {
                 return Err(RigError::MissingEndSiteParent {
                     site: site_index,
-                    parent: site.parent,
+                    parent: site.parent(),
                 });
             }
-            parents.push(Some(site.parent as u32));
-            offsets.push(Vec3::from(site.offset));
+            parents.push(Some(site.parent() as u32));
+            offsets.push(Vec3::from(site.offset()));
         }
         let largest_offset = offsets
             .iter()
@@ -115,7 +115,9 @@ impl Rig {
                     translation::decide(offsets[joint], &drive.positions, motion, largest_offset);
             }
         }
-        let mut names: Vec<String> = skeleton.joints.iter().map(|j| j.name.clone()).collect();
+        let mut names: Vec<String> = (skeleton.joints().iter())
+            .map(|j| j.name().to_owned())
+            .collect();
         names.extend(skeleton.end_site_names());
         Ok(Rig {
             joint_count,

@@ -5,7 +5,7 @@ use glam::{DMat3, DVec3};
 
 fn evaluator(text: &str, mode: TranslationMode) -> PoseEvaluator {
     let bvh = kinema_bvh::parse(text.as_bytes()).expect("test BVH parses");
-    PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode).expect("rig builds")
+    PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode).expect("rig builds")
 }
 
 fn positions_at(evaluator: &PoseEvaluator, frame: usize) -> Vec<Vec3> {

@@ -88,9 +88,13 @@ pub(crate) struct PositionSpread {
 pub(crate) type PositionColumns = [Option<u32>; 3];
 
 /// The evenly spaced frames the decision samples.
-pub(crate) fn sampled_frames(frame_count: usize) -> impl Iterator<Item = usize> {
+pub(crate) fn sampled_frames(motion: &Motion) -> impl Iterator<Item = &[f32]> {
+    let frame_count = motion.frame_count();
     let step = frame_count.div_ceil(SAMPLED_FRAMES).max(1);
-    (0..frame_count).step_by(step)
+    // Every index is below frame_count: `frame` gives each.
+    (0..frame_count)
+        .step_by(step)
+        .filter_map(|frame| motion.frame(frame))
 }
 
 pub(crate) fn position_spread(
@@ -100,8 +104,7 @@ pub(crate) fn position_spread(
 ) -> PositionSpread {
     let mut spread = PositionSpread::default();
     let mut samples = 0usize;
-    for frame in sampled_frames(motion.frame_count) {
-        let values = motion.frame(frame);
+    for values in sampled_frames(motion) {
         let (mut to_offset, mut to_zero) = (0.0f32, 0.0f32);
         for (axis, column) in columns.iter().enumerate() {
             if let Some(column) = column {
@@ -129,8 +132,7 @@ pub(crate) fn distance_between_columns(
 ) -> f32 {
     let mut total = 0.0f32;
     let mut samples = 0usize;
-    for frame in sampled_frames(motion.frame_count) {
-        let values = motion.frame(frame);
+    for values in sampled_frames(motion) {
         let squared: f32 = a
             .iter()
             .zip(b)
@@ -161,7 +163,7 @@ pub(crate) fn decide(
     motion: &Motion,
     largest_offset: f32,
 ) -> TranslationRule {
-    if motion.frame_count == 0 {
+    if motion.frame_count() == 0 {
         return TranslationRule::Replace;
     }
     let mut voting_axes = 0;
@@ -194,12 +196,13 @@ mod tests {
     use super::*;
 
     fn motion(rows: &[[f32; 3]]) -> Motion {
-        Motion {
-            frame_time: 1.0 / 30.0,
-            frame_count: rows.len(),
-            channel_count: 3,
-            values: rows.iter().flatten().copied().collect(),
-        }
+        Motion::new(
+            1.0 / 30.0,
+            rows.len(),
+            3,
+            rows.iter().flatten().copied().collect(),
+        )
+        .expect("whole rows of three")
     }
 
     const XYZ: PositionColumns = [Some(0), Some(1), Some(2)];
@@ -253,12 +256,7 @@ mod tests {
     fn only_the_animated_axes_count() {
         // OFFSET is large on X, which has no channel; the Y channel holds Y's OFFSET.
         let offset = Vec3::new(50.0, 3.0, 0.0);
-        let clip = Motion {
-            frame_time: 1.0,
-            frame_count: 2,
-            channel_count: 1,
-            values: vec![3.0, 3.1],
-        };
+        let clip = Motion::new(1.0, 2, 1, vec![3.0, 3.1]).unwrap();
         let columns = [None, Some(0), None];
         assert_eq!(
             decide(offset, &columns, &clip, 50.0),

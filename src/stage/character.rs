@@ -50,10 +50,10 @@ impl Character {
         mode: TranslationMode,
     ) -> Result<Character, RigError> {
         let bvh = &file.bvh;
-        let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)?;
-        let file_size = typical_pose_size(evaluator.rig(), &bvh.motion, mode);
+        let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)?;
+        let file_size = typical_pose_size(evaluator.rig(), bvh.motion(), mode);
         let up = match up {
-            UpChoice::Auto => guess_up_axis(evaluator.rig(), &bvh.motion, mode),
+            UpChoice::Auto => guess_up_axis(evaluator.rig(), bvh.motion(), mode),
             UpChoice::Fixed(axis) => axis,
         };
         let display_from_file = display_from_file(up);
@@ -78,7 +78,7 @@ impl Character {
             display_from_file,
         )
         .size();
-        let notes = motion_notes(evaluator.rig(), &bvh.motion);
+        let notes = motion_notes(evaluator.rig(), bvh.motion());
         Ok(Character {
             file,
             evaluator,

@@ -248,7 +248,7 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     for (index, character) in viewer.stage.characters.iter().enumerate() {
         let bvh = &character.file.bvh;
-        let motion = &bvh.motion;
+        let motion = bvh.motion();
         egui::CollapsingHeader::new(RichText::new(character.name()).strong())
             .id_salt(("file", index))
             .default_open(true)
@@ -257,10 +257,10 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     .num_columns(2)
                     .show(ui, |ui| {
                         let rows = [
-                            ("Joints", bvh.skeleton.joints.len().to_string()),
-                            ("End Sites", bvh.skeleton.end_sites.len().to_string()),
-                            ("Channels", motion.channel_count.to_string()),
-                            ("Frames", motion.frame_count.to_string()),
+                            ("Joints", bvh.skeleton().joints().len().to_string()),
+                            ("End Sites", bvh.skeleton().end_sites().len().to_string()),
+                            ("Channels", motion.channel_count().to_string()),
+                            ("Frames", motion.frame_count().to_string()),
                             (
                                 "Frame rate",
                                 format!("{:.2} fps", motion.frames_per_second()),
@@ -304,13 +304,13 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     ui.heading("Joints");
     let mut clicked = None;
     for (index, character) in viewer.stage.characters.iter().enumerate() {
-        let skeleton = &character.file.bvh.skeleton;
+        let skeleton = character.file.bvh.skeleton();
         let depths = skeleton.depths();
-        for (joint, (data, depth)) in skeleton.joints.iter().zip(depths).enumerate() {
+        for (joint, (data, depth)) in skeleton.joints().iter().zip(depths).enumerate() {
             ui.horizontal(|ui| {
                 ui.add_space(12.0 * depth.min(24) as f32);
                 let selected = viewer.selected == Some((index, joint));
-                if ui.selectable_label(selected, &data.name).clicked() {
+                if ui.selectable_label(selected, data.name()).clicked() {
                     clicked = Some((index, joint));
                 }
             });
@@ -329,25 +329,26 @@ fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize
     let Some(character) = viewer.stage.characters.get(index) else {
         return;
     };
-    let Some(data) = character.file.bvh.skeleton.joints.get(joint) else {
+    let Some(data) = character.file.bvh.skeleton().joints().get(joint) else {
         return;
     };
-    let motion = &character.file.bvh.motion;
+    let motion = character.file.bvh.motion();
     ui.separator();
-    ui.heading(format!("Selected: {}", data.name));
+    ui.heading(format!("Selected: {}", data.name()));
+    let offset = data.offset();
     ui.label(format!(
         "OFFSET {:.3} {:.3} {:.3}",
-        data.offset[0], data.offset[1], data.offset[2]
+        offset[0], offset[1], offset[2]
     ));
-    if motion.frame_count == 0 {
+    // The clock's frame, held to the last one; `None` only without frames.
+    let last = motion.frame_count().saturating_sub(1);
+    let Some(values) = motion.frame(viewer.clock.frame().min(last)) else {
         return;
-    }
-    let frame = viewer.clock.frame().min(motion.frame_count - 1);
-    let values = motion.frame(frame);
+    };
     egui::Grid::new("channels").num_columns(2).show(ui, |ui| {
-        for channel in &data.channels {
-            ui.label(channel.kind.name());
-            ui.label(format!("{:.4}", values[channel.motion_index]));
+        for channel in data.channels() {
+            ui.label(channel.kind().name());
+            ui.label(format!("{:.4}", values[channel.motion_index()]));
             ui.end_row();
         }
     });
@@ -399,8 +400,8 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
             for (joint, position) in character
                 .file
                 .bvh
-                .skeleton
-                .joints
+                .skeleton()
+                .joints()
                 .iter()
                 .zip(viewer.pose_positions(index))
             {
@@ -408,7 +409,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     painter.text(
                         at + egui::vec2(6.0, -6.0),
                         Align2::LEFT_BOTTOM,
-                        &joint.name,
+                        joint.name(),
                         egui::FontId::proportional(11.0),
                         Color32::from_gray(220),
                     );

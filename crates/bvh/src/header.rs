@@ -8,9 +8,10 @@
 use crate::cursor::{Cursor, Token};
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::lenient::Lenient;
-use crate::model::{Channel, ChannelKind, EndSite, Joint, Skeleton, Warning, WarningKind};
+use crate::model::{Channel, ChannelKind, EndSite, Joint, Skeleton};
 use crate::motion_header::parse_motion_header;
 use crate::number::{Scanned, is_space, parse_f32_token};
+use crate::warning::{Warning, WarningKind};
 
 /// Everything before the first motion value.
 pub(crate) struct Header {

@@ -14,8 +14,9 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::cursor::{Cursor, Token};
-use crate::model::{Skeleton, Warning, WarningKind};
+use crate::model::Skeleton;
 use crate::number::{Scanned, is_space, parse_f32_token, token_end};
+use crate::warning::{Warning, WarningKind};
 
 /// Words that mean something in BVH: a line starting with one of them is never skipped, so
 /// a misplaced `CHANNELS 0` in an End Site stays an error.

@@ -14,9 +14,10 @@ use crate::cursor::column;
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::header::MotionHeader;
 use crate::lenient::implicit_joints_proven;
-use crate::model::{Motion, Warning, WarningKind};
+use crate::model::Motion;
 use crate::number::{Scanned, scan_f32};
 use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
+use crate::warning::{Warning, WarningKind};
 
 /// Where a chunk of motion text begins: its first line and that line's start, which may lie
 /// before the chunk (the motion header's last line).

@@ -3,8 +3,8 @@
 use crate::cursor::{Cursor, Token};
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::header::MotionHeader;
-use crate::model::{Warning, WarningKind};
 use crate::number::is_space;
+use crate::warning::{Warning, WarningKind};
 
 /// `Frames: N` and `Frame Time: S`, in either order. Real files vary the spacing
 /// (`Frame Time:\t.0333`, `Frames:10`, `FRAME TIME : 0.01`), so each line is compared with its

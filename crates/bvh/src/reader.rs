@@ -18,7 +18,13 @@ use crate::motion::{MotionBuilder, after_last_line_break};
 const FIRST_READ_BYTES: usize = 64 * 1024;
 const MOTION_READ_BYTES: usize = 8 * 1024 * 1024;
 
-/// Reads and parses a BVH file from disk.
+/// Reads and parses a BVH file from disk, streaming: peak memory is the motion values and a
+/// few buffers, not the file.
+///
+/// # Errors
+///
+/// [`LoadError::Io`] when the file cannot be opened or read; [`LoadError::Parse`] as
+/// [`parse`](crate::parse) gives it.
 pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
     let file = File::open(path.as_ref())?;
     let len = file.metadata().ok().map(|metadata| metadata.len());
@@ -26,11 +32,20 @@ pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
 }
 
 /// Parses a BVH stream. `len`, when known, only sizes the motion buffer up front.
+///
+/// # Errors
+///
+/// [`LoadError::Io`] when reading fails; [`LoadError::Parse`] as [`parse`](crate::parse)
+/// gives it, at the same line and column.
 pub fn read(reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
     read_in_chunks(reader, len, FIRST_READ_BYTES, MOTION_READ_BYTES)
 }
 
-/// `read` with chosen buffer sizes, so tests can put chunk boundaries anywhere.
+/// [`read`] with chosen buffer sizes, so tests can put chunk boundaries anywhere.
+///
+/// # Errors
+///
+/// As [`read`], whatever the sizes.
 #[doc(hidden)]
 pub fn read_in_chunks(
     mut reader: impl Read,

@@ -16,62 +16,116 @@ use crate::number::is_space;
 
 const MAX_INDENT: usize = 32;
 
-/// Why a `Bvh` cannot be written as text that reads back the same.
+/// Why a `Bvh` cannot be written as text that reads back the same. `#[non_exhaustive]`: a
+/// `match` on it needs a `_` arm.
+///
+/// Every `Bvh` that [`parse`](crate::parse) returns is writable. The sizes that must agree
+/// (values, frames, channels) and the frame time are invariants of [`Bvh`] and
+/// [`Motion`](crate::Motion), so they need no error here.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum WriteError {
+    /// A joint's name is empty.
     #[error("joint {index} has an empty name")]
-    EmptyName { index: usize },
+    EmptyName {
+        /// The joint's index.
+        index: usize,
+    },
+    /// A joint's name holds `\n` or `\r`.
     #[error("joint {index} `{name}` has a line break in its name")]
-    LineBreakInName { index: usize, name: String },
+    LineBreakInName {
+        /// The joint's index.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// A joint's name starts or ends with whitespace.
     #[error(
         "joint {index} `{name}` starts or ends with whitespace, which a reader drops from names"
     )]
-    SpaceAroundName { index: usize, name: String },
+    SpaceAroundName {
+        /// The joint's index.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// The joints are not in pre-order: a joint's parent is not on the path the joints before
+    /// it have opened.
     #[error(
         "joint {index} `{name}` does not follow its parent in pre-order (parents first, each \
          subtree contiguous)"
     )]
-    OutOfOrder { index: usize, name: String },
+    OutOfOrder {
+        /// The joint's index.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// An End Site's [`joints_before`](crate::EndSite::joints_before) does not put it inside
+    /// its parent's subtree, or the End Sites are not in file order.
     #[error(
         "End Site {index} under joint {parent} does not stand inside its parent's subtree, in \
          file order"
     )]
-    EndSiteOutOfPlace { index: usize, parent: usize },
+    EndSiteOutOfPlace {
+        /// The End Site's index.
+        index: usize,
+        /// Its parent's index.
+        parent: usize,
+    },
+    /// A joint lists one channel kind twice.
     #[error("joint `{joint}` lists channel {channel} twice")]
-    DuplicateChannel { joint: String, channel: ChannelKind },
+    DuplicateChannel {
+        /// The joint's name.
+        joint: String,
+        /// The repeated kind.
+        channel: ChannelKind,
+    },
+    /// The channels do not use every motion column exactly once.
     #[error(
         "the channels' motion columns are not each of 0..{channel_count} once (joint `{joint}`)"
     )]
-    MotionColumns { joint: String, channel_count: usize },
-    #[error("the skeleton has {skeleton} channels but the motion {motion}")]
-    ChannelCount { skeleton: usize, motion: usize },
-    #[error("the motion holds {values} values, not {frames} frames of {channels}")]
-    MotionSize {
-        values: usize,
-        frames: usize,
-        channels: usize,
+    MotionColumns {
+        /// The first joint with a repeated column.
+        joint: String,
+        /// The channel count.
+        channel_count: usize,
     },
+    /// An OFFSET holds a NaN or an infinity.
     #[error("`{joint}` has a non-finite OFFSET")]
-    NonFiniteOffset { joint: String },
+    NonFiniteOffset {
+        /// The joint's name, or `<parent>_End` for an End Site.
+        joint: String,
+    },
+    /// A motion value is a NaN or an infinity.
     #[error("frame {frame}, motion column {column} is {value}, not a finite number")]
     NonFiniteValue {
+        /// The frame.
         frame: usize,
+        /// The column within the frame.
         column: usize,
+        /// The value.
         value: f32,
     },
-    #[error("frame time {0} is not a positive finite number of seconds")]
-    FrameTime(f64),
 }
 
-/// Writes `bvh` (skeleton and motion; warnings are not part of a file). Data that would not
-/// read back the same fails with `io::ErrorKind::InvalidInput` wrapping a [`WriteError`],
-/// before anything is written.
+/// Writes `bvh` as BVH text (skeleton and motion; warnings are not part of a file), with
+/// values in shortest round-trip form, so that parsing the text gives `bvh` back bit for bit.
+///
+/// # Errors
+///
+/// Data that would not read back the same fails with `io::ErrorKind::InvalidInput` wrapping
+/// a [`WriteError`], before anything is written. Errors of `out` are returned as they come.
 pub fn write(bvh: &Bvh, out: impl Write) -> io::Result<()> {
     let columns = check(bvh).map_err(|error| io::Error::new(io::ErrorKind::InvalidInput, error))?;
     write_checked(bvh, &columns, out)
 }
 
-/// The whole file as a string.
+/// The whole file as a string: what [`write`](fn@write) writes.
+///
+/// # Errors
+///
+/// A [`WriteError`] when the data would not read back the same.
 pub fn to_string(bvh: &Bvh) -> Result<String, WriteError> {
     let columns = check(bvh)?;
     let mut bytes = Vec::new();
@@ -169,24 +223,14 @@ fn check(bvh: &Bvh) -> Result<Columns, WriteError> {
         }
     }
     let columns = check_columns(bvh)?;
+    // Sizes and the frame time are invariants of `Bvh` and `Motion`: only values can be bad.
     let motion = &bvh.motion;
-    let expected = motion.frame_count.checked_mul(motion.channel_count);
-    if expected != Some(motion.values.len()) {
-        return Err(WriteError::MotionSize {
-            values: motion.values.len(),
-            frames: motion.frame_count,
-            channels: motion.channel_count,
-        });
-    }
     if let Some(index) = motion.values.iter().position(|v| !v.is_finite()) {
         return Err(WriteError::NonFiniteValue {
             frame: index / motion.channel_count,
             column: index % motion.channel_count,
             value: motion.values[index],
         });
-    }
-    if !(motion.frame_time.is_finite() && motion.frame_time > 0.0) {
-        return Err(WriteError::FrameTime(motion.frame_time));
     }
     Ok(columns)
 }
@@ -248,13 +292,8 @@ fn check_order(skeleton: &Skeleton) -> Result<(), WriteError> {
 /// each row reordered to match, which needs every column exactly once.
 fn check_columns(bvh: &Bvh) -> Result<Columns, WriteError> {
     let skeleton = &bvh.skeleton;
-    let channel_count = bvh.motion.channel_count;
-    if skeleton.channel_count() != channel_count {
-        return Err(WriteError::ChannelCount {
-            skeleton: skeleton.channel_count(),
-            motion: channel_count,
-        });
-    }
+    // The motion's channel count, as `Bvh` keeps them equal.
+    let channel_count = skeleton.channel_count();
     let channels = || {
         skeleton
             .joints

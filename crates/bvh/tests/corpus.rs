@@ -23,35 +23,35 @@ fn every_corpus_file_matches_the_manifest() {
     for row in rows {
         let bvh = kinema_bvh::load(row.path()).unwrap_or_else(|e| panic!("{}: {e}", row.file));
         assert_eq!(
-            bvh.skeleton.joints.len(),
+            bvh.skeleton().joints().len(),
             row.joints,
             "{}: joints",
             row.file
         );
         assert_eq!(
-            bvh.skeleton.end_sites.len(),
+            bvh.skeleton().end_sites().len(),
             row.end_sites,
             "{}: End Sites",
             row.file
         );
         assert_eq!(
-            Some(bvh.motion.frame_count),
+            Some(bvh.motion().frame_count()),
             row.data_rows,
             "{}: frames",
             row.file
         );
         if let Some(frame_time) = row.frame_time {
             assert!(
-                (bvh.motion.frame_time - frame_time).abs() < 1e-9,
+                (bvh.motion().frame_time() - frame_time).abs() < 1e-9,
                 "{}: frame time",
                 row.file
             );
         }
         assert_eq!(
-            bvh.motion.values.len(),
-            bvh.motion.frame_count * bvh.motion.channel_count
+            bvh.motion().values().len(),
+            bvh.motion().frame_count() * bvh.motion().channel_count()
         );
-        assert_eq!(bvh.motion.channel_count, bvh.skeleton.channel_count());
+        assert_eq!(bvh.motion().channel_count(), bvh.skeleton().channel_count());
     }
 }
 
@@ -62,9 +62,9 @@ fn the_truncated_capture_loads_as_a_skeleton_with_a_warning() {
     }
     let path = shared_dir().join("corpus/bvhio_bar_truncated.bvh");
     let bvh = kinema_bvh::load(path).unwrap();
-    assert_eq!(bvh.motion.frame_count, 0);
+    assert_eq!(bvh.motion().frame_count(), 0);
     assert_eq!(
-        bvh.warnings.iter().map(|w| &w.kind).collect::<Vec<_>>(),
+        bvh.warnings().iter().map(|w| w.kind()).collect::<Vec<_>>(),
         [&WarningKind::FrameCountMismatch {
             declared: 3066,
             found: 0
@@ -79,7 +79,12 @@ fn clean_corpus_files_give_no_warnings() {
         .filter(|row| row.file != "bvhio_bar_truncated.bvh")
     {
         let bvh = kinema_bvh::load(row.path()).unwrap();
-        assert!(bvh.warnings.is_empty(), "{}: {:?}", row.file, bvh.warnings);
+        assert!(
+            bvh.warnings().is_empty(),
+            "{}: {:?}",
+            row.file,
+            bvh.warnings()
+        );
     }
 }
 
@@ -122,11 +127,11 @@ fn every_malformed_file_fails_at_the_right_line() {
         match kinema_bvh::load(&path) {
             Err(LoadError::Parse(error)) => {
                 assert_eq!(
-                    (error.line, error.column),
+                    (error.line(), error.column()),
                     (line, column),
                     "{file}: {error}"
                 );
-                assert_eq!(error.kind.to_string(), message, "{file}");
+                assert_eq!(error.kind().to_string(), message, "{file}");
             }
             other => panic!("{file}: expected a parse error, got {other:?}"),
         }
@@ -179,25 +184,27 @@ fn writing_and_parsing_back_gives_the_same_skeleton_and_motion() {
         let reparsed = kinema_bvh::parse(text.as_bytes())
             .unwrap_or_else(|e| panic!("{}: written file does not parse: {e}", row.file));
         assert!(
-            reparsed.skeleton == original.skeleton,
+            reparsed.skeleton() == original.skeleton(),
             "{}: skeleton differs",
             row.file
         );
-        let same_values = reparsed.motion.values.len() == original.motion.values.len()
+        let same_values = reparsed.motion().values().len() == original.motion().values().len()
             && reparsed
-                .motion
-                .values
+                .motion()
+                .values()
                 .iter()
-                .zip(&original.motion.values)
+                .zip(original.motion().values())
                 .all(|(a, b)| a.to_bits() == b.to_bits());
         assert!(same_values, "{}: motion values differ", row.file);
         assert_eq!(
-            reparsed.motion.frame_time, original.motion.frame_time,
+            reparsed.motion().frame_time(),
+            original.motion().frame_time(),
             "{}",
             row.file
         );
         assert_eq!(
-            reparsed.motion.frame_count, original.motion.frame_count,
+            reparsed.motion().frame_count(),
+            original.motion().frame_count(),
             "{}",
             row.file
         );

@@ -26,9 +26,7 @@ Frame Time: 0.033333
 
 fn frames(text: &str) -> Vec<Vec<f32>> {
     let bvh = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{e}\n{text}"));
-    (0..bvh.motion.frame_count)
-        .map(|f| bvh.motion.frame(f).to_vec())
-        .collect()
+    bvh.motion().frames().map(<[f32]>::to_vec).collect()
 }
 
 #[test]
@@ -87,8 +85,11 @@ fn frame_header_spacing_variants() {
             .replace("Frames: 2", frames)
             .replace("Frame Time: 0.033333", time);
         let bvh = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{frames} / {time}: {e}"));
-        assert_eq!(bvh.motion.frame_count, 2);
-        assert!((bvh.motion.frame_time - 0.033333).abs() < 1e-12, "{time}");
+        assert_eq!(bvh.motion().frame_count(), 2);
+        assert!(
+            (bvh.motion().frame_time() - 0.033333).abs() < 1e-12,
+            "{time}"
+        );
     }
 }
 
@@ -115,9 +116,9 @@ fn names_with_spaces_colons_dots_and_dashes() {
         .replace("ROOT Hips", "ROOT mixamorig:Hips")
         .replace("JOINT Chest", "JOINT Left Upper.Arm-2 ");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton.joints[0].name, "mixamorig:Hips");
-    assert_eq!(bvh.skeleton.joints[1].name, "Left Upper.Arm-2");
-    assert_eq!(bvh.skeleton.end_site_names(), ["Left Upper.Arm-2_End"]);
+    assert_eq!(bvh.skeleton().joints()[0].name(), "mixamorig:Hips");
+    assert_eq!(bvh.skeleton().joints()[1].name(), "Left Upper.Arm-2");
+    assert_eq!(bvh.skeleton().end_site_names(), ["Left Upper.Arm-2_End"]);
 }
 
 #[test]
@@ -126,7 +127,7 @@ fn opening_brace_on_the_name_line() {
         .replace("ROOT Hips\n{", "ROOT Hips {")
         .replace("JOINT Chest\n\t{", "JOINT Chest{");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton, parse(BASE.as_bytes()).unwrap().skeleton);
+    assert_eq!(bvh.skeleton(), parse(BASE.as_bytes()).unwrap().skeleton());
 }
 
 #[test]
@@ -141,15 +142,18 @@ fn any_channel_subset_and_order_maps_to_motion_columns() {
         "1 2\n3 4\n",
     );
     let bvh = parse(text.as_bytes()).unwrap();
-    let hips = &bvh.skeleton.joints[0];
-    assert_eq!(hips.channels[0].kind, ChannelKind::Yrotation);
-    assert_eq!(hips.channels[1].kind, ChannelKind::Zposition);
+    let hips = &bvh.skeleton().joints()[0];
+    assert_eq!(hips.channels()[0].kind(), ChannelKind::Yrotation);
+    assert_eq!(hips.channels()[1].kind(), ChannelKind::Zposition);
     assert_eq!(
-        (hips.channels[0].motion_index, hips.channels[1].motion_index),
+        (
+            hips.channels()[0].motion_index(),
+            hips.channels()[1].motion_index()
+        ),
         (0, 1)
     );
-    assert!(bvh.skeleton.joints[1].channels.is_empty());
-    assert_eq!(bvh.motion.frame(1), [3.0, 4.0]);
+    assert!(bvh.skeleton().joints()[1].channels().is_empty());
+    assert_eq!(bvh.motion().frame(1).unwrap(), [3.0, 4.0]);
 }
 
 #[test]
@@ -158,8 +162,8 @@ fn frame_count_disagreeing_with_rows_warns_and_keeps_complete_rows() {
         .replace("Frames: 2", "Frames: 5")
         .replace("70 80 90\n", "70 80 90\n1 2 3\n");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.motion.frame_count, 2);
-    let kinds: Vec<_> = bvh.warnings.iter().map(|w| w.kind.clone()).collect();
+    assert_eq!(bvh.motion().frame_count(), 2);
+    let kinds: Vec<_> = bvh.warnings().iter().map(|w| w.kind().clone()).collect();
     assert_eq!(
         kinds,
         [
@@ -174,7 +178,8 @@ fn frame_count_disagreeing_with_rows_warns_and_keeps_complete_rows() {
         ]
     );
     assert_eq!(
-        bvh.warnings[1].line, 17,
+        bvh.warnings()[1].line(),
+        17,
         "the warning points at the Frames: line"
     );
 }
@@ -183,40 +188,38 @@ fn frame_count_disagreeing_with_rows_warns_and_keeps_complete_rows() {
 fn huge_declared_frame_count_reserves_nothing_for_it() {
     let text = BASE.replace("Frames: 2", "Frames: 99999999999");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.motion.frame_count, 2);
-    assert!(
-        bvh.motion.values.capacity() < 1000,
-        "capacity {}",
-        bvh.motion.values.capacity()
-    );
+    assert_eq!(bvh.motion().frame_count(), 2);
+    let capacity = |bvh: kinema_bvh::Bvh| bvh.into_parts().1.into_values().capacity();
+    let parsed = capacity(bvh);
+    assert!(parsed < 1000, "capacity {parsed}");
     let streamed = kinema_bvh::read(text.as_bytes(), Some(text.len() as u64)).unwrap();
-    assert!(streamed.motion.values.capacity() < 1000);
+    assert!(capacity(streamed) < 1000);
 }
 
 #[test]
 fn no_motion_section_gives_the_skeleton_with_zero_frames() {
     let text = &BASE[..BASE.find("MOTION").unwrap()];
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton.joints.len(), 2);
-    assert_eq!(bvh.motion.frame_count, 0);
-    assert_eq!(bvh.motion.channel_count, 9);
-    assert_eq!(bvh.warnings[0].kind, WarningKind::NoMotionSection);
+    assert_eq!(bvh.skeleton().joints().len(), 2);
+    assert_eq!(bvh.motion().frame_count(), 0);
+    assert_eq!(bvh.motion().channel_count(), 9);
+    assert_eq!(bvh.warnings()[0].kind(), &WarningKind::NoMotionSection);
 }
 
 #[test]
 fn several_roots_and_several_end_sites_under_one_joint() {
     let text = "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nEnd Site\n{\nOFFSET 1 0 0\n}\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\nROOT B\n{\nOFFSET 0 0 0\nCHANNELS 1 Yrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n1 2 3 4\n";
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton.roots().collect::<Vec<_>>(), [0, 1]);
-    assert_eq!(bvh.skeleton.end_site_names(), ["A_End", "A_End2"]);
-    assert_eq!(bvh.skeleton.joints[1].channels[0].motion_index, 3);
+    assert_eq!(bvh.skeleton().roots().collect::<Vec<_>>(), [0, 1]);
+    assert_eq!(bvh.skeleton().end_site_names(), ["A_End", "A_End2"]);
+    assert_eq!(bvh.skeleton().joints()[1].channels()[0].motion_index(), 3);
 }
 
 #[test]
 fn a_joint_named_end_is_a_joint() {
     let text = BASE.replace("JOINT Chest", "JOINT End");
     assert_eq!(
-        parse(text.as_bytes()).unwrap().skeleton.joints[1].name,
+        parse(text.as_bytes()).unwrap().skeleton().joints()[1].name(),
         "End"
     );
 }
@@ -236,24 +239,27 @@ fn hundred_thousand_deep_hierarchy_parses_and_writes_without_recursion() {
     text.push_str(&"0 ".repeat(DEPTH));
     text.push('\n');
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton.joints.len(), DEPTH);
-    assert_eq!(bvh.skeleton.joints[DEPTH - 1].parent, Some(DEPTH - 2));
+    assert_eq!(bvh.skeleton().joints().len(), DEPTH);
+    assert_eq!(bvh.skeleton().joints()[DEPTH - 1].parent(), Some(DEPTH - 2));
     let written = kinema_bvh::to_string(&bvh).unwrap();
     assert!(
         written.len() < 100 * text.len(),
         "indentation must not grow without bound"
     );
-    assert_eq!(parse(written.as_bytes()).unwrap().skeleton, bvh.skeleton);
+    assert_eq!(
+        parse(written.as_bytes()).unwrap().skeleton(),
+        bvh.skeleton()
+    );
 }
 
 #[test]
 fn zero_or_negative_frame_time_warns_and_uses_30_fps() {
     let text = BASE.replace("Frame Time: 0.033333", "Frame Time: 0");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.motion.frame_time, 1.0 / 30.0);
+    assert_eq!(bvh.motion().frame_time(), 1.0 / 30.0);
     assert!(matches!(
-        bvh.warnings[0].kind,
-        WarningKind::InvalidFrameTime { .. }
+        bvh.warnings()[0].kind(),
+        &WarningKind::InvalidFrameTime { .. }
     ));
 }
 
@@ -261,14 +267,17 @@ fn zero_or_negative_frame_time_warns_and_uses_30_fps() {
 fn missing_offset_warns_and_uses_zero() {
     let text = BASE.replace("\t\tOFFSET 0 10 0\n", "");
     let bvh = parse(text.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton.joints[1].offset, [0.0; 3]);
+    assert_eq!(bvh.skeleton().joints()[1].offset(), [0.0; 3]);
     assert_eq!(
-        bvh.warnings[0].kind,
-        WarningKind::MissingOffset {
+        bvh.warnings()[0].kind(),
+        &WarningKind::MissingOffset {
             joint: "Chest".into()
         }
     );
-    assert_eq!((bvh.warnings[0].line, bvh.warnings[0].column), (6, 2));
+    assert_eq!(
+        (bvh.warnings()[0].line(), bvh.warnings()[0].column()),
+        (6, 2)
+    );
 }
 
 /// Parses `text` in memory and streaming (at odd chunk sizes); both must agree.
@@ -286,16 +295,16 @@ fn parse_both_ways(text: &str) -> kinema_bvh::Bvh {
 }
 
 fn printed(bvh: &kinema_bvh::Bvh) -> Vec<String> {
-    bvh.warnings.iter().map(|w| w.to_string()).collect()
+    bvh.warnings().iter().map(|w| w.to_string()).collect()
 }
 
 /// Writing the parse and reading it back gives the same skeleton and motion, cleanly.
 fn assert_writes_back(bvh: &kinema_bvh::Bvh) {
     let text = kinema_bvh::to_string(bvh).unwrap();
     let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{e}\n{text}"));
-    assert_eq!(back.skeleton, bvh.skeleton, "{text}");
-    assert_eq!(back.motion, bvh.motion, "{text}");
-    assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+    assert_eq!(back.skeleton(), bvh.skeleton(), "{text}");
+    assert_eq!(back.motion(), bvh.motion(), "{text}");
+    assert!(back.warnings().is_empty(), "{:?}", back.warnings());
 }
 
 #[test]
@@ -315,8 +324,8 @@ fn unknown_keyword_lines_of_numbers_are_skipped_with_one_warning_per_keyword() {
         );
     let bvh = parse_both_ways(&text);
     let clean = parse(BASE.as_bytes()).unwrap();
-    assert_eq!(bvh.skeleton, clean.skeleton);
-    assert_eq!(bvh.motion, clean.motion);
+    assert_eq!(bvh.skeleton(), clean.skeleton());
+    assert_eq!(bvh.motion(), clean.motion());
     assert_eq!(
         printed(&bvh),
         [
@@ -338,20 +347,20 @@ fn a_second_offset_and_channels_pair_is_a_nested_joint_when_the_rows_hold_both()
         .replace("7 8 9\n", "7 8 9 -1 -2\n")
         .replace("80 90\n", "80 90 -10 -20\n");
     let bvh = parse_both_ways(&text);
-    let joints = &bvh.skeleton.joints;
-    let names: Vec<_> = joints.iter().map(|j| j.name.as_str()).collect();
+    let joints = bvh.skeleton().joints();
+    let names: Vec<_> = joints.iter().map(|j| j.name()).collect();
     assert_eq!(names, ["Hips", "Hips.2", "Chest"]);
-    assert_eq!(joints[1].parent, Some(0));
-    assert_eq!(joints[1].offset, [1.0, 2.0, 3.0]);
-    assert_eq!(joints[1].channels[0].kind, ChannelKind::Yrotation);
-    assert_eq!(joints[1].channels[0].motion_index, 6);
+    assert_eq!(joints[1].parent(), Some(0));
+    assert_eq!(joints[1].offset(), [1.0, 2.0, 3.0]);
+    assert_eq!(joints[1].channels()[0].kind(), ChannelKind::Yrotation);
+    assert_eq!(joints[1].channels()[0].motion_index(), 6);
     // The rest of the block hangs from the implicit joint; motion columns follow file order.
-    assert_eq!(joints[2].parent, Some(1));
-    assert_eq!(joints[2].channels[0].motion_index, 8);
-    assert_eq!(bvh.skeleton.end_sites[0].parent, 2);
+    assert_eq!(joints[2].parent(), Some(1));
+    assert_eq!(joints[2].channels()[0].motion_index(), 8);
+    assert_eq!(bvh.skeleton().end_sites()[0].parent(), 2);
     // Columns are in file order: the implicit joint's are the row's 7th and 8th values.
-    assert_eq!(bvh.motion.frame(1)[6..8], [70.0, 80.0]);
-    assert_eq!(bvh.motion.frame(1)[8..], [90.0, -10.0, -20.0]);
+    assert_eq!(bvh.motion().frame(1).unwrap()[6..8], [70.0, 80.0]);
+    assert_eq!(bvh.motion().frame(1).unwrap()[8..], [90.0, -10.0, -20.0]);
     assert_eq!(
         printed(&bvh),
         [
@@ -375,11 +384,11 @@ fn a_second_channels_line_alone_nests_a_joint_at_zero_offset_and_avoids_taken_na
         .replace("7 8 9\n", "7 8 9 -1\n")
         .replace("80 90\n", "80 90 -10\n");
     let bvh = parse_both_ways(&text);
-    let joints = &bvh.skeleton.joints;
-    assert_eq!(joints[1].name, "Hips.3");
-    assert_eq!(joints[1].offset, [0.0; 3]);
-    assert_eq!(joints[2].name, "Hips.2");
-    let kinds: Vec<_> = bvh.warnings.iter().map(|w| &w.kind).collect();
+    let joints = bvh.skeleton().joints();
+    assert_eq!(joints[1].name(), "Hips.3");
+    assert_eq!(joints[1].offset(), [0.0; 3]);
+    assert_eq!(joints[2].name(), "Hips.2");
+    let kinds: Vec<_> = bvh.warnings().iter().map(|w| w.kind()).collect();
     assert_eq!(
         kinds,
         [
@@ -395,7 +404,10 @@ fn a_second_channels_line_alone_nests_a_joint_at_zero_offset_and_avoids_taken_na
             }
         ]
     );
-    assert_eq!((bvh.warnings[0].line, bvh.warnings[0].column), (6, 2));
+    assert_eq!(
+        (bvh.warnings()[0].line(), bvh.warnings()[0].column()),
+        (6, 2)
+    );
     assert_writes_back(&bvh);
 }
 
@@ -406,8 +418,8 @@ fn a_second_offset_without_a_second_channels_line_replaces_the_first() {
         "Yrotation\n\tOFFSET 4 5 6\n\tJOINT Chest",
     );
     let bvh = parse_both_ways(&text);
-    assert_eq!(bvh.skeleton.joints.len(), 2);
-    assert_eq!(bvh.skeleton.joints[0].offset, [4.0, 5.0, 6.0]);
+    assert_eq!(bvh.skeleton().joints().len(), 2);
+    assert_eq!(bvh.skeleton().joints()[0].offset(), [4.0, 5.0, 6.0]);
     assert_eq!(
         printed(&bvh),
         [
@@ -422,9 +434,9 @@ fn values_past_the_declared_frames_shaped_like_rows_are_frames() {
         .replace("Frames: 2", "Frames: 1")
         .replace("70 80 90\n", "70 80 90\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n");
     let bvh = parse_both_ways(&text);
-    assert_eq!(bvh.motion.frame_count, 3);
+    assert_eq!(bvh.motion().frame_count(), 3);
     assert_eq!(
-        bvh.warnings.iter().map(|w| &w.kind).collect::<Vec<_>>(),
+        bvh.warnings().iter().map(|w| w.kind()).collect::<Vec<_>>(),
         [&WarningKind::FrameCountMismatch {
             declared: 1,
             found: 3
@@ -436,7 +448,7 @@ fn values_past_the_declared_frames_shaped_like_rows_are_frames() {
 fn values_past_the_declared_frames_of_another_shape_are_ignored() {
     let text = BASE.replace("70 80 90\n", "70 80 90\n8 1 9 39 59\n7 9 39\n");
     let bvh = parse_both_ways(&text);
-    assert_eq!(bvh.motion, parse(BASE.as_bytes()).unwrap().motion);
+    assert_eq!(bvh.motion(), parse(BASE.as_bytes()).unwrap().motion());
     assert_eq!(
         printed(&bvh),
         [
@@ -457,23 +469,23 @@ fn wrapped_rows_set_the_shape_that_extra_lines_are_compared_with() {
     // One more row, wrapped alike: a frame.
     let more = wrapped.replace("60 70 80 90\n", "60 70 80 90\n1 1 1 1 1\n2 2 2 2\n");
     let bvh = parse_both_ways(&more);
-    assert_eq!(bvh.motion.frame_count, 3);
+    assert_eq!(bvh.motion().frame_count(), 3);
     // The same nine values as one line: not the file's shape.
     let other = wrapped.replace("60 70 80 90\n", "60 70 80 90\n1 1 1 1 1 2 2 2 2\n");
     let bvh = parse_both_ways(&other);
-    assert_eq!(bvh.motion.frame_count, 2);
-    assert!(matches!(
-        bvh.warnings[..],
-        [kinema_bvh::Warning {
-            line: 23,
-            column: 1,
-            kind: WarningKind::TrailingData {
-                frames: 2,
-                lines: 1,
-                values: 9
-            }
-        }]
-    ));
+    assert_eq!(bvh.motion().frame_count(), 2);
+    let [warning] = bvh.warnings() else {
+        panic!("one warning expected: {:?}", bvh.warnings());
+    };
+    assert_eq!((warning.line(), warning.column()), (23, 1));
+    assert_eq!(
+        warning.kind(),
+        &WarningKind::TrailingData {
+            frames: 2,
+            lines: 1,
+            values: 9
+        }
+    );
 }
 
 #[test]
@@ -487,15 +499,15 @@ fn nan_inf_and_out_of_range_motion_values_hold_the_previous_frame() {
         );
     let bvh = parse_both_ways(&text);
     assert_eq!(
-        bvh.motion.frame(0),
+        bvh.motion().frame(0).unwrap(),
         [1.0, 2.0, 0.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
     );
     assert_eq!(
-        bvh.motion.frame(1),
+        bvh.motion().frame(1).unwrap(),
         [10.0, 20.0, 0.0, 40.0, 5.0, 60.0, 70.0, 80.0, 9.0]
     );
     assert_eq!(
-        bvh.motion.frame(2)[8],
+        bvh.motion().frame(2).unwrap()[8],
         9.0,
         "a run holds the last real value"
     );
@@ -540,14 +552,14 @@ fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunkin
             assert!(streamed == bvh, "chunks {first_read}/{motion_read}");
         }
         let first_row_line = 19;
-        let warning = &bvh.warnings[0];
+        let warning = &bvh.warnings()[0];
         assert_eq!(
-            (warning.line, warning.column),
+            (warning.line(), warning.column()),
             (first_row_line + first_row, first_column)
         );
         assert_eq!(
-            warning.kind,
-            WarningKind::NonFiniteValues {
+            warning.kind(),
+            &WarningKind::NonFiniteValues {
                 count: 2,
                 first: first.into()
             }
@@ -555,7 +567,7 @@ fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunkin
         for &(row, column) in specials {
             let expected = (column + 1) as f32;
             assert_eq!(
-                bvh.motion.frame(row)[column],
+                bvh.motion().frame(row).unwrap()[column],
                 expected,
                 "held from the row before"
             );
@@ -567,6 +579,6 @@ fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunkin
 fn a_name_ending_in_a_brace_writes_back() {
     let text = BASE.replace("JOINT Chest\n\t{", "JOINT LeftHandIndex2{ {");
     let bvh = parse_both_ways(&text);
-    assert_eq!(bvh.skeleton.joints[1].name, "LeftHandIndex2{");
+    assert_eq!(bvh.skeleton().joints()[1].name(), "LeftHandIndex2{");
     assert_writes_back(&bvh);
 }

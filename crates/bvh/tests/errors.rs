@@ -7,7 +7,7 @@ const GOOD: &str = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposit
 fn error_of(text: &str) -> (usize, usize, String) {
     match parse(text.as_bytes()) {
         Ok(_) => panic!("expected an error for:\n{text}"),
-        Err(error) => (error.line, error.column, error.kind.to_string()),
+        Err(error) => (error.line(), error.column(), error.kind().to_string()),
     }
 }
 
@@ -196,7 +196,7 @@ fn error_both_ways(text: &str) -> (usize, usize, String) {
     for (first, motion) in [(1, 1), (5, 17), (64, 3)] {
         match kinema_bvh::read_in_chunks(text.as_bytes(), None, first, motion) {
             Err(kinema_bvh::LoadError::Parse(e)) => assert_eq!(
-                (e.line, e.column, e.kind.to_string()),
+                (e.line(), e.column(), e.kind().to_string()),
                 error,
                 "chunks {first}/{motion}"
             ),

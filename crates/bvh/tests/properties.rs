@@ -325,8 +325,28 @@ fn check_parse(bytes: &[u8]) {
         (a, b) => panic!("in-memory {a:?} but streaming {b:?}"),
     }
     if let Ok(bvh) = whole {
+        assert_invariants(&bvh);
         assert_round_trip(&bvh);
     }
+}
+
+/// What the parser returns passes the public constructors' checks: the invariants that
+/// `Skeleton`, `Motion` and `Bvh` state hold for parsed data too.
+fn assert_invariants(bvh: &Bvh) {
+    let parsed = bvh.skeleton();
+    let skeleton = Skeleton::new(parsed.joints().to_vec(), parsed.end_sites().to_vec())
+        .unwrap_or_else(|e| panic!("a parsed skeleton breaks an invariant: {e}"));
+    let parsed = bvh.motion();
+    let motion = Motion::new(
+        parsed.frame_time(),
+        parsed.frame_count(),
+        parsed.channel_count(),
+        parsed.values().to_vec(),
+    )
+    .unwrap_or_else(|e| panic!("a parsed motion breaks an invariant: {e}"));
+    let rebuilt = Bvh::new(skeleton, motion)
+        .unwrap_or_else(|e| panic!("parsed skeleton and motion disagree: {e}"));
+    assert!(rebuilt.skeleton() == bvh.skeleton() && rebuilt.motion() == bvh.motion());
 }
 
 /// `parse(write(bvh))` equals `bvh`, skeleton and motion bit for bit (Debug prints every
@@ -334,24 +354,24 @@ fn check_parse(bytes: &[u8]) {
 /// non-finite input values are held from the previous frame.
 fn assert_round_trip(bvh: &Bvh) {
     assert!(
-        bvh.motion.values.iter().all(|v| v.is_finite()),
+        bvh.motion().values().iter().all(|v| v.is_finite()),
         "parsed motion holds a non-finite value"
     );
     let text = kinema_bvh::to_string(bvh)
         .unwrap_or_else(|e| panic!("the writer refuses parsed data: {e}"));
     let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("written text fails: {e}\n{text}"));
     assert!(
-        format!("{:?}", back.skeleton) == format!("{:?}", bvh.skeleton),
+        format!("{:?}", back.skeleton()) == format!("{:?}", bvh.skeleton()),
         "skeleton differs after round trip:\n{text}"
     );
-    assert_eq!(back.motion.frame_count, bvh.motion.frame_count);
-    assert_eq!(back.motion.channel_count, bvh.motion.channel_count);
+    assert_eq!(back.motion().frame_count(), bvh.motion().frame_count());
+    assert_eq!(back.motion().channel_count(), bvh.motion().channel_count());
     assert_eq!(
-        back.motion.frame_time.to_bits(),
-        bvh.motion.frame_time.to_bits()
+        back.motion().frame_time().to_bits(),
+        bvh.motion().frame_time().to_bits()
     );
-    let bits = |m: &Motion| m.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&back.motion), bits(&bvh.motion));
+    let bits = |m: &Motion| m.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(back.motion()), bits(bvh.motion()));
 }
 
 /// One step of building a skeleton in file (pre-)order: a joint or End Site under a node of
@@ -387,7 +407,8 @@ fn step() -> impl Strategy<Value = Step> {
 }
 
 fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32]) -> Bvh {
-    let mut skeleton = Skeleton::default();
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut end_sites: Vec<EndSite> = Vec::new();
     let mut open_path: Vec<usize> = Vec::new();
     let mut next_column = 0;
     for step in steps {
@@ -413,19 +434,11 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
                     .iter()
                     .map(|&kind| {
                         next_column += 1;
-                        Channel {
-                            kind,
-                            motion_index: next_column - 1,
-                        }
+                        Channel::new(kind, next_column - 1)
                     })
                     .collect();
-                skeleton.joints.push(Joint {
-                    name: name.clone(),
-                    parent,
-                    offset: *offset,
-                    channels,
-                });
-                open_path.push(skeleton.joints.len() - 1);
+                joints.push(Joint::new(name.clone(), parent, *offset, channels));
+                open_path.push(joints.len() - 1);
             }
             Step::EndSite { under, offset } => {
                 if open_path.is_empty() {
@@ -433,11 +446,7 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
                 }
                 let depth = under % open_path.len();
                 open_path.truncate(depth + 1);
-                skeleton.end_sites.push(EndSite {
-                    parent: open_path[depth],
-                    offset: *offset,
-                    joints_before: skeleton.joints.len(),
-                });
+                end_sites.push(EndSite::new(open_path[depth], *offset, joints.len()));
             }
         }
     }
@@ -445,16 +454,10 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
     let values = (0..frame_count * channel_count)
         .map(|i| seed_values[i % seed_values.len()])
         .collect();
-    Bvh {
-        skeleton,
-        motion: Motion {
-            frame_time,
-            frame_count,
-            channel_count,
-            values,
-        },
-        warnings: Vec::new(),
-    }
+    let skeleton = Skeleton::new(joints, end_sites).expect("steps build parents first");
+    let motion = Motion::new(frame_time, frame_count, channel_count, values)
+        .expect("a positive frame time and whole frames");
+    Bvh::new(skeleton, motion).expect("one column per channel")
 }
 
 proptest! {

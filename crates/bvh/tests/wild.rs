@@ -15,7 +15,7 @@ fn load(file: &str) -> Bvh {
 
 /// Warnings as `line:column: message`, the way `kinema check` prints them.
 fn printed(bvh: &Bvh) -> Vec<String> {
-    bvh.warnings.iter().map(|w| w.to_string()).collect()
+    bvh.warnings().iter().map(|w| w.to_string()).collect()
 }
 
 #[test]
@@ -32,22 +32,32 @@ fn every_valid_wild_file_matches_the_manifest() {
         let bvh = load(&row.file);
         if let Some(joints) = row.joints {
             // The manifest counts ROOT and JOINT lines; End Sites are not joints here either.
-            assert_eq!(bvh.skeleton.joints.len(), joints, "{}: joints", row.file);
+            assert_eq!(
+                bvh.skeleton().joints().len(),
+                joints,
+                "{}: joints",
+                row.file
+            );
         }
         if let Some(frames) = row.frames {
-            assert_eq!(bvh.motion.frame_count, frames, "{}: frames", row.file);
+            assert_eq!(bvh.motion().frame_count(), frames, "{}: frames", row.file);
         }
         if let Some(frame_time) = row.frame_time {
             assert!(
-                (bvh.motion.frame_time - frame_time).abs() < 1e-9,
+                (bvh.motion().frame_time() - frame_time).abs() < 1e-9,
                 "{}: frame time",
                 row.file
             );
         }
-        assert!(bvh.warnings.is_empty(), "{}: {:?}", row.file, printed(&bvh));
+        assert!(
+            bvh.warnings().is_empty(),
+            "{}: {:?}",
+            row.file,
+            printed(&bvh)
+        );
         assert_eq!(
-            bvh.motion.values.len(),
-            bvh.motion.frame_count * bvh.motion.channel_count
+            bvh.motion().values().len(),
+            bvh.motion().frame_count() * bvh.motion().channel_count()
         );
     }
 }
@@ -80,10 +90,10 @@ fn wild_files_write_and_read_back_the_same() {
         let text = kinema_bvh::to_string(&original).unwrap();
         let back = kinema_bvh::parse(text.as_bytes())
             .unwrap_or_else(|e| panic!("{}: written file does not parse: {e}", row.file));
-        assert!(back.skeleton == original.skeleton, "{}", row.file);
-        assert!(back.motion == original.motion, "{}", row.file);
+        assert!(back.skeleton() == original.skeleton(), "{}", row.file);
+        assert!(back.motion() == original.motion(), "{}", row.file);
         assert!(
-            back.warnings.is_empty(),
+            back.warnings().is_empty(),
             "{}: {:?}",
             row.file,
             printed(&back)
@@ -97,8 +107,8 @@ fn boxing_with_one_row_more_than_declared_keeps_it() {
         return;
     }
     let bvh = load("malformed/boxing_toes_frames_off_by_one.bvh");
-    assert_eq!(bvh.skeleton.joints.len(), 21);
-    assert_eq!(bvh.motion.frame_count, 3070);
+    assert_eq!(bvh.skeleton().joints().len(), 21);
+    assert_eq!(bvh.motion().frame_count(), 3070);
     assert_eq!(
         printed(&bvh),
         ["128:1: `Frames: 3069` but the file holds 3070 complete rows; using 3070"]
@@ -111,8 +121,8 @@ fn truncated_file_gives_its_one_row() {
         return;
     }
     let bvh = load("malformed/frames_250_but_1_row.bvh");
-    assert_eq!(bvh.skeleton.joints.len(), 69);
-    assert_eq!(bvh.motion.frame_count, 1);
+    assert_eq!(bvh.skeleton().joints().len(), 69);
+    assert_eq!(bvh.motion().frame_count(), 1);
     assert_eq!(
         printed(&bvh),
         ["400:1: `Frames: 250` but the file holds 1 complete rows; using 1"]
@@ -125,12 +135,12 @@ fn kinect_rot_lines_are_skipped_with_one_warning() {
         return;
     }
     let bvh = load("malformed/kinect2_rot_quaternion_keyword.bvh");
-    assert_eq!(bvh.skeleton.joints.len(), 25);
-    assert_eq!(bvh.motion.frame_count, 250);
-    assert_eq!(bvh.motion.channel_count, 81);
+    assert_eq!(bvh.skeleton().joints().len(), 25);
+    assert_eq!(bvh.motion().frame_count(), 250);
+    assert_eq!(bvh.motion().channel_count(), 81);
     assert_eq!(
-        bvh.warnings[0].kind,
-        WarningKind::UnknownLinesSkipped {
+        bvh.warnings()[0].kind(),
+        &WarningKind::UnknownLinesSkipped {
             keyword: "ROT".into(),
             lines: 25
         }
@@ -144,8 +154,13 @@ fn kinect_rot_lines_are_skipped_with_one_warning() {
     );
     // HipRight has 6 channels, HipLeft 3, as the file declares.
     let channels = |name: &str| {
-        let joint = bvh.skeleton.joints.iter().find(|j| j.name == name).unwrap();
-        joint.channels.len()
+        let joint = bvh
+            .skeleton()
+            .joints()
+            .iter()
+            .find(|j| j.name() == name)
+            .unwrap();
+        joint.channels().len()
     };
     assert_eq!((channels("HipLeft"), channels("HipRight")), (3, 6));
 }
@@ -156,27 +171,25 @@ fn mocapnet_head_second_declaration_is_a_nested_joint() {
         return;
     }
     let bvh = load("malformed/mocapnet_head_duplicate_offset_channels.bvh");
-    let joints = &bvh.skeleton.joints;
+    let joints = bvh.skeleton().joints();
     // 71 ROOT/JOINT lines and the implicit `head.2`.
     assert_eq!(joints.len(), 72);
-    assert_eq!(bvh.motion.frame_count, 1);
-    assert_eq!(bvh.motion.channel_count, 219);
-    assert_eq!(
-        (joints[0].name.as_str(), joints[0].channels.len()),
-        ("head", 6)
-    );
+    assert_eq!(bvh.motion().frame_count(), 1);
+    assert_eq!(bvh.motion().channel_count(), 219);
+    assert_eq!((joints[0].name(), joints[0].channels().len()), ("head", 6));
     let implicit = &joints[1];
-    assert_eq!(implicit.name, "head.2");
-    assert_eq!(implicit.parent, Some(0));
-    assert_eq!(implicit.offset, [0.0, 4.821005, 1.598501]);
-    let columns: Vec<_> = implicit.channels.iter().map(|c| c.motion_index).collect();
+    assert_eq!(implicit.name(), "head.2");
+    assert_eq!(implicit.parent(), Some(0));
+    assert_eq!(implicit.offset(), [0.0, 4.821005, 1.598501]);
+    let columns: Vec<_> = implicit
+        .channels()
+        .iter()
+        .map(|c| c.motion_index())
+        .collect();
     assert_eq!(columns, [6, 7, 8]);
     // What followed in the block hangs from the implicit joint.
-    assert_eq!(
-        (joints[2].name.as_str(), joints[2].parent),
-        ("__jaw", Some(1))
-    );
-    assert!(joints.iter().skip(1).all(|j| j.parent.is_some()));
+    assert_eq!((joints[2].name(), joints[2].parent()), ("__jaw", Some(1)));
+    assert!(joints.iter().skip(1).all(|j| j.parent().is_some()));
     assert_eq!(
         printed(&bvh),
         [
@@ -192,9 +205,9 @@ fn qavimator_keyframe_lists_after_the_frames_are_ignored() {
         return;
     }
     let bvh = load("malformed/sl_qavimator_trailing_keyframe_lists.bvh");
-    assert_eq!(bvh.skeleton.joints.len(), 19);
-    assert_eq!(bvh.motion.frame_count, 100);
-    assert_eq!(bvh.motion.channel_count, 60);
+    assert_eq!(bvh.skeleton().joints().len(), 19);
+    assert_eq!(bvh.motion().frame_count(), 100);
+    assert_eq!(bvh.motion().channel_count(), 60);
     assert_eq!(
         printed(&bvh),
         [
