@@ -47,6 +47,11 @@ pub use writer::{WriteError, to_string, write};
 
 use motion::MotionBuilder;
 
+/// The README's example, run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 /// Parses a whole BVH file held in memory. Large motion sections use two threads.
 ///
 /// # Errors
