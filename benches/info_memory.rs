@@ -25,12 +25,13 @@ fn main() {
     if !filter.is_empty() && !filter.iter().any(|f| "info_memory".contains(f.as_str())) {
         return;
     }
-    let shared = std::env::var_os("KINEMA_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    let source =
-        std::fs::read(shared.join("corpus/cmu_14_14_animdraw.bvh")).expect("../shared/corpus");
-    let big = kinema_bvh::synthetic::repeat_motion_rows(&source, 100_000_000);
+    const SOURCE: &str = "corpus/cmu_14_14_animdraw.bvh";
+    let Some(source) = kinema_testkit::file(SOURCE) else {
+        println!("skipped info_memory: {SOURCE} is only in ../shared, which is not here");
+        return;
+    };
+    let source = std::fs::read(source).unwrap();
+    let big = kinema_testkit::synthetic::repeat_motion_rows(&source, 100_000_000);
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cmu_repeated_100mb.bvh");
     std::fs::write(&path, &big).unwrap();
     let bvh = kinema_bvh::parse(&big).unwrap();

@@ -3,17 +3,9 @@
 
 use std::fmt::Write;
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinema::pose::{PoseEvaluator, Sampling, TranslationMode, Wrap};
-
-fn shared_corpus(name: &str) -> Vec<u8> {
-    let shared = std::env::var_os("KINEMA_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    std::fs::read(shared.join("corpus").join(name)).expect("../shared/corpus beside the repository")
-}
 
 /// A 100-joint tree: a 10-joint spine with six 15-joint limbs, all ZXY, moving smoothly.
 fn hundred_joint_bvh() -> Vec<u8> {
@@ -67,13 +59,13 @@ fn hundred_joint_bvh() -> Vec<u8> {
 }
 
 fn pose_benches(c: &mut Criterion) {
-    let motions = [
-        (
-            "31 joints (CMU 01_01)",
-            shared_corpus("cmu_01_01_fairmotion.bvh"),
-        ),
-        ("100 joints", hundred_joint_bvh()),
-    ];
+    const CMU_01_01: &str = "corpus/cmu_01_01_fairmotion.bvh";
+    let mut motions = Vec::new();
+    match kinema_testkit::file(CMU_01_01) {
+        Some(path) => motions.push(("31 joints (CMU 01_01)", std::fs::read(path).unwrap())),
+        None => println!("skipped the 31-joint pose bench: {CMU_01_01} is only in ../shared"),
+    }
+    motions.push(("100 joints", hundred_joint_bvh()));
     let mut group = c.benchmark_group("pose");
     for (label, bytes) in &motions {
         let bvh = kinema_bvh::parse(bytes).unwrap();

@@ -3,7 +3,6 @@
 //! everything the window does per frame except uploading, waiting for the GPU and vsync. `cargo bench --bench viewer_frame`.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -11,11 +10,12 @@ use kinema::motion_file::MotionFile;
 use kinema::viewer::{Viewer, panels};
 
 fn viewer_frame(c: &mut Criterion) {
-    let shared = std::env::var_os("KINEMA_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    let path = shared.join("corpus/cmu_01_01_fairmotion.bvh");
-    let bvh = kinema_bvh::load(&path).expect("../shared/corpus beside the repository");
+    const FILE: &str = "corpus/cmu_01_01_fairmotion.bvh";
+    let Some(path) = kinema_testkit::file(FILE) else {
+        println!("skipped viewer_frame: {FILE} is only in ../shared, which is not here");
+        return;
+    };
+    let bvh = kinema_bvh::load(&path).unwrap();
     let mut viewer = Viewer::new(
         vec![MotionFile::new(
             Some(path),

@@ -13,6 +13,7 @@ use kinema::pose::{Sampling, TranslationMode, Wrap};
 use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
 use kinema::stage::{Character, Stage, StageOptions, UpChoice};
+use kinema_testkit::golden;
 
 fn stage(path: &Path) -> Stage {
     let bvh = kinema_bvh::load(path).unwrap();
@@ -67,73 +68,22 @@ fn display_positions(headless: &Headless, time: f64) -> Vec<Vec3> {
     points
 }
 
+/// `target/tmp/golden-failures`, where failing tests leave what they rendered.
 fn failure_dir() -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("golden-failures");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    golden::failure_dir(env!("CARGO_TARGET_TMPDIR"))
 }
 
-/// A pixel differs when any channel differs by more than this (of 255).
-const CHANNEL_TOLERANCE: u8 = 24;
-/// The image matches when at most this fraction of pixels differ.
-const PIXEL_FRACTION_TOLERANCE: f64 = 0.005;
-
-/// Compares with tests/golden/NAME.png (`UPDATE_GOLDEN=1` rewrites it). On failure writes
-/// NAME-actual.png and NAME-diff.png (differing pixels in red) and says where.
+/// Compares with tests/golden/NAME.png within `kinema_testkit::golden`'s tolerance
+/// (`UPDATE_GOLDEN=1` rewrites it; a failure leaves NAME-actual.png and NAME-diff.png in
+/// `failure_dir()`).
 fn assert_matches_golden(name: &str, actual: &Image) {
-    let golden_path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/golden")
-        .join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::create_dir_all(golden_path.parent().unwrap()).unwrap();
-        actual.save_png(&golden_path).unwrap();
-        return;
-    }
-    let expected = Image::load_png(&golden_path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (UPDATE_GOLDEN=1 creates it)",
-            golden_path.display()
-        )
-    });
-    assert_eq!(
-        (expected.width, expected.height),
-        (actual.width, actual.height),
-        "{name}: size"
+    golden::assert_matches_golden(
+        name,
+        actual.width,
+        actual.height,
+        &actual.pixels,
+        env!("CARGO_TARGET_TMPDIR"),
     );
-    let mut diff = actual.clone();
-    let mut differing = 0usize;
-    for (i, (a, e)) in actual
-        .pixels
-        .chunks(4)
-        .zip(expected.pixels.chunks(4))
-        .enumerate()
-    {
-        let differs = (0..3).any(|c| a[c].abs_diff(e[c]) > CHANNEL_TOLERANCE);
-        let out = &mut diff.pixels[i * 4..i * 4 + 4];
-        if differs {
-            differing += 1;
-            out.copy_from_slice(&[255, 0, 0, 255]);
-        } else {
-            for channel in &mut out[..3] {
-                *channel /= 3;
-            }
-        }
-    }
-    let fraction = differing as f64 / (actual.width * actual.height) as f64;
-    if fraction > PIXEL_FRACTION_TOLERANCE {
-        let dir = failure_dir();
-        let actual_path = dir.join(format!("{name}-actual.png"));
-        let diff_path = dir.join(format!("{name}-diff.png"));
-        actual.save_png(&actual_path).unwrap();
-        diff.save_png(&diff_path).unwrap();
-        panic!(
-            "{name}: {:.2}% of pixels differ by more than {CHANNEL_TOLERANCE}/255 (tolerance {:.2}%); wrote {} and {}",
-            fraction * 100.0,
-            PIXEL_FRACTION_TOLERANCE * 100.0,
-            actual_path.display(),
-            diff_path.display()
-        );
-    }
 }
 
 /// Renders `file` at `frame`, framed on that moment, and compares with golden `name`.
@@ -166,11 +116,7 @@ fn golden_crab_in_metres() {
 }
 
 fn differing_pixels(a: &Image, b: &Image) -> usize {
-    a.pixels
-        .chunks(4)
-        .zip(b.pixels.chunks(4))
-        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > CHANNEL_TOLERANCE))
-        .count()
+    golden::differing_pixels(&a.pixels, &b.pixels)
 }
 
 #[test]

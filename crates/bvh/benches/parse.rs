@@ -3,21 +3,18 @@
 //! `cargo bench -p kinema-bvh --bench parse`. Criterion reports throughput in MiB/s.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-fn corpus_file(name: &str) -> Vec<u8> {
-    let shared = std::env::var_os("KINEMA_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"));
-    std::fs::read(shared.join("corpus").join(name)).expect("../shared/corpus beside the repository")
-}
-
 fn parse_benches(c: &mut Criterion) {
     // The largest corpus file: CMU 14_14, 3.3 MB, 4653 frames of 31 joints.
-    let largest = corpus_file("cmu_14_14_animdraw.bvh");
+    const LARGEST: &str = "corpus/cmu_14_14_animdraw.bvh";
+    let Some(path) = kinema_testkit::file(LARGEST) else {
+        println!("skipped the parse benches: {LARGEST} is only in ../shared, which is not here");
+        return;
+    };
+    let largest = std::fs::read(&path).unwrap();
     let mut group = c.benchmark_group("parse cmu_14_14 (3.3 MB)");
     group.throughput(Throughput::Bytes(largest.len() as u64));
     group.bench_function("kinema-bvh, 1 thread", |b| {
@@ -31,7 +28,7 @@ fn parse_benches(c: &mut Criterion) {
     });
     group.finish();
 
-    let big = kinema_bvh::synthetic::repeat_motion_rows(&largest, 100_000_000);
+    let big = kinema_testkit::synthetic::repeat_motion_rows(&largest, 100_000_000);
     let mut group = c.benchmark_group("parse 100 MB of repeated CMU frames");
     group.throughput(Throughput::Bytes(big.len() as u64));
     group.sample_size(10);

@@ -33,8 +33,6 @@ mod motion;
 mod motion_header;
 mod number;
 mod reader;
-#[doc(hidden)]
-pub mod synthetic;
 mod trailing;
 mod warning;
 mod writer;

@@ -2,15 +2,14 @@
 //! its MANIFEST.tsv describes; every file in ../shared/malformed fails with the right line;
 //! writing and reading back is exact.
 
-mod common;
-
-use common::{corpus, manifest, shared_dir, shared_or_skip};
 use kinema_bvh::{LoadError, WarningKind};
+use kinema_testkit::manifest::{corpus, manifest};
+use kinema_testkit::shared_or_skip;
 
 #[test]
 fn every_corpus_file_matches_the_manifest() {
     let rows = corpus();
-    let expected = if common::shared_or_skip("the whole corpus").is_some() {
+    let expected = if shared_or_skip("the whole corpus").is_some() {
         29
     } else {
         12
@@ -57,10 +56,11 @@ fn every_corpus_file_matches_the_manifest() {
 
 #[test]
 fn the_truncated_capture_loads_as_a_skeleton_with_a_warning() {
-    if shared_or_skip("the_truncated_capture_loads_as_a_skeleton_with_a_warning").is_none() {
+    let Some(shared) = shared_or_skip("the_truncated_capture_loads_as_a_skeleton_with_a_warning")
+    else {
         return;
-    }
-    let path = shared_dir().join("corpus/bvhio_bar_truncated.bvh");
+    };
+    let path = shared.join("corpus/bvhio_bar_truncated.bvh");
     let bvh = kinema_bvh::load(path).unwrap();
     assert_eq!(bvh.motion().frame_count(), 0);
     assert_eq!(
@@ -90,9 +90,9 @@ fn clean_corpus_files_give_no_warnings() {
 
 #[test]
 fn every_malformed_file_fails_at_the_right_line() {
-    if shared_or_skip("every_malformed_file_fails_at_the_right_line").is_none() {
+    let Some(shared) = shared_or_skip("every_malformed_file_fails_at_the_right_line") else {
         return;
-    }
+    };
     let expected = [
         (
             "bvhio_a_motion_only.bvh",
@@ -123,7 +123,7 @@ fn every_malformed_file_fails_at_the_right_line() {
         "a malformed file has no expectation here"
     );
     for (file, line, column, message) in expected {
-        let path = shared_dir().join("malformed").join(file);
+        let path = shared.join("malformed").join(file);
         match kinema_bvh::load(&path) {
             Err(LoadError::Parse(error)) => {
                 assert_eq!(
@@ -158,14 +158,14 @@ fn streaming_and_in_memory_parses_agree_whatever_the_chunk_size() {
 
 #[test]
 fn streaming_reports_the_same_error_lines() {
-    if shared_or_skip("streaming_reports_the_same_error_lines").is_none() {
+    let Some(shared) = shared_or_skip("streaming_reports_the_same_error_lines") else {
         return;
-    }
+    };
     for name in [
         "fairmotion_01_01_merge_conflict.bvh",
         "wojtek_sword_attack_annotated.bvh",
     ] {
-        let bytes = std::fs::read(shared_dir().join("malformed").join(name)).unwrap();
+        let bytes = std::fs::read(shared.join("malformed").join(name)).unwrap();
         let whole = kinema_bvh::parse(&bytes).unwrap_err();
         for motion in [3, 4096, 65_536] {
             match kinema_bvh::read_in_chunks(&bytes[..], None, 512, motion) {

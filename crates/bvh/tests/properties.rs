@@ -1,16 +1,14 @@
 //! Property tests: nothing panics on any input, and writing then parsing is exact.
 
-mod common;
-
 use kinema_bvh::{Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton, parse};
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
 
 fn small_corpus_files() -> Vec<Vec<u8>> {
-    if common::shared_or_skip("mutated_corpus_files_never_panic").is_none() {
+    let Some(shared) = kinema_testkit::shared_or_skip("mutated_corpus_files_never_panic") else {
         return Vec::new();
-    }
+    };
     [
         "bvh_anim_test_simple.bvh",
         "bvhio_example.bvh",
@@ -18,7 +16,7 @@ fn small_corpus_files() -> Vec<Vec<u8>> {
         "fairmotion_sinusoidal.bvh",
     ]
     .iter()
-    .map(|name| std::fs::read(common::shared_dir().join("corpus").join(name)).unwrap())
+    .map(|name| std::fs::read(shared.join("corpus").join(name)).unwrap())
     .collect()
 }
 
@@ -29,11 +27,11 @@ fn real_files() -> &'static [Vec<u8>] {
     const WILD_PREFIX: usize = 24 * 1024;
     static FILES: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     FILES.get_or_init(|| {
-        if common::shared_or_skip("mutated_real_files_round_trip").is_none() {
+        if kinema_testkit::shared_or_skip("mutated_real_files_round_trip").is_none() {
             return Vec::new();
         }
         let mut files = small_corpus_files();
-        for row in common::wild_manifest() {
+        for row in kinema_testkit::manifest::wild_manifest() {
             let mut bytes = std::fs::read(row.path()).unwrap();
             if bytes.len() > WILD_PREFIX {
                 let cut = bytes[..WILD_PREFIX]

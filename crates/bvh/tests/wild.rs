@@ -5,11 +5,15 @@
 
 mod common;
 
-use common::{assert_streaming_agrees, shared_or_skip, wild_manifest};
+use common::assert_streaming_agrees;
 use kinema_bvh::{Bvh, WarningKind};
+use kinema_testkit::manifest::wild_manifest;
+use kinema_testkit::shared_or_skip;
 
 fn load(file: &str) -> Bvh {
-    let path = common::shared_dir().join("wild").join(file);
+    // Every test that loads a wild file has found the full set with `shared_or_skip`.
+    let shared = kinema_testkit::shared_dir().expect("the full set");
+    let path = shared.join("wild").join(file);
     kinema_bvh::load(&path).unwrap_or_else(|e| panic!("{file}: {e}"))
 }
 

@@ -7,6 +7,13 @@
 //! clone passes its own tests. Tests of every file use the full set when it is there and the
 //! vendored one otherwise; tests of one particular file look for it in both and, when neither
 //! has it, say so and skip.
+//!
+//! Besides: the sets' manifests ([`manifest`]), golden-image comparison for the GPU tests
+//! ([`golden`]) and large inputs made from real files for benches ([`synthetic`]).
+
+pub mod golden;
+pub mod manifest;
+pub mod synthetic;
 
 use std::path::{Path, PathBuf};
 
@@ -26,12 +33,30 @@ const SHIPPED: [(&str, &str); 1] = [(
     "assets/sample/jumping_jacks.bvh",
 )];
 
+/// Where the full set is looked for: `KINEMA_SHARED`, else `../shared` beside the repository.
+fn shared_location() -> PathBuf {
+    std::env::var_os("KINEMA_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo_dir().join("../shared"))
+}
+
 /// The full set, when it is present.
 pub fn shared_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("KINEMA_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo_dir().join("../shared"));
+    let dir = shared_location();
     dir.join("corpus/MANIFEST.tsv").is_file().then_some(dir)
+}
+
+/// The full set, or `None` after printing that `test` was skipped: for tests that need the
+/// full set and have no vendored files to fall back on.
+pub fn shared_or_skip(test: &str) -> Option<PathBuf> {
+    let dir = shared_dir();
+    if dir.is_none() {
+        println!(
+            "skipped {test}: no shared corpus at {} (set KINEMA_SHARED)",
+            shared_location().display()
+        );
+    }
+    dir
 }
 
 /// Which set the corpus-wide tests read, for their output and `scripts/test`.
