@@ -70,11 +70,8 @@ fn write_array(
     out.write_all(&header([frames.len(), rig.point_count(), 3]))?;
     let mut pose = rig.new_pose();
     for &frame in frames {
-        let values = if motion.frame_count == 0 {
-            &[][..]
-        } else {
-            motion.frame(frame)
-        };
+        // Frames were checked against the motion; none (a skeleton alone) is the rest pose.
+        let values = motion.frame(frame).unwrap_or(&[]);
         rig.evaluate_values(values, mode, &mut pose);
         for position in pose.positions() {
             for coordinate in position.to_array() {

@@ -26,7 +26,7 @@ pub fn run(
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
-    let frame_count = bvh.motion.frame_count;
+    let frame_count = bvh.motion().frame_count();
     let everything = selection.all || (format == Format::Npy && selection.frames.is_empty());
     let frames: Vec<usize> = if everything {
         (0..frame_count.max(1)).collect()
@@ -49,9 +49,9 @@ pub fn run(
             return Ok(ExitCode::FAILURE);
         };
         // Straight from the values, one pose reused: no per-frame cache for a big file.
-        let rig = Rig::new(&bvh.skeleton, &bvh.motion)
+        let rig = Rig::new(bvh.skeleton(), bvh.motion())
             .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-        let names = super::npy::write(output, &rig, &bvh.motion, &frames, mode)
+        let names = super::npy::write(output, &rig, bvh.motion(), &frames, mode)
             .with_context(|| format!("cannot write {}", output.display()))?;
         eprintln!(
             "kinema positions: {} ({} frames × {} points × 3, float32) and {}",
@@ -62,7 +62,7 @@ pub fn run(
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let evaluator = PoseEvaluator::new(&bvh.skeleton, &bvh.motion, mode)
+    let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
     let mut out: BufWriter<Box<dyn Write>> = BufWriter::new(match output {
         Some(output) => Box::new(

@@ -2,15 +2,14 @@
 //! its MANIFEST.tsv describes; every file in ../shared/malformed fails with the right line;
 //! writing and reading back is exact.
 
-mod common;
-
-use common::{corpus, manifest, shared_dir, shared_or_skip};
 use kinema_bvh::{LoadError, WarningKind};
+use kinema_testkit::manifest::{corpus, manifest};
+use kinema_testkit::shared_or_skip;
 
 #[test]
 fn every_corpus_file_matches_the_manifest() {
     let rows = corpus();
-    let expected = if common::shared_or_skip("the whole corpus").is_some() {
+    let expected = if shared_or_skip("the whole corpus").is_some() {
         29
     } else {
         12
@@ -23,48 +22,49 @@ fn every_corpus_file_matches_the_manifest() {
     for row in rows {
         let bvh = kinema_bvh::load(row.path()).unwrap_or_else(|e| panic!("{}: {e}", row.file));
         assert_eq!(
-            bvh.skeleton.joints.len(),
+            bvh.skeleton().joints().len(),
             row.joints,
             "{}: joints",
             row.file
         );
         assert_eq!(
-            bvh.skeleton.end_sites.len(),
+            bvh.skeleton().end_sites().len(),
             row.end_sites,
             "{}: End Sites",
             row.file
         );
         assert_eq!(
-            Some(bvh.motion.frame_count),
+            Some(bvh.motion().frame_count()),
             row.data_rows,
             "{}: frames",
             row.file
         );
         if let Some(frame_time) = row.frame_time {
             assert!(
-                (bvh.motion.frame_time - frame_time).abs() < 1e-9,
+                (bvh.motion().frame_time() - frame_time).abs() < 1e-9,
                 "{}: frame time",
                 row.file
             );
         }
         assert_eq!(
-            bvh.motion.values.len(),
-            bvh.motion.frame_count * bvh.motion.channel_count
+            bvh.motion().values().len(),
+            bvh.motion().frame_count() * bvh.motion().channel_count()
         );
-        assert_eq!(bvh.motion.channel_count, bvh.skeleton.channel_count());
+        assert_eq!(bvh.motion().channel_count(), bvh.skeleton().channel_count());
     }
 }
 
 #[test]
 fn the_truncated_capture_loads_as_a_skeleton_with_a_warning() {
-    if shared_or_skip("the_truncated_capture_loads_as_a_skeleton_with_a_warning").is_none() {
+    let Some(shared) = shared_or_skip("the_truncated_capture_loads_as_a_skeleton_with_a_warning")
+    else {
         return;
-    }
-    let path = shared_dir().join("corpus/bvhio_bar_truncated.bvh");
+    };
+    let path = shared.join("corpus/bvhio_bar_truncated.bvh");
     let bvh = kinema_bvh::load(path).unwrap();
-    assert_eq!(bvh.motion.frame_count, 0);
+    assert_eq!(bvh.motion().frame_count(), 0);
     assert_eq!(
-        bvh.warnings.iter().map(|w| &w.kind).collect::<Vec<_>>(),
+        bvh.warnings().iter().map(|w| w.kind()).collect::<Vec<_>>(),
         [&WarningKind::FrameCountMismatch {
             declared: 3066,
             found: 0
@@ -79,15 +79,20 @@ fn clean_corpus_files_give_no_warnings() {
         .filter(|row| row.file != "bvhio_bar_truncated.bvh")
     {
         let bvh = kinema_bvh::load(row.path()).unwrap();
-        assert!(bvh.warnings.is_empty(), "{}: {:?}", row.file, bvh.warnings);
+        assert!(
+            bvh.warnings().is_empty(),
+            "{}: {:?}",
+            row.file,
+            bvh.warnings()
+        );
     }
 }
 
 #[test]
 fn every_malformed_file_fails_at_the_right_line() {
-    if shared_or_skip("every_malformed_file_fails_at_the_right_line").is_none() {
+    let Some(shared) = shared_or_skip("every_malformed_file_fails_at_the_right_line") else {
         return;
-    }
+    };
     let expected = [
         (
             "bvhio_a_motion_only.bvh",
@@ -118,15 +123,15 @@ fn every_malformed_file_fails_at_the_right_line() {
         "a malformed file has no expectation here"
     );
     for (file, line, column, message) in expected {
-        let path = shared_dir().join("malformed").join(file);
+        let path = shared.join("malformed").join(file);
         match kinema_bvh::load(&path) {
             Err(LoadError::Parse(error)) => {
                 assert_eq!(
-                    (error.line, error.column),
+                    (error.line(), error.column()),
                     (line, column),
                     "{file}: {error}"
                 );
-                assert_eq!(error.kind.to_string(), message, "{file}");
+                assert_eq!(error.kind().to_string(), message, "{file}");
             }
             other => panic!("{file}: expected a parse error, got {other:?}"),
         }
@@ -153,14 +158,14 @@ fn streaming_and_in_memory_parses_agree_whatever_the_chunk_size() {
 
 #[test]
 fn streaming_reports_the_same_error_lines() {
-    if shared_or_skip("streaming_reports_the_same_error_lines").is_none() {
+    let Some(shared) = shared_or_skip("streaming_reports_the_same_error_lines") else {
         return;
-    }
+    };
     for name in [
         "fairmotion_01_01_merge_conflict.bvh",
         "wojtek_sword_attack_annotated.bvh",
     ] {
-        let bytes = std::fs::read(shared_dir().join("malformed").join(name)).unwrap();
+        let bytes = std::fs::read(shared.join("malformed").join(name)).unwrap();
         let whole = kinema_bvh::parse(&bytes).unwrap_err();
         for motion in [3, 4096, 65_536] {
             match kinema_bvh::read_in_chunks(&bytes[..], None, 512, motion) {
@@ -179,25 +184,27 @@ fn writing_and_parsing_back_gives_the_same_skeleton_and_motion() {
         let reparsed = kinema_bvh::parse(text.as_bytes())
             .unwrap_or_else(|e| panic!("{}: written file does not parse: {e}", row.file));
         assert!(
-            reparsed.skeleton == original.skeleton,
+            reparsed.skeleton() == original.skeleton(),
             "{}: skeleton differs",
             row.file
         );
-        let same_values = reparsed.motion.values.len() == original.motion.values.len()
+        let same_values = reparsed.motion().values().len() == original.motion().values().len()
             && reparsed
-                .motion
-                .values
+                .motion()
+                .values()
                 .iter()
-                .zip(&original.motion.values)
+                .zip(original.motion().values())
                 .all(|(a, b)| a.to_bits() == b.to_bits());
         assert!(same_values, "{}: motion values differ", row.file);
         assert_eq!(
-            reparsed.motion.frame_time, original.motion.frame_time,
+            reparsed.motion().frame_time(),
+            original.motion().frame_time(),
             "{}",
             row.file
         );
         assert_eq!(
-            reparsed.motion.frame_count, original.motion.frame_count,
+            reparsed.motion().frame_count(),
+            original.motion().frame_count(),
             "{}",
             row.file
         );

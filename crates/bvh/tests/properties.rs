@@ -1,16 +1,14 @@
 //! Property tests: nothing panics on any input, and writing then parsing is exact.
 
-mod common;
-
 use kinema_bvh::{Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton, parse};
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
 
 fn small_corpus_files() -> Vec<Vec<u8>> {
-    if common::shared_or_skip("mutated_corpus_files_never_panic").is_none() {
+    let Some(shared) = kinema_testkit::shared_or_skip("mutated_corpus_files_never_panic") else {
         return Vec::new();
-    }
+    };
     [
         "bvh_anim_test_simple.bvh",
         "bvhio_example.bvh",
@@ -18,7 +16,7 @@ fn small_corpus_files() -> Vec<Vec<u8>> {
         "fairmotion_sinusoidal.bvh",
     ]
     .iter()
-    .map(|name| std::fs::read(common::shared_dir().join("corpus").join(name)).unwrap())
+    .map(|name| std::fs::read(shared.join("corpus").join(name)).unwrap())
     .collect()
 }
 
@@ -29,11 +27,11 @@ fn real_files() -> &'static [Vec<u8>] {
     const WILD_PREFIX: usize = 24 * 1024;
     static FILES: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     FILES.get_or_init(|| {
-        if common::shared_or_skip("mutated_real_files_round_trip").is_none() {
+        if kinema_testkit::shared_or_skip("mutated_real_files_round_trip").is_none() {
             return Vec::new();
         }
         let mut files = small_corpus_files();
-        for row in common::wild_manifest() {
+        for row in kinema_testkit::manifest::wild_manifest() {
             let mut bytes = std::fs::read(row.path()).unwrap();
             if bytes.len() > WILD_PREFIX {
                 let cut = bytes[..WILD_PREFIX]
@@ -325,8 +323,28 @@ fn check_parse(bytes: &[u8]) {
         (a, b) => panic!("in-memory {a:?} but streaming {b:?}"),
     }
     if let Ok(bvh) = whole {
+        assert_invariants(&bvh);
         assert_round_trip(&bvh);
     }
+}
+
+/// What the parser returns passes the public constructors' checks: the invariants that
+/// `Skeleton`, `Motion` and `Bvh` state hold for parsed data too.
+fn assert_invariants(bvh: &Bvh) {
+    let parsed = bvh.skeleton();
+    let skeleton = Skeleton::new(parsed.joints().to_vec(), parsed.end_sites().to_vec())
+        .unwrap_or_else(|e| panic!("a parsed skeleton breaks an invariant: {e}"));
+    let parsed = bvh.motion();
+    let motion = Motion::new(
+        parsed.frame_time(),
+        parsed.frame_count(),
+        parsed.channel_count(),
+        parsed.values().to_vec(),
+    )
+    .unwrap_or_else(|e| panic!("a parsed motion breaks an invariant: {e}"));
+    let rebuilt = Bvh::new(skeleton, motion)
+        .unwrap_or_else(|e| panic!("parsed skeleton and motion disagree: {e}"));
+    assert!(rebuilt.skeleton() == bvh.skeleton() && rebuilt.motion() == bvh.motion());
 }
 
 /// `parse(write(bvh))` equals `bvh`, skeleton and motion bit for bit (Debug prints every
@@ -334,24 +352,24 @@ fn check_parse(bytes: &[u8]) {
 /// non-finite input values are held from the previous frame.
 fn assert_round_trip(bvh: &Bvh) {
     assert!(
-        bvh.motion.values.iter().all(|v| v.is_finite()),
+        bvh.motion().values().iter().all(|v| v.is_finite()),
         "parsed motion holds a non-finite value"
     );
     let text = kinema_bvh::to_string(bvh)
         .unwrap_or_else(|e| panic!("the writer refuses parsed data: {e}"));
     let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("written text fails: {e}\n{text}"));
     assert!(
-        format!("{:?}", back.skeleton) == format!("{:?}", bvh.skeleton),
+        format!("{:?}", back.skeleton()) == format!("{:?}", bvh.skeleton()),
         "skeleton differs after round trip:\n{text}"
     );
-    assert_eq!(back.motion.frame_count, bvh.motion.frame_count);
-    assert_eq!(back.motion.channel_count, bvh.motion.channel_count);
+    assert_eq!(back.motion().frame_count(), bvh.motion().frame_count());
+    assert_eq!(back.motion().channel_count(), bvh.motion().channel_count());
     assert_eq!(
-        back.motion.frame_time.to_bits(),
-        bvh.motion.frame_time.to_bits()
+        back.motion().frame_time().to_bits(),
+        bvh.motion().frame_time().to_bits()
     );
-    let bits = |m: &Motion| m.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&back.motion), bits(&bvh.motion));
+    let bits = |m: &Motion| m.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(back.motion()), bits(bvh.motion()));
 }
 
 /// One step of building a skeleton in file (pre-)order: a joint or End Site under a node of
@@ -387,7 +405,8 @@ fn step() -> impl Strategy<Value = Step> {
 }
 
 fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32]) -> Bvh {
-    let mut skeleton = Skeleton::default();
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut end_sites: Vec<EndSite> = Vec::new();
     let mut open_path: Vec<usize> = Vec::new();
     let mut next_column = 0;
     for step in steps {
@@ -413,19 +432,11 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
                     .iter()
                     .map(|&kind| {
                         next_column += 1;
-                        Channel {
-                            kind,
-                            motion_index: next_column - 1,
-                        }
+                        Channel::new(kind, next_column - 1)
                     })
                     .collect();
-                skeleton.joints.push(Joint {
-                    name: name.clone(),
-                    parent,
-                    offset: *offset,
-                    channels,
-                });
-                open_path.push(skeleton.joints.len() - 1);
+                joints.push(Joint::new(name.clone(), parent, *offset, channels));
+                open_path.push(joints.len() - 1);
             }
             Step::EndSite { under, offset } => {
                 if open_path.is_empty() {
@@ -433,11 +444,7 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
                 }
                 let depth = under % open_path.len();
                 open_path.truncate(depth + 1);
-                skeleton.end_sites.push(EndSite {
-                    parent: open_path[depth],
-                    offset: *offset,
-                    joints_before: skeleton.joints.len(),
-                });
+                end_sites.push(EndSite::new(open_path[depth], *offset, joints.len()));
             }
         }
     }
@@ -445,16 +452,10 @@ fn build(steps: &[Step], frame_time: f64, frame_count: usize, seed_values: &[f32
     let values = (0..frame_count * channel_count)
         .map(|i| seed_values[i % seed_values.len()])
         .collect();
-    Bvh {
-        skeleton,
-        motion: Motion {
-            frame_time,
-            frame_count,
-            channel_count,
-            values,
-        },
-        warnings: Vec::new(),
-    }
+    let skeleton = Skeleton::new(joints, end_sites).expect("steps build parents first");
+    let motion = Motion::new(frame_time, frame_count, channel_count, values)
+        .expect("a positive frame time and whole frames");
+    Bvh::new(skeleton, motion).expect("one column per channel")
 }
 
 proptest! {
