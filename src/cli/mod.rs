@@ -2,6 +2,7 @@
 //! returns the process exit code; `main` only parses arguments.
 
 mod check;
+mod convert;
 mod info;
 mod npy;
 mod positions;
@@ -69,6 +70,9 @@ pub enum Command {
     },
     /// The viewer's renderer, offscreen, to PNG (no display needed).
     Render(render::RenderArgs),
+    /// Trim, resample, scale, reorient, rewrite translations or rename joints, into a new
+    /// BVH file checked against the original.
+    Convert(convert::ConvertArgs),
     /// Register Kinema for .bvh files for this user (Linux desktops): MIME type, desktop
     /// entry, icons, default application.
     InstallDesktop,
@@ -130,6 +134,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             output.as_deref(),
         ),
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Convert(args)) => convert::run(&args),
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
         None => {

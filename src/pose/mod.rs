@@ -6,6 +6,7 @@
 //! transform build and one multiply per joint. Evaluation allocates nothing: the caller owns
 //! the output `Pose` and reuses it.
 
+pub mod euler;
 mod rig;
 mod slerp;
 mod translation;
