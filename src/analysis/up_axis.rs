@@ -76,7 +76,7 @@ fn body_up_direction(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Optio
 }
 
 /// The shallowest joint named like a head, and every joint named like a foot, ankle or toe.
-fn head_and_feet(rig: &Rig) -> Option<(usize, Vec<usize>)> {
+pub(crate) fn head_and_feet(rig: &Rig) -> Option<(usize, Vec<usize>)> {
     let names = &rig.point_names()[..rig.joint_count()];
     let mut depth = vec![0usize; names.len()];
     for joint in 0..names.len() {

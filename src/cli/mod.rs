@@ -4,6 +4,7 @@
 mod check;
 mod convert;
 mod info;
+mod lint;
 mod npy;
 mod positions;
 pub mod render;
@@ -70,6 +71,15 @@ pub enum Command {
     },
     /// The viewer's renderer, offscreen, to PNG (no display needed).
     Render(render::RenderArgs),
+    /// Motion glitches: rotation and root pops, frozen runs, foot sliding, joints below the
+    /// floor, changing bone lengths, non-finite values; exit 1 on error-class findings.
+    Lint {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print a JSON list of findings instead of lines.
+        #[arg(long)]
+        json: bool,
+    },
     /// Trim, resample, scale, reorient, rewrite translations or rename joints, into a new
     /// BVH file checked against the original.
     Convert(convert::ConvertArgs),
@@ -135,6 +145,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Convert(args)) => convert::run(&args),
+        Some(Command::Lint { files, json }) => lint::run(&files, json),
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
         None => {

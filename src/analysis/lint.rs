@@ -1,0 +1,469 @@
+//! The glitch finder: what a mocap technician checks before delivering a take, frame by frame.
+//!
+//! | kind | what | class |
+//! | --- | --- | --- |
+//! | `rotation-pop` | a joint's local rotation jumps between two frames far more than it moves around them (a 180° flip) | error |
+//! | `root-pop` | a root's position jumps far more than it moves around that frame | error |
+//! | `non-finite` | the file held `nan`/`inf` values (the parser held the previous frame's) | error |
+//! | `frozen` | a run of identical rows (a dropped or held take) | warning |
+//! | `foot-sliding` | a foot on the floor moving sideways | warning |
+//! | `below-floor` | the figure's lowest point well under the floor it stands on | warning |
+//! | `bone-length` | a joint with position channels whose bone length changes | warning |
+//!
+//! How it works: every frame is evaluated once (straight from the values); each check reads
+//! the per-frame numbers it needs. Jumps are judged against the motion around them (the median
+//! over ±`NEIGHBOURS` frames), so a fast spin is not a pop and a flip in a still pose is.
+//! Runs (frozen, sliding, below floor, bone length) are reported once, at their first frame.
+
+use glam::Vec3;
+use kinema_bvh::{Bvh, WarningKind};
+
+use super::up_axis::head_and_feet;
+use super::{UpAxis, guess_up_axis, typical_pose_size};
+use crate::pose::{Rig, TranslationMode};
+
+/// How far each check looks before it speaks; the panel and `--json` show them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Thresholds {
+    /// A rotation pop turns at least this far in one frame (degrees)…
+    pub pop_degrees: f32,
+    /// …and this many times the median turn of the frames around it.
+    pub pop_ratio: f32,
+    /// A root pop moves at least this fraction of the figure's height in one frame (and
+    /// `pop_ratio` times its usual step).
+    pub root_pop_height_fraction: f32,
+    /// A frozen run lasts at least this long (seconds) and this many frames.
+    pub frozen_seconds: f64,
+    pub frozen_min_frames: usize,
+    /// A foot is on the floor below this fraction of the height above it…
+    pub contact_height_fraction: f32,
+    /// …for at least this long (seconds), and slides when it travels faster than this
+    /// fraction of the height per second over that time.
+    pub min_contact_seconds: f64,
+    pub sliding_height_per_second: f32,
+    /// The lowest point is below the floor by more than this fraction of the height.
+    pub below_floor_fraction: f32,
+    /// A bone's length changes by more than this fraction of its usual length.
+    pub bone_length_fraction: f32,
+}
+
+impl Default for Thresholds {
+    fn default() -> Thresholds {
+        Thresholds {
+            pop_degrees: 45.0,
+            pop_ratio: 8.0,
+            root_pop_height_fraction: 0.1,
+            frozen_seconds: 0.25,
+            frozen_min_frames: 5,
+            contact_height_fraction: 0.03,
+            min_contact_seconds: 0.2,
+            sliding_height_per_second: 0.2,
+            below_floor_fraction: 0.05,
+            bone_length_fraction: 0.05,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FindingKind {
+    RotationPop,
+    RootPop,
+    NonFinite,
+    Frozen,
+    FootSliding,
+    BelowFloor,
+    BoneLength,
+}
+
+impl FindingKind {
+    pub const ALL: [FindingKind; 7] = [
+        FindingKind::RotationPop,
+        FindingKind::RootPop,
+        FindingKind::NonFinite,
+        FindingKind::Frozen,
+        FindingKind::FootSliding,
+        FindingKind::BelowFloor,
+        FindingKind::BoneLength,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FindingKind::RotationPop => "rotation-pop",
+            FindingKind::RootPop => "root-pop",
+            FindingKind::NonFinite => "non-finite",
+            FindingKind::Frozen => "frozen",
+            FindingKind::FootSliding => "foot-sliding",
+            FindingKind::BelowFloor => "below-floor",
+            FindingKind::BoneLength => "bone-length",
+        }
+    }
+
+    /// Error-class findings make `kinema lint` exit 1.
+    pub fn is_error(self) -> bool {
+        matches!(
+            self,
+            FindingKind::RotationPop | FindingKind::RootPop | FindingKind::NonFinite
+        )
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Finding {
+    /// 0-based, as `kinema positions`.
+    pub frame: usize,
+    pub time: f64,
+    pub joint: String,
+    pub kind: FindingKind,
+    pub detail: String,
+}
+
+/// Frames on each side whose motion a jump is compared with.
+const NEIGHBOURS: usize = 5;
+
+/// Every finding in `bvh`, in frame order.
+pub fn lint(bvh: &Bvh, rig: &Rig, thresholds: &Thresholds) -> Vec<Finding> {
+    let motion = bvh.motion();
+    let mut findings = Vec::new();
+    for warning in bvh.warnings() {
+        if let WarningKind::NonFiniteValues { .. } = warning.kind() {
+            findings.push(Finding {
+                frame: 0,
+                time: 0.0,
+                joint: String::new(),
+                kind: FindingKind::NonFinite,
+                detail: format!("line {}: {}", warning.line(), warning.kind()),
+            });
+        }
+    }
+    if motion.frame_count() < 2 {
+        return findings;
+    }
+    let frames = Frames::evaluate(rig, bvh);
+    let context = Context {
+        rig,
+        frames: &frames,
+        frame_time: motion.frame_time(),
+        thresholds,
+    };
+    context.rotation_pops(&mut findings);
+    context.root_pops(&mut findings);
+    context.frozen_runs(motion.values(), motion.channel_count(), &mut findings);
+    context.floor_checks(&mut findings);
+    context.bone_lengths(&mut findings);
+    findings.sort_by(|a, b| a.frame.cmp(&b.frame).then(a.kind.name().cmp(b.kind.name())));
+    findings
+}
+
+/// What every check reads, per frame.
+struct Frames {
+    /// `rotations[frame][joint]`.
+    rotations: Vec<Vec<glam::Quat>>,
+    /// World positions of every point, `positions[frame][point]`.
+    positions: Vec<Vec<Vec3>>,
+    /// Local translation of every joint.
+    translations: Vec<Vec<Vec3>>,
+    up: UpAxis,
+    height: f32,
+}
+
+impl Frames {
+    fn evaluate(rig: &Rig, bvh: &Bvh) -> Frames {
+        let motion = bvh.motion();
+        let mode = TranslationMode::Auto;
+        let mut pose = rig.new_pose();
+        let (mut rotations, mut positions, mut translations) = (Vec::new(), Vec::new(), Vec::new());
+        for values in motion.frames() {
+            rig.evaluate_values(values, mode, &mut pose);
+            positions.push(pose.positions().collect());
+            rotations.push(
+                (0..rig.joint_count())
+                    .map(|joint| rig.local_rotation(joint, values))
+                    .collect(),
+            );
+            translations.push(
+                (0..rig.joint_count())
+                    .map(|joint| rig.local_translation(joint, values, mode))
+                    .collect(),
+            );
+        }
+        let up = guess_up_axis(rig, motion, mode);
+        let height = typical_pose_size(rig, motion, mode)[up.index()].max(1e-6);
+        Frames {
+            rotations,
+            positions,
+            translations,
+            up,
+            height,
+        }
+    }
+
+    fn count(&self) -> usize {
+        self.positions.len()
+    }
+}
+
+struct Context<'a> {
+    rig: &'a Rig,
+    frames: &'a Frames,
+    frame_time: f64,
+    thresholds: &'a Thresholds,
+}
+
+impl Context<'_> {
+    fn finding(&self, frame: usize, point: usize, kind: FindingKind, detail: String) -> Finding {
+        Finding {
+            frame,
+            time: frame as f64 * self.frame_time,
+            joint: self.rig.point_names()[point].clone(),
+            kind,
+            detail,
+        }
+    }
+
+    /// `steps[f]` (the change from frame f-1 to f) that stand far above the steps around them.
+    fn isolated_jumps(&self, steps: &[f32], minimum: f32) -> Vec<usize> {
+        let mut jumps = Vec::new();
+        for frame in 1..steps.len() {
+            let step = steps[frame];
+            if step < minimum {
+                continue;
+            }
+            let from = frame.saturating_sub(NEIGHBOURS).max(1);
+            let to = (frame + NEIGHBOURS + 1).min(steps.len());
+            let mut around: Vec<f32> = (from..to)
+                .filter(|&f| f != frame && f != frame + 1 && f + 1 != frame)
+                .map(|f| steps[f])
+                .collect();
+            around.sort_by(f32::total_cmp);
+            let usual = around.get(around.len() / 2).copied().unwrap_or(0.0);
+            if step > self.thresholds.pop_ratio * usual {
+                jumps.push(frame);
+            }
+        }
+        jumps
+    }
+
+    fn rotation_pops(&self, findings: &mut Vec<Finding>) {
+        let frames = self.frames;
+        for joint in 0..self.rig.joint_count() {
+            let steps: Vec<f32> = (0..frames.count())
+                .map(|f| {
+                    if f == 0 {
+                        return 0.0;
+                    }
+                    let (a, b) = (frames.rotations[f - 1][joint], frames.rotations[f][joint]);
+                    a.angle_between(b).to_degrees()
+                })
+                .collect();
+            for frame in self.isolated_jumps(&steps, self.thresholds.pop_degrees) {
+                findings.push(self.finding(
+                    frame,
+                    joint,
+                    FindingKind::RotationPop,
+                    format!("turns {:.0}° from the previous frame", steps[frame]),
+                ));
+            }
+        }
+    }
+
+    fn root_pops(&self, findings: &mut Vec<Finding>) {
+        let frames = self.frames;
+        let minimum = self.thresholds.root_pop_height_fraction * frames.height;
+        for root in (0..self.rig.joint_count()).filter(|&j| self.rig.parent(j).is_none()) {
+            let steps: Vec<f32> = (0..frames.count())
+                .map(|f| {
+                    if f == 0 {
+                        0.0
+                    } else {
+                        frames.positions[f][root].distance(frames.positions[f - 1][root])
+                    }
+                })
+                .collect();
+            for frame in self.isolated_jumps(&steps, minimum) {
+                findings.push(self.finding(
+                    frame,
+                    root,
+                    FindingKind::RootPop,
+                    format!("moves {:.3} units in one frame", steps[frame]),
+                ));
+            }
+        }
+    }
+
+    fn frozen_runs(&self, values: &[f32], channels: usize, findings: &mut Vec<Finding>) {
+        if channels == 0 {
+            return;
+        }
+        let rows: Vec<&[f32]> = values.chunks_exact(channels).collect();
+        let min_frames = self
+            .thresholds
+            .frozen_min_frames
+            .max((self.thresholds.frozen_seconds / self.frame_time).ceil() as usize);
+        let mut start = 0;
+        for frame in 1..=rows.len() {
+            let same = frame < rows.len() && rows[frame] == rows[start];
+            if same {
+                continue;
+            }
+            let length = frame - start;
+            if length >= min_frames {
+                findings.push(self.finding(
+                    start,
+                    0,
+                    FindingKind::Frozen,
+                    format!(
+                        "{length} identical frames ({:.2} s, to frame {})",
+                        length as f64 * self.frame_time,
+                        frame - 1
+                    ),
+                ));
+            }
+            start = frame;
+        }
+    }
+
+    /// The floor is where the figure stands most of the time: the median over frames of its
+    /// lowest point. Feet near it that move sideways slide; a lowest point well under it is
+    /// below the floor.
+    fn floor_checks(&self, findings: &mut Vec<Finding>) {
+        let frames = self.frames;
+        let up = frames.up.index();
+        let height = frames.height;
+        let lowest: Vec<(usize, f32)> = frames
+            .positions
+            .iter()
+            .map(|points| {
+                points
+                    .iter()
+                    .enumerate()
+                    .map(|(point, p)| (point, p[up]))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap_or((0, 0.0))
+            })
+            .collect();
+        let mut heights: Vec<f32> = lowest.iter().map(|(_, h)| *h).collect();
+        heights.sort_by(f32::total_cmp);
+        let floor = heights[heights.len() / 2];
+
+        let below = floor - self.thresholds.below_floor_fraction * height;
+        let mut run: Option<usize> = None;
+        for frame in 0..=frames.count() {
+            let under = frame < frames.count() && lowest[frame].1 < below;
+            match (under, run) {
+                (true, None) => run = Some(frame),
+                (false, Some(start)) => {
+                    let (point, depth) = (start..frame)
+                        .map(|f| lowest[f])
+                        .min_by(|a, b| a.1.total_cmp(&b.1))
+                        .unwrap_or(lowest[start]);
+                    findings.push(self.finding(
+                        start,
+                        point,
+                        FindingKind::BelowFloor,
+                        format!(
+                            "{:.3} units under the floor at {floor:.3} ({} frames)",
+                            floor - depth,
+                            frame - start
+                        ),
+                    ));
+                    run = None;
+                }
+                _ => {}
+            }
+        }
+
+        let Some((_, feet)) = head_and_feet(self.rig) else {
+            return;
+        };
+        // A foot is planted while it is near the floor and the lowest of the feet (the swing
+        // foot passes low too, but above the one standing), for a while; a planted foot that
+        // travels sideways slides.
+        let contact = floor + self.thresholds.contact_height_fraction * height;
+        let min_frames =
+            ((self.thresholds.min_contact_seconds / self.frame_time).ceil() as usize).max(3);
+        let lowest_foot: Vec<f32> = frames
+            .positions
+            .iter()
+            .map(|points| feet.iter().map(|&f| points[f][up]).fold(f32::MAX, f32::min))
+            .collect();
+        let planted = |frame: usize, foot: usize| {
+            let foot_height = frames.positions[frame][foot][up];
+            foot_height < contact && foot_height <= lowest_foot[frame] + 0.01 * height
+        };
+        for &foot in &feet {
+            let mut start: Option<usize> = None;
+            for frame in 0..=frames.count() {
+                let low = frame < frames.count() && planted(frame, foot);
+                match (low, start) {
+                    (true, None) => start = Some(frame),
+                    (false, Some(first)) => {
+                        start = None;
+                        if frame - first < min_frames {
+                            continue;
+                        }
+                        let mut travel =
+                            frames.positions[frame - 1][foot] - frames.positions[first][foot];
+                        travel[up] = 0.0;
+                        let seconds = (frame - 1 - first) as f64 * self.frame_time;
+                        let speed = travel.length() / seconds.max(1e-9) as f32;
+                        if speed > self.thresholds.sliding_height_per_second * height {
+                            findings.push(self.finding(
+                                first,
+                                foot,
+                                FindingKind::FootSliding,
+                                format!(
+                                    "slides {:.3} units over {seconds:.2} s on the floor",
+                                    travel.length()
+                                ),
+                            ));
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    fn bone_lengths(&self, findings: &mut Vec<Finding>) {
+        let frames = self.frames;
+        for (joint, _) in self.rig.translation_rules(TranslationMode::Auto) {
+            if self.rig.parent(joint).is_none() {
+                continue;
+            }
+            let mut lengths: Vec<f32> = frames
+                .translations
+                .iter()
+                .map(|t| t[joint].length())
+                .collect();
+            let per_frame = lengths.clone();
+            lengths.sort_by(f32::total_cmp);
+            let usual = lengths[lengths.len() / 2];
+            let allowed = (self.thresholds.bone_length_fraction * usual).max(0.005 * frames.height);
+            let mut run: Option<usize> = None;
+            for frame in 0..=per_frame.len() {
+                let off = frame < per_frame.len() && (per_frame[frame] - usual).abs() > allowed;
+                match (off, run) {
+                    (true, None) => run = Some(frame),
+                    (false, Some(start)) => {
+                        let worst = per_frame[start..frame]
+                            .iter()
+                            .copied()
+                            .max_by(|a, b| (a - usual).abs().total_cmp(&(b - usual).abs()))
+                            .unwrap_or(usual);
+                        findings.push(self.finding(
+                            start,
+                            joint,
+                            FindingKind::BoneLength,
+                            format!(
+                                "bone length {worst:.3} where it is usually {usual:.3} ({} frames)",
+                                frame - start
+                            ),
+                        ));
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}
