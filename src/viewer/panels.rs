@@ -313,17 +313,31 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
+    // Rows scrolled out of sight only take their space: a 165-joint tree costs what the rows
+    // on screen cost. The first row laid out gives the height every row takes.
+    let mut row_height: Option<f32> = None;
     for (index, character) in viewer.stage.characters.iter().enumerate() {
         let skeleton = character.file.bvh.skeleton();
         let depths = skeleton.depths();
         for (joint, (data, depth)) in skeleton.joints().iter().zip(depths).enumerate() {
-            ui.horizontal(|ui| {
+            if let Some(height) = row_height {
+                let row = egui::Rect::from_min_size(
+                    ui.cursor().min,
+                    egui::vec2(ui.available_width(), height),
+                );
+                if !ui.is_rect_visible(row) {
+                    ui.allocate_space(row.size());
+                    continue;
+                }
+            }
+            let shown = ui.horizontal(|ui| {
                 ui.add_space(12.0 * depth.min(24) as f32);
                 let selected = viewer.selected == Some((index, joint));
                 if ui.selectable_label(selected, data.name()).clicked() {
                     clicked = Some((index, joint));
                 }
             });
+            row_height.get_or_insert(shown.response.rect.height());
         }
     }
     if let Some(selection) = clicked {
