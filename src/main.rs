@@ -4,6 +4,7 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     quiet_vulkan_device_select();
+    exit_quietly_on_closed_pipe();
     // Warnings and errors (wgpu's own included) by default; `RUST_LOG` says otherwise.
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = kinema::cli::Cli::parse();
@@ -13,6 +14,17 @@ fn main() -> ExitCode {
             eprintln!("kinema: error: {error:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// `kinema lint big.bvh | head`: when the reader goes away, end quietly as other command-line
+/// tools do (Rust ignores SIGPIPE, so every `println!` would panic instead).
+fn exit_quietly_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

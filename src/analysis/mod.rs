@@ -2,6 +2,7 @@
 //! an up-axis guess, and the warnings FK alone cannot give. Shared by `kinema info`, the
 //! viewer, the camera's framing and the renderer's floor.
 
+pub mod compare;
 pub mod lint;
 mod notes;
 mod up_axis;

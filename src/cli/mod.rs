@@ -2,6 +2,7 @@
 //! returns the process exit code; `main` only parses arguments.
 
 mod check;
+mod compare;
 mod convert;
 mod info;
 mod lint;
@@ -80,6 +81,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// MPJPE of B against A (joints matched by name): mean, max, per joint; `--csv` per frame.
+    Compare(compare::CompareArgs),
     /// Trim, resample, scale, reorient, rewrite translations or rename joints, into a new
     /// BVH file checked against the original.
     Convert(convert::ConvertArgs),
@@ -145,6 +148,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Convert(args)) => convert::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Lint { files, json }) => lint::run(&files, json),
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
