@@ -62,11 +62,17 @@ pub fn normalized(name: &str) -> String {
     lower
 }
 
+/// Points of A and B paired by name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Matching {
+    /// (index in A, index in B, A's name).
+    pub matched: Vec<(usize, usize, String)>,
+    pub unmatched_a: Vec<String>,
+    pub unmatched_b: Vec<String>,
+}
+
 /// Pairs of points with the same normalised name (the first of each name in B).
-pub fn match_points(
-    a: &[String],
-    b: &[String],
-) -> (Vec<(usize, usize, String)>, Vec<String>, Vec<String>) {
+pub fn match_points(a: &[String], b: &[String]) -> Matching {
     let b_names: Vec<String> = b.iter().map(|n| normalized(n)).collect();
     let mut used = vec![false; b.len()];
     let mut matched = Vec::new();
@@ -87,7 +93,11 @@ pub fn match_points(
         .filter(|(_, used)| !**used)
         .map(|(name, _)| name.clone())
         .collect();
-    (matched, unmatched_a, unmatched_b)
+    Matching {
+        matched,
+        unmatched_a,
+        unmatched_b,
+    }
 }
 
 /// The comparison of `b` (shifted by `offset` seconds: B's time = A's time − offset) with `a`.
@@ -98,8 +108,11 @@ pub fn compare(
     align: Align,
     offset: f64,
 ) -> Result<Comparison, CompareError> {
-    let (matched, unmatched_a, unmatched_b) =
-        match_points(a.rig().point_names(), b.rig().point_names());
+    let Matching {
+        matched,
+        unmatched_a,
+        unmatched_b,
+    } = match_points(a.rig().point_names(), b.rig().point_names());
     if matched.is_empty() {
         let list = |names: &[String]| names.iter().take(4).cloned().collect::<Vec<_>>().join(", ");
         return Err(CompareError::NoCommonJoints {
@@ -209,9 +222,9 @@ mod tests {
         assert_eq!(normalized("LEFTARM"), "leftarm");
         let a = ["Hips".to_owned(), "LeftArm".to_owned(), "Tail".to_owned()];
         let b = ["mixamorig:hips".to_owned(), "mixamorig:LeftArm".to_owned()];
-        let (matched, only_a, only_b) = match_points(&a, &b);
-        assert_eq!(matched.len(), 2);
-        assert_eq!(only_a, ["Tail"]);
-        assert!(only_b.is_empty());
+        let matching = match_points(&a, &b);
+        assert_eq!(matching.matched.len(), 2);
+        assert_eq!(matching.unmatched_a, ["Tail"]);
+        assert!(matching.unmatched_b.is_empty());
     }
 }
