@@ -1,10 +1,13 @@
 // The floor: a grid that fades with distance, and a soft contact shadow under each
-// character, in one instanced draw of quads (instance 0 is the grid, the rest shadows).
+// character, in one instanced draw of quads (instance 0 is the grid, the rest shadows). With
+// a shadow map the floor receives the key light's shadows too: the grid darkens under them,
+// and when the grid is hidden instance 0 is a bare "shadow catcher" (kind 2) that draws
+// nothing but the shadows. Output is premultiplied by alpha (the blend adds it).
 // Compiled after shaders/scene.wgsl (the uniforms). The layout of FloorIn is checked against
 // src/render/gpu_data.rs (FloorInstance) by tests/gpu_layout.rs.
 
 struct FloorIn {
-    // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow.
+    // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow, 2 catcher.
     @location(0) center_size_kind: vec4<f32>,
     // Shadow strength; unused by the grid.
     @location(1) strength: f32,
@@ -29,8 +32,8 @@ fn vs_floor(@builtin(vertex_index) vertex: u32, in: FloorIn) -> FloorOut {
     let center = in.center_size_kind.xy;
     let size = in.center_size_kind.z;
     let xz = center + corners[vertex] * size;
-    // Shadows sit a hair above the grid so that the two never fight.
-    let lift = select(0.0, scene.floor.y * 1e-3, in.center_size_kind.w > 0.5);
+    // Contact shadows sit a hair above the grid so that the two never fight.
+    let lift = select(0.0, scene.floor.y * 1e-3, abs(in.center_size_kind.w - 1.0) < 0.5);
     var out: FloorOut;
     out.clip = scene.clip_from_world * vec4<f32>(xz.x, scene.floor.x + lift, xz.y, 1.0);
     out.world_xz = xz;
@@ -50,10 +53,16 @@ fn fs_floor(in: FloorOut) -> @location(0) vec4<f32> {
     let minor_width = fwidth(minor);
     let major_width = fwidth(major);
 
-    if in.kind > 0.5 {
+    if abs(in.kind - 1.0) < 0.5 {
         let r = length(in.world_xz - in.center) / in.size;
         let falloff = 1.0 - smoothstep(0.0, 1.0, r);
         return vec4<f32>(0.0, 0.0, 0.0, in.strength * falloff * falloff);
+    }
+    // The key light's shadow as a layer of black over the floor.
+    let floor_point = vec3<f32>(in.world_xz.x, scene.floor.x, in.world_xz.y);
+    let shade = (1.0 - key_light_visibility(floor_point, vec3<f32>(0.0, 1.0, 0.0))) * scene.shadow.y;
+    if in.kind > 1.5 {
+        return vec4<f32>(0.0, 0.0, 0.0, shade);
     }
 
     let minor_distance = abs(fract(minor - 0.5) - 0.5) / max(minor_width, vec2<f32>(1e-6));
@@ -64,7 +73,9 @@ fn fs_floor(in: FloorOut) -> @location(0) vec4<f32> {
     let fade = 1.0 - smoothstep(0.45 * fade_distance, fade_distance, distance(in.world_xz, scene.grid_center.xz));
     // A faint floor tone under the lines, so that the floor reads as a surface.
     let line = max(minor_line * 0.35, major_line * 0.7);
-    let color = mix(vec3<f32>(0.11, 0.12, 0.14), vec3<f32>(0.42, 0.45, 0.5), line);
-    let alpha = (0.55 + 0.45 * line) * fade;
-    return vec4<f32>(color, alpha);
+    let color = mix(scene.floor_tone.rgb, scene.floor_line.rgb, line);
+    let tone_alpha = scene.floor_tone.a;
+    let alpha = (tone_alpha + (1.0 - tone_alpha) * line) * fade;
+    // The shadow over the grid: (color, alpha) under (black, shade).
+    return vec4<f32>(color * alpha * (1.0 - shade), shade + alpha * (1.0 - shade));
 }

@@ -23,5 +23,6 @@ fn vs_line(in: LineIn) -> LineOut {
 
 @fragment
 fn fs_line(in: LineOut) -> @location(0) vec4<f32> {
-    return in.color;
+    // Premultiplied, as every blended pass (see skeleton.wgsl).
+    return vec4<f32>(in.color.rgb * in.color.a, in.color.a);
 }

@@ -1,5 +1,6 @@
 // Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint, and
-// the same two for translucent ghosts. Compiled after shaders/scene.wgsl (the uniforms). The
+// the same two for translucent ghosts; and the key light's shadow pass (`vs_shadow`), which
+// draws the opaque ones again into the shadow map. Compiled after shaders/scene.wgsl (the uniforms). The
 // layout of VertexIn is checked against src/render/gpu_data.rs (Vertex, MeshInstance) by
 // tests/gpu_layout.rs.
 
@@ -21,10 +22,14 @@ struct VertexOut {
     @location(2) color: vec4<f32>,
 };
 
+fn world_position(in: VertexIn) -> vec3<f32> {
+    let p = vec4<f32>(in.position, 1.0);
+    return vec3<f32>(dot(in.row_0, p), dot(in.row_1, p), dot(in.row_2, p));
+}
+
 @vertex
 fn vs_mesh(in: VertexIn) -> VertexOut {
-    let p = vec4<f32>(in.position, 1.0);
-    let world = vec3<f32>(dot(in.row_0, p), dot(in.row_1, p), dot(in.row_2, p));
+    let world = world_position(in);
     // The linear part is an orthogonal frame times a per-axis scale S, so the normal matrix
     // (the inverse transpose) is M * S^-2: no matrix inverse per vertex. Column i of M is
     // (row_0[i], row_1[i], row_2[i]).
@@ -48,7 +53,17 @@ fn fs_mesh(in: VertexOut) -> @location(0) vec4<f32> {
     let ambient = mix(scene.ground_color.rgb, scene.sky_color.rgb, n.y * 0.5 + 0.5);
     let diffuse = max(dot(n, l), 0.0) * scene.key_color.rgb;
     let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.18 * scene.key_color.rgb;
+    // Shadow from the key light dims what it lights; the ambient stays.
+    let visibility = key_light_visibility(in.world_position, n);
+    let color = in.color.rgb * (ambient + diffuse * visibility) + specular * visibility;
     // Output is linear; the sRGB target encodes it. Alpha is 1 for the opaque skeletons and
-    // the ghosts' opacity in the translucent pass (blended there).
-    return vec4<f32>(in.color.rgb * (ambient + diffuse) + specular, in.color.a);
+    // the ghosts' opacity in the translucent pass, where colour is premultiplied by it (the
+    // blend adds it over what is there), so a transparent background keeps true alpha.
+    return vec4<f32>(color * in.color.a, in.color.a);
+}
+
+// Depth only, from the key light: no fragment stage.
+@vertex
+fn vs_shadow(in: VertexIn) -> @builtin(position) vec4<f32> {
+    return scene.light_clip_from_world * vec4<f32>(world_position(in), 1.0);
 }

@@ -1,14 +1,18 @@
 //! Headless rendering of a stage: what `kinema render`, its benchmark and the GPU tests use.
-//! A frame goes through `stage::draw_data`, exactly as in the window.
+//! A frame goes through `stage::draw_data`, exactly as in the window; a label, if any, is
+//! painted over it before it is read back.
 
 use std::time::{Duration, Instant};
 
 use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
-use crate::render::offscreen::{FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError};
+use crate::render::offscreen::{
+    FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError, TEXT_VIEW_FORMAT,
+};
+use crate::render::text::{Label, TextPainter};
 use crate::render::{AdapterPreference, Gpu, GpuError, SceneRenderer};
-use crate::stage::{FrameSettings, FrameTarget, Stage, StageOptions, draw_data};
+use crate::stage::{FrameSettings, FrameTarget, Stage, StageOptions, Strobe, draw_data};
 
 pub struct Headless {
     pub gpu: Gpu,
@@ -20,6 +24,10 @@ pub struct Headless {
     pub options: StageOptions,
     pub camera: OrbitCamera,
     pub show_grid: bool,
+    /// Text painted over every image rendered (`kinema render --label`).
+    pub label: Option<Label>,
+    /// Made on the first labelled image.
+    text: Option<TextPainter>,
 }
 
 /// Where one frame's time went.
@@ -56,6 +64,8 @@ impl Headless {
             options,
             camera,
             show_grid: true,
+            label: None,
+            text: None,
         })
     }
 
@@ -83,6 +93,12 @@ impl Headless {
         self.camera.fit(&bounds, self.offscreen.aspect());
     }
 
+    /// Points the camera at every moment of `strobe`, shifted as drawn, keeping its angles.
+    pub fn fit_strobe(&mut self, strobe: &Strobe) {
+        let bounds = self.stage.strobe_bounds(strobe, &self.options);
+        self.camera.fit(&bounds, self.offscreen.aspect());
+    }
+
     /// Where a display-space point lands in the image.
     pub fn project(&self, point: Vec3, size: Vec2) -> Option<Vec2> {
         let radius = self.stage.scene_radius(self.options.copies, &self.camera);
@@ -91,15 +107,24 @@ impl Headless {
 
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
+        self.draw_built(|stage, options| stage.build(seconds, options))
+    }
+
+    /// Builds the stage with `build` and renders it, waiting for the GPU.
+    fn draw_built(
+        &mut self,
+        build: impl FnOnce(&mut Stage, &StageOptions),
+    ) -> Result<HeadlessTiming, OffscreenError> {
         if self.gpu.is_lost() {
             // A reset driver or removed GPU: start again on whatever adapter is there now.
             let size = (self.offscreen.width(), self.offscreen.height());
             let (gpu, renderer, offscreen) =
                 Self::gpu_resources(self.preference, self.requested_samples, size.0, size.1)?;
             (self.gpu, self.renderer, self.offscreen) = (gpu, renderer, offscreen);
+            self.text = None;
         }
         let started = Instant::now();
-        self.stage.build(seconds, &self.options);
+        build(&mut self.stage, &self.options);
         let built = started.elapsed();
         let draw = draw_data(
             &self.stage,
@@ -108,7 +133,6 @@ impl Headless {
             &FrameSettings {
                 copies: self.options.copies,
                 show_grid: self.show_grid,
-                ..FrameSettings::default()
             },
         );
         let FrameTiming { encode, gpu } = self.offscreen.draw(&self.gpu, &self.renderer, &draw)?;
@@ -121,6 +145,23 @@ impl Headless {
 
     pub fn render(&mut self, seconds: f64) -> Result<Image, OffscreenError> {
         self.draw(seconds)?;
+        self.finish()
+    }
+
+    /// Every moment of `strobe` in one image (`Stage::build_strobe`).
+    pub fn render_strobe(&mut self, strobe: &Strobe) -> Result<Image, OffscreenError> {
+        self.draw_built(|stage, options| stage.build_strobe(strobe, options))?;
+        self.finish()
+    }
+
+    /// The label over the image just drawn, then the image read back.
+    fn finish(&mut self) -> Result<Image, OffscreenError> {
+        if let Some(label) = &self.label {
+            let painter = self
+                .text
+                .get_or_insert_with(|| TextPainter::new(&self.gpu.device, TEXT_VIEW_FORMAT));
+            self.offscreen.draw_label(&self.gpu, painter, label)?;
+        }
         self.offscreen.read(&self.gpu)
     }
 }

@@ -2,9 +2,10 @@
 //! renderer knows nothing else about the frame (no skeleton, camera or file), so the window,
 //! `kinema render`, the benches and the tests all hand it the same thing.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
 use super::gpu_data::{LineVertex, MeshInstance};
+use super::shadow::ShadowMap;
 
 /// Where the frame is seen from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,7 +19,7 @@ pub struct View {
     pub viewport: Option<[f32; 4]>,
 }
 
-/// The floor: where it is and how its grid is spaced.
+/// The floor: where it is, how its grid is spaced and its colours.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Floor {
     pub height: f32,
@@ -26,6 +27,16 @@ pub struct Floor {
     /// Distance from `center_xz` at which the grid has faded out.
     pub fade_distance: f32,
     pub center_xz: [f32; 2],
+    /// The floor's own tone under the lines: linear RGB and opacity.
+    pub tone: Vec4,
+    /// The grid lines, linear RGB (drawn more opaque than the tone).
+    pub line: Vec3,
+}
+
+impl Floor {
+    /// The dark theme's floor: a faint blue-grey tone with lighter lines.
+    pub const DARK_TONE: Vec4 = Vec4::new(0.11, 0.12, 0.14, 0.55);
+    pub const DARK_LINE: Vec3 = Vec3::new(0.42, 0.45, 0.5);
 }
 
 impl Floor {
@@ -43,6 +54,7 @@ impl Floor {
             spacing,
             fade_distance: (scene_radius * 2.5).max(figure_height * 3.0),
             center_xz,
+            ..Floor::default()
         }
     }
 }
@@ -86,19 +98,31 @@ impl SphereDetail {
     }
 }
 
+/// The mesh bone instances are drawn with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BoneMesh {
+    /// The tapered octahedron.
+    #[default]
+    Octahedron,
+    /// An open cylinder (capsule bones: the caller adds spheres at the ends).
+    Cylinder,
+}
+
 /// Instances in draw order, in as many pieces as they were built in (one per thread).
 pub type Parts<'a, T> = Vec<&'a [T]>;
 
 /// Everything one frame draws.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct DrawData<'a> {
     pub view: View,
-    /// Linear RGB.
-    pub background: Vec3,
+    /// Linear RGB and opacity: 0 leaves a transparent image where nothing is drawn.
+    pub background: Vec4,
     pub floor: Floor,
     pub show_grid: bool,
-    /// Opaque bone meshes (the unit bone from y = 0 to 1) and joint spheres (radius 1).
+    /// Opaque bone meshes (the unit bone from y = 0 to 1, `bone_mesh`) and joint spheres
+    /// (radius 1).
     pub bones: Parts<'a, MeshInstance>,
+    pub bone_mesh: BoneMesh,
     pub joints: Parts<'a, MeshInstance>,
     /// Translucent bones and joints (colour alpha below 255), blended after the opaque ones
     /// without writing depth: onion-skin ghosts.
@@ -106,8 +130,32 @@ pub struct DrawData<'a> {
     pub ghost_joints: Parts<'a, MeshInstance>,
     /// Line segments: vertices in pairs.
     pub lines: Parts<'a, LineVertex>,
+    /// Soft discs on the floor under each figure.
     pub shadows: Parts<'a, ContactShadow>,
+    /// The key light's shadow map: the opaque bones and joints cast shadows on the floor and
+    /// on each other. `None`: no shadow pass, and shading exactly as without one.
+    pub shadow_map: Option<ShadowMap>,
     pub sphere_detail: SphereDetail,
+}
+
+impl Default for DrawData<'_> {
+    fn default() -> Self {
+        DrawData {
+            view: View::default(),
+            background: Vec4::W,
+            floor: Floor::default(),
+            show_grid: false,
+            bones: Vec::new(),
+            bone_mesh: BoneMesh::default(),
+            joints: Vec::new(),
+            ghost_bones: Vec::new(),
+            ghost_joints: Vec::new(),
+            lines: Vec::new(),
+            shadows: Vec::new(),
+            shadow_map: None,
+            sphere_detail: SphereDetail::default(),
+        }
+    }
 }
 
 impl Default for View {
@@ -128,6 +176,8 @@ impl Default for Floor {
             spacing: 1.0,
             fade_distance: 10.0,
             center_xz: [0.0, 0.0],
+            tone: Floor::DARK_TONE,
+            line: Floor::DARK_LINE,
         }
     }
 }

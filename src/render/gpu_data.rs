@@ -24,9 +24,20 @@ pub struct SceneUniforms {
     pub floor: [f32; 4],
     /// xz: where the grid is centred.
     pub grid_center: [f32; 4],
+    /// The floor's own tone (linear RGB, opacity) and its grid lines' colour (linear RGB).
+    pub floor_tone: [f32; 4],
+    pub floor_line: [f32; 4],
+    /// World to the key light's shadow-map clip space (orthographic, depth 0..1).
+    pub light_clip_from_world: [[f32; 4]; 4],
+    /// x: 1 with the shadow map, 0 without; y: how dark a full shadow makes the floor;
+    /// zw: the PCF tap step in shadow-map uv.
+    pub shadow: [f32; 4],
+    /// x: how far receivers move along their normal before the lookup (world units);
+    /// y: depth bias (light clip units).
+    pub shadow_bias: [f32; 4],
 }
 
-const _: () = assert!(size_of::<SceneUniforms>() == 176);
+const _: () = assert!(size_of::<SceneUniforms>() == 304);
 
 /// `VertexIn` locations 0 and 1 in shaders/skeleton.wgsl: one vertex of the bone or joint mesh.
 #[repr(C)]
@@ -176,6 +187,14 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("ground_color", offset_of!(SceneUniforms, ground_color)),
                 ("floor", offset_of!(SceneUniforms, floor)),
                 ("grid_center", offset_of!(SceneUniforms, grid_center)),
+                ("floor_tone", offset_of!(SceneUniforms, floor_tone)),
+                ("floor_line", offset_of!(SceneUniforms, floor_line)),
+                (
+                    "light_clip_from_world",
+                    offset_of!(SceneUniforms, light_clip_from_world),
+                ),
+                ("shadow", offset_of!(SceneUniforms, shadow)),
+                ("shadow_bias", offset_of!(SceneUniforms, shadow_bias)),
             ],
             attributes: None,
         },

@@ -1,5 +1,7 @@
-//! The two meshes every skeleton is drawn with: a tapered octahedron for bones (from y = 0 to
-//! y = 1, widest at y = 0.18) and a low-poly sphere for joints (radius 1).
+//! The meshes skeletons are drawn with: a tapered octahedron for bones (from y = 0 to y = 1,
+//! widest at y = 0.18), an open cylinder for capsule bones (y from 0 to 1, radius 1; the
+//! stage closes it with spheres, see `stage::skeleton`) and a low-poly sphere for joints
+//! (radius 1).
 
 use glam::Vec3;
 
@@ -42,6 +44,38 @@ pub fn bone() -> Mesh {
                 });
             }
         }
+    }
+    mesh
+}
+
+/// Sides of the capsule cylinder: round at any size a bone is seen at.
+const CYLINDER_SIDES: u16 = 24;
+
+/// The side of a cylinder of radius 1 from y = 0 to y = 1, smooth normals, no ends: a bone
+/// instance scales it by the bone's radius across and its length along, which keeps it round
+/// (ends on the mesh would be squashed with the length, so spheres close it instead).
+pub fn cylinder() -> Mesh {
+    let mut mesh = Mesh {
+        vertices: Vec::with_capacity(usize::from(CYLINDER_SIDES) * 2),
+        indices: Vec::with_capacity(usize::from(CYLINDER_SIDES) * 6),
+    };
+    for side in 0..CYLINDER_SIDES {
+        let angle = f32::from(side) / f32::from(CYLINDER_SIDES) * std::f32::consts::TAU;
+        let normal = [angle.cos(), 0.0, angle.sin()];
+        for y in [0.0, 1.0] {
+            mesh.vertices.push(Vertex {
+                position: [normal[0], y, normal[2]],
+                normal,
+            });
+        }
+    }
+    for side in 0..CYLINDER_SIDES {
+        let next = (side + 1) % CYLINDER_SIDES;
+        let (bottom, top) = (side * 2, side * 2 + 1);
+        let (next_bottom, next_top) = (next * 2, next * 2 + 1);
+        // Counter-clockwise seen from outside.
+        mesh.indices
+            .extend([bottom, next_top, next_bottom, bottom, top, next_top]);
     }
     mesh
 }
@@ -141,6 +175,26 @@ mod tests {
         assert_eq!(ys.iter().cloned().fold(f32::MAX, f32::min), 0.0);
         assert_eq!(ys.iter().cloned().fold(f32::MIN, f32::max), 1.0);
         faces_point_outward(&mesh, Vec3::new(0.0, BONE_WAIST, 0.0));
+    }
+
+    #[test]
+    fn cylinder_is_round_spans_zero_to_one_and_faces_outward() {
+        let mesh = cylinder();
+        for vertex in &mesh.vertices {
+            let [x, y, z] = vertex.position;
+            assert!(((x * x + z * z).sqrt() - 1.0).abs() < 1e-5);
+            assert!(y == 0.0 || y == 1.0);
+        }
+        for triangle in mesh.indices.chunks(3) {
+            let [a, b, c] =
+                [0, 1, 2].map(|i| Vec3::from(mesh.vertices[triangle[i] as usize].position));
+            let centroid = (a + b + c) / 3.0;
+            let outward = Vec3::new(centroid.x, 0.0, centroid.z);
+            assert!(
+                (b - a).cross(c - a).dot(outward) > 0.0,
+                "a face points inward"
+            );
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Rendering, knowing only the GPU: the context (`gpu`), the Pod data the shaders read
-//! (`gpu_data`), per-frame draw data (`draw_data`), the long-lived `SceneRenderer` and the
-//! offscreen target (`offscreen`). It names no skeleton, camera or file: `stage` turns motion
+//! (`gpu_data`), per-frame draw data (`draw_data`), the long-lived `SceneRenderer`, the key
+//! light's shadow map (`shadow`), the offscreen target (`offscreen`) and text drawn over an
+//! image (`text`). It names no skeleton, camera or file: `stage` turns motion
 //! into `DrawData`, and the window, `kinema render` and the tests hand that in.
 
 pub mod draw_data;
@@ -9,11 +10,14 @@ pub mod gpu_data;
 pub mod mesh;
 pub mod offscreen;
 pub mod scene;
+pub mod shadow;
+pub mod text;
 
-pub use draw_data::{ContactShadow, DrawData, Floor, Parts, SphereDetail, View};
+pub use draw_data::{BoneMesh, ContactShadow, DrawData, Floor, Parts, SphereDetail, View};
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use gpu_data::{LineVertex, MeshInstance};
 pub use scene::{FrameBuffers, RenderTargets, SceneRenderer};
+pub use shadow::ShadowMap;
 
 /// WGSL has no includes: the shared uniforms (scene.wgsl) are put in front of each shader.
 /// These exact strings are what the renderer compiles and what the shader tests validate.

@@ -1,5 +1,9 @@
 //! Offscreen rendering: the scene into a texture, read back as RGBA8 pixels. Used by
 //! `kinema render`, its benchmark and the GPU tests; no display needed.
+//!
+//! The texture holds colour premultiplied by alpha (the renderer's blending); `read` turns it
+//! into straight alpha, as PNG stores it, so a transparent background comes out with real
+//! alpha: 0 where nothing was drawn, 255 on the figure, between at soft edges and ghosts.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -7,9 +11,13 @@ use std::time::{Duration, Instant};
 use super::DrawData;
 use super::Gpu;
 use super::scene::{FrameBuffers, RenderTargets, SceneRenderer};
+use super::text::{Label, TextPainter};
 
 /// The colour format offscreen images are rendered in: sRGB, so the shaders write linear.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// The same bytes without sRGB encoding, for text (see `text`).
+pub const TEXT_VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// How long the GPU may take to finish one frame before we call it hung. Lavapipe on two
 /// cores takes well under a second for the largest crowds the tests draw.
@@ -96,6 +104,8 @@ pub struct Offscreen {
     height: u32,
     texture: wgpu::Texture,
     view: wgpu::TextureView,
+    /// `texture` as `TEXT_VIEW_FORMAT`, for labels.
+    text_view: wgpu::TextureView,
     targets: RenderTargets,
     buffers: FrameBuffers,
     readback: wgpu::Buffer,
@@ -117,9 +127,13 @@ impl Offscreen {
             dimension: wgpu::TextureDimension::D2,
             format: renderer.color_format(),
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
+            view_formats: &[TEXT_VIEW_FORMAT],
         });
         let view = texture.create_view(&Default::default());
+        let text_view = texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(TEXT_VIEW_FORMAT),
+            ..Default::default()
+        });
         let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -133,6 +147,7 @@ impl Offscreen {
             height,
             texture,
             view,
+            text_view,
             targets: RenderTargets::new(&gpu.device, renderer, width, height),
             buffers: renderer.frame_buffers(&gpu.device),
             readback,
@@ -176,7 +191,30 @@ impl Offscreen {
         })
     }
 
-    /// Copies the last drawn image back to the CPU.
+    /// Paints `label` over the last drawn image and waits for the GPU. `painter` must have
+    /// been made for `TEXT_VIEW_FORMAT`.
+    pub fn draw_label(
+        &mut self,
+        gpu: &Gpu,
+        painter: &mut TextPainter,
+        label: &Label,
+    ) -> Result<(), OffscreenError> {
+        let commands = painter.paint(
+            &gpu.device,
+            &gpu.queue,
+            &self.text_view,
+            (self.width, self.height),
+            label,
+        );
+        let submission = gpu.queue.submit([commands]);
+        gpu.device.poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(GPU_TIMEOUT),
+        })?;
+        Ok(())
+    }
+
+    /// Copies the last drawn image back to the CPU, in straight alpha.
     pub fn read(&self, gpu: &Gpu) -> Result<Image, OffscreenError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_buffer(
@@ -229,10 +267,61 @@ impl Offscreen {
             }
         }
         self.readback.unmap();
+        unpremultiply(&mut pixels);
         Ok(Image {
             width: self.width,
             height: self.height,
             pixels,
         })
+    }
+}
+
+/// sRGB-encoded colour premultiplied by alpha (in linear light, where the GPU blended it) to
+/// straight alpha, in place. Opaque pixels, all of them on an opaque background, are left as
+/// they are; fully transparent ones become transparent black.
+fn unpremultiply(pixels: &mut [u8]) {
+    let to_linear = |v: u8| {
+        let c = f32::from(v) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let to_srgb = |c: f32| {
+        let c = c.clamp(0.0, 1.0);
+        let v = if c <= 0.003_130_8 {
+            c * 12.92
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        };
+        (v * 255.0).round() as u8
+    };
+    for pixel in pixels.chunks_exact_mut(4) {
+        match pixel[3] {
+            255 => {}
+            0 => pixel[..3].fill(0),
+            alpha => {
+                let alpha = f32::from(alpha) / 255.0;
+                for channel in &mut pixel[..3] {
+                    *channel = to_srgb(to_linear(*channel) / alpha);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unpremultiply;
+
+    #[test]
+    fn premultiplied_pixels_become_straight_alpha() {
+        // Opaque stays, transparent is black, half-covered white comes back white.
+        let mut pixels = vec![10, 20, 30, 255, 9, 9, 9, 0, 188, 188, 188, 128];
+        unpremultiply(&mut pixels);
+        assert_eq!(&pixels[..8], &[10, 20, 30, 255, 0, 0, 0, 0]);
+        assert!(pixels[8] >= 253, "{pixels:?}");
+        assert_eq!(pixels[11], 128);
     }
 }

@@ -8,14 +8,21 @@
 //! characters there are, plus one for the floor (grid and contact shadows), two for
 //! translucent ghosts and one for lines. Instance buffers grow (doubling) when a frame needs
 //! more room and are otherwise reused, so a frame creates no buffers.
+//!
+//! With a shadow map in the draw data, a depth-only pass from the key light draws the opaque
+//! bones and joints again into the view's shadow texture first (see `shadow`); the colour
+//! pass reads it through bind group 1. Every blended pass writes colour premultiplied by
+//! alpha, so over a transparent background the image keeps true coverage (`offscreen` turns
+//! it back into straight alpha for PNG).
 
 use bytemuck::Pod;
-use glam::Vec4;
+use glam::{Mat4, Vec4};
 use wgpu::util::DeviceExt;
 
-use super::draw_data::DrawData;
+use super::draw_data::{BoneMesh, DrawData};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
+use super::shadow::{SHADOW_FORMAT, SHADOW_MAP_SIZE};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -93,11 +100,17 @@ pub struct SceneRenderer {
     color_format: wgpu::TextureFormat,
     sample_count: u32,
     scene_layout: wgpu::BindGroupLayout,
+    /// Group 1 of the colour pass: the shadow map and its comparison sampler.
+    shadow_layout: wgpu::BindGroupLayout,
+    shadow_sampler: wgpu::Sampler,
     mesh_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
     floor_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
+    /// Depth only, from the key light, into a `FrameBuffers`' shadow texture.
+    shadow_pipeline: wgpu::RenderPipeline,
     bone_mesh: GpuMesh,
+    cylinder_mesh: GpuMesh,
     /// Icospheres of 20, 80 and 320 triangles, by `SphereDetail`.
     joint_meshes: [GpuMesh; 3],
 }
@@ -107,6 +120,9 @@ pub struct SceneRenderer {
 pub struct FrameBuffers {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// The view's shadow map (depth from the key light) and the bind group that reads it.
+    shadow_map: wgpu::TextureView,
+    shadow_bind_group: wgpu::BindGroup,
     bones: GrowingBuffer,
     joints: GrowingBuffer,
     ghost_bones: GrowingBuffer,
@@ -135,10 +151,47 @@ impl SceneRenderer {
                 count: None,
             }],
         });
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow map"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
+        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
+            bind_group_layouts: &[Some(&scene_layout), Some(&shadow_layout)],
+            immediate_size: 0,
+        });
+        // The shadow pass writes the texture group 1 holds, so it cannot have group 1 bound.
+        let shadow_pass_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow pass"),
             bind_group_layouts: &[Some(&scene_layout)],
             immediate_size: 0,
+        });
+        // Bilinear comparison: each tap of the shaders' PCF is itself a 2x2 filter.
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow map"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
         });
         let shader = |label, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -151,7 +204,7 @@ impl SceneRenderer {
         let line_shader = shader("lines.wgsl", super::LINES_WGSL);
         let blended = Some(wgpu::ColorTargetState {
             format: color_format,
-            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
             write_mask: wgpu::ColorWrites::ALL,
         });
         let pipeline = |label,
@@ -237,15 +290,42 @@ impl SceneRenderer {
             false,
             blended,
         );
+        // Front faces culled: the map holds the casters' far sides (see `shadow`).
+        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow pass"),
+            layout: Some(&shadow_pass_layout),
+            vertex: wgpu::VertexState {
+                module: &skeleton_shader,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &mesh_buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Front),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                ..depth_test(true)
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
         SceneRenderer {
             color_format,
             sample_count,
             scene_layout,
+            shadow_layout,
+            shadow_sampler,
             mesh_pipeline,
             ghost_pipeline,
             floor_pipeline,
             line_pipeline,
+            shadow_pipeline,
             bone_mesh: GpuMesh::new(device, "bone mesh", &mesh::bone()),
+            cylinder_mesh: GpuMesh::new(device, "cylinder mesh", &mesh::cylinder()),
             joint_meshes: [0, 1, 2].map(|subdivisions| {
                 GpuMesh::new(device, "joint mesh", &mesh::sphere(subdivisions))
             }),
@@ -276,10 +356,45 @@ impl SceneRenderer {
                 resource: uniforms.as_entire_binding(),
             }],
         });
+        // Made with the buffers, whether or not frames use it: the bind group must hold a
+        // texture, and a view's frames toggle shadows without recreating anything.
+        let shadow_map = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map"),
+                size: wgpu::Extent3d {
+                    width: SHADOW_MAP_SIZE,
+                    height: SHADOW_MAP_SIZE,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: SHADOW_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow map"),
+            layout: &self.shadow_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&shadow_map),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.shadow_sampler),
+                },
+            ],
+        });
         let mesh_bytes = 64 * std::mem::size_of::<MeshInstance>() as u64;
         FrameBuffers {
             uniforms,
             bind_group,
+            shadow_map,
+            shadow_bind_group,
             bones: GrowingBuffer::new(device, "bone instances", mesh_bytes),
             joints: GrowingBuffer::new(device, "joint instances", mesh_bytes),
             ghost_bones: GrowingBuffer::new(device, "ghost bone instances", mesh_bytes),
@@ -307,6 +422,19 @@ impl SceneRenderer {
     ) {
         let view = &draw.view;
         let floor = draw.floor;
+        let (light_clip_from_world, shadow, shadow_bias) = match &draw.shadow_map {
+            Some(map) => (
+                map.clip_from_world,
+                [
+                    1.0,
+                    map.floor_darkness,
+                    map.filter_step_uv.x,
+                    map.filter_step_uv.y,
+                ],
+                [map.normal_offset, map.depth_bias, 0.0, 0.0],
+            ),
+            None => (Mat4::IDENTITY, [0.0; 4], [0.0; 4]),
+        };
         let uniforms = SceneUniforms {
             clip_from_world: view.clip_from_world.to_cols_array_2d(),
             eye: view.eye.extend(1.0).to_array(),
@@ -316,6 +444,11 @@ impl SceneRenderer {
             ground_color: [0.09, 0.085, 0.08, 1.0],
             floor: [floor.height, floor.spacing, floor.fade_distance, 0.0],
             grid_center: Vec4::new(floor.center_xz[0], 0.0, floor.center_xz[1], 0.0).to_array(),
+            floor_tone: floor.tone.to_array(),
+            floor_line: floor.line.extend(1.0).to_array(),
+            light_clip_from_world: light_clip_from_world.to_cols_array_2d(),
+            shadow,
+            shadow_bias,
         };
         queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
         buffers.bones.write(device, queue, &draw.bones);
@@ -327,13 +460,19 @@ impl SceneRenderer {
         buffers.lines.write(device, queue, &draw.lines);
         let shadow_count: usize = draw.shadows.iter().map(|part| part.len()).sum();
         let mut floor_items = Vec::with_capacity(shadow_count + 1);
-        if draw.show_grid {
+        // The grid, or without it (and with a shadow map) the bare floor that catches shadows.
+        let floor_kind = if draw.show_grid {
+            Some(0.0)
+        } else {
+            draw.shadow_map.is_some().then_some(2.0)
+        };
+        if let Some(kind) = floor_kind {
             floor_items.push(FloorInstance {
                 center_size_kind: [
                     floor.center_xz[0],
                     floor.center_xz[1],
                     floor.fade_distance,
-                    0.0,
+                    kind,
                 ],
                 strength: 0.0,
             });
@@ -369,7 +508,13 @@ impl SceneRenderer {
             Some(msaa) => (msaa, Some(output)),
             None => (output, None),
         };
-        let background = draw.background;
+        if draw.shadow_map.is_some() {
+            self.render_shadow_map(encoder, draw.bone_mesh, buffers);
+        }
+        // Premultiplied like everything blended over it: a transparent background is
+        // transparent black whatever its colour, or blending would mix that colour in.
+        let background = draw.background.truncate() * draw.background.w;
+        let background = background.extend(draw.background.w);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -381,7 +526,7 @@ impl SceneRenderer {
                         r: f64::from(background.x),
                         g: f64::from(background.y),
                         b: f64::from(background.z),
-                        a: 1.0,
+                        a: f64::from(background.w),
                     }),
                     store: wgpu::StoreOp::Store,
                 },
@@ -412,14 +557,13 @@ impl SceneRenderer {
             pass.set_scissor_rect(x as u32, y as u32, width as u32, height as u32);
         }
         pass.set_bind_group(0, &buffers.bind_group, &[]);
+        pass.set_bind_group(1, &buffers.shadow_bind_group, &[]);
         let joint_mesh = &self.joint_meshes[draw.sphere_detail.index()];
+        let bone_mesh = self.bone_mesh(draw.bone_mesh);
         draw_meshes(
             &mut pass,
             &self.mesh_pipeline,
-            [
-                (&self.bone_mesh, &buffers.bones),
-                (joint_mesh, &buffers.joints),
-            ],
+            [(bone_mesh, &buffers.bones), (joint_mesh, &buffers.joints)],
         );
         // Blended passes after everything opaque, nearest last: the floor (under all), the
         // ghosts, then lines on top of the ghosts.
@@ -433,7 +577,7 @@ impl SceneRenderer {
                 &mut pass,
                 &self.ghost_pipeline,
                 [
-                    (&self.bone_mesh, &buffers.ghost_bones),
+                    (bone_mesh, &buffers.ghost_bones),
                     (joint_mesh, &buffers.ghost_joints),
                 ],
             );
@@ -443,6 +587,49 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, buffers.lines.buffer.slice(..));
             pass.draw(0..buffers.lines.len, 0..1);
         }
+    }
+}
+
+impl SceneRenderer {
+    fn bone_mesh(&self, kind: BoneMesh) -> &GpuMesh {
+        match kind {
+            BoneMesh::Octahedron => &self.bone_mesh,
+            BoneMesh::Cylinder => &self.cylinder_mesh,
+        }
+    }
+
+    /// The depth pass from the key light: the opaque bones and joints into the shadow map.
+    /// Joints use the coarsest sphere: a shadow's outline is soft anyway.
+    fn render_shadow_map(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bone_mesh: BoneMesh,
+        buffers: &FrameBuffers,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow map"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &buffers.shadow_map,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &buffers.bind_group, &[]);
+        draw_meshes(
+            &mut pass,
+            &self.shadow_pipeline,
+            [
+                (self.bone_mesh(bone_mesh), &buffers.bones),
+                (&self.joint_meshes[0], &buffers.joints),
+            ],
+        );
     }
 }
 

@@ -5,6 +5,7 @@
 
 use glam::{Mat4, Vec3};
 
+use super::look::Theme;
 use super::skeleton::{SkeletonColors, SkeletonStyle};
 use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
 use crate::camera::{display_from_file, transform_bounds};
@@ -26,7 +27,9 @@ pub struct Character {
     pub evaluator: PoseEvaluator,
     pub up: UpAxis,
     pub(super) style: SkeletonStyle,
+    /// Its colours on the dark theme, and on the light one.
     pub colors: SkeletonColors,
+    pub(super) light_colors: SkeletonColors,
     pub(super) display_from_file: Mat4,
     /// Bounds over all frames, display space, before any placement offset.
     pub bounds: Bounds,
@@ -85,6 +88,7 @@ impl Character {
             up,
             style,
             colors: SkeletonColors::for_skeleton(index),
+            light_colors: SkeletonColors::for_skeleton_in(index, Theme::Light),
             display_from_file,
             bounds,
             figure_size,
@@ -104,6 +108,14 @@ impl Character {
         let mut pose = self.evaluator.new_pose();
         let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose);
         self.bounds = transform_bounds(&file_bounds, self.display_from_file);
+    }
+
+    /// Its colours on `theme`.
+    pub fn colors_in(&self, theme: Theme) -> SkeletonColors {
+        match theme {
+            Theme::Dark => self.colors,
+            Theme::Light => self.light_colors,
+        }
     }
 
     pub fn display_from_file(&self) -> Mat4 {

@@ -5,11 +5,14 @@
 use glam::Vec3;
 
 use super::Stage;
+use super::look::BoneStyle;
 use crate::camera::OrbitCamera;
-use crate::render::{DrawData, SphereDetail, View};
+use crate::render::{BoneMesh, DrawData, ShadowMap, SphereDetail, View};
 
-/// Background colour, linear RGB (a dark blue-grey).
-pub const BACKGROUND: Vec3 = Vec3::new(0.018, 0.02, 0.026);
+/// How wide the key light's penumbrae are, as a fraction of the figure's height.
+const SHADOW_SOFTNESS: f32 = 0.012;
+/// Room around the stage's bounds (which hold joint centres) for bone and joint radii.
+const CASTER_MARGIN: f32 = 0.04;
 
 /// What the frame is drawn into, in pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,13 +47,11 @@ impl FrameTarget {
     }
 }
 
-/// How the frame looks beyond the stage's own options.
+/// How the frame looks beyond the stage's own options (its `Look` comes with the build).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrameSettings {
     pub copies: usize,
     pub show_grid: bool,
-    /// Linear RGB.
-    pub background: Vec3,
 }
 
 impl Default for FrameSettings {
@@ -58,7 +59,6 @@ impl Default for FrameSettings {
         FrameSettings {
             copies: 1,
             show_grid: true,
-            background: BACKGROUND,
         }
     }
 }
@@ -72,19 +72,41 @@ pub fn draw_data<'a>(
 ) -> DrawData<'a> {
     let scene_radius = stage.scene_radius(settings.copies, camera);
     let (_, view_height) = target.view_size();
+    let look = stage.look();
+    let light_direction = key_light(camera);
+    let shadow_map = look.shadows.then(|| {
+        let bounds = stage.shadow_bounds(settings.copies);
+        let height = stage.figure_height();
+        let margin = Vec3::splat(height * CASTER_MARGIN);
+        ShadowMap::fitted(
+            light_direction,
+            bounds.min - margin,
+            bounds.max + margin,
+            height * SHADOW_SOFTNESS,
+        )
+    });
+    let mut floor = stage.floor(settings.copies);
+    (floor.tone, floor.line) = look.floor_colors();
     DrawData {
         view: View {
             clip_from_world: camera.clip_from_world(target.aspect(), scene_radius),
             eye: camera.eye(),
-            light_direction: key_light(camera),
+            light_direction,
             viewport: target.viewport,
         },
-        background: settings.background,
-        floor: stage.floor(settings.copies),
+        background: look.background(),
+        floor,
         show_grid: settings.show_grid,
         bones: stage.bones().to_vec(),
+        bone_mesh: match look.bones {
+            BoneStyle::Octahedron => BoneMesh::Octahedron,
+            BoneStyle::Capsule => BoneMesh::Cylinder,
+        },
         joints: stage.joints().to_vec(),
+        ghost_bones: vec![stage.ghost_bones()],
+        ghost_joints: vec![stage.ghost_joints()],
         shadows: stage.shadows().to_vec(),
+        shadow_map,
         sphere_detail: SphereDetail::for_radius_pixels(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
         ),

@@ -6,16 +6,24 @@
 //! by side; `copies` repeats each one in a grid on the floor with staggered times (a crowd),
 //! still drawn in two instanced draws.
 //!
+//! A strobe (`build_strobe`) draws several moments in one frame: the last as usual, the
+//! earlier ones as translucent ghosts, each optionally shifted sideways.
+//!
 //! `frame` builds a frame's `DrawData` from the stage and a camera: the one function the
-//! window, `kinema render`, the benches and the tests all draw through.
+//! window, `kinema render`, the benches and the tests all draw through; `look` is how the
+//! figures look (theme, bone style, shadows, background).
 
 mod character;
 mod frame;
+mod look;
 mod skeleton;
+mod strobe;
 
 pub use character::{Character, UpChoice};
-pub use frame::{BACKGROUND, FrameSettings, FrameTarget, draw_data};
+pub use frame::{FrameSettings, FrameTarget, draw_data};
+pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances};
+pub use strobe::Strobe;
 
 use glam::{Mat4, Vec3, Vec3A};
 
@@ -34,6 +42,7 @@ pub struct StageOptions {
     pub show_joints: bool,
     /// (character, point) to highlight.
     pub selected: Option<(usize, usize)>,
+    pub look: Look,
 }
 
 impl Default for StageOptions {
@@ -45,6 +54,7 @@ impl Default for StageOptions {
             show_bones: true,
             show_joints: true,
             selected: None,
+            look: Look::default(),
         }
     }
 }
@@ -70,9 +80,23 @@ pub struct Stage {
     pub characters: Vec<Character>,
     /// Two halves of the crowd, built on two threads; drawn in order, as if one list.
     per_thread: [ThreadOutput; 2],
+    /// The translucent poses of a strobe (empty after a plain `build`).
+    ghosts: ThreadOutput,
     /// The first figure the second thread built in the last `build`, and the copies then.
     split: usize,
     copies: usize,
+    /// The look of the last build, which `draw_data` carries on.
+    look: Look,
+    /// The smallest and largest shift of the poses of the last build (a strobe's sideways
+    /// steps; zero otherwise), for fitting the shadow map around all of them.
+    shift_range: (Vec3, Vec3),
+}
+
+/// When and where one build shows its figures: the clip time and a shift in display space.
+#[derive(Clone, Copy, Debug)]
+struct Moment {
+    seconds: f64,
+    shift: Vec3,
 }
 
 impl Stage {
@@ -93,8 +117,11 @@ impl Stage {
         Stage {
             characters,
             per_thread: Default::default(),
+            ghosts: ThreadOutput::default(),
             split: 0,
             copies: 1,
+            look: Look::default(),
+            shift_range: (Vec3::ZERO, Vec3::ZERO),
         }
     }
 
@@ -107,8 +134,36 @@ impl Stage {
         [&self.per_thread[0].joints, &self.per_thread[1].joints]
     }
 
-    pub fn shadows(&self) -> [&[ContactShadow]; 2] {
-        [&self.per_thread[0].shadows, &self.per_thread[1].shadows]
+    pub fn shadows(&self) -> [&[ContactShadow]; 3] {
+        [
+            &self.ghosts.shadows,
+            &self.per_thread[0].shadows,
+            &self.per_thread[1].shadows,
+        ]
+    }
+
+    /// A strobe's translucent poses, oldest first (empty after a plain `build`).
+    pub fn ghost_bones(&self) -> &[MeshInstance] {
+        &self.ghosts.bones
+    }
+
+    pub fn ghost_joints(&self) -> &[MeshInstance] {
+        &self.ghosts.joints
+    }
+
+    /// The look the last build was made with.
+    pub fn look(&self) -> Look {
+        self.look
+    }
+
+    /// A box around everything the stage can show over all frames, shifted as the poses of
+    /// the last build were: what the shadow map must cover.
+    pub fn shadow_bounds(&self, copies: usize) -> Bounds {
+        let bounds = self.bounds(copies);
+        Bounds {
+            min: bounds.min + self.shift_range.0,
+            max: bounds.max + self.shift_range.1,
+        }
     }
 
     /// Joint instances built by the last `build` (every copy of every character).
@@ -264,6 +319,99 @@ impl Stage {
     /// Evaluates every character (and copy) at `seconds` and rebuilds the instance lists,
     /// splitting a large crowd between two threads.
     pub fn build(&mut self, seconds: f64, options: &StageOptions) {
+        self.build_moment(
+            Moment {
+                seconds,
+                shift: Vec3::ZERO,
+            },
+            options,
+        );
+        self.clear_ghosts();
+        self.shift_range = (Vec3::ZERO, Vec3::ZERO);
+    }
+
+    /// Every moment of `strobe` in one frame: the last one opaque, as `build` draws it, the
+    /// earlier ones as ghosts, fainter the older they are. Their contact shadows fade alike.
+    pub fn build_strobe(&mut self, strobe: &Strobe, options: &StageOptions) {
+        let Some((&last, earlier)) = strobe.times.split_last() else {
+            self.build(0.0, options);
+            return;
+        };
+        self.build_moment(
+            Moment {
+                seconds: last,
+                shift: strobe.shift(earlier.len()),
+            },
+            options,
+        );
+        self.clear_ghosts();
+        let copies = options.copies.max(1);
+        let figures = self.characters.len() * copies;
+        let floor = self.floor_height();
+        let mut scratch = ThreadOutput::default();
+        for (index, &seconds) in earlier.iter().enumerate() {
+            let moment = Moment {
+                seconds,
+                shift: strobe.shift(index),
+            };
+            build_figures(
+                &self.characters,
+                0..figures,
+                copies,
+                moment,
+                floor,
+                options,
+                &mut scratch,
+            );
+            let alpha = (strobe.opacity(index) * 255.0).round() as u8;
+            let faded = |instance: &MeshInstance| MeshInstance {
+                color: [
+                    instance.color[0],
+                    instance.color[1],
+                    instance.color[2],
+                    alpha,
+                ],
+                ..*instance
+            };
+            self.ghosts.bones.extend(scratch.bones.iter().map(faded));
+            self.ghosts.joints.extend(scratch.joints.iter().map(faded));
+            let opacity = strobe.opacity(index);
+            self.ghosts
+                .shadows
+                .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
+                    strength: shadow.strength * opacity,
+                    ..*shadow
+                }));
+        }
+        let shifts = (0..strobe.times.len()).map(|index| strobe.shift(index));
+        self.shift_range = shifts.fold((Vec3::ZERO, Vec3::ZERO), |(low, high), shift| {
+            (low.min(shift), high.max(shift))
+        });
+    }
+
+    /// Bounds of what a strobe shows, each moment shifted: framing for a strobe image.
+    pub fn strobe_bounds(&self, strobe: &Strobe, options: &StageOptions) -> Bounds {
+        let mut all: Option<Bounds> = None;
+        for (index, &seconds) in strobe.times.iter().enumerate() {
+            let bounds = self.bounds_at(&[seconds], options);
+            let shift = strobe.shift(index);
+            let bounds = Bounds {
+                min: bounds.min + shift,
+                max: bounds.max + shift,
+            };
+            all = Some(all.map_or(bounds, |all| all.union(bounds)));
+        }
+        all.unwrap_or_else(|| self.bounds(options.copies))
+    }
+
+    fn clear_ghosts(&mut self) {
+        self.ghosts.bones.clear();
+        self.ghosts.joints.clear();
+        self.ghosts.shadows.clear();
+    }
+
+    fn build_moment(&mut self, moment: Moment, options: &StageOptions) {
+        self.look = options.look;
         let copies = options.copies.max(1);
         let figures = self.characters.len() * copies;
         let floor = self.floor_height();
@@ -281,25 +429,25 @@ impl Stage {
                         characters,
                         half..figures,
                         copies,
-                        seconds,
+                        moment,
                         floor,
                         options,
                         second,
                     )
                 });
-                build_figures(characters, 0..half, copies, seconds, floor, options, first);
+                build_figures(characters, 0..half, copies, moment, floor, options, first);
             });
         } else {
             build_figures(
                 characters,
                 0..figures,
                 copies,
-                seconds,
+                moment,
                 floor,
                 options,
                 first,
             );
-            build_figures(characters, 0..0, copies, seconds, floor, options, second);
+            build_figures(characters, 0..0, copies, moment, floor, options, second);
         }
     }
 }
@@ -309,7 +457,7 @@ fn build_figures(
     characters: &[Character],
     range: std::ops::Range<usize>,
     copies: usize,
-    seconds: f64,
+    moment: Moment,
     floor: f32,
     options: &StageOptions,
     output: &mut ThreadOutput,
@@ -328,12 +476,12 @@ fn build_figures(
         let character = &characters[index];
         let pose = &mut output.poses[index];
         let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
-        let time = seconds + time_fraction * character.evaluator.duration();
+        let time = moment.seconds + time_fraction * character.evaluator.duration();
         character
             .evaluator
             .evaluate_time(time, options.wrap, options.sampling, pose);
-        let display_from_file =
-            Mat4::from_translation(character.placement + offset) * character.display_from_file;
+        let display_from_file = Mat4::from_translation(character.placement + offset + moment.shift)
+            * character.display_from_file;
         let selected = options
             .selected
             .filter(|(c, _)| *c == index && copy == 0)
@@ -344,20 +492,22 @@ fn build_figures(
                 style: &character.style,
                 pose,
                 display_from_file,
-                colors: character.colors,
+                colors: character.colors_in(options.look.theme),
                 selected,
                 show_bones: options.show_bones,
                 show_joints: options.show_joints,
+                bone_style: options.look.bones,
             },
             &mut output.positions,
             &mut output.bones,
             &mut output.joints,
         );
-        output.shadows.push(contact_shadow(
-            &output.positions,
-            floor,
-            character.figure_size.y,
-        ));
+        let mut shadow = contact_shadow(&output.positions, floor, character.figure_size.y);
+        // Under the key light's own shadow the disc only darkens the contact.
+        if options.look.shadows {
+            shadow.strength *= CONTACT_SHADOW_WITH_MAP;
+        }
+        output.shadows.push(shadow);
         if copy == 0 {
             let shown = &mut output.first_copy_positions[index];
             shown.clear();
@@ -365,6 +515,9 @@ fn build_figures(
         }
     }
 }
+
+/// How strong contact shadows are beside the shadow map, against alone.
+const CONTACT_SHADOW_WITH_MAP: f32 = 0.5;
 
 /// A soft disc under the figure, darker when its lowest point is near the floor. `points`
 /// are the figure's display-space positions.

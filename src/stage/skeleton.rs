@@ -6,11 +6,21 @@
 //! segment from the parent joint to the child, with the parent's own x axis fixing the roll
 //! so bones do not spin as limbs move. A joint instance is a translate-and-scale of the unit
 //! sphere. Radii come from `SkeletonStyle`, sized once from the skeleton itself.
+//!
+//! Capsule bones are a cylinder instance plus a sphere of the same radius at each end (in
+//! the joint list, so they share its draw). A capsule mesh of its own would not do: the
+//! instance matrix scales the mesh by the radius across and by the length along the bone,
+//! which would squash its round ends into flat or stretched lids; the cylinder's side is the
+//! one part that scales correctly, and spheres are round at any length.
 
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
+use super::look::{BoneStyle, Theme};
 use crate::pose::{Pose, Rig};
 use crate::render::MeshInstance;
+
+/// A capsule's radius against the octahedron's widest: as heavy a figure, not a thicker one.
+const CAPSULE_RADIUS: f32 = 0.62;
 
 /// Bone and joint sizes for one skeleton, in file units.
 #[derive(Clone, Debug)]
@@ -75,6 +85,12 @@ pub struct SkeletonColors {
 impl SkeletonColors {
     /// A tint for skeleton `index` of several (golden-angle hues, pleasant on dark grey).
     pub fn for_skeleton(index: usize) -> SkeletonColors {
+        Self::for_skeleton_in(index, Theme::Dark)
+    }
+
+    /// The tint of `for_skeleton` for `theme`: as it is on dark, deepened to ink on white so
+    /// that the figure reads in print, joints darker still.
+    pub fn for_skeleton_in(index: usize, theme: Theme) -> SkeletonColors {
         const TINTS: [[f32; 3]; 6] = [
             [0.62, 0.72, 0.86],
             [0.86, 0.55, 0.42],
@@ -93,9 +109,13 @@ impl SkeletonColors {
                 255,
             ]
         };
+        let (bone, joint) = match theme {
+            Theme::Dark => (tint, tint * 0.55 + Vec3::splat(0.45)),
+            Theme::Light => (tint * 0.42, tint * 0.24),
+        };
         SkeletonColors {
-            bone: to_linear(tint),
-            joint: to_linear(tint * 0.55 + Vec3::splat(0.45)),
+            bone: to_linear(bone),
+            joint: to_linear(joint),
             selected: to_linear(Vec3::new(1.0, 0.62, 0.08)),
         }
     }
@@ -113,6 +133,7 @@ pub struct SkeletonDraw<'a> {
     pub selected: Option<usize>,
     pub show_bones: bool,
     pub show_joints: bool,
+    pub bone_style: BoneStyle,
 }
 
 /// Appends the bones and joints of `draw`. `scratch` holds display-space positions between
@@ -133,6 +154,18 @@ pub fn append_instances(
             .map(|transform| display.transform_point3a(transform.translation)),
     );
     let positions = &scratch[..];
+    // Joints first: a figure's first joint instance is its root (`Stage::first_joint`);
+    // capsule ends follow.
+    if draw.show_joints {
+        for (joint, &position) in positions[..rig.joint_count()].iter().enumerate() {
+            let (radius, color) = if draw.selected == Some(joint) {
+                (draw.style.selected_radius, draw.colors.selected)
+            } else {
+                (draw.style.joint_radius[joint], draw.colors.joint)
+            };
+            joints.push(sphere(position.into(), radius, color));
+        }
+    }
     if draw.show_bones {
         for point in 0..rig.point_count() {
             let Some(parent) = rig.parent(point) else {
@@ -141,7 +174,7 @@ pub fn append_instances(
             let (start, end) = (positions[parent], positions[point]);
             let along = end - start;
             let length = along.length();
-            let radius = draw.style.bone_radius[point];
+            let mut radius = draw.style.bone_radius[point];
             if length <= radius * 0.05 {
                 continue;
             }
@@ -159,6 +192,12 @@ pub fn append_instances(
             } else {
                 draw.colors.bone
             };
+            if draw.bone_style == BoneStyle::Capsule {
+                radius *= CAPSULE_RADIUS;
+                for cap in [start, end] {
+                    joints.push(sphere(cap.into(), radius, color));
+                }
+            }
             bones.push(MeshInstance::from_columns(
                 (side * radius).into(),
                 along.into(),
@@ -168,22 +207,17 @@ pub fn append_instances(
             ));
         }
     }
-    if draw.show_joints {
-        for (joint, &position) in positions[..rig.joint_count()].iter().enumerate() {
-            let (radius, color) = if draw.selected == Some(joint) {
-                (draw.style.selected_radius, draw.colors.selected)
-            } else {
-                (draw.style.joint_radius[joint], draw.colors.joint)
-            };
-            joints.push(MeshInstance::from_columns(
-                Vec3::X * radius,
-                Vec3::Y * radius,
-                Vec3::Z * radius,
-                position.into(),
-                color,
-            ));
-        }
-    }
+}
+
+/// The unit sphere at `center`, scaled to `radius`.
+fn sphere(center: Vec3, radius: f32, color: [u8; 4]) -> MeshInstance {
+    MeshInstance::from_columns(
+        Vec3::X * radius,
+        Vec3::Y * radius,
+        Vec3::Z * radius,
+        center,
+        color,
+    )
 }
 
 impl SkeletonStyle {

@@ -21,7 +21,8 @@ use crate::playback::Clock;
 use crate::pose::TranslationMode;
 use crate::render::DrawData;
 use crate::stage::{
-    Character, FrameSettings, FrameTarget, Stage, StageOptions, UpChoice, draw_data,
+    BoneStyle, Character, FrameSettings, FrameTarget, Look, Stage, StageOptions, Theme, UpChoice,
+    draw_data,
 };
 use document::Loading;
 use settings::Settings;
@@ -36,6 +37,10 @@ pub struct ViewToggles {
     pub follow_root: bool,
     pub translation: TranslationMode,
     pub stats: bool,
+    /// The figure's look (the Look menu): shadows, capsule bones, the light theme.
+    pub shadows: bool,
+    pub capsules: bool,
+    pub light_theme: bool,
 }
 
 impl Default for ViewToggles {
@@ -48,6 +53,9 @@ impl Default for ViewToggles {
             follow_root: false,
             translation: TranslationMode::Auto,
             stats: false,
+            shadows: true,
+            capsules: false,
+            light_theme: false,
         }
     }
 }
@@ -219,6 +227,25 @@ impl Viewer {
             show_bones: self.view.bones,
             show_joints: self.view.joints,
             selected: self.selected,
+            look: self.look(),
+        }
+    }
+
+    /// The look the Look menu chose, as `kinema render` takes it from its flags.
+    pub fn look(&self) -> Look {
+        Look {
+            theme: if self.view.light_theme {
+                Theme::Light
+            } else {
+                Theme::Dark
+            },
+            bones: if self.view.capsules {
+                BoneStyle::Capsule
+            } else {
+                BoneStyle::Octahedron
+            },
+            shadows: self.view.shadows,
+            transparent: false,
         }
     }
 
@@ -260,6 +287,9 @@ impl Viewer {
         self.view.grid = settings.grid;
         self.view.follow_root = settings.follow_root;
         self.view.stats = settings.stats;
+        self.view.shadows = settings.shadows;
+        self.view.capsules = settings.capsules;
+        self.view.light_theme = settings.light_theme;
         self.set_translation_mode(settings.translation_mode());
         self.clock.set_speed(settings.speed);
         self.clock.looping = settings.looping;
@@ -275,6 +305,9 @@ impl Viewer {
         settings.grid = self.view.grid;
         settings.follow_root = self.view.follow_root;
         settings.stats = self.view.stats;
+        settings.shadows = self.view.shadows;
+        settings.capsules = self.view.capsules;
+        settings.light_theme = self.view.light_theme;
         settings.set_translation_mode(self.view.translation);
         settings.speed = self.clock.speed();
         settings.looping = self.clock.looping;
@@ -294,7 +327,6 @@ impl Viewer {
         let settings = FrameSettings {
             copies: self.copies,
             show_grid: self.view.grid,
-            ..FrameSettings::default()
         };
         let draw = draw_data(
             &self.stage,

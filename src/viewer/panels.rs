@@ -96,6 +96,7 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.names, "Names");
         ui.checkbox(&mut viewer.view.grid, "Grid");
         ui.checkbox(&mut viewer.view.follow_root, "Follow root");
+        look_menu(ui, viewer);
         ui.separator();
         translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
@@ -110,6 +111,20 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.help_open = !viewer.help_open;
         }
     });
+}
+
+/// Look ▾: how figures are drawn, as `kinema render --shadows --bones --theme` draws them.
+fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.menu_button("Look", |ui| {
+        ui.checkbox(&mut viewer.view.shadows, "Shadows")
+            .on_hover_text("Soft shadows from the key light");
+        ui.checkbox(&mut viewer.view.capsules, "Capsules")
+            .on_hover_text("Bones as capsules instead of octahedra");
+        ui.checkbox(&mut viewer.view.light_theme, "Light theme")
+            .on_hover_text("Dark figures on white, for papers");
+    })
+    .response
+    .on_hover_text("Shadows, bone style, theme");
 }
 
 /// Recent ▾: the files opened lately that still exist; a click opens one again.
@@ -390,7 +405,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let rect = ui.max_rect();
     viewer.viewport = rect;
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    super::scene_view::show(ui, rect, viewer.scene_texture);
+    super::scene_view::show(ui, rect, viewer.scene_texture, viewer.look().theme);
     let delta = response.drag_delta();
     let shift = ui.input(|i| i.modifiers.shift);
     let height = rect.height().max(1.0);

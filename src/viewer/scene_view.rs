@@ -138,15 +138,20 @@ impl SceneView {
 }
 
 /// Shows the view's texture filling `rect` (the 3D view's place in the layout); before the
-/// first frame is painted, the background colour.
-pub fn show(ui: &mut egui::Ui, rect: egui::Rect, texture: Option<egui::TextureId>) {
+/// first frame is painted, the background colour of `theme`.
+pub fn show(
+    ui: &mut egui::Ui,
+    rect: egui::Rect,
+    texture: Option<egui::TextureId>,
+    theme: crate::stage::Theme,
+) {
     match texture {
         Some(id) => {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             ui.painter().image(id, rect, uv, egui::Color32::WHITE);
         }
         None => {
-            let [r, g, b] = crate::stage::BACKGROUND.to_array();
+            let [r, g, b] = theme.background().to_array();
             ui.painter()
                 .rect_filled(rect, 0.0, egui::Rgba::from_rgb(r, g, b));
         }

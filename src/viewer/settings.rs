@@ -1,5 +1,5 @@
-//! What the viewer remembers between launches: window size, view toggles, speed, loop and the
-//! recent files, as pretty JSON in the XDG config directory.
+//! What the viewer remembers between launches: window size, view toggles, the look, speed,
+//! loop and the recent files, as pretty JSON in the XDG config directory.
 //!
 //! How it works: `Settings` is plain data with `#[serde(default)]`, so a file written by an
 //! older or newer Kinema (fields missing or extra) still loads. Values that could upset the
@@ -40,6 +40,10 @@ pub struct Settings {
     pub grid: bool,
     pub follow_root: bool,
     pub stats: bool,
+    /// The Look menu.
+    pub shadows: bool,
+    pub capsules: bool,
+    pub light_theme: bool,
     /// A [`TranslationMode::name`]. Kept as a string, not the enum, so a mode this version
     /// does not know (from a newer one) reads as `Auto` instead of breaking the whole file.
     pub translation: String,
@@ -60,6 +64,9 @@ impl Default for Settings {
             grid: true,
             follow_root: false,
             stats: false,
+            shadows: true,
+            capsules: false,
+            light_theme: false,
             translation: TranslationMode::Auto.name().to_owned(),
             speed: 1.0,
             looping: true,
@@ -278,6 +285,7 @@ mod tests {
         assert_eq!(s.window_size, None);
         assert!(s.bones && s.joints && s.grid && s.looping);
         assert!(!s.names && !s.follow_root && !s.stats);
+        assert!(s.shadows && !s.capsules && !s.light_theme);
         assert_eq!(s.translation_mode(), TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
         assert!(s.recent.is_empty());
@@ -295,6 +303,9 @@ mod tests {
             grid: false,
             follow_root: true,
             stats: true,
+            shadows: false,
+            capsules: true,
+            light_theme: true,
             translation: "add".into(),
             speed: 2.5,
             looping: false,
