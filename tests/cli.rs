@@ -268,6 +268,59 @@ fn render_frames_writes_one_numbered_png_per_frame() {
 }
 
 #[test]
+fn render_strobe_writes_one_transparent_labelled_png() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-strobe");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("strobe.png");
+    let _ = std::fs::remove_file(&out);
+    let walk = shared!("corpus/cmu_12_01_walk_crlf.bvh");
+    let render = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            &walk,
+            "--strobe",
+            "4",
+            "--frames",
+            "0..200",
+            "--strobe-spacing",
+            "0.5",
+            "--theme",
+            "light",
+            "--bones",
+            "capsule",
+            "--background",
+            "transparent",
+            "--size",
+            "240x120",
+            "--msaa",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let output = kinema(&args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        kinema::render::offscreen::Image::load_png(&out).unwrap()
+    };
+    let plain = render(&[]);
+    assert_eq!((plain.width, plain.height), (240, 120));
+    assert_eq!(plain.pixel(0, 0)[3], 0, "nothing drawn in the corner");
+    let opaque = plain.pixels.chunks(4).filter(|p| p[3] == 255).count();
+    assert!(opaque > 100, "the last pose is opaque: {opaque} pixels");
+    // The label is drawn top left, where the plain image is empty.
+    let labelled = render(&["--label", "Walk"]);
+    let changed = (0..40)
+        .flat_map(|x| (0..20).map(move |y| (x, y)))
+        .filter(|&(x, y)| plain.pixel(x, y) != labelled.pixel(x, y))
+        .count();
+    assert!(changed > 20, "only {changed} label pixels");
+}
+
+#[test]
 fn render_of_a_bad_file_exits_1_with_the_parser_position() {
     let bad = shared!("malformed/fairmotion_01_01_merge_conflict.bvh");
     let output = kinema(&["render", &bad, "-o", "/tmp/never-written.png"]);
@@ -299,6 +352,10 @@ fn render_rejects_malformed_options() {
         ["--size", "wide"],
         ["--camera", "1,2"],
         ["--frames", "5..5"],
+        ["--strobe", "1"],
+        ["--strobe-spacing", "1"],
+        ["--theme", "sepia"],
+        ["--shadows", "maybe"],
     ] {
         let output = kinema(&[
             "render",

@@ -6,6 +6,7 @@ mod compare;
 mod convert;
 mod info;
 mod lint;
+pub mod look;
 mod npy;
 mod positions;
 pub mod render;

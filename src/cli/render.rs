@@ -157,6 +157,9 @@ pub struct RenderArgs {
     pub msaa: u32,
     #[arg(long, value_enum, default_value_t = super::Translation::Auto)]
     pub translation: super::Translation,
+    /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
+    #[command(flatten)]
+    pub look: super::look::LookArgs,
     /// Output PNG (or directory, with --frames).
     #[arg(
         short = 'o',
@@ -205,8 +208,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         copies: args.copies as usize,
         // A single image at a frame or time shows exactly that moment; past the end clamps.
         wrap: crate::pose::Wrap::Clamp,
+        look: args.look.look(),
         ..StageOptions::default()
     };
+    let name = character.name().to_owned();
     let mut headless = Headless::new(
         AdapterPreference::Hardware,
         Stage::new(vec![character]),
@@ -215,6 +220,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.size.height,
         args.msaa,
     )?;
+    if let Some(count) = args.look.strobe {
+        return super::look::render_strobe(headless, args, count, output);
+    }
     let times: Vec<f64> = frames.iter().map(|(seconds, _)| *seconds).collect();
     headless.fit_moments(&times);
     apply_camera(&mut headless, args.camera);
@@ -223,6 +231,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("cannot create {}", output.display()))?;
     }
     for (seconds, frame) in frames {
+        headless.label = (args.look).label(&name, &super::look::moment_text(seconds, frame));
         let image = headless.render(seconds)?;
         let path = match (args.frames, frame) {
             (Some(_), Some(frame)) => output.join(format!("frame_{frame:05}.png")),
@@ -251,7 +260,7 @@ fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyhow::Result<
     Ok(())
 }
 
-fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {
+pub(super) fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {
     if let Some(camera) = camera {
         headless.camera.yaw = camera.yaw_degrees.to_radians();
         headless.camera.pitch = camera.pitch_degrees.to_radians();
