@@ -1,5 +1,7 @@
-//! Real GPU work on lavapipe (the test command installs `mesa-vulkan-drivers`): golden images,
-//! motion, CPU/GPU agreement on where the root is drawn, and a crowd of 100.
+//! Real GPU work on lavapipe (the test command installs `mesa-vulkan-drivers`): golden images
+//! (the first three without the shadow map, as they were made; the `look_golden_*` ones of
+//! shadows, capsules, the light theme, a transparent background and a strobe), motion,
+//! CPU/GPU agreement on where the root is drawn, and a crowd of 100.
 
 mod common;
 
@@ -12,7 +14,8 @@ use kinema::motion_file::MotionFile;
 use kinema::pose::{Sampling, TranslationMode, Wrap};
 use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
-use kinema::stage::{Character, Stage, StageOptions, UpChoice};
+use kinema::render::text::Label;
+use kinema::stage::{BoneStyle, Character, Look, Stage, StageOptions, Strobe, Theme, UpChoice};
 use kinema_testkit::golden;
 
 fn stage(path: &Path) -> Stage {
@@ -86,14 +89,28 @@ fn assert_matches_golden(name: &str, actual: &Image) {
     );
 }
 
-/// Renders `file` at `frame`, framed on that moment, and compares with golden `name`.
-fn check_golden(file: &Path, frame: usize, name: &str) -> Headless {
-    let mut headless = headless(file, clamped(), 320, 180);
+/// The look the first three goldens were made with: before the shadow map.
+fn without_shadow_map() -> Look {
+    Look {
+        shadows: false,
+        ..Look::default()
+    }
+}
+
+/// Renders `file` at `frame` with `look`, framed on that moment, and compares with golden
+/// `name`.
+fn check_golden_look(file: &Path, frame: usize, name: &str, look: Look) -> (Headless, Image) {
+    let options = StageOptions { look, ..clamped() };
+    let mut headless = headless(file, options, 320, 180);
     let time = at_frame(&headless, frame);
     headless.fit_moments(&[time]);
     let image = headless.render(time).unwrap();
     assert_matches_golden(name, &image);
-    headless
+    (headless, image)
+}
+
+fn check_golden(file: &Path, frame: usize, name: &str) -> Headless {
+    check_golden_look(file, frame, name, without_shadow_map()).0
 }
 
 #[test]
@@ -113,6 +130,113 @@ fn golden_motorcycle_z_up() {
 fn golden_crab_in_metres() {
     let file = common::require_file!("corpus/truebones_crab_dance.bvh");
     check_golden(&file, 50, "crab_frame50");
+}
+
+#[test]
+fn look_golden_shadows() {
+    let (headless, image) = check_golden_look(
+        &always("cmu_jumping_jacks_animdraw.bvh"),
+        30,
+        "look_shadows_jumping_jacks_frame30",
+        Look::default(),
+    );
+    // The same frame without the shadow map is lighter on the floor beside the figure.
+    let mut plain = headless;
+    plain.options.look = without_shadow_map();
+    let without = plain.render(at_frame(&plain, 30)).unwrap();
+    let darker = image
+        .pixels
+        .chunks(4)
+        .zip(without.pixels.chunks(4))
+        .filter(|(a, b)| u32::from(a[1]) + 12 < u32::from(b[1]))
+        .count();
+    assert!(darker > 200, "only {darker} pixels are darker with shadows");
+}
+
+#[test]
+fn look_golden_capsules() {
+    check_golden_look(
+        &always("cmu_jumping_jacks_animdraw.bvh"),
+        30,
+        "look_capsules_jumping_jacks_frame30",
+        Look {
+            bones: BoneStyle::Capsule,
+            ..Look::default()
+        },
+    );
+}
+
+#[test]
+fn look_golden_light_theme() {
+    let (_, image) = check_golden_look(
+        &always("cmu_12_01_walk_crlf.bvh"),
+        200,
+        "look_light_walk_frame200",
+        Look {
+            theme: Theme::Light,
+            ..Look::default()
+        },
+    );
+    assert_eq!(
+        image.pixel(2, 2),
+        [255, 255, 255, 255],
+        "a white background"
+    );
+}
+
+#[test]
+fn look_golden_transparent_background() {
+    let file = always("cmu_jumping_jacks_animdraw.bvh");
+    let (headless, image) = check_golden_look(
+        &file,
+        30,
+        "look_transparent_jumping_jacks_frame30",
+        Look {
+            transparent: true,
+            ..Look::default()
+        },
+    );
+    // Nothing drawn in the corners: alpha 0. The figure is opaque where the root is drawn.
+    for (x, y) in [(0, 0), (319, 0)] {
+        assert_eq!(image.pixel(x, y)[3], 0, "corner ({x}, {y})");
+    }
+    let time = at_frame(&headless, 30);
+    let root = display_positions(&headless, time)[0];
+    let at = headless.project(root, Vec2::new(320.0, 180.0)).unwrap();
+    assert_eq!(
+        image.pixel(at.x as u32, at.y as u32)[3],
+        255,
+        "the root at {at}"
+    );
+    // What reached the PNG reads back with the same alpha.
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("transparent.png");
+    image.save_png(&path).unwrap();
+    assert_eq!(Image::load_png(&path).unwrap(), image);
+}
+
+#[test]
+fn look_golden_strobe() {
+    let options = StageOptions {
+        look: Look {
+            theme: Theme::Light,
+            ..Look::default()
+        },
+        ..clamped()
+    };
+    let mut headless = headless(&always("cmu_12_01_walk_crlf.bvh"), options, 320, 180);
+    let evaluator = &headless.stage.characters[0].evaluator;
+    let end = (evaluator.frame_count() - 1) as f64 * evaluator.frame_time();
+    let strobe = Strobe::spread(0.0, end, 6, Vec3::ZERO);
+    // From the side of the walk.
+    headless.camera.yaw = 90f32.to_radians();
+    headless.fit_strobe(&strobe);
+    headless.label = Some(Label {
+        text: "cmu_12_01_walk_crlf.bvh, 6 poses".into(),
+        color: Theme::Light.text_color(),
+    });
+    let image = headless.render_strobe(&strobe).unwrap();
+    assert_eq!(headless.stage.ghost_joints().len(), 5 * 31);
+    assert_matches_golden("look_strobe_walk_6", &image);
 }
 
 fn differing_pixels(a: &Image, b: &Image) -> usize {

@@ -413,3 +413,38 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     let second = kinema::viewer::screenshot::take(&gpu, &renderer, viewer, (200, 150)).unwrap();
     assert_eq!(second, dir.join("walk_frame00012-2.png"));
 }
+
+#[test]
+fn the_look_menu_switches_shadows_capsules_and_the_light_theme() {
+    use kinema::stage::{BoneStyle, Theme};
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.clock.playing = false;
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    let look = harness.state().stage_options().look;
+    assert!(
+        look.shadows,
+        "shadows are on by default, as in kinema render"
+    );
+    assert_eq!(
+        (look.bones, look.theme),
+        (BoneStyle::Octahedron, Theme::Dark)
+    );
+    let joints = harness.state().stage.joint_instance_count();
+
+    for item in ["Shadows", "Capsules", "Light theme"] {
+        harness.get_by_label("Look").click();
+        harness.run_steps(2);
+        harness.get_by_label(item).click();
+        harness.run_steps(2);
+    }
+    let viewer = harness.state();
+    let look = viewer.stage.look();
+    assert!(!look.shadows);
+    assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
+    // Capsules close each bone with a sphere at both ends, in the joints' draw.
+    assert!(viewer.stage.joint_instance_count() > joints);
+    let (draw, _) = viewer.scene_draw_data(1.0);
+    assert!(draw.shadow_map.is_none());
+    assert_eq!(draw.background.truncate(), Theme::Light.background());
+}
