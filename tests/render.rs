@@ -227,8 +227,8 @@ fn look_golden_strobe() {
     let evaluator = &headless.stage.characters[0].evaluator;
     let end = (evaluator.frame_count() - 1) as f64 * evaluator.frame_time();
     let strobe = Strobe::spread(0.0, end, 6, Vec3::ZERO);
-    // From the side of the walk.
-    headless.camera.yaw = 90f32.to_radians();
+    // From the side of the walk, which then reads left to right.
+    headless.camera.yaw = -90f32.to_radians();
     headless.fit_strobe(&strobe);
     headless.label = Some(Label {
         text: "cmu_12_01_walk_crlf.bvh, 6 poses".into(),
