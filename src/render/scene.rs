@@ -22,7 +22,7 @@ use wgpu::util::DeviceExt;
 use super::draw_data::{BoneMesh, DrawData};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
-use super::shadow::{SHADOW_FORMAT, SHADOW_MAP_SIZE};
+use super::shadow::{ShadowPass, ShadowTarget};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -100,15 +100,13 @@ pub struct SceneRenderer {
     color_format: wgpu::TextureFormat,
     sample_count: u32,
     scene_layout: wgpu::BindGroupLayout,
-    /// Group 1 of the colour pass: the shadow map and its comparison sampler.
-    shadow_layout: wgpu::BindGroupLayout,
-    shadow_sampler: wgpu::Sampler,
     mesh_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
     floor_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    /// Depth only, from the key light, into a `FrameBuffers`' shadow texture.
-    shadow_pipeline: wgpu::RenderPipeline,
+    /// Depth only, from the key light, into a `FrameBuffers`' shadow texture; its bind
+    /// group layout is the colour pass's group 1.
+    shadow_pass: ShadowPass,
     bone_mesh: GpuMesh,
     cylinder_mesh: GpuMesh,
     /// Icospheres of 20, 80 and 320 triangles, by `SphereDetail`.
@@ -121,8 +119,7 @@ pub struct FrameBuffers {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     /// The view's shadow map (depth from the key light) and the bind group that reads it.
-    shadow_map: wgpu::TextureView,
-    shadow_bind_group: wgpu::BindGroup,
+    shadow: ShadowTarget,
     bones: GrowingBuffer,
     joints: GrowingBuffer,
     ghost_bones: GrowingBuffer,
@@ -151,48 +148,6 @@ impl SceneRenderer {
                 count: None,
             }],
         });
-        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow map"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[Some(&scene_layout), Some(&shadow_layout)],
-            immediate_size: 0,
-        });
-        // The shadow pass writes the texture group 1 holds, so it cannot have group 1 bound.
-        let shadow_pass_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadow pass"),
-            bind_group_layouts: &[Some(&scene_layout)],
-            immediate_size: 0,
-        });
-        // Bilinear comparison: each tap of the shaders' PCF is itself a 2x2 filter.
-        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow map"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
         let shader = |label, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
@@ -200,6 +155,16 @@ impl SceneRenderer {
             })
         };
         let skeleton_shader = shader("skeleton.wgsl", super::SKELETON_WGSL);
+        let mesh_buffers = [
+            Some(Vertex::buffer_layout()),
+            Some(MeshInstance::buffer_layout()),
+        ];
+        let shadow_pass = ShadowPass::new(device, &scene_layout, &skeleton_shader, &mesh_buffers);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&scene_layout), Some(shadow_pass.layout())],
+            immediate_size: 0,
+        });
         let grid_shader = shader("grid.wgsl", super::GRID_WGSL);
         let line_shader = shader("lines.wgsl", super::LINES_WGSL);
         let blended = Some(wgpu::ColorTargetState {
@@ -240,10 +205,6 @@ impl SceneRenderer {
                 cache: None,
             })
         };
-        let mesh_buffers = [
-            Some(Vertex::buffer_layout()),
-            Some(MeshInstance::buffer_layout()),
-        ];
         let back_faces_culled = wgpu::PrimitiveState {
             cull_mode: Some(wgpu::Face::Back),
             ..Default::default()
@@ -290,40 +251,15 @@ impl SceneRenderer {
             false,
             blended,
         );
-        // Front faces culled: the map holds the casters' far sides (see `shadow`).
-        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow pass"),
-            layout: Some(&shadow_pass_layout),
-            vertex: wgpu::VertexState {
-                module: &skeleton_shader,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &mesh_buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Front),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                ..depth_test(true)
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
         SceneRenderer {
             color_format,
             sample_count,
             scene_layout,
-            shadow_layout,
-            shadow_sampler,
             mesh_pipeline,
             ghost_pipeline,
             floor_pipeline,
             line_pipeline,
-            shadow_pipeline,
+            shadow_pass,
             bone_mesh: GpuMesh::new(device, "bone mesh", &mesh::bone()),
             cylinder_mesh: GpuMesh::new(device, "cylinder mesh", &mesh::cylinder()),
             joint_meshes: [0, 1, 2].map(|subdivisions| {
@@ -356,45 +292,13 @@ impl SceneRenderer {
                 resource: uniforms.as_entire_binding(),
             }],
         });
-        // Made with the buffers, whether or not frames use it: the bind group must hold a
-        // texture, and a view's frames toggle shadows without recreating anything.
-        let shadow_map = device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("shadow map"),
-                size: wgpu::Extent3d {
-                    width: SHADOW_MAP_SIZE,
-                    height: SHADOW_MAP_SIZE,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: SHADOW_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-            .create_view(&Default::default());
-        let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow map"),
-            layout: &self.shadow_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&shadow_map),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&self.shadow_sampler),
-                },
-            ],
-        });
         let mesh_bytes = 64 * std::mem::size_of::<MeshInstance>() as u64;
         FrameBuffers {
             uniforms,
             bind_group,
-            shadow_map,
-            shadow_bind_group,
+            // Made with the buffers, whether or not frames use it: the bind group must hold
+            // a texture, and a view's frames toggle shadows without recreating anything.
+            shadow: self.shadow_pass.target(device),
             bones: GrowingBuffer::new(device, "bone instances", mesh_bytes),
             joints: GrowingBuffer::new(device, "joint instances", mesh_bytes),
             ghost_bones: GrowingBuffer::new(device, "ghost bone instances", mesh_bytes),
@@ -557,7 +461,7 @@ impl SceneRenderer {
             pass.set_scissor_rect(x as u32, y as u32, width as u32, height as u32);
         }
         pass.set_bind_group(0, &buffers.bind_group, &[]);
-        pass.set_bind_group(1, &buffers.shadow_bind_group, &[]);
+        pass.set_bind_group(1, buffers.shadow.bind_group(), &[]);
         let joint_mesh = &self.joint_meshes[draw.sphere_detail.index()];
         let bone_mesh = self.bone_mesh(draw.bone_mesh);
         draw_meshes(
@@ -606,29 +510,20 @@ impl SceneRenderer {
         bone_mesh: BoneMesh,
         buffers: &FrameBuffers,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("shadow map"),
-            color_attachments: &[],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &buffers.shadow_map,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_bind_group(0, &buffers.bind_group, &[]);
-        draw_meshes(
-            &mut pass,
-            &self.shadow_pipeline,
-            [
-                (self.bone_mesh(bone_mesh), &buffers.bones),
-                (&self.joint_meshes[0], &buffers.joints),
-            ],
+        self.shadow_pass.record(
+            encoder,
+            &buffers.shadow,
+            &buffers.bind_group,
+            |pass, pipeline| {
+                draw_meshes(
+                    pass,
+                    pipeline,
+                    [
+                        (self.bone_mesh(bone_mesh), &buffers.bones),
+                        (&self.joint_meshes[0], &buffers.joints),
+                    ],
+                );
+            },
         );
     }
 }
@@ -652,7 +547,7 @@ fn draw_meshes(
 }
 
 /// Depth tested with `Less`; written only by opaque geometry.
-fn depth_test(write: bool) -> wgpu::DepthStencilState {
+pub(super) fn depth_test(write: bool) -> wgpu::DepthStencilState {
     wgpu::DepthStencilState {
         format: DEPTH_FORMAT,
         depth_write_enabled: Some(write),

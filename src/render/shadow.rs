@@ -11,8 +11,14 @@
 //! The shadow pass culls front faces, so the map holds the casters' far sides: a lit face is
 //! well in front of the depth stored for it, and only a texel-sized normal offset and bias
 //! are needed against acne, too little to detach a shadow from its caster.
+//!
+//! On the GPU: `ShadowPass` (in `SceneRenderer`, made once) holds the depth-only pipeline and
+//! the layout and sampler the colour pass reads the map through; `ShadowTarget` (in each
+//! view's `FrameBuffers`) is that view's map and its bind group.
 
 use glam::{Mat4, Vec2, Vec3};
+
+use super::scene::depth_test;
 
 /// Texels along each side of the shadow map.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
@@ -76,6 +82,171 @@ impl ShadowMap {
             depth_bias: texel.max_element() / depth_range,
             floor_darkness: 0.6,
         }
+    }
+}
+
+/// The shadow pass's long-lived parts.
+pub(super) struct ShadowPass {
+    /// Group 1 of the colour pass: the map and its comparison sampler.
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    pipeline: wgpu::RenderPipeline,
+}
+
+/// One view's shadow map, and the bind group that reads it in the colour pass.
+pub(super) struct ShadowTarget {
+    view: wgpu::TextureView,
+    bind_group: wgpu::BindGroup,
+}
+
+impl ShadowTarget {
+    pub(super) fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
+    }
+}
+
+impl ShadowPass {
+    /// `shader` is skeleton.wgsl (its `vs_shadow`), `mesh_buffers` the mesh and instance
+    /// layouts the colour pass draws bones and joints with.
+    pub(super) fn new(
+        device: &wgpu::Device,
+        scene_layout: &wgpu::BindGroupLayout,
+        shader: &wgpu::ShaderModule,
+        mesh_buffers: &[Option<wgpu::VertexBufferLayout>],
+    ) -> ShadowPass {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow map"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
+        });
+        // Bilinear comparison: each tap of the shaders' PCF is itself a 2x2 filter.
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow map"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        // The pass writes the texture group 1 holds, so it cannot have group 1 bound.
+        let pass_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow pass"),
+            bind_group_layouts: &[Some(scene_layout)],
+            immediate_size: 0,
+        });
+        // Front faces culled: the map holds the casters' far sides (see above).
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow pass"),
+            layout: Some(&pass_layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: mesh_buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Front),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                ..depth_test(true)
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        ShadowPass {
+            layout,
+            sampler,
+            pipeline,
+        }
+    }
+
+    pub(super) fn layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
+    }
+
+    /// A shadow map for one view (16 MB at 2048²).
+    pub(super) fn target(&self, device: &wgpu::Device) -> ShadowTarget {
+        let view = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map"),
+                size: wgpu::Extent3d {
+                    width: SHADOW_MAP_SIZE,
+                    height: SHADOW_MAP_SIZE,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: SHADOW_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow map"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        });
+        ShadowTarget { view, bind_group }
+    }
+
+    /// Clears `target` and records the casters, which `draw` issues with the pass's pipeline
+    /// (group 0, the scene uniforms, bound).
+    pub(super) fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &ShadowTarget,
+        scene: &wgpu::BindGroup,
+        draw: impl FnOnce(&mut wgpu::RenderPass, &wgpu::RenderPipeline),
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow map"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &target.view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, scene, &[]);
+        draw(&mut pass, &self.pipeline);
     }
 }
 
