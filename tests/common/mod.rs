@@ -15,36 +15,55 @@ pub struct Xvfb {
 }
 
 impl Xvfb {
-    /// Starts Xvfb on the first free display from :91 up.
+    /// Starts Xvfb on a display it picks itself (`-displayfd`): it knows which displays are
+    /// really in use, where looking for sockets is fooled by ones a killed server left behind.
     pub fn start() -> Xvfb {
-        for number in 91..120 {
-            if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
-                continue;
-            }
-            let display = format!(":{number}");
-            let process = Command::new("Xvfb")
-                .args([&display, "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .expect("Xvfb (package xvfb; scripts/test installs it)");
-            // From here the guard owns the process: it is killed and waited for on any exit.
-            let xvfb = Xvfb { process, display };
-            let deadline = Instant::now() + Duration::from_secs(10);
-            while Instant::now() < deadline {
-                if std::path::Path::new(&format!("/tmp/.X11-unix/X{number}")).exists() {
-                    return xvfb;
-                }
-                std::thread::sleep(Duration::from_millis(50));
-            }
-        }
-        panic!("could not start Xvfb");
+        use std::io::BufRead as _;
+        let mut process = Command::new("Xvfb")
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1280x800x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb (package xvfb; scripts/test installs it)");
+        let stdout = process.stdout.take().expect("piped above");
+        // From here the guard owns the process: it is stopped and waited for on any exit.
+        let mut xvfb = Xvfb {
+            process,
+            display: String::new(),
+        };
+        let (sender, receiver) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut line = String::new();
+            let _ = std::io::BufReader::new(stdout).read_line(&mut line);
+            let _ = sender.send(line);
+        });
+        let line = receiver
+            .recv_timeout(Duration::from_secs(20))
+            .expect("Xvfb said which display it took within 20 s");
+        let number: u32 = line
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("Xvfb -displayfd wrote {line:?}"));
+        xvfb.display = format!(":{number}");
+        xvfb
     }
 }
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.process.kill();
+        // SIGTERM lets Xvfb remove its socket and lock file; a kill would leave them behind.
+        // SAFETY: kill(2) on our own child's pid.
+        unsafe {
+            libc::kill(self.process.id() as libc::pid_t, libc::SIGTERM);
+        }
         let _ = self.process.wait();
     }
 }
