@@ -8,10 +8,11 @@ use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
 use crate::render::offscreen::{
-    FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError, TEXT_VIEW_FORMAT,
+    FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError, PendingRead, Readback,
+    TEXT_VIEW_FORMAT,
 };
 use crate::render::text::{Label, TextPainter};
-use crate::render::{AdapterPreference, Gpu, GpuError, SceneRenderer};
+use crate::render::{AdapterPreference, DrawData, Gpu, GpuError, SceneRenderer};
 use crate::stage::{FrameSettings, FrameTarget, Stage, StageOptions, Strobe, draw_data};
 
 pub struct Headless {
@@ -105,6 +106,14 @@ impl Headless {
         self.camera.project(point, size, radius)
     }
 
+    pub fn width(&self) -> u32 {
+        self.offscreen.width()
+    }
+
+    pub fn height(&self) -> u32 {
+        self.offscreen.height()
+    }
+
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
         self.draw_built(|stage, options| stage.build(seconds, options))
@@ -126,14 +135,12 @@ impl Headless {
         let started = Instant::now();
         build(&mut self.stage, &self.options);
         let built = started.elapsed();
-        let draw = draw_data(
+        let draw = frame_draw_data(
             &self.stage,
             &self.camera,
-            FrameTarget::whole(self.offscreen.width(), self.offscreen.height()),
-            &FrameSettings {
-                copies: self.options.copies,
-                show_grid: self.show_grid,
-            },
+            &self.offscreen,
+            &self.options,
+            self.show_grid,
         );
         let FrameTiming { encode, gpu } = self.offscreen.draw(&self.gpu, &self.renderer, &draw)?;
         Ok(HeadlessTiming {
@@ -164,4 +171,72 @@ impl Headless {
         }
         self.offscreen.read(&self.gpu)
     }
+
+    /// A readback buffer of the image's size, for `submit`.
+    pub fn new_readback(&self) -> Readback {
+        self.offscreen.new_readback(&self.gpu)
+    }
+
+    /// Renders the stage at `seconds` (with the label, if any) into `readback` without waiting
+    /// for the GPU, so that several frames can be in flight (the export's pipeline); `wait`
+    /// finishes each.
+    pub fn submit(
+        &mut self,
+        seconds: f64,
+        readback: &Readback,
+    ) -> Result<PendingRead, OffscreenError> {
+        if self.gpu.is_lost() {
+            // Unlike `draw`, no recovery: the readback buffers in flight belong to the lost
+            // device.
+            return Err(OffscreenError::Gpu("the GPU device was lost".into()));
+        }
+        self.stage.build(seconds, &self.options);
+        let draw = frame_draw_data(
+            &self.stage,
+            &self.camera,
+            &self.offscreen,
+            &self.options,
+            self.show_grid,
+        );
+        let label = match &self.label {
+            Some(label) => Some((
+                self.text
+                    .get_or_insert_with(|| TextPainter::new(&self.gpu.device, TEXT_VIEW_FORMAT)),
+                label,
+            )),
+            None => None,
+        };
+        Ok(self
+            .offscreen
+            .submit(&self.gpu, &self.renderer, &draw, label, readback))
+    }
+
+    /// Waits for a frame `submit` started and returns its image.
+    pub fn wait(&self, readback: &Readback, pending: PendingRead) -> Result<Image, OffscreenError> {
+        let image = readback.wait(&self.gpu, pending)?;
+        match self.gpu.take_error() {
+            Some(error) => Err(OffscreenError::Gpu(error)),
+            None => Ok(image),
+        }
+    }
+}
+
+/// The stage's last build as a frame of the whole offscreen target: `stage::draw_data`, the
+/// one frame path.
+fn frame_draw_data<'a>(
+    stage: &'a Stage,
+    camera: &OrbitCamera,
+    offscreen: &Offscreen,
+    options: &StageOptions,
+    show_grid: bool,
+) -> DrawData<'a> {
+    draw_data(
+        stage,
+        camera,
+        FrameTarget::whole(offscreen.width(), offscreen.height()),
+        &FrameSettings {
+            copies: options.copies,
+            show_grid,
+        },
+    )
 }

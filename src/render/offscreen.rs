@@ -98,6 +98,120 @@ pub struct FrameTiming {
     pub gpu: Duration,
 }
 
+/// A buffer one image is copied into and mapped from. The export keeps several, so that the
+/// GPU draws the next frame while the CPU reads an earlier one; `Offscreen` keeps one of its
+/// own for `read`.
+pub struct Readback {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    padded_row_bytes: u32,
+}
+
+/// A copy into a `Readback` that was submitted and asked to be mapped; `Readback::wait`
+/// finishes it.
+#[must_use = "a pending read leaves its buffer mapped or mapping until waited for"]
+pub struct PendingRead {
+    submission: wgpu::SubmissionIndex,
+    mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
+impl Readback {
+    pub fn new(gpu: &Gpu, width: u32, height: u32) -> Readback {
+        let (width, height) = (width.max(1), height.max(1));
+        // Texture-to-buffer copies need rows aligned to 256 bytes; `wait` strips the padding.
+        let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen readback"),
+            size: u64::from(padded_row_bytes) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Readback {
+            buffer,
+            width,
+            height,
+            padded_row_bytes,
+        }
+    }
+
+    /// Records the copy of `texture` (of this buffer's size) into the buffer.
+    fn record_copy(&self, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) {
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row_bytes),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Asks for the buffer to be mapped once `submission` (which copies into it) is done.
+    /// Mapping must follow the submit: a buffer pending a map cannot be used by a submission.
+    fn begin_map(&self, submission: wgpu::SubmissionIndex) -> PendingRead {
+        let (sender, mapped) = std::sync::mpsc::channel();
+        self.buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                // `wait` holds the receiver until the callback ran or the wait failed; a
+                // send to a dropped receiver only means no one wants the pixels any more.
+                let _ = sender.send(result);
+            });
+        PendingRead { submission, mapped }
+    }
+
+    /// Waits for `pending` and returns the image, tightly packed, in straight alpha; the
+    /// buffer is free again.
+    pub fn wait(&self, gpu: &Gpu, pending: PendingRead) -> Result<Image, OffscreenError> {
+        gpu.device.poll(wgpu::PollType::Wait {
+            submission_index: Some(pending.submission),
+            timeout: Some(GPU_TIMEOUT),
+        })?;
+        match pending.mapped.try_recv() {
+            Ok(Ok(())) => {}
+            Ok(Err(error)) => return Err(OffscreenError::Map(error.to_string())),
+            Err(_) => return Err(OffscreenError::Map("the map callback did not run".into())),
+        }
+        let row_bytes = (self.width * 4) as usize;
+        let mut pixels = Vec::with_capacity(row_bytes * self.height as usize);
+        {
+            let mapped = self
+                .buffer
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|error| OffscreenError::Map(error.to_string()))?;
+            for row in mapped
+                .chunks(self.padded_row_bytes as usize)
+                .take(self.height as usize)
+            {
+                pixels.extend_from_slice(&row[..row_bytes]);
+            }
+        }
+        self.buffer.unmap();
+        unpremultiply(&mut pixels);
+        Ok(Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        })
+    }
+}
+
 /// A colour texture of one size, with what it takes to render into it and read it back.
 pub struct Offscreen {
     width: u32,
@@ -108,8 +222,7 @@ pub struct Offscreen {
     text_view: wgpu::TextureView,
     targets: RenderTargets,
     buffers: FrameBuffers,
-    readback: wgpu::Buffer,
-    padded_row_bytes: u32,
+    readback: Readback,
 }
 
 impl Offscreen {
@@ -134,14 +247,6 @@ impl Offscreen {
             format: Some(TEXT_VIEW_FORMAT),
             ..Default::default()
         });
-        let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("offscreen readback"),
-            size: u64::from(padded_row_bytes) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         Offscreen {
             width,
             height,
@@ -150,8 +255,7 @@ impl Offscreen {
             text_view,
             targets: RenderTargets::new(&gpu.device, renderer, width, height),
             buffers: renderer.frame_buffers(&gpu.device),
-            readback,
-            padded_row_bytes,
+            readback: Readback::new(gpu, width, height),
         }
     }
 
@@ -167,6 +271,24 @@ impl Offscreen {
         self.width as f32 / self.height as f32
     }
 
+    /// A readback buffer of this target's size, for `submit`.
+    pub fn new_readback(&self, gpu: &Gpu) -> Readback {
+        Readback::new(gpu, self.width, self.height)
+    }
+
+    /// Uploads `draw` and records its passes.
+    fn record(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &SceneRenderer,
+        draw: &DrawData,
+    ) -> wgpu::CommandEncoder {
+        renderer.prepare(&gpu.device, &gpu.queue, draw, &mut self.buffers);
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer.render(&mut encoder, &self.targets, &self.view, draw, &self.buffers);
+        encoder
+    }
+
     /// Draws `draw` and waits for the GPU; the image stays on the GPU (see `read`).
     pub fn draw(
         &mut self,
@@ -175,10 +297,7 @@ impl Offscreen {
         draw: &DrawData,
     ) -> Result<FrameTiming, OffscreenError> {
         let started = Instant::now();
-        renderer.prepare(&gpu.device, &gpu.queue, draw, &mut self.buffers);
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        renderer.render(&mut encoder, &self.targets, &self.view, draw, &self.buffers);
-        let commands = encoder.finish();
+        let commands = self.record(gpu, renderer, draw).finish();
         let encoded = Instant::now();
         let submission = gpu.queue.submit([commands]);
         gpu.device.poll(wgpu::PollType::Wait {
@@ -214,65 +333,43 @@ impl Offscreen {
         Ok(())
     }
 
+    /// Draws `draw`, paints `label` over it if given (`painter` made for `TEXT_VIEW_FORMAT`),
+    /// copies it into `readback` and returns without waiting: the GPU works while the caller
+    /// builds the next frame or reads an earlier one. The texture and the instance buffers
+    /// are shared by every frame in flight; the queue runs submissions in order, so the next
+    /// frame's uploads and passes wait for this frame's copy.
+    pub fn submit(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &SceneRenderer,
+        draw: &DrawData,
+        label: Option<(&mut TextPainter, &Label)>,
+        readback: &Readback,
+    ) -> PendingRead {
+        let mut commands = vec![self.record(gpu, renderer, draw).finish()];
+        if let Some((painter, label)) = label {
+            commands.push(painter.paint(
+                &gpu.device,
+                &gpu.queue,
+                &self.text_view,
+                (self.width, self.height),
+                label,
+            ));
+        }
+        let mut copy = gpu.device.create_command_encoder(&Default::default());
+        readback.record_copy(&mut copy, &self.texture);
+        commands.push(copy.finish());
+        let submission = gpu.queue.submit(commands);
+        readback.begin_map(submission)
+    }
+
     /// Copies the last drawn image back to the CPU, in straight alpha.
     pub fn read(&self, gpu: &Gpu) -> Result<Image, OffscreenError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded_row_bytes),
-                    rows_per_image: Some(self.height),
-                },
-            },
-            wgpu::Extent3d {
-                width: self.width,
-                height: self.height,
-                depth_or_array_layers: 1,
-            },
-        );
+        self.readback.record_copy(&mut encoder, &self.texture);
         let submission = gpu.queue.submit([encoder.finish()]);
-        let slice = self.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            // The receiver waits below; a send cannot fail while it lives.
-            let _ = sender.send(result);
-        });
-        gpu.device.poll(wgpu::PollType::Wait {
-            submission_index: Some(submission),
-            timeout: Some(GPU_TIMEOUT),
-        })?;
-        match receiver.try_recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(error)) => return Err(OffscreenError::Map(error.to_string())),
-            Err(_) => return Err(OffscreenError::Map("the map callback did not run".into())),
-        }
-        let mut pixels = Vec::with_capacity((self.width * self.height * 4) as usize);
-        {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|error| OffscreenError::Map(error.to_string()))?;
-            for row in mapped
-                .chunks(self.padded_row_bytes as usize)
-                .take(self.height as usize)
-            {
-                pixels.extend_from_slice(&row[..(self.width * 4) as usize]);
-            }
-        }
-        self.readback.unmap();
-        unpremultiply(&mut pixels);
-        Ok(Image {
-            width: self.width,
-            height: self.height,
-            pixels,
-        })
+        let pending = self.readback.begin_map(submission);
+        self.readback.wait(gpu, pending)
     }
 }
 
