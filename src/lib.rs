@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod camera;
 pub mod cli;
 pub mod desktop;
+pub mod export;
 pub mod headless;
 pub mod motion_file;
 pub mod playback;
