@@ -4,6 +4,7 @@
 mod check;
 mod compare;
 mod convert;
+mod export;
 mod info;
 mod lint;
 pub mod look;
@@ -71,7 +72,7 @@ pub enum Command {
         #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: Option<PathBuf>,
     },
-    /// The viewer's renderer, offscreen, to PNG (no display needed).
+    /// The viewer's renderer, offscreen, to PNG, MP4, WebM or GIF (no display needed).
     Render(render::RenderArgs),
     /// Motion glitches: rotation and root pops, frozen runs, foot sliding, joints below the
     /// floor, changing bone lengths, non-finite values; exit 1 on error-class findings.

@@ -1,4 +1,5 @@
-//! `kinema render`: the viewer's renderer, offscreen, to PNG files; `--bench` times it.
+//! `kinema render`: the viewer's renderer, offscreen, to a PNG; `--bench` times it. Videos,
+//! GIFs and PNG sequences go through `super::export`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -139,11 +140,30 @@ pub struct RenderArgs {
     /// Time in seconds (between frames, the pose is interpolated).
     #[arg(long, conflicts_with = "frames")]
     pub time: Option<f64>,
-    /// Render frames A..B (or A..=B) into the directory given with -o, as frame_00000.png…
+    /// Frames A..B (or A..=B): a video of them, or with a PNG or no extension the directory
+    /// given with -o, as frame_00000.png…
     #[arg(long, value_name = "A..B")]
     pub frames: Option<FrameRange>,
-    #[arg(long, default_value = "1280x720", value_name = "WxH")]
-    pub size: Size,
+    /// A video's first moment, seconds (default 0).
+    #[arg(long, value_name = "S", conflicts_with_all = ["frame", "time", "frames"])]
+    pub start: Option<f64>,
+    /// A video's end, seconds, excluded (default: the end of the motion).
+    #[arg(long, value_name = "S", conflicts_with_all = ["frame", "time", "frames"])]
+    pub end: Option<f64>,
+    /// A video's frames per second (default: the motion's rate, at most 60; GIF: 30).
+    #[arg(long, value_name = "N")]
+    pub fps: Option<f64>,
+    /// Turn the camera around the figure, DEG_PER_S degrees per second of motion (default
+    /// 30; `--turntable=-30` turns the other way).
+    #[arg(long, value_name = "DEG_PER_S", num_args = 0..=1, default_missing_value = "30")]
+    pub turntable: Option<f32>,
+    /// Keep the first figure's root in view, its path averaged over SECONDS (default 1; 0
+    /// follows it exactly).
+    #[arg(long, value_name = "SECONDS", num_args = 0..=1, default_missing_value = "1")]
+    pub follow: Option<f64>,
+    /// Image size (default 1280x720; GIF: 640x360).
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<Size>,
     /// A crowd: N copies laid out on the floor, each at a different time.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub copies: u32,
@@ -160,7 +180,7 @@ pub struct RenderArgs {
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
     #[command(flatten)]
     pub look: super::look::LookArgs,
-    /// Output PNG (or directory, with --frames).
+    /// Output: .png (a directory with --frames), .mp4, .webm or .gif.
     #[arg(
         short = 'o',
         long = "output",
@@ -187,21 +207,20 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         return bench(character, args);
     }
     let output = args.output.as_deref().context("-o OUT is required")?;
+    if let Some(format) = super::export::format(args, output)? {
+        return super::export::run(character, args, output, format);
+    }
+    let size = args.size.unwrap_or(DEFAULT_SIZE);
 
-    let frames: Vec<(f64, Option<usize>)> = if let Some(range) = args.frames {
-        check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
-        (range.start..range.end_exclusive)
-            .map(|f| (f as f64 * frame_time, Some(f)))
-            .collect()
-    } else if let Some(seconds) = args.time {
+    let (seconds, frame) = if let Some(seconds) = args.time {
         if !seconds.is_finite() {
             bail!("--time must be a finite number of seconds");
         }
-        vec![(seconds, None)]
+        (seconds, None)
     } else {
         let frame = args.frame.unwrap_or(0);
         check_frame(frame, frame_count, &args.file)?;
-        vec![(frame as f64 * frame_time, Some(frame))]
+        (frame as f64 * frame_time, Some(frame))
     };
 
     let options = StageOptions {
@@ -216,31 +235,25 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         AdapterPreference::Hardware,
         Stage::new(vec![character]),
         options,
-        args.size.width,
-        args.size.height,
+        size.width,
+        size.height,
         args.msaa,
     )?;
     if let Some(count) = args.look.strobe {
+        if let Some(range) = args.frames {
+            check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
+        }
         return super::look::render_strobe(headless, args, count, output);
     }
-    let times: Vec<f64> = frames.iter().map(|(seconds, _)| *seconds).collect();
-    headless.fit_moments(&times);
+    headless.fit_moments(&[seconds]);
     apply_camera(&mut headless, args.camera);
-    if args.frames.is_some() {
-        std::fs::create_dir_all(output)
-            .with_context(|| format!("cannot create {}", output.display()))?;
-    }
-    for (seconds, frame) in frames {
-        headless.label = (args.look).label(&name, &super::look::moment_text(seconds, frame));
-        let image = headless.render(seconds)?;
-        let path = match (args.frames, frame) {
-            (Some(_), Some(frame)) => output.join(format!("frame_{frame:05}.png")),
-            _ => output.to_owned(),
-        };
-        image
-            .save_png(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
+    headless.label = args
+        .look
+        .label(&name, &super::look::moment_text(seconds, frame));
+    let image = headless.render(seconds)?;
+    image
+        .save_png(output)
+        .with_context(|| format!("cannot write {}", output.display()))?;
     eprintln!(
         "kinema render: {} on {}",
         output.display(),
@@ -249,7 +262,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyhow::Result<()> {
+/// The size of images, and of videos but GIFs, unless `--size` says otherwise.
+pub const DEFAULT_SIZE: Size = Size {
+    width: 1280,
+    height: 720,
+};
+
+pub(super) fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyhow::Result<()> {
     if frame >= frame_count.max(1) {
         bail!(
             "{}: frame {frame} does not exist: the motion has {frame_count} frames (0 to {})",
@@ -274,18 +293,19 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let name = character.name().to_owned();
     let joints = character.evaluator.rig().joint_count();
     let duration = character.evaluator.duration().max(1e-3);
+    let size = args.size.unwrap_or(DEFAULT_SIZE);
     let mut headless = Headless::new(
         AdapterPreference::Hardware,
         Stage::new(vec![character]),
         StageOptions::default(),
-        args.size.width,
-        args.size.height,
+        size.width,
+        size.height,
         args.msaa,
     )?;
     println!(
         "kinema render --bench: {name} ({joints} joints), {}x{}, {}",
-        args.size.width,
-        args.size.height,
+        size.width,
+        size.height,
         headless.gpu.describe()
     );
     println!(
@@ -297,7 +317,7 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         let bounds = headless.stage.bounds(copies);
         headless
             .camera
-            .fit(&bounds, args.size.width as f32 / args.size.height as f32);
+            .fit(&bounds, size.width as f32 / size.height as f32);
         apply_camera(&mut headless, args.camera);
         let mut samples = Vec::new();
         for i in 0..33 {
