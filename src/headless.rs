@@ -211,9 +211,15 @@ impl Headless {
             .submit(&self.gpu, &self.renderer, &draw, label, readback))
     }
 
-    /// Waits for a frame `submit` started and returns its image.
-    pub fn wait(&self, readback: &Readback, pending: PendingRead) -> Result<Image, OffscreenError> {
-        let image = readback.wait(&self.gpu, pending)?;
+    /// Waits for a frame `submit` started and returns its image, in `pixels` (any contents;
+    /// `Vec::new()` or a spent image's buffer).
+    pub fn wait(
+        &self,
+        readback: &Readback,
+        pending: PendingRead,
+        pixels: Vec<u8>,
+    ) -> Result<Image, OffscreenError> {
+        let image = readback.wait_into(&self.gpu, pending, pixels)?;
         match self.gpu.take_error() {
             Some(error) => Err(OffscreenError::Gpu(error)),
             None => Ok(image),

@@ -74,7 +74,7 @@ pub fn find() -> Result<PathBuf, ExportError> {
             Ok(path)
         } else {
             Err(ExportError::FfmpegMissing {
-                looked: format!("{} (from {FFMPEG_VARIABLE})", path.display()),
+                looked: format!("{FFMPEG_VARIABLE}={} is not a file", path.display()),
             })
         };
     }
@@ -91,7 +91,7 @@ pub fn find() -> Result<PathBuf, ExportError> {
         .map(|dir| dir.join(name))
         .find(|candidate| candidate.is_file())
         .ok_or_else(|| ExportError::FfmpegMissing {
-            looked: "`ffmpeg` on PATH".into(),
+            looked: "no `ffmpeg` on PATH".into(),
         })
 }
 
@@ -135,9 +135,9 @@ impl FfmpegSink {
         // ffmpeg itself and removes the half-written file.
         #[cfg(unix)]
         std::os::unix::process::CommandExt::process_group(&mut command, 0);
-        let mut child = command.spawn().map_err(|source| ExportError::FfmpegStart {
+        let mut child = command.spawn().map_err(|error| ExportError::FfmpegStart {
             path: ffmpeg.to_owned(),
-            source,
+            error,
         })?;
         let stdin = child.stdin.take();
         let stderr = child.stderr.take().map(|stderr| {
@@ -168,9 +168,9 @@ impl FfmpegSink {
         let status = self
             .child
             .wait()
-            .map_err(|source| ExportError::FfmpegStart {
+            .map_err(|error| ExportError::FfmpegStart {
                 path: PathBuf::from("ffmpeg"),
-                source,
+                error,
             })?;
         self.finished = true;
         let stderr: Vec<String> = self

@@ -26,8 +26,8 @@ pub const MAX_FPS: f64 = 50.0;
 const LUT_BITS: u32 = 6;
 
 /// 255 colours (index 255 is transparent) and a lookup from colour to index.
+#[derive(Clone)]
 pub struct Palette {
-    quantizer: color_quant::NeuQuant,
     /// RGB triples, 256 entries (the last one unused: transparent).
     rgb: Vec<u8>,
     /// Index per 6-bit-per-channel colour; `TRANSPARENT` where not yet looked up (no real
@@ -51,7 +51,6 @@ impl Palette {
         let mut rgb = quantizer.color_map_rgb();
         rgb.resize(256 * 3, 0);
         Palette {
-            quantizer,
             rgb,
             lookup: vec![TRANSPARENT; 1 << (3 * LUT_BITS)],
         }
@@ -67,16 +66,32 @@ impl Palette {
         if cached != TRANSPARENT {
             return cached;
         }
-        // The middle of the table cell, so every colour in it is matched the same way.
-        let half = 1u8 << (drop - 1);
-        let centre = |v: u8| (v >> drop << drop) | half;
-        let index = self
-            .quantizer
-            .index_of(&[centre(r), centre(g), centre(b), 255]);
-        // NeuQuant was asked for 255 colours, so its indices are 0..=254.
-        let index = u8::try_from(index).unwrap_or(TRANSPARENT - 1);
-        self.lookup[key] = index;
-        index
+        // The nearest colour to the middle of the table cell, so every colour in the cell
+        // is matched alike. A search of all 255: it runs once per cell, and a rendered scene
+        // touches a few thousand of the 262,144 cells.
+        let half = 1i32 << (drop - 1);
+        let centre = |v: u8| i32::from(v >> drop << drop) + half;
+        let (r, g, b) = (centre(r), centre(g), centre(b));
+        let mut best = (i32::MAX, 0u8);
+        for (index, colour) in self
+            .rgb
+            .chunks_exact(3)
+            .take(usize::from(TRANSPARENT))
+            .enumerate()
+        {
+            let (dr, dg, db) = (
+                i32::from(colour[0]) - r,
+                i32::from(colour[1]) - g,
+                i32::from(colour[2]) - b,
+            );
+            let distance = dr * dr + dg * dg + db * db;
+            if distance < best.0 {
+                // `take` stops at 255 entries, so the index fits below TRANSPARENT.
+                best = (distance, index as u8);
+            }
+        }
+        self.lookup[key] = best.1;
+        best.1
     }
 }
 

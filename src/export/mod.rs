@@ -39,7 +39,7 @@ pub enum ExportError {
     #[error("the frame rate must be a positive number of frames per second, not {0}")]
     BadFps(f64),
     #[error(
-        "a GIF plays at most {max} fps ({asked} asked): its frame delays are whole centiseconds, and players slow down delays under 2",
+        "a GIF plays at most {max} fps ({asked} asked): its frame delays are whole centiseconds, and players slow down delays under 2 cs",
         max = gif::MAX_FPS
     )]
     GifFps { asked: f64 },
@@ -48,17 +48,19 @@ pub enum ExportError {
         ffmpeg::FFMPEG_VARIABLE
     )]
     FfmpegMissing { looked: String },
-    #[error("cannot run {}: {source}", path.display())]
+    // The I/O errors are part of the message, not a `source`: anyhow's `{:#}` would show them
+    // twice.
+    #[error("cannot run {}: {error}", path.display())]
     FfmpegStart {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("ffmpeg failed ({status}):\n{stderr}")]
     Ffmpeg { status: String, stderr: String },
-    #[error("cannot write {}: {source}", path.display())]
+    #[error("cannot write {}: {error}", path.display())]
     Output {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("cannot encode the GIF: {0}")]
     Gif(String),
@@ -334,8 +336,9 @@ pub fn render_frames(
         Pipelining::Sequential => render_sequential(headless, shot, sink, progress, cancel),
         Pipelining::Overlapped => std::thread::scope(|scope| {
             let (sender, receiver) = mpsc::sync_channel(QUEUED_FRAMES);
-            let encoder = scope.spawn(move || encode(sink, receiver));
-            let rendered = feed(headless, shot, &sender, progress, cancel);
+            let (recycle, spare) = mpsc::channel();
+            let encoder = scope.spawn(move || encode(sink, receiver, recycle));
+            let rendered = feed(headless, shot, &sender, &spare, progress, cancel);
             if rendered.is_ok() {
                 // The encoder outlives this send unless it failed, and then `join` says why.
                 let _ = sender.send(Message::End);
@@ -358,15 +361,21 @@ enum Message {
     End,
 }
 
-/// The encoder thread: frames into the sink until `End`. A channel that closes without `End`
-/// means the renderer failed or was cancelled; the sink is then dropped unfinished.
+/// The encoder thread: frames into the sink until `End`, each frame's buffer back to the
+/// renderer through `recycle`. A channel that closes without `End` means the renderer failed
+/// or was cancelled; the sink is then dropped unfinished.
 fn encode(
     mut sink: Box<dyn FrameSink>,
     frames: mpsc::Receiver<Message>,
+    recycle: mpsc::Sender<Vec<u8>>,
 ) -> Result<(), ExportError> {
     for message in frames {
         match message {
-            Message::Frame(image) => sink.frame(&image)?,
+            Message::Frame(image) => {
+                sink.frame(&image)?;
+                // The renderer may have stopped taking them; the buffer is then just freed.
+                let _ = recycle.send(image.pixels);
+            }
             Message::End => return sink.finish(),
         }
     }
@@ -379,6 +388,7 @@ fn feed(
     headless: &mut Headless,
     shot: &Shot,
     encoder: &mpsc::SyncSender<Message>,
+    spare: &mpsc::Receiver<Vec<u8>>,
     progress: &dyn Fn(usize, usize),
     cancel: &AtomicBool,
 ) -> Result<(), ExportError> {
@@ -388,7 +398,10 @@ fn feed(
     let total = shot.times.len();
     let mut done = 0;
     let mut deliver = |headless: &Headless, slot: usize, pending| {
-        let image = headless.wait(&ring[slot], pending)?;
+        // A buffer the encoder is done with, when one is back: a long clip allocates a few
+        // images, not one per frame.
+        let pixels = spare.try_recv().unwrap_or_default();
+        let image = headless.wait(&ring[slot], pending, pixels)?;
         encoder
             .send(Message::Frame(image))
             .map_err(|_| ExportError::EncoderStopped)?;
@@ -428,14 +441,16 @@ fn render_sequential(
 ) -> Result<(), ExportError> {
     let readback = headless.new_readback();
     let mut track = RootTrack::default();
+    let mut pixels = Vec::new();
     for (index, &time) in shot.times.iter().enumerate() {
         if cancel.load(Ordering::Relaxed) {
             return Err(ExportError::Cancelled);
         }
         headless.camera = track.camera(&shot.camera, &headless.stage, &headless.options, time);
         let pending = headless.submit(time, &readback)?;
-        let image = headless.wait(&readback, pending)?;
+        let image = headless.wait(&readback, pending, pixels)?;
         sink.frame(&image)?;
+        pixels = image.pixels;
         progress(index + 1, shot.times.len());
     }
     sink.finish()
@@ -461,7 +476,7 @@ pub fn sample_frames(
         let time = shot.times[i * total / count];
         headless.camera = track.camera(&shot.camera, &headless.stage, &headless.options, time);
         let pending = headless.submit(time, &readback)?;
-        images.push(headless.wait(&readback, pending)?);
+        images.push(headless.wait(&readback, pending, Vec::new())?);
     }
     Ok(images)
 }

@@ -21,14 +21,14 @@ impl PendingFile {
             .file_name()
             .ok_or_else(|| ExportError::Output {
                 path: path.to_owned(),
-                source: std::io::Error::other("the output path names no file"),
+                error: std::io::Error::other("the output path names no file"),
             })?
             .to_string_lossy();
         // The process id keeps two exports to the same path from sharing a temporary file.
         let temp = path.with_file_name(format!(".{name}.kinema-{}.partial", std::process::id()));
-        let file = File::create(&temp).map_err(|source| ExportError::Output {
+        let file = File::create(&temp).map_err(|error| ExportError::Output {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         let pending = PendingFile {
             temp,
@@ -45,9 +45,9 @@ impl PendingFile {
 
     /// Moves the finished file to its name, replacing what was there.
     pub fn commit(mut self) -> Result<PathBuf, ExportError> {
-        std::fs::rename(&self.temp, &self.path).map_err(|source| ExportError::Output {
+        std::fs::rename(&self.temp, &self.path).map_err(|error| ExportError::Output {
             path: self.path.clone(),
-            source,
+            error,
         })?;
         self.committed = true;
         Ok(self.path.clone())

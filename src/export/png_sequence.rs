@@ -22,9 +22,9 @@ impl PngSequence {
     /// Creates `dir` if it is not there.
     pub fn create(dir: &Path, first_number: usize) -> Result<PngSequence, ExportError> {
         let created_dir = !dir.is_dir();
-        std::fs::create_dir_all(dir).map_err(|source| ExportError::Output {
+        std::fs::create_dir_all(dir).map_err(|error| ExportError::Output {
             path: dir.to_owned(),
-            source,
+            error,
         })?;
         Ok(PngSequence {
             dir: dir.to_owned(),
@@ -44,9 +44,9 @@ impl FrameSink for PngSequence {
         drop(file);
         image
             .save_png(pending.temp_path())
-            .map_err(|source| ExportError::Output {
+            .map_err(|error| ExportError::Output {
                 path: path.clone(),
-                source,
+                error,
             })?;
         self.written.push(pending.commit()?);
         self.next_number += 1;

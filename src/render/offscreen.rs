@@ -178,6 +178,16 @@ impl Readback {
     /// Waits for `pending` and returns the image, tightly packed, in straight alpha; the
     /// buffer is free again.
     pub fn wait(&self, gpu: &Gpu, pending: PendingRead) -> Result<Image, OffscreenError> {
+        self.wait_into(gpu, pending, Vec::new())
+    }
+
+    /// `wait`, into `pixels` (cleared first), so that an export can reuse spent frames' buffers.
+    pub fn wait_into(
+        &self,
+        gpu: &Gpu,
+        pending: PendingRead,
+        mut pixels: Vec<u8>,
+    ) -> Result<Image, OffscreenError> {
         gpu.device.poll(wgpu::PollType::Wait {
             submission_index: Some(pending.submission),
             timeout: Some(GPU_TIMEOUT),
@@ -188,7 +198,8 @@ impl Readback {
             Err(_) => return Err(OffscreenError::Map("the map callback did not run".into())),
         }
         let row_bytes = (self.width * 4) as usize;
-        let mut pixels = Vec::with_capacity(row_bytes * self.height as usize);
+        pixels.clear();
+        pixels.reserve(row_bytes * self.height as usize);
         {
             let mapped = self
                 .buffer
