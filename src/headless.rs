@@ -1,6 +1,6 @@
-//! Headless rendering of a stage: what `kinema render`, its benchmark and the GPU tests use.
-//! A frame goes through `stage::draw_data`, exactly as in the window; a label, if any, is
-//! painted over it before it is read back.
+//! Headless rendering of a stage: what `kinema render`, its benchmark, the export and the GPU
+//! tests use. A frame goes through `stage::draw_data`, exactly as in the window; a label, if
+//! any, is painted over it before it is read back.
 
 use std::time::{Duration, Instant};
 
