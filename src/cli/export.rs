@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 
 use super::render::{DEFAULT_SIZE, RenderArgs, Size, check_frame};
 use crate::export::{CameraSettings, ExportError, Format, Job, TimeRange};
@@ -175,9 +175,16 @@ impl Progress {
     fn new() -> Progress {
         let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
         if let Ok(style) = ProgressStyle::with_template(
-            "{spinner} [{bar:30}] {pos}/{len} frames, {per_sec}, ETA {eta}",
+            "{spinner} [{bar:30}] {pos}/{len} frames, {rate}, ETA {eta}",
         ) {
-            bar.set_style(style.progress_chars("=> "));
+            let style = style.progress_chars("=> ").with_key(
+                "rate",
+                |state: &ProgressState, out: &mut dyn std::fmt::Write| {
+                    // Only for the display: a failed write loses one redraw.
+                    let _ = write!(out, "{:.1} frames/s", state.per_sec());
+                },
+            );
+            bar.set_style(style);
         }
         Progress {
             bar,
