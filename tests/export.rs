@@ -57,6 +57,7 @@ fn job(format: Format, path: &Path, frames: usize, fps: f64) -> Job {
         adapter: AdapterPreference::Software,
         format,
         path: path.to_owned(),
+        label: None,
     }
 }
 
@@ -449,4 +450,61 @@ fn ctrl_c_stops_an_export_with_130_and_leaves_nothing() {
     assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
     assert!(stderr(&output).contains("cancelled"), "{}", stderr(&output));
     assert!(entries(&dir).is_empty(), "left behind: {:?}", entries(&dir));
+}
+
+#[test]
+fn a_transparent_background_keeps_its_alpha_in_webm_and_is_refused_by_mp4_and_gif() {
+    let dir = scratch("alpha");
+    let transparent = |format, name: &str| {
+        let mut job = job(format, &dir.join(name), 10, 30.0);
+        job.options.look.transparent = true;
+        kinema::export::run(job, |_, _| {}, &never())
+    };
+    transparent(Format::Webm, "walk.webm").unwrap();
+    let output = Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream_tags=alpha_mode", "-of", "csv=p=0"])
+        .arg(dir.join("walk.webm"))
+        .output()
+        .expect("ffprobe (package ffmpeg)");
+    assert_eq!(String::from_utf8_lossy(&output.stdout).trim(), "1");
+    for (format, name) in [(Format::Mp4, "walk.mp4"), (Format::Gif, "walk.gif")] {
+        let error = transparent(format, name).unwrap_err();
+        assert!(matches!(error, ExportError::NoAlpha), "{error}");
+    }
+    assert_eq!(entries(&dir), ["walk.webm"]);
+}
+
+#[test]
+fn labels_are_painted_on_exported_frames() {
+    let dir = scratch("label");
+    let walk = walk();
+    let render = |name: &str, label: bool| {
+        let out = dir.join(name);
+        let mut args = vec!["render", walk.to_str().unwrap(), "--frames", "3..5"];
+        args.extend([
+            "--size",
+            "160x120",
+            "--msaa",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        if label {
+            args.push("--label");
+        }
+        let output = kinema(&args, &[]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        Image::load_png(&out.join("frame_00003.png")).unwrap()
+    };
+    let (plain, labelled) = (render("plain", false), render("labelled", true));
+    // The label sits in the top-left corner; elsewhere the frames are the same.
+    let differs = |x0: u32, x1: u32, y0: u32, y1: u32| {
+        (y0..y1).any(|y| (x0..x1).any(|x| plain.pixel(x, y) != labelled.pixel(x, y)))
+    };
+    assert!(differs(0, 80, 0, 20), "no label in the corner");
+    assert!(
+        !differs(0, 160, 60, 120),
+        "the label changed the lower half"
+    );
 }

@@ -11,9 +11,10 @@ use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 
 use super::render::{DEFAULT_SIZE, RenderArgs, Size, check_frame};
-use crate::export::{CameraSettings, ExportError, Format, Job, TimeRange};
+use crate::export::{CameraSettings, ExportError, Format, Job, LabelText, TimeRange};
 use crate::pose::Wrap;
 use crate::render::AdapterPreference;
+use crate::render::text::Label;
 use crate::stage::{Character, Stage, StageOptions};
 
 /// A GIF's size unless `--size` says otherwise: GIFs grow fast with their area.
@@ -108,6 +109,21 @@ pub fn run(
     {
         bail!("--turntable takes degrees per second and --follow a number of seconds, 0 or more");
     }
+    // The label names the motion frame where a frame shows one (a PNG sequence of --frames).
+    let label = args.look.label.is_some().then(|| {
+        let (look, name) = (args.look.clone(), character.name().to_owned());
+        let label: LabelText = Box::new(move |seconds| {
+            let frame = seconds / frame_time;
+            let on_frame = ((frame - frame.round()).abs() < 1e-6).then_some(frame.round() as usize);
+            let moment = super::look::moment_text(seconds, on_frame);
+            // `is_some` above: LookArgs::label gives a label whenever --label was given.
+            look.label(&name, &moment).unwrap_or(Label {
+                text: moment,
+                color: [255; 4],
+            })
+        });
+        label
+    });
     let job = Job {
         stage: Stage::new(vec![character]),
         options: StageOptions {
@@ -130,6 +146,7 @@ pub fn run(
         adapter: AdapterPreference::Hardware,
         format,
         path: output.to_owned(),
+        label,
     };
 
     if let Err(error) = ctrlc::set_handler(|| CANCEL.store(true, Ordering::SeqCst)) {

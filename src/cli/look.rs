@@ -44,7 +44,7 @@ pub enum BackgroundArg {
     Transparent,
 }
 
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Clone, Debug)]
 pub struct LookArgs {
     /// Soft shadows from the key light on the floor and the figure.
     #[arg(long, value_enum, default_value_t = OnOff::On)]

@@ -25,26 +25,35 @@ pub enum Codec {
     Vp9,
 }
 
-impl Codec {
-    /// Output options: codec, quality, container. yuv420p is what every player decodes.
-    fn arguments(self) -> &'static [&'static str] {
-        match self {
-            Codec::H264 => &[
+/// What ffmpeg is to write.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    pub codec: Codec,
+    /// Keep the frames' alpha (VP9 only: yuva420p).
+    pub alpha: bool,
+    pub size: (u32, u32),
+    pub fps: f64,
+}
+
+impl Output {
+    /// Output options: codec, quality, pixel format, container. yuv420p is what every player
+    /// decodes.
+    fn arguments(&self) -> Vec<&'static str> {
+        let mut arguments = match self.codec {
+            Codec::H264 => vec![
                 "-c:v",
                 "libx264",
                 "-preset",
                 "medium",
                 "-crf",
                 "18",
-                "-pix_fmt",
-                "yuv420p",
                 // The index first, so a browser plays the file before it has all of it.
                 "-movflags",
                 "+faststart",
                 "-f",
                 "mp4",
             ],
-            Codec::Vp9 => &[
+            Codec::Vp9 => vec![
                 "-c:v",
                 "libvpx-vp9",
                 "-b:v",
@@ -57,12 +66,17 @@ impl Codec {
                 "4",
                 "-row-mt",
                 "1",
-                "-pix_fmt",
-                "yuv420p",
                 "-f",
                 "webm",
             ],
-        }
+        };
+        let pixels = if self.alpha && self.codec == Codec::Vp9 {
+            "yuva420p"
+        } else {
+            "yuv420p"
+        };
+        arguments.extend(["-pix_fmt", pixels]);
+        arguments
     }
 }
 
@@ -106,16 +120,9 @@ pub struct FfmpegSink {
 }
 
 impl FfmpegSink {
-    /// Starts `ffmpeg` writing `output` (overwriting it) from `width`×`height` RGBA frames at
-    /// `fps`.
-    pub fn start(
-        ffmpeg: &Path,
-        codec: Codec,
-        width: u32,
-        height: u32,
-        fps: f64,
-        output: &Path,
-    ) -> Result<FfmpegSink, ExportError> {
+    /// Starts `ffmpeg` writing `output`'s RGBA frames to `path` (overwriting it).
+    pub fn start(ffmpeg: &Path, output: Output, path: &Path) -> Result<FfmpegSink, ExportError> {
+        let (width, height) = output.size;
         let mut command = Command::new(ffmpeg);
         command
             .args(["-hide_banner", "-nostats", "-loglevel", "error"])
@@ -123,11 +130,11 @@ impl FfmpegSink {
             .arg("-video_size")
             .arg(format!("{width}x{height}"))
             .arg("-framerate")
-            .arg(frame_rate(fps))
+            .arg(frame_rate(output.fps))
             .args(["-i", "pipe:0", "-an"])
-            .args(codec.arguments())
+            .args(output.arguments())
             .arg("-y")
-            .arg(output)
+            .arg(path)
             .stdin(Stdio::piped())
             .stdout(Stdio::null())
             .stderr(Stdio::piped());
@@ -199,13 +206,52 @@ fn frame_rate(fps: f64) -> OsString {
     }
 }
 
+/// `writer.write_all(bytes)`, where a reader that has gone (ffmpeg failed) is an `EPIPE`
+/// error rather than SIGPIPE killing the process: `kinema` restores SIGPIPE's default
+/// (`kinema lint | head` ends quietly), which would otherwise end an export without its
+/// error or its cleanup. SIGPIPE goes to the writing thread, so it is blocked there for the
+/// write, and one it raised is taken off the pending set before unblocking.
+#[cfg(unix)]
+fn write_without_sigpipe(writer: &mut impl Write, bytes: &[u8]) -> std::io::Result<()> {
+    // SAFETY: sigset_t is plain data that sigemptyset initialises; pthread_sigmask, sigpending
+    // and sigwait only read and write the sets passed, and change this thread's mask alone,
+    // which is restored before returning.
+    unsafe {
+        let mut sigpipe: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut sigpipe);
+        libc::sigaddset(&mut sigpipe, libc::SIGPIPE);
+        let mut previous: libc::sigset_t = std::mem::zeroed();
+        libc::pthread_sigmask(libc::SIG_BLOCK, &sigpipe, &mut previous);
+        let result = writer.write_all(bytes);
+        if result
+            .as_ref()
+            .is_err_and(|error| error.kind() == std::io::ErrorKind::BrokenPipe)
+        {
+            let mut pending: libc::sigset_t = std::mem::zeroed();
+            libc::sigpending(&mut pending);
+            if libc::sigismember(&pending, libc::SIGPIPE) == 1 {
+                let mut taken = 0;
+                // Returns at once: the signal is pending.
+                libc::sigwait(&sigpipe, &mut taken);
+            }
+        }
+        libc::pthread_sigmask(libc::SIG_SETMASK, &previous, std::ptr::null_mut());
+        result
+    }
+}
+
+#[cfg(not(unix))]
+fn write_without_sigpipe(writer: &mut impl Write, bytes: &[u8]) -> std::io::Result<()> {
+    writer.write_all(bytes)
+}
+
 impl FrameSink for FfmpegSink {
     fn frame(&mut self, image: &Image) -> Result<(), ExportError> {
         debug_assert_eq!(image.pixels.len(), self.frame_bytes);
         let Some(stdin) = self.stdin.as_mut() else {
             return Err(ExportError::EncoderStopped);
         };
-        match stdin.write_all(&image.pixels) {
+        match write_without_sigpipe(stdin, &image.pixels) {
             Ok(()) => Ok(()),
             // ffmpeg stopped reading: it failed, and its exit status and stderr say why.
             Err(error) => match self.wait() {

@@ -27,6 +27,7 @@ pub use framing::{CameraSettings, RootTrack};
 
 use crate::headless::Headless;
 use crate::render::offscreen::{Image, OffscreenError, Readback};
+use crate::render::text::Label;
 use crate::render::{AdapterPreference, GpuError};
 use crate::stage::{Stage, StageOptions};
 
@@ -68,6 +69,10 @@ pub enum ExportError {
     Render(#[from] OffscreenError),
     #[error(transparent)]
     Setup(#[from] GpuError),
+    #[error(
+        "MP4 and GIF have no transparency: use .webm (VP9 with alpha) or .png for a transparent background"
+    )]
+    NoAlpha,
     #[error("the encoder stopped unexpectedly")]
     EncoderStopped,
     #[error("cancelled")]
@@ -178,6 +183,8 @@ pub struct Job {
     pub format: Format,
     /// The file (for a PNG sequence, the directory).
     pub path: PathBuf,
+    /// Text painted over each frame (`kinema render --label`).
+    pub label: Option<LabelText>,
 }
 
 /// A finished export.
@@ -193,7 +200,11 @@ pub struct Exported {
 pub struct Shot {
     pub times: Vec<f64>,
     pub camera: CameraPath,
+    pub label: Option<LabelText>,
 }
+
+/// A frame's label from the motion time it shows.
+pub type LabelText = Box<dyn Fn(f64) -> Label + Send>;
 
 impl Shot {
     /// Frames of `range` at `fps`, the camera framed for `headless`'s image.
@@ -201,7 +212,17 @@ impl Shot {
         let times = range.frame_times(fps);
         let aspect = headless.width() as f32 / headless.height().max(1) as f32;
         let camera = framing::plan(&headless.stage, &headless.options, camera, &times, aspect);
-        Shot { times, camera }
+        Shot {
+            times,
+            camera,
+            label: None,
+        }
+    }
+
+    /// Points `headless`'s camera and label at the frame showing `time`.
+    fn aim(&self, headless: &mut Headless, track: &mut RootTrack, time: f64) {
+        headless.camera = track.camera(&self.camera, &headless.stage, &headless.options, time);
+        headless.label = self.label.as_ref().map(|label| label(time));
     }
 }
 
@@ -251,6 +272,7 @@ pub fn run(
         adapter,
         format,
         path,
+        label,
     } = job;
     // Everything that can be refused is refused before the GPU starts.
     let range = TimeRange::new(range.start, range.end)?;
@@ -259,6 +281,10 @@ pub fn run(
     }
     if format == Format::Gif && fps > gif::MAX_FPS {
         return Err(ExportError::GifFps { asked: fps });
+    }
+    let alpha = options.look.transparent;
+    if alpha && matches!(format, Format::Mp4 | Format::Gif) {
+        return Err(ExportError::NoAlpha);
     }
     let ffmpeg = match format {
         Format::Mp4 | Format::Webm => Some(ffmpeg::find()?),
@@ -281,7 +307,10 @@ pub fn run(
     };
 
     let mut headless = Headless::new(adapter, stage, options, width, height, samples)?;
-    let shot = Shot::plan(&headless, &camera, range, fps);
+    let shot = Shot {
+        label,
+        ..Shot::plan(&headless, &camera, range, fps)
+    };
     let (sink, pending): (Box<dyn FrameSink>, _) = match (destination, ffmpeg) {
         (Destination::Directory(sequence), _) => (Box::new(sequence), None),
         (Destination::File(pending, file), Some(ffmpeg)) => {
@@ -292,8 +321,13 @@ pub fn run(
             } else {
                 ffmpeg::Codec::Vp9
             };
-            let sink =
-                ffmpeg::FfmpegSink::start(&ffmpeg, codec, width, height, fps, pending.temp_path())?;
+            let output = ffmpeg::Output {
+                codec,
+                alpha,
+                size: (width, height),
+                fps,
+            };
+            let sink = ffmpeg::FfmpegSink::start(&ffmpeg, output, pending.temp_path())?;
             (Box::new(sink), Some(pending))
         }
         (Destination::File(pending, file), None) => {
@@ -418,7 +452,7 @@ fn feed(
         {
             deliver(headless, slot, pending)?;
         }
-        headless.camera = track.camera(&shot.camera, &headless.stage, &headless.options, time);
+        shot.aim(headless, &mut track, time);
         let slot = index % READBACKS;
         in_flight.push_back((slot, headless.submit(time, &ring[slot])?));
     }
@@ -446,7 +480,7 @@ fn render_sequential(
         if cancel.load(Ordering::Relaxed) {
             return Err(ExportError::Cancelled);
         }
-        headless.camera = track.camera(&shot.camera, &headless.stage, &headless.options, time);
+        shot.aim(headless, &mut track, time);
         let pending = headless.submit(time, &readback)?;
         let image = headless.wait(&readback, pending, pixels)?;
         sink.frame(&image)?;
@@ -474,7 +508,7 @@ pub fn sample_frames(
         }
         // Evenly spread, the first frame included.
         let time = shot.times[i * total / count];
-        headless.camera = track.camera(&shot.camera, &headless.stage, &headless.options, time);
+        shot.aim(headless, &mut track, time);
         let pending = headless.submit(time, &readback)?;
         images.push(headless.wait(&readback, pending, Vec::new())?);
     }
