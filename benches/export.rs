@@ -1,7 +1,8 @@
 //! Export speed: 300 frames of a CMU walk at 640x360 on the software adapter (lavapipe),
 //! encoded as a GIF into memory, pipelined (readback ring + encoder thread, what `kinema
 //! render -o clip.gif` does) against one frame at a time (render, wait, read, encode). Both
-//! in one run, on one GPU context, so the ratio is fair. Target: pipelined ≥ 1.8× faster.
+//! in one run, on one GPU context, so the ratio is fair; with the default look and without
+//! shadows. Target: pipelined ≥ 1.8× faster.
 //!
 //! `cargo bench --bench export`; criterion reports frames/s (its "elem/s"). A plain pass of
 //! each case first prints frames/s, the encoder's share and CPU time over wall time: on two
@@ -62,67 +63,74 @@ fn headless() -> Headless {
     headless
 }
 
+/// The looks measured: the default (shadows from a 5×5-filtered shadow map, which lavapipe
+/// spends most of a frame on) and without shadows (the contact shadow only).
+const LOOKS: [(&str, bool); 2] = [("shadows", true), ("no_shadows", false)];
+
 fn export(c: &mut Criterion) {
     let mut headless = headless();
     let range = TimeRange::new(0.0, FRAMES as f64 / FPS).expect("a non-empty range");
     let shot = Shot::plan(&headless, &CameraSettings::default(), range, FPS);
     assert_eq!(shot.times.len(), FRAMES);
     let never = AtomicBool::new(false);
-    let samples = sample_frames(&mut headless, &shot, 8, &never).expect("sample frames render");
-    let palette = Palette::from_samples(&samples);
 
-    // Returns the time the sink spent encoding.
-    let mut run = |pipelining: Pipelining, encode: bool| {
-        let sink: Box<dyn FrameSink> = if encode {
-            Box::new(
-                GifSink::new(Vec::new(), SIZE.0, SIZE.1, FPS, palette.clone())
-                    .expect("a GIF of this size"),
+    for (look, shadows) in LOOKS {
+        headless.options.look.shadows = shadows;
+        let samples = sample_frames(&mut headless, &shot, 8, &never).expect("sample frames render");
+        let palette = Palette::from_samples(&samples);
+        // Returns the time the sink spent encoding.
+        let mut run = |pipelining: Pipelining, encode: bool| {
+            let sink: Box<dyn FrameSink> = if encode {
+                Box::new(
+                    GifSink::new(Vec::new(), SIZE.0, SIZE.1, FPS, palette.clone())
+                        .expect("a GIF of this size"),
+                )
+            } else {
+                Box::new(Discard)
+            };
+            let spent = Arc::new(Mutex::new(Duration::ZERO));
+            let timed = Timed {
+                sink,
+                spent: spent.clone(),
+            };
+            render_frames(
+                &mut headless,
+                &shot,
+                Box::new(timed),
+                pipelining,
+                &|_, _| {},
+                &never,
             )
-        } else {
-            Box::new(Discard)
+            .expect("the export runs");
+            *spent.lock().expect("the sink is done with it")
         };
-        let spent = Arc::new(Mutex::new(Duration::ZERO));
-        let timed = Timed {
-            sink,
-            spent: spent.clone(),
-        };
-        render_frames(
-            &mut headless,
-            &shot,
-            Box::new(timed),
-            pipelining,
-            &|_, _| {},
-            &never,
-        )
-        .expect("the export runs");
-        *spent.lock().expect("the sink is done with it")
-    };
-    // One pass of each outside criterion, for a plain frames/s line and where the time
-    // goes: the sink's own share, and CPU time over wall time (2.0 is both cores busy).
-    for (name, pipelining, encode) in CASES {
-        let cpu_before = cpu_seconds();
-        let started = Instant::now();
-        let encoding = run(pipelining, encode);
-        let seconds = started.elapsed().as_secs_f64();
-        let cpu = cpu_seconds() - cpu_before;
-        eprintln!(
-            "{name}: {FRAMES} frames in {seconds:.2} s, {:.1} frames/s; encoding {:.2} ms/frame; CPU {:.2}x wall",
-            FRAMES as f64 / seconds,
-            encoding.as_secs_f64() * 1e3 / FRAMES as f64,
-            cpu / seconds
-        );
-    }
+        // One pass of each outside criterion, for a plain frames/s line and where the time
+        // goes: the sink's own share, and CPU time over wall time (2.0 is both cores busy).
+        for (name, pipelining, encode) in CASES {
+            let cpu_before = cpu_seconds();
+            let started = Instant::now();
+            let encoding = run(pipelining, encode);
+            let seconds = started.elapsed().as_secs_f64();
+            let cpu = cpu_seconds() - cpu_before;
+            eprintln!(
+                "{look}/{name}: {FRAMES} frames in {seconds:.2} s, {:.1} frames/s; encoding {:.2} ms/frame; CPU {:.2}x wall",
+                FRAMES as f64 / seconds,
+                encoding.as_secs_f64() * 1e3 / FRAMES as f64,
+                cpu / seconds
+            );
+        }
 
-    let mut group = c.benchmark_group("export_300_frames_640x360_gif");
-    group
-        .sample_size(10)
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(20))
-        .throughput(Throughput::Elements(FRAMES as u64));
-    for (name, pipelining, encode) in CASES {
-        group.bench_function(name, |b| b.iter(|| run(pipelining, encode)));
+        let mut group = c.benchmark_group(format!("export_300_frames_640x360_gif_{look}"));
+        group
+            .sample_size(10)
+            .warm_up_time(Duration::from_secs(1))
+            .measurement_time(Duration::from_secs(if shadows { 25 } else { 8 }))
+            .throughput(Throughput::Elements(FRAMES as u64));
+        for (name, pipelining, encode) in CASES {
+            group.bench_function(name, |b| b.iter(|| run(pipelining, encode)));
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 /// Takes frames and does nothing with them.
