@@ -448,3 +448,91 @@ fn the_look_menu_switches_shadows_capsules_and_the_light_theme() {
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
 }
+
+#[test]
+fn export_runs_in_the_background_and_cancel_leaves_nothing() {
+    use kinema::viewer::export_dialog::{ExportSettings, FormatChoice};
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export_ui");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.clock.playing = false;
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    harness.get_by_label("Export…").click();
+    harness.run_steps(2);
+    let gif = dir.join("jacks.gif");
+    harness.state_mut().export_settings = ExportSettings {
+        format: FormatChoice::Gif,
+        range: Some((0.0, 0.5)),
+        fps: Some(10.0),
+        size: (64, 48),
+        path: gif.display().to_string(),
+        ..ExportSettings::default()
+    };
+    harness.run_steps(1);
+    harness.get_by_label("Start export").click();
+    harness.run_steps(1);
+    assert!(
+        harness.state().export.is_some(),
+        "it runs in the background"
+    );
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while harness.state().export.is_some() {
+        assert!(Instant::now() < deadline, "the export never finished");
+        // The UI keeps running meanwhile.
+        harness.run_steps(1);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let notice = harness.state().notice.clone().unwrap_or_default();
+    assert!(
+        notice.starts_with("Exported"),
+        "{notice} / {:?}",
+        harness.state().error
+    );
+    let decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(&gif).unwrap())
+        .unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (64, 48));
+
+    // A long one, cancelled at once: nothing is written.
+    let cancelled = dir.join("cancelled.gif");
+    harness.get_by_label("Export…").click();
+    harness.run_steps(1);
+    harness.state_mut().export_settings = ExportSettings {
+        format: FormatChoice::Gif,
+        range: None,
+        fps: Some(30.0),
+        size: (320, 240),
+        path: cancelled.display().to_string(),
+        ..ExportSettings::default()
+    };
+    harness.run_steps(1);
+    harness.get_by_label("Start export").click();
+    harness.run_steps(1);
+    assert!(
+        harness.state().export.is_some(),
+        "the long export runs: {:?} / {:?}",
+        harness.state().error,
+        harness.state().notice
+    );
+    harness.run_steps(2);
+    harness.get_by_label("Cancel").click();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while harness.state().export.is_some() {
+        assert!(
+            Instant::now() < deadline,
+            "the cancelled export never stopped"
+        );
+        harness.run_steps(1);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(!cancelled.exists());
+    let notice = harness.state().notice.clone().unwrap_or_default();
+    assert!(notice.contains("cancelled"), "{notice}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "only the finished GIF, no temporary file"
+    );
+}

@@ -4,6 +4,7 @@
 
 pub mod app;
 pub mod document;
+pub mod export_dialog;
 pub mod panels;
 pub mod scene_view;
 pub mod screenshot;
@@ -96,6 +97,10 @@ pub struct Viewer {
     pub recent: Vec<PathBuf>,
     /// Set by F12 and the Screenshot button; the window takes it (`screenshot::take`).
     pub screenshot_requested: bool,
+    /// The Export window: shown, its settings, and the export running in the background.
+    pub export_open: bool,
+    pub export_settings: export_dialog::ExportSettings,
+    pub export: Option<export_dialog::RunningExport>,
     /// Set when the camera should be fitted to the motion before the next frame.
     pub fit_requested: bool,
 }
@@ -119,6 +124,9 @@ impl Viewer {
             requested_paths: Vec::new(),
             recent: Vec::new(),
             screenshot_requested: false,
+            export_open: false,
+            export_settings: export_dialog::ExportSettings::default(),
+            export: None,
             open_requested: false,
             fit_requested: true,
         };
@@ -265,7 +273,8 @@ impl Viewer {
         {
             self.camera.target = *root;
         }
-        self.clock.playing || !self.loading.is_empty()
+        let exporting = export_dialog::poll(self);
+        self.clock.playing || !self.loading.is_empty() || exporting
     }
 
     /// Display-space positions of every point of character `index` (its first copy) as

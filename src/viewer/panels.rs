@@ -24,6 +24,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         });
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
+    super::export_dialog::window(ui.ctx(), viewer);
 }
 
 fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
@@ -100,6 +101,13 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.separator();
         translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
+        if ui
+            .button("Export…")
+            .on_hover_text("Video or GIF of the motion, in the background")
+            .clicked()
+        {
+            viewer.export_open = true;
+        }
         if ui
             .button("Screenshot")
             .on_hover_text("The 3D view to a PNG beside the file (F12)")

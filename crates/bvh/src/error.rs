@@ -34,6 +34,14 @@ impl ParseError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ParseErrorKind {
+    /// A joint's CHANNELS line after one of its JOINT or End Site blocks.
+    #[error(
+        "`{joint}` lists its CHANNELS after a child JOINT or End Site; expected CHANNELS before the joint's children"
+    )]
+    ChannelsAfterChildren {
+        /// The joint whose CHANNELS line came late.
+        joint: String,
+    },
     /// Something other than what the grammar allows here.
     #[error("expected {expected}, found {found}")]
     Unexpected {

@@ -187,6 +187,17 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
                         replace_offset(top, skeleton, warnings, here);
                     }
                 } else if token.is("CHANNELS") {
+                    if !top.has_channels && top.has_children {
+                        // Motion columns follow CHANNELS lines in file order; a list after a
+                        // child would number them out of hierarchy order, which no writer can
+                        // reproduce (the mutation fuzz test found such a file).
+                        return Err(token.error(
+                            bytes,
+                            ParseErrorKind::ChannelsAfterChildren {
+                                joint: top.name.clone(),
+                            },
+                        ));
+                    }
                     if !top.has_channels {
                         top.has_channels = true;
                         let channels =

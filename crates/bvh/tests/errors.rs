@@ -293,3 +293,14 @@ fn what_the_lenient_rules_do_not_cover_stays_an_error() {
         );
     }
 }
+
+#[test]
+fn channels_after_a_child_are_refused_at_the_channels_line() {
+    let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n JOINT Leg\n {\n  OFFSET 0 -1 0\n  CHANNELS 1 Xrotation\n }\n CHANNELS 1 Yrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n";
+    let error = kinema_bvh::parse(text.as_bytes()).unwrap_err();
+    assert_eq!((error.line(), error.column()), (10, 2));
+    assert_eq!(
+        error.kind().to_string(),
+        "`Hips` lists its CHANNELS after a child JOINT or End Site; expected CHANNELS before the joint's children"
+    );
+}

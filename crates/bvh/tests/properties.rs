@@ -358,10 +358,30 @@ fn assert_round_trip(bvh: &Bvh) {
     let text = kinema_bvh::to_string(bvh)
         .unwrap_or_else(|e| panic!("the writer refuses parsed data: {e}"));
     let back = parse(text.as_bytes()).unwrap_or_else(|e| panic!("written text fails: {e}\n{text}"));
-    assert!(
-        format!("{:?}", back.skeleton()) == format!("{:?}", bvh.skeleton()),
-        "skeleton differs after round trip:\n{text}"
+    let (written, original) = (
+        format!("{:#?}", back.skeleton()),
+        format!("{:#?}", bvh.skeleton()),
     );
+    if written != original {
+        let first = written
+            .lines()
+            .zip(original.lines())
+            .position(|(w, o)| w != o)
+            .unwrap_or(0);
+        let context = |debug: &str| {
+            debug
+                .lines()
+                .skip(first.saturating_sub(40))
+                .take(42)
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        panic!(
+            "skeleton differs after round trip, near:\nread back:\n{}\noriginal:\n{}\nwritten text:\n{text}",
+            context(&written),
+            context(&original)
+        );
+    }
     assert_eq!(back.motion().frame_count(), bvh.motion().frame_count());
     assert_eq!(back.motion().channel_count(), bvh.motion().channel_count());
     assert_eq!(

@@ -1,0 +1,392 @@
+//! Export… in the viewer: format, range, frame rate, size and camera chosen in a window; the
+//! export then runs on a background thread (its own GPU device, through `export::run`, the
+//! same pipeline as `kinema render -o clip.mp4`) with a progress bar and Cancel, while the
+//! viewer stays responsive. The result (the path, or what went wrong) is shown when done.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use crate::export::{self, CameraSettings, ExportError, Exported, Format, Job, TimeRange};
+use crate::render::AdapterPreference;
+use crate::stage::{Character, Stage, UpChoice};
+
+use super::Viewer;
+
+/// What the dialog's controls hold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportSettings {
+    pub format: FormatChoice,
+    /// `None`: the whole clip; else start and end seconds.
+    pub range: Option<(f64, f64)>,
+    /// `None`: the format's default for the motion's rate.
+    pub fps: Option<f64>,
+    pub size: (u32, u32),
+    pub camera: CameraChoice,
+    pub turntable_degrees_per_second: f32,
+    /// Where it goes; empty: beside the first file, named after it.
+    pub path: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FormatChoice {
+    Mp4,
+    Webm,
+    Gif,
+}
+
+impl FormatChoice {
+    pub const ALL: [FormatChoice; 3] = [FormatChoice::Mp4, FormatChoice::Webm, FormatChoice::Gif];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FormatChoice::Mp4 => "MP4 (H.264)",
+            FormatChoice::Webm => "WebM",
+            FormatChoice::Gif => "GIF",
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            FormatChoice::Mp4 => "mp4",
+            FormatChoice::Webm => "webm",
+            FormatChoice::Gif => "gif",
+        }
+    }
+
+    fn format(self) -> Format {
+        match self {
+            FormatChoice::Mp4 => Format::Mp4,
+            FormatChoice::Webm => Format::Webm,
+            FormatChoice::Gif => Format::Gif,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CameraChoice {
+    /// The 3D view's camera as it is now.
+    CurrentView,
+    Turntable,
+    Follow,
+}
+
+impl Default for ExportSettings {
+    fn default() -> ExportSettings {
+        ExportSettings {
+            format: FormatChoice::Mp4,
+            range: None,
+            fps: None,
+            size: (1280, 720),
+            camera: CameraChoice::CurrentView,
+            turntable_degrees_per_second: 30.0,
+            path: String::new(),
+        }
+    }
+}
+
+/// An export running on its own thread.
+pub struct RunningExport {
+    pub path: PathBuf,
+    done: Arc<AtomicUsize>,
+    total: Arc<AtomicUsize>,
+    cancel: Arc<AtomicBool>,
+    result: mpsc::Receiver<Result<Exported, ExportError>>,
+}
+
+impl RunningExport {
+    /// Frames written and frames in all.
+    pub fn progress(&self) -> (usize, usize) {
+        (
+            self.done.load(Ordering::Relaxed),
+            self.total.load(Ordering::Relaxed),
+        )
+    }
+
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// The result once the thread is done, without waiting.
+    pub fn poll(&self) -> Option<Result<Exported, ExportError>> {
+        match self.result.try_recv() {
+            Ok(result) => Some(result),
+            Err(mpsc::TryRecvError::Empty) => None,
+            Err(mpsc::TryRecvError::Disconnected) => Some(Err(ExportError::EncoderStopped)),
+        }
+    }
+}
+
+/// Where an export goes unless the dialog says: `<first file's stem>.<ext>` beside it (in the
+/// working directory for the embedded sample).
+pub fn default_path(viewer: &Viewer, format: FormatChoice) -> PathBuf {
+    let first = viewer.stage.characters.first();
+    let (dir, stem) = match first.and_then(|c| c.file.path.as_deref()) {
+        Some(path) => (
+            path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            path.file_stem()
+                .map_or_else(|| "kinema".into(), |s| s.to_string_lossy().into_owned()),
+        ),
+        None => (PathBuf::new(), "kinema".to_owned()),
+    };
+    dir.join(format!("{stem}.{}", format.extension()))
+}
+
+/// Starts exporting what the viewer shows with `settings`.
+pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport, String> {
+    let path = if settings.path.trim().is_empty() {
+        default_path(viewer, settings.format)
+    } else {
+        PathBuf::from(settings.path.trim())
+    };
+    // The export draws on its own thread and device: it gets its own stage of the same files.
+    let mut characters = Vec::new();
+    for (index, character) in viewer.stage.characters.iter().enumerate() {
+        let copy = Character::new(
+            character.file.clone(),
+            index,
+            UpChoice::Fixed(character.up),
+            viewer.view.translation,
+        )
+        .map_err(|error| format!("{}: {error}", character.name()))?;
+        characters.push(copy);
+    }
+    if characters.is_empty() {
+        return Err("nothing to export: no motion is open".into());
+    }
+    let stage = Stage::new(characters);
+    let (start, end) = settings.range.unwrap_or((0.0, stage.duration()));
+    // The last frame is included: the range ends just after it.
+    let range = TimeRange::new(start, end + 1e-6).map_err(|e| e.to_string())?;
+    let frame_time = viewer.clock.frame_time();
+    let format = settings.format.format();
+    let fps = settings
+        .fps
+        .unwrap_or_else(|| format.default_fps(frame_time));
+    let camera = match settings.camera {
+        CameraChoice::CurrentView => CameraSettings {
+            yaw_degrees: viewer.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.camera.pitch.to_degrees(),
+            distance: Some(viewer.camera.distance),
+            target: Some(viewer.camera.target),
+            ..CameraSettings::default()
+        },
+        CameraChoice::Turntable => CameraSettings {
+            yaw_degrees: viewer.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.camera.pitch.to_degrees(),
+            turntable_degrees_per_second: Some(settings.turntable_degrees_per_second),
+            ..CameraSettings::default()
+        },
+        CameraChoice::Follow => CameraSettings {
+            yaw_degrees: viewer.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.camera.pitch.to_degrees(),
+            follow_smoothing: Some(0.5),
+            ..CameraSettings::default()
+        },
+    };
+    let mut options = viewer.stage_options();
+    options.selected = None;
+    let job = Job {
+        stage,
+        options,
+        camera,
+        range,
+        fps,
+        size: settings.size,
+        samples: 4,
+        adapter: AdapterPreference::Hardware,
+        format,
+        path: path.clone(),
+        label: None,
+    };
+    let done = Arc::new(AtomicUsize::new(0));
+    let total = Arc::new(AtomicUsize::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (sender, result) = mpsc::channel();
+    let (thread_done, thread_total, thread_cancel) =
+        (Arc::clone(&done), Arc::clone(&total), Arc::clone(&cancel));
+    std::thread::spawn(move || {
+        let outcome = export::run(
+            job,
+            |frames_done, frames_total| {
+                thread_done.store(frames_done, Ordering::Relaxed);
+                thread_total.store(frames_total, Ordering::Relaxed);
+            },
+            &thread_cancel,
+        );
+        // The viewer may have closed; then nobody waits for the result.
+        let _ = sender.send(outcome);
+    });
+    Ok(RunningExport {
+        path,
+        done,
+        total,
+        cancel,
+        result,
+    })
+}
+
+/// The Export window: its controls while idle, progress and Cancel while running.
+pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
+    if !viewer.export_open && viewer.export.is_none() {
+        return;
+    }
+    let mut open = true;
+    egui::Window::new("Export")
+        .open(&mut open)
+        .resizable(false)
+        .collapsible(false)
+        .show(ctx, |ui| {
+            if let Some(running) = &viewer.export {
+                let (done, total) = running.progress();
+                ui.label(format!("Exporting {}", running.path.display()));
+                let fraction = if total == 0 {
+                    0.0
+                } else {
+                    done as f32 / total as f32
+                };
+                ui.add(egui::ProgressBar::new(fraction).text(format!("{done} / {total} frames")));
+                if ui.button("Cancel").clicked() {
+                    running.cancel();
+                }
+                return;
+            }
+            controls(ui, viewer);
+        });
+    if !open {
+        viewer.export_open = false;
+        if let Some(running) = &viewer.export {
+            running.cancel();
+        }
+    }
+}
+
+fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let duration = viewer.stage.duration();
+    let hint = default_path(viewer, viewer.export_settings.format)
+        .display()
+        .to_string();
+    let settings = &mut viewer.export_settings;
+    egui::Grid::new("export settings")
+        .num_columns(2)
+        .show(ui, |ui| {
+            ui.label("Format");
+            ui.horizontal(|ui| {
+                for format in FormatChoice::ALL {
+                    ui.selectable_value(&mut settings.format, format, format.name());
+                }
+            });
+            ui.end_row();
+
+            ui.label("Range");
+            ui.horizontal(|ui| {
+                let mut whole = settings.range.is_none();
+                if ui.radio_value(&mut whole, true, "Whole clip").clicked() {
+                    settings.range = None;
+                }
+                if ui.radio_value(&mut whole, false, "From").clicked() && settings.range.is_none() {
+                    settings.range = Some((0.0, duration));
+                }
+                if let Some((start, end)) = &mut settings.range {
+                    ui.add(
+                        egui::DragValue::new(start)
+                            .range(0.0..=duration)
+                            .speed(0.05)
+                            .suffix(" s"),
+                    );
+                    ui.label("to");
+                    ui.add(
+                        egui::DragValue::new(end)
+                            .range(0.0..=duration)
+                            .speed(0.05)
+                            .suffix(" s"),
+                    );
+                }
+            });
+            ui.end_row();
+
+            ui.label("Frame rate");
+            ui.horizontal(|ui| {
+                let mut own = settings.fps.is_none();
+                if ui
+                    .checkbox(&mut own, "The motion's (at most 60, GIF 30)")
+                    .changed()
+                {
+                    settings.fps = if own { None } else { Some(30.0) };
+                }
+                if let Some(fps) = &mut settings.fps {
+                    ui.add(egui::DragValue::new(fps).range(1.0..=240.0).suffix(" fps"));
+                }
+            });
+            ui.end_row();
+
+            ui.label("Size");
+            ui.horizontal(|ui| {
+                ui.add(egui::DragValue::new(&mut settings.size.0).range(16..=7680));
+                ui.label("×");
+                ui.add(egui::DragValue::new(&mut settings.size.1).range(16..=4320));
+            });
+            ui.end_row();
+
+            ui.label("Camera");
+            ui.horizontal(|ui| {
+                ui.selectable_value(
+                    &mut settings.camera,
+                    CameraChoice::CurrentView,
+                    "Current view",
+                );
+                ui.selectable_value(&mut settings.camera, CameraChoice::Turntable, "Turntable");
+                ui.selectable_value(&mut settings.camera, CameraChoice::Follow, "Follow root");
+                if settings.camera == CameraChoice::Turntable {
+                    ui.add(
+                        egui::DragValue::new(&mut settings.turntable_degrees_per_second)
+                            .range(-360.0..=360.0)
+                            .suffix(" °/s"),
+                    );
+                }
+            });
+            ui.end_row();
+
+            ui.label("File");
+            ui.add(
+                egui::TextEdit::singleline(&mut settings.path)
+                    .hint_text(hint)
+                    .desired_width(320.0),
+            );
+            ui.end_row();
+        });
+    if ui.button("Start export").clicked() {
+        match start(viewer, &viewer.export_settings.clone()) {
+            Ok(running) => viewer.export = Some(running),
+            Err(error) => viewer.error = Some(format!("export: {error}")),
+        }
+    }
+}
+
+/// Takes a finished export's result into the viewer's notice or error. Returns whether an
+/// export is still running (the window keeps redrawing for its progress).
+pub fn poll(viewer: &mut Viewer) -> bool {
+    let Some(running) = &viewer.export else {
+        return false;
+    };
+    let Some(result) = running.poll() else {
+        return true;
+    };
+    match result {
+        Ok(exported) => {
+            viewer.notice = Some(format!(
+                "Exported {} ({} frames)",
+                exported.path.display(),
+                exported.frames
+            ));
+            viewer.export_open = false;
+        }
+        Err(ExportError::Cancelled) => {
+            viewer.notice = Some("Export cancelled; nothing written.".into())
+        }
+        Err(error) => viewer.error = Some(format!("export: {error}")),
+    }
+    viewer.export = None;
+    false
+}
