@@ -455,3 +455,24 @@ fn positions_npy_has_the_shape_and_the_values_of_the_csv() {
     assert_eq!(output.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&output.stderr).contains("needs -o"));
 }
+
+#[test]
+fn info_describes_every_real_file() {
+    for path in common::valid_files() {
+        let name = common::file_name(&path);
+        let output = kinema(&["info", "--json", path.to_str().unwrap()]);
+        assert!(
+            output.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        assert!(json["joints"].as_u64().unwrap() > 0, "{name}");
+        assert!(json["height"].as_f64().unwrap().is_finite(), "{name}");
+        assert!(
+            ["Y", "Z"].contains(&json["up_axis_guess"].as_str().unwrap()),
+            "{name}"
+        );
+        assert_eq!(json["translation"]["mode"], "auto", "{name}");
+    }
+}
