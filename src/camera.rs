@@ -180,24 +180,7 @@ mod tests {
             camera.fit(&unit_box(), aspect);
             let size = Vec2::new(1000.0 * aspect, 1000.0);
             let bounds = unit_box();
-            for i in 0..8 {
-                let corner = Vec3::new(
-                    if i & 1 == 0 {
-                        bounds.min.x
-                    } else {
-                        bounds.max.x
-                    },
-                    if i & 2 == 0 {
-                        bounds.min.y
-                    } else {
-                        bounds.max.y
-                    },
-                    if i & 4 == 0 {
-                        bounds.min.z
-                    } else {
-                        bounds.max.z
-                    },
-                );
+            for corner in bounds.corners() {
                 let pixel = camera.project(corner, size, 2.0).unwrap();
                 assert!(
                     pixel.x >= 0.0 && pixel.x <= size.x && pixel.y >= 0.0 && pixel.y <= size.y,

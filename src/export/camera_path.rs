@@ -253,24 +253,7 @@ mod tests {
                 yaw: (degrees as f32).to_radians(),
                 ..camera
             };
-            for i in 0..8 {
-                let corner = Vec3::new(
-                    if i & 1 == 0 {
-                        bounds.min.x
-                    } else {
-                        bounds.max.x
-                    },
-                    if i & 2 == 0 {
-                        bounds.min.y
-                    } else {
-                        bounds.max.y
-                    },
-                    if i & 4 == 0 {
-                        bounds.min.z
-                    } else {
-                        bounds.max.z
-                    },
-                );
+            for corner in bounds.corners() {
                 let pixel = turned.project(corner, size, 10.0).unwrap();
                 assert!(
                     (0.0..=size.x).contains(&pixel.x) && (0.0..=size.y).contains(&pixel.y),

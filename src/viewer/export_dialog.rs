@@ -3,7 +3,7 @@
 //! same pipeline as `kinema render -o clip.mp4`) with a progress bar and Cancel, while the
 //! viewer stays responsive. The result (the path, or what went wrong) is shown when done.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -121,15 +121,7 @@ impl RunningExport {
 /// Where an export goes unless the dialog says: `<first file's stem>.<ext>` beside it (in the
 /// working directory for the embedded sample).
 pub fn default_path(viewer: &Viewer, format: FormatChoice) -> PathBuf {
-    let first = viewer.stage.characters.first();
-    let (dir, stem) = match first.and_then(|c| c.file.path.as_deref()) {
-        Some(path) => (
-            path.parent().map(Path::to_path_buf).unwrap_or_default(),
-            path.file_stem()
-                .map_or_else(|| "kinema".into(), |s| s.to_string_lossy().into_owned()),
-        ),
-        None => (PathBuf::new(), "kinema".to_owned()),
-    };
+    let (dir, stem) = viewer.output_place();
     dir.join(format!("{stem}.{}", format.extension()))
 }
 

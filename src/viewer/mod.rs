@@ -288,6 +288,22 @@ impl Viewer {
         self.error = Some(format!("GPU error: {error}"));
     }
 
+    /// Where files made from what is shown go (screenshots, exports): the first file's
+    /// directory and stem, or the working directory and `kinema` for the embedded sample.
+    pub fn output_place(&self) -> (PathBuf, String) {
+        let first = self.stage.characters.first();
+        match first.and_then(|c| c.file.path.as_deref()) {
+            Some(path) => (
+                path.parent()
+                    .map(std::path::Path::to_path_buf)
+                    .unwrap_or_default(),
+                path.file_stem()
+                    .map_or_else(|| "kinema".into(), |s| s.to_string_lossy().into_owned()),
+            ),
+            None => (PathBuf::new(), "kinema".to_owned()),
+        }
+    }
+
     /// Takes the remembered view toggles, speed, loop and recent files.
     pub fn apply_settings(&mut self, settings: &Settings) {
         self.view.bones = settings.bones;

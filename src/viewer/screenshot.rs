@@ -1,7 +1,7 @@
 //! Screenshot (F12, the toolbar button): the 3D view as it is now, rendered offscreen through
 //! the one frame path at the view's size, to a PNG beside the first file shown.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context as _;
 
@@ -12,15 +12,7 @@ use crate::render::{Gpu, SceneRenderer};
 /// Where the next screenshot goes: `<file stem>_frame<N>.png` beside the first file shown
 /// (in the working directory for the embedded sample), with `-2`, `-3`, … when taken.
 pub fn path_for(viewer: &Viewer) -> PathBuf {
-    let first = viewer.stage.characters.first();
-    let (dir, stem) = match first.and_then(|c| c.file.path.as_deref()) {
-        Some(path) => (
-            path.parent().map(Path::to_path_buf).unwrap_or_default(),
-            path.file_stem()
-                .map_or_else(|| "kinema".into(), |s| s.to_string_lossy().into_owned()),
-        ),
-        None => (PathBuf::new(), "kinema".to_owned()),
-    };
+    let (dir, stem) = viewer.output_place();
     let base = format!("{stem}_frame{:05}", viewer.clock.frame());
     let mut candidate = dir.join(format!("{base}.png"));
     let mut n = 2;
