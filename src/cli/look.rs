@@ -5,7 +5,6 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use glam::Vec3;
 
 use super::render::{RenderArgs, apply_camera};
@@ -142,13 +141,5 @@ pub fn render_strobe(
         &format!("{count} poses, {start:.2}–{end:.2} s (frames {first}–{last})"),
     );
     let image = headless.render_strobe(&strobe)?;
-    image
-        .save_png(output)
-        .with_context(|| format!("cannot write {}", output.display()))?;
-    eprintln!(
-        "kinema render: {} on {}",
-        output.display(),
-        headless.gpu.describe()
-    );
-    Ok(ExitCode::SUCCESS)
+    super::render::write_image(&image, output, &headless)
 }

@@ -13,6 +13,7 @@ use crate::headless::Headless;
 use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
 use crate::render::AdapterPreference;
+use crate::render::offscreen::Image;
 use crate::stage::{Character, Stage, StageOptions, UpChoice};
 
 /// `WxH`, e.g. `1280x720`.
@@ -251,6 +252,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .look
         .label(&name, &super::look::moment_text(seconds, frame));
     let image = headless.render(seconds)?;
+    write_image(&image, output, &headless)
+}
+
+/// Writes one rendered image as PNG and says where, and on which GPU.
+pub(super) fn write_image(
+    image: &Image,
+    output: &Path,
+    headless: &Headless,
+) -> anyhow::Result<ExitCode> {
     image
         .save_png(output)
         .with_context(|| format!("cannot write {}", output.display()))?;
