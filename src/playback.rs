@@ -20,6 +20,8 @@ pub struct Clock {
     speed: f64,
     pub looping: bool,
     pub sampling: Sampling,
+    /// The A–B loop: play (and loop) only from A to B seconds. `None`: the whole clip.
+    range: Option<(f64, f64)>,
 }
 
 impl Clock {
@@ -37,18 +39,62 @@ impl Clock {
             speed: 1.0,
             looping: true,
             sampling: Sampling::Interpolate,
+            range: None,
         }
     }
 
     /// Keeps the current time (clamped) for a motion that was reloaded or replaced.
     pub fn retime(&mut self, frame_count: usize, frame_time: f64) {
         let time = self.time;
-        let (playing, speed, looping, sampling) =
-            (self.playing, self.speed, self.looping, self.sampling);
+        let (playing, speed, looping, sampling, range) = (
+            self.playing,
+            self.speed,
+            self.looping,
+            self.sampling,
+            self.range,
+        );
         *self = Clock::new(frame_count, frame_time);
         (self.playing, self.speed, self.looping, self.sampling) =
             (playing, speed, looping, sampling);
+        if let Some((start, end)) = range {
+            self.set_range(start, end);
+        }
         self.seek(time);
+    }
+
+    /// The A–B loop, in seconds, if one is set.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        self.range
+    }
+
+    /// Sets the A–B loop to `a`..`b` seconds (either order), clamped to the clip. A range
+    /// shorter than one frame clears it: there would be nothing to play.
+    pub fn set_range(&mut self, a: f64, b: f64) {
+        if !(a.is_finite() && b.is_finite()) {
+            return;
+        }
+        let start = a.min(b).clamp(0.0, self.duration);
+        let end = a.max(b).clamp(0.0, self.duration);
+        self.range = (end - start >= self.frame_time * 0.999).then_some((start, end));
+    }
+
+    /// Sets A (`start`) or B at the current time, keeping the other end (or the clip's).
+    pub fn set_range_end_here(&mut self, start: bool) {
+        let (a, b) = self.range.unwrap_or((0.0, self.duration));
+        if start {
+            self.set_range(self.time, b.max(self.time));
+        } else {
+            self.set_range(a.min(self.time), self.time);
+        }
+    }
+
+    pub fn clear_range(&mut self) {
+        self.range = None;
+    }
+
+    /// What plays: the A–B loop, or the whole clip.
+    pub fn play_range(&self) -> (f64, f64) {
+        self.range.unwrap_or((0.0, self.duration))
     }
 
     pub fn time(&self) -> f64 {
@@ -109,9 +155,10 @@ impl Clock {
     }
 
     pub fn toggle_play(&mut self) {
-        if !self.playing && !self.looping && self.time >= self.duration {
-            // Play at the end of a non-looping clip starts it again.
-            self.time = 0.0;
+        let (start, end) = self.play_range();
+        if !self.playing && !self.looping && self.time >= end {
+            // Play at the end of a non-looping clip (or A–B range) starts it again.
+            self.time = start;
         }
         self.playing = !self.playing;
     }
@@ -122,12 +169,19 @@ impl Clock {
             return false;
         }
         let before = self.time;
-        let next = self.time + elapsed.as_secs_f64() * self.speed;
-        if next >= self.duration {
+        let (start, end) = self.play_range();
+        // Outside an A–B loop, playing jumps into it.
+        let from = if (start..=end).contains(&self.time) {
+            self.time
+        } else {
+            start
+        };
+        let next = from + elapsed.as_secs_f64() * self.speed;
+        if next >= end {
             if self.looping {
-                self.time = next.rem_euclid(self.duration);
+                self.time = start + (next - start).rem_euclid(end - start);
             } else {
-                self.time = self.duration;
+                self.time = end;
                 self.playing = false;
             }
         } else {
@@ -168,12 +222,14 @@ impl Clock {
         self.seek_frame(target);
     }
 
+    /// To the first frame, or to A when an A–B loop is set.
     pub fn to_start(&mut self) {
-        self.seek(0.0);
+        self.seek(self.play_range().0);
     }
 
+    /// To the last frame, or to B when an A–B loop is set.
     pub fn to_end(&mut self) {
-        self.seek(self.duration);
+        self.seek(self.play_range().1);
     }
 }
 
@@ -277,6 +333,67 @@ mod tests {
         clock.retime(61, 1.0 / 30.0);
         assert_eq!(clock.time(), 2.0, "clamped to the shorter clip");
         assert_eq!(clock.speed(), 2.0);
+    }
+
+    #[test]
+    fn an_a_b_loop_plays_only_its_range() {
+        let mut clock = ten_seconds();
+        clock.set_range(6.0, 2.0);
+        assert_eq!(clock.range(), Some((2.0, 6.0)), "either order");
+        clock.toggle_play();
+        clock.advance(Duration::from_millis(10));
+        assert!(
+            (2.0..2.1).contains(&clock.time()),
+            "playing from outside the range jumps into it: {}",
+            clock.time()
+        );
+        let mut seen = (f64::MAX, f64::MIN);
+        for _ in 0..1000 {
+            clock.advance(Duration::from_millis(16));
+            seen = (seen.0.min(clock.time()), seen.1.max(clock.time()));
+        }
+        assert!(seen.0 >= 2.0 && seen.1 <= 6.0, "{seen:?}");
+        assert!(
+            seen.0 < 2.1 && seen.1 > 5.9,
+            "it loops over all of it: {seen:?}"
+        );
+        clock.looping = false;
+        clock.advance(Duration::from_secs(5));
+        assert_eq!(clock.time(), 6.0, "without looping it stops at B");
+        assert!(!clock.playing);
+        clock.toggle_play();
+        assert_eq!(clock.time(), 2.0, "play at B starts again from A");
+        clock.to_end();
+        assert_eq!(clock.time(), 6.0);
+        clock.to_start();
+        assert_eq!(clock.time(), 2.0);
+        clock.clear_range();
+        clock.to_end();
+        assert_eq!(clock.time(), 10.0);
+    }
+
+    #[test]
+    fn a_b_ends_set_at_the_current_time_and_ranges_stay_inside_the_clip() {
+        let mut clock = ten_seconds();
+        clock.seek(3.0);
+        clock.set_range_end_here(true);
+        assert_eq!(clock.range(), Some((3.0, 10.0)));
+        clock.seek(7.0);
+        clock.set_range_end_here(false);
+        assert_eq!(clock.range(), Some((3.0, 7.0)));
+        clock.set_range(-5.0, 50.0);
+        assert_eq!(clock.range(), Some((0.0, 10.0)));
+        clock.set_range(4.0, 4.01);
+        assert_eq!(clock.range(), None, "shorter than a frame: no range");
+        clock.set_range(1.0, f64::NAN);
+        assert_eq!(clock.range(), None);
+        clock.set_range(2.0, 8.0);
+        clock.retime(121, 1.0 / 30.0);
+        assert_eq!(
+            clock.range(),
+            Some((2.0, 4.0)),
+            "clamped to the shorter clip"
+        );
     }
 
     #[test]

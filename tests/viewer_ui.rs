@@ -536,3 +536,158 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         "only the finished GIF, no temporary file"
     );
 }
+
+/// Selects `joint` by clicking it in the tree; returns the curves panel's plot rectangles.
+fn select_in_tree(harness: &mut Harness<'static, Viewer>, joint: &str) -> Vec<egui::Rect> {
+    harness.get_by_label(joint).click();
+    harness.run_steps(3);
+    harness.state().curves.plot_rects.clone()
+}
+
+/// A pointer press, move and release with `button` from `from` to `to`, as a mouse does.
+fn drag_with(
+    harness: &mut Harness<'static, Viewer>,
+    button: egui::PointerButton,
+    from: egui::Pos2,
+    to: egui::Pos2,
+) {
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    harness.event(egui::Event::PointerMoved(from));
+    harness.event(press(from, true));
+    harness.run_steps(1);
+    for step in 1..=4 {
+        harness.event(egui::Event::PointerMoved(from.lerp(to, step as f32 / 4.0)));
+        harness.run_steps(1);
+    }
+    harness.event(press(to, false));
+    harness.run_steps(2);
+}
+
+#[test]
+fn selecting_a_joint_shows_its_curves_and_clicking_a_plot_seeks() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    assert!(
+        harness.state().curves.plot_rects.is_empty(),
+        "no joint selected: no curves"
+    );
+    let plots = select_in_tree(&mut harness, "Hips");
+    harness.get_by_label("Curves: Hips");
+    // Hips: rotation channels, position channels and world position.
+    assert_eq!(plots.len(), 3, "{plots:?}");
+    let names: Vec<String> = harness.state().curves.set().unwrap().curves[..6]
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    assert!(names.contains(&"Zrotation".to_owned()) && names.contains(&"Xposition".to_owned()));
+    let duration = harness.state().clock.duration();
+    let plot = plots[0];
+    harness.get_by_label("Pause").click();
+    harness.run_steps(1);
+    let at = egui::pos2(plot.left() + plot.width() * 0.75, plot.center().y);
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+    let time = harness.state().clock.time();
+    assert!(
+        (time - duration * 0.75).abs() < duration * 0.01,
+        "clicked at 75% of {duration} s, the time is {time}"
+    );
+    // Dragging scrubs.
+    let to = egui::pos2(plot.left() + plot.width() * 0.25, plot.center().y);
+    drag_with(&mut harness, egui::PointerButton::Primary, at, to);
+    let time = harness.state().clock.time();
+    assert!(
+        (time - duration * 0.25).abs() < duration * 0.01,
+        "dragged to 25% of {duration} s, the time is {time}"
+    );
+    assert!(!harness.state().clock.playing, "seeking in a plot pauses");
+    // G hides the panel, and shows it again.
+    harness.key_press(egui::Key::G);
+    harness.run_steps(2);
+    assert!(harness.query_by_label("Curves: Hips").is_none());
+    harness.key_press(egui::Key::G);
+    harness.run_steps(2);
+    harness.get_by_label("Curves: Hips");
+}
+
+#[test]
+fn a_range_dragged_in_the_curves_is_an_a_b_loop_that_plays_only_that_range() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    let plot = select_in_tree(&mut harness, "LeftHip")[0];
+    let duration = harness.state().clock.duration();
+    let x = |fraction: f32| egui::pos2(plot.left() + plot.width() * fraction, plot.center().y);
+    drag_with(&mut harness, egui::PointerButton::Secondary, x(0.2), x(0.5));
+    let (a, b) = harness.state().clock.range().expect("a range was selected");
+    assert!(
+        (a - duration * 0.2).abs() < duration * 0.01
+            && (b - duration * 0.5).abs() < duration * 0.01,
+        "selected 20%–50% of {duration} s, got {a}–{b}"
+    );
+    // The timeline shows the loop (its label clears it) and playing stays inside it.
+    let label = format!("{a:.2}–{b:.2} s ×");
+    harness.get_by_label(&label);
+    harness.state_mut().clock.playing = true;
+    let mut seen = (f64::MAX, f64::MIN);
+    for _ in 0..120 {
+        harness.run_steps(1);
+        let t = harness.state().clock.time();
+        seen = (seen.0.min(t), seen.1.max(t));
+    }
+    assert!(seen.0 >= a - 1e-9 && seen.1 <= b + 1e-9, "played {seen:?}");
+    assert!(seen.1 - seen.0 > (b - a) * 0.8, "and all of it: {seen:?}");
+    harness.get_by_label(&label).click();
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), None, "the label clears it");
+    // The keys set it too: A at the current time, B later.
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(1);
+    harness.state_mut().clock.seek(1.0);
+    harness.key_press(egui::Key::A);
+    harness.run_steps(1);
+    harness.state_mut().clock.seek(2.0);
+    harness.key_press(egui::Key::B);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), Some((1.0, 2.0)));
+    harness.key_press(egui::Key::X);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), None);
+}
+
+#[test]
+fn the_wheel_zooms_and_pans_the_curves_along_time() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    let plot = select_in_tree(&mut harness, "Hips")[0];
+    harness.hover_at(plot.center());
+    harness.run_steps(1);
+    harness.event(egui::Event::Zoom(2.0));
+    harness.run_steps(2);
+    let duration = harness.state().clock.duration();
+    let (start, end) = harness.state().curves.span.expect("zoomed in");
+    assert!(
+        ((end - start) - duration / 2.0).abs() < duration * 0.02,
+        "zoom 2× shows half the clip: {start}–{end} of {duration}"
+    );
+    harness.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, -200.0),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run_steps(10);
+    let (panned, _) = harness.state().curves.span.unwrap();
+    assert!(panned > start, "the wheel pans later: {start} → {panned}");
+    harness.get_by_label("Whole clip").click();
+    harness.run_steps(1);
+    assert_eq!(harness.state().curves.span, None);
+}

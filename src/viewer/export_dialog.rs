@@ -259,6 +259,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let hint = default_path(viewer, viewer.export_settings.format)
         .display()
         .to_string();
+    let loop_range = viewer.clock.range();
     let settings = &mut viewer.export_settings;
     egui::Grid::new("export settings")
         .num_columns(2)
@@ -277,7 +278,22 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 if ui.radio_value(&mut whole, true, "Whole clip").clicked() {
                     settings.range = None;
                 }
-                if ui.radio_value(&mut whole, false, "From").clicked() && settings.range.is_none() {
+                let on_loop = loop_range.is_some() && settings.range == loop_range;
+                if ui
+                    .add_enabled(
+                        loop_range.is_some(),
+                        egui::RadioButton::new(on_loop, "A–B loop"),
+                    )
+                    .on_hover_text("The range the timeline loops (A and B keys)")
+                    .on_disabled_hover_text(
+                        "No A–B loop is set (A and B keys, or drag in the curves)",
+                    )
+                    .clicked()
+                {
+                    settings.range = loop_range;
+                }
+                let custom = !whole && !on_loop;
+                if ui.radio(custom, "From").clicked() && settings.range.is_none() {
                     settings.range = Some((0.0, duration));
                 }
                 if let Some((start, end)) = &mut settings.range {

@@ -3,6 +3,8 @@
 //! window renders the 3D scene under it into the rect the UI left free.
 
 pub mod app;
+pub mod curve_data;
+pub mod curves;
 pub mod document;
 pub mod export_dialog;
 pub mod panels;
@@ -103,6 +105,8 @@ pub struct Viewer {
     pub export: Option<export_dialog::RunningExport>,
     /// Set when the camera should be fitted to the motion before the next frame.
     pub fit_requested: bool,
+    /// The curves panel under the 3D view: what it shows and its computed series.
+    pub curves: curves::CurvesPanel,
 }
 
 impl Viewer {
@@ -129,6 +133,7 @@ impl Viewer {
             export: None,
             open_requested: false,
             fit_requested: true,
+            curves: curves::CurvesPanel::default(),
         };
         viewer.replace_files(files);
         viewer
@@ -160,12 +165,16 @@ impl Viewer {
                 .zip(shown)
                 .all(|(a, b)| a.file.path == b.file.path);
         self.stage = Stage::new(characters);
+        let span = self.curves.span;
+        self.curves.invalidate();
         let (frames, frame_time) = self.longest_clip();
         if reload {
             self.clock.retime(frames, frame_time);
+            self.curves.span = span;
         } else {
             let playing = self.clock.playing || self.clock.duration() == 0.0;
             self.clock.retime(frames, frame_time);
+            self.clock.clear_range();
             self.clock.to_start();
             self.clock.playing = playing;
             self.selected = None;
@@ -318,6 +327,9 @@ impl Viewer {
         self.set_translation_mode(settings.translation_mode());
         self.clock.set_speed(settings.speed);
         self.clock.looping = settings.looping;
+        self.curves.open = settings.curves;
+        self.curves.show_world = settings.curve_world;
+        self.curves.show_speed = settings.curve_speed;
         self.recent = settings.recent_existing().map(Into::into).collect();
     }
 
@@ -336,6 +348,9 @@ impl Viewer {
         settings.set_translation_mode(self.view.translation);
         settings.speed = self.clock.speed();
         settings.looping = self.clock.looping;
+        settings.curves = self.curves.open;
+        settings.curve_world = self.curves.show_world;
+        settings.curve_speed = self.curves.show_speed;
     }
 
     /// This frame's draw data for the 3D view (through the one frame path, as headless), and

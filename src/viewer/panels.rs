@@ -22,6 +22,12 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| inspector(ui, viewer));
         });
+    if super::curves::wanted(viewer) {
+        egui::Panel::bottom("curves")
+            .default_size(260.0)
+            .resizable(true)
+            .show(ui, |ui| super::curves::show(ui, viewer));
+    }
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
     super::export_dialog::window(ui.ctx(), viewer);
@@ -58,8 +64,20 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::L) {
             clock.looping = !clock.looping;
         }
+        if input.consume_key(Modifiers::NONE, Key::A) {
+            clock.set_range_end_here(true);
+        }
+        if input.consume_key(Modifiers::NONE, Key::B) {
+            clock.set_range_end_here(false);
+        }
+        if input.consume_key(Modifiers::NONE, Key::X) {
+            clock.clear_range();
+        }
         if input.consume_key(Modifiers::NONE, Key::F) {
             viewer.fit_requested = true;
+        }
+        if input.consume_key(Modifiers::NONE, Key::G) {
+            viewer.curves.open = !viewer.curves.open;
         }
         if input.consume_key(Modifiers::COMMAND, Key::O) {
             viewer.open_requested = true;
@@ -240,12 +258,25 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         let slider = egui::Slider::new(&mut frame, 0..=last)
             .text("frame")
             .show_value(false);
-        ui.spacing_mut().slider_width = (ui.available_width() - 420.0).max(120.0);
-        if ui.add(slider).changed() {
+        ui.spacing_mut().slider_width = (ui.available_width() - 470.0).max(120.0);
+        let slider = ui.add(slider);
+        if slider.changed() {
             clock.playing = false;
             clock.seek_frame(frame);
         }
+        let rail = slider_rail(&slider);
+        let to_x =
+            |seconds: f64| egui::lerp(rail.clone(), (seconds / clock.duration().max(1e-9)) as f32);
+        if let Some((a, b)) = clock.range() {
+            let band = egui::Rect::from_x_y_ranges(to_x(a)..=to_x(b), slider.rect.y_range());
+            ui.painter().rect_filled(
+                band,
+                2.0,
+                Color32::from_rgba_unmultiplied(120, 160, 255, 60),
+            );
+        }
         ui.label(format!("{} / {}", clock.frame(), last));
+        loop_range_buttons(ui, clock);
         ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
         ui.separator();
         let mut speed = clock.speed();
@@ -276,6 +307,38 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
             };
         }
     });
+}
+
+/// Where a slider's values lie along x: egui insets the rail by the handle's radius.
+fn slider_rail(slider: &egui::Response) -> std::ops::RangeInclusive<f32> {
+    let inset = slider.rect.height() / 2.5;
+    slider.rect.left() + inset..=slider.rect.right() - inset
+}
+
+/// A / B set the loop's ends at the current time; the label shows the loop and clears it.
+fn loop_range_buttons(ui: &mut egui::Ui, clock: &mut crate::playback::Clock) {
+    if ui
+        .small_button("A")
+        .on_hover_text("A–B loop starts here (A)")
+        .clicked()
+    {
+        clock.set_range_end_here(true);
+    }
+    if ui
+        .small_button("B")
+        .on_hover_text("A–B loop ends here (B)")
+        .clicked()
+    {
+        clock.set_range_end_here(false);
+    }
+    if let Some((a, b)) = clock.range()
+        && ui
+            .small_button(format!("{a:.2}–{b:.2} s ×"))
+            .on_hover_text("Clear the A–B loop (X)")
+            .clicked()
+    {
+        clock.clear_range();
+    }
 }
 
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -563,6 +626,9 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Home / End", "first / last frame"),
     ("[ / ]", "slower / faster"),
     ("L", "loop on / off"),
+    ("A / B", "A–B loop: start / end at the current time"),
+    ("X", "clear the A–B loop"),
+    ("G", "curves of the selected joint on / off"),
     ("F", "frame the motion"),
     ("Ctrl+O", "open files"),
     ("F12", "screenshot of the 3D view"),

@@ -50,6 +50,10 @@ pub struct Settings {
     /// Playback speed; clamped to `MIN_SPEED..=MAX_SPEED` when read.
     pub speed: f64,
     pub looping: bool,
+    /// The curves panel (G), and which of its plots are shown.
+    pub curves: bool,
+    pub curve_world: bool,
+    pub curve_speed: bool,
     /// Most recent first, absolute, at most [`MAX_RECENT`].
     pub recent: Vec<PathBuf>,
 }
@@ -70,6 +74,9 @@ impl Default for Settings {
             translation: TranslationMode::Auto.name().to_owned(),
             speed: 1.0,
             looping: true,
+            curves: true,
+            curve_world: true,
+            curve_speed: false,
             recent: Vec::new(),
         }
     }
@@ -288,6 +295,7 @@ mod tests {
         assert!(s.shadows && !s.capsules && !s.light_theme);
         assert_eq!(s.translation_mode(), TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
+        assert!(s.curves && s.curve_world && !s.curve_speed);
         assert!(s.recent.is_empty());
     }
 
@@ -309,6 +317,9 @@ mod tests {
             translation: "add".into(),
             speed: 2.5,
             looping: false,
+            curves: false,
+            curve_world: false,
+            curve_speed: true,
             recent: vec![PathBuf::from("/a/b.bvh"), PathBuf::from("/c d/é.bvh")],
         };
         settings.save(&path).unwrap();

@@ -3,6 +3,16 @@
 /// Repeats the motion rows of a real BVH file until the text reaches `target_bytes`, and
 /// rewrites `Frames:` to match, so the result is a valid file of real frames.
 pub fn repeat_motion_rows(bvh_text: &[u8], target_bytes: usize) -> Vec<u8> {
+    repeat_rows_until(bvh_text, |bytes, _| bytes >= target_bytes)
+}
+
+/// The same, repeated until the motion has exactly `frames` frames (at least one).
+pub fn repeat_motion_to_frames(bvh_text: &[u8], frames: usize) -> Vec<u8> {
+    repeat_rows_until(bvh_text, |_, count| count >= frames)
+}
+
+/// Repeats the rows until `done(text bytes, frames)`.
+fn repeat_rows_until(bvh_text: &[u8], done: impl Fn(usize, usize) -> bool) -> Vec<u8> {
     let text = String::from_utf8_lossy(bvh_text);
     let motion = text
         .find("MOTION")
@@ -17,14 +27,14 @@ pub fn repeat_motion_rows(bvh_text: &[u8], target_bytes: usize) -> Vec<u8> {
     assert!(!rows.is_empty(), "no motion rows to repeat");
     let hierarchy = &text[..frames_line];
     let frame_time_line = &text[time_line..rows_start];
-    let mut body = String::with_capacity(target_bytes + 4096);
+    let mut body = String::new();
     let mut frames = 0usize;
     'fill: loop {
         for row in &rows {
             body.push_str(row.trim_end());
             body.push('\n');
             frames += 1;
-            if hierarchy.len() + body.len() >= target_bytes {
+            if done(hierarchy.len() + body.len(), frames) {
                 break 'fill;
             }
         }

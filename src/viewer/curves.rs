@@ -1,0 +1,330 @@
+//! The curves panel: the selected joint's channels, world position and speed over the whole
+//! clip, one plot per kind of value, all on one time axis with the playhead. Click or drag
+//! to seek; Shift+drag or right-drag selects an A–B loop; the wheel pans along time,
+//! Ctrl+wheel (or a pinch) zooms, a double click shows the whole clip again.
+//!
+//! Each frame draws only what the pixels can show (`Curve::decimate`), so a long clip costs
+//! what a short one does; the series themselves are computed once per joint.
+
+use egui::{Color32, RichText};
+use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, Span, VLine};
+
+use super::Viewer;
+use super::curve_data::{CurveGroup, CurveKey, CurveSet};
+
+/// What the panel shows, and what it keeps between frames.
+#[derive(Debug)]
+pub struct CurvesPanel {
+    /// Shown when a joint is selected (G toggles).
+    pub open: bool,
+    pub show_channels: bool,
+    pub show_world: bool,
+    pub show_speed: bool,
+    /// The time span shown, in seconds; `None`: the whole clip.
+    pub span: Option<(f64, f64)>,
+    /// The curves of the selected joint, computed when the selection changes.
+    set: Option<CurveSet>,
+    /// Where a range selection started (seconds).
+    selecting_from: Option<f64>,
+    /// Per shown curve, this frame's points (kept to reuse their memory).
+    points: Vec<Vec<PlotPoint>>,
+    /// Each plot's rectangle last frame, in points, top to bottom (for tests and tools).
+    pub plot_rects: Vec<egui::Rect>,
+}
+
+impl Default for CurvesPanel {
+    fn default() -> CurvesPanel {
+        CurvesPanel {
+            open: true,
+            show_channels: true,
+            show_world: true,
+            show_speed: false,
+            span: None,
+            set: None,
+            selecting_from: None,
+            points: Vec::new(),
+            plot_rects: Vec::new(),
+        }
+    }
+}
+
+impl CurvesPanel {
+    /// Drops the computed curves (the files or the position-channel rule changed).
+    pub fn invalidate(&mut self) {
+        self.set = None;
+        self.span = None;
+    }
+
+    /// The curves shown, if computed.
+    pub fn set(&self) -> Option<&CurveSet> {
+        self.set.as_ref()
+    }
+
+    fn group_shown(&self, group: CurveGroup) -> bool {
+        match group {
+            CurveGroup::Rotation | CurveGroup::Position => self.show_channels,
+            CurveGroup::World => self.show_world,
+            CurveGroup::Speed => self.show_speed,
+        }
+    }
+}
+
+/// Colours by axis: x red, y green, z blue, as the 3D world's axes are drawn everywhere.
+const AXIS_COLORS: [Color32; 4] = [
+    Color32::from_rgb(235, 90, 85),
+    Color32::from_rgb(110, 200, 95),
+    Color32::from_rgb(90, 150, 240),
+    Color32::from_rgb(230, 190, 80),
+];
+
+/// Whether the panel has anything to show: a joint is selected and the panel is open.
+pub fn wanted(viewer: &Viewer) -> bool {
+    viewer.curves.open && viewer.selected.is_some()
+}
+
+/// Computes the selected joint's curves if they are not yet (or are of another joint).
+fn refresh(viewer: &mut Viewer) {
+    let Some((character, joint)) = viewer.selected else {
+        viewer.curves.set = None;
+        return;
+    };
+    let Some(shown) = viewer.stage.characters.get(character) else {
+        viewer.curves.set = None;
+        return;
+    };
+    // End Sites have no channels; their curves would be only world position.
+    if joint >= shown.file.bvh.skeleton().joints().len() {
+        viewer.curves.set = None;
+        return;
+    }
+    let key = CurveKey {
+        character,
+        joint,
+        translation: viewer.view.translation,
+    };
+    if viewer.curves.set.as_ref().is_none_or(|set| set.key != key) {
+        viewer.curves.set = Some(CurveSet::new(key, &shown.file.bvh, &shown.evaluator));
+    }
+}
+
+/// The panel's contents (the caller places it under the 3D view).
+pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    refresh(viewer);
+    let Some(set) = viewer.curves.set.take() else {
+        ui.label("Select a joint to see its curves.");
+        return;
+    };
+    header(ui, viewer, &set);
+    let whole = (0.0, viewer.clock.duration().max(set.frame_time));
+    let (start, end) = viewer.curves.span.unwrap_or(whole);
+    let groups: Vec<CurveGroup> = CurveGroup::ALL
+        .into_iter()
+        .filter(|&g| viewer.curves.group_shown(g) && set.curves.iter().any(|c| c.group == g))
+        .collect();
+    viewer.curves.plot_rects.clear();
+    if groups.is_empty() {
+        ui.label("No curves of this kind for this joint.");
+        viewer.curves.set = Some(set);
+        return;
+    }
+    let spacing = ui.spacing().item_spacing.y;
+    let height = ((ui.available_height() - spacing * (groups.len() - 1) as f32)
+        / groups.len() as f32)
+        .max(60.0);
+    // One pixel column per point is all a line can show; the y axis takes some of the width.
+    let columns = ui.available_width().max(1.0) as usize;
+    let mut points = std::mem::take(&mut viewer.curves.points);
+    for group in groups {
+        let shown: Vec<usize> = (0..set.curves.len())
+            .filter(|&i| set.curves[i].group == group)
+            .collect();
+        points.resize_with(points.len().max(shown.len()), Vec::new);
+        let mut y_range: Option<(f32, f32)> = None;
+        for (slot, &curve) in shown.iter().enumerate() {
+            points[slot].clear();
+            let range =
+                set.curves[curve].decimate(set.frame_time, start, end, columns, &mut points[slot]);
+            y_range = match (y_range, range) {
+                (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
+                (a, b) => a.or(b),
+            };
+        }
+        let (y0, y1) = padded(y_range.unwrap_or((-1.0, 1.0)));
+        let time = viewer.clock.time();
+        let loop_range = viewer.clock.range();
+        let lines: Vec<(String, Color32, &[PlotPoint])> = shown
+            .iter()
+            .enumerate()
+            .map(|(slot, &curve)| {
+                let curve = &set.curves[curve];
+                (
+                    curve.name.clone(),
+                    AXIS_COLORS[curve.axis.min(3)],
+                    points[slot].as_slice(),
+                )
+            })
+            .collect();
+        let response = Plot::new(("curves", group))
+            .height(height)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .allow_boxed_zoom(false)
+            .allow_double_click_reset(false)
+            .show_x(false)
+            .y_axis_min_width(40.0)
+            .x_axis_formatter(|mark, _| format!("{:.2} s", mark.value))
+            .legend(
+                Legend::default()
+                    .position(egui_plot::Corner::RightTop)
+                    .text_style(egui::TextStyle::Small)
+                    .background_alpha(0.6)
+                    .follow_insertion_order(true),
+            )
+            .show(ui, |plot| {
+                plot.set_plot_bounds_x(start..=end);
+                plot.set_plot_bounds_y(y0..=y1);
+                if let Some((a, b)) = loop_range {
+                    plot.span(
+                        Span::new("A–B loop", a..=b)
+                            .fill(Color32::from_rgba_unmultiplied(120, 160, 255, 28)),
+                    );
+                }
+                for (name, color, line) in lines {
+                    plot.line(
+                        Line::new(name, PlotPoints::Borrowed(line))
+                            .color(color)
+                            .width(1.5),
+                    );
+                }
+                plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
+            });
+        viewer.curves.plot_rects.push(*response.transform.frame());
+        interact(ui, viewer, &response, whole);
+    }
+    viewer.curves.points = points;
+    viewer.curves.set = Some(set);
+}
+
+fn padded((lo, hi): (f32, f32)) -> (f64, f64) {
+    let (lo, hi) = (f64::from(lo), f64::from(hi));
+    let margin = ((hi - lo) * 0.08).max(1e-3 * hi.abs().max(lo.abs()).max(1.0));
+    (lo - margin, hi + margin)
+}
+
+fn header(ui: &mut egui::Ui, viewer: &mut Viewer, set: &CurveSet) {
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(format!("Curves: {}", set.joint_name)).strong());
+        ui.separator();
+        let panel = &mut viewer.curves;
+        ui.checkbox(&mut panel.show_channels, "Channels");
+        ui.checkbox(&mut panel.show_world, "World position");
+        ui.checkbox(&mut panel.show_speed, "Speed");
+        ui.separator();
+        if ui
+            .add_enabled(panel.span.is_some(), egui::Button::new("Whole clip"))
+            .on_hover_text("Show the whole clip (double-click a plot)")
+            .clicked()
+        {
+            panel.span = None;
+        }
+        let clock = &mut viewer.clock;
+        if ui
+            .add_enabled(clock.range().is_some(), egui::Button::new("Clear A–B"))
+            .on_hover_text("Play the whole clip again (X)")
+            .clicked()
+        {
+            clock.clear_range();
+        }
+        ui.label(RichText::new("?").weak()).on_hover_text(
+            "Click or drag: seek\nShift+drag or right-drag: A–B loop\n\
+             Wheel: pan along time\nCtrl+wheel or pinch: zoom\nDouble-click: the whole clip",
+        );
+    });
+}
+
+/// Seeking, range selection, panning and zooming on one plot.
+fn interact(
+    ui: &egui::Ui,
+    viewer: &mut Viewer,
+    plot: &egui_plot::PlotResponse<()>,
+    whole: (f64, f64),
+) {
+    let response = &plot.response;
+    let time_at = |pos: egui::Pos2| plot.transform.value_from_position(pos).x;
+    let shift = ui.input(|i| i.modifiers.shift);
+    let selecting = response.dragged_by(egui::PointerButton::Secondary)
+        || (response.dragged_by(egui::PointerButton::Primary) && shift);
+    if let Some(pointer) = response.interact_pointer_pos() {
+        let time = time_at(pointer);
+        if selecting {
+            // From where the button went down: a drag is only seen once it has moved.
+            let origin = ui.input(|i| i.pointer.press_origin());
+            let from = *viewer
+                .curves
+                .selecting_from
+                .get_or_insert_with(|| origin.map_or(time, time_at));
+            viewer.clock.set_range(from, time);
+        } else if response.clicked() || response.dragged_by(egui::PointerButton::Primary) {
+            viewer.clock.playing = false;
+            viewer.clock.seek(time);
+        }
+    }
+    if response.drag_stopped() {
+        viewer.curves.selecting_from = None;
+    }
+    if response.double_clicked() {
+        viewer.curves.span = None;
+    }
+    if !response.hovered() {
+        return;
+    }
+    let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta, i.zoom_delta()));
+    let (start, end) = viewer.curves.span.unwrap_or(whole);
+    let width = f64::from(plot.transform.frame().width().max(1.0));
+    let length = end - start;
+    let mut next = (start, end);
+    let pan = if scroll.x != 0.0 { scroll.x } else { scroll.y };
+    if pan != 0.0 && zoom == 1.0 {
+        let shift = -f64::from(pan) / width * length;
+        next = (start + shift, end + shift);
+    }
+    if zoom != 1.0 {
+        let center = response
+            .hover_pos()
+            .map_or((start + end) * 0.5, |p| time_at(p));
+        let factor = 1.0 / f64::from(zoom);
+        next = (
+            center + (start - center) * factor,
+            center + (end - center) * factor,
+        );
+    }
+    if next != (start, end) {
+        viewer.curves.span = fit_span(next, whole);
+    }
+}
+
+/// Keeps a span inside the clip and at least a few frames long; the whole clip or more is
+/// `None`.
+fn fit_span((start, end): (f64, f64), (first, last): (f64, f64)) -> Option<(f64, f64)> {
+    let whole = last - first;
+    let length = (end - start).clamp(whole * 1e-4, whole);
+    if !(length.is_finite() && start.is_finite()) || length >= whole {
+        return None;
+    }
+    let start = start.clamp(first, last - length);
+    Some((start, start + length))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit_span;
+
+    #[test]
+    fn spans_stay_inside_the_clip() {
+        assert_eq!(fit_span((-1.0, 2.0), (0.0, 10.0)), Some((0.0, 3.0)));
+        assert_eq!(fit_span((9.0, 12.0), (0.0, 10.0)), Some((7.0, 10.0)));
+        assert_eq!(fit_span((-5.0, 50.0), (0.0, 10.0)), None);
+        assert_eq!(fit_span((1.0, f64::NAN), (0.0, 10.0)), None);
+    }
+}
