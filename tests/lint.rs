@@ -6,7 +6,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use kinema_bvh::{Bvh, Motion};
+use common::{column, with_values};
+use kinema_bvh::Bvh;
 
 fn kinema(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_kinema"))
@@ -39,39 +40,6 @@ fn findings(path: &Path) -> (Option<i32>, Vec<(u64, String, String)>) {
         })
         .collect();
     (output.status.code(), list)
-}
-
-/// The column of `joint`'s channel `kind` (e.g. "Zrotation").
-fn column(bvh: &Bvh, joint: &str, kind: &str) -> usize {
-    let joint = bvh
-        .skeleton()
-        .joints()
-        .iter()
-        .find(|j| j.name() == joint)
-        .unwrap();
-    joint
-        .channels()
-        .iter()
-        .find(|c| c.kind().name() == kind)
-        .unwrap()
-        .motion_index()
-}
-
-fn with_values(bvh: &Bvh, edit: impl FnOnce(&mut [f32], usize)) -> Bvh {
-    let motion = bvh.motion();
-    let mut values = motion.values().to_vec();
-    edit(&mut values, motion.channel_count());
-    Bvh::new(
-        bvh.skeleton().clone(),
-        Motion::new(
-            motion.frame_time(),
-            motion.frame_count(),
-            motion.channel_count(),
-            values,
-        )
-        .unwrap(),
-    )
-    .unwrap()
 }
 
 fn save(bvh: &Bvh, name: &str) -> PathBuf {

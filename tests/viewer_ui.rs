@@ -691,3 +691,55 @@ fn the_wheel_zooms_and_pans_the_curves_along_time() {
     harness.run_steps(1);
     assert_eq!(harness.state().curves.span, None);
 }
+
+#[test]
+fn the_glitch_list_and_timeline_show_an_injected_flip_and_a_click_jumps_there() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let flip = common::column(&original, "LeftShoulder", "Zrotation");
+    let glitched = common::with_values(&original, |values, channels| {
+        values[60 * channels + flip] += 180.0;
+    });
+    let mut harness = harness(Viewer::new(
+        vec![MotionFile::new(None, "flipped.bvh".into(), glitched)],
+        1,
+    ));
+    harness.run_steps(2);
+    // The timeline marks it: an error-class mark at frame 60's time.
+    let frame_time = harness.state().clock.frame_time();
+    let viewer = harness.state_mut();
+    let marks = viewer.glitches.marks(&viewer.stage.characters);
+    assert!(
+        marks
+            .iter()
+            .any(|&(t, error)| error && (t - 60.0 * frame_time).abs() < 1e-6),
+        "{marks:?}"
+    );
+    harness.get_by_label("Pause").click();
+    harness.run_steps(1);
+    harness
+        .get_by_label("60 · 2.00 s · LeftShoulder · rotation-pop")
+        .click();
+    harness.run_steps(2);
+    let state = harness.state();
+    assert_eq!(state.clock.frame(), 60, "the click jumps to the frame");
+    let shoulder = state.stage.characters[0]
+        .file
+        .bvh
+        .skeleton()
+        .joints()
+        .iter()
+        .position(|j| j.name() == "LeftShoulder")
+        .unwrap();
+    assert_eq!(state.selected, Some((0, shoulder)), "and selects the joint");
+    harness.get_by_label("Curves: LeftShoulder");
+    // A stricter pop threshold than the flip hides it.
+    harness.state_mut().glitches.thresholds.pop_degrees = 190.0;
+    harness.state_mut().glitches.invalidate();
+    harness.run_steps(2);
+    assert!(
+        harness
+            .query_by_label_contains("LeftShoulder · rotation-pop")
+            .is_none()
+    );
+}

@@ -7,6 +7,7 @@ pub mod curve_data;
 pub mod curves;
 pub mod document;
 pub mod export_dialog;
+pub mod glitches;
 pub mod panels;
 pub mod scene_view;
 pub mod screenshot;
@@ -107,6 +108,8 @@ pub struct Viewer {
     pub fit_requested: bool,
     /// The curves panel under the 3D view: what it shows and its computed series.
     pub curves: curves::CurvesPanel,
+    /// The glitch finder: its thresholds and each file's findings.
+    pub glitches: glitches::GlitchPanel,
 }
 
 impl Viewer {
@@ -134,6 +137,7 @@ impl Viewer {
             open_requested: false,
             fit_requested: true,
             curves: curves::CurvesPanel::default(),
+            glitches: glitches::GlitchPanel::default(),
         };
         viewer.replace_files(files);
         viewer
@@ -167,6 +171,7 @@ impl Viewer {
         self.stage = Stage::new(characters);
         let span = self.curves.span;
         self.curves.invalidate();
+        self.glitches.invalidate();
         let (frames, frame_time) = self.longest_clip();
         if reload {
             self.clock.retime(frames, frame_time);

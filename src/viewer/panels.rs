@@ -226,6 +226,7 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
 }
 
 fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let marks = viewer.glitches.marks(&viewer.stage.characters);
     let clock = &mut viewer.clock;
     ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
@@ -275,6 +276,7 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 Color32::from_rgba_unmultiplied(120, 160, 255, 60),
             );
         }
+        glitch_marks(ui, &slider.rect, &marks, &to_x);
         ui.label(format!("{} / {}", clock.frame(), last));
         loop_range_buttons(ui, clock);
         ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
@@ -313,6 +315,37 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
 fn slider_rail(slider: &egui::Response) -> std::ops::RangeInclusive<f32> {
     let inset = slider.rect.height() / 2.5;
     slider.rect.left() + inset..=slider.rect.right() - inset
+}
+
+/// A tick under the slider at each finding of the glitch finder, red for errors.
+fn glitch_marks(
+    ui: &egui::Ui,
+    rect: &egui::Rect,
+    marks: &[(f64, bool)],
+    to_x: &impl Fn(f64) -> f32,
+) {
+    let painter = ui.painter();
+    let mut last: Option<(f32, bool)> = None;
+    for &(time, error) in marks {
+        let x = to_x(time).round();
+        // One tick per pixel is all that shows.
+        if last == Some((x, error)) {
+            continue;
+        }
+        last = Some((x, error));
+        let color = if error {
+            super::glitches::ERROR_COLOR
+        } else {
+            super::glitches::WARNING_COLOR
+        };
+        painter.line_segment(
+            [
+                egui::pos2(x, rect.bottom() - 5.0),
+                egui::pos2(x, rect.bottom()),
+            ],
+            egui::Stroke::new(2.0, color),
+        );
+    }
 }
 
 /// A / B set the loop's ends at the current time; the label shows the loop and clears it.
@@ -396,6 +429,8 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 }
             });
     }
+    ui.separator();
+    super::glitches::section(ui, viewer);
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;

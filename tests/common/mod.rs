@@ -96,3 +96,37 @@ pub fn find_window(display: &str, title: &str, timeout: Duration) -> String {
         std::thread::sleep(Duration::from_millis(100));
     }
 }
+
+/// The column of `joint`'s channel `kind` (e.g. "Zrotation").
+pub fn column(bvh: &kinema_bvh::Bvh, joint: &str, kind: &str) -> usize {
+    let joint = bvh
+        .skeleton()
+        .joints()
+        .iter()
+        .find(|j| j.name() == joint)
+        .unwrap();
+    joint
+        .channels()
+        .iter()
+        .find(|c| c.kind().name() == kind)
+        .unwrap()
+        .motion_index()
+}
+
+/// A copy of `bvh` whose motion values `edit(values, channel count)` changed.
+pub fn with_values(bvh: &kinema_bvh::Bvh, edit: impl FnOnce(&mut [f32], usize)) -> kinema_bvh::Bvh {
+    let motion = bvh.motion();
+    let mut values = motion.values().to_vec();
+    edit(&mut values, motion.channel_count());
+    kinema_bvh::Bvh::new(
+        bvh.skeleton().clone(),
+        kinema_bvh::Motion::new(
+            motion.frame_time(),
+            motion.frame_count(),
+            motion.channel_count(),
+            values,
+        )
+        .unwrap(),
+    )
+    .unwrap()
+}

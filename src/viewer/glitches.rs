@@ -1,0 +1,236 @@
+//! The glitch finder in the viewer: `analysis::lint` on every file shown, its findings as a
+//! list in the side panel (a click jumps to the frame and selects the joint) and as marks on
+//! the timeline, and its thresholds to tune. The same findings `kinema lint` prints.
+
+use egui::{Color32, RichText};
+
+use super::Viewer;
+use crate::analysis::lint::{Finding, FindingKind, Thresholds, lint};
+
+/// Error-class findings (pops, non-finite values) and warnings (the rest), as the timeline
+/// and the list colour them.
+pub const ERROR_COLOR: Color32 = Color32::from_rgb(255, 95, 80);
+pub const WARNING_COLOR: Color32 = Color32::from_rgb(240, 190, 70);
+
+/// Rows the list shows per file before it scrolls.
+const LIST_HEIGHT: f32 = 180.0;
+
+#[derive(Debug, Default)]
+pub struct GlitchPanel {
+    pub thresholds: Thresholds,
+    /// Per character shown: its findings under `thresholds`, computed when first needed.
+    findings: Vec<Option<Vec<Finding>>>,
+}
+
+impl GlitchPanel {
+    /// Forgets the findings (other files, or new thresholds).
+    pub fn invalidate(&mut self) {
+        self.findings.clear();
+    }
+
+    /// The findings of every character, computing those not yet known.
+    pub fn findings(
+        &mut self,
+        viewer_characters: &[crate::stage::Character],
+    ) -> &[Option<Vec<Finding>>] {
+        self.findings.resize(viewer_characters.len(), None);
+        for (slot, character) in self.findings.iter_mut().zip(viewer_characters) {
+            if slot.is_none() {
+                *slot = Some(lint(
+                    &character.file.bvh,
+                    character.evaluator.rig(),
+                    &self.thresholds,
+                ));
+            }
+        }
+        &self.findings
+    }
+
+    /// Where the timeline marks findings: (seconds, error-class), errors last so they are
+    /// drawn on top.
+    pub fn marks(&mut self, characters: &[crate::stage::Character]) -> Vec<(f64, bool)> {
+        let mut marks: Vec<(f64, bool)> = self
+            .findings(characters)
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|f| (f.time, f.kind.is_error()))
+            .collect();
+        marks.sort_by(|a, b| a.1.cmp(&b.1).then(a.0.total_cmp(&b.0)));
+        marks
+    }
+}
+
+fn color(kind: FindingKind) -> Color32 {
+    if kind.is_error() {
+        ERROR_COLOR
+    } else {
+        WARNING_COLOR
+    }
+}
+
+/// The side panel's section: per file, a count and the list; the thresholds below.
+pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let mut jump: Option<(usize, Finding)> = None;
+    let characters = &viewer.stage.characters;
+    let all = viewer.glitches.findings(characters);
+    egui::CollapsingHeader::new(RichText::new("Glitches").heading())
+        .id_salt("glitches")
+        .default_open(true)
+        .show(ui, |ui| {
+            for (index, (character, findings)) in characters.iter().zip(all).enumerate() {
+                let Some(findings) = findings else { continue };
+                let errors = findings.iter().filter(|f| f.kind.is_error()).count();
+                let summary = match (errors, findings.len() - errors) {
+                    (0, 0) => "nothing found".to_owned(),
+                    (e, w) => format!("{e} errors, {w} warnings"),
+                };
+                if characters.len() > 1 {
+                    ui.label(RichText::new(character.name()).strong());
+                }
+                ui.label(summary);
+                egui::ScrollArea::vertical()
+                    .id_salt(("glitch list", index))
+                    .max_height(LIST_HEIGHT)
+                    .show_rows(ui, 18.0, findings.len(), |ui, rows| {
+                        for finding in &findings[rows] {
+                            let text = format!(
+                                "{} · {:.2} s · {} · {}",
+                                finding.frame,
+                                finding.time,
+                                finding.joint,
+                                finding.kind.name()
+                            );
+                            let row = ui
+                                .selectable_label(
+                                    false,
+                                    RichText::new(text).color(color(finding.kind)),
+                                )
+                                .on_hover_text(&finding.detail);
+                            if row.clicked() {
+                                jump = Some((index, finding.clone()));
+                            }
+                        }
+                    });
+            }
+        });
+    if let Some((character, finding)) = jump {
+        go_to(viewer, character, &finding);
+    }
+    thresholds(ui, viewer);
+}
+
+/// Shows a finding: its frame, paused, with its joint selected (so the curves show it).
+pub fn go_to(viewer: &mut Viewer, character: usize, finding: &Finding) {
+    viewer.clock.playing = false;
+    viewer.clock.seek(finding.time);
+    let joint = viewer.stage.characters.get(character).and_then(|c| {
+        c.file
+            .bvh
+            .skeleton()
+            .joints()
+            .iter()
+            .position(|j| j.name() == finding.joint)
+    });
+    if let Some(joint) = joint {
+        viewer.selected = Some((character, joint));
+    }
+}
+
+fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let t = &mut viewer.glitches.thresholds;
+    let before = *t;
+    egui::CollapsingHeader::new("Thresholds")
+        .id_salt("glitch thresholds")
+        .show(ui, |ui| {
+            egui::Grid::new("thresholds").num_columns(2).show(ui, |ui| {
+                let row = |ui: &mut egui::Ui,
+                           label: &str,
+                           hover: &str,
+                           value: &mut f32,
+                           range,
+                           suffix: &str| {
+                    ui.label(label).on_hover_text(hover);
+                    ui.add(
+                        egui::DragValue::new(value)
+                            .range(range)
+                            .speed(0.01)
+                            .max_decimals(3)
+                            .suffix(suffix),
+                    );
+                    ui.end_row();
+                };
+                row(
+                    ui,
+                    "Pop: turn",
+                    "A rotation pop turns at least this far in one frame",
+                    &mut t.pop_degrees,
+                    1.0..=360.0,
+                    "°",
+                );
+                row(
+                    ui,
+                    "Pop: × neighbours",
+                    "…and this many times the median turn around it (also for root pops)",
+                    &mut t.pop_ratio,
+                    1.0..=100.0,
+                    "×",
+                );
+                row(
+                    ui,
+                    "Root pop",
+                    "A root pop moves at least this fraction of the figure's height in one frame",
+                    &mut t.root_pop_height_fraction,
+                    0.001..=1.0,
+                    " × height",
+                );
+                row(
+                    ui,
+                    "Foot contact",
+                    "A foot is on the floor below this fraction of the height",
+                    &mut t.contact_height_fraction,
+                    0.001..=0.5,
+                    " × height",
+                );
+                row(
+                    ui,
+                    "Sliding",
+                    "A foot in contact slides faster than this fraction of the height per second",
+                    &mut t.sliding_height_per_second,
+                    0.01..=5.0,
+                    " × height/s",
+                );
+                row(
+                    ui,
+                    "Below floor",
+                    "The lowest point is this fraction of the height under the floor",
+                    &mut t.below_floor_fraction,
+                    0.001..=1.0,
+                    " × height",
+                );
+                row(
+                    ui,
+                    "Bone length",
+                    "A bone's length changes by more than this fraction",
+                    &mut t.bone_length_fraction,
+                    0.001..=1.0,
+                    " × length",
+                );
+                ui.label("Frozen run")
+                    .on_hover_text("Identical rows for at least this long");
+                ui.add(
+                    egui::DragValue::new(&mut t.frozen_seconds)
+                        .range(0.01..=10.0)
+                        .speed(0.01)
+                        .suffix(" s"),
+                );
+                ui.end_row();
+            });
+            if ui.button("Defaults").clicked() {
+                *t = Thresholds::default();
+            }
+        });
+    if *t != before {
+        viewer.glitches.invalidate();
+    }
+}
