@@ -14,8 +14,60 @@ pub struct OrbitCamera {
     pub yaw: f32,
     pub pitch: f32,
     pub distance: f32,
-    /// Vertical field of view.
+    /// Vertical field of view; in orthographic projection, the view shows what the
+    /// perspective one shows at the target's distance.
     pub fov_y: f32,
+    /// Orthographic instead of perspective projection (5): for judging contact and arcs.
+    pub orthographic: bool,
+    /// Set when a view key (1, 3, 7) chose orthographic: orbiting goes back to perspective,
+    /// as in Blender.
+    pub orthographic_for_view: bool,
+}
+
+/// The fixed views of Blender's numpad: 1 front, 3 right, 7 top; with Ctrl the opposite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViewPreset {
+    Front,
+    Back,
+    Right,
+    Left,
+    Top,
+    Bottom,
+}
+
+impl ViewPreset {
+    pub const ALL: [ViewPreset; 6] = [
+        ViewPreset::Front,
+        ViewPreset::Back,
+        ViewPreset::Right,
+        ViewPreset::Left,
+        ViewPreset::Top,
+        ViewPreset::Bottom,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ViewPreset::Front => "Front",
+            ViewPreset::Back => "Back",
+            ViewPreset::Right => "Right",
+            ViewPreset::Left => "Left",
+            ViewPreset::Top => "Top",
+            ViewPreset::Bottom => "Bottom",
+        }
+    }
+
+    /// Yaw and pitch: BVH figures face +Z, so the front view looks from +Z.
+    fn angles(self) -> (f32, f32) {
+        use std::f32::consts::{FRAC_PI_2, PI};
+        match self {
+            ViewPreset::Front => (0.0, 0.0),
+            ViewPreset::Back => (PI, 0.0),
+            ViewPreset::Right => (FRAC_PI_2, 0.0),
+            ViewPreset::Left => (-FRAC_PI_2, 0.0),
+            ViewPreset::Top => (0.0, FRAC_PI_2),
+            ViewPreset::Bottom => (0.0, -FRAC_PI_2),
+        }
+    }
 }
 
 /// Pitch stays short of straight up or down so that "up" stays defined.
@@ -29,13 +81,33 @@ impl Default for OrbitCamera {
             pitch: 12f32.to_radians(),
             distance: 5.0,
             fov_y: 40f32.to_radians(),
+            orthographic: false,
+            orthographic_for_view: false,
         }
     }
 }
 
 impl OrbitCamera {
+    /// Looks from `preset`'s side, orthographic, keeping the target and distance.
+    pub fn set_view(&mut self, preset: ViewPreset) {
+        (self.yaw, self.pitch) = preset.angles();
+        self.orthographic = true;
+        self.orthographic_for_view = true;
+    }
+
+    pub fn toggle_orthographic(&mut self) {
+        self.orthographic = !self.orthographic;
+        self.orthographic_for_view = false;
+    }
+
+    /// Pitch as the views use it: straight up and down only for the top and bottom views.
+    fn view_pitch(&self) -> f32 {
+        use std::f32::consts::FRAC_PI_2;
+        self.pitch.clamp(-FRAC_PI_2, FRAC_PI_2)
+    }
+
     pub fn eye(&self) -> Vec3 {
-        let pitch = self.pitch.clamp(-MAX_PITCH, MAX_PITCH);
+        let pitch = self.view_pitch();
         let direction = Vec3::new(
             pitch.cos() * self.yaw.sin(),
             pitch.sin(),
@@ -45,20 +117,48 @@ impl OrbitCamera {
     }
 
     pub fn view_from_world(&self) -> Mat4 {
-        Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
+        // The camera's own up: world Y tilted with the pitch, defined even looking straight
+        // down (the top view), where world Y itself is the viewing direction.
+        let (pitch, yaw) = (self.view_pitch(), self.yaw);
+        let up = Vec3::new(
+            -pitch.sin() * yaw.sin(),
+            pitch.cos(),
+            -pitch.sin() * yaw.cos(),
+        );
+        Mat4::look_at_rh(self.eye(), self.target, up)
     }
 
     /// Near and far planes that hold a scene of `scene_radius` around the target.
     fn depth_range(&self, scene_radius: f32) -> (f32, f32) {
         let far = self.distance + scene_radius * 4.0 + 1e-3;
-        let near = (self.distance - scene_radius * 2.0).max(far * 1e-4);
+        let near = if self.orthographic {
+            // Depth precision does not depend on near in orthographic projection, and
+            // the eye may be inside the scene: the view is a scale, not a position.
+            self.distance - scene_radius * 4.0 - 1e-3
+        } else {
+            (self.distance - scene_radius * 2.0).max(far * 1e-4)
+        };
         (near, far)
     }
 
     /// wgpu clip space (depth 0..1).
     pub fn clip_from_view(&self, aspect: f32, scene_radius: f32) -> Mat4 {
         let (near, far) = self.depth_range(scene_radius);
-        Mat4::perspective_rh(self.fov_y, aspect.max(1e-3), near, far)
+        let aspect = aspect.max(1e-3);
+        if self.orthographic {
+            let half_height = self.distance * (self.fov_y * 0.5).tan();
+            let half_width = half_height * aspect;
+            Mat4::orthographic_rh(
+                -half_width,
+                half_width,
+                -half_height,
+                half_height,
+                near,
+                far,
+            )
+        } else {
+            Mat4::perspective_rh(self.fov_y, aspect, near, far)
+        }
     }
 
     pub fn clip_from_world(&self, aspect: f32, scene_radius: f32) -> Mat4 {
@@ -110,15 +210,27 @@ impl OrbitCamera {
             let v = view_rotation.transform_vector3(corner);
             // The camera looks down -z from +distance: a corner at depth z needs
             // distance - z >= |x| / tan(horizontal) and >= |y| / tan(vertical).
-            let needed =
-                v.z + (v.x.abs() * MARGIN / tan_horizontal).max(v.y.abs() * MARGIN / tan_vertical);
+            // Orthographic: depth changes nothing on screen.
+            let depth = if self.orthographic { 0.0 } else { v.z };
+            let needed = depth
+                + (v.x.abs() * MARGIN / tan_horizontal).max(v.y.abs() * MARGIN / tan_vertical);
             distance = distance.max(needed);
         }
-        // Never inside the box: keep the eye beyond its bounding sphere's near side.
-        self.distance = distance.max(half.length() * 1.05);
+        // Never inside the box: keep the eye beyond its bounding sphere's near side (in
+        // orthographic projection the distance is only the scale).
+        self.distance = if self.orthographic {
+            distance
+        } else {
+            distance.max(half.length() * 1.05)
+        };
     }
 
     pub fn orbit(&mut self, delta_yaw: f32, delta_pitch: f32) {
+        if self.orthographic_for_view {
+            self.orthographic = false;
+            self.orthographic_for_view = false;
+        }
+        self.pitch = self.view_pitch();
         self.yaw += delta_yaw;
         self.pitch = (self.pitch + delta_pitch).clamp(-MAX_PITCH, MAX_PITCH);
     }
@@ -223,6 +335,62 @@ mod tests {
         camera.zoom_toward(0.5, Vec3::new(2.0, 0.0, 0.0));
         assert_eq!(camera.distance, 5.0);
         assert!((camera.target - Vec3::new(1.0, 0.0, 0.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn views_look_along_the_axes_and_orthographic_keeps_the_scale_at_the_target() {
+        let mut camera = OrbitCamera {
+            target: Vec3::new(1.0, 2.0, 3.0),
+            distance: 10.0,
+            ..OrbitCamera::default()
+        };
+        let size = Vec2::new(400.0, 300.0);
+        let centre = Vec2::new(200.0, 150.0);
+        let expected = [
+            (ViewPreset::Front, Vec3::Z),
+            (ViewPreset::Back, -Vec3::Z),
+            (ViewPreset::Right, Vec3::X),
+            (ViewPreset::Left, -Vec3::X),
+            (ViewPreset::Top, Vec3::Y),
+            (ViewPreset::Bottom, -Vec3::Y),
+        ];
+        for (preset, side) in expected {
+            camera.set_view(preset);
+            assert!(camera.orthographic);
+            let eye = camera.eye() - camera.target;
+            assert!(
+                (eye.normalize() - side).length() < 1e-5,
+                "{preset:?}: {eye}"
+            );
+            assert!(camera.view_from_world().is_finite(), "{preset:?}");
+            let at = camera.project(camera.target, size, 5.0).unwrap();
+            assert!((at - centre).length() < 1e-3, "{preset:?}: {at}");
+        }
+        // Top view: the figure's front (+Z) is at the bottom of the image, +X on the right.
+        camera.set_view(ViewPreset::Top);
+        let front = camera.project(camera.target + Vec3::Z, size, 5.0).unwrap();
+        let right = camera.project(camera.target + Vec3::X, size, 5.0).unwrap();
+        assert!(front.y > centre.y + 1.0 && right.x > centre.x + 1.0);
+        // Orthographic: a point's size on screen does not depend on its depth.
+        camera.set_view(ViewPreset::Front);
+        let near = camera.project(camera.target + Vec3::new(1.0, 0.0, 4.0), size, 5.0);
+        let far = camera.project(camera.target + Vec3::new(1.0, 0.0, -4.0), size, 5.0);
+        assert!((near.unwrap() - far.unwrap()).length() < 1e-3);
+        // …and a unit at the target spans what it spans in perspective.
+        let ortho = camera.project(camera.target + Vec3::X, size, 5.0).unwrap();
+        camera.toggle_orthographic();
+        let perspective = camera.project(camera.target + Vec3::X, size, 5.0).unwrap();
+        assert!(
+            (ortho.x - perspective.x).abs() < 0.5,
+            "{ortho} vs {perspective}"
+        );
+        // Orbiting out of a view goes back to perspective; after 5 it stays as chosen.
+        camera.set_view(ViewPreset::Right);
+        camera.orbit(0.1, 0.0);
+        assert!(!camera.orthographic);
+        camera.toggle_orthographic();
+        camera.orbit(0.1, 0.0);
+        assert!(camera.orthographic);
     }
 
     #[test]

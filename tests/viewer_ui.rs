@@ -743,3 +743,46 @@ fn the_glitch_list_and_timeline_show_an_injected_flip_and_a_click_jumps_there() 
             .is_none()
     );
 }
+
+#[test]
+fn numpad_keys_choose_front_side_and_top_views_and_5_toggles_orthographic() {
+    use std::f32::consts::FRAC_PI_2;
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    assert!(!harness.state().camera.orthographic, "perspective at first");
+    for (key, yaw, pitch) in [
+        (egui::Key::Num1, 0.0, 0.0),
+        (egui::Key::Num3, FRAC_PI_2, 0.0),
+        (egui::Key::Num7, 0.0, FRAC_PI_2),
+    ] {
+        harness.key_press(key);
+        harness.run_steps(1);
+        let camera = harness.state().camera;
+        assert!(camera.orthographic, "{key:?} looks orthographic");
+        assert!(
+            (camera.yaw - yaw).abs() < 1e-6 && (camera.pitch - pitch).abs() < 1e-6,
+            "{key:?}: yaw {} pitch {}",
+            camera.yaw,
+            camera.pitch
+        );
+    }
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Num1);
+    harness.run_steps(1);
+    assert!(
+        (harness.state().camera.yaw - std::f32::consts::PI).abs() < 1e-6,
+        "Ctrl+1: back"
+    );
+    harness.key_press(egui::Key::Num5);
+    harness.run_steps(1);
+    assert!(
+        !harness.state().camera.orthographic,
+        "5 toggles perspective"
+    );
+    // The View menu does the same.
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Right").click();
+    harness.run_steps(1);
+    let camera = harness.state().camera;
+    assert!(camera.orthographic && (camera.yaw - FRAC_PI_2).abs() < 1e-6);
+}

@@ -7,6 +7,7 @@ use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
 use super::Viewer;
 use crate::analysis::guess_units;
+use crate::camera::ViewPreset;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::{Sampling, TranslationMode, TranslationRule};
 use crate::stage::Character;
@@ -76,6 +77,21 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::F) {
             viewer.fit_requested = true;
         }
+        for (key, view, opposite) in [
+            (Key::Num1, ViewPreset::Front, ViewPreset::Back),
+            (Key::Num3, ViewPreset::Right, ViewPreset::Left),
+            (Key::Num7, ViewPreset::Top, ViewPreset::Bottom),
+        ] {
+            if input.consume_key(Modifiers::NONE, key) {
+                viewer.camera.set_view(view);
+            }
+            if input.consume_key(Modifiers::COMMAND, key) {
+                viewer.camera.set_view(opposite);
+            }
+        }
+        if input.consume_key(Modifiers::NONE, Key::Num5) {
+            viewer.camera.toggle_orthographic();
+        }
         if input.consume_key(Modifiers::NONE, Key::G) {
             viewer.curves.open = !viewer.curves.open;
         }
@@ -116,6 +132,7 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.grid, "Grid");
         ui.checkbox(&mut viewer.view.follow_root, "Follow root");
         look_menu(ui, viewer);
+        view_menu(ui, viewer);
         ui.separator();
         translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
@@ -151,6 +168,45 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
     })
     .response
     .on_hover_text("Shadows, bone style, theme");
+}
+
+/// View ▾: the fixed views of Blender's numpad, orthographic, following the root.
+fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.menu_button("View", |ui| {
+        for (preset, key) in [
+            (ViewPreset::Front, "1"),
+            (ViewPreset::Right, "3"),
+            (ViewPreset::Top, "7"),
+            (ViewPreset::Back, "Ctrl+1"),
+            (ViewPreset::Left, "Ctrl+3"),
+            (ViewPreset::Bottom, "Ctrl+7"),
+        ] {
+            if ui
+                .button(preset.name())
+                .on_hover_text(format!(
+                    "Orthographic, from the {} ({key})",
+                    preset.name().to_lowercase()
+                ))
+                .clicked()
+            {
+                viewer.camera.set_view(preset);
+            }
+        }
+        ui.separator();
+        let mut orthographic = viewer.camera.orthographic;
+        if ui
+            .checkbox(&mut orthographic, "Orthographic")
+            .on_hover_text("No perspective: sizes and arcs as they are (5)")
+            .changed()
+        {
+            viewer.camera.toggle_orthographic();
+        }
+        if ui.button("Frame the motion").on_hover_text("F").clicked() {
+            viewer.fit_requested = true;
+        }
+    })
+    .response
+    .on_hover_text("Front, side and top views; orthographic");
 }
 
 /// Recent ▾: the files opened lately that still exist; a click opens one again.
@@ -664,6 +720,11 @@ pub const KEYS: &[(&str, &str)] = &[
     ("A / B", "A–B loop: start / end at the current time"),
     ("X", "clear the A–B loop"),
     ("G", "curves of the selected joint on / off"),
+    (
+        "1 / 3 / 7",
+        "front / right / top view (Ctrl: back / left / bottom)",
+    ),
+    ("5", "orthographic / perspective"),
     ("F", "frame the motion"),
     ("Ctrl+O", "open files"),
     ("F12", "screenshot of the 3D view"),
