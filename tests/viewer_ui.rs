@@ -786,3 +786,117 @@ fn numpad_keys_choose_front_side_and_top_views_and_5_toggles_orthographic() {
     let camera = harness.state().camera;
     assert!(camera.orthographic && (camera.yaw - FRAC_PI_2).abs() < 1e-6);
 }
+
+#[test]
+fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let elbow = common::column(&original, "LeftElbow", "Zrotation");
+    let changed = common::with_values(&original, |values, channels| {
+        for row in values.chunks_mut(channels) {
+            row[elbow] += 30.0;
+        }
+    });
+    let mut harness = harness(Viewer::new(
+        vec![
+            MotionFile::new(None, "captured.bvh".into(), original),
+            MotionFile::new(None, "changed.bvh".into(), changed),
+        ],
+        1,
+    ));
+    // Tall enough for the whole side panel: the error curve is clicked where it is drawn.
+    harness.set_size(egui::vec2(1100.0, 1500.0));
+    harness.run_steps(2);
+    harness.get_by_label("Pause").click();
+    // accesskit's click: the side panel may have scrolled the checkbox out of the window.
+    harness.get_by_label("Compare B with A").click_accesskit();
+    harness.run_steps(3);
+    let state = harness.state();
+    assert!(state.compare.enabled, "the checkbox turns compare on");
+    let result = state.compare.result().unwrap().as_ref().unwrap();
+    // Only the elbow's subtree moved: the elbow itself stays where it was.
+    let rig = state.stage.characters[0].evaluator.rig();
+    let elbow_point = rig.point_names().iter().position(|n| n == "LeftElbow").unwrap();
+    let below_elbow = |mut point: usize| {
+        while let Some(parent) = rig.parent(point) {
+            if parent == elbow_point {
+                return true;
+            }
+            point = parent;
+        }
+        false
+    };
+    for ((a, _, name), &error) in result.matched.iter().zip(&result.per_joint) {
+        assert_eq!(error > 1e-3, below_elbow(*a), "{name}: {error}");
+    }
+    assert!(result.mean > 0.0 && result.per_frame.len() == 125);
+    // The numbers, the worst joint, the curve and the heat are shown.
+    harness.get_by_label_contains("MPJPE mean");
+    let worst = result
+        .matched
+        .iter()
+        .zip(&result.per_joint)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .unwrap()
+        .0
+        .2
+        .clone();
+    harness.get_by_label_contains(&format!("{worst}: "));
+    let heat = state.stage.characters[1].joint_colors.clone().expect("heat on B");
+    let b_rig = state.stage.characters[1].evaluator.rig();
+    let shoulder = b_rig.point_names().iter().position(|n| n == "LeftShoulder").unwrap();
+    let wrist = b_rig.point_names().iter().position(|n| n == "LeftWrist").unwrap();
+    assert_ne!(heat[shoulder], heat[wrist], "the wrist is hotter than the shoulder");
+    assert!(state.stage.characters[0].joint_colors.is_none(), "A keeps its colours");
+    harness.get_by_label_contains("MPJPE mean").scroll_to_me();
+    harness.run_steps(3);
+    let state = harness.state();
+    let plot = state.compare.plot_rect.expect("the error curve is drawn");
+    let duration = state.clock.duration();
+    let at = egui::pos2(plot.left() + plot.width() * 0.6, plot.center().y);
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+    let time = harness.state().clock.time();
+    assert!((time - duration * 0.6).abs() < duration * 0.02, "seeked to {time}");
+    // Overlay stands B where A stands.
+    harness.get_by_label("Overlay").click_accesskit();
+    harness.run_steps(2);
+    let state = harness.state();
+    assert_eq!(
+        state.stage.characters[0].placement,
+        state.stage.characters[1].placement
+    );
+    let (a, b) = (state.pose_positions(0), state.pose_positions(1));
+    assert!((a[0] - b[0]).length() < 1e-4, "the roots coincide: {} {}", a[0], b[0]);
+    harness.get_by_label("Overlay").click_accesskit();
+    harness.run_steps(2);
+    assert_ne!(
+        harness.state().stage.characters[0].placement,
+        harness.state().stage.characters[1].placement,
+        "side by side again"
+    );
+}
+
+#[test]
+fn compare_says_so_when_the_skeletons_share_no_joint_names() {
+    let load = |file: &str| {
+        let path = common::file(&format!("corpus/{file}")).unwrap();
+        MotionFile::new(Some(path.clone()), file.into(), kinema_bvh::load(&path).unwrap())
+    };
+    let mut harness = harness(Viewer::new(
+        vec![
+            load("cmu_jumping_jacks_animdraw.bvh"),
+            load("fairmotion_sinusoidal.bvh"),
+        ],
+        1,
+    ));
+    harness.run_steps(2);
+    // accesskit's click: the side panel may have scrolled the checkbox out of the window.
+    harness.get_by_label("Compare B with A").click_accesskit();
+    harness.run_steps(3);
+    harness.get_by_label_contains("share no joint names");
+    assert!(harness.state().compare.plot_rect.is_none());
+}

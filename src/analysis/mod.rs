@@ -161,6 +161,17 @@ impl Units {
             Units::Unknown => "unknown",
         }
     }
+
+    /// How many metres one unit is, where the units are known.
+    pub fn metres(self) -> Option<f64> {
+        match self {
+            Units::Meters => Some(1.0),
+            Units::Centimeters => Some(0.01),
+            Units::Millimeters => Some(0.001),
+            Units::Inches => Some(0.0254),
+            Units::Unknown => None,
+        }
+    }
 }
 
 /// From the figure's height (`typical_pose_size` along the up axis): a figure is assumed to stand between 0.3 and 3 m (a cat to

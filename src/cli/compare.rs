@@ -81,7 +81,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::FAILURE);
         }
     };
-    let metres = metres_per_unit(units);
+    let metres = units.metres();
     if args.csv {
         println!("frame,time,mpjpe");
         for (frame, time, error) in &result.per_frame {
@@ -117,16 +117,6 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
         print_text(args, &result, units, metres, offset);
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn metres_per_unit(units: Units) -> Option<f64> {
-    match units {
-        Units::Meters => Some(1.0),
-        Units::Centimeters => Some(0.01),
-        Units::Millimeters => Some(0.001),
-        Units::Inches => Some(0.0254),
-        Units::Unknown => None,
-    }
 }
 
 fn print_text(

@@ -42,6 +42,8 @@ pub struct Character {
     pub placement: Vec3,
     /// What FK found odd in the motion (`analysis::motion_notes`), for the side panel.
     pub motion_notes: Vec<String>,
+    /// Per joint, a colour that replaces the skeleton's: the compare view's error heat.
+    pub joint_colors: Option<Vec<[u8; 4]>>,
 }
 
 impl Character {
@@ -95,6 +97,7 @@ impl Character {
             widest_pose,
             placement: Vec3::ZERO,
             motion_notes: notes,
+            joint_colors: None,
         })
     }
 

@@ -22,7 +22,7 @@ mod strobe;
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, draw_data};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
-pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances};
+pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances, heat_color};
 pub use strobe::Strobe;
 
 use glam::{Mat4, Vec3, Vec3A};
@@ -92,6 +92,24 @@ pub struct Stage {
     shift_range: (Vec3, Vec3),
 }
 
+/// Places the characters side by side along X, in order, a quarter of the tallest figure
+/// apart.
+fn side_by_side(characters: &mut [Character]) {
+    let gap = characters
+        .iter()
+        .map(|c| c.figure_size.y)
+        .fold(0.0, f32::max)
+        * 0.25;
+    let mut right_edge: Option<f32> = None;
+    for character in characters {
+        character.placement = Vec3::ZERO;
+        if let Some(edge) = right_edge {
+            character.placement.x = edge + gap - character.bounds.min.x;
+        }
+        right_edge = Some(character.placement.x + character.bounds.max.x);
+    }
+}
+
 /// When and where one build shows its figures: the clip time and a shift in display space.
 #[derive(Clone, Copy, Debug)]
 struct Moment {
@@ -102,18 +120,7 @@ struct Moment {
 impl Stage {
     /// Places the characters side by side along X, in order.
     pub fn new(mut characters: Vec<Character>) -> Stage {
-        let gap = characters
-            .iter()
-            .map(|c| c.figure_size.y)
-            .fold(0.0, f32::max)
-            * 0.25;
-        let mut right_edge: Option<f32> = None;
-        for character in &mut characters {
-            if let Some(edge) = right_edge {
-                character.placement.x = edge + gap - character.bounds.min.x;
-            }
-            right_edge = Some(character.placement.x + character.bounds.max.x);
-        }
+        side_by_side(&mut characters);
         Stage {
             characters,
             per_thread: Default::default(),
@@ -122,6 +129,19 @@ impl Stage {
             copies: 1,
             look: Look::default(),
             shift_range: (Vec3::ZERO, Vec3::ZERO),
+        }
+    }
+
+    /// Stands `other` where `reference` stands, both in their own data's coordinates (the
+    /// compare view's overlay); `None`: everyone side by side again.
+    pub fn set_overlay(&mut self, pair: Option<(usize, usize)>) {
+        side_by_side(&mut self.characters);
+        if let Some((reference, other)) = pair
+            && reference != other
+            && let Some(placement) = self.characters.get(reference).map(|c| c.placement)
+            && let Some(character) = self.characters.get_mut(other)
+        {
+            character.placement = placement;
         }
     }
 
@@ -494,6 +514,7 @@ fn build_figures(
                 display_from_file,
                 colors: character.colors_in(options.look.theme),
                 selected,
+                joint_colors: character.joint_colors.as_deref(),
                 show_bones: options.show_bones,
                 show_joints: options.show_joints,
                 bone_style: options.look.bones,

@@ -100,15 +100,6 @@ impl SkeletonColors {
             [0.45, 0.80, 0.82],
         ];
         let tint = Vec3::from(TINTS[index % TINTS.len()]);
-        let to_linear = |c: Vec3| {
-            let linear = c.powf(2.2).clamp(Vec3::ZERO, Vec3::ONE) * 255.0;
-            [
-                linear.x.round() as u8,
-                linear.y.round() as u8,
-                linear.z.round() as u8,
-                255,
-            ]
-        };
         let (bone, joint) = match theme {
             Theme::Dark => (tint, tint * 0.55 + Vec3::splat(0.45)),
             Theme::Light => (tint * 0.42, tint * 0.24),
@@ -121,6 +112,27 @@ impl SkeletonColors {
     }
 }
 
+/// An sRGB colour as the instances carry it: linear RGB, unorm8, opaque.
+fn to_linear(c: Vec3) -> [u8; 4] {
+    let linear = c.powf(2.2).clamp(Vec3::ZERO, Vec3::ONE) * 255.0;
+    [
+        linear.x.round() as u8,
+        linear.y.round() as u8,
+        linear.z.round() as u8,
+        255,
+    ]
+}
+
+/// A heat colour for `t` in 0..=1 (clamped; NaN is cold): blue, through yellow, to red —
+/// how the compare view colours each joint by its error.
+pub fn heat_color(t: f32) -> [u8; 4] {
+    const STOPS: [[f32; 3]; 3] = [[0.2, 0.45, 1.0], [1.0, 0.85, 0.15], [1.0, 0.12, 0.08]];
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) } * 2.0;
+    let (from, to) = if t <= 1.0 { (0, 1) } else { (1, 2) };
+    let mix = Vec3::from(STOPS[from]).lerp(Vec3::from(STOPS[to]), t - from as f32);
+    to_linear(mix)
+}
+
 /// One skeleton to draw this frame.
 pub struct SkeletonDraw<'a> {
     pub rig: &'a Rig,
@@ -131,6 +143,8 @@ pub struct SkeletonDraw<'a> {
     pub colors: SkeletonColors,
     /// Highlighted point: its sphere and the bone that ends at it.
     pub selected: Option<usize>,
+    /// Per joint, a colour instead of the skeleton's (the compare view's error heat).
+    pub joint_colors: Option<&'a [[u8; 4]]>,
     pub show_bones: bool,
     pub show_joints: bool,
     pub bone_style: BoneStyle,
@@ -161,7 +175,11 @@ pub fn append_instances(
             let (radius, color) = if draw.selected == Some(joint) {
                 (draw.style.selected_radius, draw.colors.selected)
             } else {
-                (draw.style.joint_radius[joint], draw.colors.joint)
+                let color = draw
+                    .joint_colors
+                    .and_then(|colors| colors.get(joint).copied())
+                    .unwrap_or(draw.colors.joint);
+                (draw.style.joint_radius[joint], color)
             };
             joints.push(sphere(position.into(), radius, color));
         }

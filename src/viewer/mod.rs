@@ -3,6 +3,7 @@
 //! window renders the 3D scene under it into the rect the UI left free.
 
 pub mod app;
+pub mod compare_panel;
 pub mod curve_data;
 pub mod curves;
 pub mod document;
@@ -110,6 +111,8 @@ pub struct Viewer {
     pub curves: curves::CurvesPanel,
     /// The glitch finder: its thresholds and each file's findings.
     pub glitches: glitches::GlitchPanel,
+    /// Compare: B against a reference A, with two or more files open.
+    pub compare: compare_panel::ComparePanel,
 }
 
 impl Viewer {
@@ -138,6 +141,7 @@ impl Viewer {
             fit_requested: true,
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
+            compare: compare_panel::ComparePanel::default(),
         };
         viewer.replace_files(files);
         viewer
@@ -172,6 +176,7 @@ impl Viewer {
         let span = self.curves.span;
         self.curves.invalidate();
         self.glitches.invalidate();
+        self.compare.invalidate();
         let (frames, frame_time) = self.longest_clip();
         if reload {
             self.clock.retime(frames, frame_time);
@@ -275,6 +280,7 @@ impl Viewer {
     /// another frame should follow (playing or loading).
     pub fn update(&mut self, elapsed: Duration) -> bool {
         self.clock.advance(elapsed);
+        compare_panel::update(self);
         let options = self.stage_options();
         self.stage.build(self.clock.time(), &options);
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);

@@ -487,6 +487,7 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     ui.separator();
     super::glitches::section(ui, viewer);
+    super::compare_panel::section(ui, viewer);
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
