@@ -200,16 +200,22 @@ fn snapshot_of_the_panels_at_frame_40() {
     viewer.clock.playing = false;
     viewer.clock.seek_frame(40);
     viewer.selected = Some((0, 0));
-    // The 3D view is an egui widget: painted here as the window paints it, on the test
-    // renderer's own device, so the snapshot holds the skeleton too.
+    let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
+    harness.run_steps(3);
+    harness.snapshot("viewer_panels_frame40");
+}
+
+/// The UI with the 3D view painted as the window paints it (an egui widget), on the test
+/// renderer's own device, so a snapshot holds the skeleton too.
+fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Viewer> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state.clone());
     let mut scene = SceneView::new(&render_state.device, 1);
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1100.0, 700.0))
+    Harness::builder()
+        .with_size(size)
         .renderer(renderer)
         .build_ui_state(
             move |ui, viewer: &mut Viewer| {
@@ -227,9 +233,7 @@ fn snapshot_of_the_panels_at_frame_40() {
                 render_state.queue.submit([commands]);
             },
             viewer,
-        );
-    harness.run_steps(3);
-    harness.snapshot("viewer_panels_frame40");
+        )
 }
 
 fn finish_loading(viewer: &mut Viewer) {
@@ -816,7 +820,11 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     let result = state.compare.result().unwrap().as_ref().unwrap();
     // Only the elbow's subtree moved: the elbow itself stays where it was.
     let rig = state.stage.characters[0].evaluator.rig();
-    let elbow_point = rig.point_names().iter().position(|n| n == "LeftElbow").unwrap();
+    let elbow_point = rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftElbow")
+        .unwrap();
     let below_elbow = |mut point: usize| {
         while let Some(parent) = rig.parent(point) {
             if parent == elbow_point {
@@ -842,12 +850,29 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         .2
         .clone();
     harness.get_by_label_contains(&format!("{worst}: "));
-    let heat = state.stage.characters[1].joint_colors.clone().expect("heat on B");
+    let heat = state.stage.characters[1]
+        .joint_colors
+        .clone()
+        .expect("heat on B");
     let b_rig = state.stage.characters[1].evaluator.rig();
-    let shoulder = b_rig.point_names().iter().position(|n| n == "LeftShoulder").unwrap();
-    let wrist = b_rig.point_names().iter().position(|n| n == "LeftWrist").unwrap();
-    assert_ne!(heat[shoulder], heat[wrist], "the wrist is hotter than the shoulder");
-    assert!(state.stage.characters[0].joint_colors.is_none(), "A keeps its colours");
+    let shoulder = b_rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftShoulder")
+        .unwrap();
+    let wrist = b_rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftWrist")
+        .unwrap();
+    assert_ne!(
+        heat[shoulder], heat[wrist],
+        "the wrist is hotter than the shoulder"
+    );
+    assert!(
+        state.stage.characters[0].joint_colors.is_none(),
+        "A keeps its colours"
+    );
     harness.get_by_label_contains("MPJPE mean").scroll_to_me();
     harness.run_steps(3);
     let state = harness.state();
@@ -860,7 +885,10 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     harness.drop_at(at);
     harness.run_steps(2);
     let time = harness.state().clock.time();
-    assert!((time - duration * 0.6).abs() < duration * 0.02, "seeked to {time}");
+    assert!(
+        (time - duration * 0.6).abs() < duration * 0.02,
+        "seeked to {time}"
+    );
     // Overlay stands B where A stands.
     harness.get_by_label("Overlay").click_accesskit();
     harness.run_steps(2);
@@ -870,7 +898,12 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         state.stage.characters[1].placement
     );
     let (a, b) = (state.pose_positions(0), state.pose_positions(1));
-    assert!((a[0] - b[0]).length() < 1e-4, "the roots coincide: {} {}", a[0], b[0]);
+    assert!(
+        (a[0] - b[0]).length() < 1e-4,
+        "the roots coincide: {} {}",
+        a[0],
+        b[0]
+    );
     harness.get_by_label("Overlay").click_accesskit();
     harness.run_steps(2);
     assert_ne!(
@@ -884,7 +917,11 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
 fn compare_says_so_when_the_skeletons_share_no_joint_names() {
     let load = |file: &str| {
         let path = common::file(&format!("corpus/{file}")).unwrap();
-        MotionFile::new(Some(path.clone()), file.into(), kinema_bvh::load(&path).unwrap())
+        MotionFile::new(
+            Some(path.clone()),
+            file.into(),
+            kinema_bvh::load(&path).unwrap(),
+        )
     };
     let mut harness = harness(Viewer::new(
         vec![
@@ -899,4 +936,33 @@ fn compare_says_so_when_the_skeletons_share_no_joint_names() {
     harness.run_steps(3);
     harness.get_by_label_contains("share no joint names");
     assert!(harness.state().compare.plot_rect.is_none());
+}
+
+#[test]
+fn snapshot_of_compare_with_overlay_and_error_heat() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let elbow = common::column(&original, "LeftElbow", "Zrotation");
+    let changed = common::with_values(&original, |values, channels| {
+        for (frame, row) in values.chunks_mut(channels).enumerate() {
+            row[elbow] += 40.0 * (frame as f32 / 20.0).sin();
+        }
+    });
+    let mut viewer = Viewer::new(
+        vec![
+            MotionFile::new(None, "captured.bvh".into(), original),
+            MotionFile::new(None, "generated.bvh".into(), changed),
+        ],
+        1,
+    );
+    viewer.clock.playing = false;
+    viewer.clock.seek_frame(30);
+    viewer.compare.enabled = true;
+    viewer.compare.overlay = true;
+    let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 1250.0));
+    harness.run_steps(3);
+    // Framed on the overlaid pair, as F does.
+    harness.state_mut().fit_requested = true;
+    harness.run_steps(3);
+    harness.snapshot("viewer_compare");
 }

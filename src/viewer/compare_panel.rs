@@ -188,14 +188,16 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .num_columns(2)
         .show(ui, |ui| {
             for (label, slot) in [("A", &mut panel.reference), ("B", &mut panel.other)] {
-                ui.label(label);
-                egui::ComboBox::from_id_salt(("compare file", label))
+                let label = ui.label(label);
+                egui::ComboBox::from_id_salt(("compare file", label.id))
                     .selected_text(names[(*slot).min(names.len() - 1)].as_str())
                     .show_ui(ui, |ui| {
                         for (index, name) in names.iter().enumerate() {
                             ui.selectable_value(slot, index, name);
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(label.id);
                 ui.end_row();
             }
             ui.label("Align");
