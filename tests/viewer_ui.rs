@@ -966,3 +966,79 @@ fn snapshot_of_compare_with_overlay_and_error_heat() {
     harness.run_steps(3);
     harness.snapshot("viewer_compare");
 }
+
+#[test]
+fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
+    let load = |file: &str| {
+        let path = common::file(&format!("corpus/{file}"))
+            .or_else(|| common::file(&format!("wild/{file}")))
+            .unwrap_or_else(|| kinema_testkit::vendored_dir().join(file));
+        MotionFile::new(
+            Some(path.clone()),
+            file.into(),
+            kinema_bvh::load(&path).unwrap(),
+        )
+    };
+    // Centimetres (1.74 m), metres (1.35 m), and CMU's unknown units.
+    let mut harness = harness(Viewer::new(
+        vec![
+            load("mixamo_freebvh_bvhpython.bvh"),
+            load("fairmotion_pfnn_hierarchy.bvh"),
+            load("cmu_jumping_jacks_animdraw.bvh"),
+        ],
+        1,
+    ));
+    harness.run_steps(2);
+    let heights = |harness: &Harness<'static, Viewer>| -> Vec<f32> {
+        harness
+            .state()
+            .stage
+            .characters
+            .iter()
+            .map(|c| c.figure_size.y)
+            .collect()
+    };
+    let own = heights(&harness);
+    assert!(own[0] > 100.0 && own[1] < 2.0, "{own:?}");
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Match sizes").click();
+    harness.run_steps(3);
+    let matched = heights(&harness);
+    assert!(
+        (matched[0] - own[0] * 0.01).abs() < 1e-3,
+        "cm to m: {matched:?}"
+    );
+    assert!(
+        (matched[1] - own[1]).abs() < 1e-4,
+        "metres stay: {matched:?}"
+    );
+    // The upper median of the known heights (1.35, 1.74 m): the Mixamo figure's.
+    assert!(
+        (matched[2] - matched[0]).abs() < 1e-3,
+        "unknown units: at the others' typical height: {matched:?}"
+    );
+    // Drawn at that size: the bounds of what is shown shrink with the figures, and they
+    // still stand side by side without overlapping.
+    let state = harness.state();
+    let [a, b] = [&state.stage.characters[0], &state.stage.characters[1]];
+    assert!(a.placement.x + a.bounds.max.x <= b.placement.x + b.bounds.min.x + 1e-4);
+    let head = state
+        .pose_positions(0)
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MIN, f32::max);
+    assert!(
+        head < 2.5,
+        "the cm figure is drawn in metres: top at {head}"
+    );
+    // Off again: each in its own units.
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Match sizes").click();
+    harness.run_steps(3);
+    let back = heights(&harness);
+    for (x, y) in back.iter().zip(&own) {
+        assert!((x - y).abs() < y * 1e-4, "{back:?} vs {own:?}");
+    }
+}

@@ -44,6 +44,8 @@ pub struct Character {
     pub motion_notes: Vec<String>,
     /// Per joint, a colour that replaces the skeleton's: the compare view's error heat.
     pub joint_colors: Option<Vec<[u8; 4]>>,
+    /// Display units per file unit: 1, or what "match sizes" chose (`set_scale`).
+    scale: f32,
 }
 
 impl Character {
@@ -98,6 +100,7 @@ impl Character {
             placement: Vec3::ZERO,
             motion_notes: notes,
             joint_colors: None,
+            scale: 1.0,
         })
     }
 
@@ -111,6 +114,29 @@ impl Character {
         let mut pose = self.evaluator.new_pose();
         let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose);
         self.bounds = transform_bounds(&file_bounds, self.display_from_file);
+    }
+
+    /// Display units per file unit.
+    pub fn scale(&self) -> f32 {
+        self.scale
+    }
+
+    /// Draws the figure `scale` display units per file unit (files in different units shown
+    /// together at one size): its turn upright, bounds, sizes and bone radii follow.
+    pub fn set_scale(&mut self, scale: f32) {
+        if !(scale.is_finite() && scale > 0.0) || scale == self.scale {
+            return;
+        }
+        let factor = scale / self.scale;
+        self.display_from_file = Mat4::from_scale(Vec3::splat(factor)) * self.display_from_file;
+        self.bounds = Bounds {
+            min: self.bounds.min * factor,
+            max: self.bounds.max * factor,
+        };
+        self.figure_size *= factor;
+        self.widest_pose *= factor;
+        self.style = self.style.scaled(factor);
+        self.scale = scale;
     }
 
     /// Its colours on `theme`.

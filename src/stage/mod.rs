@@ -132,6 +132,35 @@ impl Stage {
         }
     }
 
+    /// Shows every figure in metres where its units are guessed (`analysis::guess_units`),
+    /// and one of unknown units at the median height of the others (or 1.7 m): files of
+    /// different units at one size. `false`: each in its own units again.
+    pub fn match_sizes(&mut self, on: bool) {
+        let file_height = |c: &Character| c.figure_size.y / c.scale();
+        let metres: Vec<Option<f64>> = self
+            .characters
+            .iter()
+            .map(|c| crate::analysis::guess_units(file_height(c)).metres())
+            .collect();
+        let mut known: Vec<f32> = self
+            .characters
+            .iter()
+            .zip(&metres)
+            .filter_map(|(c, m)| m.map(|m| file_height(c) * m as f32))
+            .collect();
+        known.sort_by(f32::total_cmp);
+        let typical = known.get(known.len() / 2).copied().unwrap_or(1.7);
+        for (character, metres) in self.characters.iter_mut().zip(metres) {
+            let scale = match (on, metres) {
+                (false, _) => 1.0,
+                (true, Some(m)) => m as f32,
+                (true, None) => typical / file_height(character).max(1e-6),
+            };
+            character.set_scale(scale);
+        }
+        side_by_side(&mut self.characters);
+    }
+
     /// Stands `other` where `reference` stands, both in their own data's coordinates (the
     /// compare view's overlay); `None`: everyone side by side again.
     pub fn set_overlay(&mut self, pair: Option<(usize, usize)>) {

@@ -34,6 +34,16 @@ pub struct SkeletonStyle {
 }
 
 impl SkeletonStyle {
+    /// The same sizes for a figure drawn `factor` times larger.
+    pub fn scaled(&self, factor: f32) -> SkeletonStyle {
+        let times = |radii: &[f32]| radii.iter().map(|r| r * factor).collect();
+        SkeletonStyle {
+            bone_radius: times(&self.bone_radius),
+            joint_radius: times(&self.joint_radius),
+            selected_radius: self.selected_radius * factor,
+        }
+    }
+
     /// Bones are about an eighth as wide as they are long, kept between 0.3% and 2.2% of the
     /// figure's height, so fingers stay fine and a spine stays solid at any unit scale.
     pub fn new(rig: &Rig, reference: &Pose, figure_height: f32) -> SkeletonStyle {

@@ -46,6 +46,8 @@ pub struct ViewToggles {
     pub shadows: bool,
     pub capsules: bool,
     pub light_theme: bool,
+    /// Files of different units at one size: each in metres where its units are guessed.
+    pub match_sizes: bool,
 }
 
 impl Default for ViewToggles {
@@ -61,6 +63,7 @@ impl Default for ViewToggles {
             shadows: true,
             capsules: false,
             light_theme: false,
+            match_sizes: false,
         }
     }
 }
@@ -173,6 +176,9 @@ impl Viewer {
                 .zip(shown)
                 .all(|(a, b)| a.file.path == b.file.path);
         self.stage = Stage::new(characters);
+        if self.view.match_sizes {
+            self.stage.match_sizes(true);
+        }
         let span = self.curves.span;
         self.curves.invalidate();
         self.glitches.invalidate();
@@ -237,6 +243,13 @@ impl Viewer {
             self.replace_files(files);
         }
         true
+    }
+
+    /// Turns "match sizes" on or off, and frames the figures at their new sizes.
+    pub fn set_match_sizes(&mut self, on: bool) {
+        self.view.match_sizes = on;
+        self.stage.match_sizes(on);
+        self.fit_requested = true;
     }
 
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {

@@ -201,6 +201,16 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
         {
             viewer.camera.toggle_orthographic();
         }
+        let mut match_sizes = viewer.view.match_sizes;
+        if ui
+            .checkbox(&mut match_sizes, "Match sizes")
+            .on_hover_text(
+                "Files in different units at one size: each in metres where its units are guessed",
+            )
+            .changed()
+        {
+            viewer.set_match_sizes(match_sizes);
+        }
         if ui.button("Frame the motion").on_hover_text("F").clicked() {
             viewer.fit_requested = true;
         }
