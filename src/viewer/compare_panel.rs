@@ -5,9 +5,10 @@
 //! a time offset (typed, or found by Auto-align) and the root alignment are the CLI's.
 
 use egui::{Color32, RichText};
-use egui_plot::{Line, Plot, PlotPoint, PlotPoints, VLine};
+use egui_plot::{Plot, VLine};
 
 use super::Viewer;
+use super::column_curve::ColumnCurve;
 use super::curve_data::{Curve, CurveGroup};
 use crate::analysis::compare::{Align, Comparison, best_offset, compare};
 use crate::analysis::guess_units;
@@ -45,7 +46,7 @@ pub struct ComparePanel {
     computed: Option<(Key, Result<Comparison, String>)>,
     /// The MPJPE over A's frames (gaps outside the overlap), for the plot.
     curve: Option<Curve>,
-    points: Vec<PlotPoint>,
+    columns: Vec<Option<(f32, f32)>>,
     /// The error plot's rectangle last frame, in points (for tests and tools).
     pub plot_rect: Option<egui::Rect>,
 }
@@ -62,7 +63,7 @@ impl Default for ComparePanel {
             heat: true,
             computed: None,
             curve: None,
-            points: Vec::new(),
+            columns: Vec::new(),
             plot_rect: None,
         }
     }
@@ -318,15 +319,9 @@ fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .evaluator
         .frame_time();
     let end = (curve.len().saturating_sub(1) as f64 * frame_time).max(frame_time);
-    let mut points = std::mem::take(&mut viewer.compare.points);
-    points.clear();
-    let range = curve.decimate(
-        frame_time,
-        0.0,
-        end,
-        ui.available_width() as usize,
-        &mut points,
-    );
+    let mut columns = std::mem::take(&mut viewer.compare.columns);
+    let pixels = (ui.available_width() * ui.ctx().pixels_per_point()).max(1.0) as usize;
+    let range = curve.columns(frame_time, 0.0, end, pixels, &mut columns);
     let top = f64::from(range.map_or(1.0, |(_, hi)| hi)).max(1e-6) * 1.1;
     let time = viewer.clock.time();
     let response = Plot::new("mpjpe")
@@ -341,12 +336,12 @@ fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .show(ui, |plot| {
             plot.set_plot_bounds_x(0.0..=end);
             plot.set_plot_bounds_y(0.0..=top);
-            plot.line(
-                Line::new("MPJPE", PlotPoints::Borrowed(&points))
-                    .color(Color32::from_rgb(255, 120, 90))
-                    .fill(0.0)
-                    .width(1.5),
-            );
+            plot.add(ColumnCurve::new(
+                "MPJPE",
+                Color32::from_rgb(255, 120, 90),
+                (0.0, end),
+                &columns,
+            ));
             plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
         });
     viewer.compare.plot_rect = Some(*response.transform.frame());
@@ -358,7 +353,7 @@ fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .clock
             .seek(response.transform.value_from_position(pointer).x);
     }
-    viewer.compare.points = points;
+    viewer.compare.columns = columns;
     viewer.compare.curve = Some(curve);
 }
 

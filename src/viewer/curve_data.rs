@@ -2,8 +2,6 @@
 //! world position and speed — and their reduction to what a plot's pixels can show: at most
 //! one (min, max) pair per pixel column, so a 100,000-frame motion costs what a short one does.
 
-use egui_plot::PlotPoint;
-
 use crate::pose::PoseEvaluator;
 
 /// Frames per precomputed (min, max) block: a column spanning many frames reads whole
@@ -115,59 +113,59 @@ impl Curve {
         join(join(head, middle), tail)
     }
 
-    /// The points to draw for the time span `start..=end` (seconds) across `columns` pixels,
-    /// appended to `out`: every frame when they are fewer than two per column, else each
-    /// column's min and max, ordered so the line runs on without crossing back. Frames are
-    /// `frame_time` apart from t = 0. Returns the y range of what was appended. A value that
-    /// cannot be drawn (NaN, absurd) is left out.
-    pub fn decimate(
+    /// The value at `seconds`, linear between frames `frame_time` apart from t = 0; `None`
+    /// outside the clip or next to a value that cannot be drawn.
+    pub fn value_at(&self, frame_time: f64, seconds: f64) -> Option<f32> {
+        let position = seconds / frame_time;
+        if !(position >= 0.0) || self.values.is_empty() {
+            return None;
+        }
+        let last = self.values.len() - 1;
+        let frame = position.floor() as usize;
+        if frame >= last {
+            return (position <= last as f64 + 1e-9).then(|| self.value(last))?;
+        }
+        let t = (position - frame as f64) as f32;
+        Some(self.value(frame)? * (1.0 - t) + self.value(frame + 1)? * t)
+    }
+
+    /// What a line through every frame covers in each of `columns` equal slices of the time
+    /// span `start..=end` (seconds; frames `frame_time` apart from t = 0), into `out`: the
+    /// smallest and largest value of the frames inside the slice and of the line where it
+    /// crosses the slice's edges — exactly the pixels a line would light in that column,
+    /// however many frames it holds. `None` where nothing can be drawn (outside the clip,
+    /// NaN, absurd values). Returns the y range over all columns.
+    pub fn columns(
         &self,
         frame_time: f64,
         start: f64,
         end: f64,
         columns: usize,
-        out: &mut Vec<PlotPoint>,
+        out: &mut Vec<Option<(f32, f32)>>,
     ) -> Option<(f32, f32)> {
-        let count = self.values.len();
-        if count == 0 || !(frame_time > 0.0) || !(end >= start) {
+        out.clear();
+        if self.values.is_empty() || !(frame_time > 0.0) || !(end > start) {
             return None;
         }
-        let last = count - 1;
-        // One frame beyond each side, so the line reaches the plot's edges.
-        let first = ((start / frame_time).floor().max(0.0) as usize)
-            .saturating_sub(1)
-            .min(last);
-        let stop = (((end / frame_time).ceil().max(0.0) as usize).saturating_add(1)).min(last);
-        let frames = stop - first + 1;
         let columns = columns.max(1);
-        let mut range = None;
-        if frames <= columns * 2 {
-            for frame in first..=stop {
-                if let Some(v) = self.value(frame) {
-                    out.push(PlotPoint::new(frame as f64 * frame_time, v));
-                    range = widen(range, v);
-                }
-            }
-            return range;
-        }
-        let mut previous: Option<f32> = None;
+        let step = (end - start) / columns as f64;
+        let mut all = None;
+        let mut left_edge = self.value_at(frame_time, start);
         for column in 0..columns {
-            let a = first + frames * column / columns;
-            let b = first + frames * (column + 1) / columns;
-            let Some((lo, hi)) = self.range_of(a, b) else {
-                continue;
-            };
-            let x = (a + b - 1) as f64 * 0.5 * frame_time;
-            let high_first = previous.is_some_and(|p| p > (lo + hi) * 0.5);
-            let (y0, y1) = if high_first { (hi, lo) } else { (lo, hi) };
-            out.push(PlotPoint::new(x, y0));
-            if y1 != y0 {
-                out.push(PlotPoint::new(x, y1));
+            let t0 = start + step * column as f64;
+            let t1 = t0 + step;
+            let right_edge = self.value_at(frame_time, t1);
+            let inside_from = (t0 / frame_time).ceil().max(0.0) as usize;
+            let inside_to = ((t1 / frame_time).floor().max(-1.0) + 1.0) as usize;
+            let mut range = self.range_of(inside_from, inside_to);
+            for edge in [left_edge, right_edge].into_iter().flatten() {
+                range = widen(range, edge);
             }
-            previous = Some(y1);
-            range = join(range, Some((lo, hi)));
+            all = join(all, range);
+            out.push(range);
+            left_edge = right_edge;
         }
-        range
+        all
     }
 }
 
@@ -282,18 +280,35 @@ mod tests {
     }
 
     #[test]
-    fn short_spans_give_every_frame_and_long_ones_two_points_per_column() {
-        let curve = ramp(100);
-        let mut points = Vec::new();
-        let range = curve.decimate(0.1, 2.0, 5.0, 400, &mut points);
-        assert_eq!(points.len(), 33, "frames 19..=51: one beyond each side");
-        assert_eq!(range, Some((19.0, 51.0)));
+    fn columns_cover_what_a_line_through_the_frames_covers() {
+        // Sparse: 10 frames over 100 columns, a ramp 0..9: each column spans a tenth of a
+        // frame step, from the line's value at its left edge to its right edge.
+        let curve = ramp(10);
+        let mut out = Vec::new();
+        let range = curve.columns(0.1, 0.0, 0.9, 90, &mut out);
+        assert_eq!(range, Some((0.0, 9.0)));
+        assert_eq!(out.len(), 90);
+        for (column, range) in out.iter().enumerate() {
+            let (lo, hi) = range.unwrap();
+            let (a, b) = (column as f32 * 0.1, (column + 1) as f32 * 0.1);
+            assert!(
+                (lo - a).abs() < 1e-4 && (hi - b).abs() < 1e-4,
+                "{column}: {lo} {hi}"
+            );
+        }
+        // Dense: 100,000 frames over 500 columns; every column holds its frames' extremes.
         let long = ramp(100_000);
-        points.clear();
-        let range = long.decimate(0.01, 0.0, 999.99, 500, &mut points);
-        assert!(points.len() <= 1000, "{} points", points.len());
+        let range = long.columns(0.01, 0.0, 999.99, 500, &mut out);
         assert_eq!(range, Some((0.0, 99_999.0)), "no extreme is lost");
-        assert!(points.windows(2).all(|w| w[0].x <= w[1].x), "in time order");
+        assert_eq!(out.len(), 500);
+        assert!(
+            out.windows(2)
+                .all(|w| w[0].unwrap().1 <= w[1].unwrap().1 + 1e-3)
+        );
+        // Outside the clip: nothing.
+        let range = ramp(10).columns(0.1, 2.0, 3.0, 10, &mut out);
+        assert_eq!(range, None);
+        assert!(out.iter().all(Option::is_none));
     }
 
     #[test]
@@ -302,11 +317,11 @@ mod tests {
         values[31_234] = 180.0;
         values[7] = -90.0;
         let curve = Curve::new("flip".into(), CurveGroup::Rotation, 0, values);
-        let mut points = Vec::new();
-        let range = curve.decimate(1.0 / 30.0, 0.0, 50_000.0 / 30.0, 300, &mut points);
+        let mut out = Vec::new();
+        let range = curve.columns(1.0 / 30.0, 0.0, 49_999.0 / 30.0, 300, &mut out);
         assert_eq!(range, Some((-90.0, 180.0)));
-        assert!(points.iter().any(|p| p.y == 180.0));
-        assert!(points.iter().any(|p| p.y == -90.0));
+        assert!(out.iter().flatten().any(|r| r.1 == 180.0));
+        assert!(out.iter().flatten().any(|r| r.0 == -90.0));
     }
 
     #[test]
@@ -317,17 +332,14 @@ mod tests {
             0,
             vec![1.0, f32::NAN, f32::INFINITY, 3e30, -2.0, f32::NAN],
         );
-        let mut points = Vec::new();
-        assert_eq!(
-            curve.decimate(0.1, 0.0, 0.5, 10, &mut points),
-            Some((-2.0, 1.0))
-        );
-        assert_eq!(points.len(), 2);
+        let mut out = Vec::new();
+        assert_eq!(curve.columns(0.1, 0.0, 0.5, 5, &mut out), Some((-2.0, 1.0)));
+        assert_eq!(out[0], Some((1.0, 1.0)), "the column before the gap");
+        assert_eq!(out[1..3], [None, None], "the gap: {out:?}");
+        assert_eq!(out[3], Some((-2.0, -2.0)), "3e30 is left out, -2 drawn");
         let nothing = Curve::new("nan".into(), CurveGroup::Speed, 3, vec![f32::NAN; 1000]);
-        points.clear();
-        assert_eq!(nothing.decimate(0.1, 0.0, 100.0, 10, &mut points), None);
-        assert!(points.is_empty());
-        assert_eq!(ramp(10).decimate(0.0, 0.0, 1.0, 10, &mut points), None);
-        assert_eq!(ramp(10).decimate(0.1, 1.0, f64::NAN, 10, &mut points), None);
+        assert_eq!(nothing.columns(0.1, 0.0, 100.0, 10, &mut out), None);
+        assert_eq!(ramp(10).columns(0.0, 0.0, 1.0, 10, &mut out), None);
+        assert_eq!(ramp(10).columns(0.1, 1.0, f64::NAN, 10, &mut out), None);
     }
 }

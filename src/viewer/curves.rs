@@ -7,9 +7,10 @@
 //! what a short one does; the series themselves are computed once per joint.
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, Span, VLine};
+use egui_plot::{Legend, Plot, Span, VLine};
 
 use super::Viewer;
+use super::column_curve::ColumnCurve;
 use super::curve_data::{CurveGroup, CurveKey, CurveSet};
 
 /// What the panel shows, and what it keeps between frames.
@@ -26,8 +27,8 @@ pub struct CurvesPanel {
     set: Option<CurveSet>,
     /// Where a range selection started (seconds).
     selecting_from: Option<f64>,
-    /// Per shown curve, this frame's points (kept to reuse their memory).
-    points: Vec<Vec<PlotPoint>>,
+    /// Per shown curve, this frame's pixel columns (kept to reuse their memory).
+    columns: Vec<Vec<Option<(f32, f32)>>>,
     /// Each plot's rectangle last frame, in points, top to bottom (for tests and tools).
     pub plot_rects: Vec<egui::Rect>,
 }
@@ -42,7 +43,7 @@ impl Default for CurvesPanel {
             span: None,
             set: None,
             selecting_from: None,
-            points: Vec::new(),
+            columns: Vec::new(),
             plot_rects: Vec::new(),
         }
     }
@@ -121,8 +122,8 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .into_iter()
         .filter(|&g| viewer.curves.group_shown(g) && set.curves.iter().any(|c| c.group == g))
         .collect();
-    viewer.curves.plot_rects.clear();
     if groups.is_empty() {
+        viewer.curves.plot_rects.clear();
         ui.label("No curves of this kind for this joint.");
         viewer.curves.set = Some(set);
         return;
@@ -131,19 +132,25 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let height = ((ui.available_height() - spacing * (groups.len() - 1) as f32)
         / groups.len() as f32)
         .max(60.0);
-    // One pixel column per point is all a line can show; the y axis takes some of the width.
-    let columns = ui.available_width().max(1.0) as usize;
-    let mut points = std::mem::take(&mut viewer.curves.points);
+    // One value range per pixel column is all a line can show: the plot's width (last
+    // frame's; the y axis takes some of what is available) in physical pixels.
+    let width = viewer
+        .curves
+        .plot_rects
+        .first()
+        .map_or(ui.available_width() - 48.0, egui::Rect::width);
+    let columns = (width * ui.ctx().pixels_per_point()).clamp(1.0, 8192.0) as usize;
+    viewer.curves.plot_rects.clear();
+    let mut buffers = std::mem::take(&mut viewer.curves.columns);
     for group in groups {
         let shown: Vec<usize> = (0..set.curves.len())
             .filter(|&i| set.curves[i].group == group)
             .collect();
-        points.resize_with(points.len().max(shown.len()), Vec::new);
+        buffers.resize_with(buffers.len().max(shown.len()), Vec::new);
         let mut y_range: Option<(f32, f32)> = None;
         for (slot, &curve) in shown.iter().enumerate() {
-            points[slot].clear();
             let range =
-                set.curves[curve].decimate(set.frame_time, start, end, columns, &mut points[slot]);
+                set.curves[curve].columns(set.frame_time, start, end, columns, &mut buffers[slot]);
             y_range = match (y_range, range) {
                 (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
                 (a, b) => a.or(b),
@@ -152,15 +159,16 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         let (y0, y1) = padded(y_range.unwrap_or((-1.0, 1.0)));
         let time = viewer.clock.time();
         let loop_range = viewer.clock.range();
-        let lines: Vec<(String, Color32, &[PlotPoint])> = shown
+        let lines: Vec<ColumnCurve> = shown
             .iter()
             .enumerate()
             .map(|(slot, &curve)| {
                 let curve = &set.curves[curve];
-                (
+                ColumnCurve::new(
                     curve.name.clone(),
                     AXIS_COLORS[curve.axis.min(3)],
-                    points[slot].as_slice(),
+                    (start, end),
+                    &buffers[slot],
                 )
             })
             .collect();
@@ -190,19 +198,15 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             .fill(Color32::from_rgba_unmultiplied(120, 160, 255, 28)),
                     );
                 }
-                for (name, color, line) in lines {
-                    plot.line(
-                        Line::new(name, PlotPoints::Borrowed(line))
-                            .color(color)
-                            .width(1.5),
-                    );
+                for line in lines {
+                    plot.add(line);
                 }
                 plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
             });
         viewer.curves.plot_rects.push(*response.transform.frame());
         interact(ui, viewer, &response, whole);
     }
-    viewer.curves.points = points;
+    viewer.curves.columns = buffers;
     viewer.curves.set = Some(set);
 }
 

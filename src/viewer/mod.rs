@@ -3,6 +3,7 @@
 //! window renders the 3D scene under it into the rect the UI left free.
 
 pub mod app;
+pub mod column_curve;
 pub mod compare_panel;
 pub mod curve_data;
 pub mod curves;
