@@ -20,12 +20,15 @@ pub struct GlitchPanel {
     pub thresholds: Thresholds,
     /// Per character shown: its findings under `thresholds`, computed when first needed.
     findings: Vec<Option<Vec<Finding>>>,
+    /// The timeline's marks of those findings, sorted for drawing.
+    marks: Option<Vec<(f64, bool)>>,
 }
 
 impl GlitchPanel {
     /// Forgets the findings (other files, or new thresholds).
     pub fn invalidate(&mut self) {
         self.findings.clear();
+        self.marks = None;
     }
 
     /// The findings of every character, computing those not yet known.
@@ -33,9 +36,13 @@ impl GlitchPanel {
         &mut self,
         viewer_characters: &[crate::stage::Character],
     ) -> &[Option<Vec<Finding>>] {
-        self.findings.resize(viewer_characters.len(), None);
+        if self.findings.len() != viewer_characters.len() {
+            self.findings.resize(viewer_characters.len(), None);
+            self.marks = None;
+        }
         for (slot, character) in self.findings.iter_mut().zip(viewer_characters) {
             if slot.is_none() {
+                self.marks = None;
                 *slot = Some(lint(
                     &character.file.bvh,
                     character.evaluator.rig(),
@@ -48,16 +55,20 @@ impl GlitchPanel {
 
     /// Where the timeline marks findings: (seconds, error-class), errors last so they are
     /// drawn on top.
-    pub fn marks(&mut self, characters: &[crate::stage::Character]) -> Vec<(f64, bool)> {
-        let mut marks: Vec<(f64, bool)> = self
-            .findings(characters)
-            .iter()
-            .flatten()
-            .flatten()
-            .map(|f| (f.time, f.kind.is_error()))
-            .collect();
-        marks.sort_by(|a, b| a.1.cmp(&b.1).then(a.0.total_cmp(&b.0)));
-        marks
+    pub fn marks(&mut self, characters: &[crate::stage::Character]) -> &[(f64, bool)] {
+        self.findings(characters);
+        if self.marks.is_none() {
+            let mut marks: Vec<(f64, bool)> = self
+                .findings
+                .iter()
+                .flatten()
+                .flatten()
+                .map(|f| (f.time, f.kind.is_error()))
+                .collect();
+            marks.sort_by(|a, b| a.1.cmp(&b.1).then(a.0.total_cmp(&b.0)));
+            self.marks = Some(marks);
+        }
+        self.marks.as_deref().unwrap_or_default()
     }
 }
 

@@ -292,7 +292,7 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
 }
 
 fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let marks = viewer.glitches.marks(&viewer.stage.characters);
+    let marks = viewer.glitches.marks(&viewer.stage.characters).to_vec();
     let clock = &mut viewer.clock;
     ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
