@@ -541,6 +541,16 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     );
 }
 
+/// A viewer of these vendored corpus files, side by side on one timeline.
+fn open_together(files: &[&str]) -> Viewer {
+    let load = |file: &&str| {
+        let path = common::file(&format!("corpus/{file}")).unwrap();
+        let bvh = kinema_bvh::load(&path).unwrap();
+        MotionFile::new(Some(path), (*file).to_owned(), bvh)
+    };
+    Viewer::new(files.iter().map(load).collect(), 1)
+}
+
 /// Selects `joint` by clicking it in the tree; returns the curves panel's plot rectangles.
 fn select_in_tree(harness: &mut Harness<'static, Viewer>, joint: &str) -> Vec<egui::Rect> {
     harness.get_by_label(joint).click();
@@ -915,21 +925,10 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
 
 #[test]
 fn compare_says_so_when_the_skeletons_share_no_joint_names() {
-    let load = |file: &str| {
-        let path = common::file(&format!("corpus/{file}")).unwrap();
-        MotionFile::new(
-            Some(path.clone()),
-            file.into(),
-            kinema_bvh::load(&path).unwrap(),
-        )
-    };
-    let mut harness = harness(Viewer::new(
-        vec![
-            load("cmu_jumping_jacks_animdraw.bvh"),
-            load("fairmotion_sinusoidal.bvh"),
-        ],
-        1,
-    ));
+    let mut harness = harness(open_together(&[
+        "cmu_jumping_jacks_animdraw.bvh",
+        "fairmotion_sinusoidal.bvh",
+    ]));
     harness.run_steps(2);
     // accesskit's click: the side panel may have scrolled the checkbox out of the window.
     harness.get_by_label("Compare B with A").click_accesskit();
@@ -969,25 +968,12 @@ fn snapshot_of_compare_with_overlay_and_error_heat() {
 
 #[test]
 fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
-    let load = |file: &str| {
-        let path = common::file(&format!("corpus/{file}"))
-            .or_else(|| common::file(&format!("wild/{file}")))
-            .unwrap_or_else(|| kinema_testkit::vendored_dir().join(file));
-        MotionFile::new(
-            Some(path.clone()),
-            file.into(),
-            kinema_bvh::load(&path).unwrap(),
-        )
-    };
     // Centimetres (1.74 m), metres (1.35 m), and CMU's unknown units.
-    let mut harness = harness(Viewer::new(
-        vec![
-            load("mixamo_freebvh_bvhpython.bvh"),
-            load("fairmotion_pfnn_hierarchy.bvh"),
-            load("cmu_jumping_jacks_animdraw.bvh"),
-        ],
-        1,
-    ));
+    let mut harness = harness(open_together(&[
+        "mixamo_freebvh_bvhpython.bvh",
+        "fairmotion_pfnn_hierarchy.bvh",
+        "cmu_jumping_jacks_animdraw.bvh",
+    ]));
     harness.run_steps(2);
     let heights = |harness: &Harness<'static, Viewer>| -> Vec<f32> {
         harness

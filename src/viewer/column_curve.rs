@@ -8,11 +8,26 @@ use std::ops::RangeInclusive;
 
 use egui::epaint::{Mesh, Vertex, WHITE_UV};
 use egui::{Color32, Pos2, Shape, Ui};
-use egui_plot::{PlotBounds, PlotGeometry, PlotItem, PlotItemBase, PlotPoint, PlotTransform};
+use egui_plot::{Plot, PlotBounds, PlotGeometry, PlotItem, PlotItemBase, PlotPoint, PlotTransform};
 
 /// The line's core thickness and its soft edge, in pixels.
 const CORE: f32 = 1.0;
 const FEATHER: f32 = 0.8;
+
+/// A plot along time (seconds) `height` points tall whose bounds the caller sets every
+/// frame: egui_plot's own dragging, zooming and scrolling are off, as the curves and the
+/// compare panel handle the pointer themselves (seek, select a range, pan and zoom in time).
+pub fn time_plot<'a>(id: impl std::hash::Hash + std::fmt::Debug, height: f32) -> Plot<'a> {
+    Plot::new(id)
+        .height(height)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .show_x(false)
+        .x_axis_formatter(|mark, _| format!("{:.2} s", mark.value))
+}
 
 pub struct ColumnCurve<'a> {
     base: PlotItemBase,

@@ -5,10 +5,10 @@
 //! a time offset (typed, or found by Auto-align) and the root alignment are the CLI's.
 
 use egui::{Color32, RichText};
-use egui_plot::{Plot, VLine};
+use egui_plot::VLine;
 
 use super::Viewer;
-use super::column_curve::ColumnCurve;
+use super::column_curve::{ColumnCurve, time_plot};
 use super::curve_data::{Curve, CurveGroup};
 use crate::analysis::compare::{Align, Comparison, best_offset, compare};
 use crate::analysis::guess_units;
@@ -324,26 +324,17 @@ fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let range = curve.columns(frame_time, 0.0, end, pixels, &mut columns);
     let top = f64::from(range.map_or(1.0, |(_, hi)| hi)).max(1e-6) * 1.1;
     let time = viewer.clock.time();
-    let response = Plot::new("mpjpe")
-        .height(120.0)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .allow_double_click_reset(false)
-        .show_x(false)
-        .x_axis_formatter(|mark, _| format!("{:.1} s", mark.value))
-        .show(ui, |plot| {
-            plot.set_plot_bounds_x(0.0..=end);
-            plot.set_plot_bounds_y(0.0..=top);
-            plot.add(ColumnCurve::new(
-                "MPJPE",
-                Color32::from_rgb(255, 120, 90),
-                (0.0, end),
-                &columns,
-            ));
-            plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
-        });
+    let response = time_plot("mpjpe", 120.0).show(ui, |plot| {
+        plot.set_plot_bounds_x(0.0..=end);
+        plot.set_plot_bounds_y(0.0..=top);
+        plot.add(ColumnCurve::new(
+            "MPJPE",
+            Color32::from_rgb(255, 120, 90),
+            (0.0, end),
+            &columns,
+        ));
+        plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
+    });
     viewer.compare.plot_rect = Some(*response.transform.frame());
     if let Some(pointer) = response.response.interact_pointer_pos()
         && (response.response.clicked() || response.response.dragged())

@@ -7,10 +7,10 @@
 //! what a short one does; the series themselves are computed once per joint.
 
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Plot, Span, VLine};
+use egui_plot::{Legend, Span, VLine};
 
 use super::Viewer;
-use super::column_curve::ColumnCurve;
+use super::column_curve::{ColumnCurve, time_plot};
 use super::curve_data::{CurveGroup, CurveKey, CurveSet};
 
 /// What the panel shows, and what it keeps between frames.
@@ -172,16 +172,8 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 )
             })
             .collect();
-        let response = Plot::new(("curves", group))
-            .height(height)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
-            .allow_boxed_zoom(false)
-            .allow_double_click_reset(false)
-            .show_x(false)
+        let response = time_plot(("curves", group), height)
             .y_axis_min_width(40.0)
-            .x_axis_formatter(|mark, _| format!("{:.2} s", mark.value))
             .legend(
                 Legend::default()
                     .position(egui_plot::Corner::RightTop)
