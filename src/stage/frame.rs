@@ -105,12 +105,12 @@ pub fn draw_data<'a>(
         joints: stage.joints().to_vec(),
         ghost_bones: vec![stage.ghost_bones()],
         ghost_joints: vec![stage.ghost_joints()],
+        lines: vec![stage.lines()],
         shadows: stage.shadows().to_vec(),
         shadow_map,
         sphere_detail: SphereDetail::for_radius_pixels(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
         ),
-        ..DrawData::default()
     }
 }
 

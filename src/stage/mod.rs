@@ -7,7 +7,9 @@
 //! still drawn in two instanced draws.
 //!
 //! A strobe (`build_strobe`) draws several moments in one frame: the last as usual, the
-//! earlier ones as translucent ghosts, each optionally shifted sideways.
+//! earlier ones as translucent ghosts, each optionally shifted sideways. An onion skin
+//! (`onion`) adds tinted ghosts before and after the current time through the same ghost
+//! lists, and trails (`trails`) the paths of chosen joints as lines.
 //!
 //! `frame` builds a frame's `DrawData` from the stage and a camera: the one function the
 //! window, `kinema render`, the benches and the tests all draw through; `look` is how the
@@ -16,24 +18,29 @@
 mod character;
 mod frame;
 mod look;
+mod onion;
 mod skeleton;
 mod strobe;
+mod trails;
 
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, draw_data};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
+pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};
 pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances};
 pub use strobe::Strobe;
+pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 
 use glam::{Mat4, Vec3, Vec3A};
 
 use crate::analysis::Bounds;
 use crate::camera::OrbitCamera;
 use crate::pose::{Pose, Sampling, Wrap};
-use crate::render::{ContactShadow, Floor, MeshInstance};
+use crate::render::{ContactShadow, Floor, LineVertex, MeshInstance};
+use trails::TrailBuilder;
 
 /// What to draw besides the pose.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct StageOptions {
     pub copies: usize,
     pub wrap: Wrap,
@@ -43,6 +50,10 @@ pub struct StageOptions {
     /// (character, point) to highlight.
     pub selected: Option<(usize, usize)>,
     pub look: Look,
+    /// Ghosts before and after the current time (`build`; a strobe has none).
+    pub onion: Option<OnionSkin>,
+    /// Paths of joints around the current time (`build`; a strobe has none).
+    pub trails: Option<Trails>,
 }
 
 impl Default for StageOptions {
@@ -55,6 +66,8 @@ impl Default for StageOptions {
             show_joints: true,
             selected: None,
             look: Look::default(),
+            onion: None,
+            trails: None,
         }
     }
 }
@@ -80,8 +93,12 @@ pub struct Stage {
     pub characters: Vec<Character>,
     /// Two halves of the crowd, built on two threads; drawn in order, as if one list.
     per_thread: [ThreadOutput; 2],
-    /// The translucent poses of a strobe (empty after a plain `build`).
+    /// The translucent poses of a strobe or an onion skin.
     ghosts: ThreadOutput,
+    /// Where ghosts are built before they are faded into `ghosts`.
+    ghost_scratch: ThreadOutput,
+    /// The trails of the last build, and the samples they are kept from.
+    trails: TrailBuilder,
     /// The first figure the second thread built in the last `build`, and the copies then.
     split: usize,
     copies: usize,
@@ -97,6 +114,33 @@ pub struct Stage {
 struct Moment {
     seconds: f64,
     shift: Vec3,
+}
+
+/// How a set of ghosts is drawn: how opaque, tinted how (a linear RGB colour and how far
+/// towards it), and whether they keep their contact shadows.
+#[derive(Clone, Copy, Debug)]
+struct GhostLook {
+    opacity: f32,
+    tint: Option<(Vec3, f32)>,
+    shadows: bool,
+}
+
+impl GhostLook {
+    /// An instance colour (linear RGB, unorm8) tinted and given `alpha`.
+    fn color(&self, color: [u8; 4], alpha: u8) -> [u8; 4] {
+        let [r, g, b, _] = color;
+        let Some((tint, mix)) = self.tint else {
+            return [r, g, b, alpha];
+        };
+        let own = Vec3::new(f32::from(r), f32::from(g), f32::from(b));
+        let tinted = own.lerp(tint.clamp(Vec3::ZERO, Vec3::ONE) * 255.0, mix);
+        [
+            tinted.x.round() as u8,
+            tinted.y.round() as u8,
+            tinted.z.round() as u8,
+            alpha,
+        ]
+    }
 }
 
 impl Stage {
@@ -118,6 +162,8 @@ impl Stage {
             characters,
             per_thread: Default::default(),
             ghosts: ThreadOutput::default(),
+            ghost_scratch: ThreadOutput::default(),
+            trails: TrailBuilder::default(),
             split: 0,
             copies: 1,
             look: Look::default(),
@@ -142,13 +188,23 @@ impl Stage {
         ]
     }
 
-    /// A strobe's translucent poses, oldest first (empty after a plain `build`).
+    /// The translucent poses of a strobe (oldest first) or an onion skin (farthest first).
     pub fn ghost_bones(&self) -> &[MeshInstance] {
         &self.ghosts.bones
     }
 
     pub fn ghost_joints(&self) -> &[MeshInstance] {
         &self.ghosts.joints
+    }
+
+    /// The trails of the last build: line segments, vertices in pairs.
+    pub fn lines(&self) -> &[LineVertex] {
+        self.trails.lines()
+    }
+
+    /// Frames the last build evaluated for its trails (the rest were kept from before).
+    pub fn trail_frames_evaluated(&self) -> usize {
+        self.trails.evaluated()
     }
 
     /// The look the last build was made with.
@@ -328,6 +384,40 @@ impl Stage {
         );
         self.clear_ghosts();
         self.shift_range = (Vec3::ZERO, Vec3::ZERO);
+        if let Some(onion) = &options.onion {
+            self.append_onion(onion, seconds, options);
+        }
+        match &options.trails {
+            Some(trails) => {
+                let mut builder = std::mem::take(&mut self.trails);
+                builder.build(self, trails, seconds, options);
+                self.trails = builder;
+            }
+            None => self.trails.clear(),
+        }
+    }
+
+    /// The moments a frame at `seconds` shows with `options`: the moment itself, its onion
+    /// skin's ghosts and the ends of its trails (for fitting a camera around all of them).
+    pub fn times_shown(&self, seconds: f64, options: &StageOptions) -> Vec<f64> {
+        let mut times = vec![seconds];
+        for character in &self.characters {
+            let evaluator = &character.evaluator;
+            if let Some(onion) = &options.onion {
+                let ghosts = onion.ghosts(
+                    seconds,
+                    evaluator.frame_time(),
+                    evaluator.duration(),
+                    options.wrap,
+                );
+                times.extend(ghosts.iter().map(|ghost| ghost.seconds));
+            }
+        }
+        if let Some(trails) = &options.trails {
+            // The window's ends and a few moments between, clamped or wrapped as drawn.
+            times.extend((-4..=4).map(|i| seconds + trails.seconds * f64::from(i) / 4.0));
+        }
+        times
     }
 
     /// Every moment of `strobe` in one frame: the last one opaque, as `build` draws it, the
@@ -345,43 +435,19 @@ impl Stage {
             options,
         );
         self.clear_ghosts();
-        let copies = options.copies.max(1);
-        let figures = self.characters.len() * copies;
-        let floor = self.floor_height();
-        let mut scratch = ThreadOutput::default();
+        self.trails.clear();
+        let figures = self.characters.len() * options.copies.max(1);
         for (index, &seconds) in earlier.iter().enumerate() {
             let moment = Moment {
                 seconds,
                 shift: strobe.shift(index),
             };
-            build_figures(
-                &self.characters,
-                0..figures,
-                copies,
-                moment,
-                floor,
-                options,
-                &mut scratch,
-            );
-            let alpha = (strobe.opacity(index) * 255.0).round() as u8;
-            let faded = |instance: &MeshInstance| MeshInstance {
-                color: [
-                    instance.color[0],
-                    instance.color[1],
-                    instance.color[2],
-                    alpha,
-                ],
-                ..*instance
+            let look = GhostLook {
+                opacity: strobe.opacity(index),
+                tint: None,
+                shadows: true,
             };
-            self.ghosts.bones.extend(scratch.bones.iter().map(faded));
-            self.ghosts.joints.extend(scratch.joints.iter().map(faded));
-            let opacity = strobe.opacity(index);
-            self.ghosts
-                .shadows
-                .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
-                    strength: shadow.strength * opacity,
-                    ..*shadow
-                }));
+            self.append_ghosts(0..figures, moment, options, look);
         }
         let shifts = (0..strobe.times.len()).map(|index| strobe.shift(index));
         self.shift_range = shifts.fold((Vec3::ZERO, Vec3::ZERO), |(low, high), shift| {
@@ -408,6 +474,42 @@ impl Stage {
         self.ghosts.bones.clear();
         self.ghosts.joints.clear();
         self.ghosts.shadows.clear();
+    }
+
+    /// Builds `figures` at `moment` and adds them to the ghosts, drawn as `look` says.
+    fn append_ghosts(
+        &mut self,
+        figures: std::ops::Range<usize>,
+        moment: Moment,
+        options: &StageOptions,
+        look: GhostLook,
+    ) {
+        let floor = self.floor_height();
+        let scratch = &mut self.ghost_scratch;
+        build_figures(
+            &self.characters,
+            figures,
+            options.copies.max(1),
+            moment,
+            floor,
+            options,
+            scratch,
+        );
+        let alpha = (look.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
+        let faded = |instance: &MeshInstance| MeshInstance {
+            color: look.color(instance.color, alpha),
+            ..*instance
+        };
+        self.ghosts.bones.extend(scratch.bones.iter().map(faded));
+        self.ghosts.joints.extend(scratch.joints.iter().map(faded));
+        if look.shadows {
+            self.ghosts
+                .shadows
+                .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
+                    strength: shadow.strength * look.opacity,
+                    ..*shadow
+                }));
+        }
     }
 
     fn build_moment(&mut self, moment: Moment, options: &StageOptions) {
@@ -538,4 +640,17 @@ fn contact_shadow(points: &[Vec3A], floor: f32, height: f32) -> ContactShadow {
         radius: (spread * 0.6).max(height * 0.22),
         strength: 0.5 * (1.0 - 0.7 * lift),
     }
+}
+
+/// The shipped sample (CMU jumping jacks: 31 joints, 7 End Sites, 125 frames at 30 fps) as a
+/// stage, for the stage's own tests.
+#[cfg(test)]
+fn sample_stage() -> Stage {
+    let bvh = kinema_bvh::parse(include_bytes!("../../assets/sample/jumping_jacks.bvh"))
+        .expect("the sample parses");
+    let file = crate::motion_file::MotionFile::new(None, "sample".into(), bvh);
+    let mode = crate::pose::TranslationMode::Auto;
+    Stage::new(vec![
+        Character::new(file, 0, UpChoice::Auto, mode).expect("a consistent skeleton"),
+    ])
 }

@@ -5,6 +5,7 @@
 pub mod app;
 pub mod document;
 pub mod export_dialog;
+pub mod overlays_menu;
 pub mod panels;
 pub mod scene_view;
 pub mod screenshot;
@@ -42,6 +43,8 @@ pub struct ViewToggles {
     pub shadows: bool,
     pub capsules: bool,
     pub light_theme: bool,
+    /// Onion skin and trails (the Overlays menu).
+    pub overlays: overlays_menu::Overlays,
 }
 
 impl Default for ViewToggles {
@@ -57,6 +60,7 @@ impl Default for ViewToggles {
             shadows: true,
             capsules: false,
             light_theme: false,
+            overlays: overlays_menu::Overlays::default(),
         }
     }
 }
@@ -236,6 +240,8 @@ impl Viewer {
             show_joints: self.view.joints,
             selected: self.selected,
             look: self.look(),
+            onion: self.view.overlays.onion_skin(),
+            trails: self.view.overlays.trails(self.selected),
         }
     }
 
@@ -315,6 +321,7 @@ impl Viewer {
         self.view.shadows = settings.shadows;
         self.view.capsules = settings.capsules;
         self.view.light_theme = settings.light_theme;
+        self.view.overlays = settings.overlays.sanitized();
         self.set_translation_mode(settings.translation_mode());
         self.clock.set_speed(settings.speed);
         self.clock.looping = settings.looping;
@@ -333,6 +340,7 @@ impl Viewer {
         settings.shadows = self.view.shadows;
         settings.capsules = self.view.capsules;
         settings.light_theme = self.view.light_theme;
+        settings.overlays = self.view.overlays;
         settings.set_translation_mode(self.view.translation);
         settings.speed = self.clock.speed();
         settings.looping = self.clock.looping;

@@ -78,6 +78,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             viewer.error = None;
             viewer.notice = None;
         }
+        super::overlays_menu::handle_keys(input, &mut viewer.view.overlays);
     });
 }
 
@@ -98,6 +99,7 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.grid, "Grid");
         ui.checkbox(&mut viewer.view.follow_root, "Follow root");
         look_menu(ui, viewer);
+        super::overlays_menu::menu(ui, viewer);
         ui.separator();
         translation_toggle(ui, viewer);
         ui.checkbox(&mut viewer.view.stats, "Stats");
@@ -564,6 +566,8 @@ pub const KEYS: &[(&str, &str)] = &[
     ("[ / ]", "slower / faster"),
     ("L", "loop on / off"),
     ("F", "frame the motion"),
+    ("O", "onion skin on / off"),
+    ("T", "trails on / off"),
     ("Ctrl+O", "open files"),
     ("F12", "screenshot of the 3D view"),
     ("F1 or ?", "this help"),

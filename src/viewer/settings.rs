@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::overlays_menu::Overlays;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::TranslationMode;
 
@@ -44,6 +45,8 @@ pub struct Settings {
     pub shadows: bool,
     pub capsules: bool,
     pub light_theme: bool,
+    /// The Overlays menu: onion skin and trails.
+    pub overlays: Overlays,
     /// A [`TranslationMode::name`]. Kept as a string, not the enum, so a mode this version
     /// does not know (from a newer one) reads as `Auto` instead of breaking the whole file.
     pub translation: String,
@@ -67,6 +70,7 @@ impl Default for Settings {
             shadows: true,
             capsules: false,
             light_theme: false,
+            overlays: Overlays::default(),
             translation: TranslationMode::Auto.name().to_owned(),
             speed: 1.0,
             looping: true,
@@ -159,6 +163,7 @@ impl Settings {
             self.window_size = None;
         }
         self.recent.truncate(MAX_RECENT);
+        self.overlays = self.overlays.sanitized();
         self
     }
 }
@@ -306,6 +311,15 @@ mod tests {
             shadows: false,
             capsules: true,
             light_theme: true,
+            overlays: Overlays {
+                onion: true,
+                onion_before: 2,
+                onion_in_frames: true,
+                trails: true,
+                trail_seconds: 2.5,
+                trail_ends: true,
+                ..Overlays::default()
+            },
             translation: "add".into(),
             speed: 2.5,
             looping: false,
