@@ -373,6 +373,79 @@ fn render_rejects_malformed_options() {
     }
 }
 
+#[test]
+fn render_onion_and_trails_draw_and_bad_values_are_refused() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-overlays");
+    std::fs::create_dir_all(&dir).unwrap();
+    let walk = shared!("corpus/cmu_12_01_walk_crlf.bvh");
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "render", &walk, "--frame", "200", "--size", "160x90", "--msaa", "1",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", out.to_str().unwrap()]);
+        let output = kinema(&args);
+        assert!(
+            output.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        kinema::render::offscreen::Image::load_png(&out).unwrap()
+    };
+    let plain = render("plain.png", &[]);
+    for extra in [
+        &["--onion", "2", "--onion-step", "12"][..],
+        &["--onion", "3,0", "--onion-step", "0.2s"],
+        &["--trails", "1"],
+        &[
+            "--trails",
+            "0.5",
+            "--trail-joints",
+            "LeftHand,rightfoot,Head_End",
+        ],
+    ] {
+        let image = render("overlay.png", extra);
+        let changed = plain
+            .pixels
+            .chunks(4)
+            .zip(image.pixels.chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(changed > 50, "{extra:?} changed only {changed} pixels");
+    }
+    for extra in [
+        &["--onion", "0"][..],
+        &["--onion", "2,x"],
+        &["--onion", "2", "--onion-step", "0"],
+        &["--onion", "2", "--onion-step", "-1s"],
+        &["--onion-step", "4"],
+        &["--trail-joints", "ends"],
+        &["--trails", "1", "--strobe", "3"],
+    ] {
+        let mut args = vec!["render", &walk];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", "/tmp/never-written.png"]);
+        assert_eq!(kinema(&args).status.code(), Some(2), "{extra:?}");
+    }
+    let output = kinema(&[
+        "render",
+        &walk,
+        "--trails",
+        "1",
+        "--trail-joints",
+        "Tail",
+        "-o",
+        "/tmp/never-written.png",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("--trail-joints: no joint or End Site named `Tail`"),
+        "{stderr}"
+    );
+}
+
 /// Reads a float32 C-order NPY file: its shape and values.
 fn read_npy(path: &std::path::Path) -> (Vec<usize>, Vec<f32>) {
     let bytes = std::fs::read(path).unwrap();

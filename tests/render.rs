@@ -1,7 +1,8 @@
 //! Real GPU work on lavapipe (the test command installs `mesa-vulkan-drivers`): golden images
 //! (the first three without the shadow map, as they were made; the `look_golden_*` ones of
-//! shadows, capsules, the light theme, a transparent background and a strobe), motion,
-//! CPU/GPU agreement on where the root is drawn, and a crowd of 100.
+//! shadows, capsules, the light theme, a transparent background and a strobe; the
+//! `overlay_golden_*` ones of the onion skin and trails), motion, CPU/GPU agreement on where
+//! the root is drawn, and a crowd of 100.
 
 mod common;
 
@@ -15,7 +16,10 @@ use kinema::pose::{Sampling, TranslationMode, Wrap};
 use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
 use kinema::render::text::Label;
-use kinema::stage::{BoneStyle, Character, Look, Stage, StageOptions, Strobe, Theme, UpChoice};
+use kinema::stage::{
+    BoneStyle, Character, Look, OnionSkin, Spacing, Stage, StageOptions, Strobe, Theme, Trails,
+    UpChoice,
+};
 use kinema_testkit::golden;
 
 fn stage(path: &Path) -> Stage {
@@ -237,6 +241,135 @@ fn look_golden_strobe() {
     let image = headless.render_strobe(&strobe).unwrap();
     assert_eq!(headless.stage.ghost_joints().len(), 5 * 31);
     assert_matches_golden("look_strobe_walk_6", &image);
+}
+
+/// Three ghosts each side, four frames apart, of the jumping jacks at frame 30.
+fn onion_skin() -> OnionSkin {
+    OnionSkin {
+        before: 3,
+        after: 3,
+        spacing: Spacing::Frames(4),
+    }
+}
+
+/// Renders `file` at `frame` with `options`, framed on all it shows (ghosts and trails too).
+fn render_framed(headless: &mut Headless, frame: usize) -> Image {
+    let time = at_frame(headless, frame);
+    let shown = headless.stage.times_shown(time, &headless.options);
+    headless.fit_moments(&shown);
+    headless.render(time).unwrap()
+}
+
+#[test]
+fn overlay_golden_onion_skin() {
+    let options = StageOptions {
+        onion: Some(onion_skin()),
+        ..clamped()
+    };
+    let mut headless = headless(&always("cmu_jumping_jacks_animdraw.bvh"), options, 320, 180);
+    let image = render_framed(&mut headless, 30);
+    assert_eq!(headless.stage.ghost_joints().len(), 6 * 31);
+    assert_matches_golden("overlay_onion_jumping_jacks_frame30", &image);
+}
+
+#[test]
+fn overlay_golden_trails() {
+    let options = StageOptions {
+        trails: Some(Trails {
+            seconds: 1.0,
+            points: Vec::new(),
+            end_effectors: true,
+        }),
+        ..clamped()
+    };
+    let mut headless = headless(&always("cmu_12_01_walk_crlf.bvh"), options, 320, 180);
+    // From the side of the walk: the feet's arcs and the hands' swing.
+    headless.camera.yaw = -90f32.to_radians();
+    let image = render_framed(&mut headless, 260);
+    // Every end effector's trail goes through the point where it is drawn.
+    let stage = &headless.stage;
+    let shown = stage.shown_positions(0);
+    let rig = stage.characters[0].evaluator.rig();
+    let ends = kinema::stage::end_effectors(rig);
+    assert_eq!(ends.len(), 7);
+    for &end in &ends {
+        let through = stage
+            .lines()
+            .iter()
+            .filter(|v| Vec3::from(v.position) == shown[end])
+            .count();
+        // Twice at least: the past's last segment ends there and the future's first starts
+        // there (more where the frame drawn, or a planted foot, repeats the point).
+        assert!(
+            through >= 2,
+            "{}: the trail misses the point drawn",
+            rig.point_names()[end]
+        );
+    }
+    // About 240 frames a trail, at 120 fps.
+    assert!(stage.lines().len() > 7 * 2 * 230, "{}", stage.lines().len());
+    assert_matches_golden("overlay_trails_walk_frame260", &image);
+}
+
+#[test]
+fn overlays_change_the_image_and_leave_it_as_it_was_when_off() {
+    let mut headless = headless(
+        &always("cmu_jumping_jacks_animdraw.bvh"),
+        clamped(),
+        240,
+        160,
+    );
+    let time = at_frame(&headless, 30);
+    headless.fit_moments(&[time]);
+    let plain = headless.render(time).unwrap();
+    headless.options.onion = Some(onion_skin());
+    let onion = headless.render(time).unwrap();
+    headless.options.onion = None;
+    headless.options.trails = Some(Trails {
+        seconds: 0.5,
+        points: vec![(0, 0)],
+        end_effectors: true,
+    });
+    let trails = headless.render(time).unwrap();
+    headless.options.trails = None;
+    let off = headless.render(time).unwrap();
+    let (ghosted, trailed) = (
+        differing_pixels(&plain, &onion),
+        differing_pixels(&plain, &trails),
+    );
+    assert!(
+        ghosted > 1000,
+        "the onion skin changed only {ghosted} pixels"
+    );
+    assert!(trailed > 300, "the trails changed only {trailed} pixels");
+    assert_eq!(
+        differing_pixels(&plain, &off),
+        0,
+        "off again: the plain image"
+    );
+    // Ghosts are cool before and warm after: both tints are in the image, not in the plain.
+    let tinted = |image: &Image, warm: bool| {
+        image
+            .pixels
+            .chunks(4)
+            .filter(|p| {
+                let (r, g, b) = (i32::from(p[0]), i32::from(p[1]), i32::from(p[2]));
+                if warm {
+                    r > b + 40 && r > g + 15
+                } else {
+                    g > r + 40 && g > b
+                }
+            })
+            .count()
+    };
+    for warm in [false, true] {
+        assert!(
+            tinted(&onion, warm) > 150 && tinted(&plain, warm) < 20,
+            "warm {warm}: {} tinted pixels with the onion skin, {} without",
+            tinted(&onion, warm),
+            tinted(&plain, warm)
+        );
+    }
 }
 
 fn differing_pixels(a: &Image, b: &Image) -> usize {

@@ -124,6 +124,7 @@ pub fn run(
         });
         label
     });
+    let trails = args.overlays.trails(character.evaluator.rig())?;
     let job = Job {
         stage: Stage::new(vec![character]),
         options: StageOptions {
@@ -136,6 +137,8 @@ pub fn run(
                 Wrap::Clamp
             },
             look: args.look.look(),
+            onion: args.overlays.onion(),
+            trails,
             ..StageOptions::default()
         },
         camera,

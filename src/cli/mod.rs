@@ -9,6 +9,7 @@ mod info;
 mod lint;
 pub mod look;
 mod npy;
+pub mod overlays;
 mod positions;
 pub mod render;
 

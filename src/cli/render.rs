@@ -181,6 +181,9 @@ pub struct RenderArgs {
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
     #[command(flatten)]
     pub look: super::look::LookArgs,
+    /// Onion skin and trails (src/cli/overlays.rs).
+    #[command(flatten)]
+    pub overlays: super::overlays::OverlayArgs,
     /// Output: .png (a directory with --frames), .mp4, .webm or .gif.
     #[arg(
         short = 'o',
@@ -229,6 +232,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         // A single image at a frame or time shows exactly that moment; past the end clamps.
         wrap: crate::pose::Wrap::Clamp,
         look: args.look.look(),
+        onion: args.overlays.onion(),
+        trails: args.overlays.trails(character.evaluator.rig())?,
         ..StageOptions::default()
     };
     let name = character.name().to_owned();
@@ -246,7 +251,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         }
         return super::look::render_strobe(headless, args, count, output);
     }
-    headless.fit_moments(&[seconds]);
+    // Around the ghosts and trails too.
+    let shown = headless.stage.times_shown(seconds, &headless.options);
+    headless.fit_moments(&shown);
     apply_camera(&mut headless, args.camera);
     headless.label = args
         .look

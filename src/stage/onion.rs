@@ -22,7 +22,7 @@ use crate::pose::Wrap;
 pub const MAX_GHOSTS: usize = 20;
 
 /// Opacity of the ghost nearest in time, and of the farthest.
-const NEAREST_OPACITY: f32 = 0.5;
+const NEAREST_OPACITY: f32 = 0.45;
 const FARTHEST_OPACITY: f32 = 0.12;
 /// How far a ghost's colour goes from the character's own towards its side's tint.
 const TINT_MIX: f32 = 0.75;
@@ -105,14 +105,14 @@ pub enum Side {
 }
 
 impl Side {
-    /// The ghost's tint, linear RGB: cool before, warm after, deeper on the light theme so
-    /// that it reads on white.
+    /// The ghost's tint, linear RGB: a cool teal before, a warm orange after (apart from the
+    /// default figure's steel blue), deeper on the light theme so that they read on white.
     pub fn tint(self, theme: Theme) -> Vec3 {
         match (self, theme) {
-            (Side::Before, Theme::Dark) => Vec3::new(0.18, 0.42, 1.0),
-            (Side::After, Theme::Dark) => Vec3::new(1.0, 0.36, 0.1),
-            (Side::Before, Theme::Light) => Vec3::new(0.02, 0.14, 0.62),
-            (Side::After, Theme::Light) => Vec3::new(0.7, 0.14, 0.01),
+            (Side::Before, Theme::Dark) => Vec3::new(0.05, 0.72, 0.5),
+            (Side::After, Theme::Dark) => Vec3::new(1.0, 0.34, 0.08),
+            (Side::Before, Theme::Light) => Vec3::new(0.0, 0.3, 0.2),
+            (Side::After, Theme::Light) => Vec3::new(0.7, 0.13, 0.0),
         }
     }
 }
