@@ -181,9 +181,10 @@ pub struct RenderArgs {
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
     #[command(flatten)]
     pub look: super::look::LookArgs,
-    /// Onion skin and trails (src/cli/overlays.rs).
+    /// Onion skin and trails (src/cli/overlays.rs); boxed, so that the subcommands stay
+    /// near one size.
     #[command(flatten)]
-    pub overlays: super::overlays::OverlayArgs,
+    pub overlays: Box<super::overlays::OverlayArgs>,
     /// Output: .png (a directory with --frames), .mp4, .webm or .gif.
     #[arg(
         short = 'o',
