@@ -536,3 +536,71 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         "only the finished GIF, no temporary file"
     );
 }
+
+/// Ghost instances and line vertices in the 3D view's draw data.
+fn overlay_counts(viewer: &Viewer) -> (usize, usize) {
+    let (draw, _) = viewer.scene_draw_data(1.0);
+    let ghosts = draw.ghost_bones.iter().chain(&draw.ghost_joints);
+    (
+        ghosts.map(|part| part.len()).sum(),
+        draw.lines.iter().map(|part| part.len()).sum(),
+    )
+}
+
+#[test]
+fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.clock.playing = false;
+    viewer.clock.seek_frame(60);
+    let mut harness = harness(viewer);
+    harness.run_steps(2);
+    assert_eq!(overlay_counts(harness.state()), (0, 0), "off by default");
+
+    let click = |harness: &mut Harness<'static, Viewer>, item: &str| {
+        harness.get_by_label("Overlays").click();
+        harness.run_steps(2);
+        harness.get_by_label(item).click();
+        harness.run_steps(2);
+    };
+    click(&mut harness, "Onion skin");
+    let (ghosts, lines) = overlay_counts(harness.state());
+    // Three ghosts each side (0.1 s apart), each a copy of the pose's bones and joints.
+    let stage = &harness.state().stage;
+    let pose = stage.bone_instance_count() + stage.joint_instance_count();
+    assert_eq!((ghosts, lines), (6 * pose, 0));
+    click(&mut harness, "Trails");
+    let (_, lines) = overlay_counts(harness.state());
+    // No joint selected: the 7 end effectors, ±1 s at 30 fps (frames 30 to 90 and the
+    // current time: 61 segments each).
+    assert_eq!(lines, 7 * 2 * 61, "trails of the end effectors");
+    click(&mut harness, "Onion skin");
+    click(&mut harness, "Trails");
+    assert_eq!(overlay_counts(harness.state()), (0, 0), "both off again");
+
+    // A selected joint: its trail alone; with All end effectors, the ends' too.
+    harness.get_by_label("LeftHip").click();
+    harness.run_steps(1);
+    harness.key_press(egui::Key::T);
+    harness.run_steps(2);
+    assert!(harness.state().view.overlays.trails);
+    assert_eq!(
+        overlay_counts(harness.state()).1,
+        2 * 61,
+        "the selected joint's trail"
+    );
+    click(&mut harness, "All end effectors");
+    assert_eq!(overlay_counts(harness.state()).1, 8 * 2 * 61);
+    harness.key_press(egui::Key::O);
+    harness.run_steps(2);
+    assert!(overlay_counts(harness.state()).0 > 0, "O: the onion skin");
+    harness.key_press(egui::Key::O);
+    harness.key_press(egui::Key::T);
+    harness.run_steps(2);
+    assert_eq!(
+        overlay_counts(harness.state()),
+        (0, 0),
+        "O and T again: off"
+    );
+    let view = harness.state().view;
+    assert!(!view.overlays.onion && !view.overlays.trails);
+}
