@@ -267,6 +267,17 @@ fn render_frames_writes_one_numbered_png_per_frame() {
     assert_eq!(names, ["frame_00000.png", "frame_00001.png"]);
 }
 
+/// Runs kinema with `args` (a `render` writing `out`) and reads the PNG it wrote.
+fn render_png(args: &[&str], out: &std::path::Path) -> kinema::render::offscreen::Image {
+    let output = kinema(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    kinema::render::offscreen::Image::load_png(out).unwrap()
+}
+
 #[test]
 fn render_strobe_writes_one_transparent_labelled_png() {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-strobe");
@@ -298,13 +309,7 @@ fn render_strobe_writes_one_transparent_labelled_png() {
             out.to_str().unwrap(),
         ];
         args.extend_from_slice(extra);
-        let output = kinema(&args);
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        kinema::render::offscreen::Image::load_png(&out).unwrap()
+        render_png(&args, &out)
     };
     let plain = render(&[]);
     assert_eq!((plain.width, plain.height), (240, 120));
@@ -385,13 +390,7 @@ fn render_onion_and_trails_draw_and_bad_values_are_refused() {
         ];
         args.extend_from_slice(extra);
         args.extend_from_slice(&["-o", out.to_str().unwrap()]);
-        let output = kinema(&args);
-        assert!(
-            output.status.success(),
-            "{extra:?}: {}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        kinema::render::offscreen::Image::load_png(&out).unwrap()
+        render_png(&args, &out)
     };
     let plain = render("plain.png", &[]);
     for extra in [
