@@ -339,22 +339,32 @@ impl Path<'_> {
                 period: self.window.frame(k, self.frame_count, self.wrap).1,
             }
         });
-        let current = current.map(|position| TrailPoint {
+        let mut current = current.map(|position| TrailPoint {
             position,
             frames: now,
             period: now_period,
         });
-        let (past, future): (Vec<TrailPoint>, Vec<TrailPoint>) =
-            samples.partition(|p| p.frames <= now);
-        let ordered = past.iter().chain(current.iter()).chain(future.iter());
-        let mut previous: Option<&TrailPoint> = None;
-        for point in ordered {
+        // Samples in time order with the current point where it falls; no segment joins
+        // points of two repeats of the clip.
+        let mut previous: Option<TrailPoint> = None;
+        let mut step = |point: TrailPoint| {
             if let Some(before) = previous.filter(|b| b.period == point.period) {
                 let side = usize::from(point.frames > now);
-                lines.push(self.vertex(before, side));
-                lines.push(self.vertex(point, side));
+                lines.push(self.vertex(&before, side));
+                lines.push(self.vertex(&point, side));
             }
             previous = Some(point);
+        };
+        for sample in samples {
+            if sample.frames > now
+                && let Some(point) = current.take()
+            {
+                step(point);
+            }
+            step(sample);
+        }
+        if let Some(point) = current {
+            step(point);
         }
     }
 
