@@ -17,6 +17,7 @@
 
 mod character;
 mod frame;
+mod ghosts;
 mod look;
 mod onion;
 mod skeleton;
@@ -37,6 +38,7 @@ use crate::analysis::Bounds;
 use crate::camera::OrbitCamera;
 use crate::pose::{Pose, Sampling, Wrap};
 use crate::render::{ContactShadow, Floor, LineVertex, MeshInstance};
+use ghosts::GhostLook;
 use trails::TrailBuilder;
 
 /// What to draw besides the pose.
@@ -114,33 +116,6 @@ pub struct Stage {
 struct Moment {
     seconds: f64,
     shift: Vec3,
-}
-
-/// How a set of ghosts is drawn: how opaque, tinted how (a linear RGB colour and how far
-/// towards it), and whether they keep their contact shadows.
-#[derive(Clone, Copy, Debug)]
-struct GhostLook {
-    opacity: f32,
-    tint: Option<(Vec3, f32)>,
-    shadows: bool,
-}
-
-impl GhostLook {
-    /// An instance colour (linear RGB, unorm8) tinted and given `alpha`.
-    fn color(&self, color: [u8; 4], alpha: u8) -> [u8; 4] {
-        let [r, g, b, _] = color;
-        let Some((tint, mix)) = self.tint else {
-            return [r, g, b, alpha];
-        };
-        let own = Vec3::new(f32::from(r), f32::from(g), f32::from(b));
-        let tinted = own.lerp(tint.clamp(Vec3::ZERO, Vec3::ONE) * 255.0, mix);
-        [
-            tinted.x.round() as u8,
-            tinted.y.round() as u8,
-            tinted.z.round() as u8,
-            alpha,
-        ]
-    }
 }
 
 impl Stage {
@@ -468,48 +443,6 @@ impl Stage {
             all = Some(all.map_or(bounds, |all| all.union(bounds)));
         }
         all.unwrap_or_else(|| self.bounds(options.copies))
-    }
-
-    fn clear_ghosts(&mut self) {
-        self.ghosts.bones.clear();
-        self.ghosts.joints.clear();
-        self.ghosts.shadows.clear();
-    }
-
-    /// Builds `figures` at `moment` and adds them to the ghosts, drawn as `look` says.
-    fn append_ghosts(
-        &mut self,
-        figures: std::ops::Range<usize>,
-        moment: Moment,
-        options: &StageOptions,
-        look: GhostLook,
-    ) {
-        let floor = self.floor_height();
-        let scratch = &mut self.ghost_scratch;
-        build_figures(
-            &self.characters,
-            figures,
-            options.copies.max(1),
-            moment,
-            floor,
-            options,
-            scratch,
-        );
-        let alpha = (look.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
-        let faded = |instance: &MeshInstance| MeshInstance {
-            color: look.color(instance.color, alpha),
-            ..*instance
-        };
-        self.ghosts.bones.extend(scratch.bones.iter().map(faded));
-        self.ghosts.joints.extend(scratch.joints.iter().map(faded));
-        if look.shadows {
-            self.ghosts
-                .shadows
-                .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
-                    strength: shadow.strength * look.opacity,
-                    ..*shadow
-                }));
-        }
     }
 
     fn build_moment(&mut self, moment: Moment, options: &StageOptions) {
