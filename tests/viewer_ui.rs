@@ -200,16 +200,22 @@ fn snapshot_of_the_panels_at_frame_40() {
     viewer.clock.playing = false;
     viewer.clock.seek_frame(40);
     viewer.selected = Some((0, 0));
-    // The 3D view is an egui widget: painted here as the window paints it, on the test
-    // renderer's own device, so the snapshot holds the skeleton too.
+    let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
+    harness.run_steps(3);
+    harness.snapshot("viewer_panels_frame40");
+}
+
+/// The UI with the 3D view painted as the window paints it (an egui widget), on the test
+/// renderer's own device, so a snapshot holds the skeleton too.
+fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Viewer> {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state.clone());
     let mut scene = SceneView::new(&render_state.device, 1);
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1100.0, 700.0))
+    Harness::builder()
+        .with_size(size)
         .renderer(renderer)
         .build_ui_state(
             move |ui, viewer: &mut Viewer| {
@@ -227,9 +233,7 @@ fn snapshot_of_the_panels_at_frame_40() {
                 render_state.queue.submit([commands]);
             },
             viewer,
-        );
-    harness.run_steps(3);
-    harness.snapshot("viewer_panels_frame40");
+        )
 }
 
 fn finish_loading(viewer: &mut Viewer) {
@@ -535,6 +539,508 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         1,
         "only the finished GIF, no temporary file"
     );
+}
+
+/// Selects `joint` by clicking it in the tree; returns the curves panel's plot rectangles.
+fn select_in_tree(harness: &mut Harness<'static, Viewer>, joint: &str) -> Vec<egui::Rect> {
+    harness.get_by_label(joint).click();
+    harness.run_steps(3);
+    harness.state().curves.plot_rects.clone()
+}
+
+/// A pointer press, move and release with `button` from `from` to `to`, as a mouse does.
+fn drag_with(
+    harness: &mut Harness<'static, Viewer>,
+    button: egui::PointerButton,
+    from: egui::Pos2,
+    to: egui::Pos2,
+) {
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    harness.event(egui::Event::PointerMoved(from));
+    harness.event(press(from, true));
+    harness.run_steps(1);
+    for step in 1..=4 {
+        harness.event(egui::Event::PointerMoved(from.lerp(to, step as f32 / 4.0)));
+        harness.run_steps(1);
+    }
+    harness.event(press(to, false));
+    harness.run_steps(2);
+}
+
+#[test]
+fn selecting_a_joint_shows_its_curves_and_clicking_a_plot_seeks() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    assert!(
+        harness.state().curves.plot_rects.is_empty(),
+        "no joint selected: no curves"
+    );
+    let plots = select_in_tree(&mut harness, "Hips");
+    harness.get_by_label("Curves: Hips");
+    // Hips: rotation channels, position channels and world position.
+    assert_eq!(plots.len(), 3, "{plots:?}");
+    let names: Vec<String> = harness.state().curves.set().unwrap().curves[..6]
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
+    assert!(names.contains(&"Zrotation".to_owned()) && names.contains(&"Xposition".to_owned()));
+    let duration = harness.state().clock.duration();
+    let plot = plots[0];
+    harness.get_by_label("Pause").click();
+    harness.run_steps(1);
+    let at = egui::pos2(plot.left() + plot.width() * 0.75, plot.center().y);
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+    let time = harness.state().clock.time();
+    assert!(
+        (time - duration * 0.75).abs() < duration * 0.01,
+        "clicked at 75% of {duration} s, the time is {time}"
+    );
+    // Dragging scrubs.
+    let to = egui::pos2(plot.left() + plot.width() * 0.25, plot.center().y);
+    drag_with(&mut harness, egui::PointerButton::Primary, at, to);
+    let time = harness.state().clock.time();
+    assert!(
+        (time - duration * 0.25).abs() < duration * 0.01,
+        "dragged to 25% of {duration} s, the time is {time}"
+    );
+    assert!(!harness.state().clock.playing, "seeking in a plot pauses");
+    // G hides the panel, and shows it again.
+    harness.key_press(egui::Key::G);
+    harness.run_steps(2);
+    assert!(harness.query_by_label("Curves: Hips").is_none());
+    harness.key_press(egui::Key::G);
+    harness.run_steps(2);
+    harness.get_by_label("Curves: Hips");
+}
+
+#[test]
+fn a_range_dragged_in_the_curves_is_an_a_b_loop_that_plays_only_that_range() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    let plot = select_in_tree(&mut harness, "LeftHip")[0];
+    let duration = harness.state().clock.duration();
+    let x = |fraction: f32| egui::pos2(plot.left() + plot.width() * fraction, plot.center().y);
+    drag_with(&mut harness, egui::PointerButton::Secondary, x(0.2), x(0.5));
+    let (a, b) = harness.state().clock.range().expect("a range was selected");
+    assert!(
+        (a - duration * 0.2).abs() < duration * 0.01
+            && (b - duration * 0.5).abs() < duration * 0.01,
+        "selected 20%–50% of {duration} s, got {a}–{b}"
+    );
+    // The timeline shows the loop (its label clears it) and playing stays inside it.
+    let label = format!("{a:.2}–{b:.2} s ×");
+    harness.get_by_label(&label);
+    harness.state_mut().clock.playing = true;
+    let mut seen = (f64::MAX, f64::MIN);
+    for _ in 0..120 {
+        harness.run_steps(1);
+        let t = harness.state().clock.time();
+        seen = (seen.0.min(t), seen.1.max(t));
+    }
+    assert!(seen.0 >= a - 1e-9 && seen.1 <= b + 1e-9, "played {seen:?}");
+    assert!(seen.1 - seen.0 > (b - a) * 0.8, "and all of it: {seen:?}");
+    harness.get_by_label(&label).click();
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), None, "the label clears it");
+    // The keys set it too: A at the current time, B later.
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(1);
+    harness.state_mut().clock.seek(1.0);
+    harness.key_press(egui::Key::A);
+    harness.run_steps(1);
+    harness.state_mut().clock.seek(2.0);
+    harness.key_press(egui::Key::B);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), Some((1.0, 2.0)));
+    harness.key_press(egui::Key::X);
+    harness.run_steps(1);
+    assert_eq!(harness.state().clock.range(), None);
+}
+
+#[test]
+fn the_wheel_zooms_and_pans_the_curves_along_time() {
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    let plot = select_in_tree(&mut harness, "Hips")[0];
+    harness.hover_at(plot.center());
+    harness.run_steps(1);
+    harness.event(egui::Event::Zoom(2.0));
+    harness.run_steps(2);
+    let duration = harness.state().clock.duration();
+    let (start, end) = harness.state().curves.span.expect("zoomed in");
+    assert!(
+        ((end - start) - duration / 2.0).abs() < duration * 0.02,
+        "zoom 2× shows half the clip: {start}–{end} of {duration}"
+    );
+    harness.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, -200.0),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run_steps(10);
+    let (panned, _) = harness.state().curves.span.unwrap();
+    assert!(panned > start, "the wheel pans later: {start} → {panned}");
+    harness.get_by_label("Whole clip").click();
+    harness.run_steps(1);
+    assert_eq!(harness.state().curves.span, None);
+}
+
+#[test]
+fn the_glitch_list_and_timeline_show_an_injected_flip_and_a_click_jumps_there() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let flip = common::column(&original, "LeftShoulder", "Zrotation");
+    let glitched = common::with_values(&original, |values, channels| {
+        values[60 * channels + flip] += 180.0;
+    });
+    let mut harness = harness(Viewer::new(
+        vec![MotionFile::new(None, "flipped.bvh".into(), glitched)],
+        1,
+    ));
+    harness.run_steps(2);
+    // The timeline marks it: an error-class mark at frame 60's time.
+    let frame_time = harness.state().clock.frame_time();
+    let viewer = harness.state_mut();
+    let marks = viewer.glitches.marks(&viewer.stage.characters);
+    assert!(
+        marks
+            .iter()
+            .any(|&(t, error)| error && (t - 60.0 * frame_time).abs() < 1e-6),
+        "{marks:?}"
+    );
+    harness.get_by_label("Pause").click();
+    harness.run_steps(1);
+    harness
+        .get_by_label("60 · 2.00 s · LeftShoulder · rotation-pop")
+        .click();
+    harness.run_steps(2);
+    let state = harness.state();
+    assert_eq!(state.clock.frame(), 60, "the click jumps to the frame");
+    let shoulder = state.stage.characters[0]
+        .file
+        .bvh
+        .skeleton()
+        .joints()
+        .iter()
+        .position(|j| j.name() == "LeftShoulder")
+        .unwrap();
+    assert_eq!(state.selected, Some((0, shoulder)), "and selects the joint");
+    harness.get_by_label("Curves: LeftShoulder");
+    // A stricter pop threshold than the flip hides it.
+    harness.state_mut().glitches.thresholds.pop_degrees = 190.0;
+    harness.state_mut().glitches.invalidate();
+    harness.run_steps(2);
+    assert!(
+        harness
+            .query_by_label_contains("LeftShoulder · rotation-pop")
+            .is_none()
+    );
+}
+
+#[test]
+fn numpad_keys_choose_front_side_and_top_views_and_5_toggles_orthographic() {
+    use std::f32::consts::FRAC_PI_2;
+    let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
+    harness.run_steps(2);
+    assert!(!harness.state().camera.orthographic, "perspective at first");
+    for (key, yaw, pitch) in [
+        (egui::Key::Num1, 0.0, 0.0),
+        (egui::Key::Num3, FRAC_PI_2, 0.0),
+        (egui::Key::Num7, 0.0, FRAC_PI_2),
+    ] {
+        harness.key_press(key);
+        harness.run_steps(1);
+        let camera = harness.state().camera;
+        assert!(camera.orthographic, "{key:?} looks orthographic");
+        assert!(
+            (camera.yaw - yaw).abs() < 1e-6 && (camera.pitch - pitch).abs() < 1e-6,
+            "{key:?}: yaw {} pitch {}",
+            camera.yaw,
+            camera.pitch
+        );
+    }
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Num1);
+    harness.run_steps(1);
+    assert!(
+        (harness.state().camera.yaw - std::f32::consts::PI).abs() < 1e-6,
+        "Ctrl+1: back"
+    );
+    harness.key_press(egui::Key::Num5);
+    harness.run_steps(1);
+    assert!(
+        !harness.state().camera.orthographic,
+        "5 toggles perspective"
+    );
+    // The View menu does the same.
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Right").click();
+    harness.run_steps(1);
+    let camera = harness.state().camera;
+    assert!(camera.orthographic && (camera.yaw - FRAC_PI_2).abs() < 1e-6);
+}
+
+#[test]
+fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let elbow = common::column(&original, "LeftElbow", "Zrotation");
+    let changed = common::with_values(&original, |values, channels| {
+        for row in values.chunks_mut(channels) {
+            row[elbow] += 30.0;
+        }
+    });
+    let mut harness = harness(Viewer::new(
+        vec![
+            MotionFile::new(None, "captured.bvh".into(), original),
+            MotionFile::new(None, "changed.bvh".into(), changed),
+        ],
+        1,
+    ));
+    // Tall enough for the whole side panel: the error curve is clicked where it is drawn.
+    harness.set_size(egui::vec2(1100.0, 1500.0));
+    harness.run_steps(2);
+    harness.get_by_label("Pause").click();
+    // accesskit's click: the side panel may have scrolled the checkbox out of the window.
+    harness.get_by_label("Compare B with A").click_accesskit();
+    harness.run_steps(3);
+    let state = harness.state();
+    assert!(state.compare.enabled, "the checkbox turns compare on");
+    let result = state.compare.result().unwrap().as_ref().unwrap();
+    // Only the elbow's subtree moved: the elbow itself stays where it was.
+    let rig = state.stage.characters[0].evaluator.rig();
+    let elbow_point = rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftElbow")
+        .unwrap();
+    let below_elbow = |mut point: usize| {
+        while let Some(parent) = rig.parent(point) {
+            if parent == elbow_point {
+                return true;
+            }
+            point = parent;
+        }
+        false
+    };
+    for ((a, _, name), &error) in result.matched.iter().zip(&result.per_joint) {
+        assert_eq!(error > 1e-3, below_elbow(*a), "{name}: {error}");
+    }
+    assert!(result.mean > 0.0 && result.per_frame.len() == 125);
+    // The numbers, the worst joint, the curve and the heat are shown.
+    harness.get_by_label_contains("MPJPE mean");
+    let worst = result
+        .matched
+        .iter()
+        .zip(&result.per_joint)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .unwrap()
+        .0
+        .2
+        .clone();
+    harness.get_by_label_contains(&format!("{worst}: "));
+    let heat = state.stage.characters[1]
+        .joint_colors
+        .clone()
+        .expect("heat on B");
+    let b_rig = state.stage.characters[1].evaluator.rig();
+    let shoulder = b_rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftShoulder")
+        .unwrap();
+    let wrist = b_rig
+        .point_names()
+        .iter()
+        .position(|n| n == "LeftWrist")
+        .unwrap();
+    assert_ne!(
+        heat[shoulder], heat[wrist],
+        "the wrist is hotter than the shoulder"
+    );
+    assert!(
+        state.stage.characters[0].joint_colors.is_none(),
+        "A keeps its colours"
+    );
+    harness.get_by_label_contains("MPJPE mean").scroll_to_me();
+    harness.run_steps(3);
+    let state = harness.state();
+    let plot = state.compare.plot_rect.expect("the error curve is drawn");
+    let duration = state.clock.duration();
+    let at = egui::pos2(plot.left() + plot.width() * 0.6, plot.center().y);
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+    let time = harness.state().clock.time();
+    assert!(
+        (time - duration * 0.6).abs() < duration * 0.02,
+        "seeked to {time}"
+    );
+    // Overlay stands B where A stands.
+    harness.get_by_label("Overlay").click_accesskit();
+    harness.run_steps(2);
+    let state = harness.state();
+    assert_eq!(
+        state.stage.characters[0].placement,
+        state.stage.characters[1].placement
+    );
+    let (a, b) = (state.pose_positions(0), state.pose_positions(1));
+    assert!(
+        (a[0] - b[0]).length() < 1e-4,
+        "the roots coincide: {} {}",
+        a[0],
+        b[0]
+    );
+    harness.get_by_label("Overlay").click_accesskit();
+    harness.run_steps(2);
+    assert_ne!(
+        harness.state().stage.characters[0].placement,
+        harness.state().stage.characters[1].placement,
+        "side by side again"
+    );
+}
+
+#[test]
+fn compare_says_so_when_the_skeletons_share_no_joint_names() {
+    let load = |file: &str| {
+        let path = common::file(&format!("corpus/{file}")).unwrap();
+        MotionFile::new(
+            Some(path.clone()),
+            file.into(),
+            kinema_bvh::load(&path).unwrap(),
+        )
+    };
+    let mut harness = harness(Viewer::new(
+        vec![
+            load("cmu_jumping_jacks_animdraw.bvh"),
+            load("fairmotion_sinusoidal.bvh"),
+        ],
+        1,
+    ));
+    harness.run_steps(2);
+    // accesskit's click: the side panel may have scrolled the checkbox out of the window.
+    harness.get_by_label("Compare B with A").click_accesskit();
+    harness.run_steps(3);
+    harness.get_by_label_contains("share no joint names");
+    assert!(harness.state().compare.plot_rect.is_none());
+}
+
+#[test]
+fn snapshot_of_compare_with_overlay_and_error_heat() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let elbow = common::column(&original, "LeftElbow", "Zrotation");
+    let changed = common::with_values(&original, |values, channels| {
+        for (frame, row) in values.chunks_mut(channels).enumerate() {
+            row[elbow] += 40.0 * (frame as f32 / 20.0).sin();
+        }
+    });
+    let mut viewer = Viewer::new(
+        vec![
+            MotionFile::new(None, "captured.bvh".into(), original),
+            MotionFile::new(None, "generated.bvh".into(), changed),
+        ],
+        1,
+    );
+    viewer.clock.playing = false;
+    viewer.clock.seek_frame(30);
+    viewer.compare.enabled = true;
+    viewer.compare.overlay = true;
+    let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 1250.0));
+    harness.run_steps(3);
+    // Framed on the overlaid pair, as F does.
+    harness.state_mut().fit_requested = true;
+    harness.run_steps(3);
+    harness.snapshot("viewer_compare");
+}
+
+#[test]
+fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
+    let load = |file: &str| {
+        let path = common::file(&format!("corpus/{file}"))
+            .or_else(|| common::file(&format!("wild/{file}")))
+            .unwrap_or_else(|| kinema_testkit::vendored_dir().join(file));
+        MotionFile::new(
+            Some(path.clone()),
+            file.into(),
+            kinema_bvh::load(&path).unwrap(),
+        )
+    };
+    // Centimetres (1.74 m), metres (1.35 m), and CMU's unknown units.
+    let mut harness = harness(Viewer::new(
+        vec![
+            load("mixamo_freebvh_bvhpython.bvh"),
+            load("fairmotion_pfnn_hierarchy.bvh"),
+            load("cmu_jumping_jacks_animdraw.bvh"),
+        ],
+        1,
+    ));
+    harness.run_steps(2);
+    let heights = |harness: &Harness<'static, Viewer>| -> Vec<f32> {
+        harness
+            .state()
+            .stage
+            .characters
+            .iter()
+            .map(|c| c.figure_size.y)
+            .collect()
+    };
+    let own = heights(&harness);
+    assert!(own[0] > 100.0 && own[1] < 2.0, "{own:?}");
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Match sizes").click();
+    harness.run_steps(3);
+    let matched = heights(&harness);
+    assert!(
+        (matched[0] - own[0] * 0.01).abs() < 1e-3,
+        "cm to m: {matched:?}"
+    );
+    assert!(
+        (matched[1] - own[1]).abs() < 1e-4,
+        "metres stay: {matched:?}"
+    );
+    // The upper median of the known heights (1.35, 1.74 m): the Mixamo figure's.
+    assert!(
+        (matched[2] - matched[0]).abs() < 1e-3,
+        "unknown units: at the others' typical height: {matched:?}"
+    );
+    // Drawn at that size: the bounds of what is shown shrink with the figures, and they
+    // still stand side by side without overlapping.
+    let state = harness.state();
+    let [a, b] = [&state.stage.characters[0], &state.stage.characters[1]];
+    assert!(a.placement.x + a.bounds.max.x <= b.placement.x + b.bounds.min.x + 1e-4);
+    let head = state
+        .pose_positions(0)
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MIN, f32::max);
+    assert!(
+        head < 2.5,
+        "the cm figure is drawn in metres: top at {head}"
+    );
+    // Off again: each in its own units.
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Match sizes").click();
+    harness.run_steps(3);
+    let back = heights(&harness);
+    for (x, y) in back.iter().zip(&own) {
+        assert!((x - y).abs() < y * 1e-4, "{back:?} vs {own:?}");
+    }
 }
 
 /// Ghost instances and line vertices in the 3D view's draw data.

@@ -28,7 +28,7 @@ pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, draw_data};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};
-pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances};
+pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances, heat_color};
 pub use strobe::Strobe;
 pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 
@@ -111,6 +111,24 @@ pub struct Stage {
     shift_range: (Vec3, Vec3),
 }
 
+/// Places the characters side by side along X, in order, a quarter of the tallest figure
+/// apart.
+fn side_by_side(characters: &mut [Character]) {
+    let gap = characters
+        .iter()
+        .map(|c| c.figure_size.y)
+        .fold(0.0, f32::max)
+        * 0.25;
+    let mut right_edge: Option<f32> = None;
+    for character in characters {
+        character.placement = Vec3::ZERO;
+        if let Some(edge) = right_edge {
+            character.placement.x = edge + gap - character.bounds.min.x;
+        }
+        right_edge = Some(character.placement.x + character.bounds.max.x);
+    }
+}
+
 /// When and where one build shows its figures: the clip time and a shift in display space.
 #[derive(Clone, Copy, Debug)]
 struct Moment {
@@ -121,18 +139,7 @@ struct Moment {
 impl Stage {
     /// Places the characters side by side along X, in order.
     pub fn new(mut characters: Vec<Character>) -> Stage {
-        let gap = characters
-            .iter()
-            .map(|c| c.figure_size.y)
-            .fold(0.0, f32::max)
-            * 0.25;
-        let mut right_edge: Option<f32> = None;
-        for character in &mut characters {
-            if let Some(edge) = right_edge {
-                character.placement.x = edge + gap - character.bounds.min.x;
-            }
-            right_edge = Some(character.placement.x + character.bounds.max.x);
-        }
+        side_by_side(&mut characters);
         Stage {
             characters,
             per_thread: Default::default(),
@@ -143,6 +150,48 @@ impl Stage {
             copies: 1,
             look: Look::default(),
             shift_range: (Vec3::ZERO, Vec3::ZERO),
+        }
+    }
+
+    /// Shows every figure in metres where its units are guessed (`analysis::guess_units`),
+    /// and one of unknown units at the median height of the others (or 1.7 m): files of
+    /// different units at one size. `false`: each in its own units again.
+    pub fn match_sizes(&mut self, on: bool) {
+        let file_height = |c: &Character| c.figure_size.y / c.scale();
+        let metres: Vec<Option<f64>> = self
+            .characters
+            .iter()
+            .map(|c| crate::analysis::guess_units(file_height(c)).metres())
+            .collect();
+        let mut known: Vec<f32> = self
+            .characters
+            .iter()
+            .zip(&metres)
+            .filter_map(|(c, m)| m.map(|m| file_height(c) * m as f32))
+            .collect();
+        known.sort_by(f32::total_cmp);
+        let typical = known.get(known.len() / 2).copied().unwrap_or(1.7);
+        for (character, metres) in self.characters.iter_mut().zip(metres) {
+            let scale = match (on, metres) {
+                (false, _) => 1.0,
+                (true, Some(m)) => m as f32,
+                (true, None) => typical / file_height(character).max(1e-6),
+            };
+            character.set_scale(scale);
+        }
+        side_by_side(&mut self.characters);
+    }
+
+    /// Stands `other` where `reference` stands, both in their own data's coordinates (the
+    /// compare view's overlay); `None`: everyone side by side again.
+    pub fn set_overlay(&mut self, pair: Option<(usize, usize)>) {
+        side_by_side(&mut self.characters);
+        if let Some((reference, other)) = pair
+            && reference != other
+            && let Some(placement) = self.characters.get(reference).map(|c| c.placement)
+            && let Some(character) = self.characters.get_mut(other)
+        {
+            character.placement = placement;
         }
     }
 
@@ -529,6 +578,7 @@ fn build_figures(
                 display_from_file,
                 colors: character.colors_in(options.look.theme),
                 selected,
+                joint_colors: character.joint_colors.as_deref(),
                 show_bones: options.show_bones,
                 show_joints: options.show_joints,
                 bone_style: options.look.bones,

@@ -3,8 +3,12 @@
 //! window renders the 3D scene under it into the rect the UI left free.
 
 pub mod app;
+pub mod compare_panel;
+pub mod curve_data;
+pub mod curves;
 pub mod document;
 pub mod export_dialog;
+pub mod glitches;
 pub mod overlays_menu;
 pub mod panels;
 pub mod scene_view;
@@ -45,6 +49,8 @@ pub struct ViewToggles {
     pub light_theme: bool,
     /// Onion skin and trails (the Overlays menu).
     pub overlays: overlays_menu::Overlays,
+    /// Files of different units at one size: each in metres where its units are guessed.
+    pub match_sizes: bool,
 }
 
 impl Default for ViewToggles {
@@ -61,6 +67,7 @@ impl Default for ViewToggles {
             capsules: false,
             light_theme: false,
             overlays: overlays_menu::Overlays::default(),
+            match_sizes: false,
         }
     }
 }
@@ -107,6 +114,12 @@ pub struct Viewer {
     pub export: Option<export_dialog::RunningExport>,
     /// Set when the camera should be fitted to the motion before the next frame.
     pub fit_requested: bool,
+    /// The curves panel under the 3D view: what it shows and its computed series.
+    pub curves: curves::CurvesPanel,
+    /// The glitch finder: its thresholds and each file's findings.
+    pub glitches: glitches::GlitchPanel,
+    /// Compare: B against a reference A, with two or more files open.
+    pub compare: compare_panel::ComparePanel,
 }
 
 impl Viewer {
@@ -133,6 +146,9 @@ impl Viewer {
             export: None,
             open_requested: false,
             fit_requested: true,
+            curves: curves::CurvesPanel::default(),
+            glitches: glitches::GlitchPanel::default(),
+            compare: compare_panel::ComparePanel::default(),
         };
         viewer.replace_files(files);
         viewer
@@ -164,12 +180,21 @@ impl Viewer {
                 .zip(shown)
                 .all(|(a, b)| a.file.path == b.file.path);
         self.stage = Stage::new(characters);
+        if self.view.match_sizes {
+            self.stage.match_sizes(true);
+        }
+        let span = self.curves.span;
+        self.curves.invalidate();
+        self.glitches.invalidate();
+        self.compare.invalidate();
         let (frames, frame_time) = self.longest_clip();
         if reload {
             self.clock.retime(frames, frame_time);
+            self.curves.span = span;
         } else {
             let playing = self.clock.playing || self.clock.duration() == 0.0;
             self.clock.retime(frames, frame_time);
+            self.clock.clear_range();
             self.clock.to_start();
             self.clock.playing = playing;
             self.selected = None;
@@ -224,6 +249,13 @@ impl Viewer {
         true
     }
 
+    /// Turns "match sizes" on or off, and frames the figures at their new sizes.
+    pub fn set_match_sizes(&mut self, on: bool) {
+        self.view.match_sizes = on;
+        self.stage.match_sizes(on);
+        self.fit_requested = true;
+    }
+
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {
         self.view.translation = mode;
         for character in &mut self.stage.characters {
@@ -267,6 +299,7 @@ impl Viewer {
     /// another frame should follow (playing or loading).
     pub fn update(&mut self, elapsed: Duration) -> bool {
         self.clock.advance(elapsed);
+        compare_panel::update(self);
         let options = self.stage_options();
         self.stage.build(self.clock.time(), &options);
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
@@ -325,6 +358,9 @@ impl Viewer {
         self.set_translation_mode(settings.translation_mode());
         self.clock.set_speed(settings.speed);
         self.clock.looping = settings.looping;
+        self.curves.open = settings.curves;
+        self.curves.show_world = settings.curve_world;
+        self.curves.show_speed = settings.curve_speed;
         self.recent = settings.recent_existing().map(Into::into).collect();
     }
 
@@ -344,6 +380,9 @@ impl Viewer {
         settings.set_translation_mode(self.view.translation);
         settings.speed = self.clock.speed();
         settings.looping = self.clock.looping;
+        settings.curves = self.curves.open;
+        settings.curve_world = self.curves.show_world;
+        settings.curve_speed = self.curves.show_speed;
     }
 
     /// This frame's draw data for the 3D view (through the one frame path, as headless), and

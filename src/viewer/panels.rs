@@ -7,6 +7,7 @@ use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
 use super::Viewer;
 use crate::analysis::guess_units;
+use crate::camera::ViewPreset;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::{Sampling, TranslationMode, TranslationRule};
 use crate::stage::Character;
@@ -22,6 +23,12 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| inspector(ui, viewer));
         });
+    if super::curves::wanted(viewer) {
+        egui::Panel::bottom("curves")
+            .default_size(260.0)
+            .resizable(true)
+            .show(ui, |ui| super::curves::show(ui, viewer));
+    }
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
     super::export_dialog::window(ui.ctx(), viewer);
@@ -58,8 +65,35 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::L) {
             clock.looping = !clock.looping;
         }
+        if input.consume_key(Modifiers::NONE, Key::A) {
+            clock.set_range_end_here(true);
+        }
+        if input.consume_key(Modifiers::NONE, Key::B) {
+            clock.set_range_end_here(false);
+        }
+        if input.consume_key(Modifiers::NONE, Key::X) {
+            clock.clear_range();
+        }
         if input.consume_key(Modifiers::NONE, Key::F) {
             viewer.fit_requested = true;
+        }
+        for (key, view, opposite) in [
+            (Key::Num1, ViewPreset::Front, ViewPreset::Back),
+            (Key::Num3, ViewPreset::Right, ViewPreset::Left),
+            (Key::Num7, ViewPreset::Top, ViewPreset::Bottom),
+        ] {
+            if input.consume_key(Modifiers::NONE, key) {
+                viewer.camera.set_view(view);
+            }
+            if input.consume_key(Modifiers::COMMAND, key) {
+                viewer.camera.set_view(opposite);
+            }
+        }
+        if input.consume_key(Modifiers::NONE, Key::Num5) {
+            viewer.camera.toggle_orthographic();
+        }
+        if input.consume_key(Modifiers::NONE, Key::G) {
+            viewer.curves.open = !viewer.curves.open;
         }
         if input.consume_key(Modifiers::COMMAND, Key::O) {
             viewer.open_requested = true;
@@ -99,6 +133,7 @@ fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.grid, "Grid");
         ui.checkbox(&mut viewer.view.follow_root, "Follow root");
         look_menu(ui, viewer);
+        view_menu(ui, viewer);
         super::overlays_menu::menu(ui, viewer);
         ui.separator();
         translation_toggle(ui, viewer);
@@ -135,6 +170,55 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
     })
     .response
     .on_hover_text("Shadows, bone style, theme");
+}
+
+/// View ▾: the fixed views of Blender's numpad, orthographic, following the root.
+fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    ui.menu_button("View", |ui| {
+        for (preset, key) in [
+            (ViewPreset::Front, "1"),
+            (ViewPreset::Right, "3"),
+            (ViewPreset::Top, "7"),
+            (ViewPreset::Back, "Ctrl+1"),
+            (ViewPreset::Left, "Ctrl+3"),
+            (ViewPreset::Bottom, "Ctrl+7"),
+        ] {
+            if ui
+                .button(preset.name())
+                .on_hover_text(format!(
+                    "Orthographic, from the {} ({key})",
+                    preset.name().to_lowercase()
+                ))
+                .clicked()
+            {
+                viewer.camera.set_view(preset);
+            }
+        }
+        ui.separator();
+        let mut orthographic = viewer.camera.orthographic;
+        if ui
+            .checkbox(&mut orthographic, "Orthographic")
+            .on_hover_text("No perspective: sizes and arcs as they are (5)")
+            .changed()
+        {
+            viewer.camera.toggle_orthographic();
+        }
+        let mut match_sizes = viewer.view.match_sizes;
+        if ui
+            .checkbox(&mut match_sizes, "Match sizes")
+            .on_hover_text(
+                "Files in different units at one size: each in metres where its units are guessed",
+            )
+            .changed()
+        {
+            viewer.set_match_sizes(match_sizes);
+        }
+        if ui.button("Frame the motion").on_hover_text("F").clicked() {
+            viewer.fit_requested = true;
+        }
+    })
+    .response
+    .on_hover_text("Front, side and top views; orthographic");
 }
 
 /// Recent ▾: the files opened lately that still exist; a click opens one again.
@@ -210,6 +294,7 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
 }
 
 fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let marks = viewer.glitches.marks(&viewer.stage.characters);
     let clock = &mut viewer.clock;
     ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
@@ -242,12 +327,26 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         let slider = egui::Slider::new(&mut frame, 0..=last)
             .text("frame")
             .show_value(false);
-        ui.spacing_mut().slider_width = (ui.available_width() - 420.0).max(120.0);
-        if ui.add(slider).changed() {
+        ui.spacing_mut().slider_width = (ui.available_width() - 470.0).max(120.0);
+        let slider = ui.add(slider);
+        if slider.changed() {
             clock.playing = false;
             clock.seek_frame(frame);
         }
+        let rail = slider_rail(&slider);
+        let to_x =
+            |seconds: f64| egui::lerp(rail.clone(), (seconds / clock.duration().max(1e-9)) as f32);
+        if let Some((a, b)) = clock.range() {
+            let band = egui::Rect::from_x_y_ranges(to_x(a)..=to_x(b), slider.rect.y_range());
+            ui.painter().rect_filled(
+                band,
+                2.0,
+                Color32::from_rgba_unmultiplied(120, 160, 255, 60),
+            );
+        }
+        glitch_marks(ui, &slider.rect, &marks, &to_x);
         ui.label(format!("{} / {}", clock.frame(), last));
+        loop_range_buttons(ui, clock);
         ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
         ui.separator();
         let mut speed = clock.speed();
@@ -278,6 +377,69 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
             };
         }
     });
+}
+
+/// Where a slider's values lie along x: egui insets the rail by the handle's radius.
+fn slider_rail(slider: &egui::Response) -> std::ops::RangeInclusive<f32> {
+    let inset = slider.rect.height() / 2.5;
+    slider.rect.left() + inset..=slider.rect.right() - inset
+}
+
+/// A tick under the slider at each finding of the glitch finder, red for errors.
+fn glitch_marks(
+    ui: &egui::Ui,
+    rect: &egui::Rect,
+    marks: &[(f64, bool)],
+    to_x: &impl Fn(f64) -> f32,
+) {
+    let painter = ui.painter();
+    let mut last: Option<(f32, bool)> = None;
+    for &(time, error) in marks {
+        let x = to_x(time).round();
+        // One tick per pixel is all that shows.
+        if last == Some((x, error)) {
+            continue;
+        }
+        last = Some((x, error));
+        let color = if error {
+            super::glitches::ERROR_COLOR
+        } else {
+            super::glitches::WARNING_COLOR
+        };
+        painter.line_segment(
+            [
+                egui::pos2(x, rect.bottom() - 5.0),
+                egui::pos2(x, rect.bottom()),
+            ],
+            egui::Stroke::new(2.0, color),
+        );
+    }
+}
+
+/// A / B set the loop's ends at the current time; the label shows the loop and clears it.
+fn loop_range_buttons(ui: &mut egui::Ui, clock: &mut crate::playback::Clock) {
+    if ui
+        .small_button("A")
+        .on_hover_text("A–B loop starts here (A)")
+        .clicked()
+    {
+        clock.set_range_end_here(true);
+    }
+    if ui
+        .small_button("B")
+        .on_hover_text("A–B loop ends here (B)")
+        .clicked()
+    {
+        clock.set_range_end_here(false);
+    }
+    if let Some((a, b)) = clock.range()
+        && ui
+            .small_button(format!("{a:.2}–{b:.2} s ×"))
+            .on_hover_text("Clear the A–B loop (X)")
+            .clicked()
+    {
+        clock.clear_range();
+    }
 }
 
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -335,6 +497,9 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 }
             });
     }
+    ui.separator();
+    super::glitches::section(ui, viewer);
+    super::compare_panel::section(ui, viewer);
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
@@ -565,6 +730,14 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Home / End", "first / last frame"),
     ("[ / ]", "slower / faster"),
     ("L", "loop on / off"),
+    ("A / B", "A–B loop: start / end at the current time"),
+    ("X", "clear the A–B loop"),
+    ("G", "curves of the selected joint on / off"),
+    (
+        "1 / 3 / 7",
+        "front / right / top view (Ctrl: back / left / bottom)",
+    ),
+    ("5", "orthographic / perspective"),
     ("F", "frame the motion"),
     ("O", "onion skin on / off"),
     ("T", "trails on / off"),
