@@ -103,7 +103,8 @@ impl OverlayArgs {
             let Some(point) = point else {
                 let some: Vec<&str> = names.iter().take(8).map(String::as_str).collect();
                 bail!(
-                    "--trail-joints: no joint or End Site named `{name}` (there are {}: {}, …)",
+                    "--trail-joints: no joint or End Site named `{name}` (there are {}: {}, …; \
+                     `kinema positions FILE` prints them all)",
                     names.len(),
                     some.join(", ")
                 );

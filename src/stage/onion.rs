@@ -24,6 +24,8 @@ pub const MAX_GHOSTS: usize = 20;
 /// Opacity of the ghost nearest in time, and of the farthest.
 const NEAREST_OPACITY: f32 = 0.45;
 const FARTHEST_OPACITY: f32 = 0.12;
+/// How much more opaque ghosts are on the light theme.
+const LIGHT_THEME_OPACITY: f32 = 1.6;
 /// How far a ghost's colour goes from the character's own towards its side's tint.
 const TINT_MIX: f32 = 0.75;
 
@@ -193,8 +195,13 @@ impl super::Stage {
                     seconds: ghost.seconds,
                     shift: Vec3::ZERO,
                 };
+                // Translucent colour over white washes out: more opaque on the light theme.
+                let opacity = match options.look.theme {
+                    Theme::Dark => ghost.opacity,
+                    Theme::Light => (ghost.opacity * LIGHT_THEME_OPACITY).min(0.8),
+                };
                 let look = GhostLook {
-                    opacity: ghost.opacity,
+                    opacity,
                     tint: Some((ghost.side.tint(options.look.theme), TINT_MIX)),
                     shadows: false,
                 };
