@@ -117,7 +117,8 @@ impl Curve {
     /// outside the clip or next to a value that cannot be drawn.
     pub fn value_at(&self, frame_time: f64, seconds: f64) -> Option<f32> {
         let position = seconds / frame_time;
-        if !(position >= 0.0) || self.values.is_empty() {
+        // NaN compares false: it falls out here too.
+        if position.is_nan() || position < 0.0 || self.values.is_empty() {
             return None;
         }
         let last = self.values.len() - 1;
@@ -144,7 +145,8 @@ impl Curve {
         out: &mut Vec<Option<(f32, f32)>>,
     ) -> Option<(f32, f32)> {
         out.clear();
-        if self.values.is_empty() || !(frame_time > 0.0) || !(end > start) {
+        let valid = frame_time > 0.0 && end > start;
+        if self.values.is_empty() || !valid {
             return None;
         }
         let columns = columns.max(1);

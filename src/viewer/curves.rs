@@ -288,7 +288,7 @@ fn interact(
     if zoom != 1.0 {
         let center = response
             .hover_pos()
-            .map_or((start + end) * 0.5, |p| time_at(p));
+            .map_or((start + end) * 0.5, time_at);
         let factor = 1.0 / f64::from(zoom);
         next = (
             center + (start - center) * factor,
