@@ -548,3 +548,71 @@ fn info_describes_every_real_file() {
         assert_eq!(json["translation"]["mode"], "auto", "{name}");
     }
 }
+
+#[test]
+fn render_views_are_orthographic_framed_and_differ() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-views");
+    std::fs::create_dir_all(&dir).unwrap();
+    let walk = shared!("corpus/cmu_12_01_walk_crlf.bvh");
+    let render = |view: &str| {
+        let out = dir.join(format!("{view}.png"));
+        let args = [
+            "render",
+            &walk,
+            "--frame",
+            "100",
+            "--size",
+            "320x180",
+            "--msaa",
+            "1",
+            "--shadows",
+            "off",
+            "--view",
+            view,
+            "-o",
+        ];
+        let mut args = args.to_vec();
+        let out_text = out.display().to_string();
+        args.push(&out_text);
+        render_png(&args, &out)
+    };
+    let images: Vec<_> = ["front", "right", "top"]
+        .iter()
+        .map(|v| render(v))
+        .collect();
+    for (view, image) in ["front", "right", "top"].iter().zip(&images) {
+        // Framed: the figure is there, and none of it touches the image's border. Its bones
+        // are steel blue; the floor's grid (seen from the top) is grey.
+        let drawn = |x: u32, y: u32| {
+            let [r, _, b, _] = image.pixel(x, y);
+            b > 90 && b > r.saturating_add(25)
+        };
+        let count = (0..image.height)
+            .flat_map(|y| (0..image.width).map(move |x| (x, y)))
+            .filter(|&(x, y)| drawn(x, y))
+            .count();
+        assert!(count > 300, "{view}: the figure is drawn ({count} pixels)");
+        for x in 0..image.width {
+            assert!(
+                !drawn(x, 0) && !drawn(x, image.height - 1),
+                "{view}: cut at the top or bottom"
+            );
+        }
+        for y in 0..image.height {
+            assert!(
+                !drawn(0, y) && !drawn(image.width - 1, y),
+                "{view}: cut at a side"
+            );
+        }
+    }
+    assert_ne!(images[0].pixels, images[1].pixels, "front and right differ");
+    assert_ne!(images[1].pixels, images[2].pixels, "right and top differ");
+    let conflict = kinema(&[
+        "render", &walk, "--view", "top", "--camera", "0,0,5", "-o", "x.png",
+    ]);
+    assert_eq!(
+        conflict.status.code(),
+        Some(2),
+        "--view and --camera conflict"
+    );
+}

@@ -95,6 +95,15 @@ pub fn run(
         follow_smoothing: args.follow,
         ..CameraSettings::default()
     };
+    let mut view = crate::camera::OrbitCamera {
+        yaw: camera.yaw_degrees.to_radians(),
+        pitch: camera.pitch_degrees.to_radians(),
+        ..Default::default()
+    };
+    super::render::apply_view(&mut view, args);
+    camera.yaw_degrees = view.yaw.to_degrees();
+    camera.pitch_degrees = view.pitch.to_degrees();
+    camera.orthographic = view.orthographic;
     if let Some(given) = args.camera {
         camera.yaw_degrees = given.yaw_degrees;
         camera.pitch_degrees = given.pitch_degrees;

@@ -9,6 +9,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 
 use crate::analysis::UpAxis;
+use crate::camera::ViewPreset;
 use crate::headless::Headless;
 use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
@@ -132,6 +133,30 @@ impl From<UpArg> for UpChoice {
     }
 }
 
+/// Blender's numpad views, for figures: front (1), right (3), top (7) and their opposites.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ViewArg {
+    Front,
+    Back,
+    Right,
+    Left,
+    Top,
+    Bottom,
+}
+
+impl From<ViewArg> for ViewPreset {
+    fn from(view: ViewArg) -> ViewPreset {
+        match view {
+            ViewArg::Front => ViewPreset::Front,
+            ViewArg::Back => ViewPreset::Back,
+            ViewArg::Right => ViewPreset::Right,
+            ViewArg::Left => ViewPreset::Left,
+            ViewArg::Top => ViewPreset::Top,
+            ViewArg::Bottom => ViewPreset::Bottom,
+        }
+    }
+}
+
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     pub file: PathBuf,
@@ -171,6 +196,13 @@ pub struct RenderArgs {
     /// Camera angles in degrees and distance in file units (default: framed automatically).
     #[arg(long, value_name = "YAW,PITCH,DIST", allow_hyphen_values = true)]
     pub camera: Option<CameraArg>,
+    /// Look from the front, a side, the top…: orthographic, framed automatically (the
+    /// figures of papers; `--camera` sets free angles instead).
+    #[arg(long, value_enum, conflicts_with = "camera")]
+    pub view: Option<ViewArg>,
+    /// Orthographic projection, at any angle (implied by --view).
+    #[arg(long)]
+    pub ortho: bool,
     #[arg(long, value_enum, default_value_t = UpArg::Auto)]
     pub up: UpArg,
     /// Multisampling: 4 where the GPU supports it, or 1 for exact, repeatable images.
@@ -246,6 +278,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         size.height,
         args.msaa,
     )?;
+    apply_view(&mut headless.camera, args);
     if let Some(count) = args.look.strobe {
         if let Some(range) = args.frames {
             check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
@@ -295,6 +328,14 @@ pub(super) fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyh
         );
     }
     Ok(())
+}
+
+/// `--view` and `--ortho`, before framing (which keeps the angles it is given).
+pub(super) fn apply_view(camera: &mut crate::camera::OrbitCamera, args: &RenderArgs) {
+    if let Some(view) = args.view {
+        camera.set_view(view.into());
+    }
+    camera.orthographic |= args.ortho;
 }
 
 pub(super) fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {

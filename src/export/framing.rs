@@ -24,6 +24,8 @@ pub struct CameraSettings {
     pub turntable_degrees_per_second: Option<f32>,
     /// Keep the first character's root in view, averaged over this many seconds (0: exactly).
     pub follow_smoothing: Option<f64>,
+    /// Orthographic projection (side and top views for figures).
+    pub orthographic: bool,
 }
 
 impl Default for CameraSettings {
@@ -37,6 +39,7 @@ impl Default for CameraSettings {
             target: None,
             turntable_degrees_per_second: None,
             follow_smoothing: None,
+            orthographic: false,
         }
     }
 }
@@ -57,6 +60,7 @@ pub fn plan(
     let mut camera = OrbitCamera {
         yaw: settings.yaw_degrees.to_radians(),
         pitch: settings.pitch_degrees.to_radians(),
+        orthographic: settings.orthographic,
         ..OrbitCamera::default()
     };
     let follow = settings

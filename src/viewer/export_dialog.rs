@@ -160,6 +160,7 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
         CameraChoice::CurrentView => CameraSettings {
             yaw_degrees: viewer.camera.yaw.to_degrees(),
             pitch_degrees: viewer.camera.pitch.to_degrees(),
+            orthographic: viewer.camera.orthographic,
             distance: Some(viewer.camera.distance),
             target: Some(viewer.camera.target),
             ..CameraSettings::default()
@@ -167,12 +168,14 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
         CameraChoice::Turntable => CameraSettings {
             yaw_degrees: viewer.camera.yaw.to_degrees(),
             pitch_degrees: viewer.camera.pitch.to_degrees(),
+            orthographic: viewer.camera.orthographic,
             turntable_degrees_per_second: Some(settings.turntable_degrees_per_second),
             ..CameraSettings::default()
         },
         CameraChoice::Follow => CameraSettings {
             yaw_degrees: viewer.camera.yaw.to_degrees(),
             pitch_degrees: viewer.camera.pitch.to_degrees(),
+            orthographic: viewer.camera.orthographic,
             follow_smoothing: Some(0.5),
             ..CameraSettings::default()
         },
