@@ -243,6 +243,7 @@ fn frame_draw_data<'a>(
         &FrameSettings {
             copies: options.copies,
             show_grid,
+            only: None,
         },
     )
 }

@@ -215,23 +215,37 @@ fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Viewer
     );
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state.clone());
     let mut scene = SceneView::new(&render_state.device, 1);
+    let mut second = SceneView::new(&render_state.device, 1);
     Harness::builder()
         .with_size(size)
         .renderer(renderer)
         .build_ui_state(
             move |ui, viewer: &mut Viewer| {
                 viewer.scene_texture = scene.texture_id();
+                viewer.second_scene_texture = second.texture_id();
                 panels::show(ui, viewer);
                 viewer.update(Duration::ZERO);
-                let (draw, size) = viewer.scene_draw_data(ui.ctx().pixels_per_point());
-                let commands = scene.paint(
+                let pixels_per_point = ui.ctx().pixels_per_point();
+                let (draw, size) = viewer.scene_draw_data(pixels_per_point);
+                let mut renderer = render_state.renderer.write();
+                let mut commands = vec![scene.paint(
                     &render_state.device,
                     &render_state.queue,
-                    &mut render_state.renderer.write(),
+                    &mut renderer,
                     size,
                     &draw,
-                );
-                render_state.queue.submit([commands]);
+                )];
+                // Compare's second view, when shown, as the window paints it.
+                if let Some((draw, size)) = viewer.second_scene_draw_data(pixels_per_point) {
+                    commands.push(second.paint(
+                        &render_state.device,
+                        &render_state.queue,
+                        &mut renderer,
+                        size,
+                        &draw,
+                    ));
+                }
+                render_state.queue.submit(commands);
             },
             viewer,
         )
@@ -915,13 +929,42 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         a[0],
         b[0]
     );
-    harness.get_by_label("Overlay").click_accesskit();
+    harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
     assert_ne!(
         harness.state().stage.characters[0].placement,
         harness.state().stage.characters[1].placement,
         "side by side again"
     );
+    // Two views: A alone on the left, B alone on the right, seen alike, one timeline.
+    harness.get_by_label("Two views").click_accesskit();
+    harness.run_steps(2);
+    let state = harness.state();
+    let second = state.second_viewport.expect("a second view");
+    assert!(state.viewport.right() <= second.left() && state.viewport.width() > 100.0);
+    let count = |draw: &kinema::render::DrawData| -> usize {
+        draw.joints.iter().map(|part| part.len()).sum()
+    };
+    let joints = state.stage.characters[0].evaluator.rig().joint_count();
+    let (first, _) = state.scene_draw_data(1.0);
+    let (second_draw, _) = state.second_scene_draw_data(1.0).unwrap();
+    assert_eq!(count(&first), joints, "A alone in the first view");
+    assert_eq!(count(&second_draw), joints, "B alone in the second");
+    let a_root = first.joints[0][0];
+    let b_root = second_draw.joints[0][0];
+    assert_ne!(a_root.color, b_root.color, "B's, not A's (its heat colour)");
+    // B's root lands where A's does in its own view: the same camera, moved by B's place.
+    let project = |clip: glam::Mat4, instance: &kinema::render::MeshInstance| {
+        let [x, y, z] = [0, 1, 2].map(|row| instance.rows[row][3]);
+        let p = clip * glam::Vec4::new(x, y, z, 1.0);
+        glam::Vec2::new(p.x / p.w, p.y / p.w)
+    };
+    let a_at = project(first.view.clip_from_world, &a_root);
+    let b_at = project(second_draw.view.clip_from_world, &b_root);
+    assert!((a_at - b_at).length() < 1e-3, "{a_at} vs {b_at}");
+    harness.get_by_label("Beside").click_accesskit();
+    harness.run_steps(2);
+    assert!(harness.state().second_viewport.is_none(), "one view again");
 }
 
 #[test]
@@ -939,7 +982,7 @@ fn compare_says_so_when_the_skeletons_share_no_joint_names() {
 }
 
 #[test]
-fn snapshot_of_compare_with_overlay_and_error_heat() {
+fn snapshot_of_compare_in_two_views_with_error_heat() {
     let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
     let original = kinema_bvh::load(&path).unwrap();
     let elbow = common::column(&original, "LeftElbow", "Zrotation");
@@ -958,10 +1001,10 @@ fn snapshot_of_compare_with_overlay_and_error_heat() {
     viewer.clock.playing = false;
     viewer.clock.seek_frame(30);
     viewer.compare.enabled = true;
-    viewer.compare.overlay = true;
+    viewer.compare.layout = kinema::viewer::compare_panel::CompareLayout::TwoViews;
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 1250.0));
     harness.run_steps(3);
-    // Framed on the overlaid pair, as F does.
+    // Framed on A, as F does; B's view follows.
     harness.state_mut().fit_requested = true;
     harness.run_steps(3);
     harness.snapshot("viewer_compare");

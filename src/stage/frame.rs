@@ -52,6 +52,9 @@ impl FrameTarget {
 pub struct FrameSettings {
     pub copies: usize,
     pub show_grid: bool,
+    /// Draw only this character's figures (a view of one of several files, as compare's
+    /// two views do); `None`: everyone.
+    pub only: Option<usize>,
 }
 
 impl Default for FrameSettings {
@@ -59,6 +62,7 @@ impl Default for FrameSettings {
         FrameSettings {
             copies: 1,
             show_grid: true,
+            only: None,
         }
     }
 }
@@ -87,6 +91,17 @@ pub fn draw_data<'a>(
     });
     let mut floor = stage.floor(settings.copies);
     (floor.tone, floor.line) = look.floor_colors();
+    let (bones, joints, shadows) = match settings.only {
+        Some(character) => {
+            let parts = stage.character_parts(character);
+            (parts.bones, parts.joints, parts.shadows)
+        }
+        None => (
+            stage.bones().to_vec(),
+            stage.joints().to_vec(),
+            stage.shadows().to_vec(),
+        ),
+    };
     DrawData {
         view: View {
             clip_from_world: camera.clip_from_world(target.aspect(), scene_radius),
@@ -97,16 +112,16 @@ pub fn draw_data<'a>(
         background: look.background(),
         floor,
         show_grid: settings.show_grid,
-        bones: stage.bones().to_vec(),
+        bones,
         bone_mesh: match look.bones {
             BoneStyle::Octahedron => BoneMesh::Octahedron,
             BoneStyle::Capsule => BoneMesh::Cylinder,
         },
-        joints: stage.joints().to_vec(),
+        joints,
         ghost_bones: vec![stage.ghost_bones()],
         ghost_joints: vec![stage.ghost_joints()],
         lines: vec![stage.lines()],
-        shadows: stage.shadows().to_vec(),
+        shadows,
         shadow_map,
         sphere_detail: SphereDetail::for_radius_pixels(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),

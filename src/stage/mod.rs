@@ -85,6 +85,25 @@ struct ThreadOutput {
     /// Display-space points of copy 0 of each character this thread built (others stay
     /// empty): what the viewer labels and picks, so it need not evaluate the pose again.
     first_copy_positions: Vec<Vec<Vec3>>,
+    /// Where each figure's instances start in `bones`, `joints` and `shadows`, in build
+    /// order, with its character: what one view of a single character draws.
+    figure_starts: Vec<FigureStart>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct FigureStart {
+    character: usize,
+    bones: usize,
+    joints: usize,
+    shadows: usize,
+}
+
+/// One character's share of the last build's opaque instances and contact shadows (all its
+/// copies), in as many pieces as threads built it in.
+pub struct CharacterParts<'a> {
+    pub bones: Vec<&'a [MeshInstance]>,
+    pub joints: Vec<&'a [MeshInstance]>,
+    pub shadows: Vec<&'a [ContactShadow]>,
 }
 
 /// Below this many characters (all copies counted) a second thread costs more than it saves.
@@ -204,6 +223,37 @@ impl Stage {
         [&self.per_thread[0].joints, &self.per_thread[1].joints]
     }
 
+    /// The instances of `character` alone (a view of one of several files).
+    pub fn character_parts(&self, character: usize) -> CharacterParts<'_> {
+        let mut parts = CharacterParts {
+            bones: Vec::new(),
+            joints: Vec::new(),
+            shadows: Vec::new(),
+        };
+        for output in &self.per_thread {
+            let starts = &output.figure_starts;
+            let Some(first) = starts.iter().position(|s| s.character == character) else {
+                continue;
+            };
+            let last = starts[first..]
+                .iter()
+                .position(|s| s.character != character)
+                .map_or(starts.len(), |n| first + n);
+            let end = starts.get(last);
+            let (from, to) = (starts[first], end);
+            parts
+                .bones
+                .push(&output.bones[from.bones..to.map_or(output.bones.len(), |e| e.bones)]);
+            parts
+                .joints
+                .push(&output.joints[from.joints..to.map_or(output.joints.len(), |e| e.joints)]);
+            parts.shadows.push(
+                &output.shadows[from.shadows..to.map_or(output.shadows.len(), |e| e.shadows)],
+            );
+        }
+        parts
+    }
+
     pub fn shadows(&self) -> [&[ContactShadow]; 3] {
         [
             &self.ghosts.shadows,
@@ -309,22 +359,41 @@ impl Stage {
 
     /// Bounds of everything the stage can show over all frames, copies included.
     pub fn bounds(&self, copies: usize) -> Bounds {
+        self.bounds_standing_at(copies, |c| c.placement)
+    }
+
+    /// Bounds of `characters` (indices) all standing where `at` stands, copies included:
+    /// what compare's two views must each hold, as B's view is A's moved by B's place.
+    pub fn bounds_of_views(&self, copies: usize, at: usize, characters: &[usize]) -> Bounds {
+        let place = self.characters.get(at).map_or(Vec3::ZERO, |c| c.placement);
+        characters
+            .iter()
+            .filter_map(|&index| self.characters.get(index))
+            .map(|character| Self::figure_bounds(character, copies, place))
+            .reduce(Bounds::union)
+            .unwrap_or_else(|| self.bounds(copies))
+    }
+
+    fn bounds_standing_at(&self, copies: usize, place: impl Fn(&Character) -> Vec3) -> Bounds {
         let mut all: Option<Bounds> = None;
         for character in &self.characters {
-            let (first, _) = Self::copy_placement(character, 0, copies);
-            let (last, _) = Self::copy_placement(character, copies.saturating_sub(1), copies);
-            let corner_min = first.min(last) + character.placement;
-            let corner_max = first.max(last) + character.placement;
-            let bounds = Bounds {
-                min: character.bounds.min + corner_min,
-                max: character.bounds.max + corner_max,
-            };
+            let bounds = Self::figure_bounds(character, copies, place(character));
             all = Some(all.map_or(bounds, |all| all.union(bounds)));
         }
         all.unwrap_or(Bounds {
             min: Vec3::ZERO,
             max: Vec3::ONE,
         })
+    }
+
+    /// One character's bounds over the clip with all its copies, standing at `place`.
+    fn figure_bounds(character: &Character, copies: usize, place: Vec3) -> Bounds {
+        let (first, _) = Self::copy_placement(character, 0, copies);
+        let (last, _) = Self::copy_placement(character, copies.saturating_sub(1), copies);
+        Bounds {
+            min: character.bounds.min + first.min(last) + place,
+            max: character.bounds.max + first.max(last) + place,
+        }
     }
 
     /// Bounds of what is shown at each of `times` (seconds), copies included: framing for
@@ -549,6 +618,7 @@ fn build_figures(
     output.bones.clear();
     output.joints.clear();
     output.shadows.clear();
+    output.figure_starts.clear();
     if output.poses.len() != characters.len() {
         output.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
     }
@@ -557,6 +627,12 @@ fn build_figures(
         .resize_with(characters.len(), Vec::new);
     for figure in range {
         let (index, copy) = (figure / copies, figure % copies);
+        output.figure_starts.push(FigureStart {
+            character: index,
+            bones: output.bones.len(),
+            joints: output.joints.len(),
+            shadows: output.shadows.len(),
+        });
         let character = &characters[index];
         let pose = &mut output.poses[index];
         let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);

@@ -118,6 +118,10 @@ struct WindowState {
     surface: WindowSurface,
     gpu: Gpu,
     scene: SceneView,
+    /// Compare's second view, made when first shown.
+    second_scene: Option<SceneView>,
+    /// The multisampling both views render with.
+    samples: u32,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
 }
@@ -182,6 +186,8 @@ impl WindowState {
             surface,
             gpu,
             scene,
+            second_scene: None,
+            samples,
             egui_state,
             egui_renderer,
         })
@@ -192,6 +198,7 @@ impl WindowState {
     /// the renderer.
     fn run_ui(&mut self, viewer: &mut Viewer) -> UiFrame {
         viewer.scene_texture = self.scene.texture_id();
+        viewer.second_scene_texture = self.second_scene.as_ref().and_then(SceneView::texture_id);
         let raw_input = self.egui_state.take_egui_input(&self.window);
         let ctx = self.egui_state.egui_ctx().clone();
         let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
@@ -233,6 +240,20 @@ impl WindowState {
             view_size,
             &draw,
         );
+        let mut commands = vec![scene_commands];
+        if let Some((draw, size)) = viewer.second_scene_draw_data(ui.pixels_per_point) {
+            let samples = self.samples;
+            let second = self
+                .second_scene
+                .get_or_insert_with(|| SceneView::new(&self.gpu.device, samples));
+            commands.push(second.paint(
+                &self.gpu.device,
+                &self.gpu.queue,
+                &mut self.egui_renderer,
+                size,
+                &draw,
+            ));
+        }
         let (width, height) = self.surface.size();
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [width, height],
@@ -241,7 +262,6 @@ impl WindowState {
         let ctx = self.egui_state.egui_ctx();
         let paint_jobs = ctx.tessellate(ui.shapes, ui.pixels_per_point);
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        let mut commands = vec![scene_commands];
         commands.extend(self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,

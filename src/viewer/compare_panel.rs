@@ -30,6 +30,16 @@ struct Key {
     translation: TranslationMode,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompareLayout {
+    /// Side by side in one view, as files opened together stand.
+    Beside,
+    /// B on A, both in their own data's coordinates.
+    Overlay,
+    /// A and B each alone in a view of its own, side by side, seen from the same angle.
+    TwoViews,
+}
+
 #[derive(Debug)]
 pub struct ComparePanel {
     pub enabled: bool,
@@ -39,8 +49,8 @@ pub struct ComparePanel {
     pub align: Align,
     /// B's time = A's time − offset (seconds).
     pub offset: f64,
-    /// B drawn on A instead of beside it.
-    pub overlay: bool,
+    /// Where B is drawn: beside A, on A, or in a view of its own.
+    pub layout: CompareLayout,
     /// B's joints coloured by their mean error.
     pub heat: bool,
     computed: Option<(Key, Result<Comparison, String>)>,
@@ -59,7 +69,7 @@ impl Default for ComparePanel {
             other: 1,
             align: Align::None,
             offset: 0.0,
-            overlay: false,
+            layout: CompareLayout::Beside,
             heat: true,
             computed: None,
             curve: None,
@@ -88,7 +98,7 @@ pub fn update(viewer: &mut Viewer) {
     let count = viewer.stage.characters.len();
     let panel = &mut viewer.compare;
     if !panel.enabled || count < 2 {
-        if panel.computed.is_some() || panel.overlay {
+        if panel.computed.is_some() || panel.layout == CompareLayout::Overlay {
             panel.invalidate();
             viewer.stage.set_overlay(None);
             for character in &mut viewer.stage.characters {
@@ -123,7 +133,7 @@ pub fn update(viewer: &mut Viewer) {
         });
         panel.computed = Some((key, result));
     }
-    let overlay = panel.overlay.then_some((key.reference, key.other));
+    let overlay = (panel.layout == CompareLayout::Overlay).then_some((key.reference, key.other));
     viewer.stage.set_overlay(overlay);
     let heat = match (&panel.computed, panel.heat) {
         (Some((_, Ok(result))), true) => Some(heat_colors(
@@ -184,6 +194,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .iter()
         .map(|c| c.name().to_owned())
         .collect();
+    let mut refit = false;
     let panel = &mut viewer.compare;
     egui::Grid::new("compare controls")
         .num_columns(2)
@@ -242,14 +253,38 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
             ui.end_row();
             ui.label("Show");
             ui.horizontal(|ui| {
-                ui.checkbox(&mut panel.overlay, "Overlay")
-                    .on_hover_text("B on A, in their own coordinates, instead of beside it");
-                ui.checkbox(&mut panel.heat, "Error heat").on_hover_text(
-                    "B's joints coloured by their mean error: blue none, red the worst",
-                );
+                for (layout, name, hover) in [
+                    (CompareLayout::Beside, "Beside", "B beside A in one view"),
+                    (
+                        CompareLayout::Overlay,
+                        "Overlay",
+                        "B on A, in their own coordinates",
+                    ),
+                    (
+                        CompareLayout::TwoViews,
+                        "Two views",
+                        "A and B each in a view of its own, seen alike, one timeline",
+                    ),
+                ] {
+                    if ui
+                        .selectable_value(&mut panel.layout, layout, name)
+                        .on_hover_text(hover)
+                        .changed()
+                    {
+                        // Each layout frames what it shows.
+                        refit = true;
+                    }
+                }
             });
             ui.end_row();
+            ui.label("");
+            ui.checkbox(&mut panel.heat, "Error heat")
+                .on_hover_text("B's joints coloured by their mean error: blue none, red the worst");
+            ui.end_row();
         });
+    if refit {
+        viewer.fit_requested = true;
+    }
 }
 
 fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {

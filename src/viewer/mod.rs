@@ -101,6 +101,9 @@ pub struct Viewer {
     /// The texture the 3D view shows (`scene_view::SceneView::texture_id`), set by whoever
     /// paints it: the window, or a UI test.
     pub scene_texture: Option<egui::TextureId>,
+    /// Compare's second view (B beside A on one timeline): where it is and its texture.
+    pub second_viewport: Option<egui::Rect>,
+    pub second_scene_texture: Option<egui::TextureId>,
     /// Set when files should be chosen in a dialog (Ctrl+O, the Open button).
     pub open_requested: bool,
     /// Files to open, chosen in the UI (the Recent menu); the window opens them.
@@ -139,6 +142,8 @@ impl Viewer {
             stats: FrameStats::default(),
             viewport: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
             scene_texture: None,
+            second_viewport: None,
+            second_scene_texture: None,
             requested_paths: Vec::new(),
             recent: Vec::new(),
             screenshot_requested: false,
@@ -305,7 +310,12 @@ impl Viewer {
         self.stage.build(self.clock.time(), &options);
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
         if self.fit_requested {
-            self.camera.fit(&self.stage.bounds(self.copies), aspect);
+            let bounds = match self.two_views() {
+                // Each view holds its own figure: both framed as if standing at A's place.
+                Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
+                None => self.stage.bounds(self.copies),
+            };
+            self.camera.fit(&bounds, aspect);
             self.fit_requested = false;
         }
         if self.view.follow_root
@@ -395,11 +405,13 @@ impl Viewer {
         ))
     }
 
-    /// The same for a view of `size` pixels (a screenshot, an export).
+    /// The same for a view of `size` pixels (a screenshot, an export). With compare's two
+    /// views, the first shows A alone.
     pub fn scene_draw_data_sized(&self, size: (u32, u32)) -> (DrawData<'_>, (u32, u32)) {
         let settings = FrameSettings {
             copies: self.copies,
             show_grid: self.view.grid,
+            only: self.two_views().map(|(a, _)| a),
         };
         let draw = draw_data(
             &self.stage,
@@ -408,6 +420,54 @@ impl Viewer {
             &settings,
         );
         (draw, size)
+    }
+
+    /// Compare's two views, when chosen: (A, B), each alone in its own view, one timeline.
+    pub fn two_views(&self) -> Option<(usize, usize)> {
+        let compare = &self.compare;
+        (compare.enabled
+            && compare.layout == compare_panel::CompareLayout::TwoViews
+            && self.stage.characters.len() > 1)
+            .then_some((compare.reference, compare.other))
+    }
+
+    /// The second view's camera: the first's, moved by where B stands from A, so B is seen
+    /// exactly as A is (orbit, pan and zoom move both).
+    pub fn second_camera(&self) -> Option<OrbitCamera> {
+        let (a, b) = self.two_views()?;
+        let placement = |i: usize| self.stage.characters.get(i).map(|c| c.placement);
+        Some(OrbitCamera {
+            target: self.camera.target + placement(b)? - placement(a)?,
+            ..self.camera
+        })
+    }
+
+    /// The second view's draw data and size in pixels, when there is one.
+    pub fn second_scene_draw_data(
+        &self,
+        pixels_per_point: f32,
+    ) -> Option<(DrawData<'_>, (u32, u32))> {
+        let ((_, b), rect, camera) = (
+            self.two_views()?,
+            self.second_viewport?,
+            self.second_camera()?,
+        );
+        let size = (
+            (rect.width() * pixels_per_point).round().max(1.0) as u32,
+            (rect.height() * pixels_per_point).round().max(1.0) as u32,
+        );
+        let settings = FrameSettings {
+            copies: self.copies,
+            show_grid: self.view.grid,
+            only: Some(b),
+        };
+        let draw = draw_data(
+            &self.stage,
+            &camera,
+            FrameTarget::whole(size.0, size.1),
+            &settings,
+        );
+        Some((draw, size))
     }
 
     /// Where a display-space point lands in the viewport, in points.

@@ -578,9 +578,40 @@ fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize
 /// (wheel or pinch, towards the cursor), click to select a joint.
 fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let rect = ui.max_rect();
-    viewer.viewport = rect;
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    super::scene_view::show(ui, rect, viewer.scene_texture, viewer.look().theme);
+    let theme = viewer.look().theme;
+    if let Some((a, b)) = viewer.two_views() {
+        // Compare's two views: A on the left, B on the right, a thin gap between.
+        let half = (rect.width() - 2.0).max(2.0) * 0.5;
+        let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
+        let right = egui::Rect::from_min_size(
+            egui::pos2(rect.right() - half, rect.top()),
+            egui::vec2(half, rect.height()),
+        );
+        viewer.viewport = left;
+        viewer.second_viewport = Some(right);
+        super::scene_view::show(ui, left, viewer.scene_texture, theme);
+        super::scene_view::show(ui, right, viewer.second_scene_texture, theme);
+        let painter = ui.painter();
+        for (view, character, label) in [(left, a, "A"), (right, b, "B")] {
+            let name = viewer
+                .stage
+                .characters
+                .get(character)
+                .map_or("", |c| c.name());
+            painter.text(
+                view.left_top() + egui::vec2(8.0, 6.0),
+                Align2::LEFT_TOP,
+                format!("{label}: {name}"),
+                egui::FontId::proportional(13.0),
+                Color32::from_gray(230),
+            );
+        }
+    } else {
+        viewer.viewport = rect;
+        viewer.second_viewport = None;
+        super::scene_view::show(ui, rect, viewer.scene_texture, theme);
+    }
     let delta = response.drag_delta();
     let shift = ui.input(|i| i.modifiers.shift);
     let height = rect.height().max(1.0);
