@@ -1140,3 +1140,33 @@ fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
     let view = harness.state().view;
     assert!(!view.overlays.onion && !view.overlays.trails);
 }
+
+#[test]
+fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let original = kinema_bvh::load(&path).unwrap();
+    let x = common::column(&original, "Hips", "Xposition");
+    let z = common::column(&original, "LeftShoulder", "Zrotation");
+    let broken = common::with_values(&original, |values, channels| {
+        values[10 * channels + x] = f32::NAN;
+        values[11 * channels + x] = 3e30;
+        values[12 * channels + x] = f32::INFINITY;
+        values[20 * channels + z] = -3e38;
+    });
+    let mut viewer = Viewer::new(vec![MotionFile::new(None, "broken.bvh".into(), broken)], 1);
+    viewer.clock.playing = false;
+    viewer.selected = Some((0, 0));
+    // Rendered: the GPU draws whatever FK made of those frames.
+    let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
+    for frame in [10, 11, 12, 20] {
+        harness.state_mut().clock.seek_frame(frame);
+        harness.run_steps(2);
+    }
+    assert_eq!(
+        harness.state().curves.plot_rects.len(),
+        3,
+        "the curves are drawn"
+    );
+    let render = harness.render().expect("the frame renders");
+    assert!(render.width() > 0);
+}
