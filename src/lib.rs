@@ -8,6 +8,7 @@ pub mod cli;
 pub mod desktop;
 pub mod export;
 pub mod headless;
+pub mod library;
 pub mod motion_file;
 pub mod playback;
 pub mod pose;

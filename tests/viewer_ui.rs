@@ -1170,3 +1170,191 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
     let render = harness.render().expect("the frame renders");
     assert!(render.width() > 0);
 }
+
+/// A library of `count` real files (the vendored ones, linked again and again in nested
+/// folders), one broken file and one that is not BVH at all.
+fn library_folder(name: &str, count: usize) -> std::path::PathBuf {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let sources: Vec<_> = std::fs::read_dir(kinema_testkit::vendored_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "bvh"))
+        .filter(|p| !p.to_string_lossy().contains("truncated"))
+        .collect();
+    for i in 0..count {
+        let source = &sources[i % sources.len()];
+        let folder = dir.join(format!("take{}", i / 10));
+        std::fs::create_dir_all(&folder).unwrap();
+        let target = folder.join(format!(
+            "{i:03}_{}",
+            source.file_name().unwrap().to_string_lossy()
+        ));
+        if std::fs::hard_link(source, &target).is_err() {
+            std::fs::copy(source, &target).unwrap();
+        }
+    }
+    std::fs::write(
+        dir.join("broken.bvh"),
+        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("not_a_bvh.bvh"),
+        [0x89u8, b'P', b'N', b'G', 0, 1, 2],
+    )
+    .unwrap();
+    dir
+}
+
+fn finish_library(harness: &mut Harness<'static, Viewer>) {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while harness
+        .state()
+        .library
+        .as_ref()
+        .is_some_and(|l| l.progress().0 < l.progress().1)
+    {
+        assert!(
+            Instant::now() < deadline,
+            "the library never finished loading"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        harness.run_steps(1);
+    }
+    harness.run_steps(3);
+}
+
+#[test]
+fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
+    let dir = library_folder("library-100", 100);
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_library(&[dir], || {}).unwrap();
+    let mut harness = harness(viewer);
+    harness.set_size(egui::vec2(1280.0, 800.0));
+    finish_library(&mut harness);
+    let state = harness.state();
+    let library = state.library.as_ref().unwrap();
+    assert_eq!(library.entries.len(), 102);
+    assert_eq!(
+        library.failed(),
+        2,
+        "the broken file and the PNG are error tiles"
+    );
+    assert_eq!(library.error_cells.len(), 2);
+    assert_eq!(library.shown.len(), 100, "every real file is a tile");
+    assert_eq!(state.stage.characters.len(), 100);
+    assert!(state.clock.playing, "all playing at once");
+    assert_eq!(state.title(), "Library (102 clips) — Kinema");
+    // Every tile is in view, none on another.
+    for (cell, character) in library.tile_cells.iter().zip(&state.stage.characters) {
+        let at = glam::Vec3::new(cell.center().x, 0.0, cell.center().y);
+        assert!(
+            state
+                .project(at)
+                .is_some_and(|p| state.viewport.contains(p))
+        );
+        assert!(character.placement.is_finite());
+    }
+    harness.get_by_label_contains("Library: 102 clips");
+    harness.get_by_label("2 failed");
+    // The filter, typed.
+    harness
+        .get_by_role(egui::accesskit::Role::TextInput)
+        .click();
+    harness.run_steps(1);
+    harness
+        .get_by_role(egui::accesskit::Role::TextInput)
+        .type_text("walk");
+    harness.run_steps(3);
+    let walks = harness
+        .state()
+        .library
+        .as_ref()
+        .unwrap()
+        .entries
+        .iter()
+        .filter(|e| e.name.to_lowercase().contains("walk"))
+        .count();
+    assert!(walks > 0 && walks < 100);
+    assert_eq!(
+        harness.state().stage.characters.len(),
+        walks,
+        "only the walks"
+    );
+    // Sorting by joint count puts the most joints first.
+    harness.get_by_label("Joint count").click();
+    harness.run_steps(2);
+    let joints: Vec<usize> = harness
+        .state()
+        .stage
+        .characters
+        .iter()
+        .map(|c| c.evaluator.rig().joint_count())
+        .collect();
+    assert!(joints.windows(2).all(|w| w[0] >= w[1]), "{joints:?}");
+    // A click on a tile opens that clip alone; "Back to library" comes back.
+    let state = harness.state();
+    let library = state.library.as_ref().unwrap();
+    let (cell, entry) = (library.tile_cells[0], library.shown[0]);
+    let height = state.stage.characters[0].figure_size.y;
+    let at = state
+        .project(glam::Vec3::new(
+            cell.center().x,
+            height * 0.5,
+            cell.center().y,
+        ))
+        .unwrap();
+    let name = library.entries[entry].name.clone();
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(3);
+    let state = harness.state();
+    assert_eq!(
+        state.library.as_ref().unwrap().focus,
+        Some(entry),
+        "{name} opened"
+    );
+    assert_eq!(state.stage.characters.len(), 1);
+    assert_eq!(state.stage.characters[0].file.name, name);
+    harness.get_by_label("Back to library").click();
+    harness.run_steps(3);
+    let state = harness.state();
+    assert_eq!(state.library.as_ref().unwrap().focus, None);
+    assert_eq!(
+        state.stage.characters.len(),
+        walks,
+        "back to the filtered tiles"
+    );
+}
+
+#[test]
+fn a_folder_without_bvh_files_is_a_clear_error() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("library-empty");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "x").unwrap();
+    let error = Viewer::new(Vec::new(), 1)
+        .open_library(&[dir], || {})
+        .unwrap_err();
+    assert!(
+        error.to_string().starts_with("no .bvh files under"),
+        "{error}"
+    );
+}
+
+#[test]
+fn snapshot_of_a_library_of_40_clips() {
+    let dir = library_folder("library-snapshot", 40);
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_library(&[dir], || {}).unwrap();
+    let mut harness = rendered_harness(viewer, egui::vec2(1280.0, 800.0));
+    finish_library(&mut harness);
+    // One moment for every tile, as the snapshot must be the same each run.
+    harness.state_mut().clock.playing = false;
+    harness.state_mut().clock.seek(0.5);
+    harness.state_mut().fit_requested = true;
+    harness.run_steps(3);
+    harness.snapshot("viewer_library");
+}

@@ -24,10 +24,11 @@ use super::{Viewer, panels};
 use crate::render::{AdapterPreference, Gpu};
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub enum Wake {
     Loaded,
-    FileChanged,
+    /// These files changed on disk.
+    FileChanged(Vec<PathBuf>),
 }
 
 /// What a background load calls when done: wake the event loop to take the result in.
@@ -62,7 +63,10 @@ pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
     let mut viewer = Viewer::new(shown, copies);
     viewer.apply_settings(&loaded.settings);
     viewer.notice = loaded.notice;
-    if !files.is_empty() {
+    if files.iter().any(|path| path.is_dir()) {
+        // A folder: the library view of every .bvh under what was given.
+        viewer.open_library(&files, waker(&proxy))?;
+    } else if !files.is_empty() {
         viewer.open_paths(files, waker(&proxy));
     }
     let mut app = App {
@@ -317,10 +321,15 @@ impl ApplicationHandler<Wake> for App {
     }
 
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: Wake) {
-        if let Wake::FileChanged = event {
-            let paths = self.viewer.file_paths();
-            if !paths.is_empty() && self.viewer.loading.is_empty() {
-                self.viewer.open_paths(paths, waker(&self.proxy));
+        if let Wake::FileChanged(changed) = event {
+            if self.viewer.library.is_some() {
+                // In the library, only the tiles of the files that changed reload.
+                super::library_view::reload(&mut self.viewer, &changed);
+            } else {
+                let paths = self.viewer.file_paths();
+                if !paths.is_empty() && self.viewer.loading.is_empty() {
+                    self.viewer.open_paths(paths, waker(&self.proxy));
+                }
             }
         }
         if let Some(state) = &self.window {
@@ -420,6 +429,11 @@ impl App {
                 self.settings.add_recent(&path);
             }
             self.viewer.recent = self.settings.recent_existing().map(Into::into).collect();
+            self.watch_files();
+        }
+        if let Some(library) = &mut self.viewer.library
+            && std::mem::take(&mut library.just_finished)
+        {
             self.watch_files();
         }
         if std::mem::take(&mut self.viewer.open_requested) {
@@ -530,7 +544,7 @@ impl App {
             if let Ok(event) = event
                 && (event.kind.is_modify() || event.kind.is_create())
             {
-                let _ = proxy.send_event(Wake::FileChanged);
+                let _ = proxy.send_event(Wake::FileChanged(event.paths));
             }
         });
         let Ok(mut watcher) = watcher else { return };

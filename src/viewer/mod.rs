@@ -10,6 +10,7 @@ pub mod curves;
 pub mod document;
 pub mod export_dialog;
 pub mod glitches;
+pub mod library_view;
 pub mod overlays_menu;
 pub mod panels;
 pub mod scene_view;
@@ -124,6 +125,8 @@ pub struct Viewer {
     pub glitches: glitches::GlitchPanel,
     /// Compare: B against a reference A, with two or more files open.
     pub compare: compare_panel::ComparePanel,
+    /// The library view (`kinema DIR`): every clip under some folders as tiles.
+    pub library: Option<library_view::Library>,
 }
 
 impl Viewer {
@@ -155,9 +158,28 @@ impl Viewer {
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
             compare: compare_panel::ComparePanel::default(),
+            library: None,
         };
         viewer.replace_files(files);
         viewer
+    }
+
+    /// Opens every .bvh under `roots` (folders, or files) as the library view; files load
+    /// on worker threads, `wake` runs after each.
+    pub fn open_library(
+        &mut self,
+        roots: &[PathBuf],
+        wake: impl Fn() + Clone + Send + 'static,
+    ) -> Result<(), crate::library::ScanError> {
+        let library =
+            library_view::Library::open(roots, crate::library::load::default_workers(), wake)?;
+        self.library = Some(library);
+        self.stage = Stage::new(Vec::new());
+        // From higher up than for one clip: rows of tiles, not a figure, to see.
+        self.camera.pitch = 32f32.to_radians();
+        self.clock.playing = true;
+        self.fit_requested = true;
+        Ok(())
     }
 
     /// Shows `files` instead of what was shown, side by side on one timeline. The clock
@@ -179,6 +201,8 @@ impl Viewer {
         if characters.is_empty() {
             return;
         }
+        // Files opened from the library view (Ctrl+O, a drop) leave it.
+        self.library = None;
         let shown = &self.stage.characters;
         let reload = characters.len() == shown.len()
             && characters
@@ -305,6 +329,7 @@ impl Viewer {
     /// another frame should follow (playing or loading).
     pub fn update(&mut self, elapsed: Duration) -> bool {
         self.clock.advance(elapsed);
+        let library_loading = library_view::update(self);
         compare_panel::update(self);
         let options = self.stage_options();
         self.stage.build(self.clock.time(), &options);
@@ -324,7 +349,7 @@ impl Viewer {
             self.camera.target = *root;
         }
         let exporting = export_dialog::poll(self);
-        self.clock.playing || !self.loading.is_empty() || exporting
+        self.clock.playing || !self.loading.is_empty() || exporting || library_loading
     }
 
     /// Display-space positions of every point of character `index` (its first copy) as
@@ -499,8 +524,12 @@ impl Viewer {
         best.map(|(hit, _)| hit)
     }
 
-    /// The files shown, for reloading and watching (the sample has none).
+    /// The files shown, for reloading and watching (the sample has none); in the library
+    /// view, every file of the library.
     pub fn file_paths(&self) -> Vec<PathBuf> {
+        if let Some(library) = &self.library {
+            return library.entries.iter().map(|e| e.path.clone()).collect();
+        }
         self.stage
             .characters
             .iter()
@@ -509,6 +538,9 @@ impl Viewer {
     }
 
     pub fn title(&self) -> String {
+        if let Some(library) = &self.library {
+            return format!("Library ({} clips) — Kinema", library.entries.len());
+        }
         match self.stage.characters.as_slice() {
             [] => "Kinema".to_owned(),
             [one] => format!("{} — Kinema", one.name()),

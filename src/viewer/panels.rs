@@ -16,7 +16,18 @@ use crate::stage::Character;
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     handle_keys(ui.ctx(), viewer);
     egui::Panel::top("toolbar").show(ui, |ui| toolbar(ui, viewer));
+    if viewer.library.is_some() {
+        egui::Panel::top("library").show(ui, |ui| super::library_view::bar(ui, viewer));
+    }
     egui::Panel::bottom("timeline").show(ui, |ui| timeline(ui, viewer));
+    if super::library_view::grid_shown(viewer) {
+        // Every clip at once: no inspector or curves (they are for one clip, opened by a
+        // click), and no lint of thousands of files.
+        egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
+        overlays(ui.ctx(), viewer);
+        super::export_dialog::window(ui.ctx(), viewer);
+        return;
+    }
     egui::Panel::left("inspector")
         .default_size(280.0)
         .resizable(true)
@@ -39,6 +50,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
     if ctx.egui_wants_keyboard_input() {
         return;
     }
+    let mut back_to_library = false;
     ctx.input_mut(|input| {
         let clock = &mut viewer.clock;
         if input.consume_key(Modifiers::NONE, Key::Space) {
@@ -92,6 +104,11 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::Num5) {
             viewer.camera.toggle_orthographic();
         }
+        if input.consume_key(Modifiers::NONE, Key::Backspace)
+            && viewer.library.as_ref().is_some_and(|l| l.focus.is_some())
+        {
+            back_to_library = true;
+        }
         if input.consume_key(Modifiers::NONE, Key::G) {
             viewer.curves.open = !viewer.curves.open;
         }
@@ -114,6 +131,9 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         }
         super::overlays_menu::handle_keys(input, &mut viewer.view.overlays);
     });
+    if back_to_library {
+        super::library_view::focus(viewer, None);
+    }
 }
 
 fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -294,7 +314,12 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
 }
 
 fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let marks = viewer.glitches.marks(&viewer.stage.characters).to_vec();
+    // The glitch finder is for clips opened on their own, not thousands of tiles.
+    let marks = if super::library_view::grid_shown(viewer) {
+        Vec::new()
+    } else {
+        viewer.glitches.marks(&viewer.stage.characters).to_vec()
+    };
     let clock = &mut viewer.clock;
     ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
@@ -302,7 +327,7 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
         if ui
             .button("Back")
-            .on_hover_text("One frame back (←)")
+            .on_hover_text("One frame back (Left arrow)")
             .clicked()
         {
             clock.step(false);
@@ -313,7 +338,7 @@ fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
         if ui
             .button("Forward")
-            .on_hover_text("One frame forward (→)")
+            .on_hover_text("One frame forward (Right arrow)")
             .clicked()
         {
             clock.step(true);
@@ -633,6 +658,16 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 .map_or(viewer.camera.target, |pointer| point_under(viewer, pointer));
             viewer.camera.zoom_toward(factor, toward);
         }
+    }
+    if super::library_view::grid_shown(viewer) {
+        super::library_view::labels(ui, viewer, rect);
+        if response.clicked()
+            && let Some(pointer) = response.interact_pointer_pos()
+            && let Some(entry) = super::library_view::tile_at(viewer, pointer)
+        {
+            super::library_view::focus(viewer, Some(entry));
+        }
+        return;
     }
     if response.clicked()
         && let Some(pointer) = response.interact_pointer_pos()

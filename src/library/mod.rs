@@ -1,0 +1,9 @@
+//! A motion library: every BVH file under some folders, found (`scan`), loaded in parallel
+//! (`load`) and laid out as a grid of tiles (`grid`), for the viewer's library view.
+
+pub mod grid;
+pub mod load;
+pub mod scan;
+
+pub use load::{LibraryLoader, Loaded};
+pub use scan::{Found, ScanError, find_bvh_files, is_bvh};
