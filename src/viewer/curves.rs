@@ -286,9 +286,7 @@ fn interact(
         next = (start + shift, end + shift);
     }
     if zoom != 1.0 {
-        let center = response
-            .hover_pos()
-            .map_or((start + end) * 0.5, time_at);
+        let center = response.hover_pos().map_or((start + end) * 0.5, time_at);
         let factor = 1.0 / f64::from(zoom);
         next = (
             center + (start - center) * factor,
