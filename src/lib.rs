@@ -7,6 +7,7 @@ pub mod camera;
 pub mod cli;
 pub mod desktop;
 pub mod export;
+pub mod gpu_fk;
 pub mod headless;
 pub mod motion_file;
 pub mod playback;

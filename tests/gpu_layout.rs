@@ -1,4 +1,4 @@
-//! The Pod structs the CPU uploads (`kinema::render::gpu_data`) against the structs the WGSL
+//! The Pod structs the CPU uploads (`kinema::render::gpu_data`, `kinema::gpu_fk::gpu_data`) against the structs the WGSL
 //! declares, read with naga from the exact shader strings the renderer compiles: uniform
 //! structs by size and member offsets, vertex inputs by location, type and byte offset.
 
@@ -126,8 +126,9 @@ fn check(layout: &StructLayout) -> Vec<String> {
 
 #[test]
 fn every_pod_struct_matches_its_wgsl_struct() {
-    let layouts = layouts();
-    assert!(layouts.len() >= 5);
+    let mut layouts = layouts();
+    layouts.extend(kinema::gpu_fk::gpu_data::layouts());
+    assert!(layouts.len() >= 9);
     let problems: Vec<String> = layouts.iter().flat_map(check).collect();
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -1,6 +1,7 @@
 //! Every shader the renderer compiles (`kinema::render::SHADERS`: the exact strings, scene.wgsl
 //! in front of each file) parses and validates with naga, on the CPU. All failures are
-//! reported together, not just the first. And every .wgsl file in shaders/ is one of them.
+//! reported together, not just the first. And every .wgsl file in shaders/ is one of them
+//! (the FK compute shader, which reads no scene uniforms, without scene.wgsl in front).
 
 use std::path::PathBuf;
 
@@ -54,6 +55,10 @@ fn every_file_in_shaders_is_compiled() {
             .find(|(name, _)| name == file)
             .unwrap_or_else(|| panic!("shaders/{file} is not in kinema::render::SHADERS"));
         let own = std::fs::read_to_string(dir.join(file)).unwrap();
-        assert_eq!(*source, prelude.clone() + &own, "{file}: compiled text");
+        // The scene's shaders get scene.wgsl in front; a compute shader stands alone.
+        assert!(
+            *source == prelude.clone() + &own || *source == own,
+            "{file}: the compiled text is neither the file nor scene.wgsl and the file"
+        );
     }
 }

@@ -64,6 +64,48 @@ pub struct FramePosition {
     pub blend: f32,
 }
 
+impl FramePosition {
+    /// Exactly on `frame`.
+    pub fn on_frame(frame: usize) -> FramePosition {
+        FramePosition {
+            frame,
+            next: frame,
+            blend: 0.0,
+        }
+    }
+
+    /// Where time `seconds` falls in a motion of `frame_count` frames `frame_time` apart.
+    /// A free function of the clip's timing, so that the GPU path, which keeps no
+    /// `PoseEvaluator`, places its characters exactly as the CPU does.
+    pub fn at_time(frame_count: usize, frame_time: f64, seconds: f64, wrap: Wrap) -> FramePosition {
+        if frame_count <= 1 || !seconds.is_finite() {
+            return FramePosition::on_frame(0);
+        }
+        let last = frame_count - 1;
+        let mut frames = seconds / frame_time;
+        frames = match wrap {
+            Wrap::Clamp => frames.clamp(0.0, last as f64),
+            Wrap::Loop => frames.rem_euclid(last as f64),
+        };
+        let frame = (frames.floor() as usize).min(last);
+        let blend = (frames - frame as f64) as f32;
+        FramePosition {
+            frame,
+            next: (frame + 1).min(last),
+            blend,
+        }
+    }
+
+    /// This position under `sampling`: unchanged, or snapped to the nearer frame.
+    pub fn sampled(self, sampling: Sampling) -> FramePosition {
+        match sampling {
+            Sampling::Interpolate => self,
+            Sampling::Nearest if self.blend >= 0.5 => FramePosition::on_frame(self.next),
+            Sampling::Nearest => FramePosition::on_frame(self.frame),
+        }
+    }
+}
+
 pub struct PoseEvaluator {
     rig: Rig,
     frame_count: usize,
@@ -190,50 +232,18 @@ impl PoseEvaluator {
 
     /// Where time `seconds` falls between frames.
     pub fn frame_position(&self, seconds: f64, wrap: Wrap) -> FramePosition {
-        if self.frame_count <= 1 || !seconds.is_finite() {
-            return FramePosition {
-                frame: 0,
-                next: 0,
-                blend: 0.0,
-            };
-        }
-        let last = self.frame_count - 1;
-        let mut frames = seconds / self.frame_time;
-        frames = match wrap {
-            Wrap::Clamp => frames.clamp(0.0, last as f64),
-            Wrap::Loop => frames.rem_euclid(last as f64),
-        };
-        let frame = (frames.floor() as usize).min(last);
-        let blend = (frames - frame as f64) as f32;
-        FramePosition {
-            frame,
-            next: (frame + 1).min(last),
-            blend,
-        }
+        FramePosition::at_time(self.frame_count, self.frame_time, seconds, wrap)
     }
 
     /// The pose at frame `frame` (clamped to the last frame; the rest pose if there are none).
     pub fn evaluate_frame(&self, frame: usize, pose: &mut Pose) {
         let frame = frame.min(self.frame_count.saturating_sub(1));
-        self.evaluate_position(
-            FramePosition {
-                frame,
-                next: frame,
-                blend: 0.0,
-            },
-            pose,
-        );
+        self.evaluate_position(FramePosition::on_frame(frame), pose);
     }
 
     /// The pose at time `seconds`.
     pub fn evaluate_time(&self, seconds: f64, wrap: Wrap, sampling: Sampling, pose: &mut Pose) {
-        let mut position = self.frame_position(seconds, wrap);
-        if sampling == Sampling::Nearest && position.blend >= 0.5 {
-            position.frame = position.next;
-        }
-        if sampling == Sampling::Nearest {
-            position.blend = 0.0;
-        }
+        let position = self.frame_position(seconds, wrap).sampled(sampling);
         self.evaluate_position(position, pose);
     }
 

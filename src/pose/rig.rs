@@ -159,6 +159,27 @@ impl Rig {
             .map(move |(joint, drive)| (joint, TranslationRule::under(mode, drive.auto_rule)))
     }
 
+    /// OFFSET of a joint or End Site.
+    pub fn offset(&self, point: usize) -> Vec3 {
+        self.offsets[point]
+    }
+
+    /// The rotation channels of `joint` in CHANNELS order: axis and motion column.
+    pub fn rotation_channels(&self, joint: usize) -> &[(Axis, u32)] {
+        let drive = &self.drives[joint];
+        &drive.rotations[..usize::from(drive.rotation_count)]
+    }
+
+    /// Motion column of the X, Y and Z position channels of `joint`, where present.
+    pub fn position_columns(&self, joint: usize) -> [Option<u32>; 3] {
+        self.drives[joint].positions
+    }
+
+    /// Values per frame of the motion this rig was made for.
+    pub fn channel_count(&self) -> usize {
+        self.channel_count
+    }
+
     /// The root of `point`'s tree.
     pub fn root_of(&self, mut point: usize) -> usize {
         while let Some(parent) = self.parent(point) {

@@ -34,9 +34,14 @@ pub const LINES_WGSL: &str = concat!(
     include_str!("../../shaders/lines.wgsl")
 );
 
+/// The forward-kinematics compute shader (`crate::gpu_fk`); it reads no scene uniforms, so
+/// it stands alone.
+pub const FK_WGSL: &str = include_str!("../../shaders/fk.wgsl");
+
 /// Every shader the renderer compiles: its file name and the exact source.
-pub const SHADERS: [(&str, &str); 3] = [
+pub const SHADERS: [(&str, &str); 4] = [
     ("skeleton.wgsl", SKELETON_WGSL),
     ("grid.wgsl", GRID_WGSL),
     ("lines.wgsl", LINES_WGSL),
+    ("fk.wgsl", FK_WGSL),
 ];

@@ -1,0 +1,145 @@
+//! The `#[repr(C)]` structs the FK compute pass reads and writes, each the twin of the WGSL
+//! struct of the same name in shaders/fk.wgsl. The size assertions catch a changed field here;
+//! tests/gpu_layout.rs compares every member offset with the shader's, read by naga.
+
+use std::mem::offset_of;
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::render::gpu_data::StructLayout;
+
+/// "No column" in a channel table, "no parent" for a root (`NONE` in the shader).
+pub const NONE: u32 = u32::MAX;
+
+/// `FkPoint::flags`: the joint's position channels are added to OFFSET, not replacing it.
+pub const FLAG_ADD: u32 = 1;
+
+/// One skeleton (a rig under one translation mode) and the motion it reads.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FkSkeleton {
+    pub first_point: u32,
+    pub joint_count: u32,
+    /// Joints and End Sites.
+    pub point_count: u32,
+    /// Index in the motion values of frame 0's first channel.
+    pub motion_first: u32,
+    pub channel_count: u32,
+    pub frame_count: u32,
+}
+const _: () = assert!(size_of::<FkSkeleton>() == 24);
+
+/// A joint or an End Site, in `Rig` order.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FkPoint {
+    pub offset: [f32; 3],
+    /// Index within the skeleton, or `NONE` for a root.
+    pub parent: u32,
+    /// Motion columns of the rotation channels in CHANNELS order; `NONE` past the last.
+    pub rotation_columns: [u32; 3],
+    /// The axis (0 = X, 1 = Y, 2 = Z) of rotation channel i in bits 8i..8i+7.
+    pub rotation_axes: u32,
+    /// Motion column of the X, Y and Z position channels, or `NONE`.
+    pub position_columns: [u32; 3],
+    pub flags: u32,
+}
+const _: () = assert!(size_of::<FkPoint>() == 48);
+
+/// One character to evaluate: which skeleton, at which frames, and where its output goes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FkCharacter {
+    pub skeleton: u32,
+    pub frame: u32,
+    pub next: u32,
+    /// 0 shows `frame`; towards 1, `next`.
+    pub blend: f32,
+    /// Index of the character's first point in the output.
+    pub first_output: u32,
+}
+const _: () = assert!(size_of::<FkCharacter>() == 20);
+
+/// `world_from_point` of one point: three rows, the rotation in xyz and the translation in
+/// w (the layout of `render::MeshInstance::rows`, so bone instances can be built from it).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct WorldTransform {
+    pub rows: [[f32; 4]; 3],
+}
+const _: () = assert!(size_of::<WorldTransform>() == 48);
+
+impl WorldTransform {
+    pub fn translation(&self) -> glam::Vec3 {
+        glam::Vec3::new(self.rows[0][3], self.rows[1][3], self.rows[2][3])
+    }
+
+    /// The rotation part, column-major as glam keeps it.
+    pub fn rotation(&self) -> glam::Mat3 {
+        let [r0, r1, r2] = self.rows;
+        glam::Mat3::from_cols(
+            glam::Vec3::new(r0[0], r1[0], r2[0]),
+            glam::Vec3::new(r0[1], r1[1], r2[1]),
+            glam::Vec3::new(r0[2], r1[2], r2[2]),
+        )
+    }
+}
+
+/// Every struct above against its WGSL struct, for tests/gpu_layout.rs.
+pub fn layouts() -> Vec<StructLayout> {
+    let source = crate::render::FK_WGSL;
+    vec![
+        StructLayout {
+            wgsl_name: "FkSkeleton",
+            wgsl_source: source,
+            size: size_of::<FkSkeleton>(),
+            fields: vec![
+                ("first_point", offset_of!(FkSkeleton, first_point)),
+                ("joint_count", offset_of!(FkSkeleton, joint_count)),
+                ("point_count", offset_of!(FkSkeleton, point_count)),
+                ("motion_first", offset_of!(FkSkeleton, motion_first)),
+                ("channel_count", offset_of!(FkSkeleton, channel_count)),
+                ("frame_count", offset_of!(FkSkeleton, frame_count)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "FkPoint",
+            wgsl_source: source,
+            size: size_of::<FkPoint>(),
+            fields: vec![
+                ("offset", offset_of!(FkPoint, offset)),
+                ("parent", offset_of!(FkPoint, parent)),
+                ("rotation_columns", offset_of!(FkPoint, rotation_columns)),
+                ("rotation_axes", offset_of!(FkPoint, rotation_axes)),
+                ("position_columns", offset_of!(FkPoint, position_columns)),
+                ("flags", offset_of!(FkPoint, flags)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "FkCharacter",
+            wgsl_source: source,
+            size: size_of::<FkCharacter>(),
+            fields: vec![
+                ("skeleton", offset_of!(FkCharacter, skeleton)),
+                ("frame", offset_of!(FkCharacter, frame)),
+                ("next", offset_of!(FkCharacter, next)),
+                ("blend", offset_of!(FkCharacter, blend)),
+                ("first_output", offset_of!(FkCharacter, first_output)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "WorldTransform",
+            wgsl_source: source,
+            size: size_of::<WorldTransform>(),
+            fields: vec![
+                ("row_0", offset_of!(WorldTransform, rows)),
+                ("row_1", offset_of!(WorldTransform, rows) + 16),
+                ("row_2", offset_of!(WorldTransform, rows) + 32),
+            ],
+            attributes: None,
+        },
+    ]
+}

@@ -1,0 +1,242 @@
+//! The FK compute pass: a pipeline made once per device, and `evaluate`, which runs it for a
+//! list of characters and reads their world transforms back.
+//!
+//! `evaluate` makes its character and output buffers per call: it serves readback (`kinema
+//! positions --fk gpu`, the tests), where the copy back dominates. A drawing path keeps its
+//! output on the GPU and builds instances from it instead.
+
+use std::time::Duration;
+
+use wgpu::util::DeviceExt;
+
+use super::GpuFkError;
+use super::buffers::{GpuMotion, check_binding_size};
+use super::gpu_data::{FkCharacter, WorldTransform};
+use super::tables::SkeletonId;
+use crate::pose::FramePosition;
+use crate::render::{FK_WGSL, Gpu};
+
+/// Invocations per workgroup; keep in sync with `@workgroup_size` in shaders/fk.wgsl.
+const WORKGROUP_SIZE: u32 = 64;
+
+/// Lavapipe is slow, and a hang must become an error, not a stuck command.
+const GPU_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// One character to pose: a skeleton of the uploaded tables at a frame position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CharacterAt {
+    pub skeleton: SkeletonId,
+    pub at: FramePosition,
+}
+
+/// The compiled shader and its bind group layout; immutable once made.
+pub struct FkPipeline {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl FkPipeline {
+    pub fn new(device: &wgpu::Device) -> FkPipeline {
+        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fk"),
+            entries: &[
+                storage(0, true),
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, false),
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("fk.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(FK_WGSL.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("fk"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("fk"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("evaluate"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        FkPipeline { layout, pipeline }
+    }
+}
+
+/// World transforms of every point of every character, in the order they were asked for.
+#[derive(Clone, Debug, Default)]
+pub struct Evaluated {
+    transforms: Vec<WorldTransform>,
+    /// Where each character's points start in `transforms`, and one past the last.
+    starts: Vec<usize>,
+}
+
+impl Evaluated {
+    pub fn character_count(&self) -> usize {
+        self.starts.len().saturating_sub(1)
+    }
+
+    /// Character `index`'s points: joints, then End Sites, in `Rig` order.
+    pub fn character(&self, index: usize) -> &[WorldTransform] {
+        &self.transforms[self.starts[index]..self.starts[index + 1]]
+    }
+}
+
+/// Poses `characters` on the GPU and reads the result back.
+pub fn evaluate(
+    gpu: &Gpu,
+    pipeline: &FkPipeline,
+    motion: &GpuMotion,
+    characters: &[CharacterAt],
+) -> Result<Evaluated, GpuFkError> {
+    let mut starts = Vec::with_capacity(characters.len() + 1);
+    let mut rows = Vec::with_capacity(characters.len());
+    let mut total_points = 0usize;
+    for (index, character) in characters.iter().enumerate() {
+        let skeleton = character.skeleton.0 as usize;
+        let (Some(&points), Some(&frames)) = (
+            motion.point_counts.get(skeleton),
+            motion.frame_counts.get(skeleton),
+        ) else {
+            return Err(GpuFkError::UnknownSkeleton {
+                skeleton: character.skeleton.0,
+            });
+        };
+        // Out-of-range frames would read another motion's values: refuse them here.
+        let last = frames.saturating_sub(1) as usize;
+        if character.at.frame > last || character.at.next > last {
+            return Err(GpuFkError::FrameOutOfRange {
+                character: index,
+                frame: character.at.frame.max(character.at.next),
+                frame_count: frames as usize,
+            });
+        }
+        starts.push(total_points);
+        rows.push(FkCharacter {
+            skeleton: character.skeleton.0,
+            frame: character.at.frame as u32,
+            next: character.at.next as u32,
+            blend: character.at.blend,
+            first_output: u32::try_from(total_points).map_err(|_| GpuFkError::TooManyPoints {
+                points: total_points,
+            })?,
+        });
+        total_points += points as usize;
+    }
+    starts.push(total_points);
+    if characters.is_empty() || total_points == 0 {
+        return Ok(Evaluated {
+            transforms: vec![WorldTransform::default(); total_points],
+            starts,
+        });
+    }
+    let workgroups = (characters.len() as u64).div_ceil(u64::from(WORKGROUP_SIZE));
+    let max_workgroups = gpu.device.limits().max_compute_workgroups_per_dimension;
+    if workgroups > u64::from(max_workgroups) {
+        return Err(GpuFkError::TooManyCharacters {
+            characters: characters.len(),
+            limit: max_workgroups as usize * WORKGROUP_SIZE as usize,
+        });
+    }
+    let output_bytes = (total_points * size_of::<WorldTransform>()) as u64;
+    check_binding_size(gpu, "fk output", output_bytes)?;
+    check_binding_size(gpu, "fk characters", size_of_val(&rows[..]) as u64)?;
+
+    let device = &gpu.device;
+    let character_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("fk characters"),
+        contents: bytemuck::cast_slice(&rows),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("fk world_from_point"),
+        size: output_bytes,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("fk readback"),
+        size: output_bytes,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("fk"),
+        layout: &pipeline.layout,
+        entries: &[
+            entry(0, &motion.values),
+            entry(1, &motion.skeletons),
+            entry(2, &motion.points),
+            entry(3, &character_buffer),
+            entry(4, &output),
+        ],
+    });
+    let mut encoder =
+        device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("fk") });
+    {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("fk"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&pipeline.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups(workgroups as u32, 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, output_bytes);
+    let submission = gpu.queue.submit([encoder.finish()]);
+
+    let (sender, mapped) = std::sync::mpsc::channel();
+    readback
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |result| {
+            // A send to a dropped receiver only means the wait below already gave up.
+            let _ = sender.send(result);
+        });
+    gpu.device
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(GPU_TIMEOUT),
+        })
+        .map_err(|error| GpuFkError::Wait(error.to_string()))?;
+    match mapped.try_recv() {
+        Ok(Ok(())) => {}
+        Ok(Err(error)) => return Err(GpuFkError::Map(error.to_string())),
+        Err(_) => return Err(GpuFkError::Map("the map callback did not run".into())),
+    }
+    // An uncaptured validation error leaves the output unwritten: report it, not zeros.
+    if let Some(error) = gpu.take_error() {
+        return Err(GpuFkError::Device(error));
+    }
+    let transforms = {
+        let mapped = readback
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|error| GpuFkError::Map(error.to_string()))?;
+        // Copies whatever the mapping's alignment: it need not suit `WorldTransform`.
+        bytemuck::pod_collect_to_vec(&mapped[..])
+    };
+    readback.unmap();
+    Ok(Evaluated { transforms, starts })
+}
+
+fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}

@@ -1,0 +1,220 @@
+//! The CPU side of GPU FK: motions and rigs flattened into the tables the compute pass reads.
+//! Pure data, no device: what goes on the GPU can be checked here without one.
+//!
+//! A motion is added once and any number of skeletons read it: the same file under several
+//! translation modes (as the tests do), or many characters of one clip. A skeleton's
+//! translation rules are decided on the CPU (`Rig::translation_rules`, which settles `Auto`
+//! from the data); the shader only applies each joint's rule.
+
+use kinema_bvh::Motion;
+
+use super::GpuFkError;
+use super::gpu_data::{FLAG_ADD, FkPoint, FkSkeleton, NONE};
+use crate::pose::{Rig, TranslationMode, TranslationRule};
+
+/// A motion's place in the value table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MotionSlot {
+    first: u32,
+    frame_count: u32,
+    channel_count: u32,
+}
+
+/// A skeleton in the tables, for naming it in a dispatch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SkeletonId(pub(crate) u32);
+
+/// Every table of the pass, built on the CPU and uploaded once (`GpuMotion::upload`).
+#[derive(Clone, Debug, Default)]
+pub struct MotionTables {
+    pub(crate) values: Vec<f32>,
+    pub(crate) skeletons: Vec<FkSkeleton>,
+    pub(crate) points: Vec<FkPoint>,
+}
+
+impl MotionTables {
+    pub fn new() -> MotionTables {
+        MotionTables::default()
+    }
+
+    /// Appends every channel value of `motion`, frame-major as the file has them.
+    pub fn add_motion(&mut self, motion: &Motion) -> Result<MotionSlot, GpuFkError> {
+        let first = self.values.len();
+        let too_many = || GpuFkError::TooManyValues {
+            values: first + motion.values().len(),
+        };
+        // The shader indexes values with u32 arithmetic: the whole table must fit.
+        let end = u32::try_from(first + motion.values().len()).map_err(|_| too_many())?;
+        let slot = MotionSlot {
+            first: first as u32,
+            frame_count: u32::try_from(motion.frame_count()).map_err(|_| too_many())?,
+            channel_count: u32::try_from(motion.channel_count()).map_err(|_| too_many())?,
+        };
+        debug_assert_eq!(
+            end - slot.first,
+            slot.frame_count * slot.channel_count,
+            "frame-major values"
+        );
+        self.values.extend_from_slice(motion.values());
+        Ok(slot)
+    }
+
+    /// Appends `rig` under `mode`, reading `motion` (the motion the rig was made from).
+    pub fn add_skeleton(
+        &mut self,
+        rig: &Rig,
+        mode: TranslationMode,
+        motion: MotionSlot,
+    ) -> Result<SkeletonId, GpuFkError> {
+        if rig.channel_count() != motion.channel_count as usize {
+            return Err(GpuFkError::ChannelCountMismatch {
+                rig: rig.channel_count(),
+                motion: motion.channel_count as usize,
+            });
+        }
+        let id = SkeletonId(self.skeletons.len() as u32);
+        let first_point = self.points.len();
+        let mut adds = vec![false; rig.joint_count()];
+        for (joint, rule) in rig.translation_rules(mode) {
+            adds[joint] = rule == TranslationRule::Add;
+        }
+        for point in 0..rig.point_count() {
+            self.points.push(point_row(rig, point, &adds));
+        }
+        self.skeletons.push(FkSkeleton {
+            first_point: first_point as u32,
+            joint_count: rig.joint_count() as u32,
+            point_count: rig.point_count() as u32,
+            motion_first: motion.first,
+            channel_count: motion.channel_count,
+            frame_count: motion.frame_count,
+        });
+        Ok(id)
+    }
+
+    /// Joints and End Sites of `skeleton`: how many outputs a character of it writes.
+    pub fn point_count(&self, skeleton: SkeletonId) -> usize {
+        self.skeletons[skeleton.0 as usize].point_count as usize
+    }
+
+    /// Frames of the motion `skeleton` reads.
+    pub fn frame_count(&self, skeleton: SkeletonId) -> usize {
+        self.skeletons[skeleton.0 as usize].frame_count as usize
+    }
+}
+
+/// One point's row: End Sites (points past the joints) have no channels.
+fn point_row(rig: &Rig, point: usize, adds: &[bool]) -> FkPoint {
+    let mut row = FkPoint {
+        offset: rig.offset(point).to_array(),
+        parent: rig.parent(point).map_or(NONE, |parent| parent as u32),
+        rotation_columns: [NONE; 3],
+        rotation_axes: 0,
+        position_columns: [NONE; 3],
+        flags: 0,
+    };
+    if point >= rig.joint_count() {
+        return row;
+    }
+    for (i, &(axis, column)) in rig.rotation_channels(point).iter().enumerate() {
+        row.rotation_columns[i] = column;
+        row.rotation_axes |= (axis as u32) << (8 * i);
+    }
+    for (axis, column) in rig.position_columns(point).iter().enumerate() {
+        row.position_columns[axis] = column.unwrap_or(NONE);
+    }
+    if adds[point] {
+        row.flags |= FLAG_ADD;
+    }
+    row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FILE: &str = "HIERARCHY
+ROOT Hips
+{
+  OFFSET 1 2 3
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Chest
+  {
+    OFFSET 0 10 0
+    CHANNELS 4 Yrotation Xposition Xrotation Zposition
+    End Site
+    {
+      OFFSET 0 5 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.5
+1 2 3 10 20 30 40 0.01 50 0.02
+4 5 6 11 21 31 41 0.01 51 0.02
+";
+
+    fn tables(mode: TranslationMode) -> (MotionTables, SkeletonId) {
+        let bvh = kinema_bvh::parse(FILE.as_bytes()).unwrap();
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        let mut tables = MotionTables::new();
+        let slot = tables.add_motion(bvh.motion()).unwrap();
+        let skeleton = tables.add_skeleton(&rig, mode, slot).unwrap();
+        (tables, skeleton)
+    }
+
+    #[test]
+    fn channels_keep_their_file_order_and_columns() {
+        let (tables, skeleton) = tables(TranslationMode::Replace);
+        assert_eq!(tables.point_count(skeleton), 3);
+        assert_eq!(tables.values.len(), 20);
+        let [hips, chest, end] = tables.points[..] else {
+            panic!("three points");
+        };
+        assert_eq!(hips.parent, NONE);
+        assert_eq!(hips.rotation_columns, [3, 4, 5]);
+        // Z, X, Y: 2, 0 and 1 in bytes 0, 1 and 2.
+        assert_eq!(hips.rotation_axes, 0x01_00_02);
+        assert_eq!(hips.position_columns, [0, 1, 2]);
+        assert_eq!(chest.parent, 0);
+        assert_eq!(chest.rotation_columns, [6, 8, NONE]);
+        assert_eq!(chest.rotation_axes, 1);
+        assert_eq!(chest.position_columns, [7, NONE, 9]);
+        assert_eq!(end.parent, 1);
+        assert_eq!(end.offset, [0.0, 5.0, 0.0]);
+        assert_eq!(end.rotation_columns, [NONE; 3]);
+    }
+
+    #[test]
+    fn each_joint_carries_the_rule_its_mode_gives_it() {
+        // Chest's position channels cover X and Z, where its OFFSET is 0: both rules agree
+        // there, so auto replaces, as on a root. `add` adds on every joint with position
+        // channels, and End Sites have none.
+        for mode in [TranslationMode::Auto, TranslationMode::Replace] {
+            let (tables, _) = tables(mode);
+            assert!(
+                tables
+                    .points
+                    .iter()
+                    .all(|point| point.flags & FLAG_ADD == 0)
+            );
+        }
+        let (add, _) = tables(TranslationMode::Add);
+        assert_eq!(add.points[0].flags & FLAG_ADD, FLAG_ADD);
+        assert_eq!(add.points[1].flags & FLAG_ADD, FLAG_ADD);
+        assert_eq!(add.points[2].flags & FLAG_ADD, 0);
+    }
+
+    #[test]
+    fn a_rig_must_read_a_motion_of_its_width() {
+        let bvh = kinema_bvh::parse(FILE.as_bytes()).unwrap();
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        let mut tables = MotionTables::new();
+        let narrow = tables.add_motion(&Motion::empty(3)).unwrap();
+        assert_eq!(
+            tables.add_skeleton(&rig, TranslationMode::Auto, narrow),
+            Err(GpuFkError::ChannelCountMismatch { rig: 10, motion: 3 })
+        );
+    }
+}
