@@ -247,3 +247,135 @@ fn gpu_matches_cpu_on_every_rotation_order_and_far_slerps() {
     check_files(&[&file]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+fn kinema(args: &[&str]) -> std::process::Output {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .args(args)
+        // The CLI picks hardware first; the test wants the same lavapipe on every machine.
+        .env("WGPU_ADAPTER_NAME", "llvmpipe")
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "kinema {args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// `frame,joint,x,y,z` rows as (frame, joint, position).
+fn csv_rows(output: &std::process::Output) -> Vec<(String, String, Vec3)> {
+    let text = String::from_utf8(output.stdout.clone()).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("frame,joint,x,y,z"));
+    lines
+        .map(|line| {
+            let fields: Vec<&str> = line.split(',').collect();
+            let [frame, joint, x, y, z] = fields[..] else {
+                panic!("not a row: {line}");
+            };
+            let number = |text: &str| text.parse::<f32>().unwrap();
+            (
+                frame.to_owned(),
+                joint.to_owned(),
+                Vec3::new(number(x), number(y), number(z)),
+            )
+        })
+        .collect()
+}
+
+/// float32 values of an `.npy` written by `kinema positions`, after its header.
+fn npy_values(path: &Path) -> Vec<f32> {
+    let bytes = std::fs::read(path).unwrap();
+    let header = 10 + u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    bytes[header..]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect()
+}
+
+#[test]
+fn positions_fk_gpu_prints_what_fk_cpu_prints() {
+    let walk = common::file("corpus/cmu_12_01_walk_crlf.bvh").expect("vendored");
+    // Its six-channel joints hold deltas: auto and add differ from replace there.
+    let deltas = common::file("corpus/synthetic_add_deltas.bvh").expect("vendored");
+    let sample = kinema_testkit::repo_dir().join("assets/sample/jumping_jacks.bvh");
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gpu-fk-cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    for path in [&walk, &deltas, &sample] {
+        let file = path.to_str().unwrap();
+        let bvh = kinema_bvh::load(path).unwrap();
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        for (mode, flag) in MODES.iter().zip(["auto", "replace", "add"]) {
+            let tolerance = RELATIVE_TOLERANCE * figure_height(&rig, bvh.motion(), *mode);
+            let args = ["positions", file, "--all", "--translation", flag];
+            let cpu = csv_rows(&kinema(&[&args[..], &["--fk", "cpu"]].concat()));
+            let gpu = csv_rows(&kinema(&[&args[..], &["--fk", "gpu"]].concat()));
+            assert_eq!(cpu.len(), bvh.motion().frame_count() * rig.point_count());
+            assert_eq!(cpu.len(), gpu.len());
+            let mut worst = 0.0f32;
+            for ((frame, joint, on_cpu), (gpu_frame, gpu_joint, on_gpu)) in cpu.iter().zip(&gpu) {
+                assert_eq!((frame, joint), (gpu_frame, gpu_joint));
+                let distance = on_cpu.distance(*on_gpu);
+                assert!(
+                    distance <= tolerance,
+                    "{file} {flag}: frame {frame} {joint}: CPU {on_cpu} GPU {on_gpu}"
+                );
+                worst = worst.max(distance);
+            }
+            eprintln!("{file} --translation {flag}: worst {worst:.3e} (tolerance {tolerance:.3e})");
+        }
+        // The NumPy array and JSON come from the same source as the CSV.
+        let npy = |fk: &str| {
+            let out = dir.join(format!("{fk}.npy"));
+            kinema(&[
+                "positions",
+                file,
+                "--format",
+                "npy",
+                "--fk",
+                fk,
+                "-o",
+                out.to_str().unwrap(),
+            ]);
+            npy_values(&out)
+        };
+        let (cpu, gpu) = (npy("cpu"), npy("gpu"));
+        assert_eq!(cpu.len(), gpu.len());
+        let tolerance = RELATIVE_TOLERANCE * figure_height(&rig, bvh.motion(), MODES[0]);
+        for (c, g) in cpu.iter().zip(&gpu) {
+            assert!((c - g).abs() <= tolerance, "{file} npy: CPU {c} GPU {g}");
+        }
+        let json = |fk: &str| -> serde_json::Value {
+            let output = kinema(&[
+                "positions",
+                file,
+                "--frame",
+                "3",
+                "--format",
+                "json",
+                "--fk",
+                fk,
+            ]);
+            serde_json::from_slice(&output.stdout).unwrap()
+        };
+        let (cpu, gpu) = (json("cpu"), json("gpu"));
+        assert_eq!(cpu["joints"], gpu["joints"]);
+        let points = |value: &serde_json::Value| -> Vec<f64> {
+            value["frames"][0]["positions"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|p| p.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
+                .collect()
+        };
+        let (cpu, gpu) = (points(&cpu), points(&gpu));
+        assert_eq!(cpu.len(), 3 * rig.point_count());
+        for (c, g) in cpu.iter().zip(&gpu) {
+            assert!(
+                (c - g).abs() <= f64::from(tolerance),
+                "{file} json: CPU {c} GPU {g}"
+            );
+        }
+    }
+}

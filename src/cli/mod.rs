@@ -10,6 +10,7 @@ mod lint;
 pub mod look;
 mod npy;
 pub mod overlays;
+mod point_source;
 mod positions;
 pub mod render;
 
@@ -69,6 +70,9 @@ pub enum Command {
         format: Format,
         #[arg(long, value_enum, default_value_t = Translation::Auto)]
         translation: Translation,
+        /// Which evaluates the poses: the CPU, or the GPU's FK compute pass, read back.
+        #[arg(long, value_enum, default_value_t = Fk::Cpu)]
+        fk: Fk,
         /// Write to this file instead of standard output (needed for `--format npy`).
         #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: Option<PathBuf>,
@@ -103,6 +107,15 @@ pub enum Format {
     /// A NumPy array, float32 `[frames, points, 3]` (every frame unless `--frame` is given),
     /// with the point names in OUT.json.
     Npy,
+}
+
+/// Where forward kinematics runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Fk {
+    /// On the CPU (`kinema::pose`).
+    Cpu,
+    /// In a compute shader (`kinema::gpu_fk`), on the GPU Kinema draws with.
+    Gpu,
 }
 
 /// How position channels combine with OFFSET (see README, "FK conventions").
@@ -141,12 +154,14 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             all,
             format,
             translation,
+            fk,
             output,
         }) => positions::run(
             &file,
             &positions::Selection { frames, all },
             format,
             translation.into(),
+            fk,
             output.as_deref(),
         ),
         Some(Command::Render(args)) => render::run(&args),

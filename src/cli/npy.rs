@@ -2,18 +2,17 @@
 //! chosen frames as a NumPy array, float32 little-endian, shape `[frames, points, 3]`, with the
 //! point names beside it (`OUT.json`, a list in the array's point order).
 //!
-//! How it works: frames are evaluated straight from the motion values with one reused pose
-//! (`Rig::evaluate_values`, no per-frame cache) and written as they come, so a 100 MB file
-//! needs no memory beyond its motion. The array goes to a temporary file beside the output,
+//! How it works: frames are posed in chunks by a `PointSource` (on the CPU one at a time,
+//! straight from the motion values with one reused pose, no per-frame cache; on the GPU a
+//! few megabytes at a time) and written as they come, so a 100 MB file needs no memory
+//! beyond its motion. The array goes to a temporary file beside the output,
 //! renamed into place when complete: a failed or interrupted run leaves no partial `.npy`.
 
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use kinema_bvh::Motion;
-
-use crate::pose::{Rig, TranslationMode};
+use super::point_source::PointSource;
 
 /// The NPY format's version 1.0 header for a C-order float32 array of `shape`, padded so the
 /// data starts on a 64-byte boundary, as the format asks.
@@ -36,21 +35,20 @@ pub fn header(shape: [usize; 3]) -> Vec<u8> {
     bytes
 }
 
-/// Writes `frames` of `motion` to `output` and the point names to `output` with a `.json`
-/// extension; returns the names file's path.
+/// Writes the positions of `frames` from `source` to `output` and the point names to
+/// `output` with a `.json` extension; returns the names file's path.
 pub fn write(
     output: &Path,
-    rig: &Rig,
-    motion: &Motion,
+    names: &[String],
+    source: &mut PointSource,
     frames: &[usize],
-    mode: TranslationMode,
-) -> io::Result<PathBuf> {
+) -> anyhow::Result<PathBuf> {
     let names_path = output.with_extension("json");
     let temporary = temporary_beside(output);
-    let written = write_array(&temporary, rig, motion, frames, mode).and_then(|()| {
-        let names = serde_json::to_vec_pretty(rig.point_names()).map_err(io::Error::other)?;
-        std::fs::write(&names_path, names)?;
-        std::fs::rename(&temporary, output)
+    let written = write_array(&temporary, names.len(), source, frames).and_then(|()| {
+        std::fs::write(&names_path, serde_json::to_vec_pretty(names)?)?;
+        std::fs::rename(&temporary, output)?;
+        Ok(())
     });
     if written.is_err() {
         // Nothing partial stays behind; the error says what went wrong.
@@ -61,19 +59,16 @@ pub fn write(
 
 fn write_array(
     path: &Path,
-    rig: &Rig,
-    motion: &Motion,
+    point_count: usize,
+    source: &mut PointSource,
     frames: &[usize],
-    mode: TranslationMode,
-) -> io::Result<()> {
+) -> anyhow::Result<()> {
     let mut out = BufWriter::new(File::create(path)?);
-    out.write_all(&header([frames.len(), rig.point_count(), 3]))?;
-    let mut pose = rig.new_pose();
-    for &frame in frames {
-        // Frames were checked against the motion; none (a skeleton alone) is the rest pose.
-        let values = motion.frame(frame).unwrap_or(&[]);
-        rig.evaluate_values(values, mode, &mut pose);
-        for position in pose.positions() {
+    out.write_all(&header([frames.len(), point_count, 3]))?;
+    let mut positions = Vec::new();
+    for chunk in frames.chunks(source.frames_per_chunk()) {
+        source.positions(chunk, &mut positions)?;
+        for position in &positions {
             for coordinate in position.to_array() {
                 out.write_all(&coordinate.to_le_bytes())?;
             }
@@ -82,7 +77,8 @@ fn write_array(
     out.flush()?;
     out.into_inner()
         .map_err(|error| error.into_error())?
-        .sync_all()
+        .sync_all()?;
+    Ok(())
 }
 
 /// `dir/.name.partial`: beside the output, so the final rename stays on one file system.

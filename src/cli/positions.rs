@@ -1,14 +1,16 @@
 //! `kinema positions FILE`: world positions of every joint and End Site, as CSV, JSON or a
-//! NumPy array (`npy`).
+//! NumPy array (`npy`), posed on the CPU or, with `--fk gpu`, by the GPU's FK pass.
 
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use glam::Vec3;
 
-use super::Format;
-use crate::pose::{PoseEvaluator, Rig, TranslationMode};
+use super::point_source::PointSource;
+use super::{Fk, Format};
+use crate::pose::{Rig, TranslationMode};
 
 /// Which frames: `--frame N`… or `--all`; neither means frame 0 (every frame for `npy`).
 pub struct Selection {
@@ -21,6 +23,7 @@ pub fn run(
     selection: &Selection,
     format: Format,
     mode: TranslationMode,
+    fk: Fk,
     output: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(path) else {
@@ -43,15 +46,18 @@ pub fn run(
         );
         return Ok(ExitCode::FAILURE);
     }
-    if format == Format::Npy {
-        let Some(output) = output else {
-            eprintln!("kinema positions: --format npy needs -o OUT.npy");
-            return Ok(ExitCode::FAILURE);
-        };
-        // Straight from the values, one pose reused: no per-frame cache for a big file.
-        let rig = Rig::new(bvh.skeleton(), bvh.motion())
-            .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-        let names = super::npy::write(output, &rig, bvh.motion(), &frames, mode)
+    if format == Format::Npy && output.is_none() {
+        eprintln!("kinema positions: --format npy needs -o OUT.npy");
+        return Ok(ExitCode::FAILURE);
+    }
+    let rig = Rig::new(bvh.skeleton(), bvh.motion())
+        .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
+    let mut source = match fk {
+        Fk::Cpu => PointSource::cpu(&rig, bvh.motion(), mode),
+        Fk::Gpu => PointSource::gpu(&rig, bvh.motion(), mode)?,
+    };
+    if let (Format::Npy, Some(output)) = (format, output) {
+        let names = super::npy::write(output, rig.point_names(), &mut source, &frames)
             .with_context(|| format!("cannot write {}", output.display()))?;
         eprintln!(
             "kinema positions: {} ({} frames × {} points × 3, float32) and {}",
@@ -62,8 +68,6 @@ pub fn run(
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)
-        .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
     let mut out: BufWriter<Box<dyn Write>> = BufWriter::new(match output {
         Some(output) => Box::new(
             std::fs::File::create(output)
@@ -71,40 +75,70 @@ pub fn run(
         ),
         None => Box::new(io::stdout().lock()),
     });
+    let names = rig.point_names();
     let written = match format {
-        Format::Csv => write_csv(&evaluator, &frames, &mut out),
-        Format::Json => write_json(path, &evaluator, &frames, &mut out),
+        Format::Csv => write_csv(names, &mut source, &frames, &mut out),
+        Format::Json => write_json(
+            path,
+            bvh.motion().frame_time(),
+            names,
+            &mut source,
+            &frames,
+            &mut out,
+        ),
         // Written and returned above.
         Format::Npy => Ok(()),
     };
-    match written.and_then(|()| out.flush()) {
+    match written.and_then(|()| out.flush().map_err(anyhow::Error::from)) {
         Ok(()) => Ok(ExitCode::SUCCESS),
         // `kinema positions big.bvh | head` is not an error.
-        Err(error) if error.kind() == io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(error)
+            if error
+                .downcast_ref::<io::Error>()
+                .is_some_and(|error| error.kind() == io::ErrorKind::BrokenPipe) =>
+        {
+            Ok(ExitCode::SUCCESS)
+        }
         Err(error) => Err(error).context("writing positions"),
     }
 }
 
-fn write_csv(evaluator: &PoseEvaluator, frames: &[usize], out: &mut impl Write) -> io::Result<()> {
-    let names: Vec<String> = evaluator
-        .rig()
-        .point_names()
-        .iter()
-        .map(|name| csv_field(name))
-        .collect();
-    let mut pose = evaluator.new_pose();
+/// Calls `write_frame` with each frame and its points' positions, asking `source` for as
+/// many frames at once as suits it.
+fn for_each_frame(
+    source: &mut PointSource,
+    frames: &[usize],
+    point_count: usize,
+    mut write_frame: impl FnMut(usize, &[Vec3]) -> io::Result<()>,
+) -> anyhow::Result<()> {
+    let mut positions = Vec::new();
+    for chunk in frames.chunks(source.frames_per_chunk()) {
+        source.positions(chunk, &mut positions)?;
+        for (&frame, points) in chunk.iter().zip(positions.chunks(point_count.max(1))) {
+            write_frame(frame, points)?;
+        }
+    }
+    Ok(())
+}
+
+fn write_csv(
+    names: &[String],
+    source: &mut PointSource,
+    frames: &[usize],
+    out: &mut impl Write,
+) -> anyhow::Result<()> {
+    let names: Vec<String> = names.iter().map(|name| csv_field(name)).collect();
     writeln!(out, "frame,joint,x,y,z")?;
-    for &frame in frames {
-        evaluator.evaluate_frame(frame, &mut pose);
-        for (name, position) in names.iter().zip(pose.positions()) {
+    for_each_frame(source, frames, names.len(), |frame, positions| {
+        for (name, position) in names.iter().zip(positions) {
             writeln!(
                 out,
                 "{frame},{name},{},{},{}",
                 position.x, position.y, position.z
             )?;
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Quotes a CSV field when it holds a comma, quote or line break (RFC 4180).
@@ -118,23 +152,25 @@ fn csv_field(text: &str) -> String {
 
 fn write_json(
     path: &Path,
-    evaluator: &PoseEvaluator,
+    frame_time: f64,
+    names: &[String],
+    source: &mut PointSource,
     frames: &[usize],
     out: &mut impl Write,
-) -> io::Result<()> {
-    let names = serde_json::to_string(evaluator.rig().point_names()).map_err(io::Error::other)?;
-    let file = serde_json::to_string(&path.display().to_string()).map_err(io::Error::other)?;
+) -> anyhow::Result<()> {
+    let file = serde_json::to_string(&path.display().to_string())?;
+    let point_count = names.len();
+    let names = serde_json::to_string(names)?;
     write!(
         out,
-        "{{\"file\":{file},\"frame_time\":{},\"joints\":{names},\"frames\":[",
-        evaluator.frame_time()
+        "{{\"file\":{file},\"frame_time\":{frame_time},\"joints\":{names},\"frames\":["
     )?;
-    let mut pose = evaluator.new_pose();
-    for (index, &frame) in frames.iter().enumerate() {
-        evaluator.evaluate_frame(frame, &mut pose);
-        let separator = if index == 0 { "" } else { "," };
+    let mut first = true;
+    for_each_frame(source, frames, point_count, |frame, positions| {
+        let separator = if first { "" } else { "," };
+        first = false;
         write!(out, "{separator}\n{{\"frame\":{frame},\"positions\":[")?;
-        for (point, position) in pose.positions().enumerate() {
+        for (point, position) in positions.iter().enumerate() {
             let separator = if point == 0 { "" } else { "," };
             write!(
                 out,
@@ -142,7 +178,8 @@ fn write_json(
                 position.x, position.y, position.z
             )?;
         }
-        write!(out, "]}}")?;
-    }
-    writeln!(out, "\n]}}")
+        write!(out, "]}}")
+    })?;
+    writeln!(out, "\n]}}")?;
+    Ok(())
 }
