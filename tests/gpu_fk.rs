@@ -149,7 +149,7 @@ fn compare(gpu: &Gpu, pipeline: &FkPipeline, name: &str, bvh: &kinema_bvh::Bvh) 
 
 fn check_files(files: &[impl AsRef<Path>]) {
     let gpu = gpu();
-    let pipeline = FkPipeline::new(&gpu.device);
+    let pipeline = FkPipeline::new(&gpu).unwrap();
     let mut failures = Vec::new();
     let mut overall = Worst::default();
     for path in files {
@@ -378,4 +378,70 @@ fn positions_fk_gpu_prints_what_fk_cpu_prints() {
             );
         }
     }
+}
+
+#[test]
+fn a_dispatch_outside_the_tables_is_refused_before_it_runs() {
+    let gpu = gpu();
+    let pipeline = FkPipeline::new(&gpu).unwrap();
+    let path = common::file("corpus/synthetic_add_deltas.bvh").expect("vendored");
+    let bvh = kinema_bvh::load(&path).unwrap();
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+    let mut tables = MotionTables::new();
+    let slot = tables.add_motion(bvh.motion()).unwrap();
+    let skeleton = tables
+        .add_skeleton(&rig, TranslationMode::Auto, slot)
+        .unwrap();
+    let motion = GpuMotion::upload(&gpu, &tables).unwrap();
+    let last = bvh.motion().frame_count() - 1;
+
+    let between = FramePosition {
+        frame: last - 1,
+        next: last,
+        blend: 0.5,
+    };
+    let fine = gpu_fk::evaluate(
+        &gpu,
+        &pipeline,
+        &motion,
+        &[CharacterAt {
+            skeleton,
+            at: between,
+        }],
+    );
+    assert_eq!(fine.unwrap().character(0).len(), rig.point_count());
+
+    // Past the last frame would read another motion's values (or past the buffer).
+    let past = CharacterAt {
+        skeleton,
+        at: FramePosition::on_frame(last + 1),
+    };
+    assert_eq!(
+        gpu_fk::evaluate(&gpu, &pipeline, &motion, &[past]).unwrap_err(),
+        gpu_fk::GpuFkError::FrameOutOfRange {
+            character: 0,
+            frame: last + 1,
+            frame_count: last + 1
+        }
+    );
+    // A skeleton of other tables.
+    let mut other = MotionTables::new();
+    let other_slot = other.add_motion(bvh.motion()).unwrap();
+    other
+        .add_skeleton(&rig, TranslationMode::Add, other_slot)
+        .unwrap();
+    let unknown = other
+        .add_skeleton(&rig, TranslationMode::Add, other_slot)
+        .unwrap();
+    let stranger = CharacterAt {
+        skeleton: unknown,
+        at: FramePosition::on_frame(0),
+    };
+    assert!(matches!(
+        gpu_fk::evaluate(&gpu, &pipeline, &motion, &[stranger]),
+        Err(gpu_fk::GpuFkError::UnknownSkeleton { skeleton: 1 })
+    ));
+    // Nothing asked, nothing dispatched.
+    let none = gpu_fk::evaluate(&gpu, &pipeline, &motion, &[]).unwrap();
+    assert_eq!(none.character_count(), 0);
 }

@@ -51,7 +51,7 @@ impl<'a> PointSource<'a> {
             .add_skeleton(rig, mode, slot)
             .context("uploading the skeleton")?;
         let motion = GpuMotion::upload(&gpu, &tables).context("uploading the motion")?;
-        let pipeline = FkPipeline::new(&gpu.device);
+        let pipeline = FkPipeline::new(&gpu).context("--fk gpu cannot run here; --fk cpu can")?;
         let bytes_per_frame = rig.point_count().max(1) * size_of::<gpu_fk::WorldTransform>();
         Ok(PointSource::Gpu {
             gpu: Box::new(gpu),

@@ -24,6 +24,14 @@ pub use tables::{MotionSlot, MotionTables, SkeletonId};
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum GpuFkError {
+    #[error("the GPU `{adapter}` runs no compute shaders")]
+    NoCompute { adapter: String },
+    #[error("the GPU `{adapter}` binds {available} storage buffers per shader; FK needs {needed}")]
+    TooFewStorageBuffers {
+        adapter: String,
+        available: u32,
+        needed: u32,
+    },
     #[error("the motions hold {values} values; GPU FK indexes at most 2^32")]
     TooManyValues { values: usize },
     #[error("a dispatch writes {points} points; GPU FK indexes at most 2^32")]

@@ -35,8 +35,33 @@ pub struct FkPipeline {
     pipeline: wgpu::ComputePipeline,
 }
 
+/// Storage buffers the pass binds at once (motion values, skeletons, points, characters,
+/// output): more than the 4 that downlevel (GL, WebGL) adapters may offer.
+const STORAGE_BUFFERS: u32 = 5;
+
 impl FkPipeline {
-    pub fn new(device: &wgpu::Device) -> FkPipeline {
+    /// The pipeline on `gpu`, or why this adapter cannot run it (then FK stays on the CPU).
+    pub fn new(gpu: &Gpu) -> Result<FkPipeline, GpuFkError> {
+        let adapter = || gpu.adapter.get_info().name;
+        let downlevel = gpu.adapter.get_downlevel_capabilities();
+        if !downlevel
+            .flags
+            .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+        {
+            return Err(GpuFkError::NoCompute { adapter: adapter() });
+        }
+        let storage_buffers = gpu.device.limits().max_storage_buffers_per_shader_stage;
+        if storage_buffers < STORAGE_BUFFERS {
+            return Err(GpuFkError::TooFewStorageBuffers {
+                adapter: adapter(),
+                available: storage_buffers,
+                needed: STORAGE_BUFFERS,
+            });
+        }
+        Ok(FkPipeline::on_device(&gpu.device))
+    }
+
+    fn on_device(device: &wgpu::Device) -> FkPipeline {
         let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::COMPUTE,
