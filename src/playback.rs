@@ -81,10 +81,14 @@ impl Clock {
     /// Sets A (`start`) or B at the current time, keeping the other end (or the clip's).
     pub fn set_range_end_here(&mut self, start: bool) {
         let (a, b) = self.range.unwrap_or((0.0, self.duration));
+        // An end set past the other one moves that one to the clip's end (or start), so
+        // the loop is never lost: A at 5 s of a 2–4 s loop gives 5 s to the end.
         if start {
-            self.set_range(self.time, b.max(self.time));
+            let end = if self.time >= b { self.duration } else { b };
+            self.set_range(self.time, end);
         } else {
-            self.set_range(a.min(self.time), self.time);
+            let begin = if self.time <= a { 0.0 } else { a };
+            self.set_range(begin, self.time);
         }
     }
 
@@ -385,8 +389,22 @@ mod tests {
         assert_eq!(clock.range(), Some((0.0, 10.0)));
         clock.set_range(4.0, 4.01);
         assert_eq!(clock.range(), None, "shorter than a frame: no range");
+        clock.set_range(1.0, 3.0);
         clock.set_range(1.0, f64::NAN);
-        assert_eq!(clock.range(), None);
+        assert_eq!(
+            clock.range(),
+            Some((1.0, 3.0)),
+            "NaN leaves the range as it was"
+        );
+        // A past B (or B before A) moves the other end instead of losing the loop.
+        clock.set_range(2.0, 4.0);
+        clock.seek(5.0);
+        clock.set_range_end_here(true);
+        assert_eq!(clock.range(), Some((5.0, 10.0)));
+        clock.set_range(2.0, 4.0);
+        clock.seek(1.0);
+        clock.set_range_end_here(false);
+        assert_eq!(clock.range(), Some((0.0, 1.0)));
         clock.set_range(2.0, 8.0);
         clock.retime(121, 1.0 / 30.0);
         assert_eq!(

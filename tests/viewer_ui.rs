@@ -766,10 +766,13 @@ fn the_glitch_list_and_timeline_show_an_injected_flip_and_a_click_jumps_there() 
     harness.state_mut().glitches.thresholds.pop_degrees = 190.0;
     harness.state_mut().glitches.invalidate();
     harness.run_steps(2);
+    let viewer = harness.state_mut();
+    let marks = viewer.glitches.marks(&viewer.stage.characters);
     assert!(
-        harness
-            .query_by_label_contains("LeftShoulder · rotation-pop")
-            .is_none()
+        !marks
+            .iter()
+            .any(|&(t, error)| error && (t - 60.0 * frame_time).abs() < 1e-6),
+        "{marks:?}"
     );
 }
 
@@ -929,6 +932,29 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         a[0],
         b[0]
     );
+    // The offset moves what is drawn, not only the numbers: B shows A's time − offset.
+    harness.state_mut().compare.offset = 0.5;
+    harness.run_steps(2);
+    let state = harness.state();
+    let time = state.clock.time();
+    let a = &state.stage.characters[0];
+    let (mut pose, mut earlier) = (a.evaluator.new_pose(), Vec::new());
+    let sampling = state.clock.sampling;
+    a.display_positions(
+        time - 0.5,
+        state.clock.wrap(),
+        sampling,
+        &mut pose,
+        &mut earlier,
+    );
+    let b_root = state.pose_positions(1)[0];
+    assert!(
+        (earlier[0] - b_root).length() < 1e-4,
+        "{} vs {b_root}",
+        earlier[0]
+    );
+    harness.state_mut().compare.offset = 0.0;
+    harness.run_steps(2);
     harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
     assert_ne!(
@@ -962,6 +988,24 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     let a_at = project(first.view.clip_from_world, &a_root);
     let b_at = project(second_draw.view.clip_from_world, &b_root);
     assert!((a_at - b_at).length() < 1e-3, "{a_at} vs {b_at}");
+    // A click on B's root in the second view selects it there.
+    let b_root_at = {
+        let state = harness.state();
+        state
+            .project_for(1, state.pose_positions(1)[0])
+            .expect("B is in the second view")
+    };
+    assert!(harness.state().second_viewport.unwrap().contains(b_root_at));
+    harness.hover_at(b_root_at);
+    harness.drag_at(b_root_at);
+    harness.run_steps(1);
+    harness.drop_at(b_root_at);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().selected,
+        Some((1, 0)),
+        "B's root, picked in B's view"
+    );
     harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
     assert!(harness.state().second_viewport.is_none(), "one view again");

@@ -108,6 +108,18 @@ pub fn compare(
     align: Align,
     offset: f64,
 ) -> Result<Comparison, CompareError> {
+    compare_every(a, b, up, align, offset, 1)
+}
+
+/// `compare` over every `stride`-th frame of A only.
+fn compare_every(
+    a: &PoseEvaluator,
+    b: &PoseEvaluator,
+    up: UpAxis,
+    align: Align,
+    offset: f64,
+    stride: usize,
+) -> Result<Comparison, CompareError> {
     let Matching {
         matched,
         unmatched_a,
@@ -123,7 +135,7 @@ pub fn compare(
     let (mut pose_a, mut pose_b) = (a.new_pose(), b.new_pose());
     let mut per_frame = Vec::new();
     let mut sums = vec![0.0f64; matched.len()];
-    for frame in 0..a.frame_count().max(1) {
+    for frame in (0..a.frame_count().max(1)).step_by(stride.max(1)) {
         let time = frame as f64 * a.frame_time();
         let time_b = time - offset;
         if time_b < -1e-9 || time_b > b.duration() + 1e-9 {
@@ -200,10 +212,13 @@ pub fn best_offset(
     let mut best = (f32::MAX, 0.0);
     for step in -steps..=steps {
         let offset = step as f64 * a.frame_time();
-        if let Ok(result) = compare(a, b, up, align, offset) {
+        // About 240 frames of A per offset tried: the best offset of a long capture is
+        // found in a fraction of a second, not one full comparison per step.
+        let stride = (a.frame_count() / 240).max(1);
+        if let Ok(result) = compare_every(a, b, up, align, offset, stride) {
             // Prefer overlaps that cover at least half of the shorter clip.
             let shorter = a.frame_count().min(b.frame_count()).max(1);
-            if result.per_frame.len() * 2 >= shorter && result.mean < best.0 {
+            if result.per_frame.len() * stride * 2 >= shorter && result.mean < best.0 {
                 best = (result.mean, offset);
             }
         }

@@ -46,6 +46,9 @@ pub struct Character {
     pub joint_colors: Option<Vec<[u8; 4]>>,
     /// Display units per file unit: 1, or what "match sizes" chose (`set_scale`).
     scale: f32,
+    /// Seconds this character lags the shared clock: it shows `time − time_offset` (compare's
+    /// offset of B against A).
+    pub time_offset: f64,
 }
 
 impl Character {
@@ -101,6 +104,7 @@ impl Character {
             motion_notes: notes,
             joint_colors: None,
             scale: 1.0,
+            time_offset: 0.0,
         })
     }
 

@@ -102,6 +102,16 @@ pub fn draw_data<'a>(
             stage.shadows().to_vec(),
         ),
     };
+    // Ghosts and trails are built for every character together; a view of one character
+    // leaves them out rather than show another's where it does not stand.
+    let (ghost_bones, ghost_joints, lines) = match settings.only {
+        Some(_) => (Vec::new(), Vec::new(), Vec::new()),
+        None => (
+            vec![stage.ghost_bones()],
+            vec![stage.ghost_joints()],
+            vec![stage.lines()],
+        ),
+    };
     DrawData {
         view: View {
             clip_from_world: camera.clip_from_world(target.aspect(), scene_radius),
@@ -118,9 +128,9 @@ pub fn draw_data<'a>(
             BoneStyle::Capsule => BoneMesh::Cylinder,
         },
         joints,
-        ghost_bones: vec![stage.ghost_bones()],
-        ghost_joints: vec![stage.ghost_joints()],
-        lines: vec![stage.lines()],
+        ghost_bones,
+        ghost_joints,
+        lines,
         shadows,
         shadow_map,
         sphere_detail: SphereDetail::for_radius_pixels(

@@ -636,7 +636,8 @@ fn build_figures(
         let character = &characters[index];
         let pose = &mut output.poses[index];
         let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
-        let time = moment.seconds + time_fraction * character.evaluator.duration();
+        let time =
+            moment.seconds - character.time_offset + time_fraction * character.evaluator.duration();
         character
             .evaluator
             .evaluate_time(time, options.wrap, options.sampling, pose);

@@ -56,6 +56,10 @@ pub struct ComparePanel {
     computed: Option<(Key, Result<Comparison, String>)>,
     /// The MPJPE over A's frames (gaps outside the overlap), for the plot.
     curve: Option<Curve>,
+    /// B's joint colours by error, made with the comparison.
+    heat_colors: Option<Vec<[u8; 4]>>,
+    /// What `update` last applied to the stage (the comparison, layout and heat shown).
+    applied: Option<(Key, CompareLayout, bool)>,
     columns: Vec<Option<(f32, f32)>>,
     /// The error plot's rectangle last frame, in points (for tests and tools).
     pub plot_rect: Option<egui::Rect>,
@@ -73,6 +77,8 @@ impl Default for ComparePanel {
             heat: true,
             computed: None,
             curve: None,
+            heat_colors: None,
+            applied: None,
             columns: Vec::new(),
             plot_rect: None,
         }
@@ -80,6 +86,12 @@ impl Default for ComparePanel {
 }
 
 impl ComparePanel {
+    /// Applies the layout and heat to the stage again next frame (the stage laid itself out
+    /// anew, as "match sizes" does).
+    pub fn reapply(&mut self) {
+        self.applied = None;
+    }
+
     /// The comparison shown, if any (an `Err` says why there is none).
     pub fn result(&self) -> Option<&Result<Comparison, String>> {
         self.computed.as_ref().map(|(_, result)| result)
@@ -89,6 +101,8 @@ impl ComparePanel {
     pub fn invalidate(&mut self) {
         self.computed = None;
         self.curve = None;
+        self.heat_colors = None;
+        self.applied = None;
     }
 }
 
@@ -98,11 +112,12 @@ pub fn update(viewer: &mut Viewer) {
     let count = viewer.stage.characters.len();
     let panel = &mut viewer.compare;
     if !panel.enabled || count < 2 {
-        if panel.computed.is_some() || panel.layout == CompareLayout::Overlay {
+        if panel.applied.is_some() {
             panel.invalidate();
             viewer.stage.set_overlay(None);
             for character in &mut viewer.stage.characters {
                 character.joint_colors = None;
+                character.time_offset = 0.0;
             }
         }
         return;
@@ -131,27 +146,26 @@ pub fn update(viewer: &mut Viewer) {
             }
             Curve::new("MPJPE".into(), CurveGroup::Position, 3, values)
         });
+        panel.heat_colors = result
+            .as_ref()
+            .ok()
+            .map(|result| heat_colors(result, b.evaluator.rig().joint_count(), b.colors.joint));
         panel.computed = Some((key, result));
     }
+    // The stage changes only when what is shown changes, not every frame.
+    let shown = (key, panel.layout, panel.heat);
+    if panel.applied == Some(shown) {
+        return;
+    }
+    panel.applied = Some(shown);
     let overlay = (panel.layout == CompareLayout::Overlay).then_some((key.reference, key.other));
     viewer.stage.set_overlay(overlay);
-    let heat = match (&panel.computed, panel.heat) {
-        (Some((_, Ok(result))), true) => Some(heat_colors(
-            result,
-            viewer.stage.characters[key.other]
-                .evaluator
-                .rig()
-                .joint_count(),
-            viewer.stage.characters[key.other].colors.joint,
-        )),
-        _ => None,
-    };
+    let heat = panel.heat.then(|| panel.heat_colors.clone()).flatten();
     for (index, character) in viewer.stage.characters.iter_mut().enumerate() {
-        character.joint_colors = if index == key.other {
-            heat.clone()
-        } else {
-            None
-        };
+        let is_b = index == key.other;
+        character.joint_colors = if is_b { heat.clone() } else { None };
+        // B is drawn at its own time as compared: A's time − offset.
+        character.time_offset = if is_b { key.offset } else { 0.0 };
     }
 }
 
@@ -242,8 +256,10 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     .on_hover_text("The offset (within ±2 s) at which B matches A best")
                     .clicked()
                 {
-                    let a = &viewer.stage.characters[panel.reference];
-                    let b = &viewer.stage.characters[panel.other];
+                    // Indices from last frame: the files may have changed since.
+                    let last = viewer.stage.characters.len() - 1;
+                    let a = &viewer.stage.characters[panel.reference.min(last)];
+                    let b = &viewer.stage.characters[panel.other.min(last)];
                     let search = ALIGN_SEARCH_SECONDS
                         .min(a.evaluator.duration().max(b.evaluator.duration()));
                     panel.offset =
@@ -299,7 +315,8 @@ fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
     };
     let a = &viewer.stage.characters[key.reference];
-    let units = guess_units(a.figure_size.y);
+    // In the file's units: "match sizes" scales what is drawn, not what is compared.
+    let units = guess_units(a.figure_size.y / a.scale());
     let metres = units.metres();
     let amount = |value: f32| match metres {
         Some(m) => format!(

@@ -22,6 +22,8 @@ pub struct GlitchPanel {
     findings: Vec<Option<Vec<Finding>>>,
     /// The timeline's marks of those findings, sorted for drawing.
     marks: Option<Vec<(f64, bool)>>,
+    /// Thresholds moved since the findings were made (applied when a drag ends).
+    thresholds_changed: bool,
 }
 
 impl GlitchPanel {
@@ -135,13 +137,16 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
 pub fn go_to(viewer: &mut Viewer, character: usize, finding: &Finding) {
     viewer.clock.playing = false;
     viewer.clock.seek(finding.time);
+    // Findings name rig points: a joint, or an End Site (`LeftToe_End`), whose joint is its
+    // parent (End Sites have no channels to plot).
     let joint = viewer.stage.characters.get(character).and_then(|c| {
-        c.file
-            .bvh
-            .skeleton()
-            .joints()
-            .iter()
-            .position(|j| j.name() == finding.joint)
+        let rig = c.evaluator.rig();
+        let point = rig.point_names().iter().position(|n| *n == finding.joint)?;
+        if point < rig.joint_count() {
+            Some(point)
+        } else {
+            rig.parent(point)
+        }
     });
     if let Some(joint) = joint {
         viewer.selected = Some((character, joint));
@@ -151,24 +156,28 @@ pub fn go_to(viewer: &mut Viewer, character: usize, finding: &Finding) {
 fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let t = &mut viewer.glitches.thresholds;
     let before = *t;
+    // Findings follow a threshold when it is let go (or typed), not on every step of a
+    // drag: each change lints every file again.
+    let mut settled = true;
     egui::CollapsingHeader::new("Thresholds")
         .id_salt("glitch thresholds")
         .show(ui, |ui| {
             egui::Grid::new("thresholds").num_columns(2).show(ui, |ui| {
-                let row = |ui: &mut egui::Ui,
-                           label: &str,
-                           hover: &str,
-                           value: &mut f32,
-                           range,
-                           suffix: &str| {
+                let mut row = |ui: &mut egui::Ui,
+                               label: &str,
+                               hover: &str,
+                               value: &mut f32,
+                               range,
+                               suffix: &str| {
                     ui.label(label).on_hover_text(hover);
-                    ui.add(
+                    let drag = ui.add(
                         egui::DragValue::new(value)
                             .range(range)
                             .speed(0.01)
                             .max_decimals(3)
                             .suffix(suffix),
                     );
+                    settled &= !drag.dragged();
                     ui.end_row();
                 };
                 row(
@@ -229,19 +238,24 @@ fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 );
                 ui.label("Frozen run")
                     .on_hover_text("Identical rows for at least this long");
-                ui.add(
-                    egui::DragValue::new(&mut t.frozen_seconds)
-                        .range(0.01..=10.0)
-                        .speed(0.01)
-                        .suffix(" s"),
-                );
+                settled &= !ui
+                    .add(
+                        egui::DragValue::new(&mut t.frozen_seconds)
+                            .range(0.01..=10.0)
+                            .speed(0.01)
+                            .suffix(" s"),
+                    )
+                    .dragged();
                 ui.end_row();
             });
             if ui.button("Defaults").clicked() {
                 *t = Thresholds::default();
             }
         });
-    if *t != before {
-        viewer.glitches.invalidate();
+    let panel = &mut viewer.glitches;
+    panel.thresholds_changed |= panel.thresholds != before;
+    if panel.thresholds_changed && settled {
+        panel.thresholds_changed = false;
+        panel.invalidate();
     }
 }

@@ -283,6 +283,7 @@ impl Viewer {
     pub fn set_match_sizes(&mut self, on: bool) {
         self.view.match_sizes = on;
         self.stage.match_sizes(on);
+        self.compare.reapply();
         self.fit_requested = true;
     }
 
@@ -343,8 +344,10 @@ impl Viewer {
             self.camera.fit(&bounds, aspect);
             self.fit_requested = false;
         }
+        // Following A in compare's two views (B's view is A's moved by B's place).
+        let followed = self.two_views().map_or(0, |(a, _)| a);
         if self.view.follow_root
-            && let Some(root) = self.stage.shown_positions(0).first()
+            && let Some(root) = self.stage.shown_positions(followed).first()
         {
             self.camera.target = *root;
         }
@@ -503,6 +506,23 @@ impl Viewer {
         Some(self.viewport.min + egui::vec2(pixel.x, pixel.y))
     }
 
+    /// Where a display-space point of `character` lands on screen: in the view that shows it
+    /// (compare's two views each show one character; a character in neither is nowhere).
+    pub fn project_for(&self, character: usize, point: Vec3) -> Option<egui::Pos2> {
+        match self.two_views() {
+            None => self.project(point),
+            Some((a, _)) if character == a => self.project(point),
+            Some((_, b)) if character == b => {
+                let (rect, camera) = (self.second_viewport?, self.second_camera()?);
+                let size = Vec2::new(rect.width(), rect.height());
+                let radius = self.stage.scene_radius(self.copies, &camera);
+                let pixel = camera.project(point, size, radius)?;
+                Some(rect.min + egui::vec2(pixel.x, pixel.y))
+            }
+            Some(_) => None,
+        }
+    }
+
     /// The point drawn nearest to `pointer` (within 12 points), if any.
     pub fn pick(&self, pointer: egui::Pos2) -> Option<(usize, usize)> {
         let mut best: Option<((usize, usize), f32)> = None;
@@ -513,7 +533,7 @@ impl Viewer {
                 .rig()
                 .joint_count();
             for (point, &position) in points.iter().enumerate().take(joints) {
-                if let Some(screen) = self.project(position) {
+                if let Some(screen) = self.project_for(document, position) {
                     let distance = screen.distance(pointer);
                     if distance < 12.0 && best.is_none_or(|(_, d)| distance < d) {
                         best = Some(((document, point), distance));

@@ -97,7 +97,9 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             if input.consume_key(Modifiers::NONE, key) {
                 viewer.camera.set_view(view);
             }
-            if input.consume_key(Modifiers::COMMAND, key) {
+            // Ctrl as in Blender, on every platform (⌘ on a Mac too).
+            if input.consume_key(Modifiers::CTRL, key) || input.consume_key(Modifiers::COMMAND, key)
+            {
                 viewer.camera.set_view(opposite);
             }
         }
@@ -125,6 +127,10 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             viewer.help_open = !viewer.help_open;
         }
         if input.consume_key(Modifiers::NONE, Key::Escape) {
+            // Overlays first; with none open, Esc clears the selection (and its curves).
+            if !(viewer.help_open || viewer.error.is_some() || viewer.notice.is_some()) {
+                viewer.selected = None;
+            }
             viewer.help_open = false;
             viewer.error = None;
             viewer.notice = None;
@@ -491,7 +497,9 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             // The same guess as `kinema info`: the figure's height along its up axis.
                             (
                                 "Units",
-                                guess_units(character.figure_size.y).name().to_owned(),
+                                guess_units(character.figure_size.y / character.scale())
+                                    .name()
+                                    .to_owned(),
                             ),
                             ("Up axis", character.up.name().to_owned()),
                             (
@@ -653,8 +661,11 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
         let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
         let factor = zoom.recip() * (-scroll * 0.002).exp();
         if (factor - 1.0).abs() > 1e-4 {
+            // Over compare's second view, towards the target: the point under the pointer
+            // is B's, and the camera is A's.
             let toward = response
                 .hover_pos()
+                .filter(|p| !viewer.second_viewport.is_some_and(|r| r.contains(*p)))
                 .map_or(viewer.camera.target, |pointer| point_under(viewer, pointer));
             viewer.camera.zoom_toward(factor, toward);
         }
@@ -685,7 +696,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 .iter()
                 .zip(viewer.pose_positions(index))
             {
-                if let Some(at) = viewer.project(*position) {
+                if let Some(at) = viewer.project_for(index, *position) {
                     painter.text(
                         at + egui::vec2(6.0, -6.0),
                         Align2::LEFT_BOTTOM,
@@ -810,7 +821,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Ctrl+O", "open files"),
     ("F12", "screenshot of the 3D view"),
     ("F1 or ?", "this help"),
-    ("Esc", "close overlays"),
+    ("Esc", "close overlays, then clear the selection"),
     ("Left drag", "orbit"),
     ("Right / middle drag, Shift+left", "pan"),
     ("Wheel or pinch", "zoom towards the cursor"),
