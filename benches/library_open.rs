@@ -86,7 +86,10 @@ fn measure(dir: PathBuf) {
     let seconds = started.elapsed().as_secs_f64();
     let motion_bytes: usize = characters
         .iter()
-        .map(|c: &kinema::stage::Character| c.file.bvh.motion().values().len() * 4)
+        // The files' channel values as f32 (tiles let them go once the evaluator has its).
+        .map(|c: &kinema::stage::Character| {
+            c.evaluator.frame_count() * c.evaluator.rig().channel_count() * 4
+        })
         .sum();
     // SAFETY: getrusage only writes the struct it is given.
     let peak_kb = unsafe {

@@ -15,6 +15,9 @@ pub struct MotionFile {
     pub bvh: Bvh,
     /// `path:line:col: warning: message`, one per parser warning.
     pub warnings: Vec<String>,
+    /// The channel values were let go (a library tile draws from its evaluator alone);
+    /// opening it reads the file again.
+    pub motion_dropped: bool,
 }
 
 impl MotionFile {
@@ -30,6 +33,7 @@ impl MotionFile {
             name,
             bvh,
             warnings,
+            motion_dropped: false,
         }
     }
 

@@ -616,3 +616,69 @@ fn render_views_are_orthographic_framed_and_differ() {
         "--view and --camera conflict"
     );
 }
+
+/// The vendored files (all of them, valid and broken), in nested folders.
+fn vendored_library(name: &str) -> std::path::PathBuf {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let vendored = kinema_testkit::vendored_dir();
+    let entries = std::fs::read_dir(&vendored)
+        .unwrap()
+        .chain(std::fs::read_dir(vendored.join("malformed")).unwrap());
+    for (i, entry) in entries.enumerate() {
+        let source = entry.unwrap().path();
+        if source.extension().is_some_and(|e| e == "bvh") {
+            let folder = dir.join(format!("part{}", i % 3));
+            std::fs::create_dir_all(&folder).unwrap();
+            std::fs::copy(&source, folder.join(source.file_name().unwrap())).unwrap();
+        }
+    }
+    dir
+}
+
+#[test]
+fn render_grid_draws_a_library_contact_sheet() {
+    let dir = vendored_library("cli-contact-sheet");
+    let out = dir.join("sheet.png");
+    let args = [
+        "render",
+        dir.to_str().unwrap(),
+        "--grid",
+        "--time",
+        "0.5",
+        "--size",
+        "320x180",
+        "--msaa",
+        "1",
+        "--shadows",
+        "off",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let output = kinema(&args);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    // The broken file is named with its error; the others are in the sheet.
+    assert!(stderr.contains("bvhio_a_motion_only.bvh:"), "{stderr}");
+    assert!(stderr.contains("13 clips, 1 left out"), "{stderr}");
+    let image = kinema::render::offscreen::Image::load_png(&out).unwrap();
+    kinema_testkit::golden::assert_matches_golden(
+        "library_contact_sheet",
+        image.width,
+        image.height,
+        &image.pixels,
+        env!("CARGO_TARGET_TMPDIR"),
+    );
+    // A folder without BVH files, and a video, are refused clearly.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let refused = kinema(&["render", empty.to_str().unwrap(), "--grid", "-o", "x.png"]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("no .bvh files under"));
+    let video = kinema(&["render", dir.to_str().unwrap(), "--grid", "-o", "x.mp4"]);
+    assert_eq!(video.status.code(), Some(1));
+}

@@ -1288,6 +1288,7 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     assert_eq!(library.error_cells.len(), 2);
     assert_eq!(library.shown.len(), 100, "every real file is a tile");
     assert_eq!(state.stage.characters.len(), 100);
+    assert!(state.stage.characters.iter().all(|c| c.file.motion_dropped));
     assert!(state.clock.playing, "all playing at once");
     assert_eq!(state.title(), "Library (102 clips) — Kinema");
     // Every tile is in view, none on another.
@@ -1363,6 +1364,10 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     );
     assert_eq!(state.stage.characters.len(), 1);
     assert_eq!(state.stage.characters[0].file.name, name);
+    // Tiles hold no channel values (the evaluator has what drawing needs); the opened clip
+    // is read whole, for its curves and glitches.
+    let opened = &state.stage.characters[0].file;
+    assert!(!opened.motion_dropped && opened.bvh.motion().frame_count() > 0);
     harness.get_by_label("Back to library").click();
     harness.run_steps(3);
     let state = harness.state();

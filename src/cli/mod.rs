@@ -3,6 +3,7 @@
 
 mod check;
 mod compare;
+mod contact_sheet;
 mod convert;
 mod export;
 mod info;

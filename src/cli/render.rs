@@ -228,9 +228,16 @@ pub struct RenderArgs {
     /// Print a timing table for 1, 10, 100 and 1000 copies instead of writing images.
     #[arg(long)]
     pub bench: bool,
+    /// A contact sheet: FILE is a folder, and every .bvh under it is drawn in one PNG, laid
+    /// out as the library view's tiles, at --time (default 0 s).
+    #[arg(long, conflicts_with_all = ["bench", "frame", "frames", "copies", "strobe"])]
+    pub grid: bool,
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    if args.grid {
+        return super::contact_sheet::run(args);
+    }
     let Some(bvh) = super::open_or_report(&args.file) else {
         return Ok(ExitCode::FAILURE);
     };

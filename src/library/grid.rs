@@ -3,7 +3,9 @@
 //! (shelves) into a roughly square block. Rows run from the front (+Z, nearest the default
 //! camera) backwards, so the first clips are in front.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
+
+use crate::stage::Stage;
 
 /// One tile's place on the floor, display space: `min` is its (x, z) corner, `size` its
 /// width along X and depth along Z.
@@ -48,6 +50,34 @@ pub fn shelves(footprints: &[Option<Vec2>], gap: f32) -> Vec<Cell> {
         });
         x += size.x + gap;
         row_depth = row_depth.max(size.y);
+    }
+    cells
+}
+
+/// Stands every character of `stage` in a cell of its own, at one size (each in metres where
+/// its units are guessed: a library mixes them), on one floor; `errors` more cells of the
+/// typical size follow them, for files that failed. Returns the characters' cells, then the
+/// error cells.
+pub fn arrange(stage: &mut Stage, errors: usize) -> Vec<Cell> {
+    stage.match_sizes(true);
+    let height = stage.figure_height();
+    let footprints: Vec<Option<Vec2>> = stage
+        .characters
+        .iter()
+        .map(|c| {
+            let size = c.bounds.size();
+            Some(Vec2::new(size.x, size.z))
+        })
+        .chain(std::iter::repeat_n(None, errors))
+        .collect();
+    let cells = shelves(&footprints, height * 0.25);
+    for (character, cell) in stage.characters.iter_mut().zip(&cells) {
+        // Each on the one floor: its lowest point over the clip at y = 0.
+        character.placement = Vec3::new(
+            cell.min.x - character.bounds.min.x,
+            -character.bounds.min.y,
+            cell.min.y - character.bounds.min.z,
+        );
     }
     cells
 }

@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 
+use kinema_bvh::{Bvh, Motion};
+
 use crate::motion_file::{MotionFile, open};
 use crate::pose::TranslationMode;
 use crate::stage::{Character, UpChoice};
@@ -21,12 +23,29 @@ pub struct LibraryLoader {
     done: usize,
 }
 
-/// Reads and prepares the file at `index` of the library.
+/// Reads and prepares the file at `index` of the library, whole: a clip opened on its own
+/// (its channel values for the curves, the glitch finder, the side panel).
 pub fn load_one(path: &std::path::Path, index: usize) -> Loaded {
     let bvh = open(path).map_err(|e| e.to_string())?;
     let file = MotionFile::from_path(path.to_owned(), bvh);
     Character::new(file, index, UpChoice::Auto, TranslationMode::Auto)
         .map_err(|e| format!("{}: inconsistent skeleton: {e}", path.display()))
+}
+
+/// The same as a tile holds it: without the file's channel values once the evaluator has
+/// turned them into what drawing needs (its rotations and translations), so a library holds
+/// each motion once, not twice. Opening the tile reads the file whole again.
+pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
+    let mut character = load_one(path, index)?;
+    let bvh = &character.file.bvh;
+    let motion = bvh.motion();
+    if let Ok(empty) = Motion::new(motion.frame_time(), 0, motion.channel_count(), Vec::new())
+        && let Ok(light) = Bvh::new(bvh.skeleton().clone(), empty)
+    {
+        character.file.bvh = light;
+        character.file.motion_dropped = true;
+    }
+    Ok(character)
 }
 
 impl LibraryLoader {
@@ -54,7 +73,7 @@ impl LibraryLoader {
                     let index = next.fetch_add(1, Ordering::Relaxed);
                     let Some(path) = files.get(index) else { break };
                     // A viewer that closed meanwhile needs no more.
-                    if sender.send((index, load_one(path, index))).is_err() {
+                    if sender.send((index, load_tile(path, index))).is_err() {
                         break;
                     }
                     wake();

@@ -194,7 +194,12 @@ impl Stage {
             let scale = match (on, metres) {
                 (false, _) => 1.0,
                 (true, Some(m)) => m as f32,
-                (true, None) => typical / file_height(character).max(1e-6),
+                // Unknown units: its largest typical extent at the others' height, so a
+                // figure lying flat (a prop, a tail) is not blown up to a giant.
+                (true, None) => {
+                    let extent = character.figure_size.max_element() / character.scale();
+                    typical / extent.max(1e-6)
+                }
             };
             character.set_scale(scale);
         }

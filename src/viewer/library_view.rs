@@ -8,10 +8,10 @@
 use std::path::PathBuf;
 
 use egui::{Align2, Color32, RichText};
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use super::Viewer;
-use crate::library::grid::{Cell, shelves};
+use crate::library::grid::{Cell, arrange};
 use crate::library::{LibraryLoader, ScanError, find_bvh_files};
 use crate::stage::{Character, Stage};
 
@@ -199,6 +199,16 @@ fn lay_out(viewer: &mut Viewer) {
             entry.state = EntryState::Ready(Box::new(character));
         }
     }
+    // A clip opened on its own is read whole again: tiles hold no channel values.
+    if let Some(focus) = library.focus
+        && let Some(entry) = library.entries.get_mut(focus)
+        && matches!(&entry.state, EntryState::Ready(c) if c.file.motion_dropped)
+    {
+        entry.state = match crate::library::load::load_one(&entry.path, focus) {
+            Ok(character) => EntryState::Ready(Box::new(character)),
+            Err(error) => EntryState::Failed(error),
+        };
+    }
     let visible = library.visible();
     let mut shown = Vec::new();
     let mut on_stage = Vec::new();
@@ -219,35 +229,18 @@ fn lay_out(viewer: &mut Viewer) {
         }
     }
     let mut stage = Stage::new(on_stage);
-    stage.match_sizes(true);
     library.tile_cells.clear();
     library.error_cells.clear();
     if library.focus.is_none() {
-        let height = stage.figure_height();
-        let footprints: Vec<Option<Vec2>> = stage
-            .characters
-            .iter()
-            .map(|c| {
-                let size = c.bounds.size();
-                Some(Vec2::new(size.x, size.z))
-            })
-            .chain(failed.iter().map(|_| None))
-            .collect();
-        let cells = shelves(&footprints, height * 0.25);
-        for (character, cell) in stage.characters.iter_mut().zip(&cells) {
-            // Each on the one floor: its lowest point over the clip at y = 0.
-            character.placement = Vec3::new(
-                cell.min.x - character.bounds.min.x,
-                -character.bounds.min.y,
-                cell.min.y - character.bounds.min.z,
-            );
-        }
+        let cells = arrange(&mut stage, failed.len());
         library.tile_cells = cells[..shown.len()].to_vec();
         library.error_cells = failed
             .iter()
             .copied()
             .zip(cells[shown.len()..].iter().copied())
             .collect();
+    } else {
+        stage.match_sizes(true);
     }
     library.shown = shown;
     let was_empty = viewer.stage.characters.is_empty();
@@ -453,7 +446,12 @@ pub fn reload(viewer: &mut Viewer, changed: &[PathBuf]) {
         }
         // The old character may be on the stage: lay out without it first.
         any = true;
-        let loaded = crate::library::load::load_one(&library.entries[index].path, index);
+        let path = &library.entries[index].path;
+        let loaded = if library.focus == Some(index) {
+            crate::library::load::load_one(path, index)
+        } else {
+            crate::library::load::load_tile(path, index)
+        };
         let entry = &mut library.entries[index];
         let was_on_stage = matches!(entry.state, EntryState::OnStage);
         entry.state = match loaded {

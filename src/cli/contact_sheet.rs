@@ -1,0 +1,88 @@
+//! `kinema render DIR --grid -o sheet.png`: a library's overview, every clip under the folder
+//! at one moment in one image, laid out as the library view lays out its tiles. Files that
+//! fail are listed on stderr (`path:line:col: error: …`) and left out of the sheet.
+
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+
+use super::render::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
+use crate::headless::Headless;
+use crate::library::grid::arrange;
+use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
+use crate::render::AdapterPreference;
+use crate::stage::{Stage, StageOptions};
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    let output = args.output.as_deref().context("-o OUT is required")?;
+    if !output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        bail!("--grid writes one PNG image: give -o SHEET.png");
+    }
+    let found = find_bvh_files(std::slice::from_ref(&args.file))?;
+    for skipped in &found.skipped {
+        eprintln!("kinema render: skipped {skipped}");
+    }
+    let count = found.files.len();
+    let mut loader = LibraryLoader::start(found.files, default_workers(), || {});
+    let mut slots: Vec<Option<crate::stage::Character>> = (0..count).map(|_| None).collect();
+    let mut failed = 0;
+    while !loader.finished() {
+        for (index, loaded) in loader.poll() {
+            match loaded {
+                Ok(character) => slots[index] = Some(character),
+                Err(error) => {
+                    eprintln!("{error}");
+                    failed += 1;
+                }
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    // In the order of the paths, whatever order they finished in: the same sheet each run.
+    let characters: Vec<_> = slots.into_iter().flatten().collect();
+    if characters.is_empty() {
+        bail!(
+            "none of the {count} files under {} could be read",
+            args.file.display()
+        );
+    }
+    let shown = characters.len();
+    let mut stage = Stage::new(characters);
+    arrange(&mut stage, 0);
+    let seconds = args.time.unwrap_or(0.0);
+    if !seconds.is_finite() {
+        bail!("--time must be a finite number of seconds");
+    }
+    let options = StageOptions {
+        wrap: crate::pose::Wrap::Loop,
+        look: args.look.look(),
+        ..StageOptions::default()
+    };
+    let size = args.size.unwrap_or(DEFAULT_SIZE);
+    let mut headless = Headless::new(
+        AdapterPreference::Hardware,
+        stage,
+        options,
+        size.width,
+        size.height,
+        args.msaa,
+    )?;
+    // From higher up than for one clip: rows of tiles to see, as in the library view.
+    headless.camera.pitch = 32f32.to_radians();
+    apply_view(&mut headless.camera, args);
+    headless.fit_moments(&[seconds]);
+    apply_camera(&mut headless, args.camera);
+    let image = headless.render(seconds)?;
+    eprintln!(
+        "kinema render: {shown} clips{}",
+        if failed > 0 {
+            format!(", {failed} left out (errors above)")
+        } else {
+            String::new()
+        }
+    );
+    write_image(&image, output, &headless)
+}
