@@ -68,7 +68,11 @@ fn bent_copy() -> String {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bent.bvh");
-    std::fs::write(&path, kinema_bvh::to_string(&bent).unwrap()).unwrap();
+    // Tests run in parallel and each makes this file: written aside and renamed, so none
+    // ever reads it half written by another.
+    let aside = dir.join(format!("bent.{:?}.tmp", std::thread::current().id()));
+    std::fs::write(&aside, kinema_bvh::to_string(&bent).unwrap()).unwrap();
+    std::fs::rename(&aside, &path).unwrap();
     path.to_str().unwrap().to_owned()
 }
 
