@@ -13,7 +13,9 @@ use crate::render::offscreen::{
 };
 use crate::render::text::{Label, TextPainter};
 use crate::render::{AdapterPreference, DrawData, Gpu, GpuError, SceneRenderer};
-use crate::stage::{FrameSettings, FrameTarget, Stage, StageOptions, Strobe, draw_data};
+use crate::stage::{
+    FrameSettings, FrameTarget, GpuStage, Stage, StageOptions, Strobe, draw_data, gpu_unsupported,
+};
 
 pub struct Headless {
     pub gpu: Gpu,
@@ -29,6 +31,10 @@ pub struct Headless {
     pub label: Option<Label>,
     /// Made on the first labelled image.
     text: Option<TextPainter>,
+    /// Pose and build instances on the GPU (`--fk gpu`) instead of `Stage::build`.
+    pub fk_on_gpu: bool,
+    /// The GPU's figures, made on the first frame drawn with `fk_on_gpu`.
+    gpu_stage: Option<GpuStage>,
 }
 
 /// Where one frame's time went.
@@ -67,6 +73,8 @@ impl Headless {
             show_grid: true,
             label: None,
             text: None,
+            fk_on_gpu: false,
+            gpu_stage: None,
         })
     }
 
@@ -116,13 +124,44 @@ impl Headless {
 
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
-        self.draw_built(|stage, options| stage.build(seconds, options))
+        self.draw_built(|stage, options| stage.build(seconds, options), seconds)
+    }
+
+    /// With `fk_on_gpu`, poses the figures at `seconds` on the GPU and writes their
+    /// instances there (the stage's CPU figures cleared); else runs `build`.
+    fn pose(
+        &mut self,
+        build: impl FnOnce(&mut Stage, &StageOptions),
+        seconds: f64,
+    ) -> Result<(), OffscreenError> {
+        if !self.fk_on_gpu {
+            build(&mut self.stage, &self.options);
+            return Ok(());
+        }
+        if let Some(reason) = gpu_unsupported(&self.stage, &self.options) {
+            return Err(OffscreenError::Gpu(format!(
+                "FK on the GPU does not draw {reason}; use the CPU's"
+            )));
+        }
+        let fk_error = |error: crate::gpu_fk::GpuFkError| OffscreenError::Gpu(error.to_string());
+        self.stage.clear_figures();
+        let gpu_stage = match &mut self.gpu_stage {
+            Some(gpu_stage) => gpu_stage,
+            None => self
+                .gpu_stage
+                .insert(GpuStage::new(&self.gpu, &self.stage).map_err(fk_error)?),
+        };
+        gpu_stage
+            .update(&self.gpu, &self.stage, seconds, &self.options)
+            .map_err(fk_error)
     }
 
     /// Builds the stage with `build` and renders it, waiting for the GPU.
+    /// (`seconds`: the moment GPU FK poses instead, with `fk_on_gpu`.)
     fn draw_built(
         &mut self,
         build: impl FnOnce(&mut Stage, &StageOptions),
+        seconds: f64,
     ) -> Result<HeadlessTiming, OffscreenError> {
         if self.gpu.is_lost() {
             // A reset driver or removed GPU: start again on whatever adapter is there now.
@@ -131,17 +170,19 @@ impl Headless {
                 Self::gpu_resources(self.preference, self.requested_samples, size.0, size.1)?;
             (self.gpu, self.renderer, self.offscreen) = (gpu, renderer, offscreen);
             self.text = None;
+            self.gpu_stage = None;
         }
         let started = Instant::now();
-        build(&mut self.stage, &self.options);
+        self.pose(build, seconds)?;
         let built = started.elapsed();
-        let draw = frame_draw_data(
+        let mut draw = frame_draw_data(
             &self.stage,
             &self.camera,
             &self.offscreen,
             &self.options,
             self.show_grid,
         );
+        draw.gpu_instances = gpu_instances(self.gpu_stage.as_ref(), self.fk_on_gpu, &self.options);
         let FrameTiming { encode, gpu } = self.offscreen.draw(&self.gpu, &self.renderer, &draw)?;
         Ok(HeadlessTiming {
             pose_and_instances: built,
@@ -157,7 +198,12 @@ impl Headless {
 
     /// Every moment of `strobe` in one image (`Stage::build_strobe`).
     pub fn render_strobe(&mut self, strobe: &Strobe) -> Result<Image, OffscreenError> {
-        self.draw_built(|stage, options| stage.build_strobe(strobe, options))?;
+        if self.fk_on_gpu {
+            return Err(OffscreenError::Gpu(
+                "FK on the GPU does not draw a strobe; use the CPU's".into(),
+            ));
+        }
+        self.draw_built(|stage, options| stage.build_strobe(strobe, options), 0.0)?;
         self.finish()
     }
 
@@ -190,14 +236,15 @@ impl Headless {
             // device.
             return Err(OffscreenError::Gpu("the GPU device was lost".into()));
         }
-        self.stage.build(seconds, &self.options);
-        let draw = frame_draw_data(
+        self.pose(|stage, options| stage.build(seconds, options), seconds)?;
+        let mut draw = frame_draw_data(
             &self.stage,
             &self.camera,
             &self.offscreen,
             &self.options,
             self.show_grid,
         );
+        draw.gpu_instances = gpu_instances(self.gpu_stage.as_ref(), self.fk_on_gpu, &self.options);
         let label = match &self.label {
             Some(label) => Some((
                 self.text
@@ -246,4 +293,13 @@ fn frame_draw_data<'a>(
             only: None,
         },
     )
+}
+
+/// The GPU's figures, when they are what is drawn (`Headless::fk_on_gpu`).
+fn gpu_instances<'a>(
+    gpu_stage: Option<&'a GpuStage>,
+    fk_on_gpu: bool,
+    options: &StageOptions,
+) -> Option<crate::render::GpuInstances<'a>> {
+    Some(gpu_stage.filter(|_| fk_on_gpu)?.instances(options))
 }

@@ -676,3 +676,99 @@ fn an_uncaptured_gpu_error_is_recorded_not_a_panic() {
     assert!(error.contains("invalid on purpose"), "{error}");
     assert!(gpu.take_error().is_none(), "taken once");
 }
+
+/// Renders `file` at `time` with FK and instances on the CPU, then on the GPU
+/// (`Headless::fk_on_gpu`, as `kinema render --fk gpu`), and checks the two images agree
+/// within the golden tolerance; and, so that the comparison can fail, that the GPU's image at
+/// `other_time` does not agree with the CPU's.
+fn check_gpu_fk_matches_cpu(file: &Path, name: &str, options: StageOptions, time: f64, other: f64) {
+    let copies = options.copies;
+    let mut headless = headless(file, options, 320, 180);
+    headless.fit_moments(&[time]);
+    if copies > 1 {
+        let bounds = headless.stage.bounds(copies);
+        headless.camera.fit(&bounds, 320.0 / 180.0);
+    }
+    let cpu = headless.render(time).unwrap();
+    headless.fk_on_gpu = true;
+    let gpu = headless.render(time).unwrap();
+    assert_eq!(
+        headless.stage.joint_instance_count(),
+        0,
+        "{name}: no CPU figures"
+    );
+    let elsewhere = headless.render(other).unwrap();
+    let pixels = (cpu.width * cpu.height) as f64;
+    let allowed = (pixels * golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let differing = differing_pixels(&cpu, &gpu);
+    let moved = differing_pixels(&cpu, &elsewhere);
+    let any = cpu
+        .pixels
+        .chunks(4)
+        .zip(gpu.pixels.chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    eprintln!(
+        "{name}: GPU FK differs from CPU FK in {differing} pixels beyond the tolerance (allowed \
+         {allowed}), {any} at all; at {other} s in {moved}"
+    );
+    if differing > allowed {
+        let dir = failure_dir();
+        cpu.save_png(&dir.join(format!("{name}-cpu.png"))).unwrap();
+        gpu.save_png(&dir.join(format!("{name}-gpu.png"))).unwrap();
+        panic!(
+            "{name}: the GPU-FK image differs from the CPU-FK image in {differing} pixels (at most {allowed}); both in {}",
+            dir.display()
+        );
+    }
+    assert!(
+        moved > allowed,
+        "{name}: the image at {other} s differs in only {moved} pixels: the check would not notice a wrong pose"
+    );
+}
+
+#[test]
+fn gpu_fk_draws_what_cpu_fk_draws() {
+    let between = StageOptions {
+        wrap: Wrap::Clamp,
+        sampling: Sampling::Interpolate,
+        ..StageOptions::default()
+    };
+    let jacks = always("cmu_jumping_jacks_animdraw.bvh");
+    // Between frames (slerp), with the shadow map.
+    check_gpu_fk_matches_cpu(&jacks, "gpu_fk_jumping_jacks", between.clone(), 1.37, 0.5);
+    let flat = StageOptions {
+        look: without_shadow_map(),
+        ..clamped()
+    };
+    check_gpu_fk_matches_cpu(&jacks, "gpu_fk_jumping_jacks_flat", flat, 2.0, 0.4);
+    let light = StageOptions {
+        look: Look {
+            theme: Theme::Light,
+            ..Look::default()
+        },
+        ..between.clone()
+    };
+    check_gpu_fk_matches_cpu(&jacks, "gpu_fk_jumping_jacks_light", light, 0.8, 2.4);
+    let crowd = StageOptions {
+        copies: 100,
+        ..between.clone()
+    };
+    check_gpu_fk_matches_cpu(&jacks, "gpu_fk_crowd_100", crowd, 0.5, 1.5);
+    // Z up (the turn upright on the GPU), and a file in metres, where the full set has them.
+    for (name, file, time, other) in [
+        (
+            "gpu_fk_motorcycle",
+            "corpus/cmu_new2_motorcycle.bvh",
+            0.9,
+            0.2,
+        ),
+        ("gpu_fk_crab", "corpus/truebones_crab_dance.bvh", 1.7, 0.3),
+        ("gpu_fk_walk", "corpus/cmu_01_01_fairmotion.bvh", 3.33, 1.0),
+    ] {
+        match common::file(file) {
+            Some(path) => check_gpu_fk_matches_cpu(&path, name, between.clone(), time, other),
+            None => eprintln!("skipped: {file} is only in ../shared"),
+        }
+    }
+}

@@ -12,9 +12,10 @@ pub struct GpuMotion {
     pub(crate) values: wgpu::Buffer,
     pub(crate) skeletons: wgpu::Buffer,
     pub(crate) points: wgpu::Buffer,
-    /// Kept from the tables: how many outputs each skeleton writes, and how many frames its
-    /// motion has, to check dispatches on the CPU.
+    /// Kept from the tables: how many outputs (and of them joints) each skeleton writes, and
+    /// how many frames its motion has, to check dispatches on the CPU.
     pub(crate) point_counts: Vec<u32>,
+    pub(crate) joint_counts: Vec<u32>,
     pub(crate) frame_counts: Vec<u32>,
 }
 
@@ -41,6 +42,7 @@ impl GpuMotion {
             skeletons: storage("fk skeletons", bytemuck::cast_slice(&tables.skeletons))?,
             points: storage("fk points", bytemuck::cast_slice(&tables.points))?,
             point_counts: tables.skeletons.iter().map(|s| s.point_count).collect(),
+            joint_counts: tables.skeletons.iter().map(|s| s.joint_count).collect(),
             frame_counts: tables.skeletons.iter().map(|s| s.frame_count).collect(),
         })
     }

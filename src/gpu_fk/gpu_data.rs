@@ -85,6 +85,44 @@ impl WorldTransform {
     }
 }
 
+/// `DrawFigure` in shaders/fk_draw.wgsl: one figure as drawn, where it stands and where its
+/// instance slots are.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct DrawFigure {
+    /// Rows of display_from_file with the figure's placement; `w` is the translation.
+    pub rows: [[f32; 4]; 3],
+    /// Its skeleton's first row in the `PointLook` table.
+    pub first_look: u32,
+    pub joint_count: u32,
+    pub point_count: u32,
+    /// Its first slot in the bone instances (one per point) and joint instances (one per
+    /// joint).
+    pub first_bone: u32,
+    pub first_joint: u32,
+    /// The floor's height and the figure's, for its contact shadow.
+    pub floor: f32,
+    pub figure_height: f32,
+    /// The contact shadow's strength against a figure alone.
+    pub shadow_scale: f32,
+}
+const _: () = assert!(size_of::<DrawFigure>() == 80);
+
+/// `PointLook` in shaders/fk_draw.wgsl: how one point of a skeleton is drawn.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct PointLook {
+    /// Its parent point, or `NONE`.
+    pub parent: u32,
+    /// The radius of the bone that ends at this point.
+    pub bone_radius: f32,
+    pub joint_radius: f32,
+    /// Linear RGB and alpha, unorm8, as `MeshInstance::color` (`u32::from_le_bytes`).
+    pub bone_color: u32,
+    pub joint_color: u32,
+}
+const _: () = assert!(size_of::<PointLook>() == 20);
+
 /// Every struct above against its WGSL struct, for tests/gpu_layout.rs.
 pub fn layouts() -> Vec<StructLayout> {
     let source = crate::render::FK_WGSL;
@@ -138,6 +176,38 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("row_0", offset_of!(WorldTransform, rows)),
                 ("row_1", offset_of!(WorldTransform, rows) + 16),
                 ("row_2", offset_of!(WorldTransform, rows) + 32),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "DrawFigure",
+            wgsl_source: crate::render::FK_DRAW_WGSL,
+            size: size_of::<DrawFigure>(),
+            fields: vec![
+                ("row_0", offset_of!(DrawFigure, rows)),
+                ("row_1", offset_of!(DrawFigure, rows) + 16),
+                ("row_2", offset_of!(DrawFigure, rows) + 32),
+                ("first_look", offset_of!(DrawFigure, first_look)),
+                ("joint_count", offset_of!(DrawFigure, joint_count)),
+                ("point_count", offset_of!(DrawFigure, point_count)),
+                ("first_bone", offset_of!(DrawFigure, first_bone)),
+                ("first_joint", offset_of!(DrawFigure, first_joint)),
+                ("floor", offset_of!(DrawFigure, floor)),
+                ("figure_height", offset_of!(DrawFigure, figure_height)),
+                ("shadow_scale", offset_of!(DrawFigure, shadow_scale)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "PointLook",
+            wgsl_source: crate::render::FK_DRAW_WGSL,
+            size: size_of::<PointLook>(),
+            fields: vec![
+                ("parent", offset_of!(PointLook, parent)),
+                ("bone_radius", offset_of!(PointLook, bone_radius)),
+                ("joint_radius", offset_of!(PointLook, joint_radius)),
+                ("bone_color", offset_of!(PointLook, bone_color)),
+                ("joint_color", offset_of!(PointLook, joint_color)),
             ],
             attributes: None,
         },

@@ -11,13 +11,19 @@
 //! its Euler channels, slerps and lerps between two frames as `src/pose` does, and composes
 //! parent before child into `world_from_point`, which is read back. tests/gpu_fk.rs checks
 //! it against the CPU on every corpus and wild file.
+//!
+//! Drawing (`draw`): `GpuFigures` runs the same pass into a buffer that stays on the GPU and
+//! a second kernel (shaders/fk_draw.wgsl) that writes bone and joint instances and contact
+//! shadows from it, which the renderer draws from directly (`render::GpuInstances`).
 
 mod buffers;
+mod draw;
 pub mod gpu_data;
 mod pass;
 mod tables;
 
 pub use buffers::GpuMotion;
+pub use draw::{FigureLayout, FigurePipeline, GpuFigures};
 pub use gpu_data::WorldTransform;
 pub use pass::{CharacterAt, Evaluated, FkPipeline, evaluate};
 pub use tables::{MotionSlot, MotionTables, SkeletonId};

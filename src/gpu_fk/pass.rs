@@ -17,7 +17,7 @@ use crate::pose::FramePosition;
 use crate::render::{FK_WGSL, Gpu};
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in shaders/fk.wgsl.
-const WORKGROUP_SIZE: u32 = 64;
+pub(super) const WORKGROUP_SIZE: u32 = 64;
 
 /// Lavapipe is slow, and a hang must become an error, not a stuck command.
 const GPU_TIMEOUT: Duration = Duration::from_secs(60);
@@ -31,8 +31,8 @@ pub struct CharacterAt {
 
 /// The compiled shader and its bind group layout; immutable once made.
 pub struct FkPipeline {
-    layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::ComputePipeline,
+    pub(super) layout: wgpu::BindGroupLayout,
+    pub(super) pipeline: wgpu::ComputePipeline,
 }
 
 /// Storage buffers the pass binds at once (motion values, skeletons, points, characters,

@@ -111,6 +111,20 @@ pub enum BoneMesh {
 /// Instances in draw order, in as many pieces as they were built in (one per thread).
 pub type Parts<'a, T> = Vec<&'a [T]>;
 
+/// Opaque bone and joint instances and contact shadows that are already on the GPU (written
+/// by a compute pass: GPU FK), drawn with the frame's own lists. The buffers hold
+/// `MeshInstance`s and `FloorInstance`s (src/render/gpu_data.rs) and have VERTEX usage;
+/// whoever wrote them must have submitted that work before the frame.
+#[derive(Clone, Copy, Debug)]
+pub struct GpuInstances<'a> {
+    pub bones: &'a wgpu::Buffer,
+    pub bone_count: u32,
+    pub joints: &'a wgpu::Buffer,
+    pub joint_count: u32,
+    pub shadows: &'a wgpu::Buffer,
+    pub shadow_count: u32,
+}
+
 /// Everything one frame draws.
 #[derive(Clone, Debug)]
 pub struct DrawData<'a> {
@@ -136,6 +150,9 @@ pub struct DrawData<'a> {
     /// on each other. `None`: no shadow pass, and shading exactly as without one.
     pub shadow_map: Option<ShadowMap>,
     pub sphere_detail: SphereDetail,
+    /// More opaque figures, already on the GPU; they cast and receive shadows as `bones`
+    /// and `joints` do.
+    pub gpu_instances: Option<GpuInstances<'a>>,
 }
 
 impl Default for DrawData<'_> {
@@ -154,6 +171,7 @@ impl Default for DrawData<'_> {
             shadows: Vec::new(),
             shadow_map: None,
             sphere_detail: SphereDetail::default(),
+            gpu_instances: None,
         }
     }
 }

@@ -13,7 +13,9 @@ pub mod scene;
 pub mod shadow;
 pub mod text;
 
-pub use draw_data::{BoneMesh, ContactShadow, DrawData, Floor, Parts, SphereDetail, View};
+pub use draw_data::{
+    BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, Parts, SphereDetail, View,
+};
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use gpu_data::{LineVertex, MeshInstance};
 pub use scene::{FrameBuffers, RenderTargets, SceneRenderer};
@@ -38,10 +40,15 @@ pub const LINES_WGSL: &str = concat!(
 /// it stands alone.
 pub const FK_WGSL: &str = include_str!("../../shaders/fk.wgsl");
 
+/// The second kernel of GPU FK: bone and joint instances and contact shadows from its world
+/// transforms; stands alone too.
+pub const FK_DRAW_WGSL: &str = include_str!("../../shaders/fk_draw.wgsl");
+
 /// Every shader the renderer compiles: its file name and the exact source.
-pub const SHADERS: [(&str, &str); 4] = [
+pub const SHADERS: [(&str, &str); 5] = [
     ("skeleton.wgsl", SKELETON_WGSL),
     ("grid.wgsl", GRID_WGSL),
     ("lines.wgsl", LINES_WGSL),
     ("fk.wgsl", FK_WGSL),
+    ("fk_draw.wgsl", FK_DRAW_WGSL),
 ];

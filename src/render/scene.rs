@@ -19,7 +19,7 @@ use bytemuck::Pod;
 use glam::{Mat4, Vec4};
 use wgpu::util::DeviceExt;
 
-use super::draw_data::{BoneMesh, DrawData};
+use super::draw_data::{BoneMesh, DrawData, GpuInstances};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
 use super::shadow::{ShadowPass, ShadowTarget};
@@ -413,7 +413,7 @@ impl SceneRenderer {
             None => (output, None),
         };
         if draw.shadow_map.is_some() {
-            self.render_shadow_map(encoder, draw.bone_mesh, buffers);
+            self.render_shadow_map(encoder, draw, buffers);
         }
         // Premultiplied like everything blended over it: a transparent background is
         // transparent black whatever its colour, or blending would mix that colour in.
@@ -464,10 +464,13 @@ impl SceneRenderer {
         pass.set_bind_group(1, buffers.shadow.bind_group(), &[]);
         let joint_mesh = &self.joint_meshes[draw.sphere_detail.index()];
         let bone_mesh = self.bone_mesh(draw.bone_mesh);
-        draw_meshes(
+        let gpu = draw.gpu_instances.as_ref();
+        draw_opaque(
             &mut pass,
             &self.mesh_pipeline,
-            [(bone_mesh, &buffers.bones), (joint_mesh, &buffers.joints)],
+            (bone_mesh, joint_mesh),
+            buffers,
+            gpu,
         );
         // Blended passes after everything opaque, nearest last: the floor (under all), the
         // ghosts, then lines on top of the ghosts.
@@ -476,13 +479,27 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, buffers.floor.buffer.slice(..));
             pass.draw(0..6, 0..buffers.floor.len);
         }
+        if let Some(gpu) = gpu.filter(|gpu| gpu.shadow_count > 0) {
+            // After the grid, as the CPU's contact shadows follow it in `buffers.floor`.
+            pass.set_pipeline(&self.floor_pipeline);
+            pass.set_vertex_buffer(0, gpu.shadows.slice(..));
+            pass.draw(0..6, 0..gpu.shadow_count);
+        }
         if buffers.ghost_bones.len + buffers.ghost_joints.len > 0 {
             draw_meshes(
                 &mut pass,
                 &self.ghost_pipeline,
                 [
-                    (bone_mesh, &buffers.ghost_bones),
-                    (joint_mesh, &buffers.ghost_joints),
+                    (
+                        bone_mesh,
+                        &buffers.ghost_bones.buffer,
+                        buffers.ghost_bones.len,
+                    ),
+                    (
+                        joint_mesh,
+                        &buffers.ghost_joints.buffer,
+                        buffers.ghost_joints.len,
+                    ),
                 ],
             );
         }
@@ -507,7 +524,7 @@ impl SceneRenderer {
     fn render_shadow_map(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        bone_mesh: BoneMesh,
+        draw: &DrawData,
         buffers: &FrameBuffers,
     ) {
         self.shadow_pass.record(
@@ -515,35 +532,65 @@ impl SceneRenderer {
             &buffers.shadow,
             &buffers.bind_group,
             |pass, pipeline| {
-                draw_meshes(
+                draw_opaque(
                     pass,
                     pipeline,
-                    [
-                        (self.bone_mesh(bone_mesh), &buffers.bones),
-                        (&self.joint_meshes[0], &buffers.joints),
-                    ],
+                    (self.bone_mesh(draw.bone_mesh), &self.joint_meshes[0]),
+                    buffers,
+                    draw.gpu_instances.as_ref(),
                 );
             },
         );
     }
 }
 
-/// One instanced draw per (mesh, instances) pair that has instances.
-fn draw_meshes(
+/// One instanced draw per (mesh, instance buffer, count) that has instances.
+fn draw_meshes<const N: usize>(
     pass: &mut wgpu::RenderPass,
     pipeline: &wgpu::RenderPipeline,
-    pairs: [(&GpuMesh, &GrowingBuffer); 2],
+    draws: [(&GpuMesh, &wgpu::Buffer, u32); N],
 ) {
     pass.set_pipeline(pipeline);
-    for (mesh, instances) in pairs {
-        if instances.len == 0 {
+    for (mesh, instances, count) in draws {
+        if count == 0 {
             continue;
         }
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.buffer.slice(..));
+        pass.set_vertex_buffer(1, instances.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed(0..mesh.index_count, 0, 0..instances.len);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..count);
     }
+}
+
+/// The opaque bones and joints of `buffers` and of `gpu`, drawn with `bone_mesh` and
+/// `joint_mesh`.
+fn draw_opaque(
+    pass: &mut wgpu::RenderPass,
+    pipeline: &wgpu::RenderPipeline,
+    (bone_mesh, joint_mesh): (&GpuMesh, &GpuMesh),
+    buffers: &FrameBuffers,
+    gpu: Option<&GpuInstances>,
+) {
+    let (gpu_bones, gpu_joints) = match gpu {
+        Some(gpu) => (
+            (bone_mesh, gpu.bones, gpu.bone_count),
+            (joint_mesh, gpu.joints, gpu.joint_count),
+        ),
+        None => (
+            (bone_mesh, &buffers.bones.buffer, 0),
+            (joint_mesh, &buffers.joints.buffer, 0),
+        ),
+    };
+    draw_meshes(
+        pass,
+        pipeline,
+        [
+            (bone_mesh, &buffers.bones.buffer, buffers.bones.len),
+            (joint_mesh, &buffers.joints.buffer, buffers.joints.len),
+            gpu_bones,
+            gpu_joints,
+        ],
+    );
 }
 
 /// Depth tested with `Less`; written only by opaque geometry.

@@ -136,6 +136,7 @@ pub fn draw_data<'a>(
         sphere_detail: SphereDetail::for_radius_pixels(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
         ),
+        gpu_instances: None,
     }
 }
 

@@ -18,6 +18,7 @@
 mod character;
 mod frame;
 mod ghosts;
+mod gpu_figures;
 mod look;
 mod onion;
 mod skeleton;
@@ -26,6 +27,7 @@ mod trails;
 
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, draw_data};
+pub use gpu_figures::{GpuStage, unsupported as gpu_unsupported};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};
 pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances, heat_color};
@@ -299,6 +301,21 @@ impl Stage {
             min: bounds.min + self.shift_range.0,
             max: bounds.max + self.shift_range.1,
         }
+    }
+
+    /// Forgets the figures of the last build, so that a frame drawn from the GPU's figures
+    /// (`GpuStage`) draws no CPU ones beside them.
+    pub fn clear_figures(&mut self) {
+        for output in &mut self.per_thread {
+            output.bones.clear();
+            output.joints.clear();
+            output.shadows.clear();
+            output.figure_starts.clear();
+            output.first_copy_positions.clear();
+        }
+        self.clear_ghosts();
+        self.trails.clear();
+        self.shift_range = (Vec3::ZERO, Vec3::ZERO);
     }
 
     /// Joint instances built by the last `build` (every copy of every character).

@@ -16,6 +16,7 @@
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
 use super::look::{BoneStyle, Theme};
+use crate::gpu_fk::gpu_data::{NONE, PointLook};
 use crate::pose::{Pose, Rig};
 use crate::render::MeshInstance;
 
@@ -249,6 +250,21 @@ fn sphere(center: Vec3, radius: f32, color: [u8; 4]) -> MeshInstance {
 }
 
 impl SkeletonStyle {
+    /// Each point's parent, bone and joint radius and colours, for the GPU's instance kernel
+    /// (shaders/fk_draw.wgsl): what `append_instances` reads, without a selection or
+    /// per-joint colours.
+    pub(super) fn point_looks(&self, rig: &Rig, colors: &SkeletonColors) -> Vec<PointLook> {
+        (0..rig.point_count())
+            .map(|point| PointLook {
+                parent: rig.parent(point).map_or(NONE, |parent| parent as u32),
+                bone_radius: self.bone_radius[point],
+                joint_radius: self.joint_radius.get(point).copied().unwrap_or(0.0),
+                bone_color: u32::from_le_bytes(colors.bone),
+                joint_color: u32::from_le_bytes(colors.joint),
+            })
+            .collect()
+    }
+
     /// The median joint radius: what decides how round spheres need to be on screen.
     pub fn typical_joint_radius(&self) -> f32 {
         let mut radii = self.joint_radius.clone();

@@ -1,0 +1,189 @@
+// Bone and joint instances and contact shadows from the FK pass's world transforms, written
+// where the renderer draws them from (buffers with STORAGE | VERTEX usage): the GPU twin of
+// `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
+// invocation per figure. Each figure owns fixed slots: a joint sphere per joint and a bone per
+// point (a root's slot, and a bone too short to draw, hold a zero matrix, which rasterises
+// nothing). The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
+// Stands alone, as fk.wgsl.
+
+const NONE: u32 = 0xffffffffu;
+// `MeshInstance` (src/render/gpu_data.rs) is 13 words: 12 floats of rows, one packed colour.
+const INSTANCE_WORDS: u32 = 13u;
+// `FloorInstance` is 5 floats: centre x, z, radius, kind (1 = contact shadow), strength.
+const SHADOW_WORDS: u32 = 5u;
+
+// An affine transform as three rows: rotation part in xyz, translation in w.
+struct WorldTransform {
+    row_0: vec4<f32>,
+    row_1: vec4<f32>,
+    row_2: vec4<f32>,
+};
+
+struct FkCharacter {
+    skeleton: u32,
+    frame: u32,
+    next: u32,
+    blend: f32,
+    first_output: u32,
+};
+
+// One figure as drawn: where it stands (display_from_file with its placement, as rows) and
+// where its slots are.
+struct DrawFigure {
+    row_0: vec4<f32>,
+    row_1: vec4<f32>,
+    row_2: vec4<f32>,
+    // Its skeleton's first row in `point_looks`.
+    first_look: u32,
+    joint_count: u32,
+    point_count: u32,
+    first_bone: u32,
+    first_joint: u32,
+    floor: f32,
+    figure_height: f32,
+    // Contact shadows are fainter beside the shadow map.
+    shadow_scale: f32,
+};
+
+// How one point of a skeleton is drawn.
+struct PointLook {
+    parent: u32,
+    // The bone that ends at this point.
+    bone_radius: f32,
+    joint_radius: f32,
+    // Linear RGB and alpha, unorm8, packed little-endian as `MeshInstance::color`.
+    bone_color: u32,
+    joint_color: u32,
+};
+
+@group(0) @binding(0) var<storage, read> world_from_point: array<WorldTransform>;
+@group(0) @binding(1) var<storage, read> characters: array<FkCharacter>;
+@group(0) @binding(2) var<storage, read> figures: array<DrawFigure>;
+@group(0) @binding(3) var<storage, read> point_looks: array<PointLook>;
+@group(0) @binding(4) var<storage, read_write> bones: array<u32>;
+@group(0) @binding(5) var<storage, read_write> joints: array<u32>;
+@group(0) @binding(6) var<storage, read_write> shadows: array<f32>;
+
+fn figure_point(figure: DrawFigure, p: vec3<f32>) -> vec3<f32> {
+    let h = vec4(p, 1.0);
+    return vec3(dot(figure.row_0, h), dot(figure.row_1, h), dot(figure.row_2, h));
+}
+
+fn figure_vector(figure: DrawFigure, v: vec3<f32>) -> vec3<f32> {
+    return vec3(dot(figure.row_0.xyz, v), dot(figure.row_1.xyz, v), dot(figure.row_2.xyz, v));
+}
+
+fn translation_of(transform: WorldTransform) -> vec3<f32> {
+    return vec3(transform.row_0.w, transform.row_1.w, transform.row_2.w);
+}
+
+// The instance with linear columns x, y, z and translation t, as `MeshInstance::from_columns`.
+fn write_instance(
+    is_bone: bool,
+    slot: u32,
+    x: vec3<f32>,
+    y: vec3<f32>,
+    z: vec3<f32>,
+    t: vec3<f32>,
+    color: u32,
+) {
+    var words: array<u32, 13>;
+    for (var row = 0u; row < 3u; row++) {
+        words[row * 4u] = bitcast<u32>(x[row]);
+        words[row * 4u + 1u] = bitcast<u32>(y[row]);
+        words[row * 4u + 2u] = bitcast<u32>(z[row]);
+        words[row * 4u + 3u] = bitcast<u32>(t[row]);
+    }
+    words[12] = color;
+    let first = slot * INSTANCE_WORDS;
+    for (var i = 0u; i < INSTANCE_WORDS; i++) {
+        if is_bone {
+            bones[first + i] = words[i];
+        } else {
+            joints[first + i] = words[i];
+        }
+    }
+}
+
+// A unit vector perpendicular to unit `v`, as glam's `any_orthonormal_vector` (Pixar's
+// orthonormal basis).
+fn any_orthonormal(v: vec3<f32>) -> vec3<f32> {
+    let sign = select(-1.0, 1.0, v.z >= 0.0);
+    let a = -1.0 / (sign + v.z);
+    let b = v.x * v.y * a;
+    return vec3(b, sign + v.y * v.y * a, -v.y);
+}
+
+@compute @workgroup_size(64)
+fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= arrayLength(&figures) {
+        return;
+    }
+    let figure = figures[id.x];
+    let first_output = characters[id.x].first_output;
+    let zero = vec3(0.0);
+
+    // Joints: a sphere of the joint's radius at its display position.
+    var sum = vec3(0.0);
+    var low = vec3(3.4e38);
+    var high = vec3(-3.4e38);
+    for (var point = 0u; point < figure.point_count; point++) {
+        let position = figure_point(figure, translation_of(world_from_point[first_output + point]));
+        sum += position;
+        low = min(low, position);
+        high = max(high, position);
+        if point < figure.joint_count {
+            let look = point_looks[figure.first_look + point];
+            let r = look.joint_radius;
+            write_instance(
+                false,
+                figure.first_joint + point,
+                vec3(r, 0.0, 0.0),
+                vec3(0.0, r, 0.0),
+                vec3(0.0, 0.0, r),
+                position,
+                look.joint_color,
+            );
+        }
+    }
+
+    // Bones: the unit bone from the parent to the point, rolled by the parent's x axis.
+    for (var point = 0u; point < figure.point_count; point++) {
+        let look = point_looks[figure.first_look + point];
+        let slot = figure.first_bone + point;
+        if look.parent == NONE {
+            write_instance(true, slot, zero, zero, zero, zero, 0u);
+            continue;
+        }
+        let parent = world_from_point[first_output + look.parent];
+        let start = figure_point(figure, translation_of(parent));
+        let end = figure_point(figure, translation_of(world_from_point[first_output + point]));
+        let along = end - start;
+        let length = length(along);
+        let radius = look.bone_radius;
+        if length <= radius * 0.05 {
+            write_instance(true, slot, zero, zero, zero, zero, 0u);
+            continue;
+        }
+        let axis = along / length;
+        let parent_x = figure_vector(figure, vec3(parent.row_0.x, parent.row_1.x, parent.row_2.x));
+        var side = parent_x - axis * dot(parent_x, axis);
+        if dot(side, side) < 1e-8 {
+            side = any_orthonormal(axis);
+        }
+        side = normalize(side);
+        let other = cross(side, axis);
+        write_instance(true, slot, side * radius, along, other * radius, start, look.bone_color);
+    }
+
+    // The contact shadow: a disc under the figure, darker when it is near the floor.
+    let center = sum / f32(max(figure.point_count, 1u));
+    let spread = max(high.x - low.x, high.z - low.z);
+    let lift = clamp((low.y - figure.floor) / (0.5 * figure.figure_height), 0.0, 1.0);
+    let first = id.x * SHADOW_WORDS;
+    shadows[first] = center.x;
+    shadows[first + 1u] = center.z;
+    shadows[first + 2u] = max(spread * 0.6, figure.figure_height * 0.22);
+    shadows[first + 3u] = 1.0;
+    shadows[first + 4u] = 0.5 * (1.0 - 0.7 * lift) * figure.shadow_scale;
+}

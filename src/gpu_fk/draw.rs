@@ -1,0 +1,404 @@
+//! Drawing from GPU FK: the FK pass and a second kernel (shaders/fk_draw.wgsl) that turns its
+//! world transforms into bone and joint `MeshInstance`s and contact shadows, in buffers the
+//! renderer draws from directly (`render::GpuInstances`). Nothing is read back.
+//!
+//! `GpuFigures` keeps every buffer between frames: `set_figures` lays the figures out (which
+//! skeleton, where each stands, its instance slots) when they change, growing buffers only
+//! when they need more room; per frame `set_times` writes one `FkCharacter` per figure (its
+//! two frames and blend) with `queue.write_buffer`, and `record` dispatches both kernels.
+//! Slots are fixed per figure (a sphere per joint, a bone per point), so the instance counts
+//! are known on the CPU and stay put from frame to frame.
+
+use std::num::NonZeroU64;
+
+use super::GpuFkError;
+use super::buffers::{GpuMotion, check_binding_size};
+use super::gpu_data::{DrawFigure, FkCharacter, PointLook, WorldTransform};
+use super::pass::{FkPipeline, WORKGROUP_SIZE};
+use super::tables::SkeletonId;
+use crate::pose::FramePosition;
+use crate::render::gpu_data::FloorInstance;
+use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, MeshInstance};
+
+/// The instance kernel, made once per device.
+pub struct FigurePipeline {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+}
+
+/// Storage buffers the instance kernel binds at once.
+const STORAGE_BUFFERS: u32 = 7;
+
+impl FigurePipeline {
+    /// The pipeline on `gpu`, or why this adapter cannot run it (`FkPipeline::new` checks
+    /// compute support).
+    pub fn new(gpu: &Gpu) -> Result<FigurePipeline, GpuFkError> {
+        let available = gpu.device.limits().max_storage_buffers_per_shader_stage;
+        if available < STORAGE_BUFFERS {
+            return Err(GpuFkError::TooFewStorageBuffers {
+                adapter: gpu.adapter.get_info().name,
+                available,
+                needed: STORAGE_BUFFERS,
+            });
+        }
+        Ok(FigurePipeline::on_device(&gpu.device))
+    }
+
+    fn on_device(device: &wgpu::Device) -> FigurePipeline {
+        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fk draw"),
+            entries: &[
+                storage(0, true),
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, false),
+                storage(5, false),
+                storage(6, false),
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("fk_draw.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("fk draw"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("fk draw"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("instances"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        FigurePipeline { layout, pipeline }
+    }
+}
+
+/// One figure to draw: a skeleton of the uploaded tables, where it stands and how it looks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureLayout {
+    pub skeleton: SkeletonId,
+    /// Display from file with the figure's placement, as rows (translation in `w`).
+    pub rows: [[f32; 4]; 3],
+    /// Its skeleton's first row in the `PointLook` table given with it.
+    pub first_look: u32,
+    pub floor: f32,
+    pub figure_height: f32,
+    pub shadow_scale: f32,
+}
+
+/// A buffer that grows (doubling) when asked for more than it holds.
+struct Grown {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: wgpu::Buffer,
+}
+
+impl Grown {
+    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Grown {
+        Grown {
+            label,
+            usage,
+            buffer: Self::create(device, label, usage, 256),
+        }
+    }
+
+    fn create(
+        device: &wgpu::Device,
+        label: &str,
+        usage: wgpu::BufferUsages,
+        size: u64,
+    ) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Room for `bytes` (the buffer starts at 256: empty bindings are not allowed).
+    fn reserve(&mut self, gpu: &Gpu, bytes: u64) -> Result<(), GpuFkError> {
+        check_binding_size(gpu, self.label, bytes)?;
+        if bytes <= self.buffer.size() {
+            return Ok(());
+        }
+        let size = bytes.next_power_of_two().max(self.buffer.size() * 2);
+        let size = size.min(gpu.device.limits().max_buffer_size).max(bytes);
+        self.buffer = Self::create(&gpu.device, self.label, self.usage, size);
+        Ok(())
+    }
+
+    /// The first `bytes` (at least 4) as a binding.
+    fn binding(&self, binding: u32, bytes: u64) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &self.buffer,
+                offset: 0,
+                size: NonZeroU64::new(bytes.max(4)),
+            }),
+        }
+    }
+}
+
+/// Every buffer of a set of figures, kept from frame to frame.
+pub struct GpuFigures {
+    characters: Grown,
+    world: Grown,
+    figures: Grown,
+    looks: Grown,
+    bones: Grown,
+    joints: Grown,
+    shadows: Grown,
+    /// Per figure, the row written each frame: skeleton and first output fixed, frames set
+    /// by `set_times`.
+    rows: Vec<FkCharacter>,
+    frame_counts: Vec<u32>,
+    bone_count: u32,
+    joint_count: u32,
+    bind_groups: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
+}
+
+impl GpuFigures {
+    pub fn new(device: &wgpu::Device) -> GpuFigures {
+        use wgpu::BufferUsages as U;
+        let drawn = U::STORAGE | U::VERTEX;
+        GpuFigures {
+            characters: Grown::new(device, "fk draw characters", U::STORAGE | U::COPY_DST),
+            world: Grown::new(device, "fk draw world_from_point", U::STORAGE),
+            figures: Grown::new(device, "fk draw figures", U::STORAGE | U::COPY_DST),
+            looks: Grown::new(device, "fk draw point looks", U::STORAGE | U::COPY_DST),
+            bones: Grown::new(device, "gpu bone instances", drawn),
+            joints: Grown::new(device, "gpu joint instances", drawn),
+            shadows: Grown::new(device, "gpu contact shadows", drawn),
+            rows: Vec::new(),
+            frame_counts: Vec::new(),
+            bone_count: 0,
+            joint_count: 0,
+            bind_groups: None,
+        }
+    }
+
+    /// Lays out `figures` (their point looks in `looks`) for `motion`'s skeletons. Call it
+    /// when the figures change, not every frame.
+    pub fn set_figures(
+        &mut self,
+        gpu: &Gpu,
+        fk: &FkPipeline,
+        pipeline: &FigurePipeline,
+        motion: &GpuMotion,
+        figures: &[FigureLayout],
+        looks: &[PointLook],
+    ) -> Result<(), GpuFkError> {
+        let workgroups = (figures.len() as u64).div_ceil(u64::from(WORKGROUP_SIZE));
+        let max_workgroups = gpu.device.limits().max_compute_workgroups_per_dimension;
+        if workgroups > u64::from(max_workgroups) {
+            return Err(GpuFkError::TooManyCharacters {
+                characters: figures.len(),
+                limit: max_workgroups as usize * WORKGROUP_SIZE as usize,
+            });
+        }
+        let mut rows = Vec::with_capacity(figures.len());
+        let mut table = Vec::with_capacity(figures.len());
+        let mut frame_counts = Vec::with_capacity(figures.len());
+        let (mut points, mut joints) = (0u64, 0u64);
+        for figure in figures {
+            let skeleton = figure.skeleton.0 as usize;
+            let (Some(&point_count), Some(&joint_count), Some(&frames)) = (
+                motion.point_counts.get(skeleton),
+                motion.joint_counts.get(skeleton),
+                motion.frame_counts.get(skeleton),
+            ) else {
+                return Err(GpuFkError::UnknownSkeleton {
+                    skeleton: figure.skeleton.0,
+                });
+            };
+            let too_many = || GpuFkError::TooManyPoints {
+                points: (points + u64::from(point_count)) as usize,
+            };
+            let first = u32::try_from(points).map_err(|_| too_many())?;
+            u32::try_from(points + u64::from(point_count)).map_err(|_| too_many())?;
+            rows.push(FkCharacter {
+                skeleton: figure.skeleton.0,
+                first_output: first,
+                ..FkCharacter::default()
+            });
+            table.push(DrawFigure {
+                rows: figure.rows,
+                first_look: figure.first_look,
+                joint_count,
+                point_count,
+                first_bone: first,
+                first_joint: joints as u32,
+                floor: figure.floor,
+                figure_height: figure.figure_height,
+                shadow_scale: figure.shadow_scale,
+            });
+            frame_counts.push(frames);
+            points += u64::from(point_count);
+            joints += u64::from(joint_count);
+        }
+        let instance = size_of::<MeshInstance>() as u64;
+        let sizes = Sizes::of(figures.len() as u64, points, looks.len() as u64);
+        self.characters.reserve(gpu, sizes.characters)?;
+        self.world.reserve(gpu, sizes.world)?;
+        self.figures.reserve(gpu, sizes.figures)?;
+        self.looks.reserve(gpu, sizes.looks)?;
+        self.bones.reserve(gpu, points * instance)?;
+        self.joints.reserve(gpu, joints * instance)?;
+        self.shadows.reserve(gpu, sizes.shadows)?;
+        gpu.queue
+            .write_buffer(&self.figures.buffer, 0, bytemuck::cast_slice(&table));
+        gpu.queue
+            .write_buffer(&self.looks.buffer, 0, bytemuck::cast_slice(looks));
+        // Bindings are exactly as long as their tables: the kernels count figures with
+        // `arrayLength`.
+        let device = &gpu.device;
+        let fk_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk for drawing"),
+            layout: &fk.layout,
+            entries: &[
+                whole(0, &motion.values),
+                whole(1, &motion.skeletons),
+                whole(2, &motion.points),
+                self.characters.binding(3, sizes.characters),
+                self.world.binding(4, sizes.world),
+            ],
+        });
+        let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk draw"),
+            layout: &pipeline.layout,
+            entries: &[
+                self.world.binding(0, sizes.world),
+                self.characters.binding(1, sizes.characters),
+                self.figures.binding(2, sizes.figures),
+                self.looks.binding(3, sizes.looks),
+                self.bones.binding(4, points * instance),
+                self.joints.binding(5, joints * instance),
+                self.shadows.binding(6, sizes.shadows),
+            ],
+        });
+        self.bind_groups = (!figures.is_empty()).then_some((fk_group, draw_group));
+        self.rows = rows;
+        self.frame_counts = frame_counts;
+        self.bone_count = points as u32;
+        self.joint_count = joints as u32;
+        Ok(())
+    }
+
+    /// How many figures `set_figures` laid out.
+    pub fn figure_count(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Each figure's frame position this frame, in layout order: the only upload per frame.
+    pub fn set_times(
+        &mut self,
+        gpu: &Gpu,
+        positions: impl IntoIterator<Item = FramePosition>,
+    ) -> Result<(), GpuFkError> {
+        let mut written = 0;
+        for ((row, &frames), at) in self.rows.iter_mut().zip(&self.frame_counts).zip(positions) {
+            // Out-of-range frames would read another motion's values: refuse them here.
+            let last = frames.saturating_sub(1) as usize;
+            if at.frame > last || at.next > last {
+                return Err(GpuFkError::FrameOutOfRange {
+                    character: written,
+                    frame: at.frame.max(at.next),
+                    frame_count: frames as usize,
+                });
+            }
+            row.frame = at.frame as u32;
+            row.next = at.next as u32;
+            row.blend = at.blend;
+            written += 1;
+        }
+        debug_assert_eq!(written, self.rows.len(), "a position per figure");
+        if !self.rows.is_empty() {
+            gpu.queue
+                .write_buffer(&self.characters.buffer, 0, bytemuck::cast_slice(&self.rows));
+        }
+        Ok(())
+    }
+
+    /// Poses every figure and writes its instances: two dispatches, one after the other.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        fk: &FkPipeline,
+        pipeline: &FigurePipeline,
+    ) {
+        let Some((fk_group, draw_group)) = &self.bind_groups else {
+            return;
+        };
+        let workgroups = (self.rows.len() as u32).div_ceil(WORKGROUP_SIZE);
+        // Two passes: the second reads what the first wrote.
+        for (label, compute, group) in [
+            ("fk", &fk.pipeline, fk_group),
+            ("fk draw", &pipeline.pipeline, draw_group),
+        ] {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(label),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(compute);
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(workgroups, 1, 1);
+        }
+    }
+
+    /// What the renderer draws: `show_bones` and `show_joints` leave either out.
+    pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
+        GpuInstances {
+            bones: &self.bones.buffer,
+            bone_count: if show_bones { self.bone_count } else { 0 },
+            joints: &self.joints.buffer,
+            joint_count: if show_joints { self.joint_count } else { 0 },
+            shadows: &self.shadows.buffer,
+            shadow_count: self.rows.len() as u32,
+        }
+    }
+}
+
+/// Bytes of each table for a layout.
+struct Sizes {
+    characters: u64,
+    world: u64,
+    figures: u64,
+    looks: u64,
+    shadows: u64,
+}
+
+impl Sizes {
+    fn of(figures: u64, points: u64, looks: u64) -> Sizes {
+        Sizes {
+            characters: figures * size_of::<FkCharacter>() as u64,
+            world: points * size_of::<WorldTransform>() as u64,
+            figures: figures * size_of::<DrawFigure>() as u64,
+            looks: looks * size_of::<PointLook>() as u64,
+            shadows: figures * size_of::<FloorInstance>() as u64,
+        }
+    }
+}
+
+fn whole(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}
