@@ -682,3 +682,50 @@ fn render_grid_draws_a_library_contact_sheet() {
     let video = kinema(&["render", dir.to_str().unwrap(), "--grid", "-o", "x.mp4"]);
     assert_eq!(video.status.code(), Some(1));
 }
+
+#[test]
+fn render_fk_gpu_draws_the_image_fk_cpu_draws() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-render-fk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let walk = shared!("corpus/cmu_12_01_walk_crlf.bvh");
+    let render = |fk: &str, copies: &str, time: &str| {
+        let out = dir.join(format!("walk-{fk}-{copies}-{time}.png"));
+        let _ = std::fs::remove_file(&out);
+        let args = [
+            "render", &walk, "--time", time, "--copies", copies, "--size", "240x135", "--msaa",
+            "1", "--fk", fk, "-o",
+        ];
+        render_png(&[&args[..], &[out.to_str().unwrap()]].concat(), &out)
+    };
+    let allowed = (240.0 * 135.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    for copies in ["1", "100"] {
+        let cpu = render("cpu", copies, "1.25");
+        let gpu = render("gpu", copies, "1.25");
+        let differing = kinema_testkit::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        assert!(
+            differing <= allowed,
+            "--copies {copies}: --fk gpu differs from --fk cpu in {differing} pixels (at most {allowed})"
+        );
+        // The comparison notices a different pose.
+        let later = render("gpu", copies, "2.5");
+        let moved = kinema_testkit::golden::differing_pixels(&cpu.pixels, &later.pixels);
+        assert!(
+            moved > allowed,
+            "--copies {copies}: only {moved} pixels moved"
+        );
+    }
+    // What the GPU path does not draw is refused, not drawn differently.
+    let output = kinema(&[
+        "render",
+        &walk,
+        "--fk",
+        "gpu",
+        "--bones",
+        "capsule",
+        "-o",
+        dir.join("capsule.png").to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("capsule bones"), "{stderr}");
+}

@@ -210,6 +210,11 @@ pub struct RenderArgs {
     pub msaa: u32,
     #[arg(long, value_enum, default_value_t = super::Translation::Auto)]
     pub translation: super::Translation,
+    /// Which poses the figures and builds their instances: the CPU, or the GPU's FK compute
+    /// pass and instance kernel, drawn from where they are written (single images; `--bench`
+    /// times both).
+    #[arg(long, value_enum, default_value_t = super::Fk::Cpu)]
+    pub fk: super::Fk,
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
     #[command(flatten)]
     pub look: super::look::LookArgs,
@@ -225,7 +230,8 @@ pub struct RenderArgs {
         required_unless_present = "bench"
     )]
     pub output: Option<PathBuf>,
-    /// Print a timing table for 1, 10, 100 and 1000 copies instead of writing images.
+    /// Print a timing table for 1, 100, 1000 and 10000 copies, FK on the CPU and on the GPU
+    /// side by side, instead of writing images.
     #[arg(long)]
     pub bench: bool,
     /// A contact sheet: FILE is a folder, and every .bvh under it is drawn in one PNG, laid
@@ -251,7 +257,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         return bench(character, args);
     }
     let output = args.output.as_deref().context("-o OUT is required")?;
+    let fk_on_gpu = args.fk == super::Fk::Gpu;
+    if fk_on_gpu && args.look.strobe.is_some() {
+        bail!("--fk gpu draws single images and --bench; a strobe needs --fk cpu");
+    }
     if let Some(format) = super::export::format(args, output)? {
+        if fk_on_gpu {
+            bail!(
+                "--fk gpu draws single images and --bench; videos and frame sequences need --fk cpu"
+            );
+        }
         return super::export::run(character, args, output, format);
     }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
@@ -286,6 +301,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.msaa,
     )?;
     apply_view(&mut headless.camera, args);
+    if fk_on_gpu {
+        if let Some(reason) = crate::stage::gpu_unsupported(&headless.stage, &headless.options) {
+            bail!("--fk gpu does not draw {reason}: use --fk cpu");
+        }
+        headless.fk_on_gpu = true;
+    }
     if let Some(count) = args.look.strobe {
         if let Some(range) = args.frames {
             check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
@@ -353,8 +374,10 @@ pub(super) fn apply_camera(headless: &mut Headless, camera: Option<CameraArg>) {
     }
 }
 
-/// Times frames at 1, 10, 100 and 1000 copies: CPU (pose evaluation and instances, then
-/// upload and encoding) and GPU (submission to completion), as medians of 30 frames.
+/// Times frames at 1, 100, 1,000 and 10,000 copies with FK on the CPU and on the GPU, side by
+/// side: CPU time (posing and instances, or with GPU FK writing the frame positions and
+/// recording the compute pass; then upload and encoding) and GPU time (submission to
+/// completion), as medians.
 fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let name = character.name().to_owned();
     let joints = character.evaluator.rig().joint_count();
@@ -375,40 +398,94 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         headless.gpu.describe()
     );
     println!(
-        "{:>7} {:>10} {:>14} {:>12} {:>11} {:>10}",
-        "copies", "instances", "pose+inst ms", "encode ms", "CPU ms", "GPU ms"
+        "{:>7} {:>10} | {:>9} {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} {:>9}",
+        "", "", "CPU FK", "", "", "", "GPU FK", "", "", ""
     );
-    for copies in [1usize, 10, 100, 1000] {
+    println!(
+        "{:>7} {:>10} | {:>9} {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} {:>9}",
+        "copies",
+        "instances",
+        "pose ms",
+        "encode ms",
+        "CPU ms",
+        "GPU ms",
+        "pose ms",
+        "encode ms",
+        "CPU ms",
+        "GPU ms"
+    );
+    for copies in [1usize, 100, 1000, 10_000] {
         headless.options.copies = copies;
         let bounds = headless.stage.bounds(copies);
         headless
             .camera
             .fit(&bounds, size.width as f32 / size.height as f32);
         apply_camera(&mut headless, args.camera);
-        let mut samples = Vec::new();
-        for i in 0..33 {
-            let timing = headless.draw(i as f64 * duration / 33.0)?;
-            if i >= 3 {
-                samples.push(timing);
+        // Fewer frames where lavapipe takes seconds for one.
+        let frames = if copies >= 10_000 { 13 } else { 33 };
+        let mut columns = Vec::new();
+        let mut instances = 0;
+        for fk_on_gpu in [false, true] {
+            headless.fk_on_gpu = fk_on_gpu;
+            let mut samples = Vec::new();
+            for i in 0..frames {
+                let timing = headless.draw(i as f64 * duration / frames as f64);
+                let timing = match timing {
+                    Ok(timing) => timing,
+                    Err(error) if fk_on_gpu => {
+                        println!("GPU FK: {error}");
+                        break;
+                    }
+                    Err(error) => return Err(error.into()),
+                };
+                if i >= 3 {
+                    samples.push(timing);
+                }
             }
+            if !fk_on_gpu {
+                instances =
+                    headless.stage.bone_instance_count() + headless.stage.joint_instance_count();
+            }
+            columns.push(medians(&samples));
         }
-        let median = |pick: &dyn Fn(&crate::headless::HeadlessTiming) -> Duration| {
-            let mut values: Vec<f64> = samples
-                .iter()
-                .map(|s| pick(s).as_secs_f64() * 1e3)
-                .collect();
-            values.sort_by(f64::total_cmp);
-            values[values.len() / 2]
+        let cell = |column: &Option<[f64; 4]>, i: usize| match column {
+            Some(values) => format!("{:>9.3}", values[i]),
+            None => format!("{:>9}", "-"),
         };
-        let pose = median(&|s| s.pose_and_instances);
-        let encode = median(&|s| s.encode);
-        let cpu = median(&|s| s.pose_and_instances + s.encode);
-        let gpu = median(&|s| s.gpu);
-        let instances =
-            headless.stage.bone_instance_count() + headless.stage.joint_instance_count();
-        println!("{copies:>7} {instances:>10} {pose:>14.3} {encode:>12.3} {cpu:>11.3} {gpu:>10.3}");
+        let row = |column: &Option<[f64; 4]>| {
+            (0..4)
+                .map(|i| cell(column, i))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        println!(
+            "{copies:>7} {instances:>10} | {} | {}",
+            row(&columns[0]),
+            row(&columns[1])
+        );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Medians of pose, encode, their sum and GPU time in ms; `None` without samples.
+fn medians(samples: &[crate::headless::HeadlessTiming]) -> Option<[f64; 4]> {
+    if samples.is_empty() {
+        return None;
+    }
+    let median = |pick: &dyn Fn(&crate::headless::HeadlessTiming) -> Duration| {
+        let mut values: Vec<f64> = samples
+            .iter()
+            .map(|s| pick(s).as_secs_f64() * 1e3)
+            .collect();
+        values.sort_by(f64::total_cmp);
+        values[values.len() / 2]
+    };
+    Some([
+        median(&|s| s.pose_and_instances),
+        median(&|s| s.encode),
+        median(&|s| s.pose_and_instances + s.encode),
+        median(&|s| s.gpu),
+    ])
 }
 
 #[cfg(test)]
