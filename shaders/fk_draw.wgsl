@@ -1,4 +1,8 @@
-// Bone and joint instances and contact shadows from the FK pass's world transforms, written
+// Two kernels around the FK pass (shaders/fk.wgsl). `place` turns each figure's clock into the
+// frames FK blends, as `FramePosition::at_time` and `sampled` do on the CPU (in f32: the CPU
+// sends each character's time in frames, already wrapped, so the numbers stay small), so
+// the CPU writes one clock per character, not a row per figure. `instances` writes
+// bone and joint instances and contact shadows from the FK pass's world transforms,
 // where the renderer draws them from (buffers with STORAGE | VERTEX usage): the GPU twin of
 // `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
 // invocation per figure. Each figure owns fixed slots: a joint sphere per joint and a bone per
@@ -55,6 +59,66 @@ struct PointLook {
     bone_color: u32,
     joint_color: u32,
 };
+
+// Per figure: its row of `characters` but the frames, which `place` fills in.
+struct FigureClock {
+    skeleton: u32,
+    first_output: u32,
+    // Its character's row in `clocks`.
+    clock: u32,
+    frame_count: u32,
+    // How far (in frames) this copy of the character runs ahead of it.
+    copy_frames: f32,
+};
+
+// `Clock.flags`: the clip loops (else it holds its ends); frames snap to the nearest; the
+// time is not a number, so the figure shows frame 0.
+const CLOCK_LOOP: u32 = 1u;
+const CLOCK_NEAREST: u32 = 2u;
+const CLOCK_STILL: u32 = 4u;
+
+// Per character: where it is in its clip, in frames (wrapped to it when it loops).
+struct Clock {
+    frames: f32,
+    flags: u32,
+};
+
+@group(0) @binding(7) var<storage, read> figure_clocks: array<FigureClock>;
+@group(0) @binding(8) var<storage, read> clocks: array<Clock>;
+@group(0) @binding(9) var<storage, read_write> placed: array<FkCharacter>;
+
+@compute @workgroup_size(64)
+fn place(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= arrayLength(&figure_clocks) {
+        return;
+    }
+    let figure = figure_clocks[id.x];
+    let clock = clocks[figure.clock];
+    var frame = 0u;
+    var next = 0u;
+    var blend = 0.0;
+    if figure.frame_count > 1u && (clock.flags & CLOCK_STILL) == 0u {
+        let last = figure.frame_count - 1u;
+        let last_frame = f32(last);
+        var frames = clock.frames + figure.copy_frames;
+        if (clock.flags & CLOCK_LOOP) != 0u {
+            frames -= last_frame * floor(frames / last_frame);
+        } else {
+            frames = clamp(frames, 0.0, last_frame);
+        }
+        frame = min(u32(max(floor(frames), 0.0)), last);
+        blend = frames - f32(frame);
+        next = min(frame + 1u, last);
+        if (clock.flags & CLOCK_NEAREST) != 0u {
+            if blend >= 0.5 {
+                frame = next;
+            }
+            next = frame;
+            blend = 0.0;
+        }
+    }
+    placed[id.x] = FkCharacter(figure.skeleton, frame, next, blend, figure.first_output);
+}
 
 @group(0) @binding(0) var<storage, read> world_from_point: array<WorldTransform>;
 @group(0) @binding(1) var<storage, read> characters: array<FkCharacter>;

@@ -755,6 +755,13 @@ fn gpu_fk_draws_what_cpu_fk_draws() {
         ..between.clone()
     };
     check_gpu_fk_matches_cpu(&jacks, "gpu_fk_crowd_100", crowd, 0.5, 1.5);
+    // Looping: copies whose lead takes them past the end start again (the GPU's clock wraps).
+    let looping = StageOptions {
+        copies: 25,
+        wrap: Wrap::Loop,
+        ..between.clone()
+    };
+    check_gpu_fk_matches_cpu(&jacks, "gpu_fk_crowd_looping", looping, 3.9, 1.1);
     // Z up (the turn upright on the GPU), and a file in metres, where the full set has them.
     for (name, file, time, other) in [
         (

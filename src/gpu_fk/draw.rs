@@ -4,8 +4,10 @@
 //!
 //! `GpuFigures` keeps every buffer between frames: `set_figures` lays the figures out (which
 //! skeleton, where each stands, its instance slots) when they change, growing buffers only
-//! when they need more room; per frame `set_times` writes one `FkCharacter` per figure (its
-//! two frames and blend) with `queue.write_buffer`, and `record` dispatches both kernels.
+//! when they need more room; per frame `set_clocks` writes one `Clock` per character (where it
+//! is in its clip, in frames) with `queue.write_buffer`, and `record` dispatches the three
+//! kernels: `place` (each figure's frames and blend, from its character's clock and its copy's
+//! lead), FK, and `instances`.
 //! Slots are fixed per figure (a sphere per joint, a bone per point), so the instance counts
 //! are known on the CPU and stay put from frame to frame.
 
@@ -13,10 +15,9 @@ use std::num::NonZeroU64;
 
 use super::GpuFkError;
 use super::buffers::{GpuMotion, check_binding_size};
-use super::gpu_data::{DrawFigure, FkCharacter, PointLook, WorldTransform};
+use super::gpu_data::{Clock, DrawFigure, FigureClock, FkCharacter, PointLook, WorldTransform};
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
-use crate::pose::FramePosition;
 use crate::render::gpu_data::FloorInstance;
 use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, MeshInstance};
 
@@ -24,6 +25,9 @@ use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, MeshInstance};
 pub struct FigurePipeline {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::ComputePipeline,
+    /// `place`: clocks to the frames FK blends.
+    place_layout: wgpu::BindGroupLayout,
+    place: wgpu::ComputePipeline,
 }
 
 /// Storage buffers the instance kernel binds at once.
@@ -67,24 +71,35 @@ impl FigurePipeline {
                 storage(6, false),
             ],
         });
+        let place_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fk place"),
+            entries: &[storage(7, true), storage(8, true), storage(9, false)],
+        });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk_draw.wgsl"),
             source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("fk draw"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("fk draw"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("instances"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-        FigurePipeline { layout, pipeline }
+        let compute = |layout: &wgpu::BindGroupLayout, entry: &str| {
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(entry),
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        FigurePipeline {
+            pipeline: compute(&layout, "instances"),
+            place: compute(&place_layout, "place"),
+            layout,
+            place_layout,
+        }
     }
 }
 
@@ -99,6 +114,9 @@ pub struct FigureLayout {
     pub floor: f32,
     pub figure_height: f32,
     pub shadow_scale: f32,
+    /// Which clock (of those `set_clocks` writes) it runs on, and how many frames ahead.
+    pub clock: u32,
+    pub copy_frames: f32,
 }
 
 /// A buffer that grows (doubling) when asked for more than it holds.
@@ -158,6 +176,8 @@ impl Grown {
 
 /// Every buffer of a set of figures, kept from frame to frame.
 pub struct GpuFigures {
+    figure_clocks: Grown,
+    clocks: Grown,
     characters: Grown,
     world: Grown,
     figures: Grown,
@@ -165,13 +185,12 @@ pub struct GpuFigures {
     bones: Grown,
     joints: Grown,
     shadows: Grown,
-    /// Per figure, the row written each frame: skeleton and first output fixed, frames set
-    /// by `set_times`.
-    rows: Vec<FkCharacter>,
-    frame_counts: Vec<u32>,
+    figure_count: usize,
+    clock_count: usize,
     bone_count: u32,
     joint_count: u32,
-    bind_groups: Option<(wgpu::BindGroup, wgpu::BindGroup)>,
+    /// Place, FK and instances.
+    bind_groups: Option<[wgpu::BindGroup; 3]>,
 }
 
 impl GpuFigures {
@@ -179,15 +198,17 @@ impl GpuFigures {
         use wgpu::BufferUsages as U;
         let drawn = U::STORAGE | U::VERTEX;
         GpuFigures {
-            characters: Grown::new(device, "fk draw characters", U::STORAGE | U::COPY_DST),
+            figure_clocks: Grown::new(device, "fk figure clocks", U::STORAGE | U::COPY_DST),
+            clocks: Grown::new(device, "fk clocks", U::STORAGE | U::COPY_DST),
+            characters: Grown::new(device, "fk draw characters", U::STORAGE),
             world: Grown::new(device, "fk draw world_from_point", U::STORAGE),
             figures: Grown::new(device, "fk draw figures", U::STORAGE | U::COPY_DST),
             looks: Grown::new(device, "fk draw point looks", U::STORAGE | U::COPY_DST),
             bones: Grown::new(device, "gpu bone instances", drawn),
             joints: Grown::new(device, "gpu joint instances", drawn),
             shadows: Grown::new(device, "gpu contact shadows", drawn),
-            rows: Vec::new(),
-            frame_counts: Vec::new(),
+            figure_count: 0,
+            clock_count: 0,
             bone_count: 0,
             joint_count: 0,
             bind_groups: None,
@@ -215,7 +236,7 @@ impl GpuFigures {
         }
         let mut rows = Vec::with_capacity(figures.len());
         let mut table = Vec::with_capacity(figures.len());
-        let mut frame_counts = Vec::with_capacity(figures.len());
+        let mut clock_count = 0;
         let (mut points, mut joints) = (0u64, 0u64);
         for figure in figures {
             let skeleton = figure.skeleton.0 as usize;
@@ -233,11 +254,14 @@ impl GpuFigures {
             };
             let first = u32::try_from(points).map_err(|_| too_many())?;
             u32::try_from(points + u64::from(point_count)).map_err(|_| too_many())?;
-            rows.push(FkCharacter {
+            rows.push(FigureClock {
                 skeleton: figure.skeleton.0,
                 first_output: first,
-                ..FkCharacter::default()
+                clock: figure.clock,
+                frame_count: frames,
+                copy_frames: figure.copy_frames,
             });
+            clock_count = clock_count.max(figure.clock as usize + 1);
             table.push(DrawFigure {
                 rows: figure.rows,
                 first_look: figure.first_look,
@@ -249,12 +273,14 @@ impl GpuFigures {
                 figure_height: figure.figure_height,
                 shadow_scale: figure.shadow_scale,
             });
-            frame_counts.push(frames);
             points += u64::from(point_count);
             joints += u64::from(joint_count);
         }
         let instance = size_of::<MeshInstance>() as u64;
         let sizes = Sizes::of(figures.len() as u64, points, looks.len() as u64);
+        let clock_bytes = (clock_count * size_of::<Clock>()) as u64;
+        self.figure_clocks.reserve(gpu, sizes.figure_clocks)?;
+        self.clocks.reserve(gpu, clock_bytes)?;
         self.characters.reserve(gpu, sizes.characters)?;
         self.world.reserve(gpu, sizes.world)?;
         self.figures.reserve(gpu, sizes.figures)?;
@@ -263,12 +289,23 @@ impl GpuFigures {
         self.joints.reserve(gpu, joints * instance)?;
         self.shadows.reserve(gpu, sizes.shadows)?;
         gpu.queue
+            .write_buffer(&self.figure_clocks.buffer, 0, bytemuck::cast_slice(&rows));
+        gpu.queue
             .write_buffer(&self.figures.buffer, 0, bytemuck::cast_slice(&table));
         gpu.queue
             .write_buffer(&self.looks.buffer, 0, bytemuck::cast_slice(looks));
         // Bindings are exactly as long as their tables: the kernels count figures with
         // `arrayLength`.
         let device = &gpu.device;
+        let place_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk place"),
+            layout: &pipeline.place_layout,
+            entries: &[
+                self.figure_clocks.binding(7, sizes.figure_clocks),
+                self.clocks.binding(8, clock_bytes),
+                self.characters.binding(9, sizes.characters),
+            ],
+        });
         let fk_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("fk for drawing"),
             layout: &fk.layout,
@@ -293,9 +330,9 @@ impl GpuFigures {
                 self.shadows.binding(6, sizes.shadows),
             ],
         });
-        self.bind_groups = (!figures.is_empty()).then_some((fk_group, draw_group));
-        self.rows = rows;
-        self.frame_counts = frame_counts;
+        self.bind_groups = (!figures.is_empty()).then_some([place_group, fk_group, draw_group]);
+        self.figure_count = figures.len();
+        self.clock_count = clock_count;
         self.bone_count = points as u32;
         self.joint_count = joints as u32;
         Ok(())
@@ -303,52 +340,34 @@ impl GpuFigures {
 
     /// How many figures `set_figures` laid out.
     pub fn figure_count(&self) -> usize {
-        self.rows.len()
+        self.figure_count
     }
 
-    /// Each figure's frame position this frame, in layout order: the only upload per frame.
-    pub fn set_times(
-        &mut self,
-        gpu: &Gpu,
-        positions: impl IntoIterator<Item = FramePosition>,
-    ) -> Result<(), GpuFkError> {
-        let mut written = 0;
-        for ((row, &frames), at) in self.rows.iter_mut().zip(&self.frame_counts).zip(positions) {
-            // Out-of-range frames would read another motion's values: refuse them here.
-            let last = frames.saturating_sub(1) as usize;
-            if at.frame > last || at.next > last {
-                return Err(GpuFkError::FrameOutOfRange {
-                    character: written,
-                    frame: at.frame.max(at.next),
-                    frame_count: frames as usize,
-                });
-            }
-            row.frame = at.frame as u32;
-            row.next = at.next as u32;
-            row.blend = at.blend;
-            written += 1;
-        }
-        debug_assert_eq!(written, self.rows.len(), "a position per figure");
-        if !self.rows.is_empty() {
+    /// Each clock this frame (`FigureLayout::clock` indexes them): the only upload per
+    /// frame, one per character however many copies it has.
+    pub fn set_clocks(&mut self, gpu: &Gpu, clocks: &[Clock]) {
+        debug_assert_eq!(clocks.len(), self.clock_count, "a clock per character");
+        let clocks = &clocks[..clocks.len().min(self.clock_count)];
+        if !clocks.is_empty() {
             gpu.queue
-                .write_buffer(&self.characters.buffer, 0, bytemuck::cast_slice(&self.rows));
+                .write_buffer(&self.clocks.buffer, 0, bytemuck::cast_slice(clocks));
         }
-        Ok(())
     }
 
-    /// Poses every figure and writes its instances: two dispatches, one after the other.
+    /// Places, poses and writes the instances of every figure: three dispatches in turn.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         fk: &FkPipeline,
         pipeline: &FigurePipeline,
     ) {
-        let Some((fk_group, draw_group)) = &self.bind_groups else {
+        let Some([place_group, fk_group, draw_group]) = &self.bind_groups else {
             return;
         };
-        let workgroups = (self.rows.len() as u32).div_ceil(WORKGROUP_SIZE);
-        // Two passes: the second reads what the first wrote.
+        let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
+        // A pass each: every one reads what the one before wrote.
         for (label, compute, group) in [
+            ("fk place", &pipeline.place, place_group),
             ("fk", &fk.pipeline, fk_group),
             ("fk draw", &pipeline.pipeline, draw_group),
         ] {
@@ -370,13 +389,14 @@ impl GpuFigures {
             joints: &self.joints.buffer,
             joint_count: if show_joints { self.joint_count } else { 0 },
             shadows: &self.shadows.buffer,
-            shadow_count: self.rows.len() as u32,
+            shadow_count: self.figure_count as u32,
         }
     }
 }
 
 /// Bytes of each table for a layout.
 struct Sizes {
+    figure_clocks: u64,
     characters: u64,
     world: u64,
     figures: u64,
@@ -387,6 +407,7 @@ struct Sizes {
 impl Sizes {
     fn of(figures: u64, points: u64, looks: u64) -> Sizes {
         Sizes {
+            figure_clocks: figures * size_of::<FigureClock>() as u64,
             characters: figures * size_of::<FkCharacter>() as u64,
             world: points * size_of::<WorldTransform>() as u64,
             figures: figures * size_of::<DrawFigure>() as u64,

@@ -123,6 +123,37 @@ pub struct PointLook {
 }
 const _: () = assert!(size_of::<PointLook>() == 20);
 
+/// `FigureClock` in shaders/fk_draw.wgsl: a figure's row of `FkCharacter` but the frames,
+/// which the `place` kernel fills in from its character's `Clock`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FigureClock {
+    pub skeleton: u32,
+    pub first_output: u32,
+    /// Its character's row in the clocks.
+    pub clock: u32,
+    pub frame_count: u32,
+    /// How far (in frames) this copy runs ahead of its character.
+    pub copy_frames: f32,
+}
+const _: () = assert!(size_of::<FigureClock>() == 20);
+
+/// `Clock::flags`: the clip loops (else it holds its ends).
+pub const CLOCK_LOOP: u32 = 1;
+/// `Clock::flags`: frames snap to the nearest.
+pub const CLOCK_NEAREST: u32 = 2;
+/// `Clock::flags`: the time is not a number; figures show frame 0.
+pub const CLOCK_STILL: u32 = 4;
+
+/// `Clock` in shaders/fk_draw.wgsl: where a character is in its clip, in frames.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Clock {
+    pub frames: f32,
+    pub flags: u32,
+}
+const _: () = assert!(size_of::<Clock>() == 8);
+
 /// Every struct above against its WGSL struct, for tests/gpu_layout.rs.
 pub fn layouts() -> Vec<StructLayout> {
     let source = crate::render::FK_WGSL;
@@ -195,6 +226,29 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("floor", offset_of!(DrawFigure, floor)),
                 ("figure_height", offset_of!(DrawFigure, figure_height)),
                 ("shadow_scale", offset_of!(DrawFigure, shadow_scale)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "FigureClock",
+            wgsl_source: crate::render::FK_DRAW_WGSL,
+            size: size_of::<FigureClock>(),
+            fields: vec![
+                ("skeleton", offset_of!(FigureClock, skeleton)),
+                ("first_output", offset_of!(FigureClock, first_output)),
+                ("clock", offset_of!(FigureClock, clock)),
+                ("frame_count", offset_of!(FigureClock, frame_count)),
+                ("copy_frames", offset_of!(FigureClock, copy_frames)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "Clock",
+            wgsl_source: crate::render::FK_DRAW_WGSL,
+            size: size_of::<Clock>(),
+            fields: vec![
+                ("frames", offset_of!(Clock, frames)),
+                ("flags", offset_of!(Clock, flags)),
             ],
             attributes: None,
         },

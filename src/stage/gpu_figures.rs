@@ -1,24 +1,28 @@
 //! The stage's figures posed and turned into instances on the GPU (`--fk gpu`): the same
 //! figures `build` makes on the CPU — every copy of every character, each at its own time,
 //! standing where `copy_placement` puts it, sized and coloured by its `SkeletonStyle` — but
-//! the CPU only writes each figure's frame position per frame.
+//! per frame the CPU writes only one clock per character (where it is in its clip, in
+//! frames), however many copies it has.
 //!
 //! How it works: `GpuStage::new` uploads every character's motion and rig once
 //! (`gpu_fk::MotionTables`, under the character's translation mode). `update` lays the
 //! figures out (`gpu_fk::GpuFigures::set_figures`: display transforms, point looks, floor)
 //! only when what decides that layout changes (copies, theme, shadows, placements, scales),
-//! then writes the frame positions and submits the two compute dispatches. `instances` is
+//! then writes the clocks and submits the compute dispatches (place, FK, instances). `instances` is
 //! what `DrawData::gpu_instances` takes. What the GPU path does not draw (a selection,
 //! per-joint colours, capsule bones, ghosts, trails) is refused by `unsupported`.
 
 use glam::{Mat4, Vec3};
 
+use super::character::Character;
 use super::look::{BoneStyle, Theme};
 use super::{CONTACT_SHADOW_WITH_MAP, Stage, StageOptions};
 use crate::gpu_fk::{
     FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, MotionTables,
-    SkeletonId, gpu_data::PointLook,
+    SkeletonId,
+    gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
 };
+use crate::pose::{Sampling, Wrap};
 use crate::render::{Gpu, GpuInstances};
 
 /// What the figure layout was made from; a change lays the figures out again.
@@ -40,6 +44,8 @@ pub struct GpuStage {
     skeletons: Vec<SkeletonId>,
     figures: GpuFigures,
     layout: Option<LayoutKey>,
+    /// This frame's clock per character, kept to reuse its allocation.
+    clocks: Vec<Clock>,
 }
 
 /// Why `options` cannot be drawn by the GPU path, if they cannot.
@@ -82,6 +88,7 @@ impl GpuStage {
             skeletons,
             figures: GpuFigures::new(&gpu.device),
             layout: None,
+            clocks: Vec::new(),
         })
     }
 
@@ -110,18 +117,14 @@ impl GpuStage {
             self.lay_out(gpu, stage, options, copies)?;
             self.layout = Some(key);
         }
-        let positions = stage.characters.iter().flat_map(|character| {
-            let evaluator = &character.evaluator;
-            let duration = evaluator.duration();
-            (0..copies).map(move |copy| {
-                let (_, fraction) = Stage::copy_placement(character, copy, copies);
-                let time = seconds - character.time_offset + fraction * duration;
-                evaluator
-                    .frame_position(time, options.wrap)
-                    .sampled(options.sampling)
-            })
-        });
-        self.figures.set_times(gpu, positions)?;
+        self.clocks.clear();
+        self.clocks.extend(
+            stage
+                .characters
+                .iter()
+                .map(|character| clock(character, seconds, options)),
+        );
+        self.figures.set_clocks(gpu, &self.clocks);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -147,14 +150,18 @@ impl GpuStage {
         };
         let mut looks: Vec<PointLook> = Vec::new();
         let mut figures = Vec::with_capacity(stage.characters.len() * copies);
-        for (character, &skeleton) in stage.characters.iter().zip(&self.skeletons) {
+        for (clock_index, (character, &skeleton)) in
+            (0u32..).zip(stage.characters.iter().zip(&self.skeletons))
+        {
             let first_look = looks.len() as u32;
             looks.extend(character.style.point_looks(
                 character.evaluator.rig(),
                 &character.colors_in(options.look.theme),
             ));
+            let evaluator = &character.evaluator;
+            let frames_per_clip = evaluator.duration() / evaluator.frame_time();
             for copy in 0..copies {
-                let (offset, _) = Stage::copy_placement(character, copy, copies);
+                let (offset, fraction) = Stage::copy_placement(character, copy, copies);
                 let display = Mat4::from_translation(character.placement + offset)
                     * character.display_from_file;
                 let rows = display.transpose();
@@ -169,6 +176,8 @@ impl GpuStage {
                     floor,
                     figure_height: character.figure_size.y,
                     shadow_scale,
+                    clock: clock_index,
+                    copy_frames: (fraction * frames_per_clip) as f32,
                 });
             }
         }
@@ -191,5 +200,39 @@ impl GpuStage {
     /// Figures laid out by the last `update`.
     pub fn figure_count(&self) -> usize {
         self.figures.figure_count()
+    }
+}
+
+/// Where `character` is in its clip at `seconds`, in frames, for the GPU's `place` kernel,
+/// which adds each copy's lead and then wraps or clamps and blends as
+/// `FramePosition::at_time` and `sampled` do. The CPU works in f64 and sends the result
+/// wrapped into the clip (or, held at its ends, limited to just past them), so that f32 holds
+/// it to a small fraction of a frame.
+fn clock(character: &Character, seconds: f64, options: &StageOptions) -> Clock {
+    let evaluator = &character.evaluator;
+    let mut flags = 0;
+    if options.wrap == Wrap::Loop {
+        flags |= CLOCK_LOOP;
+    }
+    if options.sampling == Sampling::Nearest {
+        flags |= CLOCK_NEAREST;
+    }
+    let time = seconds - character.time_offset;
+    if !time.is_finite() {
+        return Clock {
+            frames: 0.0,
+            flags: flags | CLOCK_STILL,
+        };
+    }
+    let last = evaluator.frame_count().saturating_sub(1).max(1) as f64;
+    let frames = time / evaluator.frame_time();
+    let frames = match options.wrap {
+        Wrap::Loop => frames.rem_euclid(last),
+        // A copy leads by less than a clip: beyond these limits the sum clamps the same.
+        Wrap::Clamp => frames.clamp(-(last + 2.0), last),
+    };
+    Clock {
+        frames: frames as f32,
+        flags,
     }
 }
