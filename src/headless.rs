@@ -127,16 +127,17 @@ impl Headless {
         self.draw_built(|stage, options| stage.build(seconds, options), seconds)
     }
 
-    /// With `fk_on_gpu`, poses the figures at `seconds` on the GPU and writes their
-    /// instances there (the stage's CPU figures cleared); else runs `build`.
+    /// With `fk_on_gpu`, records the passes that pose the figures at `seconds` on the GPU
+    /// and write their instances there (the stage's CPU figures cleared), to submit with the
+    /// frame; else runs `build`.
     fn pose(
         &mut self,
         build: impl FnOnce(&mut Stage, &StageOptions),
         seconds: f64,
-    ) -> Result<(), OffscreenError> {
+    ) -> Result<Option<wgpu::CommandBuffer>, OffscreenError> {
         if !self.fk_on_gpu {
             build(&mut self.stage, &self.options);
-            return Ok(());
+            return Ok(None);
         }
         if let Some(reason) = gpu_unsupported(&self.stage, &self.options) {
             return Err(OffscreenError::Gpu(format!(
@@ -153,6 +154,7 @@ impl Headless {
         };
         gpu_stage
             .update(&self.gpu, &self.stage, seconds, &self.options)
+            .map(Some)
             .map_err(fk_error)
     }
 
@@ -173,7 +175,7 @@ impl Headless {
             self.gpu_stage = None;
         }
         let started = Instant::now();
-        self.pose(build, seconds)?;
+        let compute = self.pose(build, seconds)?;
         let built = started.elapsed();
         let mut draw = frame_draw_data(
             &self.stage,
@@ -183,7 +185,9 @@ impl Headless {
             self.show_grid,
         );
         draw.gpu_instances = gpu_instances(self.gpu_stage.as_ref(), self.fk_on_gpu, &self.options);
-        let FrameTiming { encode, gpu } = self.offscreen.draw(&self.gpu, &self.renderer, &draw)?;
+        let FrameTiming { encode, gpu } =
+            self.offscreen
+                .draw_after(&self.gpu, &self.renderer, compute, &draw)?;
         Ok(HeadlessTiming {
             pose_and_instances: built,
             encode,
@@ -236,7 +240,7 @@ impl Headless {
             // device.
             return Err(OffscreenError::Gpu("the GPU device was lost".into()));
         }
-        self.pose(|stage, options| stage.build(seconds, options), seconds)?;
+        let compute = self.pose(|stage, options| stage.build(seconds, options), seconds)?;
         let mut draw = frame_draw_data(
             &self.stage,
             &self.camera,
@@ -255,7 +259,7 @@ impl Headless {
         };
         Ok(self
             .offscreen
-            .submit(&self.gpu, &self.renderer, &draw, label, readback))
+            .submit(&self.gpu, &self.renderer, compute, &draw, label, readback))
     }
 
     /// Waits for a frame `submit` started and returns its image, in `pixels` (any contents;

@@ -307,10 +307,22 @@ impl Offscreen {
         renderer: &SceneRenderer,
         draw: &DrawData,
     ) -> Result<FrameTiming, OffscreenError> {
+        self.draw_after(gpu, renderer, None, draw)
+    }
+
+    /// As `draw`, with `earlier` (the compute pass that wrote `draw.gpu_instances`) in the
+    /// same submission, first.
+    pub fn draw_after(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &SceneRenderer,
+        earlier: Option<wgpu::CommandBuffer>,
+        draw: &DrawData,
+    ) -> Result<FrameTiming, OffscreenError> {
         let started = Instant::now();
         let commands = self.record(gpu, renderer, draw).finish();
         let encoded = Instant::now();
-        let submission = gpu.queue.submit([commands]);
+        let submission = gpu.queue.submit(earlier.into_iter().chain([commands]));
         gpu.device.poll(wgpu::PollType::Wait {
             submission_index: Some(submission),
             timeout: Some(GPU_TIMEOUT),
@@ -348,16 +360,19 @@ impl Offscreen {
     /// copies it into `readback` and returns without waiting: the GPU works while the caller
     /// builds the next frame or reads an earlier one. The texture and the instance buffers
     /// are shared by every frame in flight; the queue runs submissions in order, so the next
-    /// frame's uploads and passes wait for this frame's copy.
+    /// frame's uploads and passes wait for this frame's copy. `earlier` (the compute pass
+    /// that wrote `draw.gpu_instances`) goes first in the same submission.
     pub fn submit(
         &mut self,
         gpu: &Gpu,
         renderer: &SceneRenderer,
+        earlier: Option<wgpu::CommandBuffer>,
         draw: &DrawData,
         label: Option<(&mut TextPainter, &Label)>,
         readback: &Readback,
     ) -> PendingRead {
-        let mut commands = vec![self.record(gpu, renderer, draw).finish()];
+        let mut commands: Vec<_> = earlier.into_iter().collect();
+        commands.push(self.record(gpu, renderer, draw).finish());
         if let Some((painter, label)) = label {
             commands.push(painter.paint(
                 &gpu.device,

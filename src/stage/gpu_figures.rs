@@ -92,15 +92,16 @@ impl GpuStage {
         })
     }
 
-    /// Poses every figure at `seconds` on the GPU and writes its instances (submitted; the
-    /// frame drawn next sees them).
+    /// Writes this frame's clocks and records the passes that pose every figure at
+    /// `seconds` and write its instances: submit them before (or with, first) the frame that
+    /// draws `instances`.
     pub fn update(
         &mut self,
         gpu: &Gpu,
         stage: &Stage,
         seconds: f64,
         options: &StageOptions,
-    ) -> Result<(), GpuFkError> {
+    ) -> Result<wgpu::CommandBuffer, GpuFkError> {
         let copies = options.copies.max(1);
         let key = LayoutKey {
             copies,
@@ -131,8 +132,7 @@ impl GpuStage {
                 label: Some("gpu figures"),
             });
         self.figures.record(&mut encoder, &self.fk, &self.pipeline);
-        gpu.queue.submit([encoder.finish()]);
-        Ok(())
+        Ok(encoder.finish())
     }
 
     fn lay_out(
