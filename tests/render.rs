@@ -779,3 +779,39 @@ fn gpu_fk_draws_what_cpu_fk_draws() {
         }
     }
 }
+
+#[test]
+fn gpu_fk_draws_every_file_as_cpu_fk_does() {
+    let allowed = (160.0 * 90.0 * golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let mut failures = Vec::new();
+    for path in common::valid_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let options = StageOptions {
+            wrap: Wrap::Loop,
+            sampling: Sampling::Interpolate,
+            ..StageOptions::default()
+        };
+        let mut headless = headless(&path, options, 160, 90);
+        // A moment between frames, a third of the way into the clip.
+        let time = headless.stage.duration() * 0.337 + 0.0011;
+        headless.fit_moments(&[time]);
+        let cpu = headless.render(time).unwrap();
+        headless.fk_on_gpu = true;
+        let gpu = headless.render(time).unwrap();
+        let differing = differing_pixels(&cpu, &gpu);
+        if differing > allowed {
+            let dir = failure_dir();
+            cpu.save_png(&dir.join(format!("gpu_fk_{name}-cpu.png")))
+                .unwrap();
+            gpu.save_png(&dir.join(format!("gpu_fk_{name}-gpu.png")))
+                .unwrap();
+            failures.push(format!("{name}: {differing} pixels (at most {allowed})"));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "GPU-FK images differ from CPU-FK images (both in {}):\n{}",
+        failure_dir().display(),
+        failures.join("\n")
+    );
+}
