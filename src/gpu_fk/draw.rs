@@ -365,16 +365,17 @@ impl GpuFigures {
             return;
         };
         let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
-        // A pass each: every one reads what the one before wrote.
-        for (label, compute, group) in [
-            ("fk place", &pipeline.place, place_group),
-            ("fk", &fk.pipeline, fk_group),
-            ("fk draw", &pipeline.pipeline, draw_group),
+        // One pass: wgpu orders the dispatches with a barrier wherever a buffer goes from
+        // written to read, as each one reads what the one before wrote.
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("fk place, pose, instances"),
+            timestamp_writes: None,
+        });
+        for (compute, group) in [
+            (&pipeline.place, place_group),
+            (&fk.pipeline, fk_group),
+            (&pipeline.pipeline, draw_group),
         ] {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(label),
-                timestamp_writes: None,
-            });
             pass.set_pipeline(compute);
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(workgroups, 1, 1);
