@@ -5,9 +5,9 @@
 // bone and joint instances and contact shadows from the FK pass's world transforms,
 // where the renderer draws them from (buffers with STORAGE | VERTEX usage): the GPU twin of
 // `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
-// invocation per figure. Each figure owns fixed slots: a joint sphere per joint and a bone per
-// point (a root's slot, and a bone too short to draw, hold a zero matrix, which rasterises
-// nothing). The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
+// invocation per figure. Each figure owns fixed joint slots (a sphere per joint); bones (none
+// for a root or a bone too short to draw) are packed from slot 0 in the order they are
+// written, counted in `drawn_bones`, which an indirect draw reads. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
 // Stands alone, as fk.wgsl.
 
 const NONE: u32 = 0xffffffffu;
@@ -127,6 +127,9 @@ fn place(@builtin(global_invocation_id) id: vec3<u32>) {
 @group(0) @binding(4) var<storage, read_write> bones: array<u32>;
 @group(0) @binding(5) var<storage, read_write> joints: array<u32>;
 @group(0) @binding(6) var<storage, read_write> shadows: array<f32>;
+// How many bones were written, in `bones`' first slots: the instance count of the indirect
+// draw (zeroed before each dispatch).
+@group(0) @binding(10) var<storage, read_write> drawn_bones: atomic<u32>;
 
 fn figure_point(figure: DrawFigure, p: vec3<f32>) -> vec3<f32> {
     let h = vec4(p, 1.0);
@@ -185,7 +188,6 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let figure = figures[id.x];
     let first_output = characters[id.x].first_output;
-    let zero = vec3(0.0);
 
     // Joints: a sphere of the joint's radius at its display position.
     var sum = vec3(0.0);
@@ -214,9 +216,7 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     // Bones: the unit bone from the parent to the point, rolled by the parent's x axis.
     for (var point = 0u; point < figure.point_count; point++) {
         let look = point_looks[figure.first_look + point];
-        let slot = figure.first_bone + point;
         if look.parent == NONE {
-            write_instance(true, slot, zero, zero, zero, zero, 0u);
             continue;
         }
         let parent = world_from_point[first_output + look.parent];
@@ -226,7 +226,6 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         let length = length(along);
         let radius = look.bone_radius;
         if length <= radius * 0.05 {
-            write_instance(true, slot, zero, zero, zero, zero, 0u);
             continue;
         }
         let axis = along / length;
@@ -237,6 +236,7 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         side = normalize(side);
         let other = cross(side, axis);
+        let slot = atomicAdd(&drawn_bones, 1u);
         write_instance(true, slot, side * radius, along, other * radius, start, look.bone_color);
     }
 

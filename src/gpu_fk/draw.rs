@@ -8,8 +8,9 @@
 //! is in its clip, in frames) with `queue.write_buffer`, and `record` dispatches the three
 //! kernels: `place` (each figure's frames and blend, from its character's clock and its copy's
 //! lead), FK, and `instances`.
-//! Slots are fixed per figure (a sphere per joint, a bone per point), so the instance counts
-//! are known on the CPU and stay put from frame to frame.
+//! Joint slots are fixed per figure (a sphere per joint), so their count is known on the CPU;
+//! bones are packed as they are written (roots and bones too short to draw have none) and
+//! counted on the GPU, and the renderer draws them with an indirect draw that reads that count.
 
 use std::num::NonZeroU64;
 
@@ -19,7 +20,7 @@ use super::gpu_data::{Clock, DrawFigure, FigureClock, FkCharacter, PointLook, Wo
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
 use crate::render::gpu_data::FloorInstance;
-use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, MeshInstance};
+use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, InstanceCount, MeshInstance};
 
 /// The instance kernel, made once per device.
 pub struct FigurePipeline {
@@ -31,7 +32,7 @@ pub struct FigurePipeline {
 }
 
 /// Storage buffers the instance kernel binds at once.
-const STORAGE_BUFFERS: u32 = 7;
+const STORAGE_BUFFERS: u32 = 8;
 
 impl FigurePipeline {
     /// The pipeline on `gpu`, or why this adapter cannot run it (`FkPipeline::new` checks
@@ -69,6 +70,7 @@ impl FigurePipeline {
                 storage(4, false),
                 storage(5, false),
                 storage(6, false),
+                storage(10, false),
             ],
         });
         let place_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -185,9 +187,10 @@ pub struct GpuFigures {
     bones: Grown,
     joints: Grown,
     shadows: Grown,
+    /// How many bones `instances` wrote this frame (a u32): the indirect draw's count.
+    drawn_bones: wgpu::Buffer,
     figure_count: usize,
     clock_count: usize,
-    bone_count: u32,
     joint_count: u32,
     /// Place, FK and instances.
     bind_groups: Option<[wgpu::BindGroup; 3]>,
@@ -207,9 +210,14 @@ impl GpuFigures {
             bones: Grown::new(device, "gpu bone instances", drawn),
             joints: Grown::new(device, "gpu joint instances", drawn),
             shadows: Grown::new(device, "gpu contact shadows", drawn),
+            drawn_bones: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu bones drawn"),
+                size: 4,
+                usage: U::STORAGE | U::COPY_SRC | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
             figure_count: 0,
             clock_count: 0,
-            bone_count: 0,
             joint_count: 0,
             bind_groups: None,
         }
@@ -328,12 +336,12 @@ impl GpuFigures {
                 self.bones.binding(4, points * instance),
                 self.joints.binding(5, joints * instance),
                 self.shadows.binding(6, sizes.shadows),
+                whole(10, &self.drawn_bones),
             ],
         });
         self.bind_groups = (!figures.is_empty()).then_some([place_group, fk_group, draw_group]);
         self.figure_count = figures.len();
         self.clock_count = clock_count;
-        self.bone_count = points as u32;
         self.joint_count = joints as u32;
         Ok(())
     }
@@ -365,6 +373,7 @@ impl GpuFigures {
             return;
         };
         let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
+        encoder.clear_buffer(&self.drawn_bones, 0, None);
         // One pass: wgpu orders the dispatches with a barrier wherever a buffer goes from
         // written to read, as each one reads what the one before wrote.
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -386,7 +395,14 @@ impl GpuFigures {
     pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
         GpuInstances {
             bones: &self.bones.buffer,
-            bone_count: if show_bones { self.bone_count } else { 0 },
+            bone_count: if show_bones {
+                InstanceCount::OnGpu {
+                    buffer: &self.drawn_bones,
+                    offset: 0,
+                }
+            } else {
+                InstanceCount::Known(0)
+            },
             joints: &self.joints.buffer,
             joint_count: if show_joints { self.joint_count } else { 0 },
             shadows: &self.shadows.buffer,

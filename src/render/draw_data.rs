@@ -118,11 +118,24 @@ pub type Parts<'a, T> = Vec<&'a [T]>;
 #[derive(Clone, Copy, Debug)]
 pub struct GpuInstances<'a> {
     pub bones: &'a wgpu::Buffer,
-    pub bone_count: u32,
+    pub bone_count: InstanceCount<'a>,
     pub joints: &'a wgpu::Buffer,
     pub joint_count: u32,
     pub shadows: &'a wgpu::Buffer,
     pub shadow_count: u32,
+}
+
+/// How many instances a GPU-written list holds.
+#[derive(Clone, Copy, Debug)]
+pub enum InstanceCount<'a> {
+    /// Known on the CPU.
+    Known(u32),
+    /// A u32 at `offset` in `buffer` (COPY_SRC usage), written by the GPU before the frame:
+    /// drawn with an indirect draw, never read back.
+    OnGpu {
+        buffer: &'a wgpu::Buffer,
+        offset: u64,
+    },
 }
 
 /// Everything one frame draws.

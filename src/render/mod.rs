@@ -14,7 +14,8 @@ pub mod shadow;
 pub mod text;
 
 pub use draw_data::{
-    BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, Parts, SphereDetail, View,
+    BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, InstanceCount, Parts, SphereDetail,
+    View,
 };
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use gpu_data::{LineVertex, MeshInstance};

@@ -19,7 +19,7 @@ use bytemuck::Pod;
 use glam::{Mat4, Vec4};
 use wgpu::util::DeviceExt;
 
-use super::draw_data::{BoneMesh, DrawData, GpuInstances};
+use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
 use super::shadow::{ShadowPass, ShadowTarget};
@@ -126,6 +126,9 @@ pub struct FrameBuffers {
     ghost_joints: GrowingBuffer,
     floor: GrowingBuffer,
     lines: GrowingBuffer,
+    /// `DrawIndexedIndirect` arguments of GPU-counted bones: the mesh's part written by
+    /// `prepare`, the instance count copied from the GPU's counter by `render`.
+    indirect: wgpu::Buffer,
 }
 
 impl SceneRenderer {
@@ -313,6 +316,12 @@ impl SceneRenderer {
                 "line vertices",
                 256 * std::mem::size_of::<LineVertex>() as u64,
             ),
+            indirect: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu bones indirect"),
+                size: std::mem::size_of::<wgpu::util::DrawIndexedIndirectArgs>() as u64,
+                usage: wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
         }
     }
 
@@ -355,6 +364,19 @@ impl SceneRenderer {
             shadow_bias,
         };
         queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        if let Some(gpu) = &draw.gpu_instances
+            && let InstanceCount::OnGpu { .. } = gpu.bone_count
+        {
+            // The instance count stays 0 here; `render` copies the GPU's in.
+            let args = wgpu::util::DrawIndexedIndirectArgs {
+                index_count: self.bone_mesh(draw.bone_mesh).index_count,
+                instance_count: 0,
+                first_index: 0,
+                base_vertex: 0,
+                first_instance: 0,
+            };
+            queue.write_buffer(&buffers.indirect, 0, args.as_bytes());
+        }
         buffers.bones.write(device, queue, &draw.bones);
         buffers.joints.write(device, queue, &draw.joints);
         buffers.ghost_bones.write(device, queue, &draw.ghost_bones);
@@ -412,6 +434,12 @@ impl SceneRenderer {
             Some(msaa) => (msaa, Some(output)),
             None => (output, None),
         };
+        if let Some(gpu) = &draw.gpu_instances
+            && let InstanceCount::OnGpu { buffer, offset } = gpu.bone_count
+        {
+            // `instance_count` is the second u32 of the arguments.
+            encoder.copy_buffer_to_buffer(buffer, offset, &buffers.indirect, 4, 4);
+        }
         if draw.shadow_map.is_some() {
             self.render_shadow_map(encoder, draw, buffers);
         }
@@ -563,7 +591,7 @@ fn draw_meshes<const N: usize>(
 }
 
 /// The opaque bones and joints of `buffers` and of `gpu`, drawn with `bone_mesh` and
-/// `joint_mesh`.
+/// `joint_mesh`; GPU-counted bones through `buffers.indirect` (filled by `render`).
 fn draw_opaque(
     pass: &mut wgpu::RenderPass,
     pipeline: &wgpu::RenderPipeline,
@@ -571,14 +599,17 @@ fn draw_opaque(
     buffers: &FrameBuffers,
     gpu: Option<&GpuInstances>,
 ) {
-    let (gpu_bones, gpu_joints) = match gpu {
+    let (gpu_joints, known_gpu_bones) = match gpu {
         Some(gpu) => (
-            (bone_mesh, gpu.bones, gpu.bone_count),
             (joint_mesh, gpu.joints, gpu.joint_count),
+            match gpu.bone_count {
+                InstanceCount::Known(count) => (bone_mesh, gpu.bones, count),
+                InstanceCount::OnGpu { .. } => (bone_mesh, gpu.bones, 0),
+            },
         ),
         None => (
-            (bone_mesh, &buffers.bones.buffer, 0),
             (joint_mesh, &buffers.joints.buffer, 0),
+            (bone_mesh, &buffers.bones.buffer, 0),
         ),
     };
     draw_meshes(
@@ -587,10 +618,16 @@ fn draw_opaque(
         [
             (bone_mesh, &buffers.bones.buffer, buffers.bones.len),
             (joint_mesh, &buffers.joints.buffer, buffers.joints.len),
-            gpu_bones,
+            known_gpu_bones,
             gpu_joints,
         ],
     );
+    if let Some(gpu) = gpu.filter(|gpu| matches!(gpu.bone_count, InstanceCount::OnGpu { .. })) {
+        pass.set_vertex_buffer(0, bone_mesh.vertices.slice(..));
+        pass.set_vertex_buffer(1, gpu.bones.slice(..));
+        pass.set_index_buffer(bone_mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed_indirect(&buffers.indirect, 0);
+    }
 }
 
 /// Depth tested with `Less`; written only by opaque geometry.
