@@ -127,14 +127,14 @@ impl Headless {
         self.draw_built(|stage, options| stage.build(seconds, options), seconds)
     }
 
-    /// With `fk_on_gpu`, records the passes that pose the figures at `seconds` on the GPU
-    /// and write their instances there (the stage's CPU figures cleared), to submit with the
-    /// frame; else runs `build`.
+    /// With `fk_on_gpu`, records the pass that poses the figures at `seconds` on the GPU and
+    /// writes their instances there (the stage's CPU figures cleared), into the encoder the
+    /// frame is then recorded in; else runs `build`.
     fn pose(
         &mut self,
         build: impl FnOnce(&mut Stage, &StageOptions),
         seconds: f64,
-    ) -> Result<Option<wgpu::CommandBuffer>, OffscreenError> {
+    ) -> Result<Option<wgpu::CommandEncoder>, OffscreenError> {
         if !self.fk_on_gpu {
             build(&mut self.stage, &self.options);
             return Ok(None);
@@ -152,10 +152,11 @@ impl Headless {
                 .gpu_stage
                 .insert(GpuStage::new(&self.gpu, &self.stage).map_err(fk_error)?),
         };
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         gpu_stage
-            .update(&self.gpu, &self.stage, seconds, &self.options)
-            .map(Some)
-            .map_err(fk_error)
+            .update(&self.gpu, &self.stage, seconds, &self.options, &mut encoder)
+            .map_err(fk_error)?;
+        Ok(Some(encoder))
     }
 
     /// Builds the stage with `build` and renders it, waiting for the GPU.

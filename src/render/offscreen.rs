@@ -287,15 +287,18 @@ impl Offscreen {
         Readback::new(gpu, self.width, self.height)
     }
 
-    /// Uploads `draw` and records its passes.
+    /// Uploads `draw` and records its passes, after what `earlier` holds (or into a new
+    /// encoder).
     fn record(
         &mut self,
         gpu: &Gpu,
         renderer: &SceneRenderer,
+        earlier: Option<wgpu::CommandEncoder>,
         draw: &DrawData,
     ) -> wgpu::CommandEncoder {
         renderer.prepare(&gpu.device, &gpu.queue, draw, &mut self.buffers);
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        let mut encoder =
+            earlier.unwrap_or_else(|| gpu.device.create_command_encoder(&Default::default()));
         renderer.render(&mut encoder, &self.targets, &self.view, draw, &self.buffers);
         encoder
     }
@@ -310,19 +313,19 @@ impl Offscreen {
         self.draw_after(gpu, renderer, None, draw)
     }
 
-    /// As `draw`, with `earlier` (the compute pass that wrote `draw.gpu_instances`) in the
-    /// same submission, first.
+    /// As `draw`, recorded after what `earlier` holds (the compute pass that writes
+    /// `draw.gpu_instances`), in one command buffer.
     pub fn draw_after(
         &mut self,
         gpu: &Gpu,
         renderer: &SceneRenderer,
-        earlier: Option<wgpu::CommandBuffer>,
+        earlier: Option<wgpu::CommandEncoder>,
         draw: &DrawData,
     ) -> Result<FrameTiming, OffscreenError> {
         let started = Instant::now();
-        let commands = self.record(gpu, renderer, draw).finish();
+        let commands = self.record(gpu, renderer, earlier, draw).finish();
         let encoded = Instant::now();
-        let submission = gpu.queue.submit(earlier.into_iter().chain([commands]));
+        let submission = gpu.queue.submit([commands]);
         gpu.device.poll(wgpu::PollType::Wait {
             submission_index: Some(submission),
             timeout: Some(GPU_TIMEOUT),
@@ -360,19 +363,18 @@ impl Offscreen {
     /// copies it into `readback` and returns without waiting: the GPU works while the caller
     /// builds the next frame or reads an earlier one. The texture and the instance buffers
     /// are shared by every frame in flight; the queue runs submissions in order, so the next
-    /// frame's uploads and passes wait for this frame's copy. `earlier` (the compute pass
-    /// that wrote `draw.gpu_instances`) goes first in the same submission.
+    /// frame's uploads and passes wait for this frame's copy. The frame is recorded after
+    /// what `earlier` holds (the compute pass that writes `draw.gpu_instances`).
     pub fn submit(
         &mut self,
         gpu: &Gpu,
         renderer: &SceneRenderer,
-        earlier: Option<wgpu::CommandBuffer>,
+        earlier: Option<wgpu::CommandEncoder>,
         draw: &DrawData,
         label: Option<(&mut TextPainter, &Label)>,
         readback: &Readback,
     ) -> PendingRead {
-        let mut commands: Vec<_> = earlier.into_iter().collect();
-        commands.push(self.record(gpu, renderer, draw).finish());
+        let mut commands = vec![self.record(gpu, renderer, earlier, draw).finish()];
         if let Some((painter, label)) = label {
             commands.push(painter.paint(
                 &gpu.device,

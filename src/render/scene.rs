@@ -129,6 +129,8 @@ pub struct FrameBuffers {
     /// `DrawIndexedIndirect` arguments of GPU-counted bones: the mesh's part written by
     /// `prepare`, the instance count copied from the GPU's counter by `render`.
     indirect: wgpu::Buffer,
+    /// The index count `indirect` holds, written only when it changes.
+    indirect_index_count: Option<u32>,
 }
 
 impl SceneRenderer {
@@ -322,6 +324,7 @@ impl SceneRenderer {
                 usage: wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
+            indirect_index_count: None,
         }
     }
 
@@ -364,12 +367,15 @@ impl SceneRenderer {
             shadow_bias,
         };
         queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let index_count = self.bone_mesh(draw.bone_mesh).index_count;
         if let Some(gpu) = &draw.gpu_instances
             && let InstanceCount::OnGpu { .. } = gpu.bone_count
+            && buffers.indirect_index_count != Some(index_count)
         {
-            // The instance count stays 0 here; `render` copies the GPU's in.
+            // The instance count is 0 here; `render` copies the GPU's in every frame.
+            buffers.indirect_index_count = Some(index_count);
             let args = wgpu::util::DrawIndexedIndirectArgs {
-                index_count: self.bone_mesh(draw.bone_mesh).index_count,
+                index_count,
                 instance_count: 0,
                 first_index: 0,
                 base_vertex: 0,

@@ -92,16 +92,17 @@ impl GpuStage {
         })
     }
 
-    /// Writes this frame's clocks and records the passes that pose every figure at
-    /// `seconds` and write its instances: submit them before (or with, first) the frame that
-    /// draws `instances`.
+    /// Writes this frame's clocks and records into `encoder` the pass that poses every
+    /// figure at `seconds` and writes its instances: record the frame that draws
+    /// `instances` after it.
     pub fn update(
         &mut self,
         gpu: &Gpu,
         stage: &Stage,
         seconds: f64,
         options: &StageOptions,
-    ) -> Result<wgpu::CommandBuffer, GpuFkError> {
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuFkError> {
         let copies = options.copies.max(1);
         let key = LayoutKey {
             copies,
@@ -126,13 +127,8 @@ impl GpuStage {
                 .map(|character| clock(character, seconds, options)),
         );
         self.figures.set_clocks(gpu, &self.clocks);
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("gpu figures"),
-            });
-        self.figures.record(&mut encoder, &self.fk, &self.pipeline);
-        Ok(encoder.finish())
+        self.figures.record(encoder, &self.fk, &self.pipeline);
+        Ok(())
     }
 
     fn lay_out(
