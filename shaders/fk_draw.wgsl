@@ -41,7 +41,6 @@ struct DrawFigure {
     first_look: u32,
     joint_count: u32,
     point_count: u32,
-    first_bone: u32,
     first_joint: u32,
     floor: f32,
     figure_height: f32,

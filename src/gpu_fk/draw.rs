@@ -275,11 +275,11 @@ impl GpuFigures {
                 first_look: figure.first_look,
                 joint_count,
                 point_count,
-                first_bone: first,
                 first_joint: joints as u32,
                 floor: figure.floor,
                 figure_height: figure.figure_height,
                 shadow_scale: figure.shadow_scale,
+                padding: 0,
             });
             points += u64::from(point_count);
             joints += u64::from(joint_count);

@@ -96,15 +96,15 @@ pub struct DrawFigure {
     pub first_look: u32,
     pub joint_count: u32,
     pub point_count: u32,
-    /// Its first slot in the bone instances (one per point) and joint instances (one per
-    /// joint).
-    pub first_bone: u32,
+    /// Its first slot in the joint instances (one per joint; bones are packed as written).
     pub first_joint: u32,
     /// The floor's height and the figure's, for its contact shadow.
     pub floor: f32,
     pub figure_height: f32,
     /// The contact shadow's strength against a figure alone.
     pub shadow_scale: f32,
+    /// The WGSL struct's size is a multiple of its 16-byte alignment.
+    pub padding: u32,
 }
 const _: () = assert!(size_of::<DrawFigure>() == 80);
 
@@ -221,7 +221,6 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("first_look", offset_of!(DrawFigure, first_look)),
                 ("joint_count", offset_of!(DrawFigure, joint_count)),
                 ("point_count", offset_of!(DrawFigure, point_count)),
-                ("first_bone", offset_of!(DrawFigure, first_bone)),
                 ("first_joint", offset_of!(DrawFigure, first_joint)),
                 ("floor", offset_of!(DrawFigure, floor)),
                 ("figure_height", offset_of!(DrawFigure, figure_height)),
