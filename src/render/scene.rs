@@ -19,7 +19,7 @@ use bytemuck::Pod;
 use glam::{Mat4, Vec4};
 use wgpu::util::DeviceExt;
 
-use super::draw_data::{BoneMesh, DrawData};
+use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
 use super::shadow::{ShadowPass, ShadowTarget};
@@ -126,6 +126,11 @@ pub struct FrameBuffers {
     ghost_joints: GrowingBuffer,
     floor: GrowingBuffer,
     lines: GrowingBuffer,
+    /// `DrawIndexedIndirect` arguments of GPU-counted bones: the mesh's part written by
+    /// `prepare`, the instance count copied from the GPU's counter by `render`.
+    indirect: wgpu::Buffer,
+    /// The index count `indirect` holds, written only when it changes.
+    indirect_index_count: Option<u32>,
 }
 
 impl SceneRenderer {
@@ -313,6 +318,13 @@ impl SceneRenderer {
                 "line vertices",
                 256 * std::mem::size_of::<LineVertex>() as u64,
             ),
+            indirect: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu bones indirect"),
+                size: std::mem::size_of::<wgpu::util::DrawIndexedIndirectArgs>() as u64,
+                usage: wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            indirect_index_count: None,
         }
     }
 
@@ -355,6 +367,22 @@ impl SceneRenderer {
             shadow_bias,
         };
         queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let index_count = self.bone_mesh(draw.bone_mesh).index_count;
+        if let Some(gpu) = &draw.gpu_instances
+            && let InstanceCount::OnGpu { .. } = gpu.bone_count
+            && buffers.indirect_index_count != Some(index_count)
+        {
+            // The instance count is 0 here; `render` copies the GPU's in every frame.
+            buffers.indirect_index_count = Some(index_count);
+            let args = wgpu::util::DrawIndexedIndirectArgs {
+                index_count,
+                instance_count: 0,
+                first_index: 0,
+                base_vertex: 0,
+                first_instance: 0,
+            };
+            queue.write_buffer(&buffers.indirect, 0, args.as_bytes());
+        }
         buffers.bones.write(device, queue, &draw.bones);
         buffers.joints.write(device, queue, &draw.joints);
         buffers.ghost_bones.write(device, queue, &draw.ghost_bones);
@@ -412,8 +440,14 @@ impl SceneRenderer {
             Some(msaa) => (msaa, Some(output)),
             None => (output, None),
         };
+        if let Some(gpu) = &draw.gpu_instances
+            && let InstanceCount::OnGpu { buffer, offset } = gpu.bone_count
+        {
+            // `instance_count` is the second u32 of the arguments.
+            encoder.copy_buffer_to_buffer(buffer, offset, &buffers.indirect, 4, 4);
+        }
         if draw.shadow_map.is_some() {
-            self.render_shadow_map(encoder, draw.bone_mesh, buffers);
+            self.render_shadow_map(encoder, draw, buffers);
         }
         // Premultiplied like everything blended over it: a transparent background is
         // transparent black whatever its colour, or blending would mix that colour in.
@@ -464,10 +498,13 @@ impl SceneRenderer {
         pass.set_bind_group(1, buffers.shadow.bind_group(), &[]);
         let joint_mesh = &self.joint_meshes[draw.sphere_detail.index()];
         let bone_mesh = self.bone_mesh(draw.bone_mesh);
-        draw_meshes(
+        let gpu = draw.gpu_instances.as_ref();
+        draw_opaque(
             &mut pass,
             &self.mesh_pipeline,
-            [(bone_mesh, &buffers.bones), (joint_mesh, &buffers.joints)],
+            (bone_mesh, joint_mesh),
+            buffers,
+            gpu,
         );
         // Blended passes after everything opaque, nearest last: the floor (under all), the
         // ghosts, then lines on top of the ghosts.
@@ -476,13 +513,27 @@ impl SceneRenderer {
             pass.set_vertex_buffer(0, buffers.floor.buffer.slice(..));
             pass.draw(0..6, 0..buffers.floor.len);
         }
+        if let Some(gpu) = gpu.filter(|gpu| gpu.shadow_count > 0) {
+            // After the grid, as the CPU's contact shadows follow it in `buffers.floor`.
+            pass.set_pipeline(&self.floor_pipeline);
+            pass.set_vertex_buffer(0, gpu.shadows.slice(..));
+            pass.draw(0..6, 0..gpu.shadow_count);
+        }
         if buffers.ghost_bones.len + buffers.ghost_joints.len > 0 {
             draw_meshes(
                 &mut pass,
                 &self.ghost_pipeline,
                 [
-                    (bone_mesh, &buffers.ghost_bones),
-                    (joint_mesh, &buffers.ghost_joints),
+                    (
+                        bone_mesh,
+                        &buffers.ghost_bones.buffer,
+                        buffers.ghost_bones.len,
+                    ),
+                    (
+                        joint_mesh,
+                        &buffers.ghost_joints.buffer,
+                        buffers.ghost_joints.len,
+                    ),
                 ],
             );
         }
@@ -507,7 +558,7 @@ impl SceneRenderer {
     fn render_shadow_map(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        bone_mesh: BoneMesh,
+        draw: &DrawData,
         buffers: &FrameBuffers,
     ) {
         self.shadow_pass.record(
@@ -515,34 +566,73 @@ impl SceneRenderer {
             &buffers.shadow,
             &buffers.bind_group,
             |pass, pipeline| {
-                draw_meshes(
+                draw_opaque(
                     pass,
                     pipeline,
-                    [
-                        (self.bone_mesh(bone_mesh), &buffers.bones),
-                        (&self.joint_meshes[0], &buffers.joints),
-                    ],
+                    (self.bone_mesh(draw.bone_mesh), &self.joint_meshes[0]),
+                    buffers,
+                    draw.gpu_instances.as_ref(),
                 );
             },
         );
     }
 }
 
-/// One instanced draw per (mesh, instances) pair that has instances.
-fn draw_meshes(
+/// One instanced draw per (mesh, instance buffer, count) that has instances.
+fn draw_meshes<const N: usize>(
     pass: &mut wgpu::RenderPass,
     pipeline: &wgpu::RenderPipeline,
-    pairs: [(&GpuMesh, &GrowingBuffer); 2],
+    draws: [(&GpuMesh, &wgpu::Buffer, u32); N],
 ) {
     pass.set_pipeline(pipeline);
-    for (mesh, instances) in pairs {
-        if instances.len == 0 {
+    for (mesh, instances, count) in draws {
+        if count == 0 {
             continue;
         }
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.buffer.slice(..));
+        pass.set_vertex_buffer(1, instances.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed(0..mesh.index_count, 0, 0..instances.len);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..count);
+    }
+}
+
+/// The opaque bones and joints of `buffers` and of `gpu`, drawn with `bone_mesh` and
+/// `joint_mesh`; GPU-counted bones through `buffers.indirect` (filled by `render`).
+fn draw_opaque(
+    pass: &mut wgpu::RenderPass,
+    pipeline: &wgpu::RenderPipeline,
+    (bone_mesh, joint_mesh): (&GpuMesh, &GpuMesh),
+    buffers: &FrameBuffers,
+    gpu: Option<&GpuInstances>,
+) {
+    let (gpu_joints, known_gpu_bones) = match gpu {
+        Some(gpu) => (
+            (joint_mesh, gpu.joints, gpu.joint_count),
+            match gpu.bone_count {
+                InstanceCount::Known(count) => (bone_mesh, gpu.bones, count),
+                InstanceCount::OnGpu { .. } => (bone_mesh, gpu.bones, 0),
+            },
+        ),
+        None => (
+            (joint_mesh, &buffers.joints.buffer, 0),
+            (bone_mesh, &buffers.bones.buffer, 0),
+        ),
+    };
+    draw_meshes(
+        pass,
+        pipeline,
+        [
+            (bone_mesh, &buffers.bones.buffer, buffers.bones.len),
+            (joint_mesh, &buffers.joints.buffer, buffers.joints.len),
+            known_gpu_bones,
+            gpu_joints,
+        ],
+    );
+    if let Some(gpu) = gpu.filter(|gpu| matches!(gpu.bone_count, InstanceCount::OnGpu { .. })) {
+        pass.set_vertex_buffer(0, bone_mesh.vertices.slice(..));
+        pass.set_vertex_buffer(1, gpu.bones.slice(..));
+        pass.set_index_buffer(bone_mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed_indirect(&buffers.indirect, 0);
     }
 }
 

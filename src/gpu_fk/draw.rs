@@ -1,0 +1,442 @@
+//! Drawing from GPU FK: the FK pass and a second kernel (shaders/fk_draw.wgsl) that turns its
+//! world transforms into bone and joint `MeshInstance`s and contact shadows, in buffers the
+//! renderer draws from directly (`render::GpuInstances`). Nothing is read back.
+//!
+//! `GpuFigures` keeps every buffer between frames: `set_figures` lays the figures out (which
+//! skeleton, where each stands, its instance slots) when they change, growing buffers only
+//! when they need more room; per frame `set_clocks` writes one `Clock` per character (where it
+//! is in its clip, in frames) with `queue.write_buffer`, and `record` dispatches the three
+//! kernels: `place` (each figure's frames and blend, from its character's clock and its copy's
+//! lead), FK, and `instances`.
+//! Joint slots are fixed per figure (a sphere per joint), so their count is known on the CPU;
+//! bones are packed as they are written (roots and bones too short to draw have none) and
+//! counted on the GPU, and the renderer draws them with an indirect draw that reads that count.
+
+use std::num::NonZeroU64;
+
+use super::GpuFkError;
+use super::buffers::{GpuMotion, check_binding_size};
+use super::gpu_data::{Clock, DrawFigure, FigureClock, FkCharacter, PointLook, WorldTransform};
+use super::pass::{FkPipeline, WORKGROUP_SIZE};
+use super::tables::SkeletonId;
+use crate::render::gpu_data::FloorInstance;
+use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, InstanceCount, MeshInstance};
+
+/// The instance kernel, made once per device.
+pub struct FigurePipeline {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+    /// `place`: clocks to the frames FK blends.
+    place_layout: wgpu::BindGroupLayout,
+    place: wgpu::ComputePipeline,
+}
+
+/// Storage buffers the instance kernel binds at once.
+const STORAGE_BUFFERS: u32 = 8;
+
+impl FigurePipeline {
+    /// The pipeline on `gpu`, or why this adapter cannot run it (`FkPipeline::new` checks
+    /// compute support).
+    pub fn new(gpu: &Gpu) -> Result<FigurePipeline, GpuFkError> {
+        let available = gpu.device.limits().max_storage_buffers_per_shader_stage;
+        if available < STORAGE_BUFFERS {
+            return Err(GpuFkError::TooFewStorageBuffers {
+                adapter: gpu.adapter.get_info().name,
+                available,
+                needed: STORAGE_BUFFERS,
+            });
+        }
+        Ok(FigurePipeline::on_device(&gpu.device))
+    }
+
+    fn on_device(device: &wgpu::Device) -> FigurePipeline {
+        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fk draw"),
+            entries: &[
+                storage(0, true),
+                storage(1, true),
+                storage(2, true),
+                storage(3, true),
+                storage(4, false),
+                storage(5, false),
+                storage(6, false),
+                storage(10, false),
+            ],
+        });
+        let place_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fk place"),
+            entries: &[storage(7, true), storage(8, true), storage(9, false)],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("fk_draw.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
+        });
+        let compute = |layout: &wgpu::BindGroupLayout, entry: &str| {
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(entry),
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        FigurePipeline {
+            pipeline: compute(&layout, "instances"),
+            place: compute(&place_layout, "place"),
+            layout,
+            place_layout,
+        }
+    }
+}
+
+/// One figure to draw: a skeleton of the uploaded tables, where it stands and how it looks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureLayout {
+    pub skeleton: SkeletonId,
+    /// Display from file with the figure's placement, as rows (translation in `w`).
+    pub rows: [[f32; 4]; 3],
+    /// Its skeleton's first row in the `PointLook` table given with it.
+    pub first_look: u32,
+    pub floor: f32,
+    pub figure_height: f32,
+    pub shadow_scale: f32,
+    /// Which clock (of those `set_clocks` writes) it runs on, and how many frames ahead.
+    pub clock: u32,
+    pub copy_frames: f32,
+}
+
+/// A buffer that grows (doubling) when asked for more than it holds.
+struct Grown {
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+    buffer: wgpu::Buffer,
+}
+
+impl Grown {
+    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Grown {
+        Grown {
+            label,
+            usage,
+            buffer: Self::create(device, label, usage, 256),
+        }
+    }
+
+    fn create(
+        device: &wgpu::Device,
+        label: &str,
+        usage: wgpu::BufferUsages,
+        size: u64,
+    ) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Room for `bytes` (the buffer starts at 256: empty bindings are not allowed).
+    fn reserve(&mut self, gpu: &Gpu, bytes: u64) -> Result<(), GpuFkError> {
+        check_binding_size(gpu, self.label, bytes)?;
+        if bytes <= self.buffer.size() {
+            return Ok(());
+        }
+        let size = bytes.next_power_of_two().max(self.buffer.size() * 2);
+        let size = size.min(gpu.device.limits().max_buffer_size).max(bytes);
+        self.buffer = Self::create(&gpu.device, self.label, self.usage, size);
+        Ok(())
+    }
+
+    /// The first `bytes` (at least 4) as a binding.
+    fn binding(&self, binding: u32, bytes: u64) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &self.buffer,
+                offset: 0,
+                size: NonZeroU64::new(bytes.max(4)),
+            }),
+        }
+    }
+}
+
+/// Every buffer of a set of figures, kept from frame to frame.
+pub struct GpuFigures {
+    figure_clocks: Grown,
+    clocks: Grown,
+    characters: Grown,
+    world: Grown,
+    figures: Grown,
+    looks: Grown,
+    bones: Grown,
+    joints: Grown,
+    shadows: Grown,
+    /// How many bones `instances` wrote this frame (a u32): the indirect draw's count.
+    drawn_bones: wgpu::Buffer,
+    figure_count: usize,
+    clock_count: usize,
+    joint_count: u32,
+    /// Place, FK and instances.
+    bind_groups: Option<[wgpu::BindGroup; 3]>,
+}
+
+impl GpuFigures {
+    pub fn new(device: &wgpu::Device) -> GpuFigures {
+        use wgpu::BufferUsages as U;
+        let drawn = U::STORAGE | U::VERTEX;
+        GpuFigures {
+            figure_clocks: Grown::new(device, "fk figure clocks", U::STORAGE | U::COPY_DST),
+            clocks: Grown::new(device, "fk clocks", U::STORAGE | U::COPY_DST),
+            characters: Grown::new(device, "fk draw characters", U::STORAGE),
+            world: Grown::new(device, "fk draw world_from_point", U::STORAGE),
+            figures: Grown::new(device, "fk draw figures", U::STORAGE | U::COPY_DST),
+            looks: Grown::new(device, "fk draw point looks", U::STORAGE | U::COPY_DST),
+            bones: Grown::new(device, "gpu bone instances", drawn),
+            joints: Grown::new(device, "gpu joint instances", drawn),
+            shadows: Grown::new(device, "gpu contact shadows", drawn),
+            drawn_bones: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu bones drawn"),
+                size: 4,
+                usage: U::STORAGE | U::COPY_SRC | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            figure_count: 0,
+            clock_count: 0,
+            joint_count: 0,
+            bind_groups: None,
+        }
+    }
+
+    /// Lays out `figures` (their point looks in `looks`) for `motion`'s skeletons. Call it
+    /// when the figures change, not every frame.
+    pub fn set_figures(
+        &mut self,
+        gpu: &Gpu,
+        fk: &FkPipeline,
+        pipeline: &FigurePipeline,
+        motion: &GpuMotion,
+        figures: &[FigureLayout],
+        looks: &[PointLook],
+    ) -> Result<(), GpuFkError> {
+        let workgroups = (figures.len() as u64).div_ceil(u64::from(WORKGROUP_SIZE));
+        let max_workgroups = gpu.device.limits().max_compute_workgroups_per_dimension;
+        if workgroups > u64::from(max_workgroups) {
+            return Err(GpuFkError::TooManyCharacters {
+                characters: figures.len(),
+                limit: max_workgroups as usize * WORKGROUP_SIZE as usize,
+            });
+        }
+        let mut rows = Vec::with_capacity(figures.len());
+        let mut table = Vec::with_capacity(figures.len());
+        let mut clock_count = 0;
+        let (mut points, mut joints) = (0u64, 0u64);
+        for figure in figures {
+            let skeleton = figure.skeleton.0 as usize;
+            let (Some(&point_count), Some(&joint_count), Some(&frames)) = (
+                motion.point_counts.get(skeleton),
+                motion.joint_counts.get(skeleton),
+                motion.frame_counts.get(skeleton),
+            ) else {
+                return Err(GpuFkError::UnknownSkeleton {
+                    skeleton: figure.skeleton.0,
+                });
+            };
+            let too_many = || GpuFkError::TooManyPoints {
+                points: (points + u64::from(point_count)) as usize,
+            };
+            let first = u32::try_from(points).map_err(|_| too_many())?;
+            u32::try_from(points + u64::from(point_count)).map_err(|_| too_many())?;
+            rows.push(FigureClock {
+                skeleton: figure.skeleton.0,
+                first_output: first,
+                clock: figure.clock,
+                frame_count: frames,
+                copy_frames: figure.copy_frames,
+            });
+            clock_count = clock_count.max(figure.clock as usize + 1);
+            table.push(DrawFigure {
+                rows: figure.rows,
+                first_look: figure.first_look,
+                joint_count,
+                point_count,
+                first_joint: joints as u32,
+                floor: figure.floor,
+                figure_height: figure.figure_height,
+                shadow_scale: figure.shadow_scale,
+                padding: 0,
+            });
+            points += u64::from(point_count);
+            joints += u64::from(joint_count);
+        }
+        let instance = size_of::<MeshInstance>() as u64;
+        let sizes = Sizes::of(figures.len() as u64, points, looks.len() as u64);
+        let clock_bytes = (clock_count * size_of::<Clock>()) as u64;
+        self.figure_clocks.reserve(gpu, sizes.figure_clocks)?;
+        self.clocks.reserve(gpu, clock_bytes)?;
+        self.characters.reserve(gpu, sizes.characters)?;
+        self.world.reserve(gpu, sizes.world)?;
+        self.figures.reserve(gpu, sizes.figures)?;
+        self.looks.reserve(gpu, sizes.looks)?;
+        self.bones.reserve(gpu, points * instance)?;
+        self.joints.reserve(gpu, joints * instance)?;
+        self.shadows.reserve(gpu, sizes.shadows)?;
+        gpu.queue
+            .write_buffer(&self.figure_clocks.buffer, 0, bytemuck::cast_slice(&rows));
+        gpu.queue
+            .write_buffer(&self.figures.buffer, 0, bytemuck::cast_slice(&table));
+        gpu.queue
+            .write_buffer(&self.looks.buffer, 0, bytemuck::cast_slice(looks));
+        // Bindings are exactly as long as their tables: the kernels count figures with
+        // `arrayLength`.
+        let device = &gpu.device;
+        let place_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk place"),
+            layout: &pipeline.place_layout,
+            entries: &[
+                self.figure_clocks.binding(7, sizes.figure_clocks),
+                self.clocks.binding(8, clock_bytes),
+                self.characters.binding(9, sizes.characters),
+            ],
+        });
+        let fk_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk for drawing"),
+            layout: &fk.layout,
+            entries: &[
+                whole(0, &motion.values),
+                whole(1, &motion.skeletons),
+                whole(2, &motion.points),
+                self.characters.binding(3, sizes.characters),
+                self.world.binding(4, sizes.world),
+            ],
+        });
+        let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fk draw"),
+            layout: &pipeline.layout,
+            entries: &[
+                self.world.binding(0, sizes.world),
+                self.characters.binding(1, sizes.characters),
+                self.figures.binding(2, sizes.figures),
+                self.looks.binding(3, sizes.looks),
+                self.bones.binding(4, points * instance),
+                self.joints.binding(5, joints * instance),
+                self.shadows.binding(6, sizes.shadows),
+                whole(10, &self.drawn_bones),
+            ],
+        });
+        self.bind_groups = (!figures.is_empty()).then_some([place_group, fk_group, draw_group]);
+        self.figure_count = figures.len();
+        self.clock_count = clock_count;
+        self.joint_count = joints as u32;
+        Ok(())
+    }
+
+    /// How many figures `set_figures` laid out.
+    pub fn figure_count(&self) -> usize {
+        self.figure_count
+    }
+
+    /// Each clock this frame (`FigureLayout::clock` indexes them): the only upload per
+    /// frame, one per character however many copies it has.
+    pub fn set_clocks(&mut self, gpu: &Gpu, clocks: &[Clock]) {
+        debug_assert_eq!(clocks.len(), self.clock_count, "a clock per character");
+        let clocks = &clocks[..clocks.len().min(self.clock_count)];
+        if !clocks.is_empty() {
+            gpu.queue
+                .write_buffer(&self.clocks.buffer, 0, bytemuck::cast_slice(clocks));
+        }
+    }
+
+    /// Places, poses and writes the instances of every figure: three dispatches in turn.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        fk: &FkPipeline,
+        pipeline: &FigurePipeline,
+    ) {
+        let Some([place_group, fk_group, draw_group]) = &self.bind_groups else {
+            return;
+        };
+        let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
+        encoder.clear_buffer(&self.drawn_bones, 0, None);
+        // One pass: wgpu orders the dispatches with a barrier wherever a buffer goes from
+        // written to read, as each one reads what the one before wrote.
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("fk place, pose, instances"),
+            timestamp_writes: None,
+        });
+        for (compute, group) in [
+            (&pipeline.place, place_group),
+            (&fk.pipeline, fk_group),
+            (&pipeline.pipeline, draw_group),
+        ] {
+            pass.set_pipeline(compute);
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(workgroups, 1, 1);
+        }
+    }
+
+    /// What the renderer draws: `show_bones` and `show_joints` leave either out.
+    pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
+        GpuInstances {
+            bones: &self.bones.buffer,
+            bone_count: if show_bones {
+                InstanceCount::OnGpu {
+                    buffer: &self.drawn_bones,
+                    offset: 0,
+                }
+            } else {
+                InstanceCount::Known(0)
+            },
+            joints: &self.joints.buffer,
+            joint_count: if show_joints { self.joint_count } else { 0 },
+            shadows: &self.shadows.buffer,
+            shadow_count: self.figure_count as u32,
+        }
+    }
+}
+
+/// Bytes of each table for a layout.
+struct Sizes {
+    figure_clocks: u64,
+    characters: u64,
+    world: u64,
+    figures: u64,
+    looks: u64,
+    shadows: u64,
+}
+
+impl Sizes {
+    fn of(figures: u64, points: u64, looks: u64) -> Sizes {
+        Sizes {
+            figure_clocks: figures * size_of::<FigureClock>() as u64,
+            characters: figures * size_of::<FkCharacter>() as u64,
+            world: points * size_of::<WorldTransform>() as u64,
+            figures: figures * size_of::<DrawFigure>() as u64,
+            looks: looks * size_of::<PointLook>() as u64,
+            shadows: figures * size_of::<FloorInstance>() as u64,
+        }
+    }
+}
+
+fn whole(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}

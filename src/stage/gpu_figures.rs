@@ -1,0 +1,234 @@
+//! The stage's figures posed and turned into instances on the GPU (`--fk gpu`): the same
+//! figures `build` makes on the CPU — every copy of every character, each at its own time,
+//! standing where `copy_placement` puts it, sized and coloured by its `SkeletonStyle` — but
+//! per frame the CPU writes only one clock per character (where it is in its clip, in
+//! frames), however many copies it has.
+//!
+//! How it works: `GpuStage::new` uploads every character's motion and rig once
+//! (`gpu_fk::MotionTables`, under the character's translation mode). `update` lays the
+//! figures out (`gpu_fk::GpuFigures::set_figures`: display transforms, point looks, floor)
+//! only when what decides that layout changes (copies, theme, shadows, placements, scales),
+//! then writes the clocks and submits the compute dispatches (place, FK, instances). `instances` is
+//! what `DrawData::gpu_instances` takes. What the GPU path does not draw (a selection,
+//! per-joint colours, capsule bones, ghosts, trails) is refused by `unsupported`.
+
+use glam::{Mat4, Vec3};
+
+use super::character::Character;
+use super::look::{BoneStyle, Theme};
+use super::{CONTACT_SHADOW_WITH_MAP, Stage, StageOptions};
+use crate::gpu_fk::{
+    FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, MotionTables,
+    SkeletonId,
+    gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
+};
+use crate::pose::{Sampling, Wrap};
+use crate::render::{Gpu, GpuInstances};
+
+/// What the figure layout was made from; a change lays the figures out again.
+#[derive(Clone, Debug, PartialEq)]
+struct LayoutKey {
+    copies: usize,
+    theme: Theme,
+    shadows: bool,
+    /// Per character: display_from_file and placement.
+    characters: Vec<(Mat4, Vec3)>,
+    floor: f32,
+}
+
+pub struct GpuStage {
+    fk: FkPipeline,
+    pipeline: FigurePipeline,
+    motion: GpuMotion,
+    /// Per character, its skeleton in the tables.
+    skeletons: Vec<SkeletonId>,
+    figures: GpuFigures,
+    layout: Option<LayoutKey>,
+    /// This frame's clock per character, kept to reuse its allocation.
+    clocks: Vec<Clock>,
+}
+
+/// Why `options` cannot be drawn by the GPU path, if they cannot.
+pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
+    if options.look.bones != BoneStyle::Octahedron {
+        Some("capsule bones")
+    } else if options.selected.is_some() {
+        Some("a selected joint")
+    } else if options.onion.is_some() {
+        Some("an onion skin")
+    } else if options.trails.is_some() {
+        Some("trails")
+    } else if stage.characters.iter().any(|c| c.joint_colors.is_some()) {
+        Some("per-joint colours")
+    } else {
+        None
+    }
+}
+
+impl GpuStage {
+    /// Uploads the motions and rigs of `stage`'s characters.
+    pub fn new(gpu: &Gpu, stage: &Stage) -> Result<GpuStage, GpuFkError> {
+        let fk = FkPipeline::new(gpu)?;
+        let pipeline = FigurePipeline::new(gpu)?;
+        let mut tables = MotionTables::new();
+        let mut skeletons = Vec::with_capacity(stage.characters.len());
+        for character in &stage.characters {
+            let slot = tables.add_motion(character.file.bvh.motion())?;
+            let evaluator = &character.evaluator;
+            skeletons.push(tables.add_skeleton(
+                evaluator.rig(),
+                evaluator.translation_mode(),
+                slot,
+            )?);
+        }
+        Ok(GpuStage {
+            fk,
+            pipeline,
+            motion: GpuMotion::upload(gpu, &tables)?,
+            skeletons,
+            figures: GpuFigures::new(&gpu.device),
+            layout: None,
+            clocks: Vec::new(),
+        })
+    }
+
+    /// Writes this frame's clocks and records into `encoder` the pass that poses every
+    /// figure at `seconds` and writes its instances: record the frame that draws
+    /// `instances` after it.
+    pub fn update(
+        &mut self,
+        gpu: &Gpu,
+        stage: &Stage,
+        seconds: f64,
+        options: &StageOptions,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<(), GpuFkError> {
+        let copies = options.copies.max(1);
+        let key = LayoutKey {
+            copies,
+            theme: options.look.theme,
+            shadows: options.look.shadows,
+            characters: stage
+                .characters
+                .iter()
+                .map(|c| (c.display_from_file, c.placement))
+                .collect(),
+            floor: stage.floor_height(),
+        };
+        if self.layout.as_ref() != Some(&key) {
+            self.lay_out(gpu, stage, options, copies)?;
+            self.layout = Some(key);
+        }
+        self.clocks.clear();
+        self.clocks.extend(
+            stage
+                .characters
+                .iter()
+                .map(|character| clock(character, seconds, options)),
+        );
+        self.figures.set_clocks(gpu, &self.clocks);
+        self.figures.record(encoder, &self.fk, &self.pipeline);
+        Ok(())
+    }
+
+    fn lay_out(
+        &mut self,
+        gpu: &Gpu,
+        stage: &Stage,
+        options: &StageOptions,
+        copies: usize,
+    ) -> Result<(), GpuFkError> {
+        let floor = stage.floor_height();
+        let shadow_scale = if options.look.shadows {
+            CONTACT_SHADOW_WITH_MAP
+        } else {
+            1.0
+        };
+        let mut looks: Vec<PointLook> = Vec::new();
+        let mut figures = Vec::with_capacity(stage.characters.len() * copies);
+        for (clock_index, (character, &skeleton)) in
+            (0u32..).zip(stage.characters.iter().zip(&self.skeletons))
+        {
+            let first_look = looks.len() as u32;
+            looks.extend(character.style.point_looks(
+                character.evaluator.rig(),
+                &character.colors_in(options.look.theme),
+            ));
+            let evaluator = &character.evaluator;
+            let frames_per_clip = evaluator.duration() / evaluator.frame_time();
+            for copy in 0..copies {
+                let (offset, fraction) = Stage::copy_placement(character, copy, copies);
+                let display = Mat4::from_translation(character.placement + offset)
+                    * character.display_from_file;
+                let rows = display.transpose();
+                figures.push(FigureLayout {
+                    skeleton,
+                    rows: [
+                        rows.x_axis.to_array(),
+                        rows.y_axis.to_array(),
+                        rows.z_axis.to_array(),
+                    ],
+                    first_look,
+                    floor,
+                    figure_height: character.figure_size.y,
+                    shadow_scale,
+                    clock: clock_index,
+                    copy_frames: (fraction * frames_per_clip) as f32,
+                });
+            }
+        }
+        self.figures.set_figures(
+            gpu,
+            &self.fk,
+            &self.pipeline,
+            &self.motion,
+            &figures,
+            &looks,
+        )
+    }
+
+    /// The instances the last `update` wrote, for `DrawData::gpu_instances`.
+    pub fn instances(&self, options: &StageOptions) -> GpuInstances<'_> {
+        self.figures
+            .instances(options.show_bones, options.show_joints)
+    }
+
+    /// Figures laid out by the last `update`.
+    pub fn figure_count(&self) -> usize {
+        self.figures.figure_count()
+    }
+}
+
+/// Where `character` is in its clip at `seconds`, in frames, for the GPU's `place` kernel,
+/// which adds each copy's lead and then wraps or clamps and blends as
+/// `FramePosition::at_time` and `sampled` do. The CPU works in f64 and sends the result
+/// wrapped into the clip (or, held at its ends, limited to just past them), so that f32 holds
+/// it to a small fraction of a frame.
+fn clock(character: &Character, seconds: f64, options: &StageOptions) -> Clock {
+    let evaluator = &character.evaluator;
+    let mut flags = 0;
+    if options.wrap == Wrap::Loop {
+        flags |= CLOCK_LOOP;
+    }
+    if options.sampling == Sampling::Nearest {
+        flags |= CLOCK_NEAREST;
+    }
+    let time = seconds - character.time_offset;
+    if !time.is_finite() {
+        return Clock {
+            frames: 0.0,
+            flags: flags | CLOCK_STILL,
+        };
+    }
+    let last = evaluator.frame_count().saturating_sub(1).max(1) as f64;
+    let frames = time / evaluator.frame_time();
+    let frames = match options.wrap {
+        Wrap::Loop => frames.rem_euclid(last),
+        // A copy leads by less than a clip: beyond these limits the sum clamps the same.
+        Wrap::Clamp => frames.clamp(-(last + 2.0), last),
+    };
+    Clock {
+        frames: frames as f32,
+        flags,
+    }
+}
