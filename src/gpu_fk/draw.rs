@@ -38,67 +38,34 @@ impl FigurePipeline {
     /// The pipeline on `gpu`, or why this adapter cannot run it (`FkPipeline::new` checks
     /// compute support).
     pub fn new(gpu: &Gpu) -> Result<FigurePipeline, GpuFkError> {
-        let available = gpu.device.limits().max_storage_buffers_per_shader_stage;
-        if available < STORAGE_BUFFERS {
-            return Err(GpuFkError::TooFewStorageBuffers {
-                adapter: gpu.adapter.get_info().name,
-                available,
-                needed: STORAGE_BUFFERS,
-            });
-        }
+        super::compute::check_adapter(gpu, STORAGE_BUFFERS)?;
         Ok(FigurePipeline::on_device(&gpu.device))
     }
 
     fn on_device(device: &wgpu::Device) -> FigurePipeline {
-        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("fk draw"),
-            entries: &[
-                storage(0, true),
-                storage(1, true),
-                storage(2, true),
-                storage(3, true),
-                storage(4, false),
-                storage(5, false),
-                storage(6, false),
-                storage(10, false),
+        let layout = super::compute::storage_layout(
+            device,
+            "fk draw",
+            &[
+                (0, true),
+                (1, true),
+                (2, true),
+                (3, true),
+                (4, false),
+                (5, false),
+                (6, false),
+                (10, false),
             ],
-        });
-        let place_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("fk place"),
-            entries: &[storage(7, true), storage(8, true), storage(9, false)],
-        });
+        );
+        let place_layout =
+            super::compute::storage_layout(device, "fk place", &[(7, true), (8, true), (9, false)]);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk_draw.wgsl"),
             source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
         });
-        let compute = |layout: &wgpu::BindGroupLayout, entry: &str| {
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(entry),
-                bind_group_layouts: &[Some(layout)],
-                immediate_size: 0,
-            });
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
         FigurePipeline {
-            pipeline: compute(&layout, "instances"),
-            place: compute(&place_layout, "place"),
+            pipeline: super::compute::pipeline(device, &module, &layout, "instances"),
+            place: super::compute::pipeline(device, &module, &place_layout, "place"),
             layout,
             place_layout,
         }

@@ -17,6 +17,7 @@
 //! shadows from it, which the renderer draws from directly (`render::GpuInstances`).
 
 mod buffers;
+mod compute;
 mod draw;
 pub mod gpu_data;
 mod pass;

@@ -42,63 +42,21 @@ const STORAGE_BUFFERS: u32 = 5;
 impl FkPipeline {
     /// The pipeline on `gpu`, or why this adapter cannot run it (then FK stays on the CPU).
     pub fn new(gpu: &Gpu) -> Result<FkPipeline, GpuFkError> {
-        let adapter = || gpu.adapter.get_info().name;
-        let downlevel = gpu.adapter.get_downlevel_capabilities();
-        if !downlevel
-            .flags
-            .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
-        {
-            return Err(GpuFkError::NoCompute { adapter: adapter() });
-        }
-        let storage_buffers = gpu.device.limits().max_storage_buffers_per_shader_stage;
-        if storage_buffers < STORAGE_BUFFERS {
-            return Err(GpuFkError::TooFewStorageBuffers {
-                adapter: adapter(),
-                available: storage_buffers,
-                needed: STORAGE_BUFFERS,
-            });
-        }
+        super::compute::check_adapter(gpu, STORAGE_BUFFERS)?;
         Ok(FkPipeline::on_device(&gpu.device))
     }
 
     fn on_device(device: &wgpu::Device) -> FkPipeline {
-        let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("fk"),
-            entries: &[
-                storage(0, true),
-                storage(1, true),
-                storage(2, true),
-                storage(3, true),
-                storage(4, false),
-            ],
-        });
+        let layout = super::compute::storage_layout(
+            device,
+            "fk",
+            &[(0, true), (1, true), (2, true), (3, true), (4, false)],
+        );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk.wgsl"),
             source: wgpu::ShaderSource::Wgsl(FK_WGSL.into()),
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("fk"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("fk"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("evaluate"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let pipeline = super::compute::pipeline(device, &module, &layout, "evaluate");
         FkPipeline { layout, pipeline }
     }
 }
