@@ -24,8 +24,9 @@ pub struct OrbitCamera {
     pub orthographic_for_view: bool,
 }
 
-/// The fixed views of Blender's numpad: 1 front, 3 right, 7 top; with Ctrl the opposite.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The fixed views of Blender's numpad: 1 front, 3 right, 7 top; with Ctrl the opposite
+/// (`kinema render --view` takes them by name).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum ViewPreset {
     Front,
     Back,

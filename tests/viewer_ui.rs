@@ -556,6 +556,15 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     );
 }
 
+/// A press and release of the primary button at `at`, as a mouse click.
+fn click_at(harness: &mut Harness<'static, Viewer>, at: egui::Pos2) {
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+}
+
 /// A viewer of these vendored corpus files, side by side on one timeline.
 fn open_together(files: &[&str]) -> Viewer {
     let load = |file: &&str| {
@@ -619,11 +628,7 @@ fn selecting_a_joint_shows_its_curves_and_clicking_a_plot_seeks() {
     harness.get_by_label("Pause").click();
     harness.run_steps(1);
     let at = egui::pos2(plot.left() + plot.width() * 0.75, plot.center().y);
-    harness.hover_at(at);
-    harness.drag_at(at);
-    harness.run_steps(1);
-    harness.drop_at(at);
-    harness.run_steps(2);
+    click_at(&mut harness, at);
     let time = harness.state().clock.time();
     assert!(
         (time - duration * 0.75).abs() < duration * 0.01,
@@ -907,11 +912,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     let plot = state.compare.plot_rect.expect("the error curve is drawn");
     let duration = state.clock.duration();
     let at = egui::pos2(plot.left() + plot.width() * 0.6, plot.center().y);
-    harness.hover_at(at);
-    harness.drag_at(at);
-    harness.run_steps(1);
-    harness.drop_at(at);
-    harness.run_steps(2);
+    click_at(&mut harness, at);
     let time = harness.state().clock.time();
     assert!(
         (time - duration * 0.6).abs() < duration * 0.02,
@@ -996,11 +997,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
             .expect("B is in the second view")
     };
     assert!(harness.state().second_viewport.unwrap().contains(b_root_at));
-    harness.hover_at(b_root_at);
-    harness.drag_at(b_root_at);
-    harness.run_steps(1);
-    harness.drop_at(b_root_at);
-    harness.run_steps(2);
+    click_at(&mut harness, b_root_at);
     assert_eq!(
         harness.state().selected,
         Some((1, 0)),
@@ -1351,11 +1348,8 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
         ))
         .unwrap();
     let name = library.entries[entry].name.clone();
-    harness.hover_at(at);
-    harness.drag_at(at);
+    click_at(&mut harness, at);
     harness.run_steps(1);
-    harness.drop_at(at);
-    harness.run_steps(3);
     let state = harness.state();
     assert_eq!(
         state.library.as_ref().unwrap().focus,

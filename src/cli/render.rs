@@ -133,30 +133,6 @@ impl From<UpArg> for UpChoice {
     }
 }
 
-/// Blender's numpad views, for figures: front (1), right (3), top (7) and their opposites.
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum ViewArg {
-    Front,
-    Back,
-    Right,
-    Left,
-    Top,
-    Bottom,
-}
-
-impl From<ViewArg> for ViewPreset {
-    fn from(view: ViewArg) -> ViewPreset {
-        match view {
-            ViewArg::Front => ViewPreset::Front,
-            ViewArg::Back => ViewPreset::Back,
-            ViewArg::Right => ViewPreset::Right,
-            ViewArg::Left => ViewPreset::Left,
-            ViewArg::Top => ViewPreset::Top,
-            ViewArg::Bottom => ViewPreset::Bottom,
-        }
-    }
-}
-
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     pub file: PathBuf,
@@ -199,7 +175,7 @@ pub struct RenderArgs {
     /// Look from the front, a side, the top…: orthographic, framed automatically (the
     /// figures of papers; `--camera` sets free angles instead).
     #[arg(long, value_enum, conflicts_with = "camera")]
-    pub view: Option<ViewArg>,
+    pub view: Option<ViewPreset>,
     /// Orthographic projection, at any angle (implied by --view).
     #[arg(long)]
     pub ortho: bool,
@@ -361,7 +337,7 @@ pub(super) fn check_frame(frame: usize, frame_count: usize, file: &Path) -> anyh
 /// `--view` and `--ortho`, before framing (which keeps the angles it is given).
 pub(super) fn apply_view(camera: &mut crate::camera::OrbitCamera, args: &RenderArgs) {
     if let Some(view) = args.view {
-        camera.set_view(view.into());
+        camera.set_view(view);
     }
     camera.orthographic |= args.ortho;
 }

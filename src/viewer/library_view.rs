@@ -40,6 +40,20 @@ pub struct Entry {
     pub joints: usize,
 }
 
+impl Entry {
+    /// A load's outcome: the character (and what sorting needs of it), or its error.
+    fn take(&mut self, loaded: crate::library::Loaded) {
+        self.state = match loaded {
+            Ok(character) => {
+                self.duration = character.evaluator.duration();
+                self.joints = character.evaluator.rig().joint_count();
+                EntryState::Ready(Box::new(character))
+            }
+            Err(error) => EntryState::Failed(error),
+        };
+    }
+}
+
 pub struct Library {
     pub entries: Vec<Entry>,
     /// Shown: names containing this, any case.
@@ -161,15 +175,7 @@ pub fn update(viewer: &mut Viewer) -> bool {
     };
     if let Some(loader) = &mut library.loader {
         for (index, loaded) in loader.poll() {
-            let entry = &mut library.entries[index];
-            entry.state = match loaded {
-                Ok(character) => {
-                    entry.duration = character.evaluator.duration();
-                    entry.joints = character.evaluator.rig().joint_count();
-                    EntryState::Ready(Box::new(character))
-                }
-                Err(error) => EntryState::Failed(error),
-            };
+            library.entries[index].take(loaded);
             library.dirty = true;
         }
         if loader.finished() {
@@ -454,14 +460,7 @@ pub fn reload(viewer: &mut Viewer, changed: &[PathBuf]) {
         };
         let entry = &mut library.entries[index];
         let was_on_stage = matches!(entry.state, EntryState::OnStage);
-        entry.state = match loaded {
-            Ok(character) => {
-                entry.duration = character.evaluator.duration();
-                entry.joints = character.evaluator.rig().joint_count();
-                EntryState::Ready(Box::new(character))
-            }
-            Err(error) => EntryState::Failed(error),
-        };
+        entry.take(loaded);
         if was_on_stage {
             // Its stale copy on the stage must not go back into the entry.
             if let Some(place) = library.shown.iter().position(|&e| e == index) {
