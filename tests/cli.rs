@@ -729,3 +729,19 @@ fn render_fk_gpu_draws_the_image_fk_cpu_draws() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("capsule bones"), "{stderr}");
 }
+
+#[test]
+fn the_viewer_on_a_folder_without_bvh_files_says_so_before_any_window() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-empty-library");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "not a motion").unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .arg(&dir)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no .bvh files under"), "{stderr}");
+}

@@ -43,6 +43,10 @@ fn waker(proxy: &EventLoopProxy<Wake>) -> impl Fn() + Clone + Send + 'static {
 /// Opens the window on `files` (none: the embedded sample) and runs until it is closed.
 pub fn run(files: Vec<PathBuf>, copies: usize) -> anyhow::Result<()> {
     let launched = Instant::now();
+    if files.iter().any(|path| path.is_dir()) {
+        // A folder with nothing to show is said before any window opens.
+        crate::library::find_bvh_files(&files)?;
+    }
     let event_loop = EventLoop::<Wake>::with_user_event()
         .build()
         .context("cannot open a window: no display?")?;
