@@ -178,14 +178,14 @@ impl Headless {
         let started = Instant::now();
         let compute = self.pose(build, seconds)?;
         let built = started.elapsed();
-        let mut draw = frame_draw_data(
+        let draw = frame_draw_data(
             &self.stage,
             &self.camera,
             &self.offscreen,
             &self.options,
             self.show_grid,
+            self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu),
         );
-        draw.gpu_instances = gpu_instances(self.gpu_stage.as_ref(), self.fk_on_gpu, &self.options);
         let FrameTiming { encode, gpu } =
             self.offscreen
                 .draw_after(&self.gpu, &self.renderer, compute, &draw)?;
@@ -242,14 +242,14 @@ impl Headless {
             return Err(OffscreenError::Gpu("the GPU device was lost".into()));
         }
         let compute = self.pose(|stage, options| stage.build(seconds, options), seconds)?;
-        let mut draw = frame_draw_data(
+        let draw = frame_draw_data(
             &self.stage,
             &self.camera,
             &self.offscreen,
             &self.options,
             self.show_grid,
+            self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu),
         );
-        draw.gpu_instances = gpu_instances(self.gpu_stage.as_ref(), self.fk_on_gpu, &self.options);
         let label = match &self.label {
             Some(label) => Some((
                 self.text
@@ -280,15 +280,16 @@ impl Headless {
 }
 
 /// The stage's last build as a frame of the whole offscreen target: `stage::draw_data`, the
-/// one frame path.
+/// one frame path; with `gpu_stage`, its instances from GPU FK are what is drawn.
 fn frame_draw_data<'a>(
     stage: &'a Stage,
     camera: &OrbitCamera,
     offscreen: &Offscreen,
     options: &StageOptions,
     show_grid: bool,
+    gpu_stage: Option<&'a GpuStage>,
 ) -> DrawData<'a> {
-    draw_data(
+    let mut draw = draw_data(
         stage,
         camera,
         FrameTarget::whole(offscreen.width(), offscreen.height()),
@@ -297,14 +298,7 @@ fn frame_draw_data<'a>(
             show_grid,
             only: None,
         },
-    )
-}
-
-/// The GPU's figures, when they are what is drawn (`Headless::fk_on_gpu`).
-fn gpu_instances<'a>(
-    gpu_stage: Option<&'a GpuStage>,
-    fk_on_gpu: bool,
-    options: &StageOptions,
-) -> Option<crate::render::GpuInstances<'a>> {
-    Some(gpu_stage.filter(|_| fk_on_gpu)?.instances(options))
+    );
+    draw.gpu_instances = gpu_stage.map(|gpu_stage| gpu_stage.instances(options));
+    draw
 }
