@@ -14,12 +14,11 @@ fn kinema(args: &[&str]) -> Output {
 }
 
 fn out_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("convert")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    kinema_testkit::fresh_dir(
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join("convert")
+            .join(name),
+    )
 }
 
 fn vendored(name: &str) -> String {

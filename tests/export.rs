@@ -63,20 +63,12 @@ fn job(format: Format, path: &Path, frames: usize, fps: f64) -> Job {
 
 /// A fresh, empty directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("export-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    kinema_testkit::fresh_dir(
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("export-{name}")),
+    )
 }
 
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
+use kinema_testkit::file_names as entries;
 
 fn never() -> AtomicBool {
     AtomicBool::new(false)

@@ -393,9 +393,9 @@ fn a_gpu_error_reaches_the_error_banner() {
 fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT};
     use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("screenshot");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = kinema_testkit::fresh_dir(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("screenshot"),
+    );
     let path = dir.join("walk.bvh");
     std::fs::copy(
         common::file("corpus/cmu_12_01_walk_crlf.bvh").unwrap(),
@@ -471,9 +471,9 @@ fn the_look_menu_switches_shadows_capsules_and_the_light_theme() {
 #[test]
 fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     use kinema::viewer::export_dialog::{ExportSettings, FormatChoice};
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export_ui");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = kinema_testkit::fresh_dir(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export_ui"),
+    );
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.clock.playing = false;
     let mut harness = harness(viewer);

@@ -67,20 +67,12 @@ impl Drop for PendingFile {
 mod tests {
     use super::*;
 
-    fn dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("kinema-output-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
+    use kinema_testkit::file_names as names;
 
-    fn names(dir: &Path) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
+    fn dir(name: &str) -> PathBuf {
+        kinema_testkit::fresh_dir(
+            std::env::temp_dir().join(format!("kinema-output-{name}-{}", std::process::id())),
+        )
     }
 
     #[test]

@@ -80,10 +80,9 @@ mod tests {
     use super::*;
 
     fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("kinema-scan-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+        kinema_testkit::fresh_dir(
+            std::env::temp_dir().join(format!("kinema-scan-{name}-{}", std::process::id())),
+        )
     }
 
     #[test]
