@@ -39,20 +39,10 @@ fn main() {
     drop(bvh);
     drop(big);
 
-    let output = Command::new(std::env::current_exe().unwrap())
-        .env(MEASURE_ENV, &path)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let measured = String::from_utf8(output.stdout).unwrap();
-    let mut numbers = measured
-        .split_whitespace()
-        .map(|n| n.parse::<f64>().unwrap());
-    let (peak_kb, seconds) = (numbers.next().unwrap(), numbers.next().unwrap());
+    let numbers = kinema_testkit::measure::numbers_from_child(MEASURE_ENV, &path);
+    let [peak_kb, seconds] = numbers[..] else {
+        panic!("unexpected output: {numbers:?}");
+    };
     let peak_mb = peak_kb * 1024.0 / 1e6;
     let target_mb = 1.5 * motion_mb + 30.0;
     let file_mb = std::fs::metadata(&path).unwrap().len() as f64 / 1e6;
@@ -83,14 +73,8 @@ fn measure(path: &std::path::Path) {
         .unwrap();
     let seconds = started.elapsed().as_secs_f64();
     assert!(status.success());
-    println!("{} {seconds}", children_peak_rss_kb());
-}
-
-fn children_peak_rss_kb() -> i64 {
-    // SAFETY: getrusage only writes the struct it is given.
-    unsafe {
-        let mut usage: libc::rusage = std::mem::zeroed();
-        libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage);
-        usage.ru_maxrss
-    }
+    println!(
+        "{} {seconds}",
+        kinema_testkit::measure::peak_rss_kb(kinema_testkit::measure::Whose::Children)
+    );
 }

@@ -33,22 +33,9 @@ fn main() {
         .status()
         .unwrap();
     assert!(made.success(), "scripts/make-library failed");
-    let output = Command::new(std::env::current_exe().unwrap())
-        .env(MEASURE_ENV, &dir)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let measured = String::from_utf8(output.stdout).unwrap();
-    let numbers: Vec<f64> = measured
-        .split_whitespace()
-        .map(|n| n.parse().unwrap())
-        .collect();
+    let numbers = kinema_testkit::measure::numbers_from_child(MEASURE_ENV, &dir);
     let [seconds, motion_mb, files_mb, loaded, peak_kb] = numbers[..] else {
-        panic!("unexpected output: {measured}");
+        panic!("unexpected output: {numbers:?}");
     };
     let peak_mb = peak_kb * 1024.0 / 1e6;
     let target_mb = 1.5 * motion_mb + 100.0;
@@ -91,12 +78,7 @@ fn measure(dir: PathBuf) {
             c.evaluator.frame_count() * c.evaluator.rig().channel_count() * 4
         })
         .sum();
-    // SAFETY: getrusage only writes the struct it is given.
-    let peak_kb = unsafe {
-        let mut usage: libc::rusage = std::mem::zeroed();
-        libc::getrusage(libc::RUSAGE_SELF, &mut usage);
-        usage.ru_maxrss
-    };
+    let peak_kb = kinema_testkit::measure::peak_rss_kb(kinema_testkit::measure::Whose::Mine);
     println!(
         "{seconds} {} {} {} {peak_kb}",
         motion_bytes as f64 / 1e6,

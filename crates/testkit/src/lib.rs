@@ -13,6 +13,7 @@
 
 pub mod golden;
 pub mod manifest;
+pub mod measure;
 pub mod synthetic;
 
 use std::path::{Path, PathBuf};
