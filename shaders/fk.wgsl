@@ -2,11 +2,9 @@
 // the CPU twin: src/pose). One invocation per character walks its skeleton's points in
 // order: parents come before children, so a parent's world transform is already in the
 // output, written by the same invocation. The structs are checked against
-// src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs. Unlike the scene's shaders this one stands
-// alone: it reads no scene uniforms.
+// src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs. It reads no scene uniforms; fk_shared.wgsl
+// (NONE, FkCharacter, WorldTransform) is put in front of it.
 
-// "No column" in a channel table; "no parent" for a root.
-const NONE: u32 = 0xffffffffu;
 // `FkPoint.flags`: the joint's position channels are added to OFFSET (else they replace it).
 const FLAG_ADD: u32 = 1u;
 // Quaternions with a dot product above 1 - 0.15 are blended with Eberly's series (as on the
@@ -36,23 +34,6 @@ struct FkPoint {
     // Motion column of the X, Y and Z position channels, or NONE.
     position_columns: vec3<u32>,
     flags: u32,
-};
-
-// Which frames to blend: `blend` 0 shows `frame`; towards 1, `next`.
-struct FkCharacter {
-    skeleton: u32,
-    frame: u32,
-    next: u32,
-    blend: f32,
-    // Where in `world_from_point` this character's points start.
-    first_output: u32,
-};
-
-// An affine transform as three rows: rotation part in xyz, translation in w.
-struct WorldTransform {
-    row_0: vec4<f32>,
-    row_1: vec4<f32>,
-    row_2: vec4<f32>,
 };
 
 @group(0) @binding(0) var<storage, read> motion_values: array<f32>;
@@ -220,10 +201,6 @@ fn load_rotation(transform: WorldTransform) -> mat3x3<f32> {
     return transpose(mat3x3(transform.row_0.xyz, transform.row_1.xyz, transform.row_2.xyz));
 }
 
-fn load_translation(transform: WorldTransform) -> vec3<f32> {
-    return vec3(transform.row_0.w, transform.row_1.w, transform.row_2.w);
-}
-
 @compute @workgroup_size(64)
 fn evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= arrayLength(&characters) {
@@ -260,7 +237,7 @@ fn evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
             let parent = world_from_point[first + point.parent];
             let parent_rotation = load_rotation(parent);
             world_rotation = parent_rotation * world_rotation;
-            world_translation = parent_rotation * translation + load_translation(parent);
+            world_translation = parent_rotation * translation + translation_of(parent);
         }
         store(first + joint, world_rotation, world_translation);
     }
@@ -269,6 +246,6 @@ fn evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
         let point = points[skeleton.first_point + site];
         let parent = world_from_point[first + point.parent];
         let parent_rotation = load_rotation(parent);
-        store(first + site, parent_rotation, parent_rotation * point.offset + load_translation(parent));
+        store(first + site, parent_rotation, parent_rotation * point.offset + translation_of(parent));
     }
 }

@@ -8,28 +8,12 @@
 // invocation per figure. Each figure owns fixed joint slots (a sphere per joint); bones (none
 // for a root or a bone too short to draw) are packed from slot 0 in the order they are
 // written, counted in `drawn_bones`, which an indirect draw reads. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
-// Stands alone, as fk.wgsl.
-
-const NONE: u32 = 0xffffffffu;
+// fk_shared.wgsl (NONE, FkCharacter, WorldTransform) is put in front of it, as in front of
+// fk.wgsl.
 // `MeshInstance` (src/render/gpu_data.rs) is 13 words: 12 floats of rows, one packed colour.
 const INSTANCE_WORDS: u32 = 13u;
 // `FloorInstance` is 5 floats: centre x, z, radius, kind (1 = contact shadow), strength.
 const SHADOW_WORDS: u32 = 5u;
-
-// An affine transform as three rows: rotation part in xyz, translation in w.
-struct WorldTransform {
-    row_0: vec4<f32>,
-    row_1: vec4<f32>,
-    row_2: vec4<f32>,
-};
-
-struct FkCharacter {
-    skeleton: u32,
-    frame: u32,
-    next: u32,
-    blend: f32,
-    first_output: u32,
-};
 
 // One figure as drawn: where it stands (display_from_file with its placement, as rows) and
 // where its slots are.
@@ -137,10 +121,6 @@ fn figure_point(figure: DrawFigure, p: vec3<f32>) -> vec3<f32> {
 
 fn figure_vector(figure: DrawFigure, v: vec3<f32>) -> vec3<f32> {
     return vec3(dot(figure.row_0.xyz, v), dot(figure.row_1.xyz, v), dot(figure.row_2.xyz, v));
-}
-
-fn translation_of(transform: WorldTransform) -> vec3<f32> {
-    return vec3(transform.row_0.w, transform.row_1.w, transform.row_2.w);
 }
 
 // The instance with linear columns x, y, z and translation t, as `MeshInstance::from_columns`.

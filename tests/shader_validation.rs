@@ -48,17 +48,25 @@ fn every_file_in_shaders_is_compiled() {
         .filter(|name| name.ends_with(".wgsl"))
         .collect();
     files.sort();
-    let prelude = std::fs::read_to_string(dir.join("scene.wgsl")).unwrap();
-    for file in files.iter().filter(|file| *file != "scene.wgsl") {
+    // Shared text put in front of other shaders: the scene's uniforms, the FK kernels' structs.
+    let preludes = ["scene.wgsl", "fk_shared.wgsl"]
+        .map(|name| std::fs::read_to_string(dir.join(name)).unwrap());
+    for file in files
+        .iter()
+        .filter(|file| !["scene.wgsl", "fk_shared.wgsl"].contains(&file.as_str()))
+    {
         let (_, source) = kinema::render::SHADERS
             .iter()
             .find(|(name, _)| name == file)
             .unwrap_or_else(|| panic!("shaders/{file} is not in kinema::render::SHADERS"));
         let own = std::fs::read_to_string(dir.join(file)).unwrap();
-        // The scene's shaders get scene.wgsl in front; a compute shader stands alone.
+        // The scene's shaders get scene.wgsl in front, the FK kernels fk_shared.wgsl.
         assert!(
-            *source == prelude.clone() + &own || *source == own,
-            "{file}: the compiled text is neither the file nor scene.wgsl and the file"
+            preludes
+                .iter()
+                .any(|prelude| *source == prelude.clone() + &own)
+                || *source == own,
+            "{file}: the compiled text is neither the file nor a prelude and the file"
         );
     }
 }

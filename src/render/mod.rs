@@ -37,13 +37,19 @@ pub const LINES_WGSL: &str = concat!(
     include_str!("../../shaders/lines.wgsl")
 );
 
-/// The forward-kinematics compute shader (`crate::gpu_fk`); it reads no scene uniforms, so
-/// it stands alone.
-pub const FK_WGSL: &str = include_str!("../../shaders/fk.wgsl");
+/// The forward-kinematics compute shader (`crate::gpu_fk`): no scene uniforms, but the
+/// structs both FK kernels share (fk_shared.wgsl) in front.
+pub const FK_WGSL: &str = concat!(
+    include_str!("../../shaders/fk_shared.wgsl"),
+    include_str!("../../shaders/fk.wgsl")
+);
 
 /// The second kernel of GPU FK: bone and joint instances and contact shadows from its world
-/// transforms; stands alone too.
-pub const FK_DRAW_WGSL: &str = include_str!("../../shaders/fk_draw.wgsl");
+/// transforms; the shared structs in front too.
+pub const FK_DRAW_WGSL: &str = concat!(
+    include_str!("../../shaders/fk_shared.wgsl"),
+    include_str!("../../shaders/fk_draw.wgsl")
+);
 
 /// Every shader the renderer compiles: its file name and the exact source.
 pub const SHADERS: [(&str, &str); 5] = [
