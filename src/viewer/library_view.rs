@@ -441,7 +441,11 @@ pub fn reload(viewer: &mut Viewer, changed: &[PathBuf]) {
     let Some(library) = &mut viewer.library else {
         return;
     };
-    let same = |a: &PathBuf, b: &PathBuf| a == b || a.canonicalize().ok() == b.canonicalize().ok();
+    // The watcher may name a file by another path (a link, `..`); only a file of the same
+    // name is worth resolving, so a change costs no system call per tile.
+    let same = |a: &PathBuf, b: &PathBuf| {
+        a == b || (a.file_name() == b.file_name() && a.canonicalize().ok() == b.canonicalize().ok())
+    };
     let mut any = false;
     for index in 0..library.entries.len() {
         if !changed
