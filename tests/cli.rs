@@ -731,6 +731,43 @@ fn render_fk_gpu_draws_the_image_fk_cpu_draws() {
 }
 
 #[test]
+fn a_frame_sequence_with_fk_gpu_matches_fk_cpu_frame_by_frame() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-sequence-fk");
+    let walk = shared!("corpus/cmu_12_01_walk_crlf.bvh");
+    let sequence = |fk: &str| {
+        let out = kinema_testkit::fresh_dir(dir.join(fk));
+        let args = [
+            "render", &walk, "--frames", "40..44", "--copies", "12", "--size", "240x135", "--msaa",
+            "1", "--fk", fk, "-o",
+        ];
+        let output = kinema(&[&args[..], &[out.to_str().unwrap()]].concat());
+        assert!(
+            output.status.success(),
+            "--fk {fk}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let names = kinema_testkit::file_names(&out);
+        assert_eq!(names.len(), 4, "--fk {fk}: {names:?}");
+        names
+            .iter()
+            .map(|name| kinema::render::offscreen::Image::load_png(&out.join(name)).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (cpu, gpu) = (sequence("cpu"), sequence("gpu"));
+    let allowed = (240.0 * 135.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    for (index, (cpu, gpu)) in cpu.iter().zip(&gpu).enumerate() {
+        let differing = kinema_testkit::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        assert!(
+            differing <= allowed,
+            "frame {index}: --fk gpu differs from --fk cpu in {differing} pixels (at most {allowed})"
+        );
+    }
+    // Each frame is its own moment on the GPU too, not the first one repeated.
+    let moved = kinema_testkit::golden::differing_pixels(&gpu[0].pixels, &gpu[3].pixels);
+    assert!(moved > allowed, "only {moved} pixels moved over 3 frames");
+}
+
+#[test]
 fn the_viewer_on_a_folder_without_bvh_files_says_so_before_any_window() {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli-empty-library");
     std::fs::create_dir_all(&dir).unwrap();

@@ -58,6 +58,7 @@ fn job(format: Format, path: &Path, frames: usize, fps: f64) -> Job {
         format,
         path: path.to_owned(),
         label: None,
+        fk_on_gpu: false,
     }
 }
 

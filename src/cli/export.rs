@@ -159,6 +159,7 @@ pub fn run(
         format,
         path: output.to_owned(),
         label,
+        fk_on_gpu: args.fk == super::Fk::Gpu,
     };
 
     if let Err(error) = ctrlc::set_handler(|| CANCEL.store(true, Ordering::SeqCst)) {

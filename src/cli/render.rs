@@ -235,14 +235,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let output = args.output.as_deref().context("-o OUT is required")?;
     let fk_on_gpu = args.fk == super::Fk::Gpu;
     if fk_on_gpu && args.look.strobe.is_some() {
-        bail!("--fk gpu draws single images and --bench; a strobe needs --fk cpu");
+        bail!("--fk gpu does not draw a strobe: use --fk cpu");
     }
     if let Some(format) = super::export::format(args, output)? {
-        if fk_on_gpu {
-            bail!(
-                "--fk gpu draws single images and --bench; videos and frame sequences need --fk cpu"
-            );
-        }
         return super::export::run(character, args, output, format);
     }
     let size = args.size.unwrap_or(DEFAULT_SIZE);

@@ -75,6 +75,8 @@ pub enum ExportError {
     NoAlpha,
     #[error("the encoder stopped unexpectedly")]
     EncoderStopped,
+    #[error("FK on the GPU does not draw {0}: use the CPU's (--fk cpu)")]
+    GpuFkUnsupported(&'static str),
     #[error("cancelled")]
     Cancelled,
 }
@@ -185,6 +187,8 @@ pub struct Job {
     pub path: PathBuf,
     /// Text painted over each frame (`kinema render --label`).
     pub label: Option<LabelText>,
+    /// Pose the figures and build their instances on the GPU (`--fk gpu`).
+    pub fk_on_gpu: bool,
 }
 
 /// A finished export.
@@ -273,6 +277,7 @@ pub fn run(
         format,
         path,
         label,
+        fk_on_gpu,
     } = job;
     // Everything that can be refused is refused before the GPU starts.
     let range = TimeRange::new(range.start, range.end)?;
@@ -291,6 +296,9 @@ pub fn run(
         Format::Gif | Format::PngSequence { .. } => None,
     };
     let (width, height) = format.frame_size(size);
+    if fk_on_gpu && let Some(reason) = crate::stage::gpu_unsupported(&stage, &options) {
+        return Err(ExportError::GpuFkUnsupported(reason));
+    }
 
     enum Destination {
         File(output::PendingFile, std::fs::File),
@@ -307,6 +315,7 @@ pub fn run(
     };
 
     let mut headless = Headless::new(adapter, stage, options, width, height, samples)?;
+    headless.fk_on_gpu = fk_on_gpu;
     let shot = Shot {
         label,
         ..Shot::plan(&headless, &camera, range, fps)

@@ -194,6 +194,7 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
         format,
         path: path.clone(),
         label: None,
+        fk_on_gpu: false,
     };
     let done = Arc::new(AtomicUsize::new(0));
     let total = Arc::new(AtomicUsize::new(0));
