@@ -417,7 +417,8 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
-    let saved = kinema::viewer::screenshot::take(&gpu, &renderer, viewer, (200, 150)).unwrap();
+    let saved =
+        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, None, (200, 150)).unwrap();
     assert_eq!(saved, dir.join("walk_frame00012.png"));
     let image = Image::load_png(&saved).unwrap();
     assert_eq!((image.width, image.height), (200, 150));
@@ -429,7 +430,8 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
         .count();
     assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
     // A second one does not overwrite the first.
-    let second = kinema::viewer::screenshot::take(&gpu, &renderer, viewer, (200, 150)).unwrap();
+    let second =
+        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, None, (200, 150)).unwrap();
     assert_eq!(second, dir.join("walk_frame00012-2.png"));
 }
 
@@ -1400,4 +1402,54 @@ fn snapshot_of_a_library_of_40_clips() {
     harness.state_mut().fit_requested = true;
     harness.run_steps(3);
     harness.snapshot("viewer_library");
+}
+
+#[test]
+fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_steps_aside_for_a_selection()
+{
+    let mut crowd = viewer("cmu_jumping_jacks_animdraw.bvh");
+    crowd.copies = 25;
+    let mut harness = harness(crowd);
+    harness.run_steps(2);
+    // Paused, so that both FK paths are asked for the same moment.
+    harness.get_by_label("Pause").click();
+    harness.run_steps(2);
+    let cpu_joints = harness.state().stage.joint_instance_count();
+    assert_eq!(cpu_joints, 25 * 31, "the CPU builds every copy's joints");
+    let shown_on_cpu = harness.state().pose_positions(0).to_vec();
+    assert!(!harness.state().fk_draws_on_gpu());
+
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("FK on the GPU").click();
+    harness.run_steps(3);
+    let state = harness.state();
+    assert!(state.view.fk_on_gpu && state.fk_draws_on_gpu());
+    // The GPU draws the figures: the CPU builds no instances, only copy 0's points, for the
+    // names, picking and following, and they are the points the CPU drew at this time.
+    assert_eq!(state.stage.joint_instance_count(), 0);
+    assert_eq!(state.stage.bone_instance_count(), 0);
+    let shown_for_gpu = state.pose_positions(0);
+    assert_eq!(shown_for_gpu.len(), shown_on_cpu.len());
+    for (a, b) in shown_for_gpu.iter().zip(&shown_on_cpu) {
+        assert!(a.distance(*b) < 1e-4, "{a} vs {b}");
+    }
+
+    // What the GPU path does not draw yet goes back to the CPU while it is shown, and says so.
+    harness.key_press(egui::Key::Escape);
+    harness.run_steps(2);
+    harness.get_by_label("LeftHip").click();
+    harness.run_steps(2);
+    let state = harness.state();
+    assert!(state.view.fk_on_gpu && !state.fk_draws_on_gpu());
+    assert_eq!(state.gpu_fk_blocker().as_deref(), Some("a selected joint"));
+    assert_eq!(state.stage.joint_instance_count(), 25 * 31);
+    // A GPU that cannot run it: the reason is kept and the CPU draws.
+    harness.state_mut().selected = None;
+    harness
+        .state_mut()
+        .gpu_fk_failed("no compute shaders".into());
+    harness.run_steps(2);
+    assert!(!harness.state().fk_draws_on_gpu());
+    assert_eq!(harness.state().stage.joint_instance_count(), 25 * 31);
 }

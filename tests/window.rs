@@ -105,21 +105,22 @@ fn latest_frame(kinema: &Kinema, timeout: Duration) -> Option<usize> {
     latest
 }
 
-#[test]
-fn the_window_plays_pauses_and_steps() {
-    let xvfb = Xvfb::start();
-    let display = xvfb.display.clone();
-    let file = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
-    let mut process = Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .arg(&file)
-        .env("DISPLAY", &display)
+/// Starts `kinema ARGS` on `display`, reporting its frames; `config`: a settings folder of
+/// its own (else the user's).
+fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::Path>) -> Kinema {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_kinema"));
+    command
+        .args(args)
+        .env("DISPLAY", display)
         .env_remove("WAYLAND_DISPLAY")
         .env("KINEMA_LOG_FRAMES", "1")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+        .stderr(Stdio::piped());
+    if let Some(config) = config {
+        command.env("XDG_CONFIG_HOME", config);
+    }
+    let mut process = command.spawn().unwrap();
     let stderr = process.stderr.take().unwrap();
     let (sender, frames) = mpsc::channel();
     std::thread::spawn(move || {
@@ -134,7 +135,15 @@ fn the_window_plays_pauses_and_steps() {
             }
         }
     });
-    let kinema = Kinema { process, frames };
+    Kinema { process, frames }
+}
+
+#[test]
+fn the_window_plays_pauses_and_steps() {
+    let xvfb = Xvfb::start();
+    let display = xvfb.display.clone();
+    let file = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let kinema = launch(&display, &[file.as_os_str()], None);
 
     // xdotool matches WM_NAME, where the em dash may not survive: match around it.
     let title = format!(
@@ -180,5 +189,78 @@ fn the_window_plays_pauses_and_steps() {
     );
     save_screenshot(&after_step, width, height, "window.png");
     drop(kinema);
+    drop(xvfb);
+}
+
+/// A crowd drawn by FK on the GPU (`--fk gpu`) in the window: the same picture as FK on the
+/// CPU at the same frame, and it moves when stepped.
+#[test]
+fn the_window_draws_a_crowd_with_fk_on_the_gpu_as_with_fk_on_the_cpu() {
+    let xvfb = Xvfb::start();
+    let display = xvfb.display.clone();
+    let file = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let config = kinema_testkit::fresh_dir(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window-fk-config"),
+    );
+    let title = format!(
+        "^{} .+ Kinema$",
+        common::file_name(&file).replace('.', "\\.")
+    );
+    // Paused on frame 6: the picture of one frame, whichever FK drew it.
+    let shot = |fk: &str, steps: usize| {
+        let kinema = launch(
+            &display,
+            &[
+                file.as_os_str(),
+                "--copies".as_ref(),
+                "9".as_ref(),
+                "--fk".as_ref(),
+                fk.as_ref(),
+            ],
+            Some(&config),
+        );
+        let window = common::find_window(&display, &title, Duration::from_secs(60));
+        xdotool(&display, &["windowfocus", "--sync", &window]);
+        std::thread::sleep(Duration::from_millis(1000));
+        latest_frame(&kinema, Duration::from_secs(10)).expect("kinema reports its frame");
+        xdotool(&display, &["key", "space"]);
+        std::thread::sleep(Duration::from_millis(300));
+        xdotool(&display, &["key", "Home"]);
+        let mut frame = None;
+        // Each key once its frame is shown: egui counts a key pressed twice in one frame once.
+        for step in 1..=steps {
+            std::thread::sleep(Duration::from_millis(200));
+            xdotool(&display, &["key", "Right"]);
+            let deadline = std::time::Instant::now() + Duration::from_secs(10);
+            while frame != Some(step) && std::time::Instant::now() < deadline {
+                frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+            }
+        }
+        std::thread::sleep(Duration::from_millis(800));
+        let frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+        let shot = screenshot(&display);
+        drop(kinema);
+        // Wait until the window is gone before the next one looks for its title.
+        std::thread::sleep(Duration::from_millis(500));
+        (frame, shot)
+    };
+    let (cpu_frame, (width, height, cpu)) = shot("cpu", 6);
+    let (gpu_frame, (_, _, gpu)) = shot("gpu", 6);
+    assert_eq!(cpu_frame, Some(6));
+    assert_eq!(gpu_frame, Some(6));
+    let allowed = (width as f64 * height as f64 * 0.002) as usize;
+    let differing = differing_pixels(&cpu, &gpu);
+    save_screenshot(&gpu, width, height, "window-fk-gpu.png");
+    assert!(
+        differing <= allowed,
+        "--fk gpu differs from --fk cpu in {differing} pixels (at most {allowed}); see target/tmp/window-fk-gpu.png"
+    );
+    let (later_frame, (_, _, later)) = shot("gpu", 16);
+    assert_eq!(later_frame, Some(16));
+    let moved = differing_pixels(&gpu, &later);
+    assert!(
+        moved > allowed,
+        "frame 16 on the GPU moved only {moved} pixels"
+    );
     drop(xvfb);
 }

@@ -35,6 +35,9 @@ pub struct Cli {
     /// In the viewer, a crowd: N copies of each motion with staggered times.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub copies: u32,
+    /// In the viewer, where forward kinematics runs (default: as last time, View menu).
+    #[arg(long, value_enum)]
+    pub fk: Option<Fk>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -172,7 +175,11 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
         None => {
-            crate::viewer::app::run(cli.files, cli.copies as usize)?;
+            crate::viewer::app::run(
+                cli.files,
+                cli.copies as usize,
+                cli.fk.map(|fk| fk == Fk::Gpu),
+            )?;
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -114,6 +114,8 @@ const PARALLEL_MIN_FIGURES: usize = 64;
 /// Characters plus the per-frame buffers built from them, reused every frame.
 pub struct Stage {
     pub characters: Vec<Character>,
+    /// Unique to this stage: what was uploaded for one (`GpuStage`) is not taken for another.
+    id: u64,
     /// Two halves of the crowd, built on two threads; drawn in order, as if one list.
     per_thread: [ThreadOutput; 2],
     /// The translucent poses of a strobe or an onion skin.
@@ -161,8 +163,10 @@ impl Stage {
     /// Places the characters side by side along X, in order.
     pub fn new(mut characters: Vec<Character>) -> Stage {
         side_by_side(&mut characters);
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Stage {
             characters,
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             per_thread: Default::default(),
             ghosts: ThreadOutput::default(),
             ghost_scratch: ThreadOutput::default(),
@@ -301,6 +305,11 @@ impl Stage {
             min: bounds.min + self.shift_range.0,
             max: bounds.max + self.shift_range.1,
         }
+    }
+
+    /// Which stage this is: a new one for every `Stage::new`.
+    pub fn id(&self) -> u64 {
+        self.id
     }
 
     /// Forgets the figures of the last build, so that a frame drawn from the GPU's figures
@@ -512,6 +521,41 @@ impl Stage {
         }
     }
 
+    /// What a frame drawn by FK on the GPU (`GpuStage`) needs of the CPU: copy 0 of each
+    /// character evaluated at `seconds` for `shown_positions` (what the viewer labels, picks
+    /// and follows), and no instances: one pose per character, however many copies.
+    pub fn build_shown_positions(&mut self, seconds: f64, options: &StageOptions) {
+        self.clear_figures();
+        self.look = options.look;
+        self.copies = options.copies.max(1);
+        self.split = self.characters.len() * self.copies;
+        let moment = Moment {
+            seconds,
+            shift: Vec3::ZERO,
+        };
+        let output = &mut self.per_thread[0];
+        if output.poses.len() != self.characters.len() {
+            output.poses = self
+                .characters
+                .iter()
+                .map(|c| c.evaluator.new_pose())
+                .collect();
+        }
+        output
+            .first_copy_positions
+            .resize_with(self.characters.len(), Vec::new);
+        for (index, character) in self.characters.iter().enumerate() {
+            let pose = &mut output.poses[index];
+            let display_from_file = pose_figure(character, 0, self.copies, moment, options, pose);
+            let shown = &mut output.first_copy_positions[index];
+            shown.clear();
+            shown.extend(
+                pose.positions()
+                    .map(|p| display_from_file.transform_point3(p)),
+            );
+        }
+    }
+
     /// The moments a frame at `seconds` shows with `options`: the moment itself, its onion
     /// skin's ghosts and the ends of its trails (for fitting a camera around all of them).
     pub fn times_shown(&self, seconds: f64, options: &StageOptions) -> Vec<f64> {
@@ -657,14 +701,7 @@ fn build_figures(
         });
         let character = &characters[index];
         let pose = &mut output.poses[index];
-        let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
-        let time =
-            moment.seconds - character.time_offset + time_fraction * character.evaluator.duration();
-        character
-            .evaluator
-            .evaluate_time(time, options.wrap, options.sampling, pose);
-        let display_from_file = Mat4::from_translation(character.placement + offset + moment.shift)
-            * character.display_from_file;
+        let display_from_file = pose_figure(character, copy, copies, moment, options, pose);
         let selected = options
             .selected
             .filter(|(c, _)| *c == index && copy == 0)
@@ -698,6 +735,26 @@ fn build_figures(
             shown.extend(output.positions.iter().map(|&p| Vec3::from(p)));
         }
     }
+}
+
+/// Evaluates copy `copy` of `character` at `moment` into `pose`; returns where the figure
+/// stands, as display from file.
+fn pose_figure(
+    character: &Character,
+    copy: usize,
+    copies: usize,
+    moment: Moment,
+    options: &StageOptions,
+    pose: &mut Pose,
+) -> Mat4 {
+    let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
+    let time =
+        moment.seconds - character.time_offset + time_fraction * character.evaluator.duration();
+    character
+        .evaluator
+        .evaluate_time(time, options.wrap, options.sampling, pose);
+    Mat4::from_translation(character.placement + offset + moment.shift)
+        * character.display_from_file
 }
 
 /// How strong contact shadows are beside the shadow map, against alone.

@@ -53,6 +53,9 @@ pub struct ViewToggles {
     pub overlays: overlays_menu::Overlays,
     /// Files of different units at one size: each in metres where its units are guessed.
     pub match_sizes: bool,
+    /// Pose the figures and build their instances in the GPU's compute pass (`--fk gpu`,
+    /// View ▸ FK on the GPU) whenever what is shown allows it (`Viewer::gpu_fk_blocker`).
+    pub fk_on_gpu: bool,
 }
 
 impl Default for ViewToggles {
@@ -70,6 +73,7 @@ impl Default for ViewToggles {
             light_theme: false,
             overlays: overlays_menu::Overlays::default(),
             match_sizes: false,
+            fk_on_gpu: false,
         }
     }
 }
@@ -127,6 +131,9 @@ pub struct Viewer {
     pub compare: compare_panel::ComparePanel,
     /// The library view (`kinema DIR`): every clip under some folders as tiles.
     pub library: Option<library_view::Library>,
+    /// Why FK on the GPU could not start on this window's GPU, once it was tried; FK then
+    /// stays on the CPU.
+    pub gpu_fk_error: Option<String>,
 }
 
 impl Viewer {
@@ -159,6 +166,7 @@ impl Viewer {
             glitches: glitches::GlitchPanel::default(),
             compare: compare_panel::ComparePanel::default(),
             library: None,
+            gpu_fk_error: None,
         };
         viewer.replace_files(files);
         viewer
@@ -333,7 +341,13 @@ impl Viewer {
         let library_loading = library_view::update(self);
         compare_panel::update(self);
         let options = self.stage_options();
-        self.stage.build(self.clock.time(), &options);
+        if self.fk_draws_on_gpu() {
+            // The window's `GpuStage` poses and draws the figures; the CPU only what it labels.
+            self.stage
+                .build_shown_positions(self.clock.time(), &options);
+        } else {
+            self.stage.build(self.clock.time(), &options);
+        }
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
         if self.fit_requested {
             let bounds = match self.two_views() {
@@ -353,6 +367,34 @@ impl Viewer {
         }
         let exporting = export_dialog::poll(self);
         self.clock.playing || !self.loading.is_empty() || exporting || library_loading
+    }
+
+    /// Why the figures are posed on the CPU although FK on the GPU is on, if they are: what
+    /// the GPU path does not draw yet (a selection, capsules, overlays, heat colours,
+    /// compare's two views, library tiles) or an error starting it.
+    pub fn gpu_fk_blocker(&self) -> Option<String> {
+        if let Some(error) = &self.gpu_fk_error {
+            return Some(error.clone());
+        }
+        if self.two_views().is_some() {
+            return Some("compare's two views".into());
+        }
+        if self.stage.characters.iter().any(|c| c.file.motion_dropped) {
+            return Some("library tiles".into());
+        }
+        crate::stage::gpu_unsupported(&self.stage, &self.stage_options()).map(str::to_owned)
+    }
+
+    /// Whether this frame's figures come from FK on the GPU.
+    pub fn fk_draws_on_gpu(&self) -> bool {
+        self.view.fk_on_gpu && !self.stage.characters.is_empty() && self.gpu_fk_blocker().is_none()
+    }
+
+    /// FK on the GPU failed to start: says why and draws this frame on the CPU instead.
+    pub fn gpu_fk_failed(&mut self, error: String) {
+        self.gpu_fk_error = Some(error);
+        let options = self.stage_options();
+        self.stage.build(self.clock.time(), &options);
     }
 
     /// Display-space positions of every point of character `index` (its first copy) as
@@ -393,6 +435,7 @@ impl Viewer {
         self.view.shadows = settings.shadows;
         self.view.capsules = settings.capsules;
         self.view.light_theme = settings.light_theme;
+        self.view.fk_on_gpu = settings.fk_on_gpu;
         self.view.overlays = settings.overlays.sanitized();
         self.set_translation_mode(settings.translation_mode());
         self.clock.set_speed(settings.speed);
@@ -415,6 +458,7 @@ impl Viewer {
         settings.shadows = self.view.shadows;
         settings.capsules = self.view.capsules;
         settings.light_theme = self.view.light_theme;
+        settings.fk_on_gpu = self.view.fk_on_gpu;
         settings.overlays = self.view.overlays;
         settings.set_translation_mode(self.view.translation);
         settings.speed = self.clock.speed();

@@ -242,9 +242,22 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
         if ui.button("Frame the motion").on_hover_text("F").clicked() {
             viewer.fit_requested = true;
         }
+        ui.separator();
+        let hint = match (viewer.view.fk_on_gpu, viewer.gpu_fk_blocker()) {
+            (true, Some(reason)) => format!("On, but posed on the CPU now: not yet for {reason}"),
+            _ => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
+        };
+        if ui
+            .checkbox(&mut viewer.view.fk_on_gpu, "FK on the GPU")
+            .on_hover_text(hint)
+            .changed()
+        {
+            // Tried again: a GPU that failed once may have been a file too large for it.
+            viewer.gpu_fk_error = None;
+        }
     })
     .response
-    .on_hover_text("Front, side and top views; orthographic");
+    .on_hover_text("Front, side and top views; orthographic; FK on the GPU");
 }
 
 /// Recent ▾: the files opened lately that still exist; a click opens one again.
@@ -785,13 +798,21 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
         egui::Area::new(egui::Id::unique("kinema stats"))
             .anchor(Align2::RIGHT_BOTTOM, [-12.0, -48.0])
             .show(ctx, |ui| {
-                ui.label(
-                    RichText::new(format!(
-                        "{:.1} fps   CPU {:.2} ms/frame   {} bones + {} joints",
-                        viewer.stats.fps,
-                        viewer.stats.cpu.as_secs_f64() * 1e3,
+                let figures = if viewer.fk_draws_on_gpu() {
+                    let characters = viewer.stage.characters.len();
+                    format!("{} figures, FK on the GPU", characters * viewer.copies)
+                } else {
+                    format!(
+                        "{} bones + {} joints, FK on the CPU",
                         viewer.stage.bone_instance_count(),
                         viewer.stage.joint_instance_count()
+                    )
+                };
+                ui.label(
+                    RichText::new(format!(
+                        "{:.1} fps   CPU {:.2} ms/frame   {figures}",
+                        viewer.stats.fps,
+                        viewer.stats.cpu.as_secs_f64() * 1e3,
                     ))
                     .monospace()
                     .background_color(Color32::from_black_alpha(160)),

@@ -45,6 +45,8 @@ pub struct Settings {
     pub shadows: bool,
     pub capsules: bool,
     pub light_theme: bool,
+    /// View ▸ FK on the GPU.
+    pub fk_on_gpu: bool,
     /// The Overlays menu: onion skin and trails.
     pub overlays: Overlays,
     /// A [`TranslationMode::name`]. Kept as a string, not the enum, so a mode this version
@@ -74,6 +76,7 @@ impl Default for Settings {
             shadows: true,
             capsules: false,
             light_theme: false,
+            fk_on_gpu: false,
             overlays: Overlays::default(),
             translation: TranslationMode::Auto.name().to_owned(),
             speed: 1.0,
@@ -297,7 +300,7 @@ mod tests {
         assert_eq!(s.window_size, None);
         assert!(s.bones && s.joints && s.grid && s.looping);
         assert!(!s.names && !s.follow_root && !s.stats);
-        assert!(s.shadows && !s.capsules && !s.light_theme);
+        assert!(s.shadows && !s.capsules && !s.light_theme && !s.fk_on_gpu);
         assert_eq!(s.translation_mode(), TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
         assert!(s.curves && s.curve_world && !s.curve_speed);
@@ -319,6 +322,7 @@ mod tests {
             shadows: false,
             capsules: true,
             light_theme: true,
+            fk_on_gpu: true,
             overlays: Overlays {
                 onion: true,
                 onion_before: 2,
