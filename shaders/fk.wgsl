@@ -7,6 +7,10 @@
 
 // `FkPoint.flags`: the joint's position channels are added to OFFSET (else they replace it).
 const FLAG_ADD: u32 = 1u;
+// `FkPoint.flags`: the rotation is a stored quaternion (x, y, z, w) from rotation_columns[0]
+// on, and the position columns hold the whole local translation (a motion uploaded from the
+// CPU evaluator's caches: src/gpu_fk/tables.rs, `add_evaluated`).
+const FLAG_QUATERNION: u32 = 2u;
 // Quaternions with a dot product above 1 - 0.15 are blended with Eberly's series (as on the
 // CPU, src/pose/slerp.rs); further apart with the exact formula.
 const SERIES_MIN_X_MINUS_1: f32 = -0.15;
@@ -111,8 +115,19 @@ fn motion_value(skeleton: FkSkeleton, frame: u32, column: u32) -> f32 {
     return motion_values[skeleton.motion_first + frame * skeleton.channel_count + column];
 }
 
-// The product of the joint's rotation channels in CHANNELS order, each intrinsic, in degrees.
+// The product of the joint's rotation channels in CHANNELS order, each intrinsic, in degrees
+// (or the stored quaternion, with FLAG_QUATERNION).
 fn local_rotation(skeleton: FkSkeleton, point: FkPoint, frame: u32) -> vec4<f32> {
+    if (point.flags & FLAG_QUATERNION) != 0u {
+        // As the CPU evaluates it: the quaternion it made at load, not renormalised.
+        let column = point.rotation_columns[0];
+        return vec4(
+            motion_value(skeleton, frame, column),
+            motion_value(skeleton, frame, column + 1u),
+            motion_value(skeleton, frame, column + 2u),
+            motion_value(skeleton, frame, column + 3u),
+        );
+    }
     var rotation = vec4(0.0, 0.0, 0.0, 1.0);
     for (var i = 0u; i < 3u; i++) {
         let column = point.rotation_columns[i];

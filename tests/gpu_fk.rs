@@ -1,7 +1,8 @@
 //! Forward kinematics on the GPU (shaders/fk.wgsl) against the CPU (`kinema::pose`), on
 //! lavapipe: every corpus and wild file at 20 times spread over its clip (on frames and
-//! between them), in every translation mode, positions within 1e-5 of the figure's height;
-//! world rotations within 1e-5 too. Prints the worst error and where it was.
+//! between them), in every translation mode, uploaded as channel values and as the CPU
+//! evaluator's rotations and translations (library tiles), positions within 1e-5 of the
+//! figure's height; world rotations within 1e-5 too. Prints the worst error and where it was.
 
 mod common;
 
@@ -91,15 +92,20 @@ fn compare(gpu: &Gpu, pipeline: &FkPipeline, name: &str, bvh: &kinema_bvh::Bvh) 
     let slot = tables.add_motion(bvh.motion()).unwrap();
     let mut cases = Vec::new();
     for mode in MODES {
-        let skeleton = tables.add_skeleton(&rig, mode, slot).unwrap();
         let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode).unwrap();
+        // From the channel values, and from what the CPU evaluator made of them (as library
+        // tiles, whose values are let go, are uploaded).
+        let from_values = tables.add_skeleton(&rig, mode, slot).unwrap();
+        let from_cache = tables.add_evaluated(&evaluator).unwrap();
         let height = figure_height(&rig, bvh.motion(), mode);
         for at in spread_positions(&evaluator) {
-            cases.push((mode, height, CharacterAt { skeleton, at }));
+            for (source, skeleton) in [("values", from_values), ("cache", from_cache)] {
+                cases.push((mode, height, source, CharacterAt { skeleton, at }));
+            }
         }
     }
     let motion = GpuMotion::upload(gpu, &tables).unwrap();
-    let characters: Vec<CharacterAt> = cases.iter().map(|(_, _, c)| *c).collect();
+    let characters: Vec<CharacterAt> = cases.iter().map(|(_, _, _, c)| *c).collect();
     let evaluated = gpu_fk::evaluate(gpu, pipeline, &motion, &characters).unwrap();
     assert_eq!(evaluated.character_count(), characters.len());
 
@@ -109,7 +115,7 @@ fn compare(gpu: &Gpu, pipeline: &FkPipeline, name: &str, bvh: &kinema_bvh::Bvh) 
         let pose = evaluator.new_pose();
         (evaluator, pose)
     });
-    for (index, (mode, height, character)) in cases.iter().enumerate() {
+    for (index, (mode, height, source, character)) in cases.iter().enumerate() {
         let (evaluator, pose) = &mut evaluators[MODES.iter().position(|m| m == mode).unwrap()];
         evaluator.evaluate_position(character.at, pose);
         let on_gpu = evaluated.character(index);
@@ -133,7 +139,7 @@ fn compare(gpu: &Gpu, pipeline: &FkPipeline, name: &str, bvh: &kinema_bvh::Bvh) 
             };
             worst.note(distance, *height, rotation, || {
                 format!(
-                    "{name}: {mode:?}, frame {} → {} blend {}, {}: CPU {} GPU {}",
+                    "{name}: {mode:?} from the {source}, frame {} → {} blend {}, {}: CPU {} GPU {}",
                     character.at.frame,
                     character.at.next,
                     character.at.blend,
@@ -444,4 +450,75 @@ fn a_dispatch_outside_the_tables_is_refused_before_it_runs() {
     // Nothing asked, nothing dispatched.
     let none = gpu_fk::evaluate(&gpu, &pipeline, &motion, &[]).unwrap();
     assert_eq!(none.character_count(), 0);
+}
+
+/// A library's tables grow as its files arrive: motions appended after those on the GPU (the
+/// buffers growing, what they held copied over) read their own rows, and the first ones
+/// still read theirs.
+#[test]
+fn tables_appended_to_those_on_the_gpu_read_their_own_rows() {
+    let gpu = gpu();
+    let pipeline = FkPipeline::new(&gpu).unwrap();
+    let load = |file: &str| {
+        let path = common::file(&format!("corpus/{file}")).expect("vendored");
+        kinema_bvh::load(&path).unwrap()
+    };
+    let files = [
+        load("synthetic_add_deltas.bvh"),
+        load("cmu_jumping_jacks_animdraw.bvh"),
+        load("mixamo_freebvh_bvhpython.bvh"),
+    ];
+    let evaluators: Vec<PoseEvaluator> = files
+        .iter()
+        .map(|bvh| PoseEvaluator::new(bvh.skeleton(), bvh.motion(), TranslationMode::Auto).unwrap())
+        .collect();
+    let mut motion = GpuMotion::upload(&gpu, &MotionTables::new()).unwrap();
+    let mut skeletons = Vec::new();
+    for (bvh, evaluator) in files.iter().zip(&evaluators) {
+        let mut tables = motion.next_tables();
+        let slot = tables.add_motion(bvh.motion()).unwrap();
+        let from_values = tables
+            .add_skeleton(evaluator.rig(), TranslationMode::Auto, slot)
+            .unwrap();
+        let from_cache = tables.add_evaluated(evaluator).unwrap();
+        let before = motion.bytes();
+        motion.append(&gpu, &tables).unwrap();
+        assert!(motion.bytes() > before);
+        skeletons.push([from_values, from_cache]);
+    }
+    // Tables made before the last append would index the wrong rows: refused.
+    let stale = MotionTables::new();
+    assert!(motion.append(&gpu, &stale).is_err());
+
+    let mut characters = Vec::new();
+    let mut expected = Vec::new();
+    for (evaluator, pair) in evaluators.iter().zip(&skeletons) {
+        let at = FramePosition {
+            frame: 1,
+            next: 2,
+            blend: 0.25,
+        };
+        let mut pose = evaluator.new_pose();
+        evaluator.evaluate_position(at, &mut pose);
+        let height = analysis::rest_pose_bounds(evaluator.rig())
+            .size()
+            .max_element()
+            .max(1.0);
+        for &skeleton in pair {
+            characters.push(CharacterAt { skeleton, at });
+            expected.push((pose.clone(), height));
+        }
+    }
+    let evaluated = gpu_fk::evaluate(&gpu, &pipeline, &motion, &characters).unwrap();
+    for (index, (pose, height)) in expected.iter().enumerate() {
+        for (cpu, gpu) in pose.world_from_point.iter().zip(evaluated.character(index)) {
+            let distance = Vec3::from(cpu.translation).distance(gpu.translation());
+            assert!(
+                distance <= RELATIVE_TOLERANCE * height * 4.0,
+                "character {index}: CPU {} GPU {}",
+                Vec3::from(cpu.translation),
+                gpu.translation()
+            );
+        }
+    }
 }

@@ -1453,3 +1453,105 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_steps_asi
     assert!(!harness.state().fk_draws_on_gpu());
     assert_eq!(harness.state().stage.joint_instance_count(), 25 * 31);
 }
+
+/// The library's grid drawn as the window draws it with FK on the GPU (`GpuPosing`): tiles
+/// whose channel values were let go are posed from their evaluators' rotations, and the
+/// picture is the CPU's. Their tables go up once: opening a clip and coming back uploads
+/// nothing more for the grid.
+#[test]
+fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
+    use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
+    use kinema::viewer::gpu_posing::GpuPosing;
+    let dir = library_folder("library-gpu", 24);
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_library(&[dir], || {}).unwrap();
+    let mut harness = harness(viewer);
+    finish_library(&mut harness);
+    harness.state_mut().clock.playing = false;
+    harness.state_mut().clock.seek_frame(7);
+    harness.run_steps(2);
+    let tiles = harness.state().stage.characters.len();
+    assert_eq!(tiles, 24);
+    assert!(
+        harness
+            .state()
+            .stage
+            .characters
+            .iter()
+            .all(|c| c.file.motion_dropped)
+    );
+
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let size = (480, 270);
+    let render = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Image {
+        let mut offscreen = Offscreen::new(&gpu, &renderer, size.0, size.1);
+        let (mut draw, _) = viewer.scene_draw_data_sized(size);
+        draw.gpu_instances = posing.and_then(|posing| posing.instances(viewer));
+        offscreen.draw(&gpu, &renderer, &draw).unwrap();
+        offscreen.read(&gpu).unwrap()
+    };
+    let on_cpu = render(harness.state(), None);
+
+    harness.state_mut().view.fk_on_gpu = true;
+    harness.run_steps(2);
+    assert!(harness.state().fk_draws_on_gpu());
+    // The CPU poses nothing for the tiles.
+    assert_eq!(harness.state().stage.joint_instance_count(), 0);
+    let mut posing = GpuPosing::default();
+    let pass = posing.pose(&gpu, harness.state_mut()).expect("posed");
+    gpu.queue.submit([pass]);
+    let on_gpu = render(harness.state(), Some(&posing));
+    let allowed = (size.0 as f64 * size.1 as f64 * 0.002) as usize;
+    let differing = kinema_testkit::golden::differing_pixels(&on_cpu.pixels, &on_gpu.pixels);
+    // Kept for a look, and for a failure.
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    on_cpu.save_png(&out.join("library-cpu.png")).unwrap();
+    on_gpu.save_png(&out.join("library-gpu.png")).unwrap();
+    assert!(
+        differing <= allowed,
+        "the grid on the GPU differs from the CPU's in {differing} pixels (at most {allowed})"
+    );
+    // Drawn at all: without the figures the picture is another.
+    let empty = render(harness.state(), None);
+    assert!(kinema_testkit::golden::differing_pixels(&empty.pixels, &on_gpu.pixels) > allowed);
+
+    let (library_bytes, _) = posing.uploaded_bytes();
+    assert!(library_bytes > 0);
+    // A clip opened on its own has figures of its own (its channel values, read again) …
+    let focused = harness.state().library.as_ref().unwrap().shown[3];
+    harness.state_mut().library.as_mut().unwrap().focus = Some(focused);
+    harness.state_mut().library.as_mut().unwrap().mark_dirty();
+    harness.run_steps(2);
+    assert!(harness.state().fk_draws_on_gpu());
+    assert!(!harness.state().stage.characters[0].file.motion_dropped);
+    gpu.queue
+        .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);
+    let (kept, clip_bytes) = posing.uploaded_bytes();
+    assert_eq!(kept, library_bytes);
+    assert!(clip_bytes > 0);
+    // … and back in the grid, the tiles are found on the GPU again: only the clip, now held
+    // whole in its tile, goes up again.
+    harness.key_press(egui::Key::Backspace);
+    harness.run_steps(3);
+    assert!(harness.state().library.as_ref().unwrap().focus.is_none());
+    // Coming back plays: the same moment as before, to compare.
+    harness.state_mut().clock.playing = false;
+    harness.state_mut().clock.seek_frame(7);
+    harness.run_steps(2);
+    gpu.queue
+        .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);
+    let (after, clip_after) = posing.uploaded_bytes();
+    assert_eq!(clip_after, 0, "the clip's figures are let go");
+    assert!(
+        after <= library_bytes + clip_bytes,
+        "{after} bytes after, {library_bytes} before"
+    );
+    let again = render(harness.state(), Some(&posing));
+    let differing = kinema_testkit::golden::differing_pixels(&on_cpu.pixels, &again.pixels);
+    assert!(
+        differing <= allowed,
+        "back in the grid: {differing} pixels differ"
+    );
+}

@@ -14,6 +14,11 @@ pub const NONE: u32 = u32::MAX;
 /// `FkPoint::flags`: the joint's position channels are added to OFFSET, not replacing it.
 pub const FLAG_ADD: u32 = 1;
 
+/// `FkPoint::flags`: the joint's rotation is a quaternion (x, y, z, w) stored from
+/// `rotation_columns[0]` on, and its position columns hold its whole local translation: a
+/// motion uploaded from the CPU evaluator's caches (`MotionTables::add_evaluated`).
+pub const FLAG_QUATERNION: u32 = 2;
+
 /// One skeleton (a rig under one translation mode) and the motion it reads.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]

@@ -9,8 +9,8 @@
 use kinema_bvh::Motion;
 
 use super::GpuFkError;
-use super::gpu_data::{FLAG_ADD, FkPoint, FkSkeleton, NONE};
-use crate::pose::{Rig, TranslationMode, TranslationRule};
+use super::gpu_data::{FLAG_ADD, FLAG_QUATERNION, FkPoint, FkSkeleton, NONE};
+use crate::pose::{PoseEvaluator, Rig, TranslationMode, TranslationRule};
 
 /// A motion's place in the value table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,12 +24,23 @@ pub struct MotionSlot {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SkeletonId(pub(crate) u32);
 
-/// Every table of the pass, built on the CPU and uploaded once (`GpuMotion::upload`).
+/// Every table of the pass, built on the CPU and uploaded (`GpuMotion::upload`), or
+/// appended to tables already on the GPU (`GpuMotion::append`, from `GpuMotion::next_tables`):
+/// then its indices count from where those end (`Bases`).
 #[derive(Clone, Debug, Default)]
 pub struct MotionTables {
     pub(crate) values: Vec<f32>,
     pub(crate) skeletons: Vec<FkSkeleton>,
     pub(crate) points: Vec<FkPoint>,
+    pub(crate) bases: Bases,
+}
+
+/// How many values, skeletons and points come before a table's own.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Bases {
+    pub values: usize,
+    pub skeletons: usize,
+    pub points: usize,
 }
 
 impl MotionTables {
@@ -37,26 +48,109 @@ impl MotionTables {
         MotionTables::default()
     }
 
+    /// Empty tables whose indices start after `bases`.
+    pub(crate) fn after(bases: Bases) -> MotionTables {
+        MotionTables {
+            bases,
+            ..MotionTables::default()
+        }
+    }
+
     /// Appends every channel value of `motion`, frame-major as the file has them.
     pub fn add_motion(&mut self, motion: &Motion) -> Result<MotionSlot, GpuFkError> {
-        let first = self.values.len();
+        self.add_values(
+            motion.values(),
+            motion.frame_count(),
+            motion.channel_count(),
+        )
+    }
+
+    /// Appends `values`: `frame_count` rows of `channel_count`.
+    fn add_values(
+        &mut self,
+        values: &[f32],
+        frame_count: usize,
+        channel_count: usize,
+    ) -> Result<MotionSlot, GpuFkError> {
+        let first = self.bases.values + self.values.len();
         let too_many = || GpuFkError::TooManyValues {
-            values: first + motion.values().len(),
+            values: first + values.len(),
         };
         // The shader indexes values with u32 arithmetic: the whole table must fit.
-        let end = u32::try_from(first + motion.values().len()).map_err(|_| too_many())?;
+        let end = u32::try_from(first + values.len()).map_err(|_| too_many())?;
         let slot = MotionSlot {
-            first: first as u32,
-            frame_count: u32::try_from(motion.frame_count()).map_err(|_| too_many())?,
-            channel_count: u32::try_from(motion.channel_count()).map_err(|_| too_many())?,
+            first: u32::try_from(first).map_err(|_| too_many())?,
+            frame_count: u32::try_from(frame_count).map_err(|_| too_many())?,
+            channel_count: u32::try_from(channel_count).map_err(|_| too_many())?,
         };
         debug_assert_eq!(
             end - slot.first,
             slot.frame_count * slot.channel_count,
             "frame-major values"
         );
-        self.values.extend_from_slice(motion.values());
+        self.values.extend_from_slice(values);
         Ok(slot)
+    }
+
+    /// Appends what `evaluator` evaluates from, instead of channel values: each frame's joint
+    /// rotations as quaternions and the local translations of its joints with position
+    /// channels (under its translation mode), with a skeleton that reads them
+    /// (`FLAG_QUATERNION`). For motions whose values were let go once the evaluator had them
+    /// (library tiles); the GPU then blends exactly what the CPU blends.
+    pub fn add_evaluated(&mut self, evaluator: &PoseEvaluator) -> Result<SkeletonId, GpuFkError> {
+        let rig = evaluator.rig();
+        let joints = rig.joint_count();
+        let translated = evaluator.translated_count();
+        let per_frame = 4 * joints + 3 * translated;
+        let frames = evaluator.frame_count();
+        let rotations = evaluator.cached_rotations();
+        let translations = evaluator.cached_translations();
+        let mut values = Vec::with_capacity(frames * per_frame);
+        for frame in 0..frames {
+            for rotation in &rotations[frame * joints..(frame + 1) * joints] {
+                values.extend_from_slice(&rotation.to_array());
+            }
+            for translation in &translations[frame * translated..(frame + 1) * translated] {
+                values.extend_from_slice(&translation.to_array());
+            }
+        }
+        let motion = self.add_values(&values, frames, per_frame)?;
+        drop(values);
+        let id = self.next_skeleton();
+        let first_point = self.bases.points + self.points.len();
+        for point in 0..rig.point_count() {
+            let mut row = point_row(rig, point, &[]);
+            if point < joints {
+                row.rotation_columns = [4 * point as u32, NONE, NONE];
+                row.rotation_axes = 0;
+                row.position_columns = match evaluator.translation_slot(point) {
+                    Some(slot) => {
+                        let first = (4 * joints + 3 * slot) as u32;
+                        [first, first + 1, first + 2]
+                    }
+                    None => [NONE; 3],
+                };
+                row.flags = FLAG_QUATERNION;
+            }
+            self.points.push(row);
+        }
+        self.push_skeleton(rig, first_point, motion);
+        Ok(id)
+    }
+
+    fn next_skeleton(&self) -> SkeletonId {
+        SkeletonId((self.bases.skeletons + self.skeletons.len()) as u32)
+    }
+
+    fn push_skeleton(&mut self, rig: &Rig, first_point: usize, motion: MotionSlot) {
+        self.skeletons.push(FkSkeleton {
+            first_point: first_point as u32,
+            joint_count: rig.joint_count() as u32,
+            point_count: rig.point_count() as u32,
+            motion_first: motion.first,
+            channel_count: motion.channel_count,
+            frame_count: motion.frame_count,
+        });
     }
 
     /// Appends `rig` under `mode`, reading `motion` (the motion the rig was made from).
@@ -72,8 +166,8 @@ impl MotionTables {
                 motion: motion.channel_count as usize,
             });
         }
-        let id = SkeletonId(self.skeletons.len() as u32);
-        let first_point = self.points.len();
+        let id = self.next_skeleton();
+        let first_point = self.bases.points + self.points.len();
         let mut adds = vec![false; rig.joint_count()];
         for (joint, rule) in rig.translation_rules(mode) {
             adds[joint] = rule == TranslationRule::Add;
@@ -81,25 +175,23 @@ impl MotionTables {
         for point in 0..rig.point_count() {
             self.points.push(point_row(rig, point, &adds));
         }
-        self.skeletons.push(FkSkeleton {
-            first_point: first_point as u32,
-            joint_count: rig.joint_count() as u32,
-            point_count: rig.point_count() as u32,
-            motion_first: motion.first,
-            channel_count: motion.channel_count,
-            frame_count: motion.frame_count,
-        });
+        self.push_skeleton(rig, first_point, motion);
         Ok(id)
     }
 
-    /// Joints and End Sites of `skeleton`: how many outputs a character of it writes.
+    /// Joints and End Sites of `skeleton` (one of these tables'): how many outputs a
+    /// character of it writes.
     pub fn point_count(&self, skeleton: SkeletonId) -> usize {
-        self.skeletons[skeleton.0 as usize].point_count as usize
+        self.own(skeleton).point_count as usize
     }
 
     /// Frames of the motion `skeleton` reads.
     pub fn frame_count(&self, skeleton: SkeletonId) -> usize {
-        self.skeletons[skeleton.0 as usize].frame_count as usize
+        self.own(skeleton).frame_count as usize
+    }
+
+    fn own(&self, skeleton: SkeletonId) -> &FkSkeleton {
+        &self.skeletons[skeleton.0 as usize - self.bases.skeletons]
     }
 }
 
@@ -123,7 +215,7 @@ fn point_row(rig: &Rig, point: usize, adds: &[bool]) -> FkPoint {
     for (axis, column) in rig.position_columns(point).iter().enumerate() {
         row.position_columns[axis] = column.unwrap_or(NONE);
     }
-    if adds[point] {
+    if adds.get(point).copied().unwrap_or(false) {
         row.flags |= FLAG_ADD;
     }
     row

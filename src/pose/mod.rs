@@ -225,6 +225,29 @@ impl PoseEvaluator {
         }
     }
 
+    /// Every frame's joint rotations as evaluation reads them: `joint_count` per frame,
+    /// frame-major. With `cached_translations`, what GPU FK uploads for a motion whose channel
+    /// values were let go (a library tile).
+    pub fn cached_rotations(&self) -> &[Quat] {
+        &self.rotations
+    }
+
+    /// Every frame's local translations of the joints with position channels, under the
+    /// current translation mode: `translated_count` per frame, in `translation_slot` order.
+    pub fn cached_translations(&self) -> &[Vec3] {
+        &self.translations
+    }
+
+    /// Joints with position channels, each frame's translations per frame.
+    pub fn translated_count(&self) -> usize {
+        self.translated_count
+    }
+
+    /// `joint`'s place among a frame's `cached_translations` (none: it stands at OFFSET).
+    pub fn translation_slot(&self, joint: usize) -> Option<usize> {
+        self.translated_slot[joint].map(|slot| slot as usize)
+    }
+
     /// A pose sized for this skeleton, to reuse across evaluations.
     pub fn new_pose(&self) -> Pose {
         self.rig.new_pose()

@@ -11,7 +11,7 @@ use glam::Vec3;
 use kinema_bvh::Motion;
 
 /// What the user asks for: decide per joint (`Auto`), or force one rule on every joint.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum TranslationMode {
     /// Per joint, the rule its data shows ([`TranslationRule`]).
     #[default]

@@ -21,6 +21,9 @@ pub enum UpChoice {
 }
 
 pub struct Character {
+    /// Unique to this character (made by `new`): what GPU FK uploaded of it is found again
+    /// by it, wherever the character moves (a library tile between its entry and the stage).
+    pub id: u64,
     /// The file: path, name, the parsed skeleton and motion (the joint tree and channel
     /// values in the side panel), the parser's warnings.
     pub file: MotionFile,
@@ -89,7 +92,9 @@ impl Character {
         )
         .size();
         let notes = motion_notes(evaluator.rig(), bvh.motion());
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Ok(Character {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             file,
             evaluator,
             up,

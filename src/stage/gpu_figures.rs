@@ -5,12 +5,16 @@
 //! frames), however many copies it has.
 //!
 //! How it works: `GpuStage::new` uploads every character's motion and rig once
-//! (`gpu_fk::MotionTables`, under the character's translation mode). `update` lays the
+//! (`gpu_fk::MotionTables`, under the character's translation mode); a stage changed since
+//! (library tiles arriving, filtered, sorted) only uploads the characters not seen before,
+//! appended to the tables on the GPU. `update` lays the
 //! figures out (`gpu_fk::GpuFigures::set_figures`: display transforms, point looks, floor)
 //! only when what decides that layout changes (copies, theme, shadows, placements, scales),
 //! then writes the clocks and submits the compute dispatches (place, FK, instances). `instances` is
 //! what `DrawData::gpu_instances` takes. What the GPU path does not draw (a selection,
 //! per-joint colours, capsule bones, ghosts, trails) is refused by `unsupported`.
+
+use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 
@@ -22,7 +26,7 @@ use crate::gpu_fk::{
     SkeletonId,
     gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
 };
-use crate::pose::{Sampling, Wrap};
+use crate::pose::{Sampling, TranslationMode, Wrap};
 use crate::render::{Gpu, GpuInstances};
 
 /// What the figure layout was made from; a change lays the figures out again.
@@ -36,11 +40,22 @@ struct LayoutKey {
     floor: f32,
 }
 
+/// What one upload of a character's motion and rig was made from.
+type UploadKey = (u64, TranslationMode);
+
+fn upload_key(character: &Character) -> UploadKey {
+    (character.id, character.evaluator.translation_mode())
+}
+
 pub struct GpuStage {
     fk: FkPipeline,
     pipeline: FigurePipeline,
     motion: GpuMotion,
-    /// Per character, its skeleton in the tables.
+    /// Every character uploaded so far, under a translation mode, and its skeleton in the
+    /// tables: a character that comes back (a library tile shown again) is not uploaded again.
+    uploaded: HashMap<UploadKey, SkeletonId>,
+    /// The characters of the stage last synced, in its order, and each one's skeleton.
+    synced: Vec<UploadKey>,
     skeletons: Vec<SkeletonId>,
     figures: GpuFigures,
     layout: Option<LayoutKey>,
@@ -68,28 +83,66 @@ pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str
 impl GpuStage {
     /// Uploads the motions and rigs of `stage`'s characters.
     pub fn new(gpu: &Gpu, stage: &Stage) -> Result<GpuStage, GpuFkError> {
-        let fk = FkPipeline::new(gpu)?;
-        let pipeline = FigurePipeline::new(gpu)?;
-        let mut tables = MotionTables::new();
-        let mut skeletons = Vec::with_capacity(stage.characters.len());
-        for character in &stage.characters {
-            let slot = tables.add_motion(character.file.bvh.motion())?;
-            let evaluator = &character.evaluator;
-            skeletons.push(tables.add_skeleton(
-                evaluator.rig(),
-                evaluator.translation_mode(),
-                slot,
-            )?);
-        }
-        Ok(GpuStage {
-            fk,
-            pipeline,
-            motion: GpuMotion::upload(gpu, &tables)?,
-            skeletons,
+        let mut gpu_stage = GpuStage {
+            fk: FkPipeline::new(gpu)?,
+            pipeline: FigurePipeline::new(gpu)?,
+            motion: GpuMotion::upload(gpu, &MotionTables::new())?,
+            uploaded: HashMap::new(),
+            synced: Vec::new(),
+            skeletons: Vec::new(),
             figures: GpuFigures::new(&gpu.device),
             layout: None,
             clocks: Vec::new(),
-        })
+        };
+        gpu_stage.sync(gpu, stage)?;
+        Ok(gpu_stage)
+    }
+
+    /// Follows `stage`'s characters (`update` calls it): uploads those not on the GPU yet,
+    /// after what is there. A character's channel values go up as they are; one whose values
+    /// were let go (a library tile) goes up as its evaluator's rotations and translations.
+    fn sync(&mut self, gpu: &Gpu, stage: &Stage) -> Result<(), GpuFkError> {
+        let unchanged = self.synced.len() == stage.characters.len()
+            && self
+                .synced
+                .iter()
+                .zip(&stage.characters)
+                .all(|(key, character)| *key == upload_key(character));
+        if unchanged {
+            return Ok(());
+        }
+        self.synced.clear();
+        self.skeletons.clear();
+        self.layout = None;
+        let mut tables = self.motion.next_tables();
+        let mut added = Vec::new();
+        for character in &stage.characters {
+            let key = upload_key(character);
+            let skeleton = match self.uploaded.get(&key) {
+                Some(&skeleton) => skeleton,
+                None => {
+                    let evaluator = &character.evaluator;
+                    let skeleton = if character.file.motion_dropped {
+                        tables.add_evaluated(evaluator)?
+                    } else {
+                        let slot = tables.add_motion(character.file.bvh.motion())?;
+                        tables.add_skeleton(evaluator.rig(), evaluator.translation_mode(), slot)?
+                    };
+                    added.push((key, skeleton));
+                    skeleton
+                }
+            };
+            self.synced.push(key);
+            self.skeletons.push(skeleton);
+        }
+        self.motion.append(gpu, &tables)?;
+        self.uploaded.extend(added);
+        Ok(())
+    }
+
+    /// Bytes of motion and rig tables on the GPU.
+    pub fn uploaded_bytes(&self) -> u64 {
+        self.motion.bytes()
     }
 
     /// Writes this frame's clocks and records into `encoder` the pass that poses every
@@ -103,6 +156,11 @@ impl GpuStage {
         options: &StageOptions,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<(), GpuFkError> {
+        if let Err(error) = self.sync(gpu, stage) {
+            // Half-synced: start again from nothing next time.
+            self.synced.clear();
+            return Err(error);
+        }
         let copies = options.copies.max(1);
         let key = LayoutKey {
             copies,

@@ -17,13 +17,12 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy}
 use winit::window::{Window, WindowId};
 
 use super::document;
+use super::gpu_posing::GpuPosing;
 use super::scene_view::SceneView;
 use super::settings::{self, Settings};
 use super::surface::WindowSurface;
 use super::{Viewer, panels};
-use crate::pose::TranslationMode;
 use crate::render::{AdapterPreference, Gpu};
-use crate::stage::{GpuStage, Stage};
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
 #[derive(Debug, Clone)]
@@ -139,33 +138,7 @@ struct WindowState {
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
     /// The figures posed on the GPU (`Viewer::fk_draws_on_gpu`), made when first needed.
-    gpu_stage: Option<StageOnGpu>,
-}
-
-/// A `GpuStage` and what its uploaded motions were made from: a stage, each character under
-/// a translation mode. Another stage, or a mode changed, uploads anew.
-struct StageOnGpu {
-    key: (u64, Vec<TranslationMode>),
-    figures: GpuStage,
-}
-
-/// The GPU's figures in `gpu_stage`, when this frame draws them.
-fn gpu_instances<'a>(
-    gpu_stage: &'a Option<StageOnGpu>,
-    viewer: &Viewer,
-) -> Option<crate::render::GpuInstances<'a>> {
-    let shown = gpu_stage.as_ref()?;
-    (viewer.fk_draws_on_gpu() && shown.key == upload_key(&viewer.stage))
-        .then(|| shown.figures.instances(&viewer.stage_options()))
-}
-
-fn upload_key(stage: &Stage) -> (u64, Vec<TranslationMode>) {
-    let modes = stage
-        .characters
-        .iter()
-        .map(|c| c.evaluator.translation_mode())
-        .collect();
-    (stage.id(), modes)
+    gpu_posing: GpuPosing,
 }
 
 /// The UI's output for one frame, ready to paint.
@@ -232,50 +205,8 @@ impl WindowState {
             samples,
             egui_state,
             egui_renderer,
-            gpu_stage: None,
+            gpu_posing: GpuPosing::default(),
         })
-    }
-
-    /// With FK on the GPU, records this frame's pass that poses the figures and writes
-    /// their instances (uploading the motions first when the stage changed); `paint` then
-    /// draws from them. A failure says why in the viewer, which draws on the CPU from then.
-    fn pose_on_gpu(&mut self, viewer: &mut Viewer) -> Option<wgpu::CommandBuffer> {
-        let key = upload_key(&viewer.stage);
-        if self
-            .gpu_stage
-            .as_ref()
-            .is_some_and(|shown| shown.key != key)
-        {
-            // What it holds is of another stage: let its buffers go.
-            self.gpu_stage = None;
-        }
-        if !viewer.fk_draws_on_gpu() {
-            return None;
-        }
-        if self.gpu_stage.is_none() {
-            match GpuStage::new(&self.gpu, &viewer.stage) {
-                Ok(figures) => self.gpu_stage = Some(StageOnGpu { key, figures }),
-                Err(error) => {
-                    viewer.gpu_fk_failed(format!("FK on the GPU cannot run: {error}"));
-                    return None;
-                }
-            }
-        }
-        let shown = self.gpu_stage.as_mut()?;
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        let options = viewer.stage_options();
-        if let Err(error) = shown.figures.update(
-            &self.gpu,
-            &viewer.stage,
-            viewer.clock.time(),
-            &options,
-            &mut encoder,
-        ) {
-            self.gpu_stage = None;
-            viewer.gpu_fk_failed(format!("FK on the GPU failed: {error}"));
-            return None;
-        }
-        Some(encoder.finish())
     }
 
     /// Runs the UI, hands its platform output to the window and applies its texture
@@ -311,7 +242,7 @@ impl WindowState {
 
     /// Paints the 3D view into its texture, then egui into the surface, and presents.
     /// Returns false when there was no surface texture to draw into this time.
-    /// `posed`: the GPU FK pass of this frame (`pose_on_gpu`), run before the scene.
+    /// `posed`: the GPU FK pass of this frame (`GpuPosing::pose`), run before the scene.
     fn paint(&mut self, viewer: &Viewer, ui: UiFrame, posed: Option<wgpu::CommandBuffer>) -> bool {
         let mut commands: Vec<wgpu::CommandBuffer> = posed.into_iter().collect();
         let Some(frame) = self.surface.next_texture(&self.gpu.device) else {
@@ -324,7 +255,7 @@ impl WindowState {
         let view = frame.texture.create_view(&Default::default());
         let (mut draw, view_size) = viewer.scene_draw_data(ui.pixels_per_point);
         if !commands.is_empty() {
-            draw.gpu_instances = gpu_instances(&self.gpu_stage, viewer);
+            draw.gpu_instances = self.gpu_posing.instances(viewer);
         }
         let scene_commands = self.scene.paint(
             &self.gpu.device,
@@ -480,7 +411,7 @@ impl App {
         let wants_repaint = ui.wants_repaint;
         let pixels_per_point = ui.pixels_per_point;
         let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
-        let posed = state.pose_on_gpu(&mut self.viewer);
+        let posed = state.gpu_posing.pose(&state.gpu, &mut self.viewer);
         let drawn = state.paint(&self.viewer, ui, posed);
         if std::mem::take(&mut self.viewer.screenshot_requested) {
             self.take_screenshot(pixels_per_point);
@@ -543,7 +474,7 @@ impl App {
                 .round()
                 .max(1.0) as u32,
         );
-        let gpu_instances = gpu_instances(&state.gpu_stage, &self.viewer);
+        let gpu_instances = state.gpu_posing.instances(&self.viewer);
         match super::screenshot::take(
             &state.gpu,
             state.scene.renderer(),

@@ -55,6 +55,8 @@ impl Entry {
 }
 
 pub struct Library {
+    /// Unique to this library (made by `open`): the window's GPU figures are kept per library.
+    pub id: u64,
     pub entries: Vec<Entry>,
     /// Shown: names containing this, any case.
     pub filter: String,
@@ -97,7 +99,9 @@ impl Library {
                 joints: 0,
             })
             .collect();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Ok(Library {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             entries,
             filter: String::new(),
             sort: SortKey::Name,

@@ -10,6 +10,7 @@ pub mod curves;
 pub mod document;
 pub mod export_dialog;
 pub mod glitches;
+pub mod gpu_posing;
 pub mod library_view;
 pub mod overlays_menu;
 pub mod panels;
@@ -342,9 +343,14 @@ impl Viewer {
         compare_panel::update(self);
         let options = self.stage_options();
         if self.fk_draws_on_gpu() {
-            // The window's `GpuStage` poses and draws the figures; the CPU only what it labels.
-            self.stage
-                .build_shown_positions(self.clock.time(), &options);
+            // The window's `GpuStage` poses and draws the figures; the CPU only what it
+            // labels, picks and follows, and nothing for the library's tiles (picked by cell).
+            if library_view::grid_shown(self) {
+                self.stage.clear_figures();
+            } else {
+                self.stage
+                    .build_shown_positions(self.clock.time(), &options);
+            }
         } else {
             self.stage.build(self.clock.time(), &options);
         }
@@ -371,16 +377,13 @@ impl Viewer {
 
     /// Why the figures are posed on the CPU although FK on the GPU is on, if they are: what
     /// the GPU path does not draw yet (a selection, capsules, overlays, heat colours,
-    /// compare's two views, library tiles) or an error starting it.
+    /// compare's two views) or an error starting it.
     pub fn gpu_fk_blocker(&self) -> Option<String> {
         if let Some(error) = &self.gpu_fk_error {
             return Some(error.clone());
         }
         if self.two_views().is_some() {
             return Some("compare's two views".into());
-        }
-        if self.stage.characters.iter().any(|c| c.file.motion_dropped) {
-            return Some("library tiles".into());
         }
         crate::stage::gpu_unsupported(&self.stage, &self.stage_options()).map(str::to_owned)
     }
