@@ -5,9 +5,9 @@
 // bone and joint instances and contact shadows from the FK pass's world transforms,
 // where the renderer draws them from (buffers with STORAGE | VERTEX usage): the GPU twin of
 // `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
-// invocation per figure. Each figure owns fixed joint slots (a sphere per joint); bones (none
-// for a root or a bone too short to draw) are packed from slot 0 in the order they are
-// written, counted in `drawn_bones`, which an indirect draw reads. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
+// invocation per figure. A figure out of view (`cull`) writes no instances; the others' joints
+// (a sphere per joint) and bones (none for a root or a bone too short to draw) are packed
+// from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
 // fk_shared.wgsl (NONE, FkCharacter, WorldTransform) is put in front of it, as in front of
 // fk.wgsl.
 // `MeshInstance` (src/render/gpu_data.rs) is 13 words: 12 floats of rows, one packed colour.
@@ -25,7 +25,9 @@ struct DrawFigure {
     first_look: u32,
     joint_count: u32,
     point_count: u32,
-    first_joint: u32,
+    // How far outside the view its box may be and the figure still shows (its joints' and
+    // bones' thickness, and the shadow it casts), in display units.
+    cull_margin: f32,
     floor: f32,
     figure_height: f32,
     // Contact shadows are fainter beside the shadow map.
@@ -110,9 +112,51 @@ fn place(@builtin(global_invocation_id) id: vec3<u32>) {
 @group(0) @binding(4) var<storage, read_write> bones: array<u32>;
 @group(0) @binding(5) var<storage, read_write> joints: array<u32>;
 @group(0) @binding(6) var<storage, read_write> shadows: array<f32>;
-// How many bones were written, in `bones`' first slots: the instance count of the indirect
-// draw (zeroed before each dispatch).
-@group(0) @binding(10) var<storage, read_write> drawn_bones: atomic<u32>;
+// How many bones and joints were written, in the first slots of `bones` and `joints`: the
+// instance counts of the indirect draws (zeroed before each dispatch).
+struct Drawn {
+    bones: atomic<u32>,
+    joints: atomic<u32>,
+};
+@group(0) @binding(10) var<storage, read_write> drawn: Drawn;
+
+// The view the frame is drawn with: a figure whose box (grown by its `cull_margin`) lies
+// wholly outside it writes no instances, so it costs nothing to draw.
+struct Cull {
+    clip_from_world: mat4x4<f32>,
+    // 0: draw every figure.
+    enabled: u32,
+};
+@group(0) @binding(11) var<uniform> cull: Cull;
+
+// Whether the box from `low` to `high` may show: not every corner beyond one clip plane.
+fn in_view(low: vec3<f32>, high: vec3<f32>) -> bool {
+    if cull.enabled == 0u {
+        return true;
+    }
+    // Per plane (x ≥ -w, x ≤ w, y ≥ -w, y ≤ w, z ≥ 0, z ≤ w): how many corners are outside.
+    var outside = array<u32, 6>(0u, 0u, 0u, 0u, 0u, 0u);
+    for (var corner = 0u; corner < 8u; corner++) {
+        let p = vec3(
+            select(low.x, high.x, (corner & 1u) != 0u),
+            select(low.y, high.y, (corner & 2u) != 0u),
+            select(low.z, high.z, (corner & 4u) != 0u),
+        );
+        let c = cull.clip_from_world * vec4(p, 1.0);
+        outside[0] += u32(c.x < -c.w);
+        outside[1] += u32(c.x > c.w);
+        outside[2] += u32(c.y < -c.w);
+        outside[3] += u32(c.y > c.w);
+        outside[4] += u32(c.z < 0.0);
+        outside[5] += u32(c.z > c.w);
+    }
+    for (var plane = 0u; plane < 6u; plane++) {
+        if outside[plane] == 8u {
+            return false;
+        }
+    }
+    return true;
+}
 
 fn figure_point(figure: DrawFigure, p: vec3<f32>) -> vec3<f32> {
     let h = vec4(p, 1.0);
@@ -168,7 +212,7 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     let figure = figures[id.x];
     let first_output = characters[id.x].first_output;
 
-    // Joints: a sphere of the joint's radius at its display position.
+    // Its box, centre and spread: for culling and its contact shadow.
     var sum = vec3(0.0);
     var low = vec3(3.4e38);
     var high = vec3(-3.4e38);
@@ -177,19 +221,39 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         sum += position;
         low = min(low, position);
         high = max(high, position);
-        if point < figure.joint_count {
-            let look = point_looks[figure.first_look + point];
-            let r = look.joint_radius;
-            write_instance(
-                false,
-                figure.first_joint + point,
-                vec3(r, 0.0, 0.0),
-                vec3(0.0, r, 0.0),
-                vec3(0.0, 0.0, r),
-                position,
-                look.joint_color,
-            );
-        }
+    }
+
+    // The contact shadow: a disc under the figure, darker when it is near the floor; none
+    // (a disc of no size) for a figure out of view.
+    let visible = in_view(low - vec3(figure.cull_margin), high + vec3(figure.cull_margin));
+    let center = sum / f32(max(figure.point_count, 1u));
+    let spread = max(high.x - low.x, high.z - low.z);
+    let lift = clamp((low.y - figure.floor) / (0.5 * figure.figure_height), 0.0, 1.0);
+    let first = id.x * SHADOW_WORDS;
+    shadows[first] = center.x;
+    shadows[first + 1u] = center.z;
+    shadows[first + 2u] = select(0.0, max(spread * 0.6, figure.figure_height * 0.22), visible);
+    shadows[first + 3u] = 1.0;
+    shadows[first + 4u] = select(0.0, 0.5 * (1.0 - 0.7 * lift) * figure.shadow_scale, visible);
+    if !visible {
+        return;
+    }
+
+    // Joints: a sphere of the joint's radius at its display position, in slots taken at once.
+    let first_joint = atomicAdd(&drawn.joints, figure.joint_count);
+    for (var point = 0u; point < figure.joint_count; point++) {
+        let position = figure_point(figure, translation_of(world_from_point[first_output + point]));
+        let look = point_looks[figure.first_look + point];
+        let r = look.joint_radius;
+        write_instance(
+            false,
+            first_joint + point,
+            vec3(r, 0.0, 0.0),
+            vec3(0.0, r, 0.0),
+            vec3(0.0, 0.0, r),
+            position,
+            look.joint_color,
+        );
     }
 
     // Bones: the unit bone from the parent to the point, rolled by the parent's x axis.
@@ -215,18 +279,7 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         side = normalize(side);
         let other = cross(side, axis);
-        let slot = atomicAdd(&drawn_bones, 1u);
+        let slot = atomicAdd(&drawn.bones, 1u);
         write_instance(true, slot, side * radius, along, other * radius, start, look.bone_color);
     }
-
-    // The contact shadow: a disc under the figure, darker when it is near the floor.
-    let center = sum / f32(max(figure.point_count, 1u));
-    let spread = max(high.x - low.x, high.z - low.z);
-    let lift = clamp((low.y - figure.floor) / (0.5 * figure.figure_height), 0.0, 1.0);
-    let first = id.x * SHADOW_WORDS;
-    shadows[first] = center.x;
-    shadows[first + 1u] = center.z;
-    shadows[first + 2u] = max(spread * 0.6, figure.figure_height * 0.22);
-    shadows[first + 3u] = 1.0;
-    shadows[first + 4u] = 0.5 * (1.0 - 0.7 * lift) * figure.shadow_scale;
 }

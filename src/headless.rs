@@ -122,6 +122,13 @@ impl Headless {
         self.offscreen.height()
     }
 
+    /// With `fk_on_gpu`, the bones and joints the last frame's GPU pass wrote (those of the
+    /// figures in view); waits for the GPU.
+    pub fn gpu_drawn_counts(&self) -> Option<[u32; 2]> {
+        let gpu_stage = self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu)?;
+        gpu_stage.drawn_counts(&self.gpu).ok()
+    }
+
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
         self.draw_built(|stage, options| stage.build(seconds, options), seconds)
@@ -152,9 +159,22 @@ impl Headless {
                 .gpu_stage
                 .insert(GpuStage::new(&self.gpu, &self.stage).map_err(fk_error)?),
         };
+        let view = crate::stage::clip_from_world(
+            &self.stage,
+            &self.camera,
+            &FrameTarget::whole(self.offscreen.width(), self.offscreen.height()),
+            self.options.copies,
+        );
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         gpu_stage
-            .update(&self.gpu, &self.stage, seconds, &self.options, &mut encoder)
+            .update(
+                &self.gpu,
+                &self.stage,
+                seconds,
+                &self.options,
+                Some(view),
+                &mut encoder,
+            )
             .map_err(fk_error)?;
         Ok(Some(encoder))
     }

@@ -815,3 +815,59 @@ fn gpu_fk_draws_every_file_as_cpu_fk_does() {
         failures.join("\n")
     );
 }
+
+/// Culling in the compute pass: a crowd seen from close up, most of it out of view. The
+/// figures out of view write no instances (read back: far fewer joints than the crowd has),
+/// and nothing in view is lost (the image is the CPU's, which culls nothing), at the edges
+/// too, and for the shadows that figures just outside cast into the view.
+#[test]
+fn gpu_fk_culls_the_figures_out_of_view_and_only_those() {
+    let jacks = always("cmu_jumping_jacks_animdraw.bvh");
+    let options = StageOptions {
+        copies: 400,
+        wrap: Wrap::Loop,
+        ..StageOptions::default()
+    };
+    let mut headless = headless(&jacks, options, 320, 180);
+    let bounds = headless.stage.bounds(400);
+    headless.camera.fit(&bounds, 320.0 / 180.0);
+    let whole_crowd = headless.camera.distance;
+    let joints_per_figure = headless.stage.characters[0].evaluator.rig().joint_count() as u32;
+    let all_joints = 400 * joints_per_figure;
+    let allowed = (320.0 * 180.0 * golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    for (name, distance_fraction, pitch) in [
+        ("whole", 1.0, 0.5),
+        ("close", 0.12, 0.35),
+        ("closer_low", 0.06, 0.1),
+    ] {
+        headless.camera.distance = whole_crowd * distance_fraction;
+        headless.camera.pitch = pitch;
+        headless.fk_on_gpu = false;
+        let cpu = headless.render(1.2).unwrap();
+        headless.fk_on_gpu = true;
+        let gpu = headless.render(1.2).unwrap();
+        let [_, joints] = headless.gpu_drawn_counts().expect("counts read back");
+        let differing = differing_pixels(&cpu, &gpu);
+        eprintln!(
+            "{name}: {joints} of {all_joints} joints drawn ({} figures); {differing} pixels differ",
+            joints / joints_per_figure
+        );
+        if differing > allowed {
+            let dir = failure_dir();
+            cpu.save_png(&dir.join(format!("gpu_fk_cull_{name}-cpu.png")))
+                .unwrap();
+            gpu.save_png(&dir.join(format!("gpu_fk_cull_{name}-gpu.png")))
+                .unwrap();
+            panic!("{name}: culled image differs in {differing} pixels (at most {allowed})");
+        }
+        assert_eq!(joints % joints_per_figure, 0, "whole figures");
+        if distance_fraction == 1.0 {
+            assert_eq!(joints, all_joints, "{name}: the whole crowd is in view");
+        } else {
+            assert!(
+                joints > 0 && joints < all_joints / 2,
+                "{name}: {joints} of {all_joints} joints drawn"
+            );
+        }
+    }
+}

@@ -8,15 +8,20 @@
 //! is in its clip, in frames) with `queue.write_buffer`, and `record` dispatches the three
 //! kernels: `place` (each figure's frames and blend, from its character's clock and its copy's
 //! lead), FK, and `instances`.
-//! Joint slots are fixed per figure (a sphere per joint), so their count is known on the CPU;
-//! bones are packed as they are written (roots and bones too short to draw have none) and
-//! counted on the GPU, and the renderer draws them with an indirect draw that reads that count.
+//! A figure wholly outside the frame's view (`set_cull`) writes no instances and a contact
+//! shadow of no size; the others' joints and bones are packed as they are written (roots and
+//! bones too short to draw have none) and counted on the GPU, and the renderer draws them with
+//! indirect draws that read those counts.
 
 use std::num::NonZeroU64;
 
+use wgpu::util::DeviceExt;
+
 use super::GpuFkError;
 use super::buffers::{GpuMotion, check_binding_size};
-use super::gpu_data::{Clock, DrawFigure, FigureClock, FkCharacter, PointLook, WorldTransform};
+use super::gpu_data::{
+    Clock, Cull, DrawFigure, FigureClock, FkCharacter, PointLook, WorldTransform,
+};
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
 use crate::render::gpu_data::FloorInstance;
@@ -43,7 +48,7 @@ impl FigurePipeline {
     }
 
     fn on_device(device: &wgpu::Device) -> FigurePipeline {
-        let layout = super::compute::storage_layout(
+        let layout = super::compute::layout(
             device,
             "fk draw",
             &[
@@ -56,6 +61,7 @@ impl FigurePipeline {
                 (6, false),
                 (10, false),
             ],
+            &[11],
         );
         let place_layout =
             super::compute::storage_layout(device, "fk place", &[(7, true), (8, true), (9, false)]);
@@ -86,6 +92,8 @@ pub struct FigureLayout {
     /// Which clock (of those `set_clocks` writes) it runs on, and how many frames ahead.
     pub clock: u32,
     pub copy_frames: f32,
+    /// How far outside the view its box may be and it still shows (`DrawFigure::cull_margin`).
+    pub cull_margin: f32,
 }
 
 /// A buffer that grows (doubling) when asked for more than it holds.
@@ -154,8 +162,11 @@ pub struct GpuFigures {
     bones: Grown,
     joints: Grown,
     shadows: Grown,
-    /// How many bones `instances` wrote this frame (a u32): the indirect draw's count.
-    drawn_bones: wgpu::Buffer,
+    /// How many bones and joints `instances` wrote this frame (two u32s): the indirect
+    /// draws' counts.
+    drawn: wgpu::Buffer,
+    /// The view figures are culled against (`Cull`).
+    cull: wgpu::Buffer,
     figure_count: usize,
     clock_count: usize,
     joint_count: u32,
@@ -177,11 +188,16 @@ impl GpuFigures {
             bones: Grown::new(device, "gpu bone instances", drawn),
             joints: Grown::new(device, "gpu joint instances", drawn),
             shadows: Grown::new(device, "gpu contact shadows", drawn),
-            drawn_bones: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("gpu bones drawn"),
-                size: 4,
+            drawn: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("gpu bones and joints drawn"),
+                size: 8,
                 usage: U::STORAGE | U::COPY_SRC | U::COPY_DST,
                 mapped_at_creation: false,
+            }),
+            cull: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("fk draw cull"),
+                contents: bytemuck::bytes_of(&Cull::default()),
+                usage: U::UNIFORM | U::COPY_DST,
             }),
             figure_count: 0,
             clock_count: 0,
@@ -242,7 +258,7 @@ impl GpuFigures {
                 first_look: figure.first_look,
                 joint_count,
                 point_count,
-                first_joint: joints as u32,
+                cull_margin: figure.cull_margin,
                 floor: figure.floor,
                 figure_height: figure.figure_height,
                 shadow_scale: figure.shadow_scale,
@@ -303,7 +319,8 @@ impl GpuFigures {
                 self.bones.binding(4, points * instance),
                 self.joints.binding(5, joints * instance),
                 self.shadows.binding(6, sizes.shadows),
-                whole(10, &self.drawn_bones),
+                whole(10, &self.drawn),
+                whole(11, &self.cull),
             ],
         });
         self.bind_groups = (!figures.is_empty()).then_some([place_group, fk_group, draw_group]);
@@ -329,6 +346,18 @@ impl GpuFigures {
         }
     }
 
+    /// The view this frame is drawn with (`clip_from_world`): figures wholly outside it
+    /// write no instances. `None` draws them all.
+    pub fn set_cull(&mut self, gpu: &Gpu, clip_from_world: Option<glam::Mat4>) {
+        let cull = Cull {
+            clip_from_world: clip_from_world.unwrap_or_default().to_cols_array_2d(),
+            enabled: u32::from(clip_from_world.is_some()),
+            padding: [0; 3],
+        };
+        gpu.queue
+            .write_buffer(&self.cull, 0, bytemuck::bytes_of(&cull));
+    }
+
     /// Places, poses and writes the instances of every figure: three dispatches in turn.
     pub fn record(
         &self,
@@ -340,7 +369,7 @@ impl GpuFigures {
             return;
         };
         let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
-        encoder.clear_buffer(&self.drawn_bones, 0, None);
+        encoder.clear_buffer(&self.drawn, 0, None);
         // One pass: wgpu orders the dispatches with a barrier wherever a buffer goes from
         // written to read, as each one reads what the one before wrote.
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -358,20 +387,35 @@ impl GpuFigures {
         }
     }
 
+    /// How many bones and joints the last submitted pass wrote (those of figures in view):
+    /// read back and waited for, for tests and benchmarks, not per frame.
+    pub fn read_drawn(&self, gpu: &Gpu) -> Result<[u32; 2], GpuFkError> {
+        let encoder = gpu.device.create_command_encoder(&Default::default());
+        let bytes = super::compute::read_back(gpu, encoder, &self.drawn, 8)?;
+        Ok(bytemuck::pod_read_unaligned(&bytes))
+    }
+
     /// What the renderer draws: `show_bones` and `show_joints` leave either out.
     pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
         GpuInstances {
             bones: &self.bones.buffer,
             bone_count: if show_bones {
                 InstanceCount::OnGpu {
-                    buffer: &self.drawn_bones,
+                    buffer: &self.drawn,
                     offset: 0,
                 }
             } else {
                 InstanceCount::Known(0)
             },
             joints: &self.joints.buffer,
-            joint_count: if show_joints { self.joint_count } else { 0 },
+            joint_count: if show_joints && self.joint_count > 0 {
+                InstanceCount::OnGpu {
+                    buffer: &self.drawn,
+                    offset: 4,
+                }
+            } else {
+                InstanceCount::Known(0)
+            },
             shadows: &self.shadows.buffer,
             shadow_count: self.figure_count as u32,
         }

@@ -101,8 +101,9 @@ pub struct DrawFigure {
     pub first_look: u32,
     pub joint_count: u32,
     pub point_count: u32,
-    /// Its first slot in the joint instances (one per joint; bones are packed as written).
-    pub first_joint: u32,
+    /// How far outside the view its box may be and it still shows (joint and bone radii,
+    /// the shadow it casts), in display units.
+    pub cull_margin: f32,
     /// The floor's height and the figure's, for its contact shadow.
     pub floor: f32,
     pub figure_height: f32,
@@ -112,6 +113,18 @@ pub struct DrawFigure {
     pub padding: u32,
 }
 const _: () = assert!(size_of::<DrawFigure>() == 80);
+
+/// `Cull` in shaders/fk_draw.wgsl (a uniform): the view a frame is drawn with, so that
+/// figures out of it write no instances.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Cull {
+    pub clip_from_world: [[f32; 4]; 4],
+    /// 0: draw every figure.
+    pub enabled: u32,
+    pub padding: [u32; 3],
+}
+const _: () = assert!(size_of::<Cull>() == 80);
 
 /// `PointLook` in shaders/fk_draw.wgsl: how one point of a skeleton is drawn.
 #[repr(C)]
@@ -226,10 +239,20 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("first_look", offset_of!(DrawFigure, first_look)),
                 ("joint_count", offset_of!(DrawFigure, joint_count)),
                 ("point_count", offset_of!(DrawFigure, point_count)),
-                ("first_joint", offset_of!(DrawFigure, first_joint)),
+                ("cull_margin", offset_of!(DrawFigure, cull_margin)),
                 ("floor", offset_of!(DrawFigure, floor)),
                 ("figure_height", offset_of!(DrawFigure, figure_height)),
                 ("shadow_scale", offset_of!(DrawFigure, shadow_scale)),
+            ],
+            attributes: None,
+        },
+        StructLayout {
+            wgsl_name: "Cull",
+            wgsl_source: crate::render::FK_DRAW_WGSL,
+            size: size_of::<Cull>(),
+            fields: vec![
+                ("clip_from_world", offset_of!(Cull, clip_from_world)),
+                ("enabled", offset_of!(Cull, enabled)),
             ],
             attributes: None,
         },

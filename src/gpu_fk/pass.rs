@@ -5,8 +5,6 @@
 //! positions --fk gpu`, the tests), where the copy back dominates. A drawing path keeps its
 //! output on the GPU and builds instances from it instead.
 
-use std::time::Duration;
-
 use wgpu::util::DeviceExt;
 
 use super::GpuFkError;
@@ -18,9 +16,6 @@ use crate::render::{FK_WGSL, Gpu};
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in shaders/fk.wgsl.
 pub(super) const WORKGROUP_SIZE: u32 = 64;
-
-/// Lavapipe is slow, and a hang must become an error, not a stuck command.
-const GPU_TIMEOUT: Duration = Duration::from_secs(60);
 
 /// One character to pose: a skeleton of the uploaded tables at a frame position.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -152,12 +147,6 @@ pub fn evaluate(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("fk readback"),
-        size: output_bytes,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("fk"),
         layout: &pipeline.layout,
@@ -180,40 +169,9 @@ pub fn evaluate(
         pass.set_bind_group(0, &bind_group, &[]);
         pass.dispatch_workgroups(workgroups as u32, 1, 1);
     }
-    encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, output_bytes);
-    let submission = gpu.queue.submit([encoder.finish()]);
-
-    let (sender, mapped) = std::sync::mpsc::channel();
-    readback
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |result| {
-            // A send to a dropped receiver only means the wait below already gave up.
-            let _ = sender.send(result);
-        });
-    gpu.device
-        .poll(wgpu::PollType::Wait {
-            submission_index: Some(submission),
-            timeout: Some(GPU_TIMEOUT),
-        })
-        .map_err(|error| GpuFkError::Wait(error.to_string()))?;
-    match mapped.try_recv() {
-        Ok(Ok(())) => {}
-        Ok(Err(error)) => return Err(GpuFkError::Map(error.to_string())),
-        Err(_) => return Err(GpuFkError::Map("the map callback did not run".into())),
-    }
-    // An uncaptured validation error leaves the output unwritten: report it, not zeros.
-    if let Some(error) = gpu.take_error() {
-        return Err(GpuFkError::Device(error));
-    }
-    let transforms = {
-        let mapped = readback
-            .slice(..)
-            .get_mapped_range()
-            .map_err(|error| GpuFkError::Map(error.to_string()))?;
-        // Copies whatever the mapping's alignment: it need not suit `WorldTransform`.
-        bytemuck::pod_collect_to_vec(&mapped[..])
-    };
-    readback.unmap();
+    let bytes = super::compute::read_back(gpu, encoder, &output, output_bytes)?;
+    // Copies whatever the bytes' alignment: it need not suit `WorldTransform`.
+    let transforms = bytemuck::pod_collect_to_vec(&bytes);
     Ok(Evaluated { transforms, starts })
 }
 

@@ -120,7 +120,7 @@ pub struct GpuInstances<'a> {
     pub bones: &'a wgpu::Buffer,
     pub bone_count: InstanceCount<'a>,
     pub joints: &'a wgpu::Buffer,
-    pub joint_count: u32,
+    pub joint_count: InstanceCount<'a>,
     pub shadows: &'a wgpu::Buffer,
     pub shadow_count: u32,
 }

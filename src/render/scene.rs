@@ -126,12 +126,21 @@ pub struct FrameBuffers {
     ghost_joints: GrowingBuffer,
     floor: GrowingBuffer,
     lines: GrowingBuffer,
-    /// `DrawIndexedIndirect` arguments of GPU-counted bones: the mesh's part written by
-    /// `prepare`, the instance count copied from the GPU's counter by `render`.
+    /// `DrawIndexedIndirect` arguments of GPU-counted instances, at `INDIRECT_BONES`,
+    /// `INDIRECT_JOINTS` and `INDIRECT_SHADOW_JOINTS` (the shadow map draws the coarsest
+    /// sphere): the mesh's part written by `prepare`, the instance count copied from the
+    /// GPU's counter by `render`.
     indirect: wgpu::Buffer,
-    /// The index count `indirect` holds, written only when it changes.
-    indirect_index_count: Option<u32>,
+    /// The index counts `indirect` holds, written only when they change.
+    indirect_index_counts: Option<[u32; 3]>,
 }
+
+const INDIRECT_ARGS: u64 = std::mem::size_of::<wgpu::util::DrawIndexedIndirectArgs>() as u64;
+const INDIRECT_BONES: u64 = 0;
+const INDIRECT_JOINTS: u64 = INDIRECT_ARGS;
+const INDIRECT_SHADOW_JOINTS: u64 = 2 * INDIRECT_ARGS;
+/// Where `instance_count` is in the arguments.
+const INSTANCE_COUNT_OFFSET: u64 = 4;
 
 impl SceneRenderer {
     /// `sample_count` is 1 or 4 (see `Gpu::max_msaa_samples`).
@@ -319,12 +328,12 @@ impl SceneRenderer {
                 256 * std::mem::size_of::<LineVertex>() as u64,
             ),
             indirect: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("gpu bones indirect"),
-                size: std::mem::size_of::<wgpu::util::DrawIndexedIndirectArgs>() as u64,
+                label: Some("gpu instances indirect"),
+                size: 3 * INDIRECT_ARGS,
                 usage: wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
-            indirect_index_count: None,
+            indirect_index_counts: None,
         }
     }
 
@@ -367,21 +376,28 @@ impl SceneRenderer {
             shadow_bias,
         };
         queue.write_buffer(&buffers.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let index_count = self.bone_mesh(draw.bone_mesh).index_count;
-        if let Some(gpu) = &draw.gpu_instances
-            && let InstanceCount::OnGpu { .. } = gpu.bone_count
-            && buffers.indirect_index_count != Some(index_count)
-        {
-            // The instance count is 0 here; `render` copies the GPU's in every frame.
-            buffers.indirect_index_count = Some(index_count);
-            let args = wgpu::util::DrawIndexedIndirectArgs {
-                index_count,
-                instance_count: 0,
-                first_index: 0,
-                base_vertex: 0,
-                first_instance: 0,
-            };
-            queue.write_buffer(&buffers.indirect, 0, args.as_bytes());
+        let index_counts = [
+            self.bone_mesh(draw.bone_mesh).index_count,
+            self.joint_meshes[draw.sphere_detail.index()].index_count,
+            self.joint_meshes[0].index_count,
+        ];
+        if draw.gpu_instances.is_some() && buffers.indirect_index_counts != Some(index_counts) {
+            // The instance counts are 0 here; `render` copies the GPU's in every frame.
+            buffers.indirect_index_counts = Some(index_counts);
+            for (index_count, offset) in index_counts.into_iter().zip([
+                INDIRECT_BONES,
+                INDIRECT_JOINTS,
+                INDIRECT_SHADOW_JOINTS,
+            ]) {
+                let args = wgpu::util::DrawIndexedIndirectArgs {
+                    index_count,
+                    instance_count: 0,
+                    first_index: 0,
+                    base_vertex: 0,
+                    first_instance: 0,
+                };
+                queue.write_buffer(&buffers.indirect, offset, args.as_bytes());
+            }
         }
         buffers.bones.write(device, queue, &draw.bones);
         buffers.joints.write(device, queue, &draw.joints);
@@ -440,11 +456,23 @@ impl SceneRenderer {
             Some(msaa) => (msaa, Some(output)),
             None => (output, None),
         };
-        if let Some(gpu) = &draw.gpu_instances
-            && let InstanceCount::OnGpu { buffer, offset } = gpu.bone_count
-        {
-            // `instance_count` is the second u32 of the arguments.
-            encoder.copy_buffer_to_buffer(buffer, offset, &buffers.indirect, 4, 4);
+        if let Some(gpu) = &draw.gpu_instances {
+            let counted = [
+                (gpu.bone_count, INDIRECT_BONES),
+                (gpu.joint_count, INDIRECT_JOINTS),
+                (gpu.joint_count, INDIRECT_SHADOW_JOINTS),
+            ];
+            for (count, args) in counted {
+                if let InstanceCount::OnGpu { buffer, offset } = count {
+                    encoder.copy_buffer_to_buffer(
+                        buffer,
+                        offset,
+                        &buffers.indirect,
+                        args + INSTANCE_COUNT_OFFSET,
+                        4,
+                    );
+                }
+            }
         }
         if draw.shadow_map.is_some() {
             self.render_shadow_map(encoder, draw, buffers);
@@ -504,7 +532,7 @@ impl SceneRenderer {
             &self.mesh_pipeline,
             (bone_mesh, joint_mesh),
             buffers,
-            gpu,
+            gpu.map(|gpu| (gpu, INDIRECT_JOINTS)),
         );
         // Blended passes after everything opaque, nearest last: the floor (under all), the
         // ghosts, then lines on top of the ghosts.
@@ -571,7 +599,9 @@ impl SceneRenderer {
                     pipeline,
                     (self.bone_mesh(draw.bone_mesh), &self.joint_meshes[0]),
                     buffers,
-                    draw.gpu_instances.as_ref(),
+                    draw.gpu_instances
+                        .as_ref()
+                        .map(|gpu| (gpu, INDIRECT_SHADOW_JOINTS)),
                 );
             },
         );
@@ -597,25 +627,27 @@ fn draw_meshes<const N: usize>(
 }
 
 /// The opaque bones and joints of `buffers` and of `gpu`, drawn with `bone_mesh` and
-/// `joint_mesh`; GPU-counted bones through `buffers.indirect` (filled by `render`).
+/// `joint_mesh`; GPU-counted ones through `buffers.indirect` (filled by `render`), the joints'
+/// arguments at `joint_args` (those of `joint_mesh`).
 fn draw_opaque(
     pass: &mut wgpu::RenderPass,
     pipeline: &wgpu::RenderPipeline,
     (bone_mesh, joint_mesh): (&GpuMesh, &GpuMesh),
     buffers: &FrameBuffers,
-    gpu: Option<&GpuInstances>,
+    gpu: Option<(&GpuInstances, u64)>,
 ) {
-    let (gpu_joints, known_gpu_bones) = match gpu {
-        Some(gpu) => (
-            (joint_mesh, gpu.joints, gpu.joint_count),
-            match gpu.bone_count {
-                InstanceCount::Known(count) => (bone_mesh, gpu.bones, count),
-                InstanceCount::OnGpu { .. } => (bone_mesh, gpu.bones, 0),
-            },
+    let known = |mesh, instances, count: InstanceCount| match count {
+        InstanceCount::Known(count) => (mesh, instances, count),
+        InstanceCount::OnGpu { .. } => (mesh, instances, 0),
+    };
+    let (gpu_bones, gpu_joints) = match gpu {
+        Some((gpu, _)) => (
+            known(bone_mesh, gpu.bones, gpu.bone_count),
+            known(joint_mesh, gpu.joints, gpu.joint_count),
         ),
         None => (
-            (joint_mesh, &buffers.joints.buffer, 0),
             (bone_mesh, &buffers.bones.buffer, 0),
+            (joint_mesh, &buffers.joints.buffer, 0),
         ),
     };
     draw_meshes(
@@ -624,15 +656,21 @@ fn draw_opaque(
         [
             (bone_mesh, &buffers.bones.buffer, buffers.bones.len),
             (joint_mesh, &buffers.joints.buffer, buffers.joints.len),
-            known_gpu_bones,
+            gpu_bones,
             gpu_joints,
         ],
     );
-    if let Some(gpu) = gpu.filter(|gpu| matches!(gpu.bone_count, InstanceCount::OnGpu { .. })) {
-        pass.set_vertex_buffer(0, bone_mesh.vertices.slice(..));
-        pass.set_vertex_buffer(1, gpu.bones.slice(..));
-        pass.set_index_buffer(bone_mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed_indirect(&buffers.indirect, 0);
+    let Some((gpu, joint_args)) = gpu else { return };
+    for (mesh, instances, count, args) in [
+        (bone_mesh, gpu.bones, gpu.bone_count, INDIRECT_BONES),
+        (joint_mesh, gpu.joints, gpu.joint_count, joint_args),
+    ] {
+        if let InstanceCount::OnGpu { .. } = count {
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instances.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+            pass.draw_indexed_indirect(&buffers.indirect, args);
+        }
     }
 }
 

@@ -68,13 +68,23 @@ impl Default for FrameSettings {
 }
 
 /// The frame `stage` holds since its last `build`, seen by `camera` in `target`.
+/// The view's clip_from_world for `target`: what `draw_data` draws with, and what GPU FK
+/// culls against.
+pub fn clip_from_world(
+    stage: &Stage,
+    camera: &OrbitCamera,
+    target: &FrameTarget,
+    copies: usize,
+) -> glam::Mat4 {
+    camera.clip_from_world(target.aspect(), stage.scene_radius(copies, camera))
+}
+
 pub fn draw_data<'a>(
     stage: &'a Stage,
     camera: &OrbitCamera,
     target: FrameTarget,
     settings: &FrameSettings,
 ) -> DrawData<'a> {
-    let scene_radius = stage.scene_radius(settings.copies, camera);
     let (_, view_height) = target.view_size();
     let look = stage.look();
     let light_direction = key_light(camera);
@@ -114,7 +124,7 @@ pub fn draw_data<'a>(
     };
     DrawData {
         view: View {
-            clip_from_world: camera.clip_from_world(target.aspect(), scene_radius),
+            clip_from_world: clip_from_world(stage, camera, &target, settings.copies),
             eye: camera.eye(),
             light_direction,
             viewport: target.viewport,

@@ -63,6 +63,10 @@ pub struct GpuStage {
     clocks: Vec<Clock>,
 }
 
+/// How far a figure's shadow may fall from it, in figure heights: a figure this close to the
+/// view is drawn (and casts its shadow into it) though it is itself outside.
+const SHADOW_REACH: f32 = 1.0;
+
 /// Why `options` cannot be drawn by the GPU path, if they cannot.
 pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
     if options.look.bones != BoneStyle::Octahedron {
@@ -147,13 +151,15 @@ impl GpuStage {
 
     /// Writes this frame's clocks and records into `encoder` the pass that poses every
     /// figure at `seconds` and writes its instances: record the frame that draws
-    /// `instances` after it.
+    /// `instances` after it. `view`: the clip_from_world the frame is drawn with, so that
+    /// figures out of it write none (`None` draws every one).
     pub fn update(
         &mut self,
         gpu: &Gpu,
         stage: &Stage,
         seconds: f64,
         options: &StageOptions,
+        view: Option<Mat4>,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<(), GpuFkError> {
         if let Err(error) = self.sync(gpu, stage) {
@@ -185,6 +191,7 @@ impl GpuStage {
                 .map(|character| clock(character, seconds, options)),
         );
         self.figures.set_clocks(gpu, &self.clocks);
+        self.figures.set_cull(gpu, view);
         self.figures.record(encoder, &self.fk, &self.pipeline);
         Ok(())
     }
@@ -212,6 +219,11 @@ impl GpuStage {
                 character.evaluator.rig(),
                 &character.colors_in(options.look.theme),
             ));
+            let thickest = looks[first_look as usize..]
+                .iter()
+                .map(|look| look.bone_radius.max(look.joint_radius))
+                .fold(0.0f32, f32::max);
+            let cull_margin = thickest + character.figure_size.y * SHADOW_REACH;
             let evaluator = &character.evaluator;
             let frames_per_clip = evaluator.duration() / evaluator.frame_time();
             for copy in 0..copies {
@@ -232,6 +244,7 @@ impl GpuStage {
                     shadow_scale,
                     clock: clock_index,
                     copy_frames: (fraction * frames_per_clip) as f32,
+                    cull_margin,
                 });
             }
         }
@@ -249,6 +262,12 @@ impl GpuStage {
     pub fn instances(&self, options: &StageOptions) -> GpuInstances<'_> {
         self.figures
             .instances(options.show_bones, options.show_joints)
+    }
+
+    /// Bones and joints the last pass submitted wrote: those of the figures in view
+    /// (`GpuFigures::read_drawn`; waits for the GPU).
+    pub fn drawn_counts(&self, gpu: &Gpu) -> Result<[u32; 2], GpuFkError> {
+        self.figures.read_drawn(gpu)
     }
 
     /// Figures laid out by the last `update`.

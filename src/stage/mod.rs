@@ -26,7 +26,7 @@ mod strobe;
 mod trails;
 
 pub use character::{Character, UpChoice};
-pub use frame::{FrameSettings, FrameTarget, draw_data};
+pub use frame::{FrameSettings, FrameTarget, clip_from_world, draw_data};
 pub use gpu_figures::{GpuStage, unsupported as gpu_unsupported};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};

@@ -74,11 +74,14 @@ impl GpuPosing {
         let (_, figures) = held.as_mut()?;
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let options = viewer.stage_options();
+        // Culled against the 3D view: a library's tiles out of it cost nothing to draw.
+        let view = viewer.scene_clip_from_world();
         if let Err(error) = figures.update(
             gpu,
             &viewer.stage,
             viewer.clock.time(),
             &options,
+            Some(view),
             &mut encoder,
         ) {
             *held = None;

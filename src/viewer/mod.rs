@@ -497,6 +497,20 @@ impl Viewer {
         (draw, size)
     }
 
+    /// The 3D view's clip_from_world, as `scene_draw_data` draws it.
+    pub fn scene_clip_from_world(&self) -> glam::Mat4 {
+        let size = (
+            self.viewport.width().round().max(1.0) as u32,
+            self.viewport.height().round().max(1.0) as u32,
+        );
+        crate::stage::clip_from_world(
+            &self.stage,
+            &self.camera,
+            &FrameTarget::whole(size.0, size.1),
+            self.copies,
+        )
+    }
+
     /// Compare's two views, when chosen: (A, B), each alone in its own view, one timeline.
     pub fn two_views(&self) -> Option<(usize, usize)> {
         let compare = &self.compare;

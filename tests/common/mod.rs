@@ -28,6 +28,9 @@ impl Xvfb {
                 "1280x800x24",
                 "-nolisten",
                 "tcp",
+                // A test that closes its last window and opens another: without this the
+                // server resets as the last client goes, and refuses the next one meanwhile.
+                "-noreset",
             ])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
