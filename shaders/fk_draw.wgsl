@@ -68,6 +68,14 @@ struct Clock {
     flags: u32,
 };
 
+// How many bones and joints were written, in the first slots of `bones` and `joints`: the
+// instance counts of the indirect draws (zeroed by `place`).
+struct Drawn {
+    bones: atomic<u32>,
+    joints: atomic<u32>,
+};
+@group(0) @binding(10) var<storage, read_write> drawn: Drawn;
+
 @group(0) @binding(7) var<storage, read> figure_clocks: array<FigureClock>;
 @group(0) @binding(8) var<storage, read> clocks: array<Clock>;
 @group(0) @binding(9) var<storage, read_write> placed: array<FkCharacter>;
@@ -76,6 +84,11 @@ struct Clock {
 fn place(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= arrayLength(&figure_clocks) {
         return;
+    }
+    if id.x == 0u {
+        // Counted from zero by `instances`, the dispatch after this one.
+        atomicStore(&drawn.bones, 0u);
+        atomicStore(&drawn.joints, 0u);
     }
     let figure = figure_clocks[id.x];
     let clock = clocks[figure.clock];
@@ -112,13 +125,6 @@ fn place(@builtin(global_invocation_id) id: vec3<u32>) {
 @group(0) @binding(4) var<storage, read_write> bones: array<u32>;
 @group(0) @binding(5) var<storage, read_write> joints: array<u32>;
 @group(0) @binding(6) var<storage, read_write> shadows: array<f32>;
-// How many bones and joints were written, in the first slots of `bones` and `joints`: the
-// instance counts of the indirect draws (zeroed before each dispatch).
-struct Drawn {
-    bones: atomic<u32>,
-    joints: atomic<u32>,
-};
-@group(0) @binding(10) var<storage, read_write> drawn: Drawn;
 
 // The view the frame is drawn with: a figure whose box (grown by its `cull_margin`) lies
 // wholly outside it writes no instances, so it costs nothing to draw.

@@ -63,8 +63,11 @@ impl FigurePipeline {
             ],
             &[11],
         );
-        let place_layout =
-            super::compute::storage_layout(device, "fk place", &[(7, true), (8, true), (9, false)]);
+        let place_layout = super::compute::storage_layout(
+            device,
+            "fk place",
+            &[(7, true), (8, true), (9, false), (10, false)],
+        );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk_draw.wgsl"),
             source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
@@ -165,8 +168,10 @@ pub struct GpuFigures {
     /// How many bones and joints `instances` wrote this frame (two u32s): the indirect
     /// draws' counts.
     drawn: wgpu::Buffer,
-    /// The view figures are culled against (`Cull`).
+    /// The view figures are culled against (`Cull`), and what it holds (written only when
+    /// the view changes).
     cull: wgpu::Buffer,
+    cull_written: Cull,
     figure_count: usize,
     clock_count: usize,
     joint_count: u32,
@@ -199,6 +204,7 @@ impl GpuFigures {
                 contents: bytemuck::bytes_of(&Cull::default()),
                 usage: U::UNIFORM | U::COPY_DST,
             }),
+            cull_written: Cull::default(),
             figure_count: 0,
             clock_count: 0,
             joint_count: 0,
@@ -295,6 +301,7 @@ impl GpuFigures {
                 self.figure_clocks.binding(7, sizes.figure_clocks),
                 self.clocks.binding(8, clock_bytes),
                 self.characters.binding(9, sizes.characters),
+                whole(10, &self.drawn),
             ],
         });
         let fk_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -354,8 +361,11 @@ impl GpuFigures {
             enabled: u32::from(clip_from_world.is_some()),
             padding: [0; 3],
         };
-        gpu.queue
-            .write_buffer(&self.cull, 0, bytemuck::bytes_of(&cull));
+        if cull != self.cull_written {
+            gpu.queue
+                .write_buffer(&self.cull, 0, bytemuck::bytes_of(&cull));
+            self.cull_written = cull;
+        }
     }
 
     /// Places, poses and writes the instances of every figure: three dispatches in turn.
@@ -369,8 +379,7 @@ impl GpuFigures {
             return;
         };
         let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
-        encoder.clear_buffer(&self.drawn, 0, None);
-        // One pass: wgpu orders the dispatches with a barrier wherever a buffer goes from
+        // One pass (`place` zeroes the counts `instances` adds to): wgpu orders the dispatches with a barrier wherever a buffer goes from
         // written to read, as each one reads what the one before wrote.
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("fk place, pose, instances"),
