@@ -3,7 +3,7 @@
 //! Both the cached evaluator and the streaming one (bounds over huge files) use them, so
 //! the FK rules of docs/fk.md live in exactly one place.
 
-use glam::{Affine3A, DQuat, DVec3, Quat, Vec3};
+use glam::{Affine3A, DQuat, Quat, Vec3};
 use kinema_bvh::{Axis, Motion, Skeleton};
 
 use super::Pose;
@@ -230,12 +230,7 @@ impl Rig {
         let mut rotation = DQuat::IDENTITY;
         for &(axis, column) in &drive.rotations[..usize::from(drive.rotation_count)] {
             let angle = f64::from(frame[column as usize]).to_radians();
-            let axis = match axis {
-                Axis::X => DVec3::X,
-                Axis::Y => DVec3::Y,
-                Axis::Z => DVec3::Z,
-            };
-            rotation *= DQuat::from_axis_angle(axis, angle);
+            rotation = then_about_axis(rotation, axis, angle);
         }
         rotation.normalize().as_quat()
     }
@@ -313,5 +308,45 @@ impl Rig {
             );
         }
         self.compose(pose);
+    }
+}
+
+/// `rotation * DQuat::from_axis_angle(axis, radians)`, with the terms that are zero for a
+/// rotation about a coordinate axis left out: the same value, in half the multiplications
+/// (loading a library converts every joint of every frame).
+fn then_about_axis(rotation: DQuat, axis: Axis, radians: f64) -> DQuat {
+    let (s, c) = (radians * 0.5).sin_cos();
+    let DQuat { x, y, z, w } = rotation;
+    match axis {
+        Axis::X => DQuat::from_xyzw(w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s),
+        Axis::Y => DQuat::from_xyzw(x * c - z * s, w * s + y * c, x * s + z * c, w * c - y * s),
+        Axis::Z => DQuat::from_xyzw(x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+
+    #[test]
+    fn turning_about_an_axis_is_the_full_product() {
+        let mut rotation = DQuat::from_xyzw(0.1, -0.7, 0.3, 0.6).normalize();
+        for (step, axis) in [Axis::X, Axis::Y, Axis::Z, Axis::Y, Axis::X, Axis::Z]
+            .into_iter()
+            .enumerate()
+        {
+            let radians = 0.37 + 1.9 * step as f64 - if step % 2 == 0 { 3.0 } else { 0.0 };
+            let unit = match axis {
+                Axis::X => DVec3::X,
+                Axis::Y => DVec3::Y,
+                Axis::Z => DVec3::Z,
+            };
+            let full = rotation * DQuat::from_axis_angle(unit, radians);
+            let fast = then_about_axis(rotation, axis, radians);
+            assert!((full - fast).length() < 1e-15, "{axis:?}: {full} vs {fast}");
+            rotation = fast;
+        }
     }
 }

@@ -3,8 +3,10 @@
 //! How it works: digits accumulate into a u64 mantissa and a decimal exponent. When the
 //! mantissa fits in f32's 24-bit significand and |exponent| <= 10, both `m` and `10^e` are
 //! exact in f32, so one IEEE multiply or divide gives the correctly rounded result (Clinger's
-//! fast path). That covers nearly every value in real mocap files; anything else goes to
-//! `str::parse::<f32>`, which is correct for all inputs. Either way the result is the f32
+//! fast path). Longer mantissas (up to 53 bits, |exponent| <= 22) go through f64 the same
+//! way and are rounded once more to f32, which is exact except exactly halfway between two
+//! f32s (`through_f64`). That covers nearly every value in real mocap files; anything else
+//! goes to `str::parse::<f32>`, which is correct for all inputs. Either way the result is the f32
 //! nearest to the decimal, so writing with `{}` and parsing back is exact.
 
 /// Outcome of scanning one token.
@@ -173,6 +175,12 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
                 i,
             );
         }
+        if let Some(magnitude) = through_f64(mantissa, exponent) {
+            return (
+                Scanned::Value(if negative { -magnitude } else { magnitude }),
+                i,
+            );
+        }
     }
     // The grammar above admits only ASCII sign, digits, '.', 'e', so this is valid UTF-8 and
     // a valid Rust float literal.
@@ -182,6 +190,39 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
         _ => (Scanned::OutOfRange, i),
     }
 }
+
+/// `mantissa × 10^exponent` rounded to f32, for mantissas of up to 53 bits and |exponent|
+/// <= 22 (more digits than f32's fast path takes: `-12.3456789`), or `None` to leave it to
+/// `str::parse`. Both factors are exact in f64, so one multiply or divide gives the f64
+/// nearest the decimal; rounding that to f32 gives the f32 nearest the decimal too, unless it
+/// lands exactly halfway between two f32s (then the decimal itself may lie just off the
+/// halfway point, on either side): that rare case, and subnormals, are refused.
+#[inline]
+fn through_f64(mantissa: u64, exponent: i32) -> Option<f32> {
+    if mantissa > 1 << 53 || !(-22..=22).contains(&exponent) {
+        return None;
+    }
+    let m = mantissa as f64;
+    let value = if exponent >= 0 {
+        m * POW10_F64[exponent as usize]
+    } else {
+        m / POW10_F64[(-exponent) as usize]
+    };
+    if value == 0.0 {
+        return Some(0.0);
+    }
+    // f32 keeps the top 23 of f64's 52 fraction bits: halfway is the 29 dropped bits at
+    // exactly 1000…0.
+    const DROPPED: u64 = (1 << 29) - 1;
+    let halfway = value.to_bits() & DROPPED == 1 << 28;
+    let in_normal_range = (f64::from(f32::MIN_POSITIVE)..=f64::from(f32::MAX)).contains(&value);
+    (!halfway && in_normal_range).then_some(value as f32)
+}
+
+const POW10_F64: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
 
 #[cold]
 fn not_a_number(bytes: &[u8], start: usize, from: usize) -> (Scanned, usize) {
@@ -246,6 +287,10 @@ mod tests {
             "1e-45",
             "12345678901234567890123",
             "0.000000000000000000000000123",
+            "1.0000000596046448",
+            "-1.0000000596046448",
+            "12.3456789",
+            "-0.123456789012",
         ] {
             let expected: f32 = text.parse().unwrap();
             match value(text) {
@@ -257,6 +302,22 @@ mod tests {
                 other => panic!("{text}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn the_f64_route_refuses_what_lands_halfway_between_two_f32s() {
+        // 2^24 + 1 is halfway between 2^24 and 2^24 + 2: the f64 is exact, but a decimal a
+        // hair above it would round to the same f64, and f32 must round it up.
+        assert_eq!(through_f64(16_777_217, 0), None);
+        assert_eq!(through_f64(167_772_170, -1), None);
+        assert_eq!(through_f64(16_777_219, 0), None);
+        assert_eq!(through_f64(123_456_789, -7), Some(12.345_679));
+        assert_eq!(through_f64(16_777_218, 0), Some(16_777_218.0));
+        // Subnormal f32s and out-of-range values go to std.
+        assert_eq!(through_f64(1, -40), None);
+        assert_eq!(through_f64(1, 0), Some(1.0));
+        assert_eq!(through_f64(0, -3), Some(0.0));
+        assert_eq!(through_f64(1 << 53 | 1, 0), None);
     }
 
     #[test]
@@ -291,9 +352,9 @@ mod tests {
             state ^= state << 17;
             state
         };
-        for _ in 0..200_000 {
+        for _ in 0..400_000 {
             let integer_digits = (next() % 12) as usize;
-            let fraction_digits = (next() % 14) as usize;
+            let fraction_digits = (next() % 18) as usize;
             let mut text = String::new();
             if next() % 3 == 0 {
                 text.push('-');

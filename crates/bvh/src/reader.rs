@@ -7,7 +7,7 @@
 //! carried into the next read.
 
 use std::fs::File;
-use std::io::{ErrorKind, Read};
+use std::io::Read;
 use std::path::Path;
 
 use crate::error::{Found, LoadError, ParseErrorKind};
@@ -145,25 +145,11 @@ fn ran_out(kind: &ParseErrorKind) -> bool {
     }
 }
 
-/// Appends up to `want` bytes; returns whether the stream has ended.
+/// Appends up to `want` bytes; returns whether the stream has ended. Reads into the
+/// buffer's spare room without zeroing it first: a library opens thousands of files, each
+/// far smaller than the motion buffer's 8 MB.
 fn fill(reader: &mut impl Read, buffer: &mut Vec<u8>, want: usize) -> std::io::Result<bool> {
-    let target = buffer.len() + want;
-    buffer.reserve(want);
-    while buffer.len() < target {
-        let old_len = buffer.len();
-        buffer.resize(target, 0);
-        match reader.read(&mut buffer[old_len..]) {
-            Ok(0) => {
-                buffer.truncate(old_len);
-                return Ok(true);
-            }
-            Ok(read) => buffer.truncate(old_len + read),
-            Err(error) if error.kind() == ErrorKind::Interrupted => buffer.truncate(old_len),
-            Err(error) => {
-                buffer.truncate(old_len);
-                return Err(error);
-            }
-        }
-    }
-    Ok(false)
+    let want = want as u64;
+    let read = reader.by_ref().take(want).read_to_end(buffer)?;
+    Ok((read as u64) < want)
 }
