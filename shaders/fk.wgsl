@@ -20,10 +20,17 @@ struct FkSkeleton {
     first_point: u32,
     joint_count: u32,
     point_count: u32,
-    // Index in `motion_values` of frame 0's first channel.
+    // Index in its page of `motion_values` of frame 0's first channel.
     motion_first: u32,
     channel_count: u32,
     frame_count: u32,
+    // Which page of motion values holds its motion: a dispatch reads one page.
+    page: u32,
+};
+
+// The page this dispatch's `motion_values` is; characters of other pages are left to theirs.
+struct FkPage {
+    number: vec4<u32>,
 };
 
 // A joint or an End Site (End Sites have no channels).
@@ -45,6 +52,7 @@ struct FkPoint {
 @group(0) @binding(2) var<storage, read> points: array<FkPoint>;
 @group(0) @binding(3) var<storage, read> characters: array<FkCharacter>;
 @group(0) @binding(4) var<storage, read_write> world_from_point: array<WorldTransform>;
+@group(0) @binding(5) var<uniform> fk_page: FkPage;
 
 // sin and cos of an angle in degrees, to about 1 ulp on every GPU: WGSL (and Vulkan) allow
 // sin and cos an absolute error of 2^-11, far above the 1e-5 of a figure's height that FK
@@ -223,6 +231,9 @@ fn evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let character = characters[id.x];
     let skeleton = skeletons[character.skeleton];
+    if skeleton.page != fk_page.number.x {
+        return;
+    }
     let animated = skeleton.frame_count > 0u;
     // As the CPU: on a frame, or between a frame and itself, no blending at all.
     let blending = animated && character.blend != 0.0 && character.frame != character.next;

@@ -453,8 +453,8 @@ fn a_dispatch_outside_the_tables_is_refused_before_it_runs() {
 }
 
 /// A library's tables grow as its files arrive: motions appended after those on the GPU (the
-/// buffers growing, what they held copied over) read their own rows, and the first ones
-/// still read theirs.
+/// buffers growing, what they held copied over, motions that do not fit starting a page of
+/// their own) read their own rows, and the first ones still read theirs.
 #[test]
 fn tables_appended_to_those_on_the_gpu_read_their_own_rows() {
     let gpu = gpu();
@@ -472,7 +472,18 @@ fn tables_appended_to_those_on_the_gpu_read_their_own_rows() {
         .iter()
         .map(|bvh| PoseEvaluator::new(bvh.skeleton(), bvh.motion(), TranslationMode::Auto).unwrap())
         .collect();
-    let mut motion = GpuMotion::upload(&gpu, &MotionTables::new()).unwrap();
+    // Pages just large enough for the largest motion: most motions start a page of their
+    // own, and each FK dispatch reads one page.
+    let largest = files
+        .iter()
+        .zip(&evaluators)
+        .map(|(bvh, evaluator)| {
+            let cached = 4 * evaluator.rig().joint_count() + 3 * evaluator.translated_count();
+            (bvh.motion().values().len()).max(evaluator.frame_count() * cached)
+        })
+        .max()
+        .unwrap();
+    let mut motion = GpuMotion::empty(&gpu, largest);
     let mut skeletons = Vec::new();
     for (bvh, evaluator) in files.iter().zip(&evaluators) {
         let mut tables = motion.next_tables();
@@ -486,6 +497,11 @@ fn tables_appended_to_those_on_the_gpu_read_their_own_rows() {
         assert!(motion.bytes() > before);
         skeletons.push([from_values, from_cache]);
     }
+    assert!(
+        motion.page_count() >= 4,
+        "{} pages of motion values",
+        motion.page_count()
+    );
     // Tables made before the last append would index the wrong rows: refused.
     let stale = MotionTables::new();
     assert!(motion.append(&gpu, &stale).is_err());

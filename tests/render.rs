@@ -871,3 +871,90 @@ fn gpu_fk_culls_the_figures_out_of_view_and_only_those() {
         }
     }
 }
+
+/// A library's tiles from several pages of motion values (pages made small here; a GPU binds
+/// 128 MB or so per buffer, less than a big library's motions): each FK dispatch poses its
+/// page's tiles, and the grid is the CPU's picture.
+#[test]
+fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
+    use kinema::render::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{Gpu, SceneRenderer};
+    use kinema::stage::{FrameSettings, FrameTarget, GpuStage, clip_from_world, draw_data};
+    let dir = kinema_testkit::vendored_dir();
+    let mut tiles = Vec::new();
+    for name in kinema_testkit::file_names(&dir) {
+        if !name.ends_with(".bvh") || name.contains("truncated") {
+            continue;
+        }
+        if let Ok(tile) = kinema::library::load::load_tile(&dir.join(&name), tiles.len()) {
+            tiles.push(tile);
+        }
+    }
+    assert!(tiles.len() >= 8, "{} tiles", tiles.len());
+    let largest = tiles
+        .iter()
+        .map(|c| {
+            let e = &c.evaluator;
+            e.frame_count() * (4 * e.rig().joint_count() + 3 * e.translated_count())
+        })
+        .max()
+        .unwrap();
+    let mut stage = Stage::new(tiles);
+    kinema::library::grid::arrange(&mut stage, 0);
+    let options = StageOptions {
+        wrap: Wrap::Loop,
+        ..StageOptions::default()
+    };
+    let (width, height) = (320, 180);
+    let mut camera = OrbitCamera {
+        pitch: 32f32.to_radians(),
+        ..OrbitCamera::default()
+    };
+    camera.fit(&stage.bounds(1), width as f32 / height as f32);
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let target = FrameTarget::whole(width, height);
+    let settings = FrameSettings::default();
+    let seconds = 0.7;
+
+    stage.build(seconds, &options);
+    let mut offscreen = Offscreen::new(&gpu, &renderer, width, height);
+    offscreen
+        .draw(
+            &gpu,
+            &renderer,
+            &draw_data(&stage, &camera, target, &settings),
+        )
+        .unwrap();
+    let cpu = offscreen.read(&gpu).unwrap();
+
+    stage.clear_figures();
+    let mut figures = GpuStage::with_page_values(&gpu, &stage, largest).unwrap();
+    assert!(figures.page_count() >= 3, "{} pages", figures.page_count());
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    let view = clip_from_world(&stage, &camera, &target, 1);
+    figures
+        .update(&gpu, &stage, seconds, &options, Some(view), &mut encoder)
+        .unwrap();
+    gpu.queue.submit([encoder.finish()]);
+    let mut draw = draw_data(&stage, &camera, target, &settings);
+    draw.gpu_instances = Some(figures.instances(&options));
+    offscreen.draw(&gpu, &renderer, &draw).unwrap();
+    let on_gpu = offscreen.read(&gpu).unwrap();
+    let allowed = (f64::from(width * height) * golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let differing = differing_pixels(&cpu, &on_gpu);
+    if differing > allowed {
+        let dir = failure_dir();
+        cpu.save_png(&dir.join("gpu_fk_pages-cpu.png")).unwrap();
+        on_gpu.save_png(&dir.join("gpu_fk_pages-gpu.png")).unwrap();
+        panic!("tiles from pages differ in {differing} pixels (at most {allowed})");
+    }
+    // Every tile is drawn: as many joints as the tiles have.
+    let joints: usize = stage
+        .characters
+        .iter()
+        .map(|c| c.evaluator.rig().joint_count())
+        .sum();
+    let [_, drawn_joints] = figures.drawn_counts(&gpu).unwrap();
+    assert_eq!(drawn_joints as usize, joints);
+}

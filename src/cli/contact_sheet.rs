@@ -14,13 +14,18 @@ use crate::render::AdapterPreference;
 use crate::stage::{Stage, StageOptions};
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    let output = args.output.as_deref().context("-o OUT is required")?;
-    if !output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
-        bail!("--grid writes one PNG image: give -o SHEET.png");
-    }
+    let output = if args.bench {
+        None
+    } else {
+        let output = args.output.as_deref().context("-o OUT is required")?;
+        if !output
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+        {
+            bail!("--grid writes one PNG image: give -o SHEET.png");
+        }
+        Some(output)
+    };
     let found = find_bvh_files(std::slice::from_ref(&args.file))?;
     for skipped in &found.skipped {
         eprintln!("kinema render: skipped {skipped}");
@@ -75,6 +80,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     apply_view(&mut headless.camera, args);
     headless.fit_moments(&[seconds]);
     apply_camera(&mut headless, args.camera);
+    let Some(output) = output else {
+        return bench(headless, shown);
+    };
+    headless.fk_on_gpu = args.fk == super::Fk::Gpu;
     let image = headless.render(seconds)?;
     eprintln!(
         "kinema render: {shown} clips{}",
@@ -85,4 +94,40 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         }
     );
     write_image(&image, output, &headless)
+}
+
+/// `--grid --bench`: a frame of the whole library playing, as the library view draws it, with
+/// FK on the CPU and on the GPU side by side (medians of 30 frames over the longest clip).
+fn bench(mut headless: Headless, clips: usize) -> anyhow::Result<ExitCode> {
+    let duration = headless.stage.duration().max(1e-3);
+    println!(
+        "kinema render --grid --bench: {clips} clips, {}x{}, {}",
+        headless.width(),
+        headless.height(),
+        headless.gpu.describe()
+    );
+    println!(
+        "{:>6} | {:>9} {:>9} {:>9} {:>9}",
+        "FK", "pose ms", "encode ms", "CPU ms", "GPU ms"
+    );
+    const FRAMES: usize = 33;
+    for fk_on_gpu in [false, true] {
+        headless.fk_on_gpu = fk_on_gpu;
+        let mut samples = Vec::new();
+        for i in 0..FRAMES {
+            let timing = headless.draw(i as f64 * duration / FRAMES as f64)?;
+            // The first frames warm up (the GPU's tables go up on the first).
+            if i >= 3 {
+                samples.push(timing);
+            }
+        }
+        let name = if fk_on_gpu { "GPU" } else { "CPU" };
+        if let Some(values) = super::render::medians(&samples) {
+            println!(
+                "{name:>6} | {:>9.3} {:>9.3} {:>9.3} {:>9.3}",
+                values[0], values[1], values[2], values[3]
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -187,8 +187,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = super::Translation::Auto)]
     pub translation: super::Translation,
     /// Which poses the figures and builds their instances: the CPU, or the GPU's FK compute
-    /// pass and instance kernel, drawn from where they are written (single images; `--bench`
-    /// times both).
+    /// pass and instance kernel, drawn from where they are written (`--bench` times both).
     #[arg(long, value_enum, default_value_t = super::Fk::Cpu)]
     pub fk: super::Fk,
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
@@ -206,13 +205,13 @@ pub struct RenderArgs {
         required_unless_present = "bench"
     )]
     pub output: Option<PathBuf>,
-    /// Print a timing table for 1, 100, 1000 and 10000 copies, FK on the CPU and on the GPU
-    /// side by side, instead of writing images.
+    /// Print a timing table for 1, 100, 1000 and 10000 copies (with --grid: for the whole
+    /// library), FK on the CPU and on the GPU side by side, instead of writing images.
     #[arg(long)]
     pub bench: bool,
     /// A contact sheet: FILE is a folder, and every .bvh under it is drawn in one PNG, laid
     /// out as the library view's tiles, at --time (default 0 s).
-    #[arg(long, conflicts_with_all = ["bench", "frame", "frames", "copies", "strobe"])]
+    #[arg(long, conflicts_with_all = ["frame", "frames", "copies", "strobe"])]
     pub grid: bool,
 }
 
@@ -439,7 +438,7 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// Medians of pose, encode, their sum and GPU time in ms; `None` without samples.
-fn medians(samples: &[crate::headless::HeadlessTiming]) -> Option<[f64; 4]> {
+pub(super) fn medians(samples: &[crate::headless::HeadlessTiming]) -> Option<[f64; 4]> {
     if samples.is_empty() {
         return None;
     }

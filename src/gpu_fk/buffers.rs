@@ -1,14 +1,25 @@
 //! The tables on the GPU: storage buffers made from `MotionTables` and read by every dispatch
 //! of the FK pass. `upload` makes them once; `append` adds more tables after them (a library
 //! whose files arrive over time), growing a buffer, with what it holds copied, when it is full.
+//! Motion values are in pages no larger than one binding may be (`MotionTables`); each page
+//! has a small uniform with its number, which the FK kernel compares with each skeleton's.
+
+use wgpu::util::DeviceExt;
 
 use super::GpuFkError;
+use super::gpu_data::{FkPoint, FkSkeleton};
 use super::tables::{Bases, MotionTables};
 use crate::render::Gpu;
 
+/// One page of motion values and the uniform that names it.
+pub(crate) struct Page {
+    pub values: wgpu::Buffer,
+    pub number: wgpu::Buffer,
+}
+
 /// Motion values, skeletons and points, resident on the GPU.
 pub struct GpuMotion {
-    pub(crate) values: wgpu::Buffer,
+    pub(crate) pages: Vec<Page>,
     pub(crate) skeletons: wgpu::Buffer,
     pub(crate) points: wgpu::Buffer,
     /// Kept from the tables: how many outputs (and of them joints) each skeleton writes, and
@@ -16,8 +27,10 @@ pub struct GpuMotion {
     pub(crate) point_counts: Vec<u32>,
     pub(crate) joint_counts: Vec<u32>,
     pub(crate) frame_counts: Vec<u32>,
-    /// Values, skeletons and points held.
+    /// The last page and the values it holds; skeletons and points held.
     lengths: Bases,
+    /// Values a page holds at most: what one storage binding of this GPU reaches.
+    page_values: usize,
 }
 
 const USAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
@@ -36,32 +49,44 @@ fn buffer(gpu: &Gpu, label: &str, size: u64) -> wgpu::Buffer {
     })
 }
 
+/// The most bytes one storage binding of `gpu` covers.
+fn binding_limit(gpu: &Gpu) -> u64 {
+    let limits = gpu.device.limits();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+}
+
 impl GpuMotion {
+    /// Uploads `tables` (from `MotionTables::new`) as the first tables.
     pub fn upload(gpu: &Gpu, tables: &MotionTables) -> Result<GpuMotion, GpuFkError> {
-        let mut motion = GpuMotion {
-            values: buffer(
-                gpu,
-                "fk motion values",
-                size_of_val(&tables.values[..]) as u64,
-            ),
-            skeletons: buffer(
-                gpu,
-                "fk skeletons",
-                size_of_val(&tables.skeletons[..]) as u64,
-            ),
-            points: buffer(gpu, "fk points", size_of_val(&tables.points[..]) as u64),
-            point_counts: Vec::new(),
-            joint_counts: Vec::new(),
-            frame_counts: Vec::new(),
-            lengths: Bases::default(),
-        };
+        let values = binding_limit(gpu) as usize / size_of::<f32>();
+        let mut motion = GpuMotion::empty(gpu, values);
         motion.append(gpu, tables)?;
         Ok(motion)
     }
 
-    /// Empty tables to fill and `append`: their indices go on from these.
+    /// No tables yet, in pages of at most `page_values` values (fewer than the GPU binds:
+    /// the tests make small ones to have many).
+    #[doc(hidden)]
+    pub fn empty(gpu: &Gpu, page_values: usize) -> GpuMotion {
+        let most = binding_limit(gpu) as usize / size_of::<f32>();
+        GpuMotion {
+            pages: Vec::new(),
+            skeletons: buffer(gpu, "fk skeletons", MIN_BYTES),
+            points: buffer(gpu, "fk points", MIN_BYTES),
+            point_counts: Vec::new(),
+            joint_counts: Vec::new(),
+            frame_counts: Vec::new(),
+            lengths: Bases::default(),
+            page_values: page_values.clamp(1, most.max(1)),
+        }
+    }
+
+    /// Empty tables to fill and `append`: their indices go on from these, in pages this GPU
+    /// can bind.
     pub fn next_tables(&self) -> MotionTables {
-        MotionTables::after(self.lengths)
+        MotionTables::after(self.lengths, self.page_values)
     }
 
     /// Adds `tables` (from `next_tables`, or `MotionTables::new` on empty tables) after what
@@ -74,30 +99,58 @@ impl GpuMotion {
                 tables.bases, self.lengths
             )));
         }
-        let lengths = Bases {
-            values: self.lengths.values + tables.values.len(),
-            skeletons: self.lengths.skeletons + tables.skeletons.len(),
-            points: self.lengths.points + tables.points.len(),
-        };
-        let held = self.lengths;
-        append_bytes(
-            gpu,
-            "fk motion values",
-            &mut self.values,
-            bytes_of(&tables.values, held.values),
-        )?;
+        let mut lengths = self.lengths;
+        for (index, segment) in tables.segments.iter().enumerate() {
+            let end = tables
+                .segments
+                .get(index + 1)
+                .map_or(tables.values.len(), |next| next.start);
+            let values = &tables.values[segment.start..end];
+            let page_end = segment.page_offset + values.len();
+            if page_end > self.page_values {
+                return Err(GpuFkError::BufferTooLarge {
+                    what: "a page of motion values".into(),
+                    bytes: (page_end * size_of::<f32>()) as u64,
+                    limit: (self.page_values * size_of::<f32>()) as u64,
+                });
+            }
+            let page = segment.page as usize;
+            while self.pages.len() <= page {
+                let number = self.pages.len() as u32;
+                self.pages.push(Page {
+                    values: buffer(gpu, "fk motion values", MIN_BYTES),
+                    number: gpu
+                        .device
+                        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                            label: Some("fk page number"),
+                            contents: bytemuck::cast_slice(&[number, 0, 0, 0]),
+                            usage: wgpu::BufferUsages::UNIFORM,
+                        }),
+                });
+            }
+            append_bytes(
+                gpu,
+                "fk motion values",
+                &mut self.pages[page].values,
+                bytes_of(values, segment.page_offset),
+            )?;
+            lengths.page = segment.page;
+            lengths.values = page_end;
+        }
         append_bytes(
             gpu,
             "fk skeletons",
             &mut self.skeletons,
-            bytes_of(&tables.skeletons, held.skeletons),
+            bytes_of(&tables.skeletons, self.lengths.skeletons),
         )?;
         append_bytes(
             gpu,
             "fk points",
             &mut self.points,
-            bytes_of(&tables.points, held.points),
+            bytes_of(&tables.points, self.lengths.points),
         )?;
+        lengths.skeletons += tables.skeletons.len();
+        lengths.points += tables.points.len();
         self.point_counts
             .extend(tables.skeletons.iter().map(|s| s.point_count));
         self.joint_counts
@@ -108,11 +161,22 @@ impl GpuMotion {
         Ok(())
     }
 
-    /// Bytes of every table held.
+    /// Bytes of every table held (the last page as far as it is filled).
     pub fn bytes(&self) -> u64 {
-        (self.lengths.values * size_of::<f32>()
-            + self.lengths.skeletons * size_of::<super::gpu_data::FkSkeleton>()
-            + self.lengths.points * size_of::<super::gpu_data::FkPoint>()) as u64
+        let full_pages = self.pages.len().saturating_sub(1) * self.page_values;
+        let values = if self.pages.is_empty() {
+            0
+        } else {
+            full_pages + self.lengths.values
+        };
+        (values * size_of::<f32>()
+            + self.lengths.skeletons * size_of::<FkSkeleton>()
+            + self.lengths.points * size_of::<FkPoint>()) as u64
+    }
+
+    /// Pages of motion values held: FK dispatches once per page.
+    pub fn page_count(&self) -> usize {
+        self.pages.len()
     }
 }
 
@@ -140,11 +204,7 @@ fn append_bytes(
     let end = appended.offset + appended.bytes.len() as u64;
     check_binding_size(gpu, label, end)?;
     if end > buffer.size() {
-        let limits = gpu.device.limits();
-        let limit = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        let size = (buffer.size() * 2).max(end).min(limit);
+        let size = (buffer.size() * 2).max(end).min(binding_limit(gpu));
         let grown = self::buffer(gpu, label, size);
         if appended.offset > 0 {
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -163,10 +223,7 @@ fn append_bytes(
 /// A storage binding larger than the device allows fails at bind time with a validation
 /// error; say so before, with the sizes.
 pub(crate) fn check_binding_size(gpu: &Gpu, what: &str, bytes: u64) -> Result<(), GpuFkError> {
-    let limits = gpu.device.limits();
-    let limit = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
+    let limit = binding_limit(gpu);
     if bytes > limit {
         return Err(GpuFkError::BufferTooLarge {
             what: what.to_owned(),

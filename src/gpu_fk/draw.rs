@@ -175,8 +175,14 @@ pub struct GpuFigures {
     figure_count: usize,
     clock_count: usize,
     joint_count: u32,
-    /// Place, FK and instances.
-    bind_groups: Option<[wgpu::BindGroup; 3]>,
+    bind_groups: Option<FigureGroups>,
+}
+
+/// The bind groups of a layout: place, FK (one per page of motion values) and instances.
+struct FigureGroups {
+    place: wgpu::BindGroup,
+    fk_pages: Vec<wgpu::BindGroup>,
+    draw: wgpu::BindGroup,
 }
 
 impl GpuFigures {
@@ -304,17 +310,12 @@ impl GpuFigures {
                 whole(10, &self.drawn),
             ],
         });
-        let fk_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("fk for drawing"),
-            layout: &fk.layout,
-            entries: &[
-                whole(0, &motion.values),
-                whole(1, &motion.skeletons),
-                whole(2, &motion.points),
-                self.characters.binding(3, sizes.characters),
-                self.world.binding(4, sizes.world),
-            ],
-        });
+        let fk_groups = fk.page_groups(
+            device,
+            motion,
+            self.characters.binding(3, sizes.characters).resource,
+            self.world.binding(4, sizes.world).resource,
+        );
         let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("fk draw"),
             layout: &pipeline.layout,
@@ -330,7 +331,11 @@ impl GpuFigures {
                 whole(11, &self.cull),
             ],
         });
-        self.bind_groups = (!figures.is_empty()).then_some([place_group, fk_group, draw_group]);
+        self.bind_groups = (!figures.is_empty()).then_some(FigureGroups {
+            place: place_group,
+            fk_pages: fk_groups,
+            draw: draw_group,
+        });
         self.figure_count = figures.len();
         self.clock_count = clock_count;
         self.joint_count = joints as u32;
@@ -375,7 +380,7 @@ impl GpuFigures {
         fk: &FkPipeline,
         pipeline: &FigurePipeline,
     ) {
-        let Some([place_group, fk_group, draw_group]) = &self.bind_groups else {
+        let Some(groups) = &self.bind_groups else {
             return;
         };
         let workgroups = (self.figure_count as u32).div_ceil(WORKGROUP_SIZE);
@@ -385,11 +390,10 @@ impl GpuFigures {
             label: Some("fk place, pose, instances"),
             timestamp_writes: None,
         });
-        for (compute, group) in [
-            (&pipeline.place, place_group),
-            (&fk.pipeline, fk_group),
-            (&pipeline.pipeline, draw_group),
-        ] {
+        let dispatches = std::iter::once((&pipeline.place, &groups.place))
+            .chain(groups.fk_pages.iter().map(|group| (&fk.pipeline, group)))
+            .chain(std::iter::once((&pipeline.pipeline, &groups.draw)));
+        for (compute, group) in dispatches {
             pass.set_pipeline(compute);
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(workgroups, 1, 1);

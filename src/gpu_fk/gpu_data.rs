@@ -31,8 +31,10 @@ pub struct FkSkeleton {
     pub motion_first: u32,
     pub channel_count: u32,
     pub frame_count: u32,
+    /// Which page of motion values holds its motion (`MotionTables`).
+    pub page: u32,
 }
-const _: () = assert!(size_of::<FkSkeleton>() == 24);
+const _: () = assert!(size_of::<FkSkeleton>() == 28);
 
 /// A joint or an End Site, in `Rig` order.
 #[repr(C)]
@@ -187,6 +189,7 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("motion_first", offset_of!(FkSkeleton, motion_first)),
                 ("channel_count", offset_of!(FkSkeleton, channel_count)),
                 ("frame_count", offset_of!(FkSkeleton, frame_count)),
+                ("page", offset_of!(FkSkeleton, page)),
             ],
             attributes: None,
         },

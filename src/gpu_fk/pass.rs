@@ -42,10 +42,11 @@ impl FkPipeline {
     }
 
     fn on_device(device: &wgpu::Device) -> FkPipeline {
-        let layout = super::compute::storage_layout(
+        let layout = super::compute::layout(
             device,
             "fk",
             &[(0, true), (1, true), (2, true), (3, true), (4, false)],
+            &[5],
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk.wgsl"),
@@ -53,6 +54,41 @@ impl FkPipeline {
         });
         let pipeline = super::compute::pipeline(device, &module, &layout, "evaluate");
         FkPipeline { layout, pipeline }
+    }
+
+    /// A bind group per page of `motion`'s values, each with `characters` and `output`:
+    /// FK dispatches once with each, and each dispatch poses the characters of its page.
+    pub(super) fn page_groups(
+        &self,
+        device: &wgpu::Device,
+        motion: &GpuMotion,
+        characters: wgpu::BindingResource<'_>,
+        output: wgpu::BindingResource<'_>,
+    ) -> Vec<wgpu::BindGroup> {
+        motion
+            .pages
+            .iter()
+            .map(|page| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("fk page"),
+                    layout: &self.layout,
+                    entries: &[
+                        entry(0, &page.values),
+                        entry(1, &motion.skeletons),
+                        entry(2, &motion.points),
+                        wgpu::BindGroupEntry {
+                            binding: 3,
+                            resource: characters.clone(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 4,
+                            resource: output.clone(),
+                        },
+                        entry(5, &page.number),
+                    ],
+                })
+            })
+            .collect()
     }
 }
 
@@ -147,17 +183,12 @@ pub fn evaluate(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("fk"),
-        layout: &pipeline.layout,
-        entries: &[
-            entry(0, &motion.values),
-            entry(1, &motion.skeletons),
-            entry(2, &motion.points),
-            entry(3, &character_buffer),
-            entry(4, &output),
-        ],
-    });
+    let groups = pipeline.page_groups(
+        device,
+        motion,
+        character_buffer.as_entire_binding(),
+        output.as_entire_binding(),
+    );
     let mut encoder =
         device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("fk") });
     {
@@ -166,8 +197,10 @@ pub fn evaluate(
             timestamp_writes: None,
         });
         pass.set_pipeline(&pipeline.pipeline);
-        pass.set_bind_group(0, &bind_group, &[]);
-        pass.dispatch_workgroups(workgroups as u32, 1, 1);
+        for group in &groups {
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(workgroups as u32, 1, 1);
+        }
     }
     let bytes = super::compute::read_back(gpu, encoder, &output, output_bytes)?;
     // Copies whatever the bytes' alignment: it need not suit `WorldTransform`.

@@ -12,9 +12,10 @@ use super::GpuFkError;
 use super::gpu_data::{FLAG_ADD, FLAG_QUATERNION, FkPoint, FkSkeleton, NONE};
 use crate::pose::{PoseEvaluator, Rig, TranslationMode, TranslationRule};
 
-/// A motion's place in the value table.
+/// A motion's place in the value tables: its page and its first value there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MotionSlot {
+    page: u32,
     first: u32,
     frame_count: u32,
     channel_count: u32,
@@ -27,32 +28,73 @@ pub struct SkeletonId(pub(crate) u32);
 /// Every table of the pass, built on the CPU and uploaded (`GpuMotion::upload`), or
 /// appended to tables already on the GPU (`GpuMotion::append`, from `GpuMotion::next_tables`):
 /// then its indices count from where those end (`Bases`).
-#[derive(Clone, Debug, Default)]
+///
+/// Motion values live in pages, each at most `page_values` long (a GPU binds storage buffers
+/// of limited size: 128 MB on many, where a library's motions take more): a motion that does
+/// not fit in the last page starts the next one, and each FK dispatch reads one page.
+#[derive(Clone, Debug)]
 pub struct MotionTables {
+    /// The new values, page after page (`segments` says where each page's share starts).
     pub(crate) values: Vec<f32>,
+    pub(crate) segments: Vec<Segment>,
     pub(crate) skeletons: Vec<FkSkeleton>,
     pub(crate) points: Vec<FkPoint>,
     pub(crate) bases: Bases,
+    page_values: usize,
 }
 
-/// How many values, skeletons and points come before a table's own.
+/// A run of `MotionTables::values` that goes into one page.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Segment {
+    pub page: u32,
+    /// Its first value's index in `values`, and where in the page it goes.
+    pub start: usize,
+    pub page_offset: usize,
+}
+
+/// What comes before a table's own: the last page and how many values it holds, and how many
+/// skeletons and points there are.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Bases {
+    pub page: u32,
     pub values: usize,
     pub skeletons: usize,
     pub points: usize,
 }
 
+impl Default for MotionTables {
+    fn default() -> MotionTables {
+        MotionTables::after(Bases::default(), u32::MAX as usize)
+    }
+}
+
 impl MotionTables {
+    /// Tables in one page as large as u32 indices reach (readback, tests): a GPU that binds
+    /// less refuses them at upload.
     pub fn new() -> MotionTables {
         MotionTables::default()
     }
 
-    /// Empty tables whose indices start after `bases`.
-    pub(crate) fn after(bases: Bases) -> MotionTables {
+    /// Empty tables whose indices start after `bases`, in pages of `page_values`.
+    pub(crate) fn after(bases: Bases, page_values: usize) -> MotionTables {
         MotionTables {
+            values: Vec::new(),
+            segments: Vec::new(),
+            skeletons: Vec::new(),
+            points: Vec::new(),
             bases,
-            ..MotionTables::default()
+            page_values: page_values.clamp(1, u32::MAX as usize),
+        }
+    }
+
+    /// The last page and how many values it holds, with what was added.
+    fn cursor(&self) -> (u32, usize) {
+        match self.segments.last() {
+            Some(segment) => (
+                segment.page,
+                segment.page_offset + self.values.len() - segment.start,
+            ),
+            None => (self.bases.page, self.bases.values),
         }
     }
 
@@ -72,20 +114,43 @@ impl MotionTables {
         frame_count: usize,
         channel_count: usize,
     ) -> Result<MotionSlot, GpuFkError> {
-        let first = self.bases.values + self.values.len();
+        // One motion is read through one binding: it must fit in a page.
+        if values.len() > self.page_values {
+            return Err(GpuFkError::BufferTooLarge {
+                what: "a motion's values".into(),
+                bytes: size_of_val(values) as u64,
+                limit: (self.page_values * size_of::<f32>()) as u64,
+            });
+        }
+        let (mut page, mut first) = self.cursor();
+        if first + values.len() > self.page_values {
+            page += 1;
+            first = 0;
+        }
+        if self
+            .segments
+            .last()
+            .is_none_or(|segment| segment.page != page)
+        {
+            self.segments.push(Segment {
+                page,
+                start: self.values.len(),
+                page_offset: first,
+            });
+        }
         let too_many = || GpuFkError::TooManyValues {
             values: first + values.len(),
         };
-        // The shader indexes values with u32 arithmetic: the whole table must fit.
-        let end = u32::try_from(first + values.len()).map_err(|_| too_many())?;
         let slot = MotionSlot {
-            first: u32::try_from(first).map_err(|_| too_many())?,
+            page,
+            // Within `page_values`, which is at most u32::MAX.
+            first: first as u32,
             frame_count: u32::try_from(frame_count).map_err(|_| too_many())?,
             channel_count: u32::try_from(channel_count).map_err(|_| too_many())?,
         };
         debug_assert_eq!(
-            end - slot.first,
-            slot.frame_count * slot.channel_count,
+            values.len(),
+            frame_count * channel_count,
             "frame-major values"
         );
         self.values.extend_from_slice(values);
@@ -150,6 +215,7 @@ impl MotionTables {
             motion_first: motion.first,
             channel_count: motion.channel_count,
             frame_count: motion.frame_count,
+            page: motion.page,
         });
     }
 
@@ -296,6 +362,57 @@ Frame Time: 0.5
         assert_eq!(add.points[0].flags & FLAG_ADD, FLAG_ADD);
         assert_eq!(add.points[1].flags & FLAG_ADD, FLAG_ADD);
         assert_eq!(add.points[2].flags & FLAG_ADD, 0);
+    }
+
+    #[test]
+    fn motions_that_do_not_fit_in_a_page_start_the_next() {
+        let bvh = kinema_bvh::parse(FILE.as_bytes()).unwrap();
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        // 20 values a motion, pages of 50: two fit, the third starts page 1.
+        let mut tables = MotionTables::after(Bases::default(), 50);
+        let slots: Vec<MotionSlot> = (0..4)
+            .map(|_| tables.add_motion(bvh.motion()).unwrap())
+            .collect();
+        let places: Vec<(u32, u32)> = slots.iter().map(|s| (s.page, s.first)).collect();
+        assert_eq!(places, [(0, 0), (0, 20), (1, 0), (1, 20)]);
+        assert_eq!(
+            tables.segments,
+            [
+                Segment {
+                    page: 0,
+                    start: 0,
+                    page_offset: 0
+                },
+                Segment {
+                    page: 1,
+                    start: 40,
+                    page_offset: 0
+                },
+            ]
+        );
+        let skeleton = tables
+            .add_skeleton(&rig, TranslationMode::Auto, slots[2])
+            .unwrap();
+        assert_eq!(tables.own(skeleton).page, 1);
+        // Tables after these go on in the last page, where it ends.
+        let (page, values) = tables.cursor();
+        let mut more = MotionTables::after(
+            Bases {
+                page,
+                values,
+                skeletons: 1,
+                points: 3,
+            },
+            50,
+        );
+        let next = more.add_motion(bvh.motion()).unwrap();
+        assert_eq!((next.page, next.first), (2, 0));
+        // A motion larger than a page cannot be bound at all.
+        let mut tiny = MotionTables::after(Bases::default(), 10);
+        assert!(matches!(
+            tiny.add_motion(bvh.motion()),
+            Err(GpuFkError::BufferTooLarge { .. })
+        ));
     }
 
     #[test]

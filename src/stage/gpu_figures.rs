@@ -22,8 +22,7 @@ use super::character::Character;
 use super::look::{BoneStyle, Theme};
 use super::{CONTACT_SHADOW_WITH_MAP, Stage, StageOptions};
 use crate::gpu_fk::{
-    FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, MotionTables,
-    SkeletonId,
+    FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, SkeletonId,
     gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
 };
 use crate::pose::{Sampling, TranslationMode, Wrap};
@@ -87,10 +86,21 @@ pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str
 impl GpuStage {
     /// Uploads the motions and rigs of `stage`'s characters.
     pub fn new(gpu: &Gpu, stage: &Stage) -> Result<GpuStage, GpuFkError> {
+        GpuStage::with_page_values(gpu, stage, usize::MAX)
+    }
+
+    /// The same with pages of at most `page_values` motion values (the GPU's binding limit
+    /// caps it): the tests draw from many pages with it.
+    #[doc(hidden)]
+    pub fn with_page_values(
+        gpu: &Gpu,
+        stage: &Stage,
+        page_values: usize,
+    ) -> Result<GpuStage, GpuFkError> {
         let mut gpu_stage = GpuStage {
             fk: FkPipeline::new(gpu)?,
             pipeline: FigurePipeline::new(gpu)?,
-            motion: GpuMotion::upload(gpu, &MotionTables::new())?,
+            motion: GpuMotion::empty(gpu, page_values),
             uploaded: HashMap::new(),
             synced: Vec::new(),
             skeletons: Vec::new(),
@@ -147,6 +157,11 @@ impl GpuStage {
     /// Bytes of motion and rig tables on the GPU.
     pub fn uploaded_bytes(&self) -> u64 {
         self.motion.bytes()
+    }
+
+    /// Pages the motion values take on the GPU (one FK dispatch each).
+    pub fn page_count(&self) -> usize {
+        self.motion.page_count()
     }
 
     /// Writes this frame's clocks and records into `encoder` the pass that poses every
