@@ -34,14 +34,16 @@ fn main() {
         .unwrap();
     assert!(made.success(), "scripts/make-library failed");
     let numbers = kinema_testkit::measure::numbers_from_child(MEASURE_ENV, &dir);
-    let [seconds, motion_mb, files_mb, loaded, peak_kb] = numbers[..] else {
+    let [seconds, motion_mb, files_mb, loaded, peak_kb, cpu] = numbers[..] else {
         panic!("unexpected output: {numbers:?}");
     };
     let peak_mb = peak_kb * 1024.0 / 1e6;
     let target_mb = 1.5 * motion_mb + 100.0;
     let workers = kinema::library::load::default_workers();
     println!("library of {FILES} files ({files_mb:.0} MB of BVH text), {workers} workers:");
-    println!("  open      {seconds:8.2} s    target <= 3 s   ({loaded} tiles)");
+    println!(
+        "  open      {seconds:8.2} s    target <= 3 s   ({loaded} tiles; {cpu:.2} s of CPU on {workers} cores)"
+    );
     println!(
         "  peak RSS  {peak_mb:8.1} MB   target <= {target_mb:.1} MB   ({motion_mb:.1} MB of f32 motion, {:.2}x)",
         peak_mb / motion_mb
@@ -79,8 +81,9 @@ fn measure(dir: PathBuf) {
         })
         .sum();
     let peak_kb = kinema_testkit::measure::peak_rss_kb(kinema_testkit::measure::Whose::Mine);
+    let cpu = kinema_testkit::measure::cpu_seconds(kinema_testkit::measure::Whose::Mine);
     println!(
-        "{seconds} {} {} {} {peak_kb}",
+        "{seconds} {} {} {} {peak_kb} {cpu}",
         motion_bytes as f64 / 1e6,
         files_mb as f64 / 1e6,
         characters.len()

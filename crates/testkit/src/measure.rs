@@ -38,6 +38,18 @@ pub enum Whose {
 
 /// Peak resident set size in KB (`ru_maxrss`).
 pub fn peak_rss_kb(whose: Whose) -> i64 {
+    usage(whose).ru_maxrss
+}
+
+/// CPU seconds spent so far, user and system together: steadier than wall time on a
+/// machine others share.
+pub fn cpu_seconds(whose: Whose) -> f64 {
+    let usage = usage(whose);
+    let seconds = |time: libc::timeval| time.tv_sec as f64 + time.tv_usec as f64 * 1e-6;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
+fn usage(whose: Whose) -> libc::rusage {
     let who = match whose {
         Whose::Mine => libc::RUSAGE_SELF,
         Whose::Children => libc::RUSAGE_CHILDREN,
@@ -46,6 +58,6 @@ pub fn peak_rss_kb(whose: Whose) -> i64 {
     unsafe {
         let mut usage: libc::rusage = std::mem::zeroed();
         libc::getrusage(who, &mut usage);
-        usage.ru_maxrss
+        usage
     }
 }
