@@ -679,8 +679,68 @@ fn render_grid_draws_a_library_contact_sheet() {
     let refused = kinema(&["render", empty.to_str().unwrap(), "--grid", "-o", "x.png"]);
     assert_eq!(refused.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("no .bvh files under"));
-    let video = kinema(&["render", dir.to_str().unwrap(), "--grid", "-o", "x.mp4"]);
-    assert_eq!(video.status.code(), Some(1));
+    let other = kinema(&["render", dir.to_str().unwrap(), "--grid", "-o", "x.txt"]);
+    assert_eq!(other.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("SHEET.png, .mp4"));
+}
+
+/// `--grid -o sheet.gif` (or .mp4, .webm): the library playing, through the export, every
+/// tile on one clock; with `--fk gpu` too, frame for frame the same.
+#[test]
+fn render_grid_plays_the_library_as_a_video() {
+    let dir = vendored_library("cli-contact-video");
+    let frames_of = |fk: &str| {
+        let out = dir.join(format!("sheet-{fk}.gif"));
+        let args = [
+            "render",
+            dir.to_str().unwrap(),
+            "--grid",
+            "--end",
+            "0.6",
+            "--fps",
+            "10",
+            "--size",
+            "240x136",
+            "--msaa",
+            "1",
+            "--fk",
+            fk,
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        let output = kinema(&args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let mut decoder = options
+            .read_info(std::fs::File::open(&out).unwrap())
+            .unwrap();
+        assert_eq!((decoder.width(), decoder.height()), (240, 136));
+        let mut frames = Vec::new();
+        while let Some(frame) = decoder.read_next_frame().unwrap() {
+            // Each frame is whole here: the export writes full frames.
+            frames.push(frame.buffer.to_vec());
+        }
+        frames
+    };
+    let cpu = frames_of("cpu");
+    assert_eq!(cpu.len(), 6, "0.6 s at 10 fps");
+    let allowed = (240.0 * 136.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let moved = kinema_testkit::golden::differing_pixels(&cpu[0], &cpu[5]);
+    assert!(moved > allowed, "the tiles play: {moved} pixels changed");
+    let gpu = frames_of("gpu");
+    assert_eq!(gpu.len(), cpu.len());
+    for (index, (a, b)) in cpu.iter().zip(&gpu).enumerate() {
+        let differing = kinema_testkit::golden::differing_pixels(a, b);
+        assert!(
+            differing <= allowed,
+            "frame {index}: --fk gpu differs in {differing} pixels"
+        );
+    }
 }
 
 #[test]

@@ -1,30 +1,51 @@
 //! `kinema render DIR --grid -o sheet.png`: a library's overview, every clip under the folder
-//! at one moment in one image, laid out as the library view lays out its tiles. Files that
-//! fail are listed on stderr (`path:line:col: error: …`) and left out of the sheet.
+//! at one moment in one image, laid out as the library view lays out its tiles; with `-o
+//! sheet.mp4|.webm|.gif`, the same playing, through the export. Files that fail are listed on
+//! stderr (`path:line:col: error: …`) and left out of the sheet.
 
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 
 use super::render::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
+use crate::export::{CameraSettings, Format, Job, TimeRange};
 use crate::headless::Headless;
 use crate::library::grid::arrange;
 use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
 use crate::render::AdapterPreference;
 use crate::stage::{Stage, StageOptions};
 
+/// What `--grid` makes.
+enum Made<'a> {
+    Sheet(&'a Path),
+    Video(&'a Path, Format),
+    Bench,
+}
+
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    let output = if args.bench {
-        None
+    let made = if args.bench {
+        Made::Bench
     } else {
         let output = args.output.as_deref().context("-o OUT is required")?;
-        if !output
+        if output
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("png"))
         {
-            bail!("--grid writes one PNG image: give -o SHEET.png");
+            Made::Sheet(output)
+        } else {
+            let format = Format::for_path(output).map_err(|_| {
+                anyhow::anyhow!(
+                    "--grid writes one PNG image or a video: give -o SHEET.png, .mp4, .webm or .gif"
+                )
+            })?;
+            if args.time.is_some() || args.follow.is_some() {
+                bail!(
+                    "a library video plays --start S to --end S (default: the longest clip), from a still camera or --turntable: not --time or --follow"
+                );
+            }
+            Made::Video(output, format)
         }
-        Some(output)
     };
     let found = find_bvh_files(std::slice::from_ref(&args.file))?;
     for skipped in &found.skipped {
@@ -66,6 +87,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         look: args.look.look(),
         ..StageOptions::default()
     };
+    if let Made::Video(output, format) = made {
+        return video(stage, options, args, output, format);
+    }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
     let mut headless = Headless::new(
         AdapterPreference::Hardware,
@@ -80,7 +104,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     apply_view(&mut headless.camera, args);
     headless.fit_moments(&[seconds]);
     apply_camera(&mut headless, args.camera);
-    let Some(output) = output else {
+    let Made::Sheet(output) = made else {
         return bench(headless, shown);
     };
     headless.fk_on_gpu = args.fk == super::Fk::Gpu;
@@ -130,4 +154,62 @@ fn bench(mut headless: Headless, clips: usize) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The library playing as a video: every tile on one clock from `--start` to `--end` (default
+/// the longest clip), from the sheet's camera, still or turning (`--turntable`).
+fn video(
+    stage: Stage,
+    options: StageOptions,
+    args: &RenderArgs,
+    output: &Path,
+    format: Format,
+) -> anyhow::Result<ExitCode> {
+    let frame_time = stage
+        .characters
+        .iter()
+        .max_by(|a, b| a.evaluator.duration().total_cmp(&b.evaluator.duration()))
+        .map_or(1.0 / 30.0, |c| c.evaluator.frame_time());
+    let range = TimeRange::new(
+        args.start.unwrap_or(0.0),
+        args.end.unwrap_or(stage.duration().max(frame_time)),
+    )?;
+    let fps = args.fps.unwrap_or_else(|| format.default_fps(frame_time));
+    let size = args.size.unwrap_or(match format {
+        Format::Gif => super::export::GIF_SIZE,
+        _ => DEFAULT_SIZE,
+    });
+    // The sheet's angles: from higher up than for one clip.
+    let mut view = crate::camera::OrbitCamera {
+        pitch: 32f32.to_radians(),
+        ..Default::default()
+    };
+    apply_view(&mut view, args);
+    let mut camera = CameraSettings {
+        yaw_degrees: view.yaw.to_degrees(),
+        pitch_degrees: view.pitch.to_degrees(),
+        orthographic: view.orthographic,
+        turntable_degrees_per_second: args.turntable,
+        ..CameraSettings::default()
+    };
+    if let Some(given) = args.camera {
+        camera.yaw_degrees = given.yaw_degrees;
+        camera.pitch_degrees = given.pitch_degrees;
+        camera.distance = Some(given.distance);
+    }
+    let job = Job {
+        stage,
+        options,
+        camera,
+        range,
+        fps,
+        size: (size.width, size.height),
+        samples: args.msaa,
+        adapter: AdapterPreference::Hardware,
+        format,
+        path: output.to_owned(),
+        label: None,
+        fk_on_gpu: args.fk == super::Fk::Gpu,
+    };
+    super::export::run_job(job)
 }

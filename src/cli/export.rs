@@ -18,7 +18,7 @@ use crate::render::text::Label;
 use crate::stage::{Character, Stage, StageOptions};
 
 /// A GIF's size unless `--size` says otherwise: GIFs grow fast with their area.
-const GIF_SIZE: Size = Size {
+pub(super) const GIF_SIZE: Size = Size {
     width: 640,
     height: 360,
 };
@@ -161,7 +161,12 @@ pub fn run(
         label,
         fk_on_gpu: args.fk == super::Fk::Gpu,
     };
+    run_job(job)
+}
 
+/// Runs `job` with a progress bar and Ctrl+C, and says what it wrote.
+pub(super) fn run_job(job: Job) -> anyhow::Result<ExitCode> {
+    let (output, fps) = (job.path.clone(), job.fps);
     if let Err(error) = ctrlc::set_handler(|| CANCEL.store(true, Ordering::SeqCst)) {
         // Without it Ctrl+C still stops the export, only less tidily.
         log::warn!("cannot catch Ctrl+C: {error}");
