@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 
 use super::render::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
-use crate::export::{CameraSettings, Format, Job, TimeRange};
+use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
 use crate::library::grid::arrange;
 use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
@@ -100,7 +100,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.msaa,
     )?;
     // From higher up than for one clip: rows of tiles to see, as in the library view.
-    headless.camera.pitch = 32f32.to_radians();
+    headless.camera.pitch = crate::library::grid::VIEW_PITCH_DEGREES.to_radians();
     apply_view(&mut headless.camera, args);
     headless.fit_moments(&[seconds]);
     apply_camera(&mut headless, args.camera);
@@ -180,22 +180,18 @@ fn video(
         _ => DEFAULT_SIZE,
     });
     // The sheet's angles: from higher up than for one clip.
-    let mut view = crate::camera::OrbitCamera {
-        pitch: 32f32.to_radians(),
-        ..Default::default()
-    };
-    apply_view(&mut view, args);
-    let mut camera = CameraSettings {
-        yaw_degrees: view.yaw.to_degrees(),
-        pitch_degrees: view.pitch.to_degrees(),
-        orthographic: view.orthographic,
-        turntable_degrees_per_second: args.turntable,
-        ..CameraSettings::default()
-    };
-    if let Some(given) = args.camera {
-        camera.yaw_degrees = given.yaw_degrees;
-        camera.pitch_degrees = given.pitch_degrees;
-        camera.distance = Some(given.distance);
+    let camera = super::export::camera_settings(
+        args,
+        crate::camera::OrbitCamera {
+            pitch: crate::library::grid::VIEW_PITCH_DEGREES.to_radians(),
+            ..Default::default()
+        },
+    );
+    if camera
+        .turntable_degrees_per_second
+        .is_some_and(|rate| !rate.is_finite())
+    {
+        bail!("--turntable takes degrees per second");
     }
     let job = Job {
         stage,

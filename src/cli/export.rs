@@ -90,25 +90,7 @@ pub fn run(
         Format::Gif => GIF_SIZE,
         _ => DEFAULT_SIZE,
     });
-    let mut camera = CameraSettings {
-        turntable_degrees_per_second: args.turntable,
-        follow_smoothing: args.follow,
-        ..CameraSettings::default()
-    };
-    let mut view = crate::camera::OrbitCamera {
-        yaw: camera.yaw_degrees.to_radians(),
-        pitch: camera.pitch_degrees.to_radians(),
-        ..Default::default()
-    };
-    super::render::apply_view(&mut view, args);
-    camera.yaw_degrees = view.yaw.to_degrees();
-    camera.pitch_degrees = view.pitch.to_degrees();
-    camera.orthographic = view.orthographic;
-    if let Some(given) = args.camera {
-        camera.yaw_degrees = given.yaw_degrees;
-        camera.pitch_degrees = given.pitch_degrees;
-        camera.distance = Some(given.distance);
-    }
+    let camera = camera_settings(args, crate::camera::OrbitCamera::default());
     if camera
         .turntable_degrees_per_second
         .is_some_and(|rate| !rate.is_finite())
@@ -162,6 +144,29 @@ pub fn run(
         fk_on_gpu: args.fk == super::Fk::Gpu,
     };
     run_job(job)
+}
+
+/// The export's camera from `--view`, `--ortho`, `--camera`, `--turntable` and `--follow`,
+/// starting from `start`'s angles.
+pub(super) fn camera_settings(
+    args: &RenderArgs,
+    mut start: crate::camera::OrbitCamera,
+) -> CameraSettings {
+    super::render::apply_view(&mut start, args);
+    let mut camera = CameraSettings {
+        yaw_degrees: start.yaw.to_degrees(),
+        pitch_degrees: start.pitch.to_degrees(),
+        orthographic: start.orthographic,
+        turntable_degrees_per_second: args.turntable,
+        follow_smoothing: args.follow,
+        ..CameraSettings::default()
+    };
+    if let Some(given) = args.camera {
+        camera.yaw_degrees = given.yaw_degrees;
+        camera.pitch_degrees = given.pitch_degrees;
+        camera.distance = Some(given.distance);
+    }
+    camera
 }
 
 /// Runs `job` with a progress bar and Ctrl+C, and says what it wrote.

@@ -7,6 +7,10 @@ use glam::{Vec2, Vec3};
 
 use crate::stage::Stage;
 
+/// The camera's pitch over a library (the view, contact sheets): from higher up than for one
+/// clip, rows of tiles to see.
+pub const VIEW_PITCH_DEGREES: f32 = 32.0;
+
 /// One tile's place on the floor, display space: `min` is its (x, z) corner, `size` its
 /// width along X and depth along Z.
 #[derive(Clone, Copy, Debug, PartialEq)]

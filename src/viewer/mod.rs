@@ -185,7 +185,7 @@ impl Viewer {
         self.library = Some(library);
         self.stage = Stage::new(Vec::new());
         // From higher up than for one clip: rows of tiles, not a figure, to see.
-        self.camera.pitch = 32f32.to_radians();
+        self.camera.pitch = crate::library::grid::VIEW_PITCH_DEGREES.to_radians();
         self.clock.playing = true;
         self.fit_requested = true;
         Ok(())
