@@ -268,6 +268,17 @@ fn render_frames_writes_one_numbered_png_per_frame() {
 }
 
 /// Runs kinema with `args` (a `render` writing `out`) and reads the PNG it wrote.
+/// `kinema ARGS`, which must succeed (else its stderr is the failure).
+fn kinema_ok(args: &[&str]) -> std::process::Output {
+    let output = kinema(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
 fn render_png(args: &[&str], out: &std::path::Path) -> kinema::render::offscreen::Image {
     let output = kinema(args);
     assert!(
@@ -655,12 +666,7 @@ fn render_grid_draws_a_library_contact_sheet() {
         "-o",
         out.to_str().unwrap(),
     ];
-    let output = kinema(&args);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let output = kinema_ok(&args);
     let stderr = String::from_utf8_lossy(&output.stderr);
     // The broken file is named with its error; the others are in the sheet.
     assert!(stderr.contains("bvhio_a_motion_only.bvh:"), "{stderr}");
@@ -708,12 +714,7 @@ fn render_grid_plays_the_library_as_a_video() {
             "-o",
             out.to_str().unwrap(),
         ];
-        let output = kinema(&args);
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
+        kinema_ok(&args);
         let mut options = gif::DecodeOptions::new();
         options.set_color_output(gif::ColorOutput::RGBA);
         let mut decoder = options
