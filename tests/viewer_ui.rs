@@ -1554,4 +1554,17 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
         differing <= allowed,
         "back in the grid: {differing} pixels differ"
     );
+    // Another translation mode changes every tile's translations: the tables start over
+    // instead of holding both.
+    harness
+        .state_mut()
+        .set_translation_mode(kinema::pose::TranslationMode::Replace);
+    harness.run_steps(2);
+    gpu.queue
+        .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);
+    let (replaced, _) = posing.uploaded_bytes();
+    assert!(
+        replaced < after + after / 2,
+        "{replaced} bytes after the mode change, {after} before"
+    );
 }

@@ -24,6 +24,9 @@ enum Made<'a> {
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    if args.look.label.is_some() {
+        bail!("--label names one clip: --grid draws many, and labels none");
+    }
     let made = if args.bench {
         Made::Bench
     } else {

@@ -209,8 +209,9 @@ pub struct RenderArgs {
     /// library), FK on the CPU and on the GPU side by side, instead of writing images.
     #[arg(long)]
     pub bench: bool,
-    /// A contact sheet: FILE is a folder, and every .bvh under it is drawn in one PNG, laid
-    /// out as the library view's tiles, at --time (default 0 s).
+    /// A contact sheet: FILE is a folder, and every .bvh under it is drawn laid out as the
+    /// library view's tiles: one PNG at --time (default 0 s), or with -o .mp4/.webm/.gif the
+    /// library playing from --start to --end.
     #[arg(long, conflicts_with_all = ["frame", "frames", "copies", "strobe"])]
     pub grid: bool,
 }

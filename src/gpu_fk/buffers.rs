@@ -29,6 +29,8 @@ pub struct GpuMotion {
     pub(crate) frame_counts: Vec<u32>,
     /// The last page and the values it holds; skeletons and points held.
     lengths: Bases,
+    /// Values each page holds (a page a motion did not fit in is left part-filled).
+    page_fills: Vec<usize>,
     /// Values a page holds at most: what one storage binding of this GPU reaches.
     page_values: usize,
 }
@@ -49,12 +51,14 @@ fn buffer(gpu: &Gpu, label: &str, size: u64) -> wgpu::Buffer {
     })
 }
 
-/// The most bytes one storage binding of `gpu` covers.
+/// The most bytes one storage binding of `gpu` covers, rounded down to a multiple of 256: a
+/// driver may report 2^32 - 1, and a storage binding's size must be a multiple of 4.
 fn binding_limit(gpu: &Gpu) -> u64 {
     let limits = gpu.device.limits();
     limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
+        & !255
 }
 
 impl GpuMotion {
@@ -79,6 +83,7 @@ impl GpuMotion {
             joint_counts: Vec::new(),
             frame_counts: Vec::new(),
             lengths: Bases::default(),
+            page_fills: Vec::new(),
             page_values: page_values.clamp(1, most.max(1)),
         }
     }
@@ -136,6 +141,8 @@ impl GpuMotion {
             )?;
             lengths.page = segment.page;
             lengths.values = page_end;
+            self.page_fills.resize(self.pages.len(), 0);
+            self.page_fills[page] = page_end;
         }
         append_bytes(
             gpu,
@@ -161,14 +168,9 @@ impl GpuMotion {
         Ok(())
     }
 
-    /// Bytes of every table held (the last page as far as it is filled).
+    /// Bytes of every table held.
     pub fn bytes(&self) -> u64 {
-        let full_pages = self.pages.len().saturating_sub(1) * self.page_values;
-        let values = if self.pages.is_empty() {
-            0
-        } else {
-            full_pages + self.lengths.values
-        };
+        let values: usize = self.page_fills.iter().sum();
         (values * size_of::<f32>()
             + self.lengths.skeletons * size_of::<FkSkeleton>()
             + self.lengths.points * size_of::<FkPoint>()) as u64

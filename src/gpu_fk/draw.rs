@@ -412,7 +412,7 @@ impl GpuFigures {
     pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
         GpuInstances {
             bones: &self.bones.buffer,
-            bone_count: if show_bones {
+            bone_count: if show_bones && self.figure_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
                     offset: 0,
@@ -421,7 +421,7 @@ impl GpuFigures {
                 InstanceCount::Known(0)
             },
             joints: &self.joints.buffer,
-            joint_count: if show_joints && self.joint_count > 0 {
+            joint_count: if show_joints && self.figure_count > 0 && self.joint_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
                     offset: 4,

@@ -245,19 +245,20 @@ impl MotionTables {
         Ok(id)
     }
 
-    /// Joints and End Sites of `skeleton` (one of these tables'): how many outputs a
-    /// character of it writes.
-    pub fn point_count(&self, skeleton: SkeletonId) -> usize {
-        self.own(skeleton).point_count as usize
+    /// Joints and End Sites of `skeleton`: how many outputs a character of it writes; `None`
+    /// for a skeleton not of these tables.
+    pub fn point_count(&self, skeleton: SkeletonId) -> Option<usize> {
+        self.own(skeleton).map(|s| s.point_count as usize)
     }
 
-    /// Frames of the motion `skeleton` reads.
-    pub fn frame_count(&self, skeleton: SkeletonId) -> usize {
-        self.own(skeleton).frame_count as usize
+    /// Frames of the motion `skeleton` reads; `None` for a skeleton not of these tables.
+    pub fn frame_count(&self, skeleton: SkeletonId) -> Option<usize> {
+        self.own(skeleton).map(|s| s.frame_count as usize)
     }
 
-    fn own(&self, skeleton: SkeletonId) -> &FkSkeleton {
-        &self.skeletons[skeleton.0 as usize - self.bases.skeletons]
+    fn own(&self, skeleton: SkeletonId) -> Option<&FkSkeleton> {
+        let index = (skeleton.0 as usize).checked_sub(self.bases.skeletons)?;
+        self.skeletons.get(index)
     }
 }
 
@@ -325,7 +326,7 @@ Frame Time: 0.5
     #[test]
     fn channels_keep_their_file_order_and_columns() {
         let (tables, skeleton) = tables(TranslationMode::Replace);
-        assert_eq!(tables.point_count(skeleton), 3);
+        assert_eq!(tables.point_count(skeleton), Some(3));
         assert_eq!(tables.values.len(), 20);
         let [hips, chest, end] = tables.points[..] else {
             panic!("three points");
@@ -393,7 +394,7 @@ Frame Time: 0.5
         let skeleton = tables
             .add_skeleton(&rig, TranslationMode::Auto, slots[2])
             .unwrap();
-        assert_eq!(tables.own(skeleton).page, 1);
+        assert_eq!(tables.own(skeleton).map(|s| s.page), Some(1));
         // Tables after these go on in the last page, where it ends.
         let (page, values) = tables.cursor();
         let mut more = MotionTables::after(

@@ -53,6 +53,8 @@ pub struct GpuStage {
     /// Every character uploaded so far, under a translation mode, and its skeleton in the
     /// tables: a character that comes back (a library tile shown again) is not uploaded again.
     uploaded: HashMap<UploadKey, SkeletonId>,
+    /// The page size the tables were made with, to start over with.
+    page_values: usize,
     /// The characters of the stage last synced, in its order, and each one's skeleton.
     synced: Vec<UploadKey>,
     skeletons: Vec<SkeletonId>,
@@ -62,9 +64,10 @@ pub struct GpuStage {
     clocks: Vec<Clock>,
 }
 
-/// How far a figure's shadow may fall from it, in figure heights: a figure this close to the
-/// view is drawn (and casts its shadow into it) though it is itself outside.
-const SHADOW_REACH: f32 = 1.0;
+/// How far a figure's shadow may fall from it, in figure heights (the key light is at least
+/// about 40° up, so a shadow is at most about 1.2 heights long): a figure this close to the
+/// view is drawn, and casts its shadow into it, though it is itself outside.
+const SHADOW_REACH: f32 = 1.25;
 
 /// Why `options` cannot be drawn by the GPU path, if they cannot.
 pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
@@ -102,6 +105,7 @@ impl GpuStage {
             pipeline: FigurePipeline::new(gpu)?,
             motion: GpuMotion::empty(gpu, page_values),
             uploaded: HashMap::new(),
+            page_values,
             synced: Vec::new(),
             skeletons: Vec::new(),
             figures: GpuFigures::new(&gpu.device),
@@ -128,6 +132,17 @@ impl GpuStage {
         self.synced.clear();
         self.skeletons.clear();
         self.layout = None;
+        if !self.uploaded.is_empty()
+            && !stage
+                .characters
+                .iter()
+                .any(|character| self.uploaded.contains_key(&upload_key(character)))
+        {
+            // Nothing held is shown any more (another translation mode, every file reloaded):
+            // start over rather than keep it all beside what comes.
+            self.motion = GpuMotion::empty(gpu, self.page_values);
+            self.uploaded.clear();
+        }
         let mut tables = self.motion.next_tables();
         let mut added = Vec::new();
         for character in &stage.characters {

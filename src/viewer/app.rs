@@ -68,6 +68,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
     };
     let mut viewer = Viewer::new(shown, copies);
     viewer.apply_settings(&loaded.settings);
+    // `--fk` holds for this session; what is remembered is only changed in the View menu.
     if let Some(on) = fk_on_gpu {
         viewer.view.fk_on_gpu = on;
     }
@@ -93,6 +94,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
         failure: None,
         log_frames: std::env::var_os("KINEMA_LOG_FRAMES").is_some(),
         logged_frame: None,
+        fk_flag: fk_on_gpu,
     };
     event_loop
         .run_app(&mut app)
@@ -124,6 +126,8 @@ struct App {
     /// test reads it).
     log_frames: bool,
     logged_frame: Option<usize>,
+    /// `--fk`, when given: not saved as the remembered choice unless changed since.
+    fk_flag: Option<bool>,
 }
 
 struct WindowState {
@@ -518,6 +522,10 @@ impl App {
             return false;
         };
         if let Some(error) = state.gpu.take_error() {
+            if self.viewer.fk_draws_on_gpu() {
+                // It may be the GPU's FK (a table this GPU cannot bind): pose on the CPU.
+                self.viewer.gpu_fk_error = Some(format!("a GPU error while it ran: {error}"));
+            }
             self.viewer.show_gpu_error(&error);
             state.window.request_redraw();
         }
@@ -532,7 +540,12 @@ impl App {
     /// Writes the settings back, where there is a place for them; a failure is logged, never
     /// fatal.
     fn save_settings(&mut self) {
+        let remembered_fk = self.settings.fk_on_gpu;
         self.viewer.store_settings(&mut self.settings);
+        if self.fk_flag == Some(self.viewer.view.fk_on_gpu) {
+            // As `--fk` set it: a choice for that session, not a new default.
+            self.settings.fk_on_gpu = remembered_fk;
+        }
         if let Some(path) = &self.settings_path
             && let Err(error) = self.settings.save(path)
         {

@@ -66,7 +66,7 @@ impl GpuPosing {
             match GpuStage::new(gpu, &viewer.stage) {
                 Ok(figures) => *held = Some((id, figures)),
                 Err(error) => {
-                    viewer.gpu_fk_failed(format!("FK on the GPU cannot run: {error}"));
+                    viewer.gpu_fk_failed(format!("cannot run: {error}"));
                     return None;
                 }
             }
@@ -85,7 +85,7 @@ impl GpuPosing {
             &mut encoder,
         ) {
             *held = None;
-            viewer.gpu_fk_failed(format!("FK on the GPU failed: {error}"));
+            viewer.gpu_fk_failed(format!("failed: {error}"));
             return None;
         }
         Some(encoder.finish())

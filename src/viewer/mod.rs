@@ -132,8 +132,8 @@ pub struct Viewer {
     pub compare: compare_panel::ComparePanel,
     /// The library view (`kinema DIR`): every clip under some folders as tiles.
     pub library: Option<library_view::Library>,
-    /// Why FK on the GPU could not start on this window's GPU, once it was tried; FK then
-    /// stays on the CPU.
+    /// Why FK on the GPU could not run on this window's GPU ("cannot run: …", "failed: …"),
+    /// once it was tried; FK then stays on the CPU until the View menu turns it on again.
     pub gpu_fk_error: Option<String>,
 }
 

@@ -243,8 +243,11 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.fit_requested = true;
         }
         ui.separator();
-        let hint = match (viewer.view.fk_on_gpu, viewer.gpu_fk_blocker()) {
-            (true, Some(reason)) => format!("On, but posed on the CPU now: not yet for {reason}"),
+        let hint = match (viewer.view.fk_on_gpu, &viewer.gpu_fk_error, viewer.gpu_fk_blocker()) {
+            (true, Some(error), _) => format!("On, but the CPU poses: FK on the GPU {error}"),
+            (true, None, Some(reason)) => {
+                format!("On, but the CPU poses for now: the GPU does not draw {reason} yet")
+            }
             _ => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
         };
         if ui
