@@ -16,3 +16,10 @@ pub mod pose;
 pub mod render;
 pub mod stage;
 pub mod viewer;
+
+/// A number no other call in this process returns: what the stage, its characters and the
+/// library view are told apart by (what GPU FK uploaded is kept per character and library).
+pub(crate) fn unique_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}

@@ -169,19 +169,13 @@ fn video(
     format: Format,
 ) -> anyhow::Result<ExitCode> {
     let frame_time = stage
-        .characters
-        .iter()
-        .max_by(|a, b| a.evaluator.duration().total_cmp(&b.evaluator.duration()))
+        .longest()
         .map_or(1.0 / 30.0, |c| c.evaluator.frame_time());
     let range = TimeRange::new(
         args.start.unwrap_or(0.0),
         args.end.unwrap_or(stage.duration().max(frame_time)),
     )?;
-    let fps = args.fps.unwrap_or_else(|| format.default_fps(frame_time));
-    let size = args.size.unwrap_or(match format {
-        Format::Gif => super::export::GIF_SIZE,
-        _ => DEFAULT_SIZE,
-    });
+    let (fps, size) = super::export::rate_and_size(args, format, frame_time);
     // The sheet's angles: from higher up than for one clip.
     let camera = super::export::camera_settings(
         args,
@@ -189,13 +183,7 @@ fn video(
             pitch: crate::library::grid::VIEW_PITCH_DEGREES.to_radians(),
             ..Default::default()
         },
-    );
-    if camera
-        .turntable_degrees_per_second
-        .is_some_and(|rate| !rate.is_finite())
-    {
-        bail!("--turntable takes degrees per second");
-    }
+    )?;
     let job = Job {
         stage,
         options,

@@ -18,7 +18,7 @@ use crate::render::text::Label;
 use crate::stage::{Character, Stage, StageOptions};
 
 /// A GIF's size unless `--size` says otherwise: GIFs grow fast with their area.
-pub(super) const GIF_SIZE: Size = Size {
+const GIF_SIZE: Size = Size {
     width: 640,
     height: 360,
 };
@@ -85,21 +85,8 @@ pub fn run(
             args.end.unwrap_or(frame_count.max(1) as f64 * frame_time),
         )?,
     };
-    let fps = args.fps.unwrap_or_else(|| format.default_fps(frame_time));
-    let size = args.size.unwrap_or(match format {
-        Format::Gif => GIF_SIZE,
-        _ => DEFAULT_SIZE,
-    });
-    let camera = camera_settings(args, crate::camera::OrbitCamera::default());
-    if camera
-        .turntable_degrees_per_second
-        .is_some_and(|rate| !rate.is_finite())
-        || camera
-            .follow_smoothing
-            .is_some_and(|window| !(window.is_finite() && window >= 0.0))
-    {
-        bail!("--turntable takes degrees per second and --follow a number of seconds, 0 or more");
-    }
+    let (fps, size) = rate_and_size(args, format, frame_time);
+    let camera = camera_settings(args, crate::camera::OrbitCamera::default())?;
     // The label names the motion frame where a frame shows one (a PNG sequence of --frames).
     let label = args.look.label.is_some().then(|| {
         let (look, name) = (args.look.clone(), character.name().to_owned());
@@ -146,12 +133,23 @@ pub fn run(
     run_job(job)
 }
 
+/// The frame rate (`--fps`, else `format`'s default for frames `frame_time` apart) and the
+/// size (`--size`, else a GIF's or a video's default) of an export.
+pub(super) fn rate_and_size(args: &RenderArgs, format: Format, frame_time: f64) -> (f64, Size) {
+    let fps = args.fps.unwrap_or_else(|| format.default_fps(frame_time));
+    let size = args.size.unwrap_or(match format {
+        Format::Gif => GIF_SIZE,
+        _ => DEFAULT_SIZE,
+    });
+    (fps, size)
+}
+
 /// The export's camera from `--view`, `--ortho`, `--camera`, `--turntable` and `--follow`,
-/// starting from `start`'s angles.
+/// starting from `start`'s angles; a rate or window that is no number is refused.
 pub(super) fn camera_settings(
     args: &RenderArgs,
     mut start: crate::camera::OrbitCamera,
-) -> CameraSettings {
+) -> anyhow::Result<CameraSettings> {
     super::render::apply_view(&mut start, args);
     let mut camera = CameraSettings {
         yaw_degrees: start.yaw.to_degrees(),
@@ -166,7 +164,16 @@ pub(super) fn camera_settings(
         camera.pitch_degrees = given.pitch_degrees;
         camera.distance = Some(given.distance);
     }
-    camera
+    if camera
+        .turntable_degrees_per_second
+        .is_some_and(|rate| !rate.is_finite())
+        || camera
+            .follow_smoothing
+            .is_some_and(|window| !(window.is_finite() && window >= 0.0))
+    {
+        bail!("--turntable takes degrees per second and --follow a number of seconds, 0 or more");
+    }
+    Ok(camera)
 }
 
 /// Runs `job` with a progress bar and Ctrl+C, and says what it wrote.

@@ -51,6 +51,12 @@ fn buffer(gpu: &Gpu, label: &str, size: u64) -> wgpu::Buffer {
     })
 }
 
+/// The size a buffer of `current` bytes grows to when it must hold `needed`: twice as large,
+/// or as large as needed, but no larger than one binding (`check_binding_size` refused more).
+pub(super) fn grown_size(gpu: &Gpu, current: u64, needed: u64) -> u64 {
+    (current * 2).max(needed).min(binding_limit(gpu))
+}
+
 /// The most bytes one storage binding of `gpu` covers, rounded down to a multiple of 256: a
 /// driver may report 2^32 - 1, and a storage binding's size must be a multiple of 4.
 fn binding_limit(gpu: &Gpu) -> u64 {
@@ -206,8 +212,7 @@ fn append_bytes(
     let end = appended.offset + appended.bytes.len() as u64;
     check_binding_size(gpu, label, end)?;
     if end > buffer.size() {
-        let size = (buffer.size() * 2).max(end).min(binding_limit(gpu));
-        let grown = self::buffer(gpu, label, size);
+        let grown = self::buffer(gpu, label, grown_size(gpu, buffer.size(), end));
         if appended.offset > 0 {
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
             encoder.copy_buffer_to_buffer(buffer, 0, &grown, 0, appended.offset);

@@ -135,8 +135,7 @@ impl Grown {
         if bytes <= self.buffer.size() {
             return Ok(());
         }
-        let size = bytes.next_power_of_two().max(self.buffer.size() * 2);
-        let size = size.min(gpu.device.limits().max_buffer_size).max(bytes);
+        let size = super::buffers::grown_size(gpu, self.buffer.size(), bytes);
         self.buffer = Self::create(&gpu.device, self.label, self.usage, size);
         Ok(())
     }

@@ -92,9 +92,8 @@ impl Character {
         )
         .size();
         let notes = motion_notes(evaluator.rig(), bvh.motion());
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Ok(Character {
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            id: crate::unique_id(),
             file,
             evaluator,
             up,

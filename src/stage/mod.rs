@@ -163,10 +163,9 @@ impl Stage {
     /// Places the characters side by side along X, in order.
     pub fn new(mut characters: Vec<Character>) -> Stage {
         side_by_side(&mut characters);
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Stage {
             characters,
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            id: crate::unique_id(),
             per_thread: Default::default(),
             ghosts: ThreadOutput::default(),
             ghost_scratch: ThreadOutput::default(),
@@ -486,6 +485,13 @@ impl Stage {
             [center.x, center.z],
             bounds.size().length() * 0.5,
         )
+    }
+
+    /// The character with the longest clip: the shared timeline's frames and frame time.
+    pub fn longest(&self) -> Option<&Character> {
+        self.characters
+            .iter()
+            .max_by(|a, b| a.evaluator.duration().total_cmp(&b.evaluator.duration()))
     }
 
     /// The longest clip, for a shared timeline.

@@ -99,9 +99,8 @@ impl Library {
                 joints: 0,
             })
             .collect();
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Ok(Library {
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            id: crate::unique_id(),
             entries,
             filter: String::new(),
             sort: SortKey::Name,

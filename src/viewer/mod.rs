@@ -243,13 +243,9 @@ impl Viewer {
 
     /// Frame count and frame time of the longest motion: the shared timeline.
     fn longest_clip(&self) -> (usize, f64) {
-        self.stage
-            .characters
-            .iter()
-            .max_by(|a, b| a.evaluator.duration().total_cmp(&b.evaluator.duration()))
-            .map_or((0, 1.0 / 30.0), |c| {
-                (c.evaluator.frame_count(), c.evaluator.frame_time())
-            })
+        self.stage.longest().map_or((0, 1.0 / 30.0), |c| {
+            (c.evaluator.frame_count(), c.evaluator.frame_time())
+        })
     }
 
     /// Starts reading files on background threads; `wake` runs when each is done.
