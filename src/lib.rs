@@ -2,7 +2,6 @@
 //!
 //! The library holds everything the `kinema` binary runs, so that tests drive the same code.
 
-pub mod analysis;
 pub mod camera;
 pub mod cli;
 pub mod desktop;
@@ -11,11 +10,12 @@ pub mod gpu_fk;
 pub mod headless;
 pub mod library;
 pub mod motion_file;
-pub mod playback;
-pub mod pose;
 pub mod render;
 pub mod stage;
 pub mod viewer;
+
+// The GPU-free core, under the names the app's modules have always used.
+pub use kinema_core::{analysis, edit, playback, pose};
 
 /// A number no other call in this process returns: what the stage, its characters and the
 /// library view are told apart by (what GPU FK uploaded is kept per character and library).

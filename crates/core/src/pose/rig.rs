@@ -3,11 +3,11 @@
 //! Both the cached evaluator and the streaming one (bounds over huge files) use them, so
 //! the FK rules of docs/fk.md live in exactly one place.
 
-use glam::{Affine3A, DQuat, Quat, Vec3};
+use glam::{Affine3A, Quat, Vec3};
 use kinema_bvh::{Axis, Motion, Skeleton};
 
-use super::Pose;
 use super::translation::{self, PositionColumns, TranslationMode, TranslationRule};
+use super::{Pose, turn};
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum RigError {
@@ -220,28 +220,23 @@ impl Rig {
     }
 
     /// Local rotation of `joint` for one frame's values (empty for the rest pose): the
-    /// product of its rotation channels in CHANNELS order, each intrinsic, in degrees.
-    /// Computed in f64 so that long chains keep f32 accuracy.
-    pub(crate) fn local_rotation(&self, joint: usize, frame: &[f32]) -> Quat {
+    /// product of its rotation channels in CHANNELS order, each intrinsic, in degrees
+    /// (`turn.rs`: within a few ulp of f32 of the exact product).
+    pub fn local_rotation(&self, joint: usize, frame: &[f32]) -> Quat {
         let drive = &self.drives[joint];
         if frame.is_empty() {
             return Quat::IDENTITY;
         }
-        let mut rotation = DQuat::IDENTITY;
+        let mut rotation = [0.0, 0.0, 0.0, 1.0];
         for &(axis, column) in &drive.rotations[..usize::from(drive.rotation_count)] {
-            let angle = f64::from(frame[column as usize]).to_radians();
-            rotation = then_about_axis(rotation, axis, angle);
+            let turn = turn::half_angle_sin_cos(frame[column as usize]);
+            rotation = turn::then_about_axis(rotation, axis, turn);
         }
-        rotation.normalize().as_quat()
+        turn::renormalized(rotation)
     }
 
     /// Local translation of `joint` for one frame's values (empty for the rest pose).
-    pub(crate) fn local_translation(
-        &self,
-        joint: usize,
-        frame: &[f32],
-        mode: TranslationMode,
-    ) -> Vec3 {
+    pub fn local_translation(&self, joint: usize, frame: &[f32], mode: TranslationMode) -> Vec3 {
         let offset = self.offsets[joint];
         let mut translation = offset;
         if frame.is_empty() {
@@ -308,45 +303,5 @@ impl Rig {
             );
         }
         self.compose(pose);
-    }
-}
-
-/// `rotation * DQuat::from_axis_angle(axis, radians)`, with the terms that are zero for a
-/// rotation about a coordinate axis left out: the same value, in half the multiplications
-/// (loading a library converts every joint of every frame).
-fn then_about_axis(rotation: DQuat, axis: Axis, radians: f64) -> DQuat {
-    let (s, c) = (radians * 0.5).sin_cos();
-    let DQuat { x, y, z, w } = rotation;
-    match axis {
-        Axis::X => DQuat::from_xyzw(w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s),
-        Axis::Y => DQuat::from_xyzw(x * c - z * s, w * s + y * c, x * s + z * c, w * c - y * s),
-        Axis::Z => DQuat::from_xyzw(x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use glam::DVec3;
-
-    use super::*;
-
-    #[test]
-    fn turning_about_an_axis_is_the_full_product() {
-        let mut rotation = DQuat::from_xyzw(0.1, -0.7, 0.3, 0.6).normalize();
-        for (step, axis) in [Axis::X, Axis::Y, Axis::Z, Axis::Y, Axis::X, Axis::Z]
-            .into_iter()
-            .enumerate()
-        {
-            let radians = 0.37 + 1.9 * step as f64 - if step % 2 == 0 { 3.0 } else { 0.0 };
-            let unit = match axis {
-                Axis::X => DVec3::X,
-                Axis::Y => DVec3::Y,
-                Axis::Z => DVec3::Z,
-            };
-            let full = rotation * DQuat::from_axis_angle(unit, radians);
-            let fast = then_about_axis(rotation, axis, radians);
-            assert!((full - fast).length() < 1e-15, "{axis:?}: {full} vs {fast}");
-            rotation = fast;
-        }
     }
 }

@@ -10,6 +10,7 @@ pub mod euler;
 mod rig;
 mod slerp;
 mod translation;
+mod turn;
 
 pub use rig::{Rig, RigError};
 pub use slerp::SlerpWeights;

@@ -1,0 +1,14 @@
+//! Kinema's core, without the GPU stack: what a Python user, a batch job and the viewer all
+//! need from a parsed BVH file.
+//!
+//! - [`pose`]: forward kinematics (the rules: docs/fk.md), slerp, the translation rules;
+//! - [`analysis`]: bounds, figure size, units, up axis, lint, compare;
+//! - [`edit`]: the conversions behind `kinema convert`, checked by FK;
+//! - [`playback`]: the playback clock (pure logic; whatever drives it lives in the app);
+//! - [`files`]: outputs written whole or not at all.
+
+pub mod analysis;
+pub mod edit;
+pub mod files;
+pub mod playback;
+pub mod pose;
