@@ -843,3 +843,53 @@ fn the_viewer_on_a_folder_without_bvh_files_says_so_before_any_window() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("no .bvh files under"), "{stderr}");
 }
+
+#[test]
+fn outputs_refuse_an_extension_they_do_not_write() {
+    let file = shared!("corpus/pybvh_bvh_example.bvh");
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("extensions");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (args, name, expected) in [
+        (vec!["convert", &file], "out.fbx", "it writes .bvh"),
+        (vec!["convert", &file], "out.txt", "it writes .bvh"),
+        (
+            vec!["convert", &file],
+            "out",
+            "no extension; it writes .bvh",
+        ),
+        (
+            vec!["positions", &file],
+            "points.txt",
+            "it writes .csv, .json, .npy",
+        ),
+        (
+            vec!["positions", &file, "--format", "csv"],
+            "points.json",
+            "it writes .csv",
+        ),
+    ] {
+        let target = dir.join(name);
+        let _ = std::fs::remove_file(&target);
+        let mut all = args.clone();
+        all.extend(["-o", target.to_str().unwrap()]);
+        let output = kinema(&all);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{all:?}: {stderr}");
+        assert!(stderr.contains(expected), "{all:?}: {stderr}");
+        assert!(!target.exists(), "{all:?} wrote {name}");
+    }
+    // Without --format, the extension says which format to write.
+    let npy = dir.join("points.npy");
+    let output = kinema(&["positions", &file, "-o", npy.to_str().unwrap()]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(&std::fs::read(&npy).unwrap()[..6], b"\x93NUMPY");
+    let json = dir.join("points.json");
+    let output = kinema(&["positions", &file, "-o", json.to_str().unwrap()]);
+    assert!(output.status.success());
+    let parsed: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert!(parsed.is_object() || parsed.is_array());
+}

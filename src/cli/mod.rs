@@ -1,4 +1,4 @@
-//! The command line (README, "Command line"). Each subcommand lives in its own module and
+//! The command line (docs/cli.md). Each subcommand lives in its own module and
 //! returns the process exit code; `main` only parses arguments.
 
 mod check;
@@ -70,14 +70,15 @@ pub enum Command {
         /// Print every frame.
         #[arg(long, conflicts_with = "frames")]
         all: bool,
-        #[arg(long, value_enum, default_value_t = Format::Csv)]
-        format: Format,
+        /// The output's format (default: from -o's extension, else CSV).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         #[arg(long, value_enum, default_value_t = Translation::Auto)]
         translation: Translation,
         /// Which evaluates the poses: the CPU, or the GPU's FK compute pass, read back.
         #[arg(long, value_enum, default_value_t = Fk::Cpu)]
         fk: Fk,
-        /// Write to this file instead of standard output (needed for `--format npy`).
+        /// Write to this file instead of standard output (.csv, .json or .npy; needed for npy).
         #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: Option<PathBuf>,
     },
@@ -104,6 +105,33 @@ pub enum Command {
     UninstallDesktop,
 }
 
+/// Refuses an output file whose extension is not one of `known` (lower case, without the
+/// dot), naming them: nothing is written under a name that says another format.
+pub fn known_extension<'a>(output: &std::path::Path, known: &[&'a str]) -> anyhow::Result<&'a str> {
+    let extension = output
+        .extension()
+        .map(|extension| extension.to_string_lossy().to_ascii_lowercase());
+    let found = extension
+        .as_deref()
+        .and_then(|extension| known.iter().find(|&&name| name == extension));
+    match found {
+        Some(name) => Ok(name),
+        None => anyhow::bail!(
+            "-o {}: {}; it writes {}",
+            output.display(),
+            extension.map_or_else(
+                || "no extension".to_owned(),
+                |extension| format!("`.{extension}` is not a format it writes")
+            ),
+            known
+                .iter()
+                .map(|name| format!(".{name}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Csv,
@@ -111,6 +139,36 @@ pub enum Format {
     /// A NumPy array, float32 `[frames, points, 3]` (every frame unless `--frame` is given),
     /// with the point names in OUT.json.
     Npy,
+}
+
+impl Format {
+    fn extension(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Json => "json",
+            Format::Npy => "npy",
+        }
+    }
+
+    /// `--format` and `-o` together: the format asked for, whose extension the output must
+    /// have, or the output's extension's format; CSV on standard output.
+    fn for_output(
+        asked: Option<Format>,
+        output: Option<&std::path::Path>,
+    ) -> anyhow::Result<Format> {
+        let Some(output) = output else {
+            return Ok(asked.unwrap_or(Format::Csv));
+        };
+        let all = [Format::Csv, Format::Json, Format::Npy];
+        let named = match asked {
+            Some(format) => known_extension(output, &[format.extension()])?,
+            None => known_extension(output, &all.map(Format::extension))?,
+        };
+        Ok(all
+            .into_iter()
+            .find(|format| format.extension() == named)
+            .unwrap_or(Format::Csv))
+    }
 }
 
 /// Where forward kinematics runs.
@@ -122,7 +180,7 @@ pub enum Fk {
     Gpu,
 }
 
-/// How position channels combine with OFFSET (see README, "FK conventions").
+/// How position channels combine with OFFSET (docs/fk.md).
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Translation {
     /// Per joint, what its data shows: values near OFFSET replace it, values near zero are
@@ -163,7 +221,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }) => positions::run(
             &file,
             &positions::Selection { frames, all },
-            format,
+            Format::for_output(format, output.as_deref())?,
             translation.into(),
             fk,
             output.as_deref(),
