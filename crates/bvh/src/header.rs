@@ -149,12 +149,28 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
             return Ok(None);
         };
 
+        if token.is("MOTION") && !stack.is_empty() && !skeleton.joints.is_empty() {
+            // The last `}` (or more) missing: a one-joint JSON converter writes this.
+            close_all_at_motion(&mut stack, skeleton, warnings, token, bytes);
+            return parse_motion_header(&mut cursor, warnings);
+        }
         let Some(top) = stack.last_mut() else {
             if token.is("ROOT") {
                 let open = open_joint(&mut cursor, token, None, skeleton)?;
                 stack.push(open);
             } else if token.is("MOTION") && !skeleton.joints.is_empty() {
-                return parse_motion_header(&mut cursor, warnings).map(Some);
+                return parse_motion_header(&mut cursor, warnings);
+            } else if is_frames_line(token) && !skeleton.joints.is_empty() {
+                // No `MOTION` line: amc2bvh writes `Frames:` straight after the hierarchy.
+                warnings.push(Warning {
+                    line: token.line,
+                    column: token.column(bytes),
+                    kind: WarningKind::MissingMotionKeyword,
+                });
+                cursor.pos = token.start;
+                cursor.line = token.line;
+                cursor.line_start = token.line_start;
+                return parse_motion_header(&mut cursor, warnings);
             } else if skeleton.joints.is_empty() {
                 return Err(token.unexpected(bytes, "`ROOT`"));
             } else {
@@ -305,6 +321,43 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
                 }
             }
         }
+    }
+}
+
+/// A `Frames:` line's first token (`Frames:`, or `Frames` before a spaced colon).
+fn is_frames_line(token: Token) -> bool {
+    let text = token.text.strip_suffix(b":").unwrap_or(token.text);
+    text.eq_ignore_ascii_case(b"Frames")
+}
+
+/// Closes every block still open when `MOTION` comes, with one warning naming them.
+fn close_all_at_motion(
+    stack: &mut Vec<Open>,
+    skeleton: &mut Skeleton,
+    warnings: &mut Vec<Warning>,
+    motion: Token,
+    bytes: &[u8],
+) {
+    let joints = stack
+        .iter()
+        .rev()
+        .filter(|open| !open.implicit)
+        .map(|open| match open.node {
+            Node::Joint(_) => format!("`{}`", open.name),
+            // Already spelled ``End Site of `Parent` ``.
+            Node::EndSite(_) => open.name.clone(),
+        })
+        .collect();
+    warnings.push(Warning {
+        line: motion.line,
+        column: motion.column(bytes),
+        kind: WarningKind::UnclosedAtMotion { blocks: joints },
+    });
+    while let Some(top) = stack.last_mut() {
+        if matches!(top.node, Node::Joint(_)) {
+            flush_second_offset(top, skeleton, warnings);
+        }
+        close(stack, warnings);
     }
 }
 

@@ -9,10 +9,16 @@ use crate::warning::{Warning, WarningKind};
 /// `Frames: N` and `Frame Time: S`, in either order. Real files vary the spacing
 /// (`Frame Time:\t.0333`, `Frames:10`, `FRAME TIME : 0.01`), so each line is compared with its
 /// whitespace removed.
+///
+/// Real exporters also cut it short, and each of these reads with a warning: a file that
+/// ends after `MOTION` or after `Frames:` is the skeleton with zero frames (`Ok(None)`, as a
+/// file without MOTION; the streaming reader then reads on, so a buffer's end is never
+/// taken for the file's), and rows straight after `Frames:` mean `Frame Time:` is missing
+/// (30 fps).
 pub(crate) fn parse_motion_header(
     cursor: &mut Cursor,
     warnings: &mut Vec<Warning>,
-) -> Result<MotionHeader, ParseError> {
+) -> Result<Option<MotionHeader>, ParseError> {
     let bytes = cursor.bytes;
     let mut frames: Option<(u64, usize)> = None;
     let mut frame_time: Option<f64> = None;
@@ -24,9 +30,35 @@ pub(crate) fn parse_motion_header(
         };
         cursor.skip_space();
         if cursor.at_end() {
-            return Err(cursor.expected_here(expected));
+            if frame_time.is_some() {
+                return Err(cursor.expected_here(expected));
+            }
+            warnings.push(Warning {
+                line: cursor.line,
+                column: 1,
+                kind: WarningKind::MotionHeaderCut {
+                    after: if frames.is_some() {
+                        "Frames:"
+                    } else {
+                        "MOTION"
+                    },
+                },
+            });
+            return Ok(None);
         }
+        let before_line = cursor.clone();
         let line = cursor.rest_of_line();
+        if frames.is_some() && frame_time.is_none() && starts_with_a_number(line.text) {
+            // A motion row where `Frame Time:` should be.
+            warnings.push(Warning {
+                line: line.line,
+                column: line.column(bytes),
+                kind: WarningKind::MissingFrameTime,
+            });
+            *cursor = before_line;
+            frame_time = Some(1.0 / 30.0);
+            break;
+        }
         let compact: Vec<u8> = line
             .text
             .iter()
@@ -69,13 +101,23 @@ pub(crate) fn parse_motion_header(
         }
     }
     let (declared_frames, declared_frames_line) = frames.unwrap_or_default();
-    Ok(MotionHeader {
+    Ok(Some(MotionHeader {
         declared_frames,
         declared_frames_line,
         frame_time: frame_time.unwrap_or(1.0 / 30.0),
         data_start: cursor.pos,
         data_line: cursor.line,
-    })
+    }))
+}
+
+/// Whether a line's first token is a number (a motion row).
+fn starts_with_a_number(text: &[u8]) -> bool {
+    let first = crate::number::token_end(text, 0);
+    !text.is_empty()
+        && matches!(
+            crate::number::scan_f32(&text[..first], 0).0,
+            crate::number::Scanned::Value(_)
+        )
 }
 
 /// The trimmed text after the first `:` of a header line.

@@ -51,6 +51,26 @@ pub enum WarningKind {
     },
     /// The file ends after the hierarchy.
     NoMotionSection,
+    /// `MOTION` came while blocks were still open (the last `}` or more missing, as a
+    /// one-joint JSON converter writes): they were closed there. The warning points at
+    /// `MOTION`.
+    UnclosedAtMotion {
+        /// The blocks that were open, innermost first, as the message names them
+        /// (`` `Hips` ``, ``End Site of `Head` ``).
+        blocks: Vec<String>,
+    },
+    /// `Frames:` came right after the hierarchy with no `MOTION` line before it (amc2bvh):
+    /// it was read as the motion section. The warning points at `Frames:`.
+    MissingMotionKeyword,
+    /// No `Frame Time:` line before the motion rows: 1/30 s (30 fps) was assumed. The
+    /// warning points at the first row.
+    MissingFrameTime,
+    /// The file ends inside the motion header (right after `MOTION`, or after `Frames:`):
+    /// the skeleton has zero frames, shown in its rest pose.
+    MotionHeaderCut {
+        /// The last header line the file has: `MOTION` or `Frames:`.
+        after: &'static str,
+    },
     /// A joint or End Site without OFFSET; zero was used.
     MissingOffset {
         /// The joint's name, or ``End Site of `<parent>` `` for an End Site.
@@ -124,6 +144,21 @@ impl fmt::Display for WarningKind {
             WarningKind::NoMotionSection => {
                 f.write_str("no MOTION section: the skeleton has zero frames")
             }
+            WarningKind::UnclosedAtMotion { blocks } => write!(
+                f,
+                "`MOTION` before the `}}` closing {}: closed here",
+                blocks.join(", ")
+            ),
+            WarningKind::MissingMotionKeyword => f.write_str(
+                "`Frames:` without a `MOTION` line before it: read as the motion section",
+            ),
+            WarningKind::MissingFrameTime => f.write_str(
+                "no `Frame Time:` line before the motion rows: assuming 30 fps (0.0333333 s)",
+            ),
+            WarningKind::MotionHeaderCut { after } => write!(
+                f,
+                "the file ends after `{after}`: the skeleton has zero frames (its rest pose)"
+            ),
             WarningKind::MissingOffset { joint } => {
                 write!(f, "`{joint}` has no OFFSET; using 0 0 0")
             }

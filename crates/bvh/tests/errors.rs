@@ -122,10 +122,7 @@ fn each_broken_input_points_at_the_problem() {
             GOOD.replace("Frame Time: 0.5", "Frame Time: fast"),
             (13, 13, "expected seconds after `Frame Time:`, found `fast`"),
         ),
-        (
-            GOOD.replace("Frame Time: 0.5\n", ""),
-            (13, 1, "expected `Frame Time: SECONDS`, found `1`"),
-        ),
+        // No `Frame Time:` line at all reads, with a warning (exporter_breaks.rs).
         (
             GOOD.replace("1 2 3\n", "1 2,5 3\n"),
             (14, 3, "expected a number, found `2,5`"),

@@ -31,6 +31,13 @@ fn real_files() -> &'static [Vec<u8>] {
             return Vec::new();
         }
         let mut files = small_corpus_files();
+        // Seeds for the exporter breaks the parser reads past (tests/exporter_breaks.rs), so
+        // that mutations explore around them too.
+        let broken: Vec<Vec<u8>> = files
+            .iter()
+            .flat_map(|file| exporter_breaks(file))
+            .collect();
+        files.extend(broken);
         for row in kinema_testkit::manifest::wild_manifest() {
             let mut bytes = std::fs::read(row.path()).unwrap();
             if bytes.len() > WILD_PREFIX {
@@ -44,6 +51,30 @@ fn real_files() -> &'static [Vec<u8>] {
         }
         files
     })
+}
+
+/// A file's four exporter breaks: the hierarchy's last `}` dropped, the `MOTION` line
+/// dropped, the `Frame Time:` line dropped, and the file cut after `MOTION`.
+fn exporter_breaks(file: &[u8]) -> Vec<Vec<u8>> {
+    let text = String::from_utf8_lossy(file);
+    let Some(motion) = text.find("MOTION") else {
+        return Vec::new();
+    };
+    let line_after = |at: usize| at + text[at..].find('\n').map_or(text.len() - at, |n| n + 1);
+    let mut breaks = Vec::new();
+    if let Some(brace) = text[..motion].rfind('}') {
+        breaks.push(format!("{}{}", &text[..brace], &text[brace + 1..]));
+    }
+    breaks.push(format!(
+        "{}{}",
+        &text[..motion],
+        &text[line_after(motion)..]
+    ));
+    if let Some(time) = text.find("Frame Time") {
+        breaks.push(format!("{}{}", &text[..time], &text[line_after(time)..]));
+    }
+    breaks.push(text[..line_after(motion)].to_owned());
+    breaks.into_iter().map(String::into_bytes).collect()
 }
 
 /// Edits by whole lines and tokens, where the lenient rules look: mostly in the hierarchy
@@ -498,7 +529,7 @@ proptest! {
 
     #[test]
     fn mutated_corpus_files_never_panic(
-        file in 0usize..4,
+        file in 0usize..20, // the small corpus files and their exporter breaks
         mutations in prop::collection::vec(mutation(), 1..6),
     ) {
         let Some(bytes) = real_files().get(file) else {
