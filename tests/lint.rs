@@ -102,7 +102,7 @@ fn injected_glitches_are_found_at_their_frames() {
 #[test]
 fn the_untouched_capture_has_no_injected_kinds() {
     let (_, list) = findings(&walk());
-    // What the clean take has (frame 1 of this CMU export is a different pose; see README).
+    // What the clean take has (frame 1 of this CMU export is a different pose; see docs/cli.md, lint).
     assert!(
         !list
             .iter()

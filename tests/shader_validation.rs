@@ -48,25 +48,31 @@ fn every_file_in_shaders_is_compiled() {
         .filter(|name| name.ends_with(".wgsl"))
         .collect();
     files.sort();
-    // Shared text put in front of other shaders: the scene's uniforms, the FK kernels' structs.
-    let preludes = ["scene.wgsl", "fk_shared.wgsl"]
-        .map(|name| std::fs::read_to_string(dir.join(name)).unwrap());
+    // Shared text put in front of other shaders: the scene's uniforms before the scene's
+    // shaders, the FK kernels' structs before the FK kernels. Every shader has its prelude:
+    // one compiled without it (or with the other) fails here.
+    let prelude_of = |file: &str| {
+        if file.starts_with("fk") {
+            "fk_shared.wgsl"
+        } else {
+            "scene.wgsl"
+        }
+    };
+    let preludes = ["scene.wgsl", "fk_shared.wgsl"];
     for file in files
         .iter()
-        .filter(|file| !["scene.wgsl", "fk_shared.wgsl"].contains(&file.as_str()))
+        .filter(|file| !preludes.contains(&file.as_str()))
     {
         let (_, source) = kinema::render::SHADERS
             .iter()
             .find(|(name, _)| name == file)
             .unwrap_or_else(|| panic!("shaders/{file} is not in kinema::render::SHADERS"));
         let own = std::fs::read_to_string(dir.join(file)).unwrap();
-        // The scene's shaders get scene.wgsl in front, the FK kernels fk_shared.wgsl.
+        let prelude = std::fs::read_to_string(dir.join(prelude_of(file))).unwrap();
         assert!(
-            preludes
-                .iter()
-                .any(|prelude| *source == prelude.clone() + &own)
-                || *source == own,
-            "{file}: the compiled text is neither the file nor a prelude and the file"
+            *source == prelude + &own,
+            "{file}: the compiled text is not {} followed by the file",
+            prelude_of(file)
         );
     }
 }

@@ -824,7 +824,7 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
     }
 }
 
-/// The keyboard help, as the overlay and README list it.
+/// The keyboard help, as the overlay and docs/viewer.md list it.
 pub const KEYS: &[(&str, &str)] = &[
     ("Space", "play / pause"),
     ("← / →", "one frame back / forward"),
