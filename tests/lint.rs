@@ -122,3 +122,57 @@ fn a_motionless_file_has_nothing_to_report() {
     assert_eq!(output.status.code(), Some(0));
     assert!(output.stdout.is_empty());
 }
+
+#[test]
+fn a_short_freeze_inside_a_walk_is_found() {
+    let original = kinema_bvh::load(walk()).unwrap();
+    // 12 identical rows at 120 fps: a 0.1 s dropout mid-stride.
+    let glitched = with_values(&original, |values, channels| {
+        let held = values[100 * channels..101 * channels].to_vec();
+        for frame in 101..112 {
+            values[frame * channels..(frame + 1) * channels].copy_from_slice(&held);
+        }
+    });
+    let (_, list) = findings(&save(&glitched, "walk_short_freeze.bvh"));
+    assert!(has(&list, 100, "", "frozen"), "{list:?}");
+    assert_eq!(
+        list.iter().filter(|(_, _, k)| k == "frozen").count(),
+        1,
+        "{list:?}"
+    );
+}
+
+#[test]
+fn a_hold_in_a_still_pose_is_not_a_freeze() {
+    let original = kinema_bvh::load(walk()).unwrap();
+    // The walk's first pose, standing with a mocap tremor (hundredths of a degree and of a
+    // unit), and in the middle half a second of identical rows: the same hold as a dropout,
+    // but nothing around it moves.
+    let still = with_values(&original, |values, channels| {
+        let pose = values[..channels].to_vec();
+        for frame in 0..values.len() / channels {
+            for (column, value) in values[frame * channels..(frame + 1) * channels]
+                .iter_mut()
+                .enumerate()
+            {
+                let held = (200..260).contains(&frame);
+                let phase = if held { 200 } else { frame };
+                *value = pose[column] + 0.01 * (phase as f32 * 1.7 + column as f32).sin();
+            }
+        }
+    });
+    let (_, list) = findings(&save(&still, "still_hold.bvh"));
+    assert!(
+        !list.iter().any(|(_, _, k)| k == "frozen"),
+        "a still pose held is no dropout: {list:?}"
+    );
+    // The same rows held inside the walk are one.
+    let held_in_walk = with_values(&original, |values, channels| {
+        let held = values[200 * channels..201 * channels].to_vec();
+        for frame in 201..260 {
+            values[frame * channels..(frame + 1) * channels].copy_from_slice(&held);
+        }
+    });
+    let (_, list) = findings(&save(&held_in_walk, "walk_hold.bvh"));
+    assert!(has(&list, 200, "", "frozen"), "{list:?}");
+}

@@ -236,8 +236,10 @@ fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     0.001..=1.0,
                     " × length",
                 );
-                ui.label("Frozen run")
-                    .on_hover_text("Identical rows for at least this long");
+                ui.label("Frozen run").on_hover_text(
+                    "Identical rows for at least this long while the figure moves just \
+                         before and after (at the clip's ends, 0.25 s or more)",
+                );
                 settled &= !ui
                     .add(
                         egui::DragValue::new(&mut t.frozen_seconds)

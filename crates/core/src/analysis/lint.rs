@@ -5,7 +5,7 @@
 //! | `rotation-pop` | a joint's local rotation jumps between two frames far more than it moves around them (a 180° flip) | error |
 //! | `root-pop` | a root's position jumps far more than it moves around that frame | error |
 //! | `non-finite` | the file held `nan`/`inf` values (the parser held the previous frame's) | error |
-//! | `frozen` | a run of identical rows (a dropped or held take) | warning |
+//! | `frozen` | a run of identical rows in moving motion (a dropout or a held take) | warning |
 //! | `foot-sliding` | a foot on the floor moving sideways | warning |
 //! | `below-floor` | the figure's lowest point well under the floor it stands on | warning |
 //! | `bone-length` | a joint with position channels whose bone length changes | warning |
@@ -32,9 +32,12 @@ pub struct Thresholds {
     /// A root pop moves at least this fraction of the figure's height in one frame (and
     /// `pop_ratio` times its usual step).
     pub root_pop_height_fraction: f32,
-    /// A frozen run lasts at least this long (seconds) and this many frames.
+    /// A frozen run lasts at least this long (seconds) and this many frames…
     pub frozen_seconds: f64,
     pub frozen_min_frames: usize,
+    /// …inside motion whose points move, on average, at least this fraction of the height
+    /// per second just before and just after it. A hold in a still pose is no dropout.
+    pub frozen_moving_height_per_second: f32,
     /// A foot is on the floor below this fraction of the height above it…
     pub contact_height_fraction: f32,
     /// …for at least this long (seconds), and slides when it travels faster than this
@@ -53,8 +56,10 @@ impl Default for Thresholds {
             pop_degrees: 45.0,
             pop_ratio: 8.0,
             root_pop_height_fraction: 0.1,
-            frozen_seconds: 0.25,
-            frozen_min_frames: 5,
+            // 12 identical rows at 120 fps in a walk are a dropout a technician must see.
+            frozen_seconds: 0.05,
+            frozen_min_frames: 3,
+            frozen_moving_height_per_second: 0.1,
             contact_height_fraction: 0.03,
             min_contact_seconds: 0.2,
             sliding_height_per_second: 0.2,
@@ -119,6 +124,19 @@ pub struct Finding {
 
 /// Frames on each side whose motion a jump is compared with.
 const NEIGHBOURS: usize = 5;
+
+/// A foot contact during which the figure turns further than this (degrees) is a turning
+/// step, pivoting on the foot, not a slide.
+const TURNING_STEP_DEGREES: f32 = 30.0;
+
+/// How much motion on each side of a run of identical rows says whether the figure was
+/// moving (seconds).
+const FROZEN_NEIGHBOUR_SECONDS: f64 = 0.25;
+
+/// At a clip's start or end a take often holds its first or last pose: a run there is
+/// reported only from this long (seconds), as every run was before freezes were judged by
+/// the motion around them.
+const FROZEN_AT_EDGE_SECONDS: f64 = 0.25;
 
 /// Every finding in `bvh`, in frame order.
 pub fn lint(bvh: &Bvh, rig: &Rig, thresholds: &Thresholds) -> Vec<Finding> {
@@ -195,6 +213,22 @@ impl Frames {
             up,
             height,
         }
+    }
+
+    /// The mean distance the points travel from each frame to the next
+    /// (`count() - 1` values, file units per frame).
+    fn point_speeds(&self) -> Vec<f32> {
+        self.positions
+            .windows(2)
+            .map(|pair| {
+                let moved: f32 = pair[0]
+                    .iter()
+                    .zip(&pair[1])
+                    .map(|(a, b)| a.distance(*b))
+                    .sum();
+                moved / pair[0].len().max(1) as f32
+            })
+            .collect()
     }
 
     fn count(&self) -> usize {
@@ -290,29 +324,54 @@ impl Context<'_> {
         }
     }
 
+    /// Runs of identical rows, judged against the motion around them: inside a take they are
+    /// a freeze when the figure moves just before and just after (a still pose held is not);
+    /// at the clip's start or end, where takes often hold a pose, only a longer run into or
+    /// out of motion is.
     fn frozen_runs(&self, values: &[f32], channels: usize, findings: &mut Vec<Finding>) {
         if channels == 0 {
             return;
         }
         let rows: Vec<&[f32]> = values.chunks_exact(channels).collect();
-        let min_frames = self
+        let frames_for = |seconds: f64| (seconds / self.frame_time).ceil() as usize;
+        let inside_min = self
             .thresholds
             .frozen_min_frames
-            .max((self.thresholds.frozen_seconds / self.frame_time).ceil() as usize);
+            .max(frames_for(self.thresholds.frozen_seconds));
+        let at_edge_min = inside_min.max(frames_for(FROZEN_AT_EDGE_SECONDS));
+        let speeds = self.frames.point_speeds();
+        let window = frames_for(FROZEN_NEIGHBOUR_SECONDS).max(1);
+        // Mean speed over transitions `range` (frame f to f + 1), in heights per second.
+        let moving = |range: std::ops::Range<usize>| {
+            let range = range.start..range.end.min(speeds.len());
+            if range.is_empty() {
+                return None;
+            }
+            let mean = speeds[range.clone()].iter().sum::<f32>() / range.len() as f32;
+            let per_second = mean / self.frame_time as f32 / self.frames.height;
+            Some(per_second >= self.thresholds.frozen_moving_height_per_second)
+        };
         let mut start = 0;
         for frame in 1..=rows.len() {
-            let same = frame < rows.len() && rows[frame] == rows[start];
-            if same {
+            if frame < rows.len() && rows[frame] == rows[start] {
                 continue;
             }
             let length = frame - start;
-            if length >= min_frames {
+            // The transitions into the run and out of it belong to the motion around it.
+            let before = (start > 0).then(|| moving(start.saturating_sub(window)..start));
+            let after = (frame < rows.len()).then(|| moving(frame - 1..frame - 1 + window));
+            let frozen = match (before.flatten(), after.flatten()) {
+                (Some(before), Some(after)) => before && after && length >= inside_min,
+                (Some(side), None) | (None, Some(side)) => side && length >= at_edge_min,
+                (None, None) => false,
+            };
+            if frozen {
                 findings.push(self.finding(
                     start,
                     0,
                     FindingKind::Frozen,
                     format!(
-                        "{length} identical frames ({:.2} s, to frame {})",
+                        "{length} identical frames ({:.2} s, to frame {}) in moving motion",
                         length as f64 * self.frame_time,
                         frame - 1
                     ),
@@ -401,18 +460,32 @@ impl Context<'_> {
                         if frame - first < min_frames {
                             continue;
                         }
-                        let mut travel =
-                            frames.positions[frame - 1][foot] - frames.positions[first][foot];
+                        // The travel over the contact's middle three fifths: its first and
+                        // last frames still carry the landing and the push-off (LAFAN1's
+                        // toes come down at 350 cm/s within the contact height), while a
+                        // slide lasts the whole contact. Net travel, so jitter cancels.
+                        let last = frame - 1;
+                        let trim = (last - first) / 5;
+                        let (from, to) = (first + trim, last - trim);
+                        let mut travel = frames.positions[to][foot] - frames.positions[from][foot];
                         travel[up] = 0.0;
-                        let seconds = (frame - 1 - first) as f64 * self.frame_time;
-                        let speed = travel.length() / seconds.max(1e-9) as f32;
+                        let core_seconds = ((to - from) as f64 * self.frame_time).max(1e-9);
+                        let speed = travel.length() / core_seconds as f32;
+                        let seconds = (last - first) as f64 * self.frame_time;
+                        // A turning step pivots on the foot: its toes travel while the
+                        // figure turns, and that is no slide.
+                        let turned = self.heading_change(self.rig.root_of(foot), first, last);
+                        if turned > TURNING_STEP_DEGREES {
+                            continue;
+                        }
                         if speed > self.thresholds.sliding_height_per_second * height {
                             findings.push(self.finding(
                                 first,
                                 foot,
                                 FindingKind::FootSliding,
                                 format!(
-                                    "slides {:.3} units over {seconds:.2} s on the floor",
+                                    "slides {:.3} units in the middle of {seconds:.2} s on the \
+                                     floor",
                                     travel.length()
                                 ),
                             ));
@@ -421,6 +494,22 @@ impl Context<'_> {
                     _ => {}
                 }
             }
+        }
+    }
+
+    /// How far (degrees) `root` turns about the up axis from frame `from` to frame `to`:
+    /// the angle between where its local X axis points, flattened onto the floor.
+    fn heading_change(&self, root: usize, from: usize, to: usize) -> f32 {
+        let up = self.frames.up.index();
+        let heading = |frame: usize| {
+            let mut axis = self.frames.rotations[frame][root] * Vec3::X;
+            axis[up] = 0.0;
+            axis.try_normalize()
+        };
+        match (heading(from), heading(to)) {
+            (Some(a), Some(b)) => a.dot(b).clamp(-1.0, 1.0).acos().to_degrees(),
+            // Pointing straight up or down at either end: no heading to compare.
+            _ => 0.0,
         }
     }
 
