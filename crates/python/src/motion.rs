@@ -125,6 +125,25 @@ impl Motion {
         Ok((list.into_iter().map(index).collect::<PyResult<_>>()?, false))
     }
 
+    /// `compute` at the frames `frames=` names, with the GIL released, shaped `[frames,
+    /// ...per_frame]` (or `per_frame` for one frame given by its index).
+    fn per_frame_array<'py>(
+        &self,
+        py: Python<'py>,
+        frames: Option<&Bound<'py, PyAny>>,
+        per_frame: &[usize],
+        compute: fn(&Rig, &kinema_bvh::Motion, TranslationMode, &[usize]) -> Vec<f32>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f32>>> {
+        let (frames, single) = self.frame_indices(frames)?;
+        let (rig, motion, mode) = (&self.rig, self.bvh.motion(), self.mode);
+        let values = py.detach(|| compute(rig, motion, mode, &frames));
+        array(
+            py,
+            &Self::frames_shape(frames.len(), single, per_frame),
+            values,
+        )
+    }
+
     /// `[frames, ...rest]`, or `rest` alone when one frame was asked for by its index.
     fn frames_shape(frames: usize, single: bool, rest: &[usize]) -> Vec<usize> {
         let mut shape = if single { vec![] } else { vec![frames] };
@@ -304,11 +323,8 @@ impl Motion {
         py: Python<'py>,
         frames: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f32>>> {
-        let (frames, single) = self.frame_indices(frames)?;
-        let (rig, motion, mode) = (&self.rig, self.bvh.motion(), self.mode);
-        let values = py.detach(|| arrays::positions(rig, motion, mode, &frames));
-        let shape = Self::frames_shape(frames.len(), single, &[rig.point_count(), 3]);
-        array(py, &shape, values)
+        let per_frame = [self.rig.point_count(), 3];
+        self.per_frame_array(py, frames, &per_frame, arrays::positions)
     }
 
     /// The rest pose (OFFSETs, no motion): (P, 3) float32.
@@ -327,11 +343,8 @@ impl Motion {
         py: Python<'py>,
         frames: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f32>>> {
-        let (frames, single) = self.frame_indices(frames)?;
-        let (rig, motion, mode) = (&self.rig, self.bvh.motion(), self.mode);
-        let values = py.detach(|| arrays::world_matrices(rig, motion, mode, &frames));
-        let shape = Self::frames_shape(frames.len(), single, &[rig.joint_count(), 4, 4]);
-        array(py, &shape, values)
+        let per_frame = [self.rig.joint_count(), 4, 4];
+        self.per_frame_array(py, frames, &per_frame, arrays::world_matrices)
     }
 
     /// Each joint's local rotation at every frame. `kind`: "quat" (F, J, 4) as w, x, y, z;
