@@ -263,7 +263,7 @@ def versions(with_kinema: bool) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--runs", type=int, default=5, help="kinema runs per input (best is shown)")
+    parser.add_argument("--runs", type=int, default=20, help="kinema runs per input (best is shown)")
     parser.add_argument("--pybvh-runs", type=int, default=3, help="pybvh runs on the LAFAN1 walk")
     parser.add_argument("--big-pybvh-runs", type=int, default=1, help="pybvh runs on the big file")
     parser.add_argument("--big-bytes", type=float, default=100e6, help="size of the made file")
