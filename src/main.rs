@@ -2,11 +2,19 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+/// The default log filter: warnings, except winit's about the X server itself (no XSETTINGS
+/// manager, a screen of 0 mm under Xvfb and VNC): they are the display's, nothing a user did
+/// or can fix, and printed on every launch there.
+const DEFAULT_LOG: &str = "warn,\
+    winit::platform_impl::linux::x11::xdisplay=error,\
+    winit::platform_impl::linux::x11::util::randr=error";
+
 fn main() -> ExitCode {
     quiet_vulkan_device_select();
     exit_quietly_on_closed_pipe();
-    // Warnings and errors (wgpu's own included) by default; `RUST_LOG` says otherwise.
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    // Warnings and errors (wgpu's own included) by default; `RUST_LOG` says otherwise, and
+    // then shows everything it names.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(DEFAULT_LOG)).init();
     let cli = kinema::cli::Cli::parse();
     match kinema::cli::run(cli) {
         Ok(code) => code,

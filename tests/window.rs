@@ -15,6 +15,8 @@ use std::time::Duration;
 struct Kinema {
     process: Child,
     frames: mpsc::Receiver<usize>,
+    /// Everything it wrote to stderr but its frame reports.
+    said: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
 }
 
 impl Drop for Kinema {
@@ -114,6 +116,8 @@ fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::P
         .env("DISPLAY", display)
         .env_remove("WAYLAND_DISPLAY")
         .env("KINEMA_LOG_FRAMES", "1")
+        // The default log level, as a user launches it.
+        .env_remove("RUST_LOG")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped());
@@ -123,6 +127,8 @@ fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::P
     let mut process = command.spawn().unwrap();
     let stderr = process.stderr.take().unwrap();
     let (sender, frames) = mpsc::channel();
+    let said = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let heard = said.clone();
     std::thread::spawn(move || {
         for line in BufReader::new(stderr).lines().map_while(Result::ok) {
             if let Some(frame) = line
@@ -132,10 +138,15 @@ fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::P
                 let _ = sender.send(frame);
             } else {
                 eprintln!("kinema: {line}");
+                heard.lock().unwrap().push(line);
             }
         }
     });
-    Kinema { process, frames }
+    Kinema {
+        process,
+        frames,
+        said,
+    }
 }
 
 #[test]
@@ -263,4 +274,29 @@ fn the_window_draws_a_crowd_with_fk_on_the_gpu_as_with_fk_on_the_cpu() {
         "frame 16 on the GPU moved only {moved} pixels"
     );
     drop(xvfb);
+}
+
+#[test]
+fn a_clean_launch_prints_nothing() {
+    let xvfb = Xvfb::start();
+    let display = xvfb.display.clone();
+    let file = common::require_file!("corpus/cmu_jumping_jacks_animdraw.bvh");
+    let config = kinema_testkit::fresh_dir(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("window-quiet-config"),
+    );
+    let kinema = launch(&display, &[file.as_os_str()], Some(&config));
+    let title = format!(
+        "^{} .+ Kinema$",
+        common::file_name(&file).replace('.', "\\.")
+    );
+    common::find_window(&display, &title, Duration::from_secs(60));
+    // Playing for a while: the first frames, the surface, egui's renderer, FK.
+    latest_frame(&kinema, Duration::from_secs(10)).expect("kinema reports its frame");
+    std::thread::sleep(Duration::from_millis(1500));
+    latest_frame(&kinema, Duration::from_secs(5)).expect("still playing");
+    let said = kinema.said.lock().unwrap().clone();
+    assert!(
+        said.is_empty(),
+        "a launch with nothing wrong prints nothing at the default log level, but: {said:#?}"
+    );
 }

@@ -11,7 +11,10 @@ pub struct WindowSurface {
 }
 
 impl WindowSurface {
-    /// Configures `surface` for `gpu` at `size` pixels, in an sRGB format where offered.
+    /// Configures `surface` for `gpu` at `size` pixels, in a linear (non-sRGB) format where
+    /// offered: only egui draws into the window (the 3D views are textures it lays out),
+    /// and egui-wgpu encodes sRGB in its shader, so it wants a framebuffer that does not
+    /// (and warns on every launch about one that does).
     pub fn new(
         surface: wgpu::Surface<'static>,
         gpu: &Gpu,
@@ -22,7 +25,7 @@ impl WindowSurface {
             .formats
             .iter()
             .copied()
-            .find(wgpu::TextureFormat::is_srgb)
+            .find(|format| !format.is_srgb())
             .or(capabilities.formats.first().copied())
             .context("the window's surface offers no format")?;
         let config = wgpu::SurfaceConfiguration {
