@@ -100,7 +100,26 @@ pub struct Request<'py> {
     pub end_sites: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)>,
 }
 
-pub fn bvh_from_arrays(request: &Request<'_>) -> PyResult<Bvh> {
+/// The arrays of a request, read and checked against each other.
+struct Arrays {
+    parents: Vec<i64>,
+    offsets: Vec<f32>,
+    /// `[frame][joint][width]`: quaternions (w, x, y, z) or Euler angles.
+    rotations: Vec<f32>,
+    quaternions: bool,
+    frame_count: usize,
+    /// `[frame][root][xyz]`, when the roots have position channels.
+    root_positions: Option<Vec<f32>>,
+    root_count: usize,
+}
+
+impl Arrays {
+    fn width(&self) -> usize {
+        if self.quaternions { 4 } else { 3 }
+    }
+}
+
+fn read_arrays(request: &Request<'_>) -> PyResult<Arrays> {
     let joint_count = request.names.len();
     if joint_count == 0 {
         return Err(refuse("names", "expected at least one joint"));
@@ -109,27 +128,18 @@ pub fn bvh_from_arrays(request: &Request<'_>) -> PyResult<Bvh> {
     expect_shape("parents", &parents.shape, &[Some(joint_count)], "(J,)")?;
     check_pre_order(&parents.values)?;
     let offsets = floats(&request.offsets, "offsets")?;
-    expect_shape(
-        "offsets",
-        &offsets.shape,
-        &[Some(joint_count), Some(3)],
-        "(J, 3)",
-    )?;
+    let joints_by_3 = [Some(joint_count), Some(3)];
+    expect_shape("offsets", &offsets.shape, &joints_by_3, "(J, 3)")?;
     if !(request.fps.is_finite() && request.fps > 0.0) {
-        return Err(refuse(
-            "fps",
-            format!("expected a positive rate, got {}", request.fps),
-        ));
+        let problem = format!("expected a positive rate, got {}", request.fps);
+        return Err(refuse("fps", problem));
     }
-
     let quaternions = match request.rotation_kind.as_str() {
         "quat" => true,
         "euler" => false,
         other => {
-            return Err(refuse(
-                "rotation_kind",
-                format!("expected \"quat\" or \"euler\", got {other:?}"),
-            ));
+            let problem = format!("expected \"quat\" or \"euler\", got {other:?}");
+            return Err(refuse("rotation_kind", problem));
         }
     };
     let rotations = floats(&request.rotations, "rotations")?;
@@ -138,113 +148,123 @@ pub fn bvh_from_arrays(request: &Request<'_>) -> PyResult<Bvh> {
     } else {
         (3, "(F, J, 3)")
     };
-    expect_shape(
-        "rotations",
-        &rotations.shape,
-        &[None, Some(joint_count), Some(width)],
-        spelled,
-    )?;
+    let expected = [None, Some(joint_count), Some(width)];
+    expect_shape("rotations", &rotations.shape, &expected, spelled)?;
     let frame_count = rotations.shape[0];
-
-    let roots: Vec<usize> = (0..joint_count)
-        .filter(|&j| parents.values[j] < 0)
-        .collect();
+    let root_count = parents.values.iter().filter(|&&parent| parent < 0).count();
     let root_positions = match &request.root_positions {
         None => None,
         Some(value) => {
             let positions = floats(value, "root_positions")?;
-            let fits_one = positions.shape == [frame_count, 3] && roots.len() == 1;
-            let fits_each = positions.shape == [frame_count, roots.len(), 3];
+            let fits_one = positions.shape == [frame_count, 3] && root_count == 1;
+            let fits_each = positions.shape == [frame_count, root_count, 3];
             if !(fits_one || fits_each) {
-                return Err(refuse(
-                    "root_positions",
-                    format!(
-                        "expected shape ({frame_count}, 3) or ({frame_count}, {}, 3), got {:?}",
-                        roots.len(),
-                        positions.shape
-                    ),
-                ));
+                let problem = format!(
+                    "expected shape ({frame_count}, 3) or ({frame_count}, {root_count}, 3), got {:?}",
+                    positions.shape
+                );
+                return Err(refuse("root_positions", problem));
             }
             Some(positions.values)
         }
     };
+    Ok(Arrays {
+        parents: parents.values,
+        offsets: offsets.values,
+        rotations: rotations.values,
+        quaternions,
+        frame_count,
+        root_positions,
+        root_count,
+    })
+}
 
-    let axes = request.euler_order;
-    let mut joints = Vec::with_capacity(joint_count);
-    let mut column = 0;
-    for (index, name) in request.names.iter().enumerate() {
-        let parent = usize::try_from(parents.values[index]).ok();
-        let mut channels = Vec::new();
-        if parent.is_none() && root_positions.is_some() {
-            for kind in [
-                ChannelKind::Xposition,
-                ChannelKind::Yposition,
-                ChannelKind::Zposition,
-            ] {
-                channels.push(Channel::new(kind, column));
-                column += 1;
-            }
-        }
-        for axis in axes {
-            channels.push(Channel::new(rotation_channel(axis), column));
-            column += 1;
-        }
-        let offset = [0, 1, 2].map(|k| offsets.values[index * 3 + k]);
-        joints.push(Joint::new(name.as_str(), parent, offset, channels));
-    }
-    let channel_count = column;
-
-    let mut values = Vec::with_capacity(frame_count * channel_count);
-    let mut previous = vec![[0.0f64; 3]; joint_count];
-    for frame in 0..frame_count {
-        let mut root_slot = 0;
-        for (joint, near) in previous.iter_mut().enumerate() {
-            if parents.values[joint] < 0 {
-                if let Some(positions) = &root_positions {
-                    let start = (frame * roots.len() + root_slot) * 3;
-                    values.extend_from_slice(&positions[start..start + 3]);
-                }
-                root_slot += 1;
-            }
-            let at = (frame * joint_count + joint) * width;
-            let given = &rotations.values[at..at + width];
-            if quaternions {
-                let rotation = DQuat::from_xyzw(
-                    f64::from(given[1]),
-                    f64::from(given[2]),
-                    f64::from(given[3]),
-                    f64::from(given[0]),
-                );
-                let length = rotation.length();
-                if length < 1e-6 {
-                    return Err(refuse(
-                        "rotations",
-                        format!("frame {frame}, joint {joint}: a quaternion of length {length}"),
-                    ));
-                }
-                let angles = euler::angles_for(rotation / length, &axes, near);
-                *near = [angles[0], angles[1], angles[2]];
-                values.extend(angles.iter().map(|&angle| angle as f32));
-            } else {
-                values.extend_from_slice(given);
-            }
-        }
-    }
-
+pub fn bvh_from_arrays(request: &Request<'_>) -> PyResult<Bvh> {
+    let arrays = read_arrays(request)?;
+    let (joints, channel_count) = joints(request, &arrays);
+    let values = motion_rows(request.euler_order, &arrays, channel_count)?;
     let end_sites = match &request.end_sites {
         None => Vec::new(),
         Some((site_parents, site_offsets)) => {
-            end_sites(&parents.values, site_parents, site_offsets)?
+            end_sites(&arrays.parents, site_parents, site_offsets)?
         }
     };
     let skeleton = Skeleton::new(joints, end_sites).map_err(|error| refuse("parents", error))?;
-    let motion = BvhMotion::new(1.0 / request.fps, frame_count, channel_count, values)
+    let motion = BvhMotion::new(1.0 / request.fps, arrays.frame_count, channel_count, values)
         .map_err(|error| refuse("rotations", error))?;
     let bvh = Bvh::new(skeleton, motion).map_err(|error| refuse("names", error))?;
     // The writer's own check (names it could not write back, and the like), now rather than
     // at the first save.
     kinema_bvh::to_string(&bvh).map_err(|error| refuse("names", error))?;
     Ok(bvh)
+}
+
+/// The joints, each with its rotations in `euler_order` (roots with position channels first
+/// when there are root positions), and the channel count.
+fn joints(request: &Request<'_>, arrays: &Arrays) -> (Vec<Joint>, usize) {
+    let mut joints = Vec::with_capacity(request.names.len());
+    let mut column = 0;
+    for (index, name) in request.names.iter().enumerate() {
+        let parent = usize::try_from(arrays.parents[index]).ok();
+        let mut channels = Vec::new();
+        if parent.is_none() && arrays.root_positions.is_some() {
+            let positions = [
+                ChannelKind::Xposition,
+                ChannelKind::Yposition,
+                ChannelKind::Zposition,
+            ];
+            for kind in positions {
+                channels.push(Channel::new(kind, column));
+                column += 1;
+            }
+        }
+        for axis in request.euler_order {
+            channels.push(Channel::new(rotation_channel(axis), column));
+            column += 1;
+        }
+        let offset = [0, 1, 2].map(|k| arrays.offsets[index * 3 + k]);
+        joints.push(Joint::new(name.as_str(), parent, offset, channels));
+    }
+    (joints, column)
+}
+
+/// The motion rows in the joints' channel order: root positions as given, quaternions as the
+/// Euler angles nearest the previous frame's (continuous curves), Euler angles as given.
+fn motion_rows(axes: [Axis; 3], arrays: &Arrays, channel_count: usize) -> PyResult<Vec<f32>> {
+    let joint_count = arrays.parents.len();
+    let width = arrays.width();
+    let mut values = Vec::with_capacity(arrays.frame_count * channel_count);
+    let mut previous = vec![[0.0f64; 3]; joint_count];
+    for frame in 0..arrays.frame_count {
+        let mut root_slot = 0;
+        for (joint, near) in previous.iter_mut().enumerate() {
+            if arrays.parents[joint] < 0 {
+                if let Some(positions) = &arrays.root_positions {
+                    let start = (frame * arrays.root_count + root_slot) * 3;
+                    values.extend_from_slice(&positions[start..start + 3]);
+                }
+                root_slot += 1;
+            }
+            let at = (frame * joint_count + joint) * width;
+            let given = &arrays.rotations[at..at + width];
+            if !arrays.quaternions {
+                values.extend_from_slice(given);
+                continue;
+            }
+            let [w, x, y, z] = [0, 1, 2, 3].map(|k| f64::from(given[k]));
+            let rotation = DQuat::from_xyzw(x, y, z, w);
+            let length = rotation.length();
+            if length < 1e-6 {
+                let problem =
+                    format!("frame {frame}, joint {joint}: a quaternion of length {length}");
+                return Err(refuse("rotations", problem));
+            }
+            let angles = euler::angles_for(rotation / length, &axes, near);
+            *near = [angles[0], angles[1], angles[2]];
+            values.extend(angles.iter().map(|&angle| angle as f32));
+        }
+    }
+    Ok(values)
 }
 
 fn rotation_channel(axis: Axis) -> ChannelKind {
