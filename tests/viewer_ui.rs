@@ -827,6 +827,10 @@ fn numpad_keys_choose_front_side_and_top_views_and_5_toggles_orthographic() {
 }
 
 #[test]
+#[allow(
+    clippy::too_many_lines,
+    reason = "one story through the compare panel, step by step"
+)]
 fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() {
     let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
     let original = kinema_bvh::load(&path).unwrap();

@@ -9,6 +9,7 @@ pub mod gpu;
 pub mod gpu_data;
 pub mod mesh;
 pub mod offscreen;
+mod pipelines;
 pub mod scene;
 pub mod shadow;
 pub mod text;

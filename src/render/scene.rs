@@ -22,6 +22,7 @@ use wgpu::util::DeviceExt;
 use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
 use super::mesh::{self, Mesh};
+use super::pipelines::{PipelineSpec, scene_layout, scene_pipeline};
 use super::shadow::{ShadowPass, ShadowTarget};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -149,19 +150,7 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> SceneRenderer {
-        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("scene"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let scene_layout = scene_layout(device);
         let shader = |label, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
@@ -188,36 +177,21 @@ impl SceneRenderer {
         });
         let pipeline = |label,
                         module: &wgpu::ShaderModule,
-                        entry: (&str, &str),
+                        entry: (&'static str, &'static str),
                         buffers: &[Option<wgpu::VertexBufferLayout>],
                         primitive: wgpu::PrimitiveState,
                         depth_write: bool,
                         target: Option<wgpu::ColorTargetState>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(entry.0),
-                    compilation_options: Default::default(),
-                    buffers,
-                },
+            let spec = PipelineSpec {
+                label,
+                module,
+                entry,
+                buffers,
                 primitive,
-                depth_stencil: Some(depth_test(depth_write)),
-                multisample: wgpu::MultisampleState {
-                    count: sample_count,
-                    mask: !0,
-                    alpha_to_coverage_enabled: false,
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(entry.1),
-                    compilation_options: Default::default(),
-                    targets: &[target],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+                depth_write,
+                target,
+            };
+            scene_pipeline(device, &layout, sample_count, spec)
         };
         let back_faces_culled = wgpu::PrimitiveState {
             cull_mode: Some(wgpu::Face::Back),
@@ -671,17 +645,6 @@ fn draw_opaque(
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
             pass.draw_indexed_indirect(&buffers.indirect, args);
         }
-    }
-}
-
-/// Depth tested with `Less`; written only by opaque geometry.
-pub(super) fn depth_test(write: bool) -> wgpu::DepthStencilState {
-    wgpu::DepthStencilState {
-        format: DEPTH_FORMAT,
-        depth_write_enabled: Some(write),
-        depth_compare: Some(wgpu::CompareFunction::Less),
-        stencil: Default::default(),
-        bias: Default::default(),
     }
 }
 

@@ -18,7 +18,7 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::scene::depth_test;
+use super::pipelines::depth_test;
 
 /// Texels along each side of the shadow map.
 pub const SHADOW_MAP_SIZE: u32 = 2048;

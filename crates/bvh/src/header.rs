@@ -132,21 +132,7 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
 
     loop {
         let Some(token) = cursor.token() else {
-            if let Some(open) = stack.last() {
-                return Err(cursor.error_here(ParseErrorKind::Unclosed {
-                    joint: open.name.clone(),
-                    opened_line: open.opened_line,
-                }));
-            }
-            if skeleton.joints.is_empty() {
-                return Err(cursor.expected_here("`ROOT`"));
-            }
-            warnings.push(Warning {
-                line: cursor.line,
-                column: 1,
-                kind: WarningKind::NoMotionSection,
-            });
-            return Ok(None);
+            return end_of_input(&cursor, &stack, skeleton, warnings);
         };
 
         if token.is("MOTION") && !stack.is_empty() && !skeleton.joints.is_empty() {
@@ -158,25 +144,9 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
             if token.is("ROOT") {
                 let open = open_joint(&mut cursor, token, None, skeleton)?;
                 stack.push(open);
-            } else if token.is("MOTION") && !skeleton.joints.is_empty() {
-                return parse_motion_header(&mut cursor, warnings);
-            } else if is_frames_line(token) && !skeleton.joints.is_empty() {
-                // No `MOTION` line: amc2bvh writes `Frames:` straight after the hierarchy.
-                warnings.push(Warning {
-                    line: token.line,
-                    column: token.column(bytes),
-                    kind: WarningKind::MissingMotionKeyword,
-                });
-                cursor.pos = token.start;
-                cursor.line = token.line;
-                cursor.line_start = token.line_start;
-                return parse_motion_header(&mut cursor, warnings);
-            } else if skeleton.joints.is_empty() {
-                return Err(token.unexpected(bytes, "`ROOT`"));
-            } else {
-                return Err(token.unexpected(bytes, "`ROOT` or `MOTION`"));
+                continue;
             }
-            continue;
+            return after_the_roots(&mut cursor, token, skeleton, warnings);
         };
 
         match top.node {
@@ -188,20 +158,7 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
                         line: token.line,
                         column: token.column(bytes),
                     };
-                    if !top.has_offset {
-                        skeleton.joints[joint].offset = offset;
-                        top.has_offset = true;
-                    } else if top.has_channels
-                        && !top.has_children
-                        && !top.implicit
-                        && top.second_offset.is_none()
-                    {
-                        // Perhaps a second declaration: wait for its CHANNELS line.
-                        top.second_offset = Some(here);
-                    } else {
-                        flush_second_offset(top, skeleton, warnings);
-                        replace_offset(top, skeleton, warnings, here);
-                    }
+                    joint_offset(top, joint, here, skeleton, warnings);
                 } else if token.is("CHANNELS") {
                     if !top.has_channels && top.has_children {
                         // Motion columns follow CHANNELS lines in file order; a list after a
@@ -223,44 +180,14 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
                         // A second list would leave the first one's motion columns orphaned.
                         return Err(repeated_channels(bytes, token, &top.name));
                     } else {
-                        let error = repeated_channels(bytes, token, &top.name);
-                        let held = top.second_offset.take();
-                        let channels =
-                            read_channels(&mut cursor, &top.name, &mut next_motion_index)?;
-                        let (line, column) = held
-                            .as_ref()
-                            .map_or((token.line, token.column(bytes)), |h| (h.line, h.column));
-                        warnings.push(Warning {
-                            line,
-                            column,
-                            kind: WarningKind::ImplicitJoint {
-                                joint: top.name.clone(),
-                                // Named once the whole hierarchy is known (`Lenient::finish`).
-                                implicit: String::new(),
-                                channels: skeleton.joints[joint].channels.len() + channels.len(),
-                                second_offset: held.is_some(),
-                            },
-                        });
-                        let implicit = skeleton.joints.len();
-                        lenient.add_implicit_joint(implicit, joint, warnings.len() - 1);
-                        implicit_joint_error.get_or_insert(error);
-                        skeleton.joints.push(Joint {
-                            name: String::new(),
-                            parent: Some(joint),
-                            offset: held.as_ref().map_or([0.0; 3], |h| h.offset),
-                            channels,
-                        });
-                        let open = Open {
-                            node: Node::Joint(implicit),
-                            name: top.name.clone(),
-                            opened_line: top.opened_line,
-                            opened_column: top.opened_column,
-                            has_offset: held.is_some(),
-                            has_channels: true,
-                            has_children: false,
-                            second_offset: None,
-                            implicit: true,
-                        };
+                        let open = open_implicit_joint(
+                            &mut cursor,
+                            token,
+                            top,
+                            joint,
+                            &mut next_motion_index,
+                            built_parts(skeleton, warnings, lenient, implicit_joint_error),
+                        )?;
                         stack.push(open);
                     }
                 } else if token.is("JOINT") {
@@ -271,29 +198,8 @@ fn parse_hierarchy(bytes: &[u8], built: &mut Built) -> Result<Option<MotionHeade
                 } else if token.is("End") {
                     flush_second_offset(top, skeleton, warnings);
                     top.has_children = true;
-                    match cursor.token() {
-                        Some(site) if site.is("Site") => {}
-                        Some(site) => return Err(site.unexpected(bytes, "`Site` after `End`")),
-                        None => return Err(cursor.expected_here("`Site` after `End`")),
-                    }
-                    expect_open_brace(&mut cursor)?;
-                    skeleton.end_sites.push(EndSite {
-                        parent: joint,
-                        offset: [0.0; 3],
-                        joints_before: skeleton.joints.len(),
-                    });
-                    let name = format!("End Site of `{}`", top.name);
-                    stack.push(Open {
-                        node: Node::EndSite(skeleton.end_sites.len() - 1),
-                        name,
-                        opened_line: token.line,
-                        opened_column: token.column(bytes),
-                        has_offset: false,
-                        has_channels: false,
-                        has_children: false,
-                        second_offset: None,
-                        implicit: false,
-                    });
+                    let open = open_end_site(&mut cursor, token, &top.name, joint, skeleton)?;
+                    stack.push(open);
                 } else if token.is("}") {
                     flush_second_offset(top, skeleton, warnings);
                     close(&mut stack, warnings);
@@ -359,6 +265,193 @@ fn close_all_at_motion(
         }
         close(stack, warnings);
     }
+}
+
+/// What the hierarchy loop builds, borrowed apart so that a helper can take all of it.
+struct BuiltParts<'a> {
+    skeleton: &'a mut Skeleton,
+    warnings: &'a mut Vec<Warning>,
+    lenient: &'a mut Lenient,
+    implicit_joint_error: &'a mut Option<ParseError>,
+}
+
+fn built_parts<'a>(
+    skeleton: &'a mut Skeleton,
+    warnings: &'a mut Vec<Warning>,
+    lenient: &'a mut Lenient,
+    implicit_joint_error: &'a mut Option<ParseError>,
+) -> BuiltParts<'a> {
+    BuiltParts {
+        skeleton,
+        warnings,
+        lenient,
+        implicit_joint_error,
+    }
+}
+
+/// The text ends inside the hierarchy: an open block is an error, a whole hierarchy is the
+/// skeleton without motion.
+fn end_of_input(
+    cursor: &Cursor,
+    stack: &[Open],
+    skeleton: &Skeleton,
+    warnings: &mut Vec<Warning>,
+) -> Result<Option<MotionHeader>, ParseError> {
+    if let Some(open) = stack.last() {
+        return Err(cursor.error_here(ParseErrorKind::Unclosed {
+            joint: open.name.clone(),
+            opened_line: open.opened_line,
+        }));
+    }
+    if skeleton.joints.is_empty() {
+        return Err(cursor.expected_here("`ROOT`"));
+    }
+    warnings.push(Warning {
+        line: cursor.line,
+        column: 1,
+        kind: WarningKind::NoMotionSection,
+    });
+    Ok(None)
+}
+
+/// An OFFSET line in joint `joint`'s block `top`: the first is its OFFSET; one after its
+/// CHANNELS may open a second declaration (held until a CHANNELS line pairs with it);
+/// otherwise the last one counts.
+fn joint_offset(
+    top: &mut Open,
+    joint: usize,
+    here: HeldOffset,
+    skeleton: &mut Skeleton,
+    warnings: &mut Vec<Warning>,
+) {
+    if !top.has_offset {
+        skeleton.joints[joint].offset = here.offset;
+        top.has_offset = true;
+    } else if top.has_channels && !top.has_children && !top.implicit && top.second_offset.is_none()
+    {
+        // Perhaps a second declaration: wait for its CHANNELS line.
+        top.second_offset = Some(here);
+    } else {
+        flush_second_offset(top, skeleton, warnings);
+        replace_offset(top, skeleton, warnings, here);
+    }
+}
+
+/// A token at the top level, between or after the roots (not `ROOT`): `MOTION` ends the
+/// hierarchy, and so does `Frames:` with no `MOTION` line (amc2bvh writes that); anything
+/// else is an error.
+fn after_the_roots(
+    cursor: &mut Cursor,
+    token: Token,
+    skeleton: &Skeleton,
+    warnings: &mut Vec<Warning>,
+) -> Result<Option<MotionHeader>, ParseError> {
+    let bytes = cursor.bytes;
+    if skeleton.joints.is_empty() {
+        return Err(token.unexpected(bytes, "`ROOT`"));
+    }
+    if token.is("MOTION") {
+        return parse_motion_header(cursor, warnings);
+    }
+    if !is_frames_line(token) {
+        return Err(token.unexpected(bytes, "`ROOT` or `MOTION`"));
+    }
+    warnings.push(Warning {
+        line: token.line,
+        column: token.column(bytes),
+        kind: WarningKind::MissingMotionKeyword,
+    });
+    cursor.pos = token.start;
+    cursor.line = token.line;
+    cursor.line_start = token.line_start;
+    parse_motion_header(cursor, warnings)
+}
+
+/// `End Site` and its `{`, under `joint` (whose block is `owner`): the new End Site's block.
+fn open_end_site(
+    cursor: &mut Cursor,
+    token: Token,
+    owner: &str,
+    joint: usize,
+    skeleton: &mut Skeleton,
+) -> Result<Open, ParseError> {
+    let bytes = cursor.bytes;
+    match cursor.token() {
+        Some(site) if site.is("Site") => {}
+        Some(site) => return Err(site.unexpected(bytes, "`Site` after `End`")),
+        None => return Err(cursor.expected_here("`Site` after `End`")),
+    }
+    expect_open_brace(cursor)?;
+    skeleton.end_sites.push(EndSite {
+        parent: joint,
+        offset: [0.0; 3],
+        joints_before: skeleton.joints.len(),
+    });
+    Ok(Open {
+        node: Node::EndSite(skeleton.end_sites.len() - 1),
+        name: format!("End Site of `{owner}`"),
+        opened_line: token.line,
+        opened_column: token.column(bytes),
+        has_offset: false,
+        has_channels: false,
+        has_children: false,
+        second_offset: None,
+        implicit: false,
+    })
+}
+
+/// A second CHANNELS line in `top`'s block (the joint `joint`), before its children: read as
+/// an implicit joint nested in it (MocapNET's `head`), proven later by the motion rows or
+/// else reported as the error it was (`implicit_joint_error`). Returns the implicit joint's
+/// block, which holds the rest of `top`'s.
+fn open_implicit_joint(
+    cursor: &mut Cursor,
+    token: Token,
+    top: &mut Open,
+    joint: usize,
+    next_motion_index: &mut usize,
+    built: BuiltParts,
+) -> Result<Open, ParseError> {
+    let bytes = cursor.bytes;
+    let error = repeated_channels(bytes, token, &top.name);
+    let held = top.second_offset.take();
+    let channels = read_channels(cursor, &top.name, next_motion_index)?;
+    let (line, column) = held
+        .as_ref()
+        .map_or((token.line, token.column(bytes)), |h| (h.line, h.column));
+    built.warnings.push(Warning {
+        line,
+        column,
+        kind: WarningKind::ImplicitJoint {
+            joint: top.name.clone(),
+            // Named once the whole hierarchy is known (`Lenient::finish`).
+            implicit: String::new(),
+            channels: built.skeleton.joints[joint].channels.len() + channels.len(),
+            second_offset: held.is_some(),
+        },
+    });
+    let implicit = built.skeleton.joints.len();
+    built
+        .lenient
+        .add_implicit_joint(implicit, joint, built.warnings.len() - 1);
+    built.implicit_joint_error.get_or_insert(error);
+    built.skeleton.joints.push(Joint {
+        name: String::new(),
+        parent: Some(joint),
+        offset: held.as_ref().map_or([0.0; 3], |h| h.offset),
+        channels,
+    });
+    Ok(Open {
+        node: Node::Joint(implicit),
+        name: top.name.clone(),
+        opened_line: top.opened_line,
+        opened_column: top.opened_column,
+        has_offset: held.is_some(),
+        has_channels: true,
+        has_children: false,
+        second_offset: None,
+        implicit: true,
+    })
 }
 
 fn repeated_channels(bytes: &[u8], token: Token, joint: &str) -> ParseError {

@@ -12,6 +12,10 @@ fn error_of(text: &str) -> (usize, usize, String) {
 }
 
 #[test]
+#[allow(
+    clippy::too_many_lines,
+    reason = "one table of broken inputs and their messages"
+)]
 fn each_broken_input_points_at_the_problem() {
     let cases: Vec<(String, (usize, usize, &str))> = vec![
         (
