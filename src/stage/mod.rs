@@ -11,10 +11,12 @@
 //! (`onion`) adds tinted ghosts before and after the current time through the same ghost
 //! lists, and trails (`trails`) the paths of chosen joints as lines.
 //!
-//! `frame` builds a frame's `DrawData` from the stage and a camera: the one function the
+//! `bounds` is where the figures stand and how far they reach (crowd places, bounds over
+//! all frames, the floor). `frame` builds a frame's `DrawData` from the stage and a camera: the one function the
 //! window, `kinema render`, the benches and the tests all draw through; `look` is how the
 //! figures look (theme, bone style, shadows, background).
 
+mod bounds;
 mod character;
 mod frame;
 mod ghosts;
@@ -37,9 +39,8 @@ pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 use glam::{Mat4, Vec3, Vec3A};
 
 use crate::analysis::Bounds;
-use crate::camera::OrbitCamera;
 use crate::pose::{Pose, Sampling, Wrap};
-use crate::render::{ContactShadow, Floor, LineVertex, MeshInstance};
+use crate::render::{ContactShadow, LineVertex, MeshInstance};
 use ghosts::GhostLook;
 use trails::TrailBuilder;
 
@@ -367,124 +368,6 @@ impl Stage {
             .map(|c| c.figure_size.y)
             .fold(0.0, f32::max)
             .max(1e-6)
-    }
-
-    /// Where copy `copy` of `copies` stands, relative to the character, and its time offset
-    /// as a fraction of the clip: a square grid centred on the original, times spread evenly.
-    fn copy_placement(character: &Character, copy: usize, copies: usize) -> (Vec3, f64) {
-        if copies <= 1 {
-            return (Vec3::ZERO, 0.0);
-        }
-        let columns = (copies as f64).sqrt().ceil() as usize;
-        let rows = copies.div_ceil(columns);
-        // Room for the widest pose plus a gap, so neighbours never touch.
-        let widest = character.widest_pose;
-        let spacing = widest.x.max(widest.z).max(character.figure_size.y * 0.5) * 1.15
-            + character.figure_size.y * 0.1;
-        let (column, row) = (copy % columns, copy / columns);
-        let x = (column as f32 - (columns - 1) as f32 * 0.5) * spacing;
-        let z = (row as f32 - (rows - 1) as f32 * 0.5) * spacing;
-        (Vec3::new(x, 0.0, z), copy as f64 / copies as f64)
-    }
-
-    /// Bounds of everything the stage can show over all frames, copies included.
-    pub fn bounds(&self, copies: usize) -> Bounds {
-        self.bounds_standing_at(copies, |c| c.placement)
-    }
-
-    /// Bounds of `characters` (indices) all standing where `at` stands, copies included:
-    /// what compare's two views must each hold, as B's view is A's moved by B's place.
-    pub fn bounds_of_views(&self, copies: usize, at: usize, characters: &[usize]) -> Bounds {
-        let place = self.characters.get(at).map_or(Vec3::ZERO, |c| c.placement);
-        characters
-            .iter()
-            .filter_map(|&index| self.characters.get(index))
-            .map(|character| Self::figure_bounds(character, copies, place))
-            .reduce(Bounds::union)
-            .unwrap_or_else(|| self.bounds(copies))
-    }
-
-    fn bounds_standing_at(&self, copies: usize, place: impl Fn(&Character) -> Vec3) -> Bounds {
-        let mut all: Option<Bounds> = None;
-        for character in &self.characters {
-            let bounds = Self::figure_bounds(character, copies, place(character));
-            all = Some(all.map_or(bounds, |all| all.union(bounds)));
-        }
-        all.unwrap_or(Bounds {
-            min: Vec3::ZERO,
-            max: Vec3::ONE,
-        })
-    }
-
-    /// One character's bounds over the clip with all its copies, standing at `place`.
-    fn figure_bounds(character: &Character, copies: usize, place: Vec3) -> Bounds {
-        let (first, _) = Self::copy_placement(character, 0, copies);
-        let (last, _) = Self::copy_placement(character, copies.saturating_sub(1), copies);
-        Bounds {
-            min: character.bounds.min + first.min(last) + place,
-            max: character.bounds.max + first.max(last) + place,
-        }
-    }
-
-    /// Bounds of what is shown at each of `times` (seconds), copies included: framing for
-    /// images of particular moments, so a figure that walks far is not shown tiny.
-    pub fn bounds_at(&self, times: &[f64], options: &StageOptions) -> Bounds {
-        let copies = options.copies.max(1);
-        let mut all: Option<Bounds> = None;
-        for character in &self.characters {
-            let mut pose = character.evaluator.new_pose();
-            let duration = character.evaluator.duration();
-            for copy in 0..copies {
-                let (offset, time_fraction) = Self::copy_placement(character, copy, copies);
-                let display = Mat4::from_translation(character.placement + offset)
-                    * character.display_from_file;
-                for &seconds in times {
-                    let time = seconds + time_fraction * duration;
-                    character.evaluator.evaluate_time(
-                        time,
-                        options.wrap,
-                        options.sampling,
-                        &mut pose,
-                    );
-                    let points = pose.positions().map(|p| display.transform_point3(p));
-                    if let Some(bounds) = Bounds::of_points(points) {
-                        all = Some(all.map_or(bounds, |all| all.union(bounds)));
-                    }
-                }
-            }
-        }
-        let Some(mut bounds) = all else {
-            return self.bounds(copies);
-        };
-        // Keep the floor under the figure in view.
-        bounds.min.y = bounds.min.y.min(self.floor_height());
-        bounds
-    }
-
-    /// Radius of everything shown around the camera's target, for the depth range and for
-    /// projecting points: the stage's extent, and never under a tenth of the camera distance.
-    pub fn scene_radius(&self, copies: usize, camera: &OrbitCamera) -> f32 {
-        (self.bounds(copies).size().length() * 0.5).max(camera.distance * 0.1)
-    }
-
-    /// The lowest point any character reaches: where the floor goes.
-    pub fn floor_height(&self) -> f32 {
-        self.characters
-            .iter()
-            .map(|c| c.bounds.min.y)
-            .fold(f32::MAX, f32::min)
-            .min(1e30)
-    }
-
-    pub fn floor(&self, copies: usize) -> Floor {
-        let bounds = self.bounds(copies);
-        let center = bounds.center();
-        Floor::around(
-            self.floor_height(),
-            self.figure_height(),
-            [center.x, center.z],
-            bounds.size().length() * 0.5,
-        )
     }
 
     /// The character with the longest clip: the shared timeline's frames and frame time.

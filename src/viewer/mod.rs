@@ -18,6 +18,8 @@ pub mod scene_view;
 pub mod screenshot;
 pub mod settings;
 pub mod surface;
+mod timeline;
+mod toolbar;
 
 use std::path::PathBuf;
 use std::time::Duration;

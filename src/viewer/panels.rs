@@ -1,6 +1,6 @@
-//! The egui UI: a timeline along the bottom, a side panel (file info, warnings, the joint
-//! tree, the selected joint's channels), view toggles, overlays for help, stats, errors and
-//! loading, and the 3D view's mouse controls. Draws from and writes to a `Viewer`; knows
+//! The egui UI: the toolbar (`toolbar.rs`) and timeline (`timeline.rs`) around a side panel
+//! (file info, warnings, the joint tree, the selected joint's channels), overlays for help,
+//! stats, errors and loading, the keys, and the 3D view's mouse controls. Draws from and writes to a `Viewer`; knows
 //! nothing of windows or GPUs, so tests drive it through egui_kittest.
 
 use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
@@ -8,18 +8,15 @@ use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 use super::Viewer;
 use crate::analysis::guess_units;
 use crate::camera::ViewPreset;
-use crate::playback::{MAX_SPEED, MIN_SPEED};
-use crate::pose::{Sampling, TranslationMode, TranslationRule};
-use crate::stage::Character;
 
 /// Draws the whole UI and handles its keys. Sets `viewer.viewport` to the free area.
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     handle_keys(ui.ctx(), viewer);
-    egui::Panel::top("toolbar").show(ui, |ui| toolbar(ui, viewer));
+    egui::Panel::top("toolbar").show(ui, |ui| super::toolbar::toolbar(ui, viewer));
     if viewer.library.is_some() {
         egui::Panel::top("library").show(ui, |ui| super::library_view::bar(ui, viewer));
     }
-    egui::Panel::bottom("timeline").show(ui, |ui| timeline(ui, viewer));
+    egui::Panel::bottom("timeline").show(ui, |ui| super::timeline::timeline(ui, viewer));
     if super::library_view::grid_shown(viewer) {
         // Every clip at once: no inspector or curves (they are for one clip, opened by a
         // click), and no lint of thousands of files.
@@ -142,353 +139,6 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
     }
 }
 
-fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.horizontal_wrapped(|ui| {
-        if ui
-            .button("Open…")
-            .on_hover_text("Open BVH files (Ctrl+O)")
-            .clicked()
-        {
-            viewer.open_requested = true;
-        }
-        recent_menu(ui, viewer);
-        ui.separator();
-        ui.checkbox(&mut viewer.view.bones, "Bones");
-        ui.checkbox(&mut viewer.view.joints, "Joints");
-        ui.checkbox(&mut viewer.view.names, "Names");
-        ui.checkbox(&mut viewer.view.grid, "Grid");
-        ui.checkbox(&mut viewer.view.follow_root, "Follow root");
-        look_menu(ui, viewer);
-        view_menu(ui, viewer);
-        super::overlays_menu::menu(ui, viewer);
-        ui.separator();
-        translation_toggle(ui, viewer);
-        ui.checkbox(&mut viewer.view.stats, "Stats");
-        if ui
-            .button("Export…")
-            .on_hover_text("Video or GIF of the motion, in the background")
-            .clicked()
-        {
-            viewer.export_open = true;
-        }
-        if ui
-            .button("Screenshot")
-            .on_hover_text("The 3D view to a PNG beside the file (F12)")
-            .clicked()
-        {
-            viewer.screenshot_requested = true;
-        }
-        if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
-            viewer.help_open = !viewer.help_open;
-        }
-    });
-}
-
-/// Look ▾: how figures are drawn, as `kinema render --shadows --bones --theme` draws them.
-fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.menu_button("Look", |ui| {
-        ui.checkbox(&mut viewer.view.shadows, "Shadows")
-            .on_hover_text("Soft shadows from the key light");
-        ui.checkbox(&mut viewer.view.capsules, "Capsules")
-            .on_hover_text("Bones as capsules instead of octahedra");
-        ui.checkbox(&mut viewer.view.light_theme, "Light theme")
-            .on_hover_text("Dark figures on white, for papers");
-    })
-    .response
-    .on_hover_text("Shadows, bone style, theme");
-}
-
-/// View ▾: the fixed views of Blender's numpad, orthographic, following the root.
-fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.menu_button("View", |ui| {
-        for (preset, key) in [
-            (ViewPreset::Front, "1"),
-            (ViewPreset::Right, "3"),
-            (ViewPreset::Top, "7"),
-            (ViewPreset::Back, "Ctrl+1"),
-            (ViewPreset::Left, "Ctrl+3"),
-            (ViewPreset::Bottom, "Ctrl+7"),
-        ] {
-            if ui
-                .button(preset.name())
-                .on_hover_text(format!(
-                    "Orthographic, from the {} ({key})",
-                    preset.name().to_lowercase()
-                ))
-                .clicked()
-            {
-                viewer.camera.set_view(preset);
-            }
-        }
-        ui.separator();
-        let mut orthographic = viewer.camera.orthographic;
-        if ui
-            .checkbox(&mut orthographic, "Orthographic")
-            .on_hover_text("No perspective: sizes and arcs as they are (5)")
-            .changed()
-        {
-            viewer.camera.toggle_orthographic();
-        }
-        let mut match_sizes = viewer.view.match_sizes;
-        if ui
-            .checkbox(&mut match_sizes, "Match sizes")
-            .on_hover_text(
-                "Files in different units at one size: each in metres where its units are guessed",
-            )
-            .changed()
-        {
-            viewer.set_match_sizes(match_sizes);
-        }
-        if ui.button("Frame the motion").on_hover_text("F").clicked() {
-            viewer.fit_requested = true;
-        }
-        ui.separator();
-        let hint = match (viewer.view.fk_on_gpu, &viewer.gpu_fk_error, viewer.gpu_fk_blocker()) {
-            (true, Some(error), _) => format!("On, but the CPU poses: FK on the GPU {error}"),
-            (true, None, Some(reason)) => {
-                format!("On, but the CPU poses for now: the GPU does not draw {reason} yet")
-            }
-            _ => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
-        };
-        if ui
-            .checkbox(&mut viewer.view.fk_on_gpu, "FK on the GPU")
-            .on_hover_text(hint)
-            .changed()
-        {
-            // Tried again: a GPU that failed once may have been a file too large for it.
-            viewer.gpu_fk_error = None;
-        }
-    })
-    .response
-    .on_hover_text("Front, side and top views; orthographic; FK on the GPU");
-}
-
-/// Recent ▾: the files opened lately that still exist; a click opens one again.
-fn recent_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.add_enabled_ui(!viewer.recent.is_empty(), |ui| {
-        ui.menu_button("Recent", |ui| {
-            let mut chosen = None;
-            for path in &viewer.recent {
-                let name = path.file_name().map_or_else(
-                    || path.display().to_string(),
-                    |n| n.to_string_lossy().into(),
-                );
-                if ui
-                    .button(name)
-                    .on_hover_text(path.display().to_string())
-                    .clicked()
-                {
-                    chosen = Some(path.clone());
-                }
-            }
-            if let Some(path) = chosen {
-                viewer.requested_paths.push(path);
-                ui.close();
-            }
-        })
-        .response
-        .on_hover_text("Files opened lately")
-        .on_disabled_hover_text("No files opened yet");
-    });
-}
-
-/// `replace 1, add 143` under the current mode, or `none`.
-fn translation_counts(character: &Character, mode: TranslationMode) -> String {
-    let (mut replace, mut add) = (0, 0);
-    for (_, rule) in character.evaluator.rig().translation_rules(mode) {
-        match rule {
-            TranslationRule::Replace => replace += 1,
-            TranslationRule::Add => add += 1,
-        }
-    }
-    match (replace, add) {
-        (0, 0) => "none".to_owned(),
-        (replace, 0) => format!("replace OFFSET ({replace})"),
-        (0, add) => format!("add to OFFSET ({add})"),
-        (replace, add) => format!("replace {replace}, add {add}"),
-    }
-}
-
-/// Auto / Replace / Add: how position channels combine with OFFSET.
-fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.label("Position channels:");
-    for mode in TranslationMode::ALL {
-        let (label, hover) = match mode {
-            TranslationMode::Auto => (
-                "Auto",
-                "Per joint, what its data shows: values near OFFSET replace it, values near zero are added",
-            ),
-            TranslationMode::Replace => {
-                ("Replace", "Position channels replace OFFSET on every joint")
-            }
-            TranslationMode::Add => ("Add", "OFFSET + position channels on every joint"),
-        };
-        let selected = viewer.view.translation == mode;
-        if ui
-            .selectable_label(selected, label)
-            .on_hover_text(hover)
-            .clicked()
-            && !selected
-        {
-            viewer.set_translation_mode(mode);
-        }
-    }
-}
-
-fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    // The glitch finder is for clips opened on their own, not thousands of tiles.
-    let marks = if super::library_view::grid_shown(viewer) {
-        Vec::new()
-    } else {
-        viewer.glitches.marks(&viewer.stage.characters).to_vec()
-    };
-    let clock = &mut viewer.clock;
-    ui.horizontal(|ui| {
-        if ui.button("Start").on_hover_text("Home").clicked() {
-            clock.to_start();
-        }
-        if ui
-            .button("Back")
-            .on_hover_text("One frame back (Left arrow)")
-            .clicked()
-        {
-            clock.step(false);
-        }
-        let play_label = if clock.playing { "Pause" } else { "Play" };
-        if ui.button(play_label).on_hover_text("Space").clicked() {
-            clock.toggle_play();
-        }
-        if ui
-            .button("Forward")
-            .on_hover_text("One frame forward (Right arrow)")
-            .clicked()
-        {
-            clock.step(true);
-        }
-        if ui.button("End").on_hover_text("End").clicked() {
-            clock.to_end();
-        }
-        ui.separator();
-        let last = clock.frame_count().saturating_sub(1);
-        let mut frame = clock.frame();
-        let slider = egui::Slider::new(&mut frame, 0..=last)
-            .text("frame")
-            .show_value(false);
-        ui.spacing_mut().slider_width = (ui.available_width() - 470.0).max(120.0);
-        let slider = ui.add(slider);
-        if slider.changed() {
-            clock.playing = false;
-            clock.seek_frame(frame);
-        }
-        let rail = slider_rail(&slider);
-        let to_x =
-            |seconds: f64| egui::lerp(rail.clone(), (seconds / clock.duration().max(1e-9)) as f32);
-        if let Some((a, b)) = clock.range() {
-            let band = egui::Rect::from_x_y_ranges(to_x(a)..=to_x(b), slider.rect.y_range());
-            ui.painter().rect_filled(
-                band,
-                2.0,
-                Color32::from_rgba_unmultiplied(120, 160, 255, 60),
-            );
-        }
-        glitch_marks(ui, &slider.rect, &marks, &to_x);
-        ui.label(format!("{} / {}", clock.frame(), last));
-        loop_range_buttons(ui, clock);
-        ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
-        ui.separator();
-        let mut speed = clock.speed();
-        if ui
-            .add(
-                egui::DragValue::new(&mut speed)
-                    .range(MIN_SPEED..=MAX_SPEED)
-                    .speed(0.01)
-                    .suffix("×")
-                    .max_decimals(2),
-            )
-            .on_hover_text("Speed ([ and ])")
-            .changed()
-        {
-            clock.set_speed(speed);
-        }
-        ui.checkbox(&mut clock.looping, "Loop").on_hover_text("L");
-        let mut nearest = clock.sampling == Sampling::Nearest;
-        if ui
-            .checkbox(&mut nearest, "Snap")
-            .on_hover_text("Show the nearest frame instead of interpolating")
-            .changed()
-        {
-            clock.sampling = if nearest {
-                Sampling::Nearest
-            } else {
-                Sampling::Interpolate
-            };
-        }
-    });
-}
-
-/// Where a slider's values lie along x: egui insets the rail by the handle's radius.
-fn slider_rail(slider: &egui::Response) -> std::ops::RangeInclusive<f32> {
-    let inset = slider.rect.height() / 2.5;
-    slider.rect.left() + inset..=slider.rect.right() - inset
-}
-
-/// A tick under the slider at each finding of the glitch finder, red for errors.
-fn glitch_marks(
-    ui: &egui::Ui,
-    rect: &egui::Rect,
-    marks: &[(f64, bool)],
-    to_x: &impl Fn(f64) -> f32,
-) {
-    let painter = ui.painter();
-    let mut last: Option<(f32, bool)> = None;
-    for &(time, error) in marks {
-        let x = to_x(time).round();
-        // One tick per pixel is all that shows.
-        if last == Some((x, error)) {
-            continue;
-        }
-        last = Some((x, error));
-        let color = if error {
-            super::glitches::ERROR_COLOR
-        } else {
-            super::glitches::WARNING_COLOR
-        };
-        painter.line_segment(
-            [
-                egui::pos2(x, rect.bottom() - 5.0),
-                egui::pos2(x, rect.bottom()),
-            ],
-            egui::Stroke::new(2.0, color),
-        );
-    }
-}
-
-/// A / B set the loop's ends at the current time; the label shows the loop and clears it.
-fn loop_range_buttons(ui: &mut egui::Ui, clock: &mut crate::playback::Clock) {
-    if ui
-        .small_button("A")
-        .on_hover_text("A–B loop starts here (A)")
-        .clicked()
-    {
-        clock.set_range_end_here(true);
-    }
-    if ui
-        .small_button("B")
-        .on_hover_text("A–B loop ends here (B)")
-        .clicked()
-    {
-        clock.set_range_end_here(false);
-    }
-    if let Some((a, b)) = clock.range()
-        && ui
-            .small_button(format!("{a:.2}–{b:.2} s ×"))
-            .on_hover_text("Clear the A–B loop (X)")
-            .clicked()
-    {
-        clock.clear_range();
-    }
-}
-
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     for (index, character) in viewer.stage.characters.iter().enumerate() {
         let bvh = &character.file.bvh;
@@ -520,7 +170,10 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             ("Up axis", character.up.name().to_owned()),
                             (
                                 "Position channels",
-                                translation_counts(character, viewer.view.translation),
+                                super::toolbar::translation_counts(
+                                    character,
+                                    viewer.view.translation,
+                                ),
                             ),
                         ];
                         for (name, value) in rows {
