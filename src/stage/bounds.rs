@@ -44,11 +44,7 @@ impl Stage {
             .unwrap_or_else(|| self.bounds(copies))
     }
 
-    fn bounds_standing_at(
-        &self,
-        copies: usize,
-        place: impl Fn(&Character) -> Vec3,
-    ) -> Bounds {
+    fn bounds_standing_at(&self, copies: usize, place: impl Fn(&Character) -> Vec3) -> Bounds {
         let mut all: Option<Bounds> = None;
         for character in &self.characters {
             let bounds = Self::figure_bounds(character, copies, place(character));
