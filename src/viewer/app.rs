@@ -20,6 +20,7 @@ use super::document;
 use super::gpu_posing::GpuPosing;
 use super::scene_view::SceneView;
 use super::settings::{self, Settings};
+use super::startup::Startup;
 use super::surface::WindowSurface;
 use super::{Viewer, panels};
 use crate::render::{AdapterPreference, Gpu};
@@ -52,6 +53,8 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
     let event_loop = EventLoop::<Wake>::with_user_event()
         .build()
         .context("cannot open a window: no display?")?;
+    let mut startup = Startup::new(launched);
+    startup.mark("event loop (display connection)");
     let proxy = event_loop.create_proxy();
     let settings_path = settings::default_path();
     let loaded = settings_path
@@ -79,6 +82,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
     } else if !files.is_empty() {
         viewer.open_paths(files, waker(&proxy));
     }
+    startup.mark("settings read, files sent to the loading thread");
     let mut app = App {
         viewer,
         settings: loaded.settings,
@@ -86,8 +90,7 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
         proxy,
         window: None,
         last_frame: Instant::now(),
-        launched,
-        first_frame_reported: false,
+        startup,
         watcher: None,
         watched: Vec::new(),
         dropped: Vec::new(),
@@ -115,8 +118,7 @@ struct App {
     proxy: EventLoopProxy<Wake>,
     window: Option<WindowState>,
     last_frame: Instant,
-    launched: Instant,
-    first_frame_reported: bool,
+    startup: Startup,
     watcher: Option<notify::RecommendedWatcher>,
     watched: Vec<PathBuf>,
     /// Files dropped since the last frame: opened together.
@@ -158,6 +160,7 @@ impl WindowState {
         event_loop: &ActiveEventLoop,
         title: &str,
         size: Option<[u32; 2]>,
+        startup: &mut Startup,
     ) -> anyhow::Result<WindowState> {
         let [width, height] = size.unwrap_or([1280, 760]);
         let attributes = Window::default_attributes()
@@ -168,6 +171,7 @@ impl WindowState {
                 .create_window(attributes)
                 .context("cannot create a window")?,
         );
+        startup.mark("window created");
         let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
         let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
             event_loop.owned_display_handle(),
@@ -183,10 +187,13 @@ impl WindowState {
             Some(&surface),
             AdapterPreference::Hardware,
         )?;
+        startup.mark("instance, adapter and device");
         let inner = window.inner_size();
         let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
+        startup.mark("surface configured");
         let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
         let scene = SceneView::new(&gpu.device, samples);
+        startup.mark("scene pipelines and meshes");
         let egui_state = egui_winit::State::new(
             egui::Context::default(),
             egui::ViewportId::ROOT,
@@ -200,6 +207,7 @@ impl WindowState {
             surface.format(),
             egui_wgpu::RendererOptions::default(),
         );
+        startup.mark("egui renderer");
         Ok(WindowState {
             window,
             surface,
@@ -332,7 +340,9 @@ impl ApplicationHandler<Wake> for App {
         if self.window.is_some() {
             return;
         }
-        match WindowState::new(event_loop, &self.viewer.title(), self.settings.window_size) {
+        let title = self.viewer.title();
+        let size = self.settings.window_size;
+        match WindowState::new(event_loop, &title, size, &mut self.startup) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.window = Some(state);
@@ -450,6 +460,8 @@ impl App {
             self.viewer.open_paths(requested, waker(&self.proxy));
         }
         if self.viewer.poll_loading() {
+            self.startup
+                .mark("motion parsed (loading thread) and staged");
             for path in self.viewer.file_paths() {
                 self.settings.add_recent(&path);
             }
@@ -501,17 +513,8 @@ impl App {
                 eprintln!("kinema: frame {frame}");
             }
         }
-        if !self.first_frame_reported
-            && !self.viewer.stage.characters.is_empty()
-            && self.viewer.loading.is_empty()
-        {
-            self.first_frame_reported = true;
-            if std::env::var_os("KINEMA_REPORT_STARTUP").is_some() {
-                eprintln!(
-                    "kinema: first frame {:.0} ms after launch",
-                    self.launched.elapsed().as_secs_f64() * 1e3
-                );
-            }
+        if !self.viewer.stage.characters.is_empty() && self.viewer.loading.is_empty() {
+            self.startup.first_frame();
         }
     }
 

@@ -17,6 +17,7 @@ pub mod panels;
 pub mod scene_view;
 pub mod screenshot;
 pub mod settings;
+mod startup;
 pub mod surface;
 mod timeline;
 mod toolbar;
