@@ -322,16 +322,15 @@ impl SceneRenderer {
         let view = &draw.view;
         let floor = draw.floor;
         let (light_clip_from_world, shadow, shadow_bias) = match &draw.shadow_map {
-            Some(map) => (
-                map.clip_from_world,
-                [
-                    1.0,
-                    map.floor_darkness,
-                    map.filter_step_uv.x,
-                    map.filter_step_uv.y,
-                ],
-                [map.normal_offset, map.depth_bias, 0.0, 0.0],
-            ),
+            Some(map) => {
+                let sampling = map.sampling(self.shadow_pass.map_size());
+                let step = sampling.filter_step_uv;
+                (
+                    map.clip_from_world,
+                    [1.0, map.floor_darkness, step.x, step.y],
+                    [sampling.normal_offset, sampling.depth_bias, 0.0, 0.0],
+                )
+            }
             None => (Mat4::IDENTITY, [0.0; 4], [0.0; 4]),
         };
         let uniforms = SceneUniforms {

@@ -20,8 +20,21 @@ use glam::{Mat4, Vec2, Vec3};
 
 use super::pipelines::depth_test;
 
-/// Texels along each side of the shadow map.
+/// Texels along each side of the shadow map on a real GPU.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
+
+/// The same on a software rasteriser (lavapipe on servers, CI and VMs), which fills every
+/// texel of the depth pass on the CPU: a quarter of the texels, the same penumbra width (the
+/// filter step follows the softness, not the texel), the depth pass about four times cheaper.
+pub const SOFTWARE_SHADOW_MAP_SIZE: u32 = 1024;
+
+/// The shadow map's size for an adapter of `device_type`.
+pub fn shadow_map_size_for(device_type: wgpu::DeviceType) -> u32 {
+    match device_type {
+        wgpu::DeviceType::Cpu => SOFTWARE_SHADOW_MAP_SIZE,
+        _ => SHADOW_MAP_SIZE,
+    }
+}
 
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -30,6 +43,18 @@ pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float
 pub struct ShadowMap {
     /// World to the light's clip space (orthographic, depth 0..1).
     pub clip_from_world: Mat4,
+    /// The map's width and height in world units, and the depth range it covers.
+    pub extent: Vec2,
+    pub depth_range: f32,
+    /// The penumbrae's width, in world units.
+    pub softness: f32,
+    /// How dark a fully shadowed floor gets (the opacity of black laid over it).
+    pub floor_darkness: f32,
+}
+
+/// How a map of a given size is sampled: what depends on its texels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSampling {
     /// The step between PCF taps, in shadow-map uv (5 × 5 taps: the soft edge is about four
     /// steps wide).
     pub filter_step_uv: Vec2,
@@ -37,8 +62,6 @@ pub struct ShadowMap {
     pub normal_offset: f32,
     /// Subtracted from a receiver's light depth before comparing (clip units).
     pub depth_bias: f32,
-    /// How dark a fully shadowed floor gets (the opacity of black laid over it).
-    pub floor_darkness: f32,
 }
 
 impl ShadowMap {
@@ -71,16 +94,23 @@ impl ShadowMap {
         let (low, high) = (low - Vec3::splat(margin), high + Vec3::splat(margin));
         // The camera looks down -z: depth runs from -high.z (near) to -low.z (far).
         let clip_from_light = Mat4::orthographic_rh(low.x, high.x, low.y, high.y, -high.z, -low.z);
-        let extent = (high - low).truncate().max(Vec2::splat(1e-6));
-        let texel = extent / SHADOW_MAP_SIZE as f32;
-        let depth_range = (high.z - low.z).max(1e-6);
         ShadowMap {
             clip_from_world: clip_from_light * light_from_world,
-            // Five taps over the softness, never closer than a texel (bilinear fills between).
-            filter_step_uv: (Vec2::splat(softness * 0.25).max(texel)) / extent,
-            normal_offset: texel.max_element() * 1.5,
-            depth_bias: texel.max_element() / depth_range,
+            extent: (high - low).truncate().max(Vec2::splat(1e-6)),
+            depth_range: (high.z - low.z).max(1e-6),
+            softness,
             floor_darkness: 0.6,
+        }
+    }
+
+    /// The sampling of this map drawn at `map_size` texels a side.
+    pub fn sampling(&self, map_size: u32) -> ShadowSampling {
+        let texel = self.extent / map_size as f32;
+        ShadowSampling {
+            // Five taps over the softness, never closer than a texel (bilinear fills between).
+            filter_step_uv: (Vec2::splat(self.softness * 0.25).max(texel)) / self.extent,
+            normal_offset: texel.max_element() * 1.5,
+            depth_bias: texel.max_element() / self.depth_range,
         }
     }
 }
@@ -91,6 +121,8 @@ pub(super) struct ShadowPass {
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     pipeline: wgpu::RenderPipeline,
+    /// Texels along each side of every view's map, for this device.
+    map_size: u32,
 }
 
 /// One view's shadow map, and the bind group that reads it in the colour pass.
@@ -178,6 +210,7 @@ impl ShadowPass {
             layout,
             sampler,
             pipeline,
+            map_size: shadow_map_size_for(device.adapter_info().device_type),
         }
     }
 
@@ -185,14 +218,18 @@ impl ShadowPass {
         &self.layout
     }
 
-    /// A shadow map for one view (16 MB at 2048²).
+    pub(super) fn map_size(&self) -> u32 {
+        self.map_size
+    }
+
+    /// A shadow map for one view (16 MB at 2048², 4 MB at 1024²).
     pub(super) fn target(&self, device: &wgpu::Device) -> ShadowTarget {
         let view = device
             .create_texture(&wgpu::TextureDescriptor {
                 label: Some("shadow map"),
                 size: wgpu::Extent3d {
-                    width: SHADOW_MAP_SIZE,
-                    height: SHADOW_MAP_SIZE,
+                    width: self.map_size,
+                    height: self.map_size,
                     depth_or_array_layers: 1,
                 },
                 mip_level_count: 1,
@@ -277,6 +314,26 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_software_adapter_draws_a_smaller_map_with_the_same_penumbrae() {
+        assert_eq!(shadow_map_size_for(wgpu::DeviceType::Cpu), 1024);
+        for gpu in [
+            wgpu::DeviceType::DiscreteGpu,
+            wgpu::DeviceType::IntegratedGpu,
+            wgpu::DeviceType::VirtualGpu,
+            wgpu::DeviceType::Other,
+        ] {
+            assert_eq!(shadow_map_size_for(gpu), SHADOW_MAP_SIZE);
+        }
+        // A figure's scene: the softness, not the texel, sets the filter step at both sizes.
+        let map = ShadowMap::fitted(Vec3::Y, Vec3::new(-1.0, 0.0, -1.0), Vec3::ONE, 0.05);
+        let (hardware, software) = (map.sampling(2048), map.sampling(1024));
+        assert_eq!(hardware.filter_step_uv, software.filter_step_uv);
+        // What depends on the texel follows it.
+        assert!((software.normal_offset / hardware.normal_offset - 2.0).abs() < 1e-5);
+        assert!((software.depth_bias / hardware.depth_bias - 2.0).abs() < 1e-5);
     }
 
     #[test]
