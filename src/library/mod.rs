@@ -3,7 +3,9 @@
 
 pub mod grid;
 pub mod load;
-pub mod scan;
+
+// Finding the files needs no GPU: the core's, shared with Python's `load_dir`.
+pub use kinema_core::scan;
 
 pub use load::{LibraryLoader, Loaded};
 pub use scan::{Found, ScanError, find_bvh_files, is_bvh};

@@ -5,10 +5,11 @@
 //! - [`analysis`]: bounds, figure size, units, up axis, lint, compare;
 //! - [`edit`]: the conversions behind `kinema convert`, checked by FK;
 //! - [`playback`]: the playback clock (pure logic; whatever drives it lives in the app);
-//! - [`files`]: outputs written whole or not at all.
+//! - [`files`]: outputs written whole or not at all; [`scan`]: every `.bvh` under folders.
 
 pub mod analysis;
 pub mod edit;
 pub mod files;
 pub mod playback;
 pub mod pose;
+pub mod scan;

@@ -1,7 +1,8 @@
-//! `kinema.load_dir`: every BVH file under a folder, parsed on worker threads with the GIL
+//! `kinema.load_dir`: every BVH file under a folder (found as the library view finds them:
+//! links followed, each folder once), parsed on worker threads with the GIL
 //! released; a file that fails maps to its exception instead of raising.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -11,28 +12,6 @@ use pyo3::types::PyDict;
 
 use crate::errors;
 use crate::motion::{Motion, translation_mode};
-
-/// Every `.bvh` file under `root` (any depth), sorted; folders are walked with a stack, so
-/// a deep tree cannot overflow ours.
-fn bvh_files(root: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    let mut folders = vec![root.to_path_buf()];
-    while let Some(folder) = folders.pop() {
-        for entry in std::fs::read_dir(&folder)? {
-            let path = entry?.path();
-            if path.is_dir() {
-                folders.push(path);
-            } else if path
-                .extension()
-                .is_some_and(|extension| extension.eq_ignore_ascii_case("bvh"))
-            {
-                files.push(path);
-            }
-        }
-    }
-    files.sort();
-    Ok(files)
-}
 
 /// Loads every file, `workers` at a time, in file order.
 fn load_all(files: &[PathBuf], workers: usize) -> Vec<Result<Bvh, LoadError>> {
@@ -73,9 +52,24 @@ pub fn load_dir<'py>(
     translation: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mode = translation_mode(translation)?;
-    let files = bvh_files(&path).map_err(|error| {
+    // A folder that is not there is an error; one without BVH files is an empty result.
+    std::fs::metadata(&path).map_err(|error| {
         pyo3::exceptions::PyOSError::new_err(format!("{}: {error}", path.display()))
     })?;
+    let files = match kinema_core::scan::find_bvh_files(std::slice::from_ref(&path)) {
+        Ok(found) => {
+            // A folder or entry that cannot be read is passed over, and said.
+            let category = py.get_type::<pyo3::exceptions::PyRuntimeWarning>();
+            for skipped in &found.skipped {
+                let message =
+                    std::ffi::CString::new(format!("skipped {skipped}").replace('\0', "?"))
+                        .map_err(errors::value_error)?;
+                PyErr::warn(py, &category, &message, 1)?;
+            }
+            found.files
+        }
+        Err(kinema_core::scan::ScanError::NoFiles(_)) => Vec::new(),
+    };
     let workers =
         workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let loaded = py.detach(|| load_all(&files, workers));

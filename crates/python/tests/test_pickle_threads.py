@@ -142,3 +142,15 @@ def test_threads_mixing_calls_and_loads_agree(ref):
         for index, arrays in pool.map(work, range(16)):
             for got, want in zip(arrays, expected[index]):
                 np.testing.assert_array_equal(got, want)
+
+
+def test_load_dir_follows_a_link_loop_once(tmp_path, ref):
+    """A folder linked back into itself (as `kinema DIR` meets them) is read once, not forever."""
+    source = ref.need_file("bvh_anim_test_simple.bvh")
+    inner = tmp_path / "a"
+    inner.mkdir()
+    shutil.copy(source, inner / "walk.bvh")
+    os.symlink("..", inner / "up")
+    result = kinema.load_dir(tmp_path)
+    assert list(result) == [str(inner / "walk.bvh")]
+    assert isinstance(result[str(inner / "walk.bvh")], kinema.Motion)
