@@ -229,10 +229,8 @@ fn resample(
 ) -> Vec<Vec<f32>> {
     let frame_time = motion.frame_time();
     let last = motion.frame_count() - 1;
-    let frame_values = |frame: usize| {
-        let columns = motion.channel_count();
-        &motion.values()[frame * columns..(frame + 1) * columns]
-    };
+    // Every frame asked for is at most `last`, so `Motion::frame` always has it.
+    let frame_values = |frame: usize| motion.frame(frame).unwrap_or(&[]);
     let mut rows = Vec::with_capacity(times.len());
     for &time in times {
         let mut exact = time / frame_time + first_frame as f64;
