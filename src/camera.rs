@@ -255,11 +255,7 @@ impl OrbitCamera {
 
 /// Turns a file's coordinates into display space (Y-up).
 pub fn display_from_file(up: UpAxis) -> Mat4 {
-    match up {
-        UpAxis::Y => Mat4::IDENTITY,
-        // Z-up: +Z becomes +Y and +Y becomes -Z, a right-handed quarter turn about X.
-        UpAxis::Z => Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2),
-    }
+    Mat4::from_mat3(up.y_up_from_file().as_mat3())
 }
 
 /// Bounds of `bounds` after `transform` (exact for the quarter turns used here).

@@ -115,7 +115,7 @@ fn info_json_describes_the_file() {
     assert_eq!(info["frames"], 291);
     assert_eq!(info["roots"], serde_json::json!(["pelvis"]));
     assert_eq!(
-        info["up_axis_guess"], "Z",
+        info["up_axis_guess"], "z",
         "the manifest calls this file Z-up"
     );
     assert!((info["fps"].as_f64().unwrap() - 120.0).abs() < 0.01);
@@ -129,11 +129,11 @@ fn info_json_describes_the_file() {
 #[test]
 fn info_guesses_units_and_up_axis() {
     for (file, units, up) in [
-        ("corpus/mixamo_standard_walk.bvh", "cm", "Y"),
-        ("corpus/truebones_elephant_idle1.bvh", "m", "Y"),
-        ("corpus/bvhio_example.bvh", "in", "Y"),
-        ("corpus/pybvh_bvh_example.bvh", "in", "Z"),
-        ("corpus/cmu_01_01_fairmotion.bvh", "unknown", "Y"),
+        ("corpus/mixamo_standard_walk.bvh", "cm", "y"),
+        ("corpus/truebones_elephant_idle1.bvh", "m", "y"),
+        ("corpus/bvhio_example.bvh", "in", "y"),
+        ("corpus/pybvh_bvh_example.bvh", "in", "z"),
+        ("corpus/cmu_01_01_fairmotion.bvh", "unknown", "y"),
     ] {
         let output = kinema(&["info", "--json", &shared!(file)]);
         let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
@@ -553,7 +553,7 @@ fn info_describes_every_real_file() {
         assert!(json["joints"].as_u64().unwrap() > 0, "{name}");
         assert!(json["height"].as_f64().unwrap().is_finite(), "{name}");
         assert!(
-            ["Y", "Z"].contains(&json["up_axis_guess"].as_str().unwrap()),
+            ["x", "-x", "y", "-y", "z", "-z"].contains(&json["up_axis_guess"].as_str().unwrap()),
             "{name}"
         );
         assert_eq!(json["translation"]["mode"], "auto", "{name}");

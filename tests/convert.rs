@@ -184,7 +184,7 @@ fn up_y_stands_a_z_up_file_upright() {
     );
     let json: serde_json::Value =
         serde_json::from_slice(&kinema(&["info", "--json", out.to_str().unwrap()]).stdout).unwrap();
-    assert_eq!(json["up_axis_guess"], "Y");
+    assert_eq!(json["up_axis_guess"], "y");
 }
 
 #[test]
@@ -271,5 +271,66 @@ fn bad_requests_write_nothing() {
         std::fs::read_dir(&dir).unwrap().count(),
         0,
         "no temporary file left"
+    );
+}
+
+/// Upside down, the way Azure Kinect and video trackers write Y: `--up -y` turns the file
+/// half about X, `info` says `-y`, and `positions --up y` reads it back as the original.
+#[test]
+fn up_takes_a_sign_in_convert_info_and_positions() {
+    let input = vendored("mixamo_freebvh_bvhpython.bvh");
+    let out = out_dir("up_signed").join("upside_down.bvh");
+    convert(&input, &out, &["--up", "-y"]);
+    let out = out.to_str().unwrap();
+    let original = positions(&input, 5, "auto");
+    let upside_down: Vec<[f32; 3]> = original.iter().map(|&[x, y, z]| [x, -y, -z]).collect();
+    assert_close(&positions(out, 5, "auto"), &upside_down, 1e-3, "-y");
+    let json: serde_json::Value =
+        serde_json::from_slice(&kinema(&["info", "--json", out]).stdout).unwrap();
+    assert_eq!(json["up_axis_guess"], "-y");
+    let stood_up = kinema(&["positions", out, "--frame", "5", "--up", "y"]);
+    assert!(stood_up.status.success());
+    let stood_up = kinema(&[
+        "positions",
+        out,
+        "--frame",
+        "5",
+        "--up=y",
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_slice(&stood_up.stdout).unwrap();
+    let points: Vec<[f32; 3]> =
+        serde_json::from_value(json["frames"][0]["positions"].clone()).unwrap();
+    assert_close(&points, &original, 1e-3, "positions --up y");
+    for (axis, up_index) in [("x", 0), ("-z", 2)] {
+        let turned = kinema(&[
+            "positions",
+            &input,
+            "--frame",
+            "5",
+            "--up",
+            axis,
+            "--format",
+            "json",
+        ]);
+        let json: serde_json::Value = serde_json::from_slice(&turned.stdout).unwrap();
+        let points: Vec<[f32; 3]> =
+            serde_json::from_value(json["frames"][0]["positions"].clone()).unwrap();
+        let sign = if axis.starts_with('-') { -1.0 } else { 1.0 };
+        // Heights (original Y) come out along the axis asked for.
+        for (point, turned) in original.iter().zip(&points) {
+            assert!(
+                (turned[up_index] * sign - point[1]).abs() < 1e-3,
+                "--up {axis}"
+            );
+        }
+    }
+    let refused = kinema(&["convert", &input, "-o", out, "--up", "w"]);
+    assert!(!refused.status.success());
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("x, -x, y, -y, z, -z"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
     );
 }

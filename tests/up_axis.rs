@@ -13,7 +13,9 @@ const EXPECTED: &[(&str, UpAxis)] = &[
     ("bandai2_wave_left_hand_active_011.bvh", UpAxis::Y),
     ("bvh_anim_test_simple.bvh", UpAxis::Z),
     ("bvh_python_test_mocapbank_crlf.bvh", UpAxis::Y),
-    ("bvhio_bar_truncated.bvh", UpAxis::Y),
+    // No frames: its rest pose lies along X, head toward −X (the motion of bvhio_example
+    // stands it up with the root's rotation). Stood up, it is a figure, not a plank.
+    ("bvhio_bar_truncated.bvh", UpAxis::NegX),
     ("bvhio_example.bvh", UpAxis::Y),
     ("cmu_01_01_fairmotion.bvh", UpAxis::Y),
     ("cmu_12_01_walk_crlf.bvh", UpAxis::Y),
@@ -94,4 +96,69 @@ fn a_prop_held_far_out_does_not_lay_the_figure_down() {
         guess_up_axis(&rig, bvh.motion(), TranslationMode::Auto),
         UpAxis::Y
     );
+}
+
+/// Stands `relative` each way `turns` lists (with `kinema convert --up`'s code) and checks
+/// that each turn stands up: its guess names the turn, its positions are the original's
+/// turned, and its display space (where the floor, the grid, the orbit camera and the
+/// library live) holds exactly what the original's holds, feet on the same floor.
+fn each_turn_stands_up(path: &std::path::Path, turns: &[UpAxis]) {
+    use kinema::camera::display_from_file;
+    use kinema::edit::{ConvertOptions, convert};
+    let name = common::file_name(path);
+    let original = kinema_bvh::load(path).unwrap();
+    let rig = Rig::new(original.skeleton(), original.motion()).unwrap();
+    let from = guess_up_axis(&rig, original.motion(), TranslationMode::Auto);
+    let height = kinema::analysis::stature(&rig, original.motion(), TranslationMode::Auto).height;
+    for &to in turns {
+        let options = ConvertOptions {
+            up: Some(to),
+            ..ConvertOptions::default()
+        };
+        let turned = convert(&original, &options).unwrap();
+        // Read back from the text the user gets, not the in-memory result.
+        let turned = kinema_bvh::parse(turned.text.as_bytes()).unwrap();
+        let turned_rig = Rig::new(turned.skeleton(), turned.motion()).unwrap();
+        let guessed = guess_up_axis(&turned_rig, turned.motion(), TranslationMode::Auto);
+        assert_eq!(guessed, to, "{name} turned {from} to {to}");
+        let turn = glam::Mat3::from_quat(from.turn_to(to).as_quat());
+        let (mut a, mut b) = (rig.new_pose(), turned_rig.new_pose());
+        let frames = original.motion().frame_count();
+        for frame in (0..frames).step_by((frames / 7).max(1)) {
+            let values = original.motion().frame(frame).unwrap();
+            rig.evaluate_values(values, TranslationMode::Auto, &mut a);
+            let values = turned.motion().frame(frame).unwrap();
+            turned_rig.evaluate_values(values, TranslationMode::Auto, &mut b);
+            for (point, (p, q)) in a.positions().zip(b.positions()).enumerate() {
+                let tolerance = 1e-4 * height;
+                assert!(
+                    (turn * p).distance(q) < tolerance,
+                    "{name} {to}: frame {frame} point {point}: {q} is not {p} turned"
+                );
+                let shown = display_from_file(from).transform_point3(p);
+                let shown_turned = display_from_file(guessed).transform_point3(q);
+                assert!(
+                    shown.distance(shown_turned) < tolerance,
+                    "{name} {to}: frame {frame} point {point} shows at {shown_turned}, not {shown}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_figure_turned_any_of_six_ways_stands_up() {
+    // Y-up with Head and feet (the names decide), and Z-up MakeHuman.
+    let walk = common::require_file!("corpus/mixamo_standard_walk.bvh");
+    each_turn_stands_up(&walk, &UpAxis::ALL);
+    let zombie = common::require_file!("wild/makehuman_zombiewalk_xyz_24fps.bvh");
+    each_turn_stands_up(&zombie, &UpAxis::ALL);
+}
+
+#[test]
+fn a_figure_without_body_names_turned_upside_down_stands_up() {
+    // No head or foot in its names: the extent gives Y or Z, the floor contacts the sign.
+    let crab = common::require_file!("corpus/truebones_crab_dance.bvh");
+    // Flatter than wide, it is told up from down along Y only (`guess_up_axis`).
+    each_turn_stands_up(&crab, &[UpAxis::Y, UpAxis::NegY]);
 }

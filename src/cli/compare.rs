@@ -8,7 +8,7 @@ use anyhow::Context;
 use serde_json::json;
 
 use crate::analysis::compare::{Align, best_offset, compare};
-use crate::analysis::{Units, guess_units, guess_up_axis, typical_pose_size};
+use crate::analysis::{Stature, Units, stature};
 use crate::pose::{PoseEvaluator, TranslationMode};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -52,9 +52,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
             .with_context(|| format!("{}: inconsistent skeleton", path.display()))
     };
     let (eval_a, eval_b) = (evaluator(&a, &args.a)?, evaluator(&b, &args.b)?);
-    let up = guess_up_axis(eval_a.rig(), a.motion(), mode);
-    let height = typical_pose_size(eval_a.rig(), a.motion(), mode)[up.index()];
-    let units = guess_units(height);
+    let Stature { up, units, .. } = stature(eval_a.rig(), a.motion(), mode);
     let align = match args.align {
         AlignArg::None => Align::None,
         AlignArg::Root => Align::Root,

@@ -22,12 +22,6 @@ pub enum UnitsArg {
     In,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum UpTarget {
-    Y,
-    Z,
-}
-
 #[derive(clap::Args, Debug)]
 pub struct ConvertArgs {
     pub input: PathBuf,
@@ -46,9 +40,10 @@ pub struct ConvertArgs {
     /// Convert lengths to these units, from the units guessed from the figure's height.
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
-    /// Reorient the file so that this axis is up (from the up axis guessed from the pose).
-    #[arg(long, value_enum)]
-    pub up: Option<UpTarget>,
+    /// Reorient the file so that this axis is up (x, -x, y, -y, z or -z), from the up axis
+    /// guessed from the pose.
+    #[arg(long, value_name = "AXIS", value_parser = super::up_axis_arg, allow_hyphen_values = true)]
+    pub up: Option<UpAxis>,
     /// Rewrite position channels so that they mean this for every joint (read as `auto`).
     #[arg(long, value_enum)]
     pub translation: Option<Translation>,
@@ -109,10 +104,7 @@ fn options(args: &ConvertArgs) -> anyhow::Result<ConvertOptions> {
         trim: args.trim.map(|range| range.start..range.end_exclusive),
         fps: args.fps,
         lengths,
-        up: args.up.map(|up| match up {
-            UpTarget::Y => UpAxis::Y,
-            UpTarget::Z => UpAxis::Z,
-        }),
+        up: args.up,
         translation,
         renames,
     })

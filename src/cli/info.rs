@@ -6,9 +6,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use serde::Serialize;
 
-use crate::analysis::{
-    Units, guess_units, guess_up_axis, motion_bounds, motion_notes, typical_pose_size,
-};
+use crate::analysis::{Stature, Units, motion_bounds, motion_notes, stature};
 use crate::pose::{Rig, TranslationMode, TranslationRule};
 
 #[derive(Serialize)]
@@ -81,10 +79,9 @@ pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<Exi
     let rig = Rig::new(bvh.skeleton(), bvh.motion())
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
     let bounds = motion_bounds(&rig, bvh.motion(), mode);
-    let size = typical_pose_size(&rig, bvh.motion(), mode);
-    let up = guess_up_axis(&rig, bvh.motion(), mode);
-    let height = size[up.index()];
-    let units = guess_units(height);
+    let Stature {
+        up, height, units, ..
+    } = stature(&rig, bvh.motion(), mode);
     let motion = bvh.motion();
     let info = Info {
         file: path.display().to_string(),

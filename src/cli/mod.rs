@@ -20,7 +20,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::analysis::UpAxis;
 use crate::pose::TranslationMode;
+use crate::stage::UpChoice;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -38,6 +40,9 @@ pub struct Cli {
     /// In the viewer, where forward kinematics runs (default: as last time, View menu).
     #[arg(long, value_enum)]
     pub fk: Option<Fk>,
+    /// In the viewer, which file axis is up: auto (guessed), x, -x, y, -y, z or -z.
+    #[arg(long, value_name = "AXIS", default_value = "auto", value_parser = up_choice_arg, allow_hyphen_values = true)]
+    pub up: UpChoice,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -81,6 +86,10 @@ pub enum Command {
         /// Write to this file instead of standard output (.csv, .json or .npy; needed for npy).
         #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: Option<PathBuf>,
+        /// Turn the positions so that this axis is up (x, -x, y, -y, z or -z), from the up
+        /// axis guessed from the pose; without it, the file's own coordinates.
+        #[arg(long, value_name = "AXIS", value_parser = up_axis_arg, allow_hyphen_values = true)]
+        up: Option<UpAxis>,
     },
     /// The viewer's renderer, offscreen, to PNG, MP4, WebM or GIF (no display needed).
     Render(render::RenderArgs),
@@ -103,6 +112,23 @@ pub enum Command {
     InstallDesktop,
     /// Remove what install-desktop installed and restore the previous default.
     UninstallDesktop,
+}
+
+/// `--up`'s value: one of the six axis directions (`+y` and upper case are taken too).
+pub fn up_axis_arg(text: &str) -> Result<UpAxis, String> {
+    UpAxis::from_name(text)
+        .ok_or_else(|| format!("expected one of x, -x, y, -y, z, -z; found `{text}`"))
+}
+
+/// `--up` where guessing is the default: `auto`, or one of the six axis directions.
+pub fn up_choice_arg(text: &str) -> Result<UpChoice, String> {
+    if text.eq_ignore_ascii_case("auto") {
+        Ok(UpChoice::Auto)
+    } else {
+        up_axis_arg(text)
+            .map(UpChoice::Fixed)
+            .map_err(|error| error.replace("expected one of", "expected auto or one of"))
+    }
 }
 
 /// Refuses an output file whose extension is not one of `known` (lower case, without the
@@ -218,6 +244,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             translation,
             fk,
             output,
+            up,
         }) => positions::run(
             &file,
             &positions::Selection { frames, all },
@@ -225,6 +252,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             translation.into(),
             fk,
             output.as_deref(),
+            up,
         ),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Convert(args)) => convert::run(&args),
@@ -237,6 +265,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 cli.files,
                 cli.copies as usize,
                 cli.fk.map(|fk| fk == Fk::Gpu),
+                cli.up,
             )?;
             Ok(ExitCode::SUCCESS)
         }

@@ -4,7 +4,7 @@
 //! which one answered.
 
 use anyhow::Context;
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 use kinema_bvh::Motion;
 
 use crate::gpu_fk::{self, CharacterAt, FkPipeline, GpuMotion, MotionTables, SkeletonId};
@@ -15,7 +15,13 @@ use crate::render::{AdapterPreference, Gpu};
 /// `--all` on a long take does not hold the whole motion's poses twice.
 const GPU_CHUNK_BYTES: usize = 16 << 20;
 
-pub enum PointSource<'a> {
+pub struct PointSource<'a> {
+    poser: Poser<'a>,
+    /// `--up`'s reorientation, applied to every point read back.
+    turn: Option<Mat3>,
+}
+
+enum Poser<'a> {
     Cpu {
         rig: &'a Rig,
         motion: &'a Motion,
@@ -33,11 +39,22 @@ pub enum PointSource<'a> {
 
 impl<'a> PointSource<'a> {
     pub fn cpu(rig: &'a Rig, motion: &'a Motion, mode: TranslationMode) -> PointSource<'a> {
-        PointSource::Cpu {
-            rig,
-            motion,
-            mode,
-            pose: rig.new_pose(),
+        PointSource {
+            poser: Poser::Cpu {
+                rig,
+                motion,
+                mode,
+                pose: rig.new_pose(),
+            },
+            turn: None,
+        }
+    }
+
+    /// Every point is turned by `turn` (file to output coordinates).
+    pub fn turned(self, turn: Mat3) -> PointSource<'a> {
+        PointSource {
+            turn: Some(turn),
+            ..self
         }
     }
 
@@ -53,20 +70,23 @@ impl<'a> PointSource<'a> {
         let motion = GpuMotion::upload(&gpu, &tables).context("uploading the motion")?;
         let pipeline = FkPipeline::new(&gpu).context("--fk gpu cannot run here; --fk cpu can")?;
         let bytes_per_frame = rig.point_count().max(1) * size_of::<gpu_fk::WorldTransform>();
-        Ok(PointSource::Gpu {
-            gpu: Box::new(gpu),
-            pipeline,
-            motion,
-            skeleton,
-            frames_per_chunk: (GPU_CHUNK_BYTES / bytes_per_frame).max(1),
+        Ok(PointSource {
+            poser: Poser::Gpu {
+                gpu: Box::new(gpu),
+                pipeline,
+                motion,
+                skeleton,
+                frames_per_chunk: (GPU_CHUNK_BYTES / bytes_per_frame).max(1),
+            },
+            turn: None,
         })
     }
 
     /// How many frames to ask for at once.
     pub fn frames_per_chunk(&self) -> usize {
-        match self {
-            PointSource::Cpu { .. } => 1,
-            PointSource::Gpu {
+        match &self.poser {
+            Poser::Cpu { .. } => 1,
+            Poser::Gpu {
                 frames_per_chunk, ..
             } => *frames_per_chunk,
         }
@@ -76,8 +96,8 @@ impl<'a> PointSource<'a> {
     /// were checked against the motion; with none (a skeleton alone), the rest pose.
     pub fn positions(&mut self, frames: &[usize], positions: &mut Vec<Vec3>) -> anyhow::Result<()> {
         positions.clear();
-        match self {
-            PointSource::Cpu {
+        match &mut self.poser {
+            Poser::Cpu {
                 rig,
                 motion,
                 mode,
@@ -88,7 +108,7 @@ impl<'a> PointSource<'a> {
                     positions.extend(pose.positions());
                 }
             }
-            PointSource::Gpu {
+            Poser::Gpu {
                 gpu,
                 pipeline,
                 motion,
@@ -112,6 +132,11 @@ impl<'a> PointSource<'a> {
                             .map(|t| t.translation()),
                     );
                 }
+            }
+        }
+        if let Some(turn) = self.turn {
+            for position in positions.iter_mut() {
+                *position = turn * *position;
             }
         }
         Ok(())

@@ -10,6 +10,7 @@ use glam::Vec3;
 
 use super::point_source::PointSource;
 use super::{Fk, Format};
+use crate::analysis::{UpAxis, guess_up_axis};
 use crate::pose::{Rig, TranslationMode};
 
 /// Which frames: `--frame N`… or `--all`; neither means frame 0 (every frame for `npy`).
@@ -25,6 +26,7 @@ pub fn run(
     mode: TranslationMode,
     fk: Fk,
     output: Option<&Path>,
+    up: Option<UpAxis>,
 ) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
@@ -56,6 +58,10 @@ pub fn run(
         Fk::Cpu => PointSource::cpu(&rig, bvh.motion(), mode),
         Fk::Gpu => PointSource::gpu(&rig, bvh.motion(), mode)?,
     };
+    if let Some(to) = up {
+        let from = guess_up_axis(&rig, bvh.motion(), mode);
+        source = source.turned(glam::Mat3::from_quat(from.turn_to(to).as_quat()));
+    }
     if let (Format::Npy, Some(output)) = (format, output) {
         let names = super::npy::write(output, rig.point_names(), &mut source, &frames)
             .with_context(|| format!("cannot write {}", output.display()))?;

@@ -8,7 +8,6 @@ use std::time::Duration;
 
 use anyhow::{Context, bail};
 
-use crate::analysis::UpAxis;
 use crate::camera::ViewPreset;
 use crate::headless::Headless;
 use crate::motion_file::MotionFile;
@@ -116,23 +115,6 @@ impl FromStr for FrameRange {
     }
 }
 
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum UpArg {
-    Auto,
-    Y,
-    Z,
-}
-
-impl From<UpArg> for UpChoice {
-    fn from(up: UpArg) -> UpChoice {
-        match up {
-            UpArg::Auto => UpChoice::Auto,
-            UpArg::Y => UpChoice::Fixed(UpAxis::Y),
-            UpArg::Z => UpChoice::Fixed(UpAxis::Z),
-        }
-    }
-}
-
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     pub file: PathBuf,
@@ -179,8 +161,9 @@ pub struct RenderArgs {
     /// Orthographic projection, at any angle (implied by --view).
     #[arg(long)]
     pub ortho: bool,
-    #[arg(long, value_enum, default_value_t = UpArg::Auto)]
-    pub up: UpArg,
+    /// Which file axis is up: auto (guessed from the pose), x, -x, y, -y, z or -z.
+    #[arg(long, value_name = "AXIS", default_value = "auto", value_parser = super::up_choice_arg, allow_hyphen_values = true)]
+    pub up: UpChoice,
     /// Multisampling: 4 where the GPU supports it, or 1 for exact, repeatable images.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub msaa: u32,
@@ -225,7 +208,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let mode: TranslationMode = args.translation.into();
     let file = MotionFile::from_path(args.file.clone(), bvh);
-    let character = Character::new(file, 0, args.up.into(), mode)
+    let character = Character::new(file, 0, args.up, mode)
         .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?;
     let frame_time = character.evaluator.frame_time();
     let frame_count = character.evaluator.frame_count();

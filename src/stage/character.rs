@@ -29,6 +29,8 @@ pub struct Character {
     pub file: MotionFile,
     pub evaluator: PoseEvaluator,
     pub up: UpAxis,
+    /// How `up` was chosen: guessed, or set (`--up`, the side panel's Up axis).
+    pub up_choice: UpChoice,
     pub(super) style: SkeletonStyle,
     /// Its colours on the dark theme, and on the light one.
     pub colors: SkeletonColors,
@@ -65,6 +67,7 @@ impl Character {
         let bvh = &file.bvh;
         let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)?;
         let file_size = typical_pose_size(evaluator.rig(), bvh.motion(), mode);
+        let up_choice = up;
         let up = match up {
             UpChoice::Auto => guess_up_axis(evaluator.rig(), bvh.motion(), mode),
             UpChoice::Fixed(axis) => axis,
@@ -97,6 +100,7 @@ impl Character {
             file,
             evaluator,
             up,
+            up_choice,
             style,
             colors: SkeletonColors::for_skeleton(index),
             light_colors: SkeletonColors::for_skeleton_in(index, Theme::Light),

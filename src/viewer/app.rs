@@ -44,7 +44,13 @@ fn waker(proxy: &EventLoopProxy<Wake>) -> impl Fn() + Clone + Send + 'static {
 
 /// Opens the window on `files` (none: the embedded sample) and runs until it is closed.
 /// `fk_on_gpu`: FK on the GPU or the CPU (`--fk`); `None` keeps the saved choice.
-pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyhow::Result<()> {
+/// `up`: the up axis of the files opened (`--up`; the library guesses each clip's own).
+pub fn run(
+    files: Vec<PathBuf>,
+    copies: usize,
+    fk_on_gpu: Option<bool>,
+    up: crate::stage::UpChoice,
+) -> anyhow::Result<()> {
     let launched = Instant::now();
     if files.iter().any(|path| path.is_dir()) {
         // A folder with nothing to show is said before any window opens.
@@ -69,7 +75,9 @@ pub fn run(files: Vec<PathBuf>, copies: usize, fk_on_gpu: Option<bool>) -> anyho
     } else {
         Vec::new()
     };
-    let mut viewer = Viewer::new(shown, copies);
+    let mut viewer = Viewer::new(Vec::new(), copies);
+    viewer.view.up = up;
+    viewer.replace_files(shown);
     viewer.apply_settings(&loaded.settings);
     // `--fk` holds for this session; what is remembered is only changed in the View menu.
     if let Some(on) = fk_on_gpu {

@@ -60,6 +60,8 @@ pub struct ViewToggles {
     /// Pose the figures and build their instances in the GPU's compute pass (`--fk gpu`,
     /// View ▸ FK on the GPU) whenever what is shown allows it (`Viewer::gpu_fk_blocker`).
     pub fk_on_gpu: bool,
+    /// Which file axis is up for files opened (`--up`); the side panel sets it per file.
+    pub up: UpChoice,
 }
 
 impl Default for ViewToggles {
@@ -78,6 +80,7 @@ impl Default for ViewToggles {
             overlays: overlays_menu::Overlays::default(),
             match_sizes: false,
             fk_on_gpu: false,
+            up: UpChoice::Auto,
         }
     }
 }
@@ -197,15 +200,39 @@ impl Viewer {
     /// Shows `files` instead of what was shown, side by side on one timeline. The clock
     /// keeps its time when the same files come back (a reload).
     pub fn replace_files(&mut self, files: Vec<MotionFile>) {
+        let up = self.view.up;
+        self.show_files(files.into_iter().map(|file| (file, up)).collect());
+    }
+
+    /// Stands the `index`th file along `up` instead: the motion, the clock and the
+    /// selection stay; the camera frames it again.
+    pub fn set_up_choice(&mut self, index: usize, up: UpChoice) {
+        let files = self
+            .stage
+            .characters
+            .iter()
+            .enumerate()
+            .map(|(shown, character)| {
+                let choice = if shown == index {
+                    up
+                } else {
+                    character.up_choice
+                };
+                (character.file.clone(), choice)
+            })
+            .collect();
+        let selected = self.selected;
+        self.show_files(files);
+        self.selected = selected;
+        self.fit_requested = true;
+    }
+
+    /// `replace_files`, each file with its own up axis choice.
+    fn show_files(&mut self, files: Vec<(MotionFile, UpChoice)>) {
         let mut characters = Vec::new();
-        for file in files {
+        for (file, up) in files {
             let name = file.name.clone();
-            match Character::new(
-                file,
-                characters.len(),
-                UpChoice::Auto,
-                self.view.translation,
-            ) {
+            match Character::new(file, characters.len(), up, self.view.translation) {
                 Ok(character) => characters.push(character),
                 Err(error) => self.error = Some(format!("{name}: inconsistent skeleton: {error}")),
             }

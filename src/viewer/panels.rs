@@ -6,8 +6,9 @@
 use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
 use super::Viewer;
-use crate::analysis::guess_units;
+use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
+use crate::stage::{Character, UpChoice};
 
 /// Draws the whole UI and handles its keys. Sets `viewer.viewport` to the free area.
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
@@ -140,6 +141,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
 }
 
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let mut up_request = None;
     for (index, character) in viewer.stage.characters.iter().enumerate() {
         let bvh = &character.file.bvh;
         let motion = bvh.motion();
@@ -167,7 +169,6 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                                     .name()
                                     .to_owned(),
                             ),
-                            ("Up axis", character.up.name().to_owned()),
                             (
                                 "Position channels",
                                 super::toolbar::translation_counts(
@@ -181,6 +182,11 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             ui.label(value);
                             ui.end_row();
                         }
+                        ui.label("Up axis");
+                        if let Some(choice) = up_axis_menu(ui, index, character) {
+                            up_request = Some((index, choice));
+                        }
+                        ui.end_row();
                     });
                 let warnings: Vec<&String> = character
                     .file
@@ -198,6 +204,9 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     }
                 }
             });
+    }
+    if let Some((index, choice)) = up_request {
+        viewer.set_up_choice(index, choice);
     }
     ui.separator();
     super::glitches::section(ui, viewer);
@@ -504,3 +513,33 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Wheel or pinch", "zoom towards the cursor"),
     ("Click a joint", "select it"),
 ];
+
+/// The Up axis row's menu: "auto (y)" with the guess, or one of the six axis directions.
+/// Returns the choice when the user picks another.
+fn up_axis_menu(ui: &mut egui::Ui, index: usize, character: &Character) -> Option<UpChoice> {
+    let describe = |choice: UpChoice| match choice {
+        UpChoice::Auto => "auto".to_owned(),
+        UpChoice::Fixed(axis) => axis.name().to_owned(),
+    };
+    let current = character.up_choice;
+    let shown = match current {
+        UpChoice::Auto => format!("auto ({})", character.up.name()),
+        UpChoice::Fixed(axis) => axis.name().to_owned(),
+    };
+    let mut picked = None;
+    egui::ComboBox::from_id_salt(("up axis", index))
+        .selected_text(shown)
+        .show_ui(ui, |ui| {
+            let choices = std::iter::once(UpChoice::Auto).chain(UpAxis::ALL.map(UpChoice::Fixed));
+            for choice in choices {
+                if ui
+                    .selectable_label(choice == current, describe(choice))
+                    .clicked()
+                    && choice != current
+                {
+                    picked = Some(choice);
+                }
+            }
+        });
+    picked
+}

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use kinema_bvh::{Axis, Bvh};
-use kinema_core::analysis::{self, guess_units, guess_up_axis, typical_pose_size};
+use kinema_core::analysis::{self, stature};
 use kinema_core::pose::{Pose, PoseEvaluator, Rig, Sampling, TranslationMode, Wrap};
 use numpy::ndarray::{Array, ArrayView2, IxDyn};
 use numpy::{IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods};
@@ -73,15 +73,11 @@ impl Motion {
     fn summary(&self) -> &Summary {
         self.summary.get_or_init(|| {
             let motion = self.bvh.motion();
-            let up = guess_up_axis(&self.rig, motion, self.mode);
-            let height = typical_pose_size(&self.rig, motion, self.mode)[up.index()];
+            let stature = stature(&self.rig, motion, self.mode);
             Summary {
-                up_axis: match up {
-                    analysis::UpAxis::Y => "y",
-                    analysis::UpAxis::Z => "z",
-                },
-                units: guess_units(height).name(),
-                height,
+                up_axis: stature.up.name(),
+                units: stature.units.name(),
+                height: stature.height,
             }
         })
     }

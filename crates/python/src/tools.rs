@@ -117,9 +117,9 @@ pub fn convert(py: Python<'_>, motion: &Motion, request: ConvertRequest) -> PyRe
     };
     let up = match request.up.as_deref() {
         None => None,
-        Some("y") => Some(UpAxis::Y),
-        Some("z") => Some(UpAxis::Z),
-        Some(other) => return Err(option_error("up", "\"y\" or \"z\"", other)),
+        Some(name) => Some(UpAxis::from_name(name).ok_or_else(|| {
+            option_error("up", "\"x\", \"-x\", \"y\", \"-y\", \"z\" or \"-z\"", name)
+        })?),
     };
     let translation = match request.translation.as_deref() {
         None => None,

@@ -175,10 +175,7 @@ fn aligner(a: &Pose, b: &Pose, up: UpAxis, align: Align) -> impl Fn(Vec3) -> Vec
     let (root_a, root_b) = (a.position(0), b.position(0));
     let turn = match align {
         Align::Yaw => {
-            let axis = match up {
-                UpAxis::Y => Vec3::Y,
-                UpAxis::Z => Vec3::Z,
-            };
+            let axis = up.vector();
             let facing = |pose: &Pose| {
                 let forward = Vec3::from(pose.world_from_point[0].matrix3.z_axis);
                 (forward - axis * forward.dot(axis)).normalize_or_zero()

@@ -19,7 +19,7 @@ use glam::Vec3;
 use kinema_bvh::{Bvh, WarningKind};
 
 use super::up_axis::head_and_feet;
-use super::{UpAxis, guess_up_axis, typical_pose_size};
+use super::{Stature, UpAxis, stature};
 use crate::pose::{Rig, TranslationMode};
 
 /// How far each check looks before it speaks; the panel and `--json` show them.
@@ -204,8 +204,8 @@ impl Frames {
                     .collect(),
             );
         }
-        let up = guess_up_axis(rig, motion, mode);
-        let height = typical_pose_size(rig, motion, mode)[up.index()].max(1e-6);
+        let Stature { up, height, .. } = stature(rig, motion, mode);
+        let height = height.max(1e-6);
         Frames {
             rotations,
             positions,
@@ -386,7 +386,7 @@ impl Context<'_> {
     /// below the floor.
     fn floor_checks(&self, findings: &mut Vec<Finding>) {
         let frames = self.frames;
-        let up = frames.up.index();
+        let up = frames.up;
         let height = frames.height;
         let lowest: Vec<(usize, f32)> = frames
             .positions
@@ -395,7 +395,7 @@ impl Context<'_> {
                 points
                     .iter()
                     .enumerate()
-                    .map(|(point, p)| (point, p[up]))
+                    .map(|(point, &p)| (point, up.height_of(p)))
                     .min_by(|a, b| a.1.total_cmp(&b.1))
                     .unwrap_or((0, 0.0))
             })
@@ -443,10 +443,14 @@ impl Context<'_> {
         let lowest_foot: Vec<f32> = frames
             .positions
             .iter()
-            .map(|points| feet.iter().map(|&f| points[f][up]).fold(f32::MAX, f32::min))
+            .map(|points| {
+                feet.iter()
+                    .map(|&f| up.height_of(points[f]))
+                    .fold(f32::MAX, f32::min)
+            })
             .collect();
         let planted = |frame: usize, foot: usize| {
-            let foot_height = frames.positions[frame][foot][up];
+            let foot_height = up.height_of(frames.positions[frame][foot]);
             foot_height < contact && foot_height <= lowest_foot[frame] + 0.01 * height
         };
         for &foot in &feet {
@@ -468,7 +472,7 @@ impl Context<'_> {
                         let trim = (last - first) / 5;
                         let (from, to) = (first + trim, last - trim);
                         let mut travel = frames.positions[to][foot] - frames.positions[from][foot];
-                        travel[up] = 0.0;
+                        travel[up.index()] = 0.0;
                         let core_seconds = ((to - from) as f64 * self.frame_time).max(1e-9);
                         let speed = travel.length() / core_seconds as f32;
                         let seconds = (last - first) as f64 * self.frame_time;

@@ -190,3 +190,28 @@ pub fn guess_units(height: f32) -> Units {
         Units::Unknown
     }
 }
+
+/// How a figure stands in its file: which way is up, how tall it is that way, its typical
+/// size along each file axis, and the units that height suggests. The one sequence `info`,
+/// `compare`, `convert`, lint and Python all start from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stature {
+    pub up: UpAxis,
+    /// `typical_size` along `up`.
+    pub height: f32,
+    /// `typical_pose_size`: the median extent of a frame along X, Y and Z.
+    pub typical_size: Vec3,
+    pub units: Units,
+}
+
+pub fn stature(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Stature {
+    let typical_size = typical_pose_size(rig, motion, mode);
+    let up = up_axis::guess_up_axis_with_size(rig, motion, mode, || typical_size);
+    let height = typical_size[up.index()];
+    Stature {
+        up,
+        height,
+        typical_size,
+        units: guess_units(height),
+    }
+}

@@ -13,7 +13,7 @@ use std::ops::Range;
 use glam::{DQuat, DVec3};
 use kinema_bvh::{Axis, Bvh, EndSite, Joint, Motion, Skeleton};
 
-use crate::analysis::{Units, UpAxis, guess_units, guess_up_axis, typical_pose_size};
+use crate::analysis::{Stature, Units, UpAxis, guess_up_axis, stature};
 use crate::pose::{
     PoseEvaluator, Rig, RigError, Sampling, TranslationMode, TranslationRule, Wrap, euler,
 };
@@ -131,7 +131,7 @@ pub fn convert(original: &Bvh, options: &ConvertOptions) -> Result<Converted, Co
     let up = match options.up {
         Some(target) => {
             let from = guess_up_axis(&input_rig, motion, TranslationMode::Auto);
-            let rotation = up_rotation(from, target);
+            let rotation = from.turn_to(target);
             reorient(&mut joints, &mut rows, rotation)?;
             rotation
         }
@@ -327,11 +327,8 @@ fn scale_factor(lengths: Lengths, rig: &Rig, motion: &Motion) -> Result<f32, Con
     let to = target
         .metres()
         .ok_or(ConvertError::NotAUnit(target.name()))?;
-    let up = guess_up_axis(rig, motion, TranslationMode::Auto);
-    let height = typical_pose_size(rig, motion, TranslationMode::Auto)[up.index()];
-    let from = guess_units(height)
-        .metres()
-        .ok_or(ConvertError::UnknownUnits(height))?;
+    let Stature { height, units, .. } = stature(rig, motion, TranslationMode::Auto);
+    let from = units.metres().ok_or(ConvertError::UnknownUnits(height))?;
     Ok((from / to) as f32)
 }
 
@@ -356,15 +353,6 @@ fn apply_scale(joints: &mut [Joint], end_sites: &mut [EndSite], rows: &mut [Vec<
             site.offset().map(|v| v * s),
             site.joints_before(),
         );
-    }
-}
-
-/// The turn that stands a `from`-up figure `to`-up (a quarter turn about X, or none).
-fn up_rotation(from: UpAxis, to: UpAxis) -> DQuat {
-    match (from, to) {
-        (UpAxis::Z, UpAxis::Y) => DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2),
-        (UpAxis::Y, UpAxis::Z) => DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
-        _ => DQuat::IDENTITY,
     }
 }
 

@@ -73,7 +73,8 @@ class Motion:
     """Seconds between frames."""
     fps: float
     up_axis: str
-    """The axis from the feet to the head, guessed from the pose: "y" or "z"."""
+    """The axis from the feet to the head, guessed from the pose, with its sign: "x", "-x",
+    "y", "-y", "z" or "-z"."""
     units: str
     """"m", "cm", "mm", "in" or "unknown", guessed from the figure's height."""
     height: float
@@ -123,7 +124,7 @@ class Motion:
         fps: Optional[float] = None,
         scale: Optional[float] = None,
         units: Optional[Literal["m", "cm", "mm", "in"]] = None,
-        up: Optional[Literal["y", "z"]] = None,
+        up: Optional[Literal["x", "-x", "y", "-y", "z", "-z"]] = None,
         translation: Optional[Literal["replace", "add"]] = None,
         rename: Optional[dict[str, str]] = None,
     ) -> Motion:
