@@ -13,9 +13,9 @@ const EXPECTED: &[(&str, UpAxis)] = &[
     ("bandai2_wave_left_hand_active_011.bvh", UpAxis::Y),
     ("bvh_anim_test_simple.bvh", UpAxis::Z),
     ("bvh_python_test_mocapbank_crlf.bvh", UpAxis::Y),
-    // No frames: its rest pose lies along X, head toward −X (the motion of bvhio_example
-    // stands it up with the root's rotation). Stood up, it is a figure, not a plank.
-    ("bvhio_bar_truncated.bvh", UpAxis::NegX),
+    // No frames, and a folded rest pose (legs and spine both along +X, which bvhio_example's
+    // motion unfolds): not a figure along X, so its extent decides, as the file lies.
+    ("bvhio_bar_truncated.bvh", UpAxis::Y),
     ("bvhio_example.bvh", UpAxis::Y),
     ("cmu_01_01_fairmotion.bvh", UpAxis::Y),
     ("cmu_12_01_walk_crlf.bvh", UpAxis::Y),

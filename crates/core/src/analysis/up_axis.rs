@@ -147,7 +147,10 @@ pub(super) fn guess_up_axis_with_size(
     mode: TranslationMode,
     typical_size: impl FnOnce() -> Vec3,
 ) -> UpAxis {
-    let body = body_up_direction(rig, motion, mode);
+    let (body, body_length) = match body_up_direction(rig, motion, mode) {
+        Some((direction, length)) => (Some(direction), length),
+        None => (None, 0.0),
+    };
     if let Some(up) = body.map(UpAxis::nearest)
         && up.index() != 0
     {
@@ -155,19 +158,23 @@ pub(super) fn guess_up_axis_with_size(
     }
     let typical_size = typical_size();
     if let Some(body) = body {
-        // Head and feet apart along X: a figure standing along X points there squarely and
-        // is longest along X. An elephant's head is as far ahead of its feet as above them,
-        // and a figure lying down in its own file is not longest along X (bvhio's rest
-        // pose): their extent says more than their body chain.
+        // Head and feet apart along X: a figure standing along X points there squarely, is
+        // longest along X, and its feet-to-head span is much of that length. An elephant's
+        // head is as far ahead of its feet as above them, and bvhio's folded rest pose (legs
+        // and spine both along +X) spans a tenth of its length: their extent says more than
+        // their body chain.
         let squarely = body.x.abs() >= 0.9 * body.length();
-        if squarely && typical_size.x >= typical_size.y && typical_size.x >= typical_size.z {
+        let longest = typical_size.x >= typical_size.y && typical_size.x >= typical_size.z;
+        if squarely && longest && body_length >= 0.5 * typical_size.x {
             return UpAxis::nearest(body);
         }
     }
     let index = axis_from_size(typical_size);
     let negative = match body {
-        // Lying down: the body chain still tells up from down along the axis chosen.
-        Some(body) if body[index].abs() > 0.1 * body.length() => body[index] < 0.0,
+        // Head well above or below the feet along the axis chosen (an elephant's, up and
+        // ahead): the body tells up from down. Nearly level (a figure lying down), it does
+        // not, and the floor contacts do.
+        Some(body) if body[index].abs() > 0.5 * body.length() => body[index] < 0.0,
         _ => floor_is_on_the_high_side(rig, motion, mode, index),
     };
     [
@@ -218,15 +225,16 @@ fn floor_is_on_the_high_side(
     high >= 2 * low.max(1)
 }
 
-/// The sum over sampled frames of the unit vector from the feet to the head: from the mean of
+/// The sum over sampled frames of the unit vector from the feet to the head (from the mean of
 /// the feet to the head where both are named, from the root to the head or from the feet to
-/// the root where only one is. `None` when neither is named.
-fn body_up_direction(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Option<Vec3> {
+/// the root where only one is), and the mean distance between them. `None` when neither is
+/// named.
+fn body_up_direction(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Option<(Vec3, f32)> {
     let (head, feet) = named_head_and_feet(rig);
     if head.is_none() && feet.is_empty() {
         return None;
     }
-    let mut sum = Vec3::ZERO;
+    let (mut sum, mut length, mut samples) = (Vec3::ZERO, 0.0, 0);
     for_sampled_poses(rig, motion, mode, |pose| {
         let root = pose.position(0);
         let top = head.map_or(root, |head| pose.position(head));
@@ -236,8 +244,10 @@ fn body_up_direction(rig: &Rig, motion: &Motion, mode: TranslationMode) -> Optio
             feet.iter().map(|&foot| pose.position(foot)).sum::<Vec3>() / feet.len() as f32
         };
         sum += (top - bottom).normalize_or_zero();
+        length += top.distance(bottom);
+        samples += 1;
     });
-    (sum != Vec3::ZERO).then_some(sum)
+    (sum != Vec3::ZERO).then_some((sum, length / samples.max(1) as f32))
 }
 
 /// The shallowest joint named like a head, and every joint named like a foot, ankle or toe.
