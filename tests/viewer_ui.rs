@@ -11,27 +11,7 @@ use kinema::motion_file::MotionFile;
 use kinema::viewer::scene_view::SceneView;
 use kinema::viewer::{Viewer, panels};
 
-const STEP: Duration = Duration::from_millis(16);
-
-fn viewer(file: &str) -> Viewer {
-    let path = common::file(&format!("corpus/{file}"))
-        .unwrap_or_else(|| panic!("{file} is vendored or shipped, so always here"));
-    let bvh = kinema_bvh::load(&path).unwrap();
-    Viewer::new(vec![MotionFile::new(Some(path), file.to_owned(), bvh)], 1)
-}
-
-/// The UI as the window runs it: panels, then the clock and stage, once per frame.
-fn harness(viewer: Viewer) -> Harness<'static, Viewer> {
-    Harness::builder()
-        .with_size(egui::vec2(1100.0, 700.0))
-        .build_ui_state(
-            |ui, viewer: &mut Viewer| {
-                panels::show(ui, viewer);
-                viewer.update(STEP);
-            },
-            viewer,
-        )
-}
+use common::ui::{STEP, finish_library, harness, library_folder, rendered_harness, viewer};
 
 #[test]
 fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {
@@ -136,7 +116,7 @@ fn keys_step_play_and_change_speed() {
     assert!(harness.state().clock.playing);
     harness.key_press(egui::Key::F1);
     harness.run_steps(1);
-    harness.get_by_label("frame the motion");
+    harness.get_by_label("frame the figure (followed when it travels)");
 }
 
 #[test]
@@ -204,51 +184,6 @@ fn snapshot_of_the_panels_at_frame_40() {
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
     harness.run_steps(3);
     harness.snapshot("viewer_panels_frame40");
-}
-
-/// The UI with the 3D view painted as the window paints it (an egui widget), on the test
-/// renderer's own device, so a snapshot holds the skeleton too.
-fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Viewer> {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(render_state.clone());
-    let mut scene = SceneView::new(&render_state.device, 1);
-    let mut second = SceneView::new(&render_state.device, 1);
-    Harness::builder()
-        .with_size(size)
-        .renderer(renderer)
-        .build_ui_state(
-            move |ui, viewer: &mut Viewer| {
-                viewer.scene_texture = scene.texture_id();
-                viewer.second_scene_texture = second.texture_id();
-                panels::show(ui, viewer);
-                viewer.update(Duration::ZERO);
-                let pixels_per_point = ui.ctx().pixels_per_point();
-                let (draw, size) = viewer.scene_draw_data(pixels_per_point);
-                let mut renderer = render_state.renderer.write();
-                let mut commands = vec![scene.paint(
-                    &render_state.device,
-                    &render_state.queue,
-                    &mut renderer,
-                    size,
-                    &draw,
-                )];
-                // Compare's second view, when shown, as the window paints it.
-                if let Some((draw, size)) = viewer.second_scene_draw_data(pixels_per_point) {
-                    commands.push(second.paint(
-                        &render_state.device,
-                        &render_state.queue,
-                        &mut renderer,
-                        size,
-                        &draw,
-                    ));
-                }
-                render_state.queue.submit(commands);
-            },
-            viewer,
-        )
 }
 
 fn finish_loading(viewer: &mut Viewer) {
@@ -1216,60 +1151,6 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
     );
     let render = harness.render().expect("the frame renders");
     assert!(render.width() > 0);
-}
-
-/// A library of `count` real files (the vendored ones, linked again and again in nested
-/// folders), one broken file and one that is not BVH at all.
-fn library_folder(name: &str, count: usize) -> std::path::PathBuf {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    let sources: Vec<_> = std::fs::read_dir(kinema_testkit::vendored_dir())
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "bvh"))
-        .filter(|p| !p.to_string_lossy().contains("truncated"))
-        .collect();
-    for i in 0..count {
-        let source = &sources[i % sources.len()];
-        let folder = dir.join(format!("take{}", i / 10));
-        std::fs::create_dir_all(&folder).unwrap();
-        let target = folder.join(format!(
-            "{i:03}_{}",
-            source.file_name().unwrap().to_string_lossy()
-        ));
-        if std::fs::hard_link(source, &target).is_err() {
-            std::fs::copy(source, &target).unwrap();
-        }
-    }
-    std::fs::write(
-        dir.join("broken.bvh"),
-        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n",
-    )
-    .unwrap();
-    std::fs::write(
-        dir.join("not_a_bvh.bvh"),
-        [0x89u8, b'P', b'N', b'G', 0, 1, 2],
-    )
-    .unwrap();
-    dir
-}
-
-fn finish_library(harness: &mut Harness<'static, Viewer>) {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    while harness
-        .state()
-        .library
-        .as_ref()
-        .is_some_and(|l| l.progress().0 < l.progress().1)
-    {
-        assert!(
-            Instant::now() < deadline,
-            "the library never finished loading"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        harness.run_steps(1);
-    }
-    harness.run_steps(3);
 }
 
 #[test]

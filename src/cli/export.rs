@@ -157,6 +157,7 @@ pub(super) fn camera_settings(
         orthographic: start.orthographic,
         turntable_degrees_per_second: args.turntable,
         follow_smoothing: args.follow,
+        follow_when_travelling: !args.no_follow,
         ..CameraSettings::default()
     };
     if let Some(given) = args.camera {

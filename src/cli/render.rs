@@ -143,8 +143,13 @@ pub struct RenderArgs {
     pub turntable: Option<f32>,
     /// Keep the first figure's root in view, its path averaged over SECONDS (default 1; 0
     /// follows it exactly).
+    /// Without it, a video follows the root when the motion travels further than the figure
+    /// is tall (as the viewer does), unless --no-follow, --turntable or --camera is given.
     #[arg(long, value_name = "SECONDS", num_args = 0..=1, default_missing_value = "1")]
     pub follow: Option<f64>,
+    /// A still camera framing the whole clip, even for a motion that travels.
+    #[arg(long, conflicts_with = "follow")]
+    pub no_follow: bool,
     /// Image size (default 1280x720; GIF: 640x360).
     #[arg(long, value_name = "WxH")]
     pub size: Option<Size>,

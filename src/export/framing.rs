@@ -24,6 +24,10 @@ pub struct CameraSettings {
     pub turntable_degrees_per_second: Option<f32>,
     /// Keep the first character's root in view, averaged over this many seconds (0: exactly).
     pub follow_smoothing: Option<f64>,
+    /// Without `follow_smoothing`, a turntable, a distance or a target: follow the root
+    /// (over one second) when the motion travels further than the figure is tall
+    /// (`Stage::travels`, the viewer's rule), else frame the whole clip.
+    pub follow_when_travelling: bool,
     /// Orthographic projection (side and top views for figures).
     pub orthographic: bool,
 }
@@ -39,10 +43,15 @@ impl Default for CameraSettings {
             target: None,
             turntable_degrees_per_second: None,
             follow_smoothing: None,
+            follow_when_travelling: false,
             orthographic: false,
         }
     }
 }
+
+/// Seconds the root's path is averaged over when following is the automatic choice: a
+/// walk's sway is smoothed out, its turns are not lagged by much.
+pub const AUTOMATIC_FOLLOW_SMOOTHING: f64 = 1.0;
 
 /// Moments the framing looks at, at most: bounds need no more to be right within a few
 /// percent, and a crowd's long clip would otherwise evaluate millions of poses.
@@ -63,8 +72,14 @@ pub fn plan(
         orthographic: settings.orthographic,
         ..OrbitCamera::default()
     };
+    let automatic = settings.follow_when_travelling
+        && settings.turntable_degrees_per_second.is_none()
+        && settings.distance.is_none()
+        && settings.target.is_none()
+        && stage.travels(options.copies);
     let follow = settings
         .follow_smoothing
+        .or(automatic.then_some(AUTOMATIC_FOLLOW_SMOOTHING))
         .filter(|_| !stage.characters.is_empty());
     let mut track = RootTrack::default();
     // Following frames the figure around its root: the union over the clip of what is shown,

@@ -23,7 +23,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 
 pub use camera_path::{CameraPath, Follow, fit_for_every_yaw, smoothed};
-pub use framing::{CameraSettings, RootTrack};
+pub use framing::{AUTOMATIC_FOLLOW_SMOOTHING, CameraSettings, RootTrack};
 
 use crate::headless::Headless;
 use crate::render::offscreen::{Image, OffscreenError, Readback};

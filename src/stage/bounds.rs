@@ -101,6 +101,56 @@ impl Stage {
         bounds
     }
 
+    /// The camera rule, one for the viewer, exports and a clip opened from the library:
+    /// whether the first figure travels further than it is tall (over the whole clip, its
+    /// reach beyond its widest pose). Such a motion is framed at the figure's size and
+    /// followed; one that stays about its place is framed whole and held still.
+    pub fn travels(&self, copies: usize) -> bool {
+        let Some(character) = self.characters.first() else {
+            return false;
+        };
+        if copies > 1 {
+            // A crowd is framed whole: following one of its figures shows none of the rest.
+            return false;
+        }
+        let reach = character.bounds.size() - character.widest_pose;
+        reach.x.max(reach.z) > character.figure_size.y
+    }
+
+    /// What the camera frames by default (`travels`): the figure at its readable size
+    /// about where it is now (`positions`, its points as shown), or everything the clip
+    /// shows when it stays about its place.
+    pub fn default_framing(&self, copies: usize, positions: &[Vec3]) -> Bounds {
+        let whole = self.bounds(copies);
+        let (Some(character), Some(now)) = (
+            self.characters.first(),
+            Bounds::of_points(positions.iter().copied()),
+        ) else {
+            return whole;
+        };
+        if !self.travels(copies) {
+            return whole;
+        }
+        // Its widest pose and full height around where it is, on the floor: the size it has
+        // over the clip, so the framing does not breathe with each pose.
+        let center = now.center();
+        let half = Vec3::new(
+            character.widest_pose.x * 0.5,
+            0.0,
+            character.widest_pose.z * 0.5,
+        );
+        let floor = self.floor_height();
+        let figure = Bounds {
+            min: Vec3::new(center.x - half.x, floor, center.z - half.z),
+            max: Vec3::new(
+                center.x + half.x,
+                floor + character.figure_size.y,
+                center.z + half.z,
+            ),
+        };
+        figure.union(now)
+    }
+
     /// Radius of everything shown around the camera's target, for the depth range and for
     /// projecting points: the stage's extent, and never under a tenth of the camera distance.
     pub fn scene_radius(&self, copies: usize, camera: &OrbitCamera) -> f32 {

@@ -157,12 +157,16 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
         .fps
         .unwrap_or_else(|| format.default_fps(frame_time));
     let camera = match settings.camera {
+        // The view as it is, following the root where the view follows it now.
         CameraChoice::CurrentView => CameraSettings {
             yaw_degrees: viewer.camera.yaw.to_degrees(),
             pitch_degrees: viewer.camera.pitch.to_degrees(),
             orthographic: viewer.camera.orthographic,
             distance: Some(viewer.camera.distance),
-            target: Some(viewer.camera.target),
+            target: (!viewer.follows_root()).then_some(viewer.camera.target),
+            follow_smoothing: viewer
+                .follows_root()
+                .then_some(crate::export::AUTOMATIC_FOLLOW_SMOOTHING),
             ..CameraSettings::default()
         },
         CameraChoice::Turntable => CameraSettings {

@@ -46,7 +46,9 @@ pub struct ViewToggles {
     pub joints: bool,
     pub names: bool,
     pub grid: bool,
-    pub follow_root: bool,
+    /// The Follow root toggle once the user set it, remembered; `None`: automatic, on when
+    /// the motion travels further than the figure is tall (`Stage::travels`).
+    pub follow_override: Option<bool>,
     pub translation: TranslationMode,
     pub stats: bool,
     /// The figure's look (the Look menu): shadows, capsule bones, the light theme.
@@ -71,7 +73,7 @@ impl Default for ViewToggles {
             joints: true,
             names: false,
             grid: true,
-            follow_root: false,
+            follow_override: None,
             translation: TranslationMode::Auto,
             stats: false,
             shadows: true,
@@ -128,8 +130,12 @@ pub struct Viewer {
     pub export_open: bool,
     pub export_settings: export_dialog::ExportSettings,
     pub export: Option<export_dialog::RunningExport>,
-    /// Set when the camera should be fitted to the motion before the next frame.
+    /// Set when the camera should be fitted to the motion before the next frame: the
+    /// default framing (`Stage::default_framing`), or with `fit_whole_clip`, all of it.
     pub fit_requested: bool,
+    pub fit_whole_clip: bool,
+    /// Set by panning the view: the camera stops following until it is framed again.
+    pub follow_paused: bool,
     /// The curves panel under the 3D view: what it shows and its computed series.
     pub curves: curves::CurvesPanel,
     /// The glitch finder: its thresholds and each file's findings.
@@ -169,6 +175,8 @@ impl Viewer {
             export: None,
             open_requested: false,
             fit_requested: true,
+            fit_whole_clip: false,
+            follow_paused: false,
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
             compare: compare_panel::ComparePanel::default(),
@@ -385,20 +393,39 @@ impl Viewer {
             let bounds = match self.two_views() {
                 // Each view holds its own figure: both framed as if standing at A's place.
                 Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
-                None => self.stage.bounds(self.copies),
+                None if self.fit_whole_clip || library_view::grid_shown(self) => {
+                    self.stage.bounds(self.copies)
+                }
+                None => self
+                    .stage
+                    .default_framing(self.copies, self.stage.shown_positions(0)),
             };
             self.camera.fit(&bounds, aspect);
             self.fit_requested = false;
+            self.follow_paused = self.fit_whole_clip;
+            self.fit_whole_clip = false;
         }
         // Following A in compare's two views (B's view is A's moved by B's place).
         let followed = self.two_views().map_or(0, |(a, _)| a);
-        if self.view.follow_root
+        if self.follows_root()
             && let Some(root) = self.stage.shown_positions(followed).first()
         {
             self.camera.target = *root;
         }
         let exporting = export_dialog::poll(self);
         self.clock.playing || !self.loading.is_empty() || exporting || library_loading
+    }
+
+    /// Whether the camera follows the first figure's root now: as the user set Follow root,
+    /// else when the motion travels further than the figure is tall; not while a pan or
+    /// "the whole clip" holds it, and never over the library's grid.
+    pub fn follows_root(&self) -> bool {
+        !self.follow_paused
+            && !library_view::grid_shown(self)
+            && self
+                .view
+                .follow_override
+                .unwrap_or_else(|| self.stage.travels(self.copies))
     }
 
     /// Why the figures are posed on the CPU although FK on the GPU is on, if they are: what
@@ -459,7 +486,7 @@ impl Viewer {
         self.view.joints = settings.joints;
         self.view.names = settings.names;
         self.view.grid = settings.grid;
-        self.view.follow_root = settings.follow_root;
+        self.view.follow_override = settings.follow_root_override;
         self.view.stats = settings.stats;
         self.view.shadows = settings.shadows;
         self.view.capsules = settings.capsules;
@@ -482,7 +509,7 @@ impl Viewer {
         settings.joints = self.view.joints;
         settings.names = self.view.names;
         settings.grid = self.view.grid;
-        settings.follow_root = self.view.follow_root;
+        settings.follow_root_override = self.view.follow_override;
         settings.stats = self.view.stats;
         settings.shadows = self.view.shadows;
         settings.capsules = self.view.capsules;

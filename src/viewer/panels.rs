@@ -84,6 +84,11 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::X) {
             clock.clear_range();
         }
+        // Shift+F first: the plain F matches it too (egui ignores an extra Shift).
+        if input.consume_key(Modifiers::SHIFT, Key::F) {
+            viewer.fit_requested = true;
+            viewer.fit_whole_clip = true;
+        }
         if input.consume_key(Modifiers::NONE, Key::F) {
             viewer.fit_requested = true;
         }
@@ -333,7 +338,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
         || (response.dragged_by(PointerButton::Primary) && shift)
     {
         viewer.camera.pan(-delta.x / height, delta.y / height);
-        viewer.view.follow_root = false;
+        viewer.follow_paused = true;
     }
     if response.hovered() {
         let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
@@ -501,7 +506,8 @@ pub const KEYS: &[(&str, &str)] = &[
         "front / right / top view (Ctrl: back / left / bottom)",
     ),
     ("5", "orthographic / perspective"),
-    ("F", "frame the motion"),
+    ("F", "frame the figure (followed when it travels)"),
+    ("Shift+F", "frame the whole clip, camera still"),
     ("O", "onion skin on / off"),
     ("T", "trails on / off"),
     ("Ctrl+O", "open files"),
@@ -527,7 +533,7 @@ fn up_axis_menu(ui: &mut egui::Ui, index: usize, character: &Character) -> Optio
         UpChoice::Fixed(axis) => axis.name().to_owned(),
     };
     let mut picked = None;
-    egui::ComboBox::from_id_salt(("up axis", index))
+    let menu = egui::ComboBox::from_id_salt(("up axis", index))
         .selected_text(shown)
         .show_ui(ui, |ui| {
             let choices = std::iter::once(UpChoice::Auto).chain(UpAxis::ALL.map(UpChoice::Fixed));
@@ -541,5 +547,9 @@ fn up_axis_menu(ui: &mut egui::Ui, index: usize, character: &Character) -> Optio
                 }
             }
         });
+    // The row's label is the grid cell beside it; screen readers (and kittest) need it on
+    // the menu itself.
+    menu.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::WidgetType::ComboBox, true, "Up axis"));
     picked
 }

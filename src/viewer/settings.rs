@@ -39,7 +39,9 @@ pub struct Settings {
     pub joints: bool,
     pub names: bool,
     pub grid: bool,
-    pub follow_root: bool,
+    /// The Follow root toggle as the user set it; `None` (and a file from before it, whose
+    /// `follow_root` is passed over): automatic.
+    pub follow_root_override: Option<bool>,
     pub stats: bool,
     /// The Look menu.
     pub shadows: bool,
@@ -71,7 +73,7 @@ impl Default for Settings {
             joints: true,
             names: false,
             grid: true,
-            follow_root: false,
+            follow_root_override: None,
             stats: false,
             shadows: true,
             capsules: false,
@@ -299,7 +301,7 @@ mod tests {
         let s = Settings::default();
         assert_eq!(s.window_size, None);
         assert!(s.bones && s.joints && s.grid && s.looping);
-        assert!(!s.names && !s.follow_root && !s.stats);
+        assert!(!s.names && s.follow_root_override.is_none() && !s.stats);
         assert!(s.shadows && !s.capsules && !s.light_theme && !s.fk_on_gpu);
         assert_eq!(s.translation_mode(), TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
@@ -317,7 +319,7 @@ mod tests {
             joints: false,
             names: true,
             grid: false,
-            follow_root: true,
+            follow_root_override: Some(true),
             stats: true,
             shadows: false,
             capsules: true,
@@ -603,5 +605,19 @@ mod tests {
         assert_eq!(path_from(None, None, None), None);
         assert_eq!(path_from(None, os("rel"), os("")), None);
         assert_eq!(path_from(None, None, os("relative-home")), None);
+    }
+
+    #[test]
+    fn follow_root_from_before_the_automatic_follow_is_automatic() {
+        // Files written before the override existed carry a plain `follow_root`, false
+        // for everyone who never touched it: that must not switch the automatic follow off.
+        let dir = TempDir::new();
+        let path = dir.file();
+        fs::create_dir_all(path.parent().unwrap()).unwrap();
+        fs::write(&path, r#"{"grid": false, "follow_root": false}"#).unwrap();
+        let loaded = load(&path);
+        assert_eq!(loaded.notice, None);
+        assert!(!loaded.settings.grid);
+        assert_eq!(loaded.settings.follow_root_override, None);
     }
 }

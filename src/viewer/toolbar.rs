@@ -21,7 +21,7 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ui.checkbox(&mut viewer.view.joints, "Joints");
         ui.checkbox(&mut viewer.view.names, "Names");
         ui.checkbox(&mut viewer.view.grid, "Grid");
-        ui.checkbox(&mut viewer.view.follow_root, "Follow root");
+        follow_toggle(ui, viewer);
         look_menu(ui, viewer);
         view_menu(ui, viewer);
         super::overlays_menu::menu(ui, viewer);
@@ -103,8 +103,12 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
         {
             viewer.set_match_sizes(match_sizes);
         }
-        if ui.button("Frame the motion").on_hover_text("F").clicked() {
+        if ui.button("Frame the figure").on_hover_text("F").clicked() {
             viewer.fit_requested = true;
+        }
+        if ui.button("Frame the whole clip").on_hover_text("Shift+F").clicked() {
+            viewer.fit_requested = true;
+            viewer.fit_whole_clip = true;
         }
         ui.separator();
         let hint = match (viewer.view.fk_on_gpu, &viewer.gpu_fk_error, viewer.gpu_fk_blocker()) {
@@ -197,4 +201,31 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.set_translation_mode(mode);
         }
     }
+}
+
+/// Follow root: shows whether the camera follows now; a click makes that the user's choice,
+/// remembered, and "auto" hands it back to the rule (on when the motion travels further than
+/// the figure is tall).
+fn follow_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
+    let mut on = viewer.follows_root();
+    let hint = match viewer.view.follow_override {
+        None => "Automatic: on when the motion travels further than the figure is tall",
+        Some(_) => "Set by you, remembered; right-click for automatic",
+    };
+    let label = match viewer.view.follow_override {
+        None => "Follow root (auto)",
+        Some(_) => "Follow root",
+    };
+    let response = ui.checkbox(&mut on, label).on_hover_text(hint);
+    if response.changed() {
+        viewer.view.follow_override = Some(on);
+        viewer.follow_paused = false;
+    }
+    response.context_menu(|ui| {
+        if ui.button("Automatic").clicked() {
+            viewer.view.follow_override = None;
+            viewer.follow_paused = false;
+            ui.close();
+        }
+    });
 }

@@ -8,6 +8,8 @@ use std::time::{Duration, Instant};
 #[allow(unused_imports)]
 pub use kinema_testkit::{file, file_name, require_file, set_name, valid_files};
 
+pub mod ui;
+
 /// An X server of our own, killed when dropped.
 pub struct Xvfb {
     process: Child,
