@@ -8,10 +8,10 @@ use std::time::{Duration, Instant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
-use kinema::viewer::scene_view::SceneView;
-use kinema::viewer::{Viewer, panels};
 
-use common::ui::{STEP, finish_library, harness, library_folder, rendered_harness, viewer};
+use kinema::viewer::Viewer;
+
+use common::ui::{finish_library, harness, library_folder, rendered_harness, viewer};
 
 #[test]
 fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {

@@ -550,6 +550,6 @@ fn up_axis_menu(ui: &mut egui::Ui, index: usize, character: &Character) -> Optio
     // The row's label is the grid cell beside it; screen readers (and kittest) need it on
     // the menu itself.
     menu.response
-        .widget_info(|| egui::WidgetInfo::labeled(egui::WidgetType::ComboBox, true, "Up axis"));
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::ComboBox, true, "Up axis"));
     picked
 }
