@@ -237,6 +237,7 @@ fn look_golden_strobe() {
     headless.label = Some(Label {
         text: "cmu_12_01_walk_crlf.bvh, 6 poses".into(),
         color: Theme::Light.text_color(),
+        names: Vec::new(),
     });
     let image = headless.render_strobe(&strobe).unwrap();
     assert_eq!(headless.stage.ghost_joints().len(), 5 * 31);

@@ -1154,6 +1154,61 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
 }
 
 #[test]
+fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
+    let dir = library_folder("library-browser", 100);
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_library(&[dir], || {}).unwrap();
+    let mut harness = harness(viewer);
+    harness.set_size(egui::vec2(1280.0, 800.0));
+    finish_library(&mut harness);
+    let state = harness.state();
+    let library = state.library.as_ref().unwrap();
+    // A browser: equal cells, the first rows in view, each figure fitted to its cell (one
+    // display unit tall at most, whatever its file's units) and standing in it.
+    use kinema::library::grid::{self, FIGURE_HEIGHT, ROWS_IN_VIEW};
+    let columns = grid::columns_for(102);
+    let in_view = |state: &Viewer, cell: &grid::Cell| {
+        let at = cell.figure_box(0.0).center();
+        state
+            .project(at)
+            .is_some_and(|p| state.viewport.contains(p))
+    };
+    for (index, (cell, character)) in library
+        .tile_cells
+        .iter()
+        .zip(&state.stage.characters)
+        .enumerate()
+    {
+        assert_eq!(cell.size, library.tile_cells[0].size, "equal cells");
+        assert_eq!(
+            in_view(state, cell),
+            index < columns * ROWS_IN_VIEW,
+            "tile {index}"
+        );
+        assert!(character.figure_size.y <= FIGURE_HEIGHT * 1.001);
+        let stands = character.placement + character.bounds.center();
+        assert!((stands.x - cell.stand().x).abs() < 1e-3 && character.placement.is_finite());
+    }
+    // The wheel scrolls down the rows to the last ones (the error cells come last).
+    let last = *library.error_cells.last().map(|(_, cell)| cell).unwrap();
+    let middle = state.viewport.center();
+    harness.hover_at(middle);
+    harness.run_steps(1);
+    for _ in 0..40 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, -120.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: egui::Modifiers::NONE,
+        });
+        harness.run_steps(2);
+    }
+    assert!(in_view(harness.state(), &last), "scrolled to the end");
+    assert!(harness.state().stage.characters.len() == 100);
+}
+
+#[test]
 fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     let dir = library_folder("library-100", 100);
     let mut viewer = Viewer::new(Vec::new(), 1);
@@ -1175,16 +1230,6 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     assert!(state.stage.characters.iter().all(|c| c.file.motion_dropped));
     assert!(state.clock.playing, "all playing at once");
     assert_eq!(state.title(), "Library (102 clips) — Kinema");
-    // Every tile is in view, none on another.
-    for (cell, character) in library.tile_cells.iter().zip(&state.stage.characters) {
-        let at = glam::Vec3::new(cell.center().x, 0.0, cell.center().y);
-        assert!(
-            state
-                .project(at)
-                .is_some_and(|p| state.viewport.contains(p))
-        );
-        assert!(character.placement.is_finite());
-    }
     harness.get_by_label_contains("Library: 102 clips");
     harness.get_by_label("2 failed");
     // The filter, typed.

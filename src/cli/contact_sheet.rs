@@ -1,7 +1,8 @@
 //! `kinema render DIR --grid -o sheet.png`: a library's overview, every clip under the folder
 //! at one moment in one image, laid out as the library view lays out its tiles; with `-o
 //! sheet.mp4|.webm|.gif`, the same playing, through the export. Files that fail are listed on
-//! stderr (`path:line:col: error: …`) and left out of the sheet.
+//! stderr (`path:line:col: error: …`) and left out of the sheet. Each clip carries its name
+//! under its cell, as in the library view; `--label` adds a caption in the corner.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -11,9 +12,10 @@ use anyhow::{Context, bail};
 use super::render::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
 use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
-use crate::library::grid::arrange;
+use crate::library::grid::{self, arrange};
 use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
 use crate::render::AdapterPreference;
+use crate::render::text::{Label, PlacedName};
 use crate::stage::{Stage, StageOptions};
 
 /// What `--grid` makes.
@@ -24,9 +26,6 @@ enum Made<'a> {
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    if args.look.label.is_some() {
-        bail!("--label names one clip: --grid draws many, and labels none");
-    }
     let made = if args.bench {
         Made::Bench
     } else {
@@ -79,8 +78,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let shown = characters.len();
+    let names: Vec<String> = characters.iter().map(|c| c.name().to_owned()).collect();
     let mut stage = Stage::new(characters);
-    arrange(&mut stage, 0);
+    let cells = arrange(&mut stage, 0);
     let seconds = args.time.unwrap_or(0.0);
     if !seconds.is_finite() {
         bail!("--time must be a finite number of seconds");
@@ -102,11 +102,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         size.height,
         args.msaa,
     )?;
-    // From higher up than for one clip: rows of tiles to see, as in the library view.
-    headless.camera.pitch = crate::library::grid::VIEW_PITCH_DEGREES.to_radians();
-    apply_view(&mut headless.camera, args);
-    headless.fit_moments(&[seconds]);
+    // The library view's grid, seen as it sees it, every row in the picture.
+    let aspect = size.width as f32 / size.height.max(1) as f32;
+    grid::frame(&mut headless.camera, &cells, aspect, usize::MAX);
+    if args.view.is_some() {
+        apply_view(&mut headless.camera, args);
+        headless.fit_moments(&[seconds]);
+    }
     apply_camera(&mut headless, args.camera);
+    headless.label = Some(names_under_cells(&headless, &cells, &names, args, seconds));
     let Made::Sheet(output) = made else {
         return bench(headless, shown);
     };
@@ -121,6 +125,47 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         }
     );
     write_image(&image, output, &headless)
+}
+
+/// Each clip's name under its cell, as the library view writes it, and `--label`'s text in
+/// the corner if given.
+fn names_under_cells(
+    headless: &Headless,
+    cells: &[grid::Cell],
+    names: &[String],
+    args: &RenderArgs,
+    seconds: f64,
+) -> Label {
+    let size = glam::Vec2::new(headless.width() as f32, headless.height() as f32);
+    let radius = headless.stage.scene_radius(1, &headless.camera);
+    let floor = headless.stage.floor_height();
+    let placed = cells
+        .iter()
+        .zip(names)
+        .filter_map(|(cell, name)| {
+            let anchor = cell.name_anchor(floor);
+            let half = glam::Vec3::X * cell.size.x * 0.5;
+            let left = headless.camera.project(anchor - half, size, radius)?;
+            let right = headless.camera.project(anchor + half, size, radius)?;
+            let middle = left.lerp(right, 0.5);
+            Some(PlacedName {
+                text: name.clone(),
+                at: [middle.x, middle.y + 2.0],
+                width: (right.x - left.x) * 0.95,
+            })
+        })
+        .collect();
+    let caption = args.look.label(
+        &args.file.display().to_string(),
+        &super::look::moment_text(seconds, None),
+    );
+    Label {
+        text: caption
+            .as_ref()
+            .map_or_else(String::new, |c| c.text.clone()),
+        color: args.look.look().theme.text_color(),
+        names: placed,
+    }
 }
 
 /// `--grid --bench`: a frame of the whole library playing, as the library view draws it, with
@@ -180,7 +225,9 @@ fn video(
     let camera = super::export::camera_settings(
         args,
         crate::camera::OrbitCamera {
-            pitch: crate::library::grid::VIEW_PITCH_DEGREES.to_radians(),
+            yaw: 0.0,
+            pitch: grid::VIEW_PITCH_DEGREES.to_radians(),
+            orthographic: true,
             ..Default::default()
         },
     )?;

@@ -98,6 +98,7 @@ pub fn run(
             look.label(&name, &moment).unwrap_or(Label {
                 text: moment,
                 color: [255; 4],
+                names: Vec::new(),
             })
         });
         label

@@ -100,6 +100,7 @@ impl LookArgs {
         Some(Label {
             text,
             color: self.look().theme.text_color(),
+            names: Vec::new(),
         })
     }
 }

@@ -1,17 +1,35 @@
-//! Tiles on the floor: each clip gets a cell as wide and deep as its figure's footprint over
-//! the whole clip (a walk's cell is as long as the walk, so nothing overlaps), packed in rows
-//! (shelves) into a roughly square block. Rows run from the front (+Z, nearest the default
-//! camera) backwards, so the first clips are in front.
+//! The library's browser grid: equal cells in rows on one floor, each clip fitted to its cell
+//! (scaled to its own size, so files in metres, centimetres and inches sit together, and
+//! played in place: `load::load_tile` holds a root's travel), its name under the cell, a
+//! broken file a cell that shows its error. Rows run from the back towards the camera (+Z),
+//! seen from the front and above through an orthographic camera, so that every row is the
+//! same size on screen and the first clips are at the top left.
 
 use glam::{Vec2, Vec3};
 
+use crate::analysis::Bounds;
+use crate::camera::OrbitCamera;
 use crate::stage::Stage;
 
-/// The camera's pitch over a library (the view, contact sheets): from higher up than for one
-/// clip, rows of tiles to see.
-pub const VIEW_PITCH_DEGREES: f32 = 32.0;
+/// How far the camera looks down on the grid: enough that a row does not hide the one
+/// behind it (`CELL_DEPTH` is chosen for this angle), little enough that figures are seen
+/// from the front.
+pub const VIEW_PITCH_DEGREES: f32 = 20.0;
 
-/// One tile's place on the floor, display space: `min` is its (x, z) corner, `size` its
+/// A cell's size in display units: a figure is at most one unit tall (`FIGURE_HEIGHT`).
+pub const CELL_WIDTH: f32 = 1.6;
+/// Deep enough that, from `VIEW_PITCH_DEGREES` above, one row's figures and names end on
+/// screen before the next row's begin: depth × sin(20°) ≥ height × cos(20°) + a name.
+pub const CELL_DEPTH: f32 = 4.0;
+pub const FIGURE_HEIGHT: f32 = 1.0;
+/// How far in front of a figure's feet its name starts, display units.
+const NAME_GAP: f32 = 0.25;
+/// At most this many columns, however many clips: more would make each too small to read.
+pub const MAX_COLUMNS: usize = 10;
+/// Rows framed when the grid opens; the rest are a scroll away.
+pub const ROWS_IN_VIEW: usize = 6;
+
+/// One cell's place on the floor, display space: `min` is its (x, z) corner, `size` its
 /// width along X and depth along Z.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cell {
@@ -23,67 +41,108 @@ impl Cell {
     pub fn center(&self) -> Vec2 {
         self.min + self.size * 0.5
     }
-}
 
-/// Cells for tiles of these footprints (x width, z depth); `None` (a file that failed) gets a
-/// cell of the median size, to hold its error. `gap` apart.
-pub fn shelves(footprints: &[Option<Vec2>], gap: f32) -> Vec<Cell> {
-    let mut known: Vec<Vec2> = footprints.iter().flatten().copied().collect();
-    known.sort_by(|a, b| (a.x * a.y).total_cmp(&(b.x * b.y)));
-    let typical = known.get(known.len() / 2).copied().unwrap_or(Vec2::ONE);
-    // No cell thinner than a fifth of the typical one: a figure seen edge-on still gets room
-    // for its label.
-    let least = typical.max_element() * 0.2;
-    let sizes: Vec<Vec2> = footprints
-        .iter()
-        .map(|f| f.unwrap_or(typical).max(Vec2::splat(least)))
-        .collect();
-    let area: f32 = sizes.iter().map(|s| (s.x + gap) * (s.y + gap)).sum();
-    let row_width = area.sqrt().max(sizes.iter().fold(0.0, |w, s| w.max(s.x)));
-    let mut cells = Vec::with_capacity(sizes.len());
-    let (mut x, mut z, mut row_depth) = (0.0f32, 0.0f32, 0.0f32);
-    for size in sizes {
-        if x > 0.0 && x + size.x > row_width {
-            z -= row_depth + gap;
-            x = 0.0;
-            row_depth = 0.0;
-        }
-        cells.push(Cell {
-            min: Vec2::new(x, z - size.y),
-            size,
-        });
-        x += size.x + gap;
-        row_depth = row_depth.max(size.y);
+    /// Where its figure stands: the middle of its front half (the back half keeps the row
+    /// behind clear of it).
+    pub fn stand(&self) -> Vec2 {
+        Vec2::new(self.center().x, self.min.y + self.size.y * 0.75)
     }
-    cells
+
+    /// Where its name goes (drawn below this point on screen): on the floor just in front of
+    /// its figure's feet, above the row in front.
+    pub fn name_anchor(&self, floor: f32) -> Vec3 {
+        Vec3::new(self.center().x, floor, self.stand().y + NAME_GAP)
+    }
+
+    /// The box its figure may fill, on the floor at `floor`: what is framed and picked.
+    pub fn figure_box(&self, floor: f32) -> Bounds {
+        let stand = self.stand();
+        let half = Vec3::new(self.size.x * 0.5, 0.0, self.size.y * 0.25);
+        Bounds {
+            min: Vec3::new(stand.x, floor, stand.y) - half,
+            max: Vec3::new(stand.x, floor + FIGURE_HEIGHT, stand.y) + half,
+        }
+    }
 }
 
-/// Stands every character of `stage` in a cell of its own, at one size (each in metres where
-/// its units are guessed: a library mixes them), on one floor; `errors` more cells of the
-/// typical size follow them, for files that failed. Returns the characters' cells, then the
-/// error cells.
-pub fn arrange(stage: &mut Stage, errors: usize) -> Vec<Cell> {
-    stage.match_sizes(true);
-    let height = stage.figure_height();
-    let footprints: Vec<Option<Vec2>> = stage
-        .characters
-        .iter()
-        .map(|c| {
-            let size = c.bounds.size();
-            Some(Vec2::new(size.x, size.z))
+/// Columns for `count` clips: a block a little wider than deep, at most `MAX_COLUMNS`.
+pub fn columns_for(count: usize) -> usize {
+    ((count as f32 * 1.3).sqrt().round() as usize).clamp(1, MAX_COLUMNS)
+}
+
+/// `count` equal cells in rows of `columns`, row-major from the back left (the top left on
+/// screen).
+pub fn cells(count: usize, columns: usize) -> Vec<Cell> {
+    let columns = columns.max(1);
+    (0..count)
+        .map(|index| {
+            let (column, row) = (index % columns, index / columns);
+            Cell {
+                min: Vec2::new(column as f32 * CELL_WIDTH, row as f32 * CELL_DEPTH),
+                size: Vec2::new(CELL_WIDTH, CELL_DEPTH),
+            }
         })
-        .chain(std::iter::repeat_n(None, errors))
-        .collect();
-    let cells = shelves(&footprints, height * 0.25);
+        .collect()
+}
+
+/// Fits every character of `stage` into a cell of its own, in order, on one floor at y = 0:
+/// each scaled so that its tallest and widest reach over its clip fits its cell's figure box
+/// (its own height, whatever its units), and stood in the middle of it. `errors` more cells
+/// follow them, for files that failed. Returns the characters' cells, then the error cells.
+pub fn arrange(stage: &mut Stage, errors: usize) -> Vec<Cell> {
+    let count = stage.characters.len() + errors;
+    let cells = cells(count, columns_for(count));
     for (character, cell) in stage.characters.iter_mut().zip(&cells) {
-        // Each on the one floor: its lowest point over the clip at y = 0.
+        let file_size = character.bounds.size() / character.scale();
+        let room = cell.figure_box(0.0).size();
+        let fit = [
+            room.y / file_size.y,
+            room.x * 0.9 / file_size.x,
+            room.z / file_size.z,
+        ]
+        .into_iter()
+        .filter(|scale| scale.is_finite() && *scale > 0.0)
+        .fold(f32::MAX, f32::min);
+        character.set_scale(if fit == f32::MAX { 1.0 } else { fit });
+        let bounds = character.bounds;
+        let stand = cell.stand();
         character.placement = Vec3::new(
-            cell.min.x - character.bounds.min.x,
-            -character.bounds.min.y,
-            cell.min.y - character.bounds.min.z,
+            stand.x - bounds.center().x,
+            -bounds.min.y,
+            stand.y - bounds.center().z,
         );
     }
     cells
+}
+
+/// Points `camera` at the grid from the front, orthographic, framing the first `rows` rows
+/// across all columns (the viewer: `ROWS_IN_VIEW`; a contact sheet: all of them).
+pub fn frame(camera: &mut OrbitCamera, cells: &[Cell], aspect: f32, rows: usize) {
+    camera.yaw = 0.0;
+    camera.pitch = VIEW_PITCH_DEGREES.to_radians();
+    camera.orthographic = true;
+    camera.orthographic_for_view = false;
+    let shown = cells
+        .len()
+        .min(columns_for(cells.len()).saturating_mul(rows));
+    let framed = cells[..shown]
+        .iter()
+        .map(|cell| {
+            let mut bounds = cell.figure_box(0.0);
+            // The row's names too.
+            bounds.max.z = cell.min.y + cell.size.y;
+            bounds
+        })
+        .reduce(Bounds::union);
+    if let Some(bounds) = framed {
+        camera.fit(&bounds, aspect);
+    }
+}
+
+/// The camera moved `rows` rows down the list (negative: up) through the grid: the scroll
+/// wheel over the library.
+pub fn scroll(camera: &mut OrbitCamera, rows: f32) {
+    camera.target.z += rows * CELL_DEPTH;
 }
 
 #[cfg(test)]
@@ -96,38 +155,51 @@ mod tests {
     }
 
     #[test]
-    fn cells_hold_their_footprints_without_overlapping_in_a_square_block() {
-        let mut footprints: Vec<Option<Vec2>> = (0..100)
-            .map(|i| Some(Vec2::new(1.0 + (i % 7) as f32 * 0.3, 1.0)))
-            .collect();
-        footprints[10] = Some(Vec2::new(1.0, 12.0)); // a long walk
-        footprints[20] = None; // a broken file
-        let cells = shelves(&footprints, 0.25);
-        assert_eq!(cells.len(), 100);
+    fn equal_cells_in_rows_from_the_top_left_without_overlapping() {
+        let cells = cells(23, 5);
+        assert_eq!(cells.len(), 23);
+        assert_eq!(cells[0].min, Vec2::ZERO);
+        assert_eq!(cells[5].min.x, 0.0, "the sixth starts the second row");
+        assert!(
+            cells[5].min.y > cells[0].min.y,
+            "rows come towards the camera, down the screen"
+        );
         for (i, a) in cells.iter().enumerate() {
-            if let Some(f) = footprints[i] {
-                assert!(a.size.x >= f.x && a.size.y >= f.y);
-            }
+            assert_eq!(a.size, Vec2::new(CELL_WIDTH, CELL_DEPTH));
             for b in &cells[i + 1..] {
                 assert!(!overlap(a, b), "{a:?} {b:?}");
             }
         }
-        assert!(
-            cells[20].size.x > 0.5,
-            "the broken file gets a typical cell"
-        );
-        let width = cells.iter().map(|c| c.min.x + c.size.x).fold(0.0, f32::max);
-        let depth = -cells.iter().map(|c| c.min.y).fold(0.0, f32::min);
-        assert!(
-            width / depth < 3.0 && depth / width < 3.0,
-            "{width} × {depth}"
-        );
-        assert_eq!(cells[0].min.x, 0.0, "the first clip is at the front left");
     }
 
     #[test]
-    fn no_tiles_no_cells() {
-        assert!(shelves(&[], 1.0).is_empty());
-        assert_eq!(shelves(&[None], 1.0).len(), 1);
+    fn columns_grow_with_the_library_up_to_a_readable_limit() {
+        assert_eq!(columns_for(1), 1);
+        assert_eq!(columns_for(42), 7);
+        assert_eq!(columns_for(2000), MAX_COLUMNS);
+        assert!(cells(0, columns_for(0)).is_empty());
+    }
+
+    #[test]
+    fn a_row_does_not_hide_the_one_behind_it() {
+        // Seen from the grid's pitch, a point's height on screen is y cos p − z sin p. The
+        // first row's figure and the second row's figure and name must not share a height.
+        let pitch = VIEW_PITCH_DEGREES.to_radians();
+        let on_screen = |y: f32, z: f32| y * pitch.cos() - z * pitch.sin();
+        let [behind, front] = [cells(2, 1)[0], cells(2, 1)[1]];
+        let front_top = on_screen(FIGURE_HEIGHT, front.stand().y);
+        let name = behind.name_anchor(0.0);
+        // A name's line is about a tenth of a figure's height.
+        let behind_name_bottom = on_screen(0.0, name.z) - 0.1 * FIGURE_HEIGHT;
+        assert!(
+            behind_name_bottom > front_top,
+            "{behind_name_bottom} ≤ {front_top}"
+        );
+        let front_name_bottom = on_screen(0.0, front.name_anchor(0.0).z) - 0.1;
+        let figure_before = on_screen(FIGURE_HEIGHT, front.stand().y + CELL_DEPTH);
+        assert!(
+            front_name_bottom > figure_before,
+            "names clear the row in front"
+        );
     }
 }

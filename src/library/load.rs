@@ -9,8 +9,10 @@ use std::sync::{Arc, mpsc};
 
 use kinema_bvh::{Bvh, Motion};
 
+use crate::analysis::guess_up_axis;
+use crate::edit::hold_roots_in_place;
 use crate::motion_file::{MotionFile, open};
-use crate::pose::TranslationMode;
+use crate::pose::{Rig, TranslationMode};
 use crate::stage::{Character, UpChoice};
 
 /// One file's outcome: its character, or why there is none (`path:line:col: …`).
@@ -32,11 +34,21 @@ pub fn load_one(path: &std::path::Path, index: usize) -> Loaded {
         .map_err(|e| format!("{}: inconsistent skeleton: {e}", path.display()))
 }
 
-/// The same as a tile holds it: without the file's channel values once the evaluator has
-/// turned them into what drawing needs (its rotations and translations), so a library holds
-/// each motion once, not twice. Opening the tile reads the file whole again.
+/// The same as a tile holds it: played on the spot (`edit::hold_roots_in_place`, so a walk
+/// stays in its cell), and without the file's channel values once the evaluator has turned
+/// them into what drawing needs (its rotations and translations), so a library holds each
+/// motion once, not twice. Opening the tile reads the file whole again, travel and all.
 pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
-    let mut character = load_one(path, index)?;
+    let bvh = open(path).map_err(|e| e.to_string())?;
+    let mut file = MotionFile::from_path(path.to_owned(), bvh);
+    if let Ok(rig) = Rig::new(file.bvh.skeleton(), file.bvh.motion()) {
+        let up = guess_up_axis(&rig, file.bvh.motion(), TranslationMode::Auto);
+        if let Ok(held) = hold_roots_in_place(&file.bvh, up) {
+            file.bvh = held;
+        }
+    }
+    let mut character = Character::new(file, index, UpChoice::Auto, TranslationMode::Auto)
+        .map_err(|e| format!("{}: inconsistent skeleton: {e}", path.display()))?;
     let bvh = &character.file.bvh;
     let motion = bvh.motion();
     if let Ok(empty) = Motion::new(motion.frame_time(), 0, motion.channel_count(), Vec::new())

@@ -17,12 +17,23 @@ const MAX_TEXT_PIXELS: f32 = 48.0;
 /// The font size in points; the scale factor makes it the wanted pixel height.
 const FONT_POINTS: f32 = 13.0;
 
-/// One line of text in the top-left corner.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// One line of text in the top-left corner (may be empty), and names placed over the image
+/// (a contact sheet's, each under its cell).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Label {
     pub text: String,
     /// sRGB, not premultiplied.
     pub color: [u8; 4],
+    pub names: Vec<PlacedName>,
+}
+
+/// A name centred under `at` (pixels from the top left), cut with an ellipsis to `width`
+/// pixels, its size following that width.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedName {
+    pub text: String,
+    pub at: [f32; 2],
+    pub width: f32,
 }
 
 /// egui's context and renderer, kept so the font atlas is uploaded once.
@@ -69,13 +80,27 @@ impl TextPainter {
         let [r, g, b, a] = label.color;
         let mut output = self.context.run_pass(input, |context| {
             let margin = FONT_POINTS * 0.6;
-            context.layer_painter(egui::LayerId::background()).text(
+            let painter = context.layer_painter(egui::LayerId::background());
+            let color = Color32::from_rgba_unmultiplied(r, g, b, a);
+            painter.text(
                 Pos2::new(margin, margin),
                 Align2::LEFT_TOP,
                 &label.text,
                 FontId::proportional(FONT_POINTS),
-                Color32::from_rgba_unmultiplied(r, g, b, a),
+                color,
             );
+            for name in &label.names {
+                let width = name.width / pixels_per_point;
+                let points = (name.width / 11.0).clamp(9.0, 16.0) / pixels_per_point;
+                let mut job = egui::text::LayoutJob::single_section(
+                    name.text.clone(),
+                    egui::TextFormat::simple(FontId::proportional(points), color),
+                );
+                job.wrap = egui::text::TextWrapping::truncate_at_width(width);
+                let galley = painter.layout_job(job);
+                let at = Pos2::new(name.at[0], name.at[1]) / pixels_per_point;
+                painter.galley(at - Vec2::new(galley.size().x * 0.5, 0.0), galley, color);
+            }
         });
         for (id, deltas) in &output.textures_delta.set {
             for delta in deltas {

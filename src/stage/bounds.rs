@@ -157,11 +157,11 @@ impl Stage {
         (self.bounds(copies).size().length() * 0.5).max(camera.distance * 0.1)
     }
 
-    /// The lowest point any character reaches: where the floor goes.
+    /// The lowest point any character reaches, where it stands: where the floor goes.
     pub fn floor_height(&self) -> f32 {
         self.characters
             .iter()
-            .map(|c| c.bounds.min.y)
+            .map(|c| c.bounds.min.y + c.placement.y)
             .fold(f32::MAX, f32::min)
             .min(1e30)
     }

@@ -7,7 +7,8 @@
 
 use std::path::PathBuf;
 
-use egui::{Align2, Color32, RichText};
+use egui::text::{LayoutJob, TextFormat, TextWrapping};
+use egui::{Color32, RichText};
 use glam::Vec3;
 
 use super::Viewer;
@@ -163,6 +164,15 @@ impl Library {
     pub fn mark_dirty(&mut self) {
         self.dirty = true;
     }
+
+    /// Every cell of the grid in its order: the tiles', then the failed files'.
+    pub fn cells(&self) -> Vec<Cell> {
+        self.tile_cells
+            .iter()
+            .copied()
+            .chain(self.error_cells.iter().map(|(_, cell)| *cell))
+            .collect()
+    }
 }
 
 /// Whether the library grid (not a clip opened from it) is what the window shows.
@@ -271,6 +281,10 @@ pub fn focus(viewer: &mut Viewer, index: Option<usize>) {
         library.focus = index;
         library.dirty = true;
     }
+    if index.is_some() {
+        // A clip on its own is seen as any file is: the grid's front view was for rows.
+        viewer.camera = crate::camera::OrbitCamera::default();
+    }
     update(viewer);
     viewer.fit_requested = true;
     viewer.clock.playing = true;
@@ -337,7 +351,8 @@ pub fn bar(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
 }
 
-/// Labels under the tiles big enough on screen to hold one, and the failed files' errors.
+/// Every tile's name under its figure, cut to its cell's width, and each failed file's cell
+/// filled with its name and error.
 pub fn labels(ui: &egui::Ui, viewer: &Viewer, rect: egui::Rect) {
     let Some(library) = &viewer.library else {
         return;
@@ -347,48 +362,165 @@ pub fn labels(ui: &egui::Ui, viewer: &Viewer, rect: egui::Rect) {
     }
     let painter = ui.painter_at(rect);
     let floor = viewer.stage.floor_height();
-    let front = |cell: &Cell| {
-        let (a, b) = (
-            Vec3::new(cell.min.x, floor, cell.min.y + cell.size.y),
-            Vec3::new(cell.min.x + cell.size.x, floor, cell.min.y + cell.size.y),
-        );
-        Some((viewer.project(a)?, viewer.project(b)?))
-    };
     for (cell, &entry) in library.tile_cells.iter().zip(&library.shown) {
-        if let Some((a, b)) = front(cell)
-            && a.distance(b) > 48.0
-        {
-            painter.text(
-                a.lerp(b, 0.5) + egui::vec2(0.0, 4.0),
-                Align2::CENTER_TOP,
-                &library.entries[entry].name,
-                egui::FontId::proportional(11.0),
-                Color32::from_gray(215),
-            );
+        let Some((at, width)) = name_place(viewer, cell, floor) else {
+            continue;
+        };
+        if width < 24.0 {
+            continue;
         }
+        let font = egui::FontId::proportional((width / 11.0).clamp(9.0, 14.0));
+        let name = one_line(
+            &library.entries[entry].name,
+            font,
+            Color32::from_gray(215),
+            width,
+        );
+        let galley = painter.layout_job(name);
+        painter.galley(
+            at - egui::vec2(galley.size().x * 0.5, -2.0),
+            galley,
+            Color32::WHITE,
+        );
     }
     for (entry, cell) in &library.error_cells {
         let EntryState::Failed(error) = &library.entries[*entry].state else {
             continue;
         };
-        let center = Vec3::new(cell.center().x, floor, cell.center().y);
-        if let Some(at) = viewer.project(center) {
-            let path = library.entries[*entry].path.display().to_string();
-            let error = first_line(error.strip_prefix(&path).unwrap_or(error));
-            let text = format!(
-                "{}\n{}",
-                library.entries[*entry].name,
-                error.trim_start_matches(':')
-            );
-            let galley = painter.layout_no_wrap(
-                text,
-                egui::FontId::proportional(10.0),
+        let Some(frame) = cell_on_screen(viewer, cell, floor) else {
+            continue;
+        };
+        painter.rect_filled(frame, 4.0, Color32::from_rgba_unmultiplied(90, 20, 20, 220));
+        let path = library.entries[*entry].path.display().to_string();
+        let error = first_line(error.strip_prefix(&path).unwrap_or(error));
+        let width = frame.width() - 8.0;
+        let size = (frame.width() / 12.0).clamp(8.0, 12.0);
+        let mut text = LayoutJob::default();
+        text.append(
+            &format!("{}\n", library.entries[*entry].name),
+            0.0,
+            TextFormat::simple(egui::FontId::proportional(size), Color32::WHITE),
+        );
+        text.append(
+            error.trim_start_matches(':').trim(),
+            0.0,
+            TextFormat::simple(
+                egui::FontId::proportional(size * 0.9),
                 Color32::from_rgb(255, 170, 150),
-            );
-            let frame = egui::Rect::from_center_size(at, galley.size() + egui::vec2(12.0, 8.0));
-            painter.rect_filled(frame, 4.0, Color32::from_rgba_unmultiplied(90, 20, 20, 210));
-            painter.galley(frame.min + egui::vec2(6.0, 4.0), galley, Color32::WHITE);
-        }
+            ),
+        );
+        text.wrap = TextWrapping {
+            max_width: width.max(8.0),
+            max_rows: 6,
+            break_anywhere: true,
+            overflow_character: Some('…'),
+        };
+        let galley = painter.layout_job(text);
+        painter.galley(frame.min + egui::vec2(4.0, 4.0), galley, Color32::WHITE);
+    }
+}
+
+/// `text` on one line of at most `width` points, cut with an ellipsis.
+fn one_line(text: &str, font: egui::FontId, color: Color32, width: f32) -> LayoutJob {
+    let mut job = LayoutJob::single_section(text.to_owned(), TextFormat::simple(font, color));
+    job.wrap = TextWrapping::truncate_at_width(width);
+    job
+}
+
+/// Where `cell`'s name goes on screen (its top middle) and how wide it may be.
+fn name_place(viewer: &Viewer, cell: &Cell, floor: f32) -> Option<(egui::Pos2, f32)> {
+    let anchor = cell.name_anchor(floor);
+    let half = Vec3::X * cell.size.x * 0.5;
+    let (left, right) = (
+        viewer.project(anchor - half)?,
+        viewer.project(anchor + half)?,
+    );
+    Some((left.lerp(right, 0.5), (right.x - left.x) * 0.95))
+}
+
+/// The screen rectangle of `cell`'s figure box: what its figure fills, and where a failed
+/// file shows its error.
+fn cell_on_screen(viewer: &Viewer, cell: &Cell, floor: f32) -> Option<egui::Rect> {
+    // Its upright face through where the figure stands: the box's depth would reach up
+    // into the names of the row behind.
+    let mut face = cell.figure_box(floor);
+    (face.min.z, face.max.z) = (cell.stand().y, cell.stand().y);
+    let corners = face.corners();
+    let mut points = corners.iter().map(|&corner| viewer.project(corner));
+    let first = points.next()??;
+    points.try_fold(egui::Rect::from_min_max(first, first), |rect, point| {
+        Some(rect.union(egui::Rect::from_min_max(point?, point?)))
+    })
+}
+
+/// The hover card of entry `entry`: its name, folder and what it holds.
+pub fn details(ui: &mut egui::Ui, viewer: &Viewer, index: usize) {
+    let Some(library) = &viewer.library else {
+        return;
+    };
+    let entry = &library.entries[index];
+    ui.label(RichText::new(&entry.name).strong());
+    if let Some(folder) = entry.path.parent() {
+        ui.label(RichText::new(folder.display().to_string()).small());
+    }
+    if let EntryState::Failed(error) = &entry.state {
+        ui.label(RichText::new(error).color(Color32::from_rgb(255, 170, 150)));
+        return;
+    }
+    let shown = library
+        .shown
+        .iter()
+        .position(|&e| e == index)
+        .and_then(|place| viewer.stage.characters.get(place));
+    if let Some(character) = shown {
+        let evaluator = &character.evaluator;
+        ui.label(format!(
+            "{} frames at {:.1} fps, {:.2} s",
+            evaluator.frame_count(),
+            1.0 / evaluator.frame_time(),
+            evaluator.duration()
+        ));
+        ui.label(format!(
+            "{} joints; up axis {}; {} warnings",
+            evaluator.rig().joint_count(),
+            character.up.name(),
+            character.file.warnings.len() + character.motion_notes.len()
+        ));
+    }
+    ui.label(RichText::new("Click to open it on its own").small().weak());
+}
+
+/// Whether entry `index` can be opened on its own: it loaded.
+pub fn opens(viewer: &Viewer, index: usize) -> bool {
+    viewer.library.as_ref().is_some_and(|library| {
+        library
+            .entries
+            .get(index)
+            .is_some_and(|entry| !matches!(entry.state, EntryState::Failed(_)))
+    })
+}
+
+/// Moves the camera `pixels` (screen points, wheel-sized) through the rows: down the list
+/// for positive, in a view `view_height` points high.
+pub fn scroll(viewer: &mut Viewer, pixels: f32, view_height: f32) {
+    let per_unit = viewer
+        .camera
+        .pixels_per_unit_at_target(view_height)
+        .max(1e-6);
+    let row_on_screen = crate::library::grid::CELL_DEPTH
+        * crate::library::grid::VIEW_PITCH_DEGREES.to_radians().sin();
+    crate::library::grid::scroll(&mut viewer.camera, pixels / per_unit / row_on_screen);
+    // No further than the first and the last row.
+    let cells = viewer
+        .library
+        .as_ref()
+        .map(Library::cells)
+        .unwrap_or_default();
+    if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
+        let target = &mut viewer.camera.target;
+        target.z = target
+            .z
+            .clamp(first.stand().y, last.stand().y.max(first.stand().y));
     }
 }
 
@@ -408,35 +540,22 @@ fn first_line(error: &str) -> String {
         .collect()
 }
 
-/// The tile under `pointer`: the nearest tile centre on screen within its cell's size.
+/// The tile (or failed file) whose cell is under `pointer` on screen.
 pub fn tile_at(viewer: &Viewer, pointer: egui::Pos2) -> Option<usize> {
     let library = viewer.library.as_ref()?;
     let floor = viewer.stage.floor_height();
-    let mut best: Option<(usize, f32)> = None;
-    for (index, (cell, character)) in library
-        .tile_cells
+    let tiles = library.tile_cells.iter().zip(library.shown.iter().copied());
+    let failed = library
+        .error_cells
         .iter()
-        .zip(&viewer.stage.characters)
-        .enumerate()
-    {
-        let middle = Vec3::new(
-            cell.center().x,
-            floor + character.figure_size.y * 0.5,
-            cell.center().y,
-        );
-        let (Some(at), Some(edge)) = (
-            viewer.project(middle),
-            viewer.project(middle + Vec3::X * cell.size.x * 0.5),
-        ) else {
-            continue;
-        };
-        let distance = at.distance(pointer);
-        let reach = at.distance(edge).max(12.0) * 1.2;
-        if distance < reach && best.is_none_or(|(_, d)| distance < d) {
-            best = Some((library.shown[index], distance));
-        }
-    }
-    best.map(|(entry, _)| entry)
+        .map(|(entry, cell)| (cell, *entry));
+    tiles.chain(failed).find_map(|(cell, entry)| {
+        let frame = cell_on_screen(viewer, cell, floor)?;
+        // The name below the figure belongs to the tile too.
+        let (name, _) = name_place(viewer, cell, floor)?;
+        let frame = frame.union(egui::Rect::from_center_size(name, egui::vec2(1.0, 28.0)));
+        frame.contains(pointer).then_some(entry)
+    })
 }
 
 /// Loads again the library's files among `changed` (a file edited on disk), each in its tile.

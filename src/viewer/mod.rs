@@ -198,8 +198,6 @@ impl Viewer {
             library_view::Library::open(roots, crate::library::load::default_workers(), wake)?;
         self.library = Some(library);
         self.stage = Stage::new(Vec::new());
-        // From higher up than for one clip: rows of tiles, not a figure, to see.
-        self.camera.pitch = crate::library::grid::VIEW_PITCH_DEGREES.to_radians();
         self.clock.playing = true;
         self.fit_requested = true;
         Ok(())
@@ -389,13 +387,24 @@ impl Viewer {
             self.stage.build(self.clock.time(), &options);
         }
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
+        if self.fit_requested
+            && let Some(library) = self.library.as_ref().filter(|l| l.focus.is_none())
+        {
+            // The browser's own framing: its first rows, from the front.
+            crate::library::grid::frame(
+                &mut self.camera,
+                &library.cells(),
+                aspect,
+                crate::library::grid::ROWS_IN_VIEW,
+            );
+            self.fit_requested = false;
+            self.fit_whole_clip = false;
+        }
         if self.fit_requested {
             let bounds = match self.two_views() {
                 // Each view holds its own figure: both framed as if standing at A's place.
                 Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
-                None if self.fit_whole_clip || library_view::grid_shown(self) => {
-                    self.stage.bounds(self.copies)
-                }
+                None if self.fit_whole_clip => self.stage.bounds(self.copies),
                 None => self
                     .stage
                     .default_framing(self.copies, self.stage.shown_positions(0)),

@@ -341,7 +341,12 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
         viewer.follow_paused = true;
     }
     if response.hovered() {
-        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        let (mut scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        if super::library_view::grid_shown(viewer) && scroll != 0.0 {
+            // A browser: the wheel scrolls through the rows; Ctrl+wheel or a pinch zooms.
+            super::library_view::scroll(viewer, -scroll, height);
+            scroll = 0.0;
+        }
         let factor = zoom.recip() * (-scroll * 0.002).exp();
         if (factor - 1.0).abs() > 1e-4 {
             // Over compare's second view, towards the target: the point under the pointer
@@ -355,9 +360,17 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     if super::library_view::grid_shown(viewer) {
         super::library_view::labels(ui, viewer, rect);
+        if let Some(pointer) = response.hover_pos()
+            && let Some(entry) = super::library_view::tile_at(viewer, pointer)
+        {
+            response
+                .clone()
+                .on_hover_ui_at_pointer(|ui| super::library_view::details(ui, viewer, entry));
+        }
         if response.clicked()
             && let Some(pointer) = response.interact_pointer_pos()
             && let Some(entry) = super::library_view::tile_at(viewer, pointer)
+            && super::library_view::opens(viewer, entry)
         {
             super::library_view::focus(viewer, Some(entry));
         }

@@ -282,7 +282,7 @@ fn rotation_channels(joint: &Joint) -> (Vec<Axis>, Vec<usize>) {
 }
 
 /// Each joint with position channels: its X, Y, Z columns where present.
-fn position_columns(joint: &Joint) -> [Option<usize>; 3] {
+pub(super) fn position_columns(joint: &Joint) -> [Option<usize>; 3] {
     let mut columns = [None; 3];
     for channel in joint.channels() {
         if !channel.kind().is_rotation() {

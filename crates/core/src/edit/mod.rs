@@ -1,6 +1,9 @@
 //! Edits that make a new motion from a parsed one, each checked by FK before it is handed
-//! back: the conversions behind `kinema convert` and `Motion.convert` in Python.
+//! back: the conversions behind `kinema convert` and `Motion.convert` in Python, and the
+//! library tiles' motion played on the spot.
 
 mod convert;
+mod in_place;
 
 pub use convert::{ConvertError, ConvertOptions, Converted, Lengths, convert};
+pub use in_place::hold_roots_in_place;

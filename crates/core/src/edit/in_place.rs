@@ -1,0 +1,68 @@
+//! A motion played on the spot: each root's travel across the floor held, as the library's
+//! tiles show their clips, so a walk walks in its cell instead of out of it.
+
+use kinema_bvh::{Bvh, ModelError, Motion};
+
+use super::convert::position_columns;
+use crate::analysis::UpAxis;
+
+/// `bvh` with every root's position channels along the two floor axes (those beside `up`)
+/// held at their first frame's values. Its height (a jump, a crouch), its rotations (a turn
+/// on the spot) and every other joint stay as they are.
+pub fn hold_roots_in_place(bvh: &Bvh, up: UpAxis) -> Result<Bvh, ModelError> {
+    let skeleton = bvh.skeleton();
+    let motion = bvh.motion();
+    let mut values = motion.values().to_vec();
+    let width = motion.channel_count();
+    for root in skeleton.roots() {
+        let columns = position_columns(&skeleton.joints()[root]);
+        for (axis, column) in columns.into_iter().enumerate() {
+            let Some(column) = column.filter(|_| axis != up.index()) else {
+                continue;
+            };
+            let Some(&first) = values.get(column) else {
+                continue;
+            };
+            for row in values.chunks_exact_mut(width.max(1)) {
+                row[column] = first;
+            }
+        }
+    }
+    let held = Motion::new(motion.frame_time(), motion.frame_count(), width, values)?;
+    Bvh::new(skeleton.clone(), held)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::{Rig, TranslationMode};
+
+    #[test]
+    fn a_walk_stays_on_its_spot_and_keeps_its_height_and_turns() {
+        let path = kinema_testkit::file("corpus/mixamo_standard_walk.bvh").unwrap();
+        let walk = kinema_bvh::load(&path).unwrap();
+        let held = hold_roots_in_place(&walk, UpAxis::Y).unwrap();
+        let rig = Rig::new(walk.skeleton(), walk.motion()).unwrap();
+        let (mut a, mut b) = (rig.new_pose(), rig.new_pose());
+        let last = walk.motion().frame_count() - 1;
+        let root_at = |bvh: &Bvh, frame: usize, pose: &mut crate::pose::Pose| {
+            rig.evaluate_values(
+                bvh.motion().frame(frame).unwrap(),
+                TranslationMode::Auto,
+                pose,
+            );
+            pose.position(0)
+        };
+        let travel = root_at(&walk, last, &mut a) - root_at(&walk, 0, &mut b);
+        assert!(travel.length() > 50.0, "the walk travels {travel}");
+        let (start, end) = (root_at(&held, 0, &mut a), root_at(&held, last, &mut b));
+        assert_eq!((start.x, start.z), (end.x, end.z), "held on the floor");
+        assert_eq!(
+            end.y,
+            root_at(&walk, last, &mut a).y,
+            "its height still moves"
+        );
+        let rotations = |bvh: &Bvh| bvh.motion().frame(last).unwrap()[3..6].to_vec();
+        assert_eq!(rotations(&held), rotations(&walk));
+    }
+}
