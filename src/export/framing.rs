@@ -185,4 +185,55 @@ mod tests {
         assert_eq!(spread(&times[..3], 5), [0.0, 1.0, 2.0]);
         assert!(spread(&[], 5).is_empty());
     }
+
+    fn stage_of(relative: &str) -> Option<Stage> {
+        let path = kinema_testkit::file(relative)?;
+        let bvh = kinema_bvh::load(&path).unwrap();
+        let file = crate::motion_file::MotionFile::from_path(path, bvh);
+        let character = crate::stage::Character::new(
+            file,
+            0,
+            crate::stage::UpChoice::Auto,
+            crate::pose::TranslationMode::Auto,
+        )
+        .unwrap();
+        Some(Stage::new(vec![character]))
+    }
+
+    #[test]
+    fn an_export_follows_a_motion_that_travels_unless_told_otherwise() {
+        let Some(walk) = stage_of("wild/lafan1_walk4_subject1.bvh") else {
+            eprintln!("skipped: the LAFAN1 walk is only in ../shared");
+            return;
+        };
+        let jacks = stage_of("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+        let options = StageOptions::default();
+        let automatic = CameraSettings {
+            follow_when_travelling: true,
+            ..CameraSettings::default()
+        };
+        let times = [0.0, 10.0, 20.0];
+        let follow = |stage: &Stage, settings: &CameraSettings| {
+            plan(stage, &options, settings, &times, 16.0 / 9.0).follow
+        };
+        let followed = follow(&walk, &automatic).expect("a walk across a room is followed");
+        assert_eq!(followed.smoothing, AUTOMATIC_FOLLOW_SMOOTHING);
+        assert!(
+            follow(&jacks, &automatic).is_none(),
+            "jumping jacks stay put"
+        );
+        let still = CameraSettings {
+            follow_when_travelling: false,
+            ..automatic
+        };
+        assert!(follow(&walk, &still).is_none(), "--no-follow");
+        let turning = CameraSettings {
+            turntable_degrees_per_second: Some(30.0),
+            ..automatic
+        };
+        assert!(
+            follow(&walk, &turning).is_none(),
+            "a turntable holds its centre"
+        );
+    }
 }
