@@ -55,6 +55,11 @@ fn a_walk_across_a_room_is_framed_at_the_figure_s_height_and_followed() {
     assert!(viewer.stage.travels(1), "163 s of walking travels");
     assert!(viewer.follows_root(), "followed without asking");
     let (height, middle) = figure_on_screen(viewer);
+    eprintln!(
+        "LAFAN1 walk at 1280x760: the figure is {:.0}% of the 3D view's {:.0} points",
+        height * 100.0,
+        viewer.viewport.height()
+    );
     assert!(
         height > 0.4,
         "the figure is {:.0}% of the view's height, not readable",
@@ -76,6 +81,11 @@ fn a_walk_across_a_room_is_framed_at_the_figure_s_height_and_followed() {
     harness.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::F);
     harness.run_steps(2);
     let (whole_height, _) = figure_on_screen(harness.state());
+    eprintln!(
+        "a minute in, followed: {:.0}%; the whole clip (Shift+F): {:.0}%",
+        later_height * 100.0,
+        whole_height * 100.0
+    );
     assert!(!harness.state().follows_root());
     assert!(
         whole_height < later_height * 0.6,

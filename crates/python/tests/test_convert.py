@@ -115,6 +115,32 @@ def test_up_axis(source_up, target_up, ref):
     ref.assert_close(same.positions(frames), m.positions(frames), ref.tolerance(m), "unturned")
 
 
+# Where each axis direction's figure has the original (y-up) height, as convert turns it:
+# the display turn of each axis (kinema_core's UpAxis::y_up_from_file), inverted.
+_HEIGHT_COMPONENT = {"x": (0, 1), "-x": (0, -1), "y": (1, 1), "-y": (1, -1), "z": (2, 1), "-z": (2, -1)}
+
+
+@pytest.mark.parametrize("target_up", sorted(_HEIGHT_COMPONENT))
+def test_up_axis_with_a_sign(target_up, ref):
+    m = _first(ref, lambda m: m.up_axis == "y" and _turnable(m), "y-up with a turnable root")
+    turned = m.convert(up=target_up)
+    assert turned.up_axis == target_up
+    assert turned.height == pytest.approx(m.height, rel=1e-3)
+    frames = range(min(m.frame_count, 50))
+    axis, sign = _HEIGHT_COMPONENT[target_up]
+    original, moved = m.positions(frames), turned.positions(frames)
+    # Heights come out along the axis asked for, with its sign; distances stay.
+    np.testing.assert_allclose(sign * moved[..., axis], original[..., 1], atol=10 * ref.tolerance(m))
+    np.testing.assert_allclose(
+        np.linalg.norm(moved - moved[:, :1], axis=-1),
+        np.linalg.norm(original - original[:, :1], axis=-1),
+        atol=10 * ref.tolerance(m),
+    )
+    # And back again.
+    back = turned.convert(up="y")
+    ref.assert_close(back.positions(frames), original, 10 * ref.tolerance(m), "back to y")
+
+
 @pytest.mark.parametrize("mode", ["add", "replace"])
 def test_translation_rewrite(mode, ref):
     m = ref.load(ref.need_file("synthetic_add_deltas.bvh"))
