@@ -6,6 +6,7 @@ mod compare;
 mod contact_sheet;
 mod convert;
 mod export;
+mod fix;
 mod info;
 mod lint;
 pub mod look;
@@ -107,6 +108,10 @@ pub enum Command {
     /// Trim, resample, scale, reorient, rewrite translations or rename joints, into a new
     /// BVH file checked against the original.
     Convert(convert::ConvertArgs),
+    /// Repair what lint finds: Euler wraps and flips, frozen runs and NaN, spikes (the
+    /// default), and on request the motion in place, on the floor or facing a way; checked by
+    /// FK before it is written.
+    Fix(fix::FixArgs),
     /// Register Kinema for .bvh files for this user (Linux desktops): MIME type, desktop
     /// entry, icons, default application.
     InstallDesktop,
@@ -256,6 +261,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         ),
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Convert(args)) => convert::run(&args),
+        Some(Command::Fix(args)) => fix::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Lint { files, json }) => lint::run(&files, json),
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),

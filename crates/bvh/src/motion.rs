@@ -371,7 +371,8 @@ impl MotionBuilder {
         let leftover = values.len() % channel_count;
         values.truncate(complete * channel_count);
         if let Some(first) = self.non_finite.take() {
-            let count = hold_non_finite(&mut values, channel_count);
+            let held = hold_non_finite(&mut values, channel_count);
+            let count = held.count;
             // The first non-finite value in the stream is among the kept ones whenever any
             // is, since only a suffix of the stream is ever dropped.
             if count > 0 {
@@ -381,6 +382,7 @@ impl MotionBuilder {
                     kind: WarningKind::NonFiniteValues {
                         count,
                         first: first.token,
+                        held: held.positions,
                     },
                 });
             }
@@ -419,15 +421,31 @@ impl MotionBuilder {
 /// Replaces each NaN placeholder by the value of the same channel one frame earlier (0 in
 /// the first frame); returns how many there were. Front to back, so a run of them in one
 /// channel holds the last real value.
-fn hold_non_finite(values: &mut [f32], channel_count: usize) -> usize {
-    let mut count = 0;
+fn hold_non_finite(values: &mut [f32], channel_count: usize) -> Held {
+    let mut held = Held {
+        count: 0,
+        positions: Vec::new(),
+    };
     for index in 0..values.len() {
         if values[index].is_nan() {
-            count += 1;
+            held.count += 1;
+            if held.positions.len() < HELD_POSITIONS_KEPT {
+                held.positions.push(index);
+            }
             values[index] = index
                 .checked_sub(channel_count)
                 .map_or(0.0, |previous| values[previous]);
         }
     }
-    count
+    held
+}
+
+/// How many replaced values' positions a warning keeps: every one in any real file, and a
+/// bound on the memory a file of nothing but `nan` can take.
+pub const HELD_POSITIONS_KEPT: usize = 1 << 16;
+
+/// What `hold_non_finite` replaced: how many, and where (the first `HELD_POSITIONS_KEPT`).
+struct Held {
+    count: usize,
+    positions: Vec<usize>,
 }

@@ -127,6 +127,9 @@ pub enum WarningKind {
         count: usize,
         /// The first, as written.
         first: String,
+        /// Where they are in `Motion::values` (frame × channels + channel), the first
+        /// 65,536 (a bound for a file of nothing but `nan`): what `kinema fix --fill` mends.
+        held: Vec<usize>,
     },
 }
 
@@ -207,7 +210,7 @@ impl fmt::Display for WarningKind {
                 plural(*values, "value", "values"),
                 plural(*frames, "frame", "frames"),
             ),
-            WarningKind::NonFiniteValues { count, first } => write!(
+            WarningKind::NonFiniteValues { count, first, .. } => write!(
                 f,
                 "{} not a finite 32-bit number (the first is `{first}`); each was replaced \
                  by its channel's value in the previous frame (0 in the first frame)",

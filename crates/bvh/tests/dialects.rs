@@ -561,7 +561,11 @@ fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunkin
             warning.kind(),
             &WarningKind::NonFiniteValues {
                 count: 2,
-                first: first.into()
+                first: first.into(),
+                held: specials
+                    .iter()
+                    .map(|&(row, column)| row * 9 + column)
+                    .collect(),
             }
         );
         for &(row, column) in specials {

@@ -9,6 +9,7 @@ mod arrays;
 mod batch;
 mod build;
 mod errors;
+mod fixes;
 mod motion;
 mod tools;
 

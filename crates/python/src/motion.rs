@@ -443,7 +443,7 @@ impl Motion {
 
     /// A new motion, converted as `kinema convert` converts (and checked by FK the same
     /// way): `trim=(start, end)` frames (end excluded), `fps`, `scale` or `units` ("m", "cm",
-    /// "mm", "in"), `up` ("y" or "z"), `translation` ("replace" or "add"), `rename`
+    /// "mm", "in"), `up` ("x", "-x", "y", "-y", "z" or "-z"), `translation` ("replace" or "add"), `rename`
     /// ({old: new}).
     #[pyo3(signature = (*, trim = None, fps = None, scale = None, units = None, up = None, translation = None, rename = None))]
     #[allow(clippy::too_many_arguments)]
@@ -468,6 +468,36 @@ impl Motion {
             rename: rename.unwrap_or_default().into_iter().collect(),
         };
         tools::convert(py, self, request)
+    }
+
+    /// What lint finds, repaired (as `kinema fix`): with no fix named, the safe ones
+    /// (`unroll`: Euler continuity; `fill`: frozen runs and NaN bridged; `despike`: pops
+    /// that return); naming any runs only those. `in_place` (with `keep_facing`), `ground`
+    /// and `face` (a horizontal axis: "x", "-z", …) place the motion. Checked by FK like
+    /// `convert`. Returns the fixed motion and a dict per change.
+    #[pyo3(signature = (*, unroll = false, fill = false, despike = false, in_place = false, keep_facing = false, ground = false, face = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn fix<'py>(
+        &self,
+        py: Python<'py>,
+        unroll: bool,
+        fill: bool,
+        despike: bool,
+        in_place: bool,
+        keep_facing: bool,
+        ground: bool,
+        face: Option<String>,
+    ) -> PyResult<(Motion, Vec<Bound<'py, PyDict>>)> {
+        let request = crate::fixes::FixRequest {
+            unroll,
+            fill,
+            despike,
+            in_place,
+            keep_facing,
+            ground,
+            face,
+        };
+        crate::fixes::fix(py, self, request)
     }
 
     /// A motion from arrays: `names` (J), `parents` (J,) in pre-order with -1 for a root,

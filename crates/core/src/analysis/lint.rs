@@ -116,6 +116,9 @@ impl FindingKind {
 pub struct Finding {
     /// 0-based, as `kinema positions`.
     pub frame: usize,
+    /// The last frame it covers: `frame` but for a frozen run, whose last identical row
+    /// this is.
+    pub last_frame: usize,
     pub time: f64,
     pub joint: String,
     pub kind: FindingKind,
@@ -146,6 +149,7 @@ pub fn lint(bvh: &Bvh, rig: &Rig, thresholds: &Thresholds) -> Vec<Finding> {
         if let WarningKind::NonFiniteValues { .. } = warning.kind() {
             findings.push(Finding {
                 frame: 0,
+                last_frame: 0,
                 time: 0.0,
                 joint: String::new(),
                 kind: FindingKind::NonFinite,
@@ -247,6 +251,7 @@ impl Context<'_> {
     fn finding(&self, frame: usize, point: usize, kind: FindingKind, detail: String) -> Finding {
         Finding {
             frame,
+            last_frame: frame,
             time: frame as f64 * self.frame_time,
             joint: self.rig.point_names()[point].clone(),
             kind,
@@ -366,7 +371,7 @@ impl Context<'_> {
                 (None, None) => false,
             };
             if frozen {
-                findings.push(self.finding(
+                let mut finding = self.finding(
                     start,
                     0,
                     FindingKind::Frozen,
@@ -375,7 +380,9 @@ impl Context<'_> {
                         length as f64 * self.frame_time,
                         frame - 1
                     ),
-                ));
+                );
+                finding.last_frame = frame - 1;
+                findings.push(finding);
             }
             start = frame;
         }

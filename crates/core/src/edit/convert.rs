@@ -272,7 +272,7 @@ fn resample(
 }
 
 /// A joint's rotation axes and their motion columns, in CHANNELS order.
-fn rotation_channels(joint: &Joint) -> (Vec<Axis>, Vec<usize>) {
+pub(super) fn rotation_channels(joint: &Joint) -> (Vec<Axis>, Vec<usize>) {
     joint
         .channels()
         .iter()
@@ -359,7 +359,11 @@ fn apply_scale(joints: &mut [Joint], end_sites: &mut [EndSite], rows: &mut [Vec<
 /// Turns every root (its OFFSET, position channels and rotation) by `turn`; the joints below
 /// follow through FK. A root needs three rotation channels, and all three position channels
 /// or none, for the turn to be written exactly.
-fn reorient(joints: &mut [Joint], rows: &mut [Vec<f32>], turn: DQuat) -> Result<(), ConvertError> {
+pub(super) fn reorient(
+    joints: &mut [Joint],
+    rows: &mut [Vec<f32>],
+    turn: DQuat,
+) -> Result<(), ConvertError> {
     if turn == DQuat::IDENTITY {
         return Ok(());
     }

@@ -3,7 +3,9 @@
 //! library tiles' motion played on the spot.
 
 mod convert;
+mod fix;
 mod in_place;
 
 pub use convert::{ConvertError, ConvertOptions, Converted, Lengths, convert};
+pub use fix::{Change, FixError, FixOptions, Fixed, fix};
 pub use in_place::hold_roots_in_place;

@@ -132,6 +132,23 @@ class Motion:
         ``trim=(start, end)`` (end excluded), resampled at ``fps`` (slerp), lengths times
         ``scale`` or into ``units``, stood ``up`` the axis given, position channels
         rewritten to mean ``translation``, joints renamed. ValueError for a bad option."""
+    def fix(
+        self,
+        *,
+        unroll: bool = False,
+        fill: bool = False,
+        despike: bool = False,
+        in_place: bool = False,
+        keep_facing: bool = False,
+        ground: bool = False,
+        face: Optional[Literal["x", "-x", "y", "-y", "z", "-z"]] = None,
+    ) -> tuple[Motion, list[dict[str, Any]]]:
+        """What lint finds, repaired as ``kinema fix`` does. With no fix named, the safe ones:
+        ``unroll`` (Euler continuity, positions unchanged), ``fill`` (frozen runs and NaN
+        bridged by slerp and lerp), ``despike`` (pops that return); naming any runs only those.
+        ``in_place`` (turns kept with ``keep_facing``), ``ground`` and ``face`` place the
+        motion. Returns the fixed motion and a dict per change: "fix", "joint" ("" for every
+        joint), "first_frame", "last_frame", "detail". ValueError for a fix that cannot apply."""
     @staticmethod
     def from_arrays(
         names: Sequence[str],
