@@ -5,12 +5,7 @@ mod common;
 use std::process::{Command, Output};
 use std::time::Instant;
 
-fn kinema(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::kinema;
 
 fn stdout(output: &Output) -> String {
     String::from_utf8(output.stdout.clone()).unwrap()

@@ -6,16 +6,10 @@ mod common;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use kinema_bvh::{Bvh, Motion};
 
-fn kinema(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::kinema;
 
 fn walk() -> String {
     common::file("corpus/cmu_12_01_walk_crlf.bvh")

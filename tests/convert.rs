@@ -4,21 +4,11 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn kinema(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::kinema;
 
 fn out_dir(name: &str) -> PathBuf {
-    kinema_testkit::fresh_dir(
-        PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-            .join("convert")
-            .join(name),
-    )
+    common::out_dir("convert", name)
 }
 
 fn vendored(name: &str) -> String {

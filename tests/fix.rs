@@ -6,25 +6,15 @@
 mod common;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use kinema::analysis::lint::{FindingKind, Thresholds, lint};
 use kinema::edit::{FixOptions, fix};
 use kinema::pose::{Rig, TranslationMode};
 
-fn kinema(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinema"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::kinema;
 
 fn out_dir(name: &str) -> PathBuf {
-    kinema_testkit::fresh_dir(
-        PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-            .join("fix")
-            .join(name),
-    )
+    common::out_dir("fix", name)
 }
 
 const FLIP_FRAME: usize = 40;

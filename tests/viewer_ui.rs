@@ -11,7 +11,9 @@ use kinema::motion_file::MotionFile;
 
 use kinema::viewer::Viewer;
 
-use common::ui::{finish_library, harness, library_folder, rendered_harness, viewer};
+use common::ui::{
+    finish_library, harness, library_folder, library_harness, rendered_harness, viewer,
+};
 
 #[test]
 fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {
@@ -1155,12 +1157,7 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
 
 #[test]
 fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
-    let dir = library_folder("library-browser", 100);
-    let mut viewer = Viewer::new(Vec::new(), 1);
-    viewer.open_library(&[dir], || {}).unwrap();
-    let mut harness = harness(viewer);
-    harness.set_size(egui::vec2(1280.0, 800.0));
-    finish_library(&mut harness);
+    let mut harness = library_harness("library-browser", 100);
     let state = harness.state();
     let library = state.library.as_ref().unwrap();
     // A browser: equal cells, the first rows in view, each figure fitted to its cell (one
@@ -1210,12 +1207,7 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
 
 #[test]
 fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
-    let dir = library_folder("library-100", 100);
-    let mut viewer = Viewer::new(Vec::new(), 1);
-    viewer.open_library(&[dir], || {}).unwrap();
-    let mut harness = harness(viewer);
-    harness.set_size(egui::vec2(1280.0, 800.0));
-    finish_library(&mut harness);
+    let mut harness = library_harness("library-100", 100);
     let state = harness.state();
     let library = state.library.as_ref().unwrap();
     assert_eq!(library.entries.len(), 102);

@@ -61,17 +61,16 @@ pub fn run(args: &FixArgs) -> anyhow::Result<ExitCode> {
     let Some(bvh) = super::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
-    let named = args.unroll || args.fill || args.despike;
-    let placing = args.in_place || args.ground || args.face.is_some();
     let options = FixOptions {
-        unroll: args.unroll || !(named || placing),
-        fill: args.fill || !(named || placing),
-        despike: args.despike || !(named || placing),
+        unroll: args.unroll,
+        fill: args.fill,
+        despike: args.despike,
         in_place: args.in_place,
         keep_facing: args.keep_facing,
         ground: args.ground,
         face: args.face,
-    };
+    }
+    .or_safe_fixes();
     let fixed = edit::fix(&bvh, &options).map_err(|error| {
         anyhow::anyhow!("{}: {error}; nothing was written", args.input.display())
     })?;

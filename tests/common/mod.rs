@@ -10,6 +10,23 @@ pub use kinema_testkit::{file, file_name, require_file, set_name, valid_files};
 
 pub mod ui;
 
+/// `kinema ARGS…`, run to the end: the binary these tests were built with.
+pub fn kinema(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_kinema"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// An empty folder for a test's files, `target/tmp/GROUP/NAME`.
+pub fn out_dir(group: &str, name: &str) -> std::path::PathBuf {
+    kinema_testkit::fresh_dir(
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(group)
+            .join(name),
+    )
+}
+
 /// An X server of our own, killed when dropped.
 pub struct Xvfb {
     process: Child,

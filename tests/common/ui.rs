@@ -130,3 +130,15 @@ pub fn finish_library(harness: &mut Harness<'static, Viewer>) {
     }
     harness.run_steps(3);
 }
+
+/// A viewer on the library view of `library_folder(name, count)`, in a 1280×800 harness,
+/// every file loaded.
+pub fn library_harness(name: &str, count: usize) -> Harness<'static, Viewer> {
+    let dir = library_folder(name, count);
+    let mut viewer = Viewer::new(Vec::new(), 1);
+    viewer.open_library(&[dir], || {}).unwrap();
+    let mut harness = harness(viewer);
+    harness.set_size(egui::vec2(1280.0, 800.0));
+    finish_library(&mut harness);
+    harness
+}

@@ -1,5 +1,5 @@
-//! `Motion.fix`: `kinema fix` for Python, the same core fixes and the same rule for which
-//! run: with none named, the safe ones (unroll, fill, despike); naming any runs only those.
+//! `Motion.fix`: `kinema fix` for Python, the same core fixes under the same rule for which
+//! run (`FixOptions::or_safe_fixes`).
 
 use kinema_core::analysis::UpAxis;
 use kinema_core::edit::{self, FixOptions};
@@ -10,25 +10,15 @@ use pyo3::types::PyDict;
 use crate::errors;
 use crate::motion::Motion;
 
-/// What the Python call asked for.
-pub struct FixRequest {
-    pub unroll: bool,
-    pub fill: bool,
-    pub despike: bool,
-    pub in_place: bool,
-    pub keep_facing: bool,
-    pub ground: bool,
-    pub face: Option<String>,
-}
-
 /// The fixed motion and what changed: a dict per change (`fix`, `joint`, `first_frame`,
-/// `last_frame`, `detail`; `joint` is "" for every joint).
+/// `last_frame`, `detail`; `joint` is "" for every joint). `face` is an axis name.
 pub fn fix<'py>(
     py: Python<'py>,
     motion: &Motion,
-    request: FixRequest,
+    options: FixOptions,
+    face: Option<&str>,
 ) -> PyResult<(Motion, Vec<Bound<'py, PyDict>>)> {
-    let face = match request.face.as_deref() {
+    let face = match face {
         None => None,
         Some(name) => Some(UpAxis::from_name(name).ok_or_else(|| {
             PyValueError::new_err(format!(
@@ -36,23 +26,12 @@ pub fn fix<'py>(
             ))
         })?),
     };
-    if request.keep_facing && !request.in_place {
+    if options.keep_facing && !options.in_place {
         return Err(PyValueError::new_err(
             "keep_facing: only with in_place=True",
         ));
     }
-    let named = request.unroll || request.fill || request.despike;
-    let placing = request.in_place || request.ground || face.is_some();
-    let safe = !(named || placing);
-    let options = FixOptions {
-        unroll: request.unroll || safe,
-        fill: request.fill || safe,
-        despike: request.despike || safe,
-        in_place: request.in_place,
-        keep_facing: request.keep_facing,
-        ground: request.ground,
-        face,
-    };
+    let options = FixOptions { face, ..options }.or_safe_fixes();
     let fixed = py
         .detach(|| edit::fix(&motion.bvh, &options))
         .map_err(errors::value_error)?;

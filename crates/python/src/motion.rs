@@ -488,16 +488,16 @@ impl Motion {
         ground: bool,
         face: Option<String>,
     ) -> PyResult<(Motion, Vec<Bound<'py, PyDict>>)> {
-        let request = crate::fixes::FixRequest {
+        let options = kinema_core::edit::FixOptions {
             unroll,
             fill,
             despike,
             in_place,
             keep_facing,
             ground,
-            face,
+            face: None,
         };
-        crate::fixes::fix(py, self, request)
+        crate::fixes::fix(py, self, options, face.as_deref())
     }
 
     /// A motion from arrays: `names` (J), `parents` (J,) in pre-order with -1 for a root,

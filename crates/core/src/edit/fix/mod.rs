@@ -54,6 +54,21 @@ impl FixOptions {
             ..FixOptions::default()
         }
     }
+
+    /// The rule of `kinema fix` and `Motion.fix`: with no fix named, the safe ones; naming
+    /// any (a repair or a placing) applies only those named.
+    pub fn or_safe_fixes(self) -> FixOptions {
+        let named = self.unroll || self.fill || self.despike;
+        let placing = self.in_place || self.ground || self.face.is_some();
+        if named || placing {
+            self
+        } else {
+            FixOptions {
+                keep_facing: self.keep_facing,
+                ..FixOptions::default()
+            }
+        }
+    }
 }
 
 /// One change a fix made: to `joint` (empty: every joint), over `frames`.
