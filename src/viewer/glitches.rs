@@ -85,12 +85,17 @@ fn color(kind: FindingKind) -> Color32 {
 /// The side panel's section: per file, a count and the list; the thresholds below.
 pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let mut jump: Option<(usize, Finding)> = None;
+    let mut fix: Option<(usize, Vec<Finding>)> = None;
+    let mut history = None;
+    let mut save_as = None;
     let characters = &viewer.stage.characters;
+    let edits = &viewer.edits;
     let all = viewer.glitches.findings(characters);
     egui::CollapsingHeader::new(RichText::new("Glitches").heading())
         .id_salt("glitches")
         .default_open(true)
         .show(ui, |ui| {
+            history = undo_redo(ui, edits);
             for (index, (character, findings)) in characters.iter().zip(all).enumerate() {
                 let Some(findings) = findings else { continue };
                 let errors = findings.iter().filter(|f| f.kind.is_error()).count();
@@ -101,7 +106,25 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 if characters.len() > 1 {
                     ui.label(RichText::new(character.name()).strong());
                 }
-                ui.label(summary);
+                ui.horizontal(|ui| {
+                    ui.label(summary);
+                    if edits.edited(index)
+                        && ui
+                            .small_button("Save as…")
+                            .on_hover_text("Write the fixed motion to a new file")
+                            .clicked()
+                    {
+                        save_as = Some(index);
+                    }
+                });
+                if let Some(kind) = fix_all_buttons(ui, findings) {
+                    let of_kind = findings
+                        .iter()
+                        .filter(|f| f.kind == kind)
+                        .cloned()
+                        .collect();
+                    fix = Some((index, of_kind));
+                }
                 egui::ScrollArea::vertical()
                     .id_salt(("glitch list", index))
                     .max_height(LIST_HEIGHT)
@@ -114,15 +137,25 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
                                 finding.joint,
                                 finding.kind.name()
                             );
-                            let row = ui
-                                .selectable_label(
-                                    false,
-                                    RichText::new(text).color(color(finding.kind)),
-                                )
-                                .on_hover_text(&finding.detail);
-                            if row.clicked() {
-                                jump = Some((index, finding.clone()));
-                            }
+                            ui.horizontal(|ui| {
+                                let row = ui
+                                    .selectable_label(
+                                        false,
+                                        RichText::new(text).color(color(finding.kind)),
+                                    )
+                                    .on_hover_text(&finding.detail);
+                                if row.clicked() {
+                                    jump = Some((index, finding.clone()));
+                                }
+                                if crate::edit::fixable(finding.kind)
+                                    && ui
+                                        .small_button("Fix")
+                                        .on_hover_text(fix_hint(finding.kind))
+                                        .clicked()
+                                {
+                                    fix = Some((index, vec![finding.clone()]));
+                                }
+                            });
                         }
                     });
             }
@@ -130,7 +163,82 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
     if let Some((character, finding)) = jump {
         go_to(viewer, character, &finding);
     }
+    if let Some((character, findings)) = fix {
+        viewer.fix_findings(character, &findings);
+    }
+    match history {
+        Some(History::Undo) => viewer.undo(),
+        Some(History::Redo) => viewer.redo(),
+        None => {}
+    }
+    if let Some(index) = save_as {
+        viewer
+            .edits
+            .open_save_as(index, &viewer.stage.characters[index].file);
+    }
     thresholds(ui, viewer);
+}
+
+enum History {
+    Undo,
+    Redo,
+}
+
+/// Undo and Redo, shown once there is an edit.
+fn undo_redo(ui: &mut egui::Ui, edits: &super::edits::EditHistory) -> Option<History> {
+    let (undo, redo) = (edits.can_undo(), edits.can_redo());
+    if undo.is_none() && redo.is_none() {
+        return None;
+    }
+    let mut chosen = None;
+    ui.horizontal(|ui| {
+        let button = ui
+            .add_enabled(undo.is_some(), egui::Button::new("Undo"))
+            .on_hover_text(format!("Ctrl+Z: {}", undo.unwrap_or("nothing to undo")));
+        if button.clicked() {
+            chosen = Some(History::Undo);
+        }
+        let button = ui
+            .add_enabled(redo.is_some(), egui::Button::new("Redo"))
+            .on_hover_text(format!(
+                "Ctrl+Shift+Z: {}",
+                redo.unwrap_or("nothing to redo")
+            ));
+        if button.clicked() {
+            chosen = Some(History::Redo);
+        }
+    });
+    chosen
+}
+
+/// "Fix all N …" for each kind with a fix that has more than one finding; the kind clicked.
+fn fix_all_buttons(ui: &mut egui::Ui, findings: &[Finding]) -> Option<FindingKind> {
+    let mut clicked = None;
+    ui.horizontal_wrapped(|ui| {
+        for kind in FindingKind::ALL {
+            let count = findings.iter().filter(|f| f.kind == kind).count();
+            if count > 1
+                && crate::edit::fixable(kind)
+                && ui
+                    .small_button(format!("Fix all {count} ({})", kind.name()))
+                    .on_hover_text(fix_hint(kind))
+                    .clicked()
+            {
+                clicked = Some(kind);
+            }
+        }
+    });
+    clicked
+}
+
+fn fix_hint(kind: FindingKind) -> &'static str {
+    match kind {
+        FindingKind::RotationPop | FindingKind::RootPop => {
+            "Bridge the frames from the pop to its return (if it returns within 4 frames)"
+        }
+        FindingKind::Frozen => "Bridge the frozen run from the good frames on either side",
+        _ => "Bridge the values written as NaN or inf",
+    }
 }
 
 /// Shows a finding: its frame, paused, with its joint selected (so the curves show it).

@@ -8,6 +8,7 @@ pub mod compare_panel;
 pub mod curve_data;
 pub mod curves;
 pub mod document;
+pub mod edits;
 pub mod export_dialog;
 pub mod glitches;
 pub mod gpu_posing;
@@ -140,6 +141,8 @@ pub struct Viewer {
     pub curves: curves::CurvesPanel,
     /// The glitch finder: its thresholds and each file's findings.
     pub glitches: glitches::GlitchPanel,
+    /// Fixes made in the viewer, to undo and redo.
+    pub edits: edits::EditHistory,
     /// Compare: B against a reference A, with two or more files open.
     pub compare: compare_panel::ComparePanel,
     /// The library view (`kinema DIR`): every clip under some folders as tiles.
@@ -179,6 +182,7 @@ impl Viewer {
             follow_paused: false,
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
+            edits: edits::EditHistory::default(),
             compare: compare_panel::ComparePanel::default(),
             library: None,
             gpu_fk_error: None,
@@ -206,6 +210,8 @@ impl Viewer {
     /// Shows `files` instead of what was shown, side by side on one timeline. The clock
     /// keeps its time when the same files come back (a reload).
     pub fn replace_files(&mut self, files: Vec<MotionFile>) {
+        // Files read again (opened, or changed on disk) start a new history.
+        self.edits.clear();
         let up = self.view.up;
         self.show_files(files.into_iter().map(|file| (file, up)).collect());
     }

@@ -41,6 +41,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
     super::export_dialog::window(ui.ctx(), viewer);
+    super::edits::save_as_window(ui.ctx(), viewer);
 }
 
 fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
@@ -49,7 +50,12 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         return;
     }
     let mut back_to_library = false;
+    let (mut undo, mut redo) = (false, false);
     ctx.input_mut(|input| {
+        // Ctrl+Shift+Z before Ctrl+Z, which matches it too (egui ignores an extra Shift).
+        redo = input.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
+            || input.consume_key(Modifiers::COMMAND, Key::Y);
+        undo = input.consume_key(Modifiers::COMMAND, Key::Z);
         let clock = &mut viewer.clock;
         if input.consume_key(Modifiers::NONE, Key::Space) {
             clock.toggle_play();
@@ -142,6 +148,12 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
     });
     if back_to_library {
         super::library_view::focus(viewer, None);
+    }
+    if undo {
+        viewer.undo();
+    }
+    if redo {
+        viewer.redo();
     }
 }
 
@@ -521,6 +533,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("5", "orthographic / perspective"),
     ("F", "frame the figure (followed when it travels)"),
     ("Shift+F", "frame the whole clip, camera still"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a fix"),
     ("O", "onion skin on / off"),
     ("T", "trails on / off"),
     ("Ctrl+O", "open files"),

@@ -7,5 +7,5 @@ mod fix;
 mod in_place;
 
 pub use convert::{ConvertError, ConvertOptions, Converted, Lengths, convert};
-pub use fix::{Change, FixError, FixOptions, Fixed, fix};
+pub use fix::{Change, FixError, FixOptions, Fixed, fix, fix_findings, fixable};
 pub use in_place::hold_roots_in_place;

@@ -12,7 +12,7 @@ use std::ops::RangeInclusive;
 
 use kinema_bvh::{Bvh, EndSite, Joint, Motion, Skeleton};
 
-use crate::analysis::lint::{Thresholds, lint};
+use crate::analysis::lint::{Finding, FindingKind, Thresholds, lint};
 use crate::analysis::{UpAxis, stature};
 use crate::pose::{Rig, RigError, TranslationMode};
 
@@ -107,6 +107,36 @@ pub enum FixError {
 /// Applies `options` to `original` and checks the result.
 pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
     let rig = Rig::new(original.skeleton(), original.motion())?;
+    let findings = lint(original, &rig, &Thresholds::default());
+    fix_with(original, options, &findings)
+}
+
+/// Whether a finding of this kind has a fix: pops (when they return), frozen runs and
+/// non-finite values.
+pub fn fixable(kind: FindingKind) -> bool {
+    matches!(
+        kind,
+        FindingKind::RotationPop
+            | FindingKind::RootPop
+            | FindingKind::Frozen
+            | FindingKind::NonFinite
+    )
+}
+
+/// Repairs just `findings` (the viewer's Fix and "Fix all of this kind"), each with the fix
+/// for its kind, checked as `fix` is.
+pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixError> {
+    let kinds = |wanted: &[FindingKind]| findings.iter().any(|f| wanted.contains(&f.kind));
+    let options = FixOptions {
+        fill: kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
+        despike: kinds(&[FindingKind::RotationPop, FindingKind::RootPop]),
+        ..FixOptions::none()
+    };
+    fix_with(original, &options, findings)
+}
+
+fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Result<Fixed, FixError> {
+    let rig = Rig::new(original.skeleton(), original.motion())?;
     let motion = original.motion();
     let figure = stature(&rig, motion, TranslationMode::Auto);
     let mut joints: Vec<Joint> = original.skeleton().joints().to_vec();
@@ -118,14 +148,13 @@ pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
         .map(<[f32]>::to_vec)
         .collect();
     rows.truncate(motion.frame_count());
-    let findings = lint(original, &rig, &Thresholds::default());
     let mut changes = Vec::new();
     if options.fill {
         repair::fill(
             &rig,
             &joints,
             &mut rows,
-            &findings,
+            findings,
             original.warnings(),
             &mut changes,
         );
@@ -135,7 +164,7 @@ pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
             &rig,
             &joints,
             &mut rows,
-            &findings,
+            findings,
             figure.height,
             &mut changes,
         );

@@ -1,0 +1,263 @@
+//! Fixing in the viewer: a finding's Fix (or "Fix all" of a kind) replaces that file's motion
+//! with `edit::fix_findings`'s, checked as `kinema fix` checks; each edit keeps the motion it
+//! replaced, so Undo and Redo (Ctrl+Z, Ctrl+Shift+Z) step through them, and Save as… writes
+//! the edited motion through the writer, never over the original without asking.
+
+use std::path::{Path, PathBuf};
+
+use kinema_bvh::Bvh;
+
+use super::Viewer;
+use crate::analysis::lint::Finding;
+use crate::motion_file::MotionFile;
+use crate::stage::UpChoice;
+
+/// One edit of one file's motion: what it was and what it became.
+#[derive(Clone, Debug)]
+pub struct Edit {
+    pub character: usize,
+    pub before: Bvh,
+    pub after: Bvh,
+    /// What it did, for the Undo button's tooltip and the notice.
+    pub summary: String,
+}
+
+/// The edits made since the files were opened, in order, and those undone (to redo); and
+/// the Save as… window, when open.
+#[derive(Clone, Debug, Default)]
+pub struct EditHistory {
+    done: Vec<Edit>,
+    undone: Vec<Edit>,
+    pub save_as: Option<SaveAs>,
+}
+
+/// The Save as… window: which file, where to, and whether an existing file may go.
+#[derive(Clone, Debug)]
+pub struct SaveAs {
+    pub character: usize,
+    pub path: String,
+    pub overwrite: bool,
+    pub error: Option<String>,
+}
+
+impl EditHistory {
+    pub fn clear(&mut self) {
+        self.done.clear();
+        self.undone.clear();
+        self.save_as = None;
+    }
+
+    /// Opens Save as… for character `index`, at the path beside its file.
+    pub fn open_save_as(&mut self, index: usize, file: &MotionFile) {
+        self.save_as = Some(SaveAs {
+            character: index,
+            path: suggested_path(file).display().to_string(),
+            overwrite: false,
+            error: None,
+        });
+    }
+
+    pub fn can_undo(&self) -> Option<&str> {
+        self.done.last().map(|edit| edit.summary.as_str())
+    }
+
+    pub fn can_redo(&self) -> Option<&str> {
+        self.undone.last().map(|edit| edit.summary.as_str())
+    }
+
+    /// Whether `character`'s motion differs from its file's (an edit not undone).
+    pub fn edited(&self, character: usize) -> bool {
+        self.done.iter().any(|edit| edit.character == character)
+    }
+}
+
+impl Viewer {
+    /// Fixes `findings` of character `index` (`edit::fix_findings`) as one edit; a notice
+    /// says what changed, or why nothing did.
+    pub fn fix_findings(&mut self, index: usize, findings: &[Finding]) {
+        let Some(character) = self.stage.characters.get(index) else {
+            return;
+        };
+        let before = character.file.bvh.clone();
+        let fixed = match crate::edit::fix_findings(&before, findings) {
+            Ok(fixed) => fixed,
+            Err(error) => {
+                self.error = Some(format!("{}: cannot fix: {error}", character.name()));
+                return;
+            }
+        };
+        if fixed.changes.is_empty() {
+            self.notice = Some(match findings {
+                [one] => format!(
+                    "Nothing to fix at frame {}: the {} does not return within 4 frames (a step in \
+                     the capture, not a spike)",
+                    one.frame,
+                    one.kind.name()
+                ),
+                _ => "Nothing to fix: none of these returns within 4 frames".to_owned(),
+            });
+            return;
+        }
+        let frames: Vec<String> = fixed
+            .changes
+            .iter()
+            .map(|change| {
+                let (first, last) = (change.frames.start(), change.frames.end());
+                if first == last {
+                    format!("{first}")
+                } else {
+                    format!("{first}–{last}")
+                }
+            })
+            .collect();
+        let summary = format!(
+            "{} {} fixed (frames {})",
+            fixed.changes.len(),
+            if fixed.changes.len() == 1 {
+                "glitch"
+            } else {
+                "glitches"
+            },
+            frames.join(", ")
+        );
+        self.notice = Some(format!(
+            "{}: {summary}. Ctrl+Z undoes it.",
+            character.name()
+        ));
+        self.edits.undone.clear();
+        self.edits.done.push(Edit {
+            character: index,
+            before,
+            after: fixed.bvh.clone(),
+            summary,
+        });
+        self.show_motion(index, fixed.bvh);
+    }
+
+    /// Takes back the last edit.
+    pub fn undo(&mut self) {
+        if let Some(edit) = self.edits.done.pop() {
+            self.show_motion(edit.character, edit.before.clone());
+            self.notice = Some(format!("Undone: {}", edit.summary));
+            self.edits.undone.push(edit);
+        }
+    }
+
+    /// Makes the last undone edit again.
+    pub fn redo(&mut self) {
+        if let Some(edit) = self.edits.undone.pop() {
+            self.show_motion(edit.character, edit.after.clone());
+            self.notice = Some(format!("Redone: {}", edit.summary));
+            self.edits.done.push(edit);
+        }
+    }
+
+    /// Character `index` shows `bvh` instead of its motion, at the same time, with the
+    /// same selection; the rest stay as they are.
+    fn show_motion(&mut self, index: usize, bvh: Bvh) {
+        let files = self
+            .stage
+            .characters
+            .iter()
+            .enumerate()
+            .map(|(shown, character)| {
+                let file = if shown == index {
+                    MotionFile::new(
+                        character.file.path.clone(),
+                        character.file.name.clone(),
+                        bvh.clone(),
+                    )
+                } else {
+                    character.file.clone()
+                };
+                (file, character.up_choice)
+            })
+            .collect::<Vec<(MotionFile, UpChoice)>>();
+        let selected = self.selected;
+        self.show_files(files);
+        self.selected = selected;
+    }
+
+    /// Writes character `index`'s motion, as edited, to `path` through the writer. The
+    /// file it came from is written over only when `overwrite` says so.
+    pub fn save_motion(
+        &mut self,
+        index: usize,
+        path: &Path,
+        overwrite: bool,
+    ) -> Result<(), String> {
+        let character = self
+            .stage
+            .characters
+            .get(index)
+            .ok_or_else(|| "no such file".to_owned())?;
+        let original = character.file.path.as_deref();
+        let same = original.is_some_and(|original| same_file(original, path));
+        if (same || path.exists()) && !overwrite {
+            return Err(format!(
+                "{} exists{}: tick Overwrite to replace it",
+                path.display(),
+                if same { " (it is the original)" } else { "" }
+            ));
+        }
+        let text = kinema_bvh::to_string(&character.file.bvh).map_err(|error| error.to_string())?;
+        kinema_core::files::write_whole(path, text.as_bytes())
+            .map_err(|error| format!("cannot write {}: {error}", path.display()))?;
+        self.notice = Some(format!("Saved {}", path.display()));
+        Ok(())
+    }
+}
+
+/// Where Save as… suggests writing a file's edited motion: beside it, `_fixed` added.
+pub fn suggested_path(file: &MotionFile) -> PathBuf {
+    let path = file
+        .path
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&file.name));
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "motion".to_owned(), |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}_fixed.bvh"))
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(a), Ok(b)) if a == b)
+}
+
+/// The Save as… window, while open: the path, Overwrite, Save and Cancel.
+pub fn save_as_window(ctx: &egui::Context, viewer: &mut Viewer) {
+    let Some(mut dialog) = viewer.edits.save_as.take() else {
+        return;
+    };
+    let mut open = true;
+    let (mut save, mut cancel) = (false, false);
+    egui::Window::new("Save as")
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(false)
+        .show(ctx, |ui| {
+            ui.label("The fixed motion, through the writer, to:");
+            ui.add(egui::TextEdit::singleline(&mut dialog.path).desired_width(360.0));
+            ui.checkbox(
+                &mut dialog.overwrite,
+                "Overwrite if it exists (even the original)",
+            );
+            if let Some(error) = &dialog.error {
+                ui.colored_label(egui::Color32::from_rgb(255, 120, 100), error);
+            }
+            ui.horizontal(|ui| {
+                save = ui.button("Save").clicked();
+                cancel = ui.button("Cancel").clicked();
+            });
+        });
+    if save {
+        let path = PathBuf::from(dialog.path.trim());
+        match viewer.save_motion(dialog.character, &path, dialog.overwrite) {
+            Ok(()) => return,
+            Err(error) => dialog.error = Some(error),
+        }
+    }
+    if open && !cancel {
+        viewer.edits.save_as = Some(dialog);
+    }
+}
