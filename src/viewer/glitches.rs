@@ -213,17 +213,22 @@ fn undo_redo(ui: &mut egui::Ui, edits: &super::edits::EditHistory) -> Option<His
 
 /// "Fix all N …" for each kind with a fix that has more than one finding; the kind clicked.
 fn fix_all_buttons(ui: &mut egui::Ui, findings: &[Finding]) -> Option<FindingKind> {
+    let counts: Vec<(FindingKind, usize)> = FindingKind::ALL
+        .into_iter()
+        .filter(|&kind| crate::edit::fixable(kind))
+        .map(|kind| (kind, findings.iter().filter(|f| f.kind == kind).count()))
+        .filter(|&(_, count)| count > 1)
+        .collect();
+    if counts.is_empty() {
+        return None;
+    }
     let mut clicked = None;
     ui.horizontal_wrapped(|ui| {
-        for kind in FindingKind::ALL {
-            let count = findings.iter().filter(|f| f.kind == kind).count();
-            if count > 1
-                && crate::edit::fixable(kind)
-                && ui
-                    .small_button(format!("Fix all {count} ({})", kind.name()))
-                    .on_hover_text(fix_hint(kind))
-                    .clicked()
-            {
+        for (kind, count) in counts {
+            let button = ui
+                .small_button(format!("Fix all {count} ({})", kind.name()))
+                .on_hover_text(fix_hint(kind));
+            if button.clicked() {
                 clicked = Some(kind);
             }
         }
