@@ -39,16 +39,28 @@ pub fn load_one(path: &std::path::Path, index: usize) -> Loaded {
 /// them into what drawing needs (its rotations and translations), so a library holds each
 /// motion once, not twice. Opening the tile reads the file whole again, travel and all.
 pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
-    let bvh = open(path).map_err(|e| e.to_string())?;
-    let mut file = MotionFile::from_path(path.to_owned(), bvh);
-    if let Ok(rig) = Rig::new(file.bvh.skeleton(), file.bvh.motion()) {
-        let up = guess_up_axis(&rig, file.bvh.motion(), TranslationMode::Auto);
-        if let Ok(held) = hold_roots_in_place(&file.bvh, up) {
-            file.bvh = held;
-        }
-    }
-    let mut character = Character::new(file, index, UpChoice::Auto, TranslationMode::Auto)
-        .map_err(|e| format!("{}: inconsistent skeleton: {e}", path.display()))?;
+    let inconsistent =
+        |e: &dyn std::fmt::Display| format!("{}: inconsistent skeleton: {e}", path.display());
+    // The warnings are spelled out first: holding the travel lets the parser's go.
+    let MotionFile {
+        path: file_path,
+        name,
+        bvh,
+        warnings,
+        motion_dropped,
+    } = MotionFile::from_path(path.to_owned(), open(path).map_err(|e| e.to_string())?);
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).map_err(|e| inconsistent(&e))?;
+    // Guessed once, before the travel is held (which does not change it).
+    let up = guess_up_axis(&rig, bvh.motion(), TranslationMode::Auto);
+    let file = MotionFile {
+        path: file_path,
+        name,
+        bvh: hold_roots_in_place(bvh, up).map_err(|e| inconsistent(&e))?,
+        warnings,
+        motion_dropped,
+    };
+    let mut character = Character::new(file, index, UpChoice::Fixed(up), TranslationMode::Auto)
+        .map_err(|e| inconsistent(&e))?;
     let bvh = &character.file.bvh;
     let motion = bvh.motion();
     if let Ok(empty) = Motion::new(motion.frame_time(), 0, motion.channel_count(), Vec::new())

@@ -8,12 +8,16 @@ use crate::analysis::UpAxis;
 
 /// `bvh` with every root's position channels along the two floor axes (those beside `up`)
 /// held at their first frame's values. Its height (a jump, a crouch), its rotations (a turn
-/// on the spot) and every other joint stay as they are.
-pub fn hold_roots_in_place(bvh: &Bvh, up: UpAxis) -> Result<Bvh, ModelError> {
-    let skeleton = bvh.skeleton();
-    let motion = bvh.motion();
-    let mut values = motion.values().to_vec();
-    let width = motion.channel_count();
+/// on the spot) and every other joint stay as they are. The values are changed where they
+/// are, not copied (a library holds thousands); the parser's warnings are not carried over.
+pub fn hold_roots_in_place(bvh: Bvh, up: UpAxis) -> Result<Bvh, ModelError> {
+    let (skeleton, motion, _) = bvh.into_parts();
+    let (frame_time, frame_count, width) = (
+        motion.frame_time(),
+        motion.frame_count(),
+        motion.channel_count(),
+    );
+    let mut values = motion.into_values();
     for root in skeleton.roots() {
         let columns = position_columns(&skeleton.joints()[root]);
         for (axis, column) in columns.into_iter().enumerate() {
@@ -28,8 +32,8 @@ pub fn hold_roots_in_place(bvh: &Bvh, up: UpAxis) -> Result<Bvh, ModelError> {
             }
         }
     }
-    let held = Motion::new(motion.frame_time(), motion.frame_count(), width, values)?;
-    Bvh::new(skeleton.clone(), held)
+    let held = Motion::new(frame_time, frame_count, width, values)?;
+    Bvh::new(skeleton, held)
 }
 
 #[cfg(test)]
@@ -41,7 +45,7 @@ mod tests {
     fn a_walk_stays_on_its_spot_and_keeps_its_height_and_turns() {
         let path = kinema_testkit::file("corpus/mixamo_standard_walk.bvh").unwrap();
         let walk = kinema_bvh::load(&path).unwrap();
-        let held = hold_roots_in_place(&walk, UpAxis::Y).unwrap();
+        let held = hold_roots_in_place(walk.clone(), UpAxis::Y).unwrap();
         let rig = Rig::new(walk.skeleton(), walk.motion()).unwrap();
         let (mut a, mut b) = (rig.new_pose(), rig.new_pose());
         let last = walk.motion().frame_count() - 1;
