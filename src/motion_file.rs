@@ -83,11 +83,5 @@ pub fn open(path: &Path) -> Result<Bvh, FileError> {
 
 /// `path:line:col: warning: message`.
 pub fn warning_line(path: &Path, warning: &Warning) -> String {
-    format!(
-        "{}:{}:{}: warning: {}",
-        path.display(),
-        warning.line(),
-        warning.column(),
-        warning.kind()
-    )
+    warning.located(path.display())
 }

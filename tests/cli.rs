@@ -512,7 +512,12 @@ fn positions_npy_has_the_shape_and_the_values_of_the_csv() {
             .collect();
         assert_eq!([fields[2], fields[1], fields[0]], xyz, "{row}");
     }
-    assert!(!dir.join(".walk.npy.partial").exists());
+    assert!(
+        kinema_testkit::file_names(&dir)
+            .iter()
+            .all(|name| !name.ends_with(".partial")),
+        "nothing partial left"
+    );
     // Selected frames only, and no -o is an error.
     let two = dir.join("two.npy");
     let output = kinema(&[

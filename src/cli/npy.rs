@@ -12,6 +12,8 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use kinema_core::files::PendingFile;
+
 use super::point_source::PointSource;
 
 /// The NPY format's version 1.0 header for a C-order float32 array of `shape`, padded so the
@@ -44,26 +46,21 @@ pub fn write(
     frames: &[usize],
 ) -> anyhow::Result<PathBuf> {
     let names_path = output.with_extension("json");
-    let temporary = temporary_beside(output);
-    let written = write_array(&temporary, names.len(), source, frames).and_then(|()| {
-        std::fs::write(&names_path, serde_json::to_vec_pretty(names)?)?;
-        std::fs::rename(&temporary, output)?;
-        Ok(())
-    });
-    if written.is_err() {
-        // Nothing partial stays behind; the error says what went wrong.
-        let _ = std::fs::remove_file(&temporary);
-    }
-    written.map(|()| names_path)
+    // Nothing partial stays behind if anything fails; the error says what went wrong.
+    let (pending, file) = PendingFile::create(output)?;
+    write_array(file, names.len(), source, frames)?;
+    kinema_core::files::write_whole(&names_path, &serde_json::to_vec_pretty(names)?)?;
+    pending.commit()?;
+    Ok(names_path)
 }
 
 fn write_array(
-    path: &Path,
+    file: File,
     point_count: usize,
     source: &mut PointSource,
     frames: &[usize],
 ) -> anyhow::Result<()> {
-    let mut out = BufWriter::new(File::create(path)?);
+    let mut out = BufWriter::new(file);
     out.write_all(&header([frames.len(), point_count, 3]))?;
     let mut positions = Vec::new();
     for chunk in frames.chunks(source.frames_per_chunk()) {
@@ -79,15 +76,6 @@ fn write_array(
         .map_err(|error| error.into_error())?
         .sync_all()?;
     Ok(())
-}
-
-/// `dir/.name.partial`: beside the output, so the final rename stays on one file system.
-fn temporary_beside(output: &Path) -> PathBuf {
-    let name = output.file_name().map_or_else(
-        || "positions.npy".into(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    output.with_file_name(format!(".{name}.partial"))
 }
 
 #[cfg(test)]

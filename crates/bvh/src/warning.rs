@@ -28,6 +28,15 @@ impl Warning {
     pub fn kind(&self) -> &WarningKind {
         &self.kind
     }
+
+    /// `path:line:col: warning: message`, as compilers spell it (and `kinema check`, the
+    /// viewer's side panel and Python's `ParseWarning`).
+    pub fn located(&self, path: impl fmt::Display) -> String {
+        format!(
+            "{path}:{}:{}: warning: {}",
+            self.line, self.column, self.kind
+        )
+    }
 }
 
 /// What the parser recovered from. New kinds come as the parser learns to read more files,

@@ -55,11 +55,7 @@ pub fn warn_all(py: Python<'_>, path: Option<&str>, warnings: &[Warning]) -> PyR
     let category = py.import("kinema._errors")?.getattr("ParseWarning")?;
     let shown = path.unwrap_or("<bytes>");
     for warning in warnings {
-        let message = format!(
-            "{}: warning: {}",
-            place(shown, warning.line(), warning.column()),
-            warning.kind()
-        );
+        let message = warning.located(shown);
         // A NUL cannot come from the parser's words, but a path may hold one in theory.
         let message = CString::new(message.replace('\0', "?"))
             .map_err(|error| PyValueError::new_err(error.to_string()))?;
