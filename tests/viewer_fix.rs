@@ -60,6 +60,18 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
     );
     harness.get_by_label("nothing found");
     assert!(harness.state().edits.edited(0));
+    // The motion before the fix shows as a ghost over the frames it changed, not elsewhere.
+    let ghosts_at = |harness: &mut egui_kittest::Harness<'static, Viewer>, frame: usize| {
+        harness.state_mut().clock.playing = false;
+        harness.state_mut().clock.seek_frame(frame);
+        harness.run_steps(2);
+        harness.state().stage.ghost_bones().len()
+    };
+    assert!(
+        ghosts_at(&mut harness, FLIP_FRAME) > 0,
+        "the flip as a ghost"
+    );
+    assert_eq!(ghosts_at(&mut harness, 10), 0, "no ghost far from the fix");
     assert!(
         harness
             .state()
@@ -74,6 +86,10 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
         value(harness.state(), column),
         broken,
         "Undo restores the flip"
+    );
+    assert!(
+        harness.state().stage.before_fix.is_none(),
+        "no ghost once undone"
     );
     harness.get_by_label("Redo").click();
     harness.run_steps(3);
@@ -117,4 +133,10 @@ fn snapshot_of_the_glitch_list_with_its_fix_buttons() {
     harness.state_mut().clock.seek_frame(FLIP_FRAME);
     harness.run_steps(3);
     harness.snapshot("viewer_fix_glitches");
+    // Fixed: the flip stays in view as a red ghost beside the bridged arm.
+    harness.get_all_by_label("Fix").next().unwrap().click();
+    harness.run_steps(3);
+    harness.state_mut().clock.seek_frame(FLIP_FRAME);
+    harness.run_steps(3);
+    harness.snapshot("viewer_fix_ghost");
 }

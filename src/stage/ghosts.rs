@@ -1,12 +1,12 @@
 //! Ghosts: figures drawn translucent, in the renderer's ghost pass, for the strobe's earlier
-//! moments and the onion skin. Both build their figures through the same `build_figures` as
-//! the opaque poses and fade (and tint) them here.
+//! moments, the onion skin and the motion a fix replaced. All build their figures through the
+//! same `build_figures` as the opaque poses and fade (and tint) them here.
 
-use std::ops::Range;
+use std::ops::{Range, RangeInclusive};
 
 use glam::Vec3;
 
-use super::{Moment, Stage, StageOptions, build_figures};
+use super::{Character, Moment, Stage, StageOptions, build_figures};
 use crate::render::{ContactShadow, MeshInstance};
 
 /// How a set of ghosts is drawn: how opaque, tinted how (a linear RGB colour and how far
@@ -36,7 +36,65 @@ impl GhostLook {
     }
 }
 
+/// The motion before a fix, as a character standing where the fixed one stands, and the
+/// frames the fix changed: the ghost shows there (and a few frames around).
+pub struct BeforeFix {
+    pub character: Character,
+    pub frames: Vec<RangeInclusive<usize>>,
+}
+
+/// Frames either side of a fix's where its ghost still shows, to see it come and go.
+const BEFORE_FIX_MARGIN: usize = 3;
+
 impl Stage {
+    /// The motion before the last fix, over the frames it changed: half opaque, tinted red.
+    pub(super) fn append_before_fix(&mut self, seconds: f64, options: &StageOptions) {
+        let Some(before) = &self.before_fix else {
+            return;
+        };
+        let evaluator = &before.character.evaluator;
+        let frame = (seconds / evaluator.frame_time()).round().max(0.0) as usize;
+        let near = before.frames.iter().any(|frames| {
+            frame + BEFORE_FIX_MARGIN >= *frames.start()
+                && frame <= frames.end() + BEFORE_FIX_MARGIN
+        });
+        if !near {
+            return;
+        }
+        let floor = self.floor_height();
+        let scratch = &mut self.ghost_scratch;
+        let moment = Moment {
+            seconds,
+            shift: Vec3::ZERO,
+        };
+        let single = StageOptions {
+            copies: 1,
+            selected: None,
+            ..options.clone()
+        };
+        build_figures(
+            std::slice::from_ref(&before.character),
+            0..1,
+            1,
+            moment,
+            floor,
+            &single,
+            scratch,
+        );
+        let look = GhostLook {
+            opacity: 0.45,
+            tint: Some((Vec3::new(1.0, 0.25, 0.2), 0.6)),
+            shadows: false,
+        };
+        let alpha = (look.opacity * 255.0).round() as u8;
+        let faded = |instance: &MeshInstance| MeshInstance {
+            color: look.color(instance.color, alpha),
+            ..*instance
+        };
+        self.ghosts.bones.extend(scratch.bones.iter().map(faded));
+        self.ghosts.joints.extend(scratch.joints.iter().map(faded));
+    }
+
     pub(super) fn clear_ghosts(&mut self) {
         self.ghosts.bones.clear();
         self.ghosts.joints.clear();

@@ -81,6 +81,8 @@ pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str
         Some("trails")
     } else if stage.characters.iter().any(|c| c.joint_colors.is_some()) {
         Some("per-joint colours")
+    } else if stage.before_fix.is_some() {
+        Some("the ghost of a fix")
     } else {
         None
     }

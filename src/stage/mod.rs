@@ -29,6 +29,7 @@ mod trails;
 
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, clip_from_world, draw_data};
+pub use ghosts::BeforeFix;
 pub use gpu_figures::{GpuStage, unsupported as gpu_unsupported};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};
@@ -121,6 +122,8 @@ pub struct Stage {
     per_thread: [ThreadOutput; 2],
     /// The translucent poses of a strobe or an onion skin.
     ghosts: ThreadOutput,
+    /// The motion a fix replaced, drawn as a ghost over the frames it changed (the viewer).
+    pub before_fix: Option<ghosts::BeforeFix>,
     /// Where ghosts are built before they are faded into `ghosts`.
     ghost_scratch: ThreadOutput,
     /// The trails of the last build, and the samples they are kept from.
@@ -169,6 +172,7 @@ impl Stage {
             id: crate::unique_id(),
             per_thread: Default::default(),
             ghosts: ThreadOutput::default(),
+            before_fix: None,
             ghost_scratch: ThreadOutput::default(),
             trails: TrailBuilder::default(),
             split: 0,
@@ -400,6 +404,7 @@ impl Stage {
         if let Some(onion) = &options.onion {
             self.append_onion(onion, seconds, options);
         }
+        self.append_before_fix(seconds, options);
         match &options.trails {
             Some(trails) => {
                 let mut builder = std::mem::take(&mut self.trails);

@@ -20,6 +20,8 @@ pub struct Edit {
     pub after: Bvh,
     /// What it did, for the Undo button's tooltip and the notice.
     pub summary: String,
+    /// The frames it changed, where the motion before it shows as a ghost.
+    pub frames: Vec<std::ops::RangeInclusive<usize>>,
 }
 
 /// The edits made since the files were opened, in order, and those undone (to redo); and
@@ -110,13 +112,14 @@ impl Viewer {
                 }
             })
             .collect();
+        let (count, one_frame) = (fixed.changes.len(), !frames[0].contains('–'));
         let summary = format!(
-            "{} {} fixed (frames {})",
-            fixed.changes.len(),
-            if fixed.changes.len() == 1 {
-                "glitch"
+            "{count} {} fixed ({} {})",
+            if count == 1 { "glitch" } else { "glitches" },
+            if count == 1 && one_frame {
+                "frame"
             } else {
-                "glitches"
+                "frames"
             },
             frames.join(", ")
         );
@@ -125,19 +128,51 @@ impl Viewer {
             character.name()
         ));
         self.edits.undone.clear();
-        self.edits.done.push(Edit {
+        let edit = Edit {
             character: index,
             before,
             after: fixed.bvh.clone(),
             summary,
-        });
+            frames: fixed.changes.iter().map(|c| c.frames.clone()).collect(),
+        };
         self.show_motion(index, fixed.bvh);
+        self.show_before_ghost(&edit);
+        self.edits.done.push(edit);
+    }
+
+    /// The motion before `edit`, as a ghost where the fixed figure stands, over the frames
+    /// the edit changed.
+    fn show_before_ghost(&mut self, edit: &Edit) {
+        let Some(shown) = self.stage.characters.get(edit.character) else {
+            return;
+        };
+        let file = MotionFile::new(
+            shown.file.path.clone(),
+            shown.file.name.clone(),
+            edit.before.clone(),
+        );
+        let (placement, scale) = (shown.placement, shown.scale());
+        let built = crate::stage::Character::new(
+            file,
+            edit.character,
+            shown.up_choice,
+            self.view.translation,
+        );
+        self.stage.before_fix = built.ok().map(|mut character| {
+            character.set_scale(scale);
+            character.placement = placement;
+            crate::stage::BeforeFix {
+                character,
+                frames: edit.frames.clone(),
+            }
+        });
     }
 
     /// Takes back the last edit.
     pub fn undo(&mut self) {
         if let Some(edit) = self.edits.done.pop() {
             self.show_motion(edit.character, edit.before.clone());
+            // The ghost is of the edit before this one, if any; shown again by redo.
             self.notice = Some(format!("Undone: {}", edit.summary));
             self.edits.undone.push(edit);
         }
@@ -147,6 +182,7 @@ impl Viewer {
     pub fn redo(&mut self) {
         if let Some(edit) = self.edits.undone.pop() {
             self.show_motion(edit.character, edit.after.clone());
+            self.show_before_ghost(&edit);
             self.notice = Some(format!("Redone: {}", edit.summary));
             self.edits.done.push(edit);
         }

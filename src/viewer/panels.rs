@@ -454,8 +454,9 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
             });
     }
     if let Some(notice) = viewer.notice.clone() {
-        egui::Window::new("Open")
-            .anchor(Align2::CENTER_TOP, [0.0, 160.0])
+        // In the corner, not over the figure: a fix's notice comes with the figure to look at.
+        egui::Window::new("Note")
+            .anchor(Align2::RIGHT_TOP, [-12.0, 96.0])
             .collapsible(false)
             .show(ctx, |ui| {
                 ui.label(notice);
