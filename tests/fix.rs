@@ -286,3 +286,96 @@ fn in_place_ground_and_face_are_checked_by_fk() {
         lowest[lowest.len() / 2]
     );
 }
+
+/// Each foot-lock change's ankle, over the middle half of its contact (the blends are at the
+/// quarters): how far it strays from where it is on average there.
+fn ankle_drift(bvh: &kinema_bvh::Bvh, ankle: &str, run: std::ops::RangeInclusive<usize>) -> f32 {
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+    let point = rig.point_names().iter().position(|n| n == ankle).unwrap();
+    let mut pose = rig.new_pose();
+    let (first, last) = (*run.start(), *run.end());
+    let quarter = (last - first) / 4;
+    let middle: Vec<glam::Vec3> = (first + quarter..=last - quarter)
+        .map(|frame| {
+            rig.evaluate_values(
+                bvh.motion().frame(frame).unwrap(),
+                TranslationMode::Auto,
+                &mut pose,
+            );
+            pose.position(point)
+        })
+        .collect();
+    let mean = middle.iter().sum::<glam::Vec3>() / middle.len() as f32;
+    middle.iter().map(|p| p.distance(mean)).fold(0.0, f32::max)
+}
+
+#[test]
+fn foot_lock_pins_planted_feet_and_keeps_the_legs_whole() {
+    let path = common::require_file!("corpus/cmu_12_01_walk_crlf.bvh");
+    let walk = kinema_bvh::load(&path).unwrap();
+    let rig = Rig::new(walk.skeleton(), walk.motion()).unwrap();
+    let height = kinema::analysis::stature(&rig, walk.motion(), TranslationMode::Auto).height;
+    let options = FixOptions {
+        foot_lock: true,
+        ..FixOptions::none()
+    };
+    let fixed = fix(&walk, &options).unwrap();
+    let locks: Vec<_> = fixed
+        .changes
+        .iter()
+        .filter(|c| c.fix == "foot-lock")
+        .collect();
+    assert!(
+        locks.len() >= 2,
+        "a walk plants both feet: {:?}",
+        fixed.changes
+    );
+    for lock in &locks {
+        let before = ankle_drift(&walk, &lock.joint, lock.frames.clone());
+        let after = ankle_drift(&fixed.bvh, &lock.joint, lock.frames.clone());
+        eprintln!(
+            "{} frames {:?}: strayed {before:.3}, now {after:.4} ({height:.1} tall)",
+            lock.joint, lock.frames
+        );
+        assert!(
+            after <= 0.2 * before + 1e-3 * height,
+            "{} frames {:?}: strays {after} (was {before})",
+            lock.joint,
+            lock.frames
+        );
+    }
+    // Bones keep their lengths, and frames outside every contact keep their values.
+    let (mut a, mut b) = (rig.new_pose(), rig.new_pose());
+    for frame in 0..walk.motion().frame_count() {
+        rig.evaluate_values(
+            walk.motion().frame(frame).unwrap(),
+            TranslationMode::Auto,
+            &mut a,
+        );
+        rig.evaluate_values(
+            fixed.bvh.motion().frame(frame).unwrap(),
+            TranslationMode::Auto,
+            &mut b,
+        );
+        for point in 1..rig.point_count() {
+            let Some(parent) = rig.parent(point) else {
+                continue;
+            };
+            let (was, now) = (
+                a.position(point).distance(a.position(parent)),
+                b.position(point).distance(b.position(parent)),
+            );
+            assert!(
+                (was - now).abs() < 1e-3 * height,
+                "frame {frame} point {point}"
+            );
+        }
+        if !locks.iter().any(|lock| lock.frames.contains(&frame)) {
+            assert_eq!(walk.motion().frame(frame), fixed.bvh.motion().frame(frame));
+        }
+    }
+    // A skeleton without legs says so, and nothing is fixed.
+    let chain = kinema_bvh::load(common::file("corpus/bvh_anim_test_simple.bvh").unwrap()).unwrap();
+    let error = fix(&chain, &options).unwrap_err().to_string();
+    assert!(error.contains("no leg"), "{error}");
+}

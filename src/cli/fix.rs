@@ -31,6 +31,9 @@ pub struct FixArgs {
     /// Rotation and root pops that return within 4 frames (a spike, not a step), bridged.
     #[arg(long)]
     pub despike: bool,
+    /// Planted feet pinned with two-bone IK (hip, knee, ankle), blending in and out.
+    #[arg(long)]
+    pub foot_lock: bool,
     /// The root's travel across the floor removed, and its turns unless --keep-facing.
     #[arg(long)]
     pub in_place: bool,
@@ -65,6 +68,7 @@ pub fn run(args: &FixArgs) -> anyhow::Result<ExitCode> {
         unroll: args.unroll,
         fill: args.fill,
         despike: args.despike,
+        foot_lock: args.foot_lock,
         in_place: args.in_place,
         keep_facing: args.keep_facing,
         ground: args.ground,

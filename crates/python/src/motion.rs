@@ -472,10 +472,11 @@ impl Motion {
 
     /// What lint finds, repaired (as `kinema fix`): with no fix named, the safe ones
     /// (`unroll`: Euler continuity; `fill`: frozen runs and NaN bridged; `despike`: pops
-    /// that return); naming any runs only those. `in_place` (with `keep_facing`), `ground`
+    /// that return); naming any runs only those. `foot_lock` pins planted feet with IK;
+    /// `in_place` (with `keep_facing`), `ground`
     /// and `face` (a horizontal axis: "x", "-z", …) place the motion. Checked by FK like
     /// `convert`. Returns the fixed motion and a dict per change.
-    #[pyo3(signature = (*, unroll = false, fill = false, despike = false, in_place = false, keep_facing = false, ground = false, face = None))]
+    #[pyo3(signature = (*, unroll = false, fill = false, despike = false, foot_lock = false, in_place = false, keep_facing = false, ground = false, face = None))]
     #[allow(clippy::too_many_arguments)]
     fn fix<'py>(
         &self,
@@ -483,6 +484,7 @@ impl Motion {
         unroll: bool,
         fill: bool,
         despike: bool,
+        foot_lock: bool,
         in_place: bool,
         keep_facing: bool,
         ground: bool,
@@ -492,6 +494,7 @@ impl Motion {
             unroll,
             fill,
             despike,
+            foot_lock,
             in_place,
             keep_facing,
             ground,

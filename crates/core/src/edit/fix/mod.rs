@@ -5,6 +5,7 @@
 //! keep their values (the same f32), Euler continuity leaves every position where it was, and
 //! each placing fix is measured on the figure it made.
 
+mod foot_lock;
 mod place;
 mod repair;
 
@@ -22,6 +23,8 @@ pub struct FixOptions {
     pub unroll: bool,
     pub fill: bool,
     pub despike: bool,
+    /// Planted feet pinned with two-bone IK.
+    pub foot_lock: bool,
     /// Travel across the floor removed; with `keep_facing`, the turns kept.
     pub in_place: bool,
     pub keep_facing: bool,
@@ -36,6 +39,7 @@ impl Default for FixOptions {
             unroll: true,
             fill: true,
             despike: true,
+            foot_lock: false,
             in_place: false,
             keep_facing: false,
             ground: false,
@@ -59,7 +63,7 @@ impl FixOptions {
     /// any (a repair or a placing) applies only those named.
     pub fn or_safe_fixes(self) -> FixOptions {
         let named = self.unroll || self.fill || self.despike;
-        let placing = self.in_place || self.ground || self.face.is_some();
+        let placing = self.foot_lock || self.in_place || self.ground || self.face.is_some();
         if named || placing {
             self
         } else {
@@ -94,6 +98,8 @@ pub enum FixError {
     Rig(#[from] RigError),
     #[error("face: {0}")]
     Face(String),
+    #[error("foot-lock: {0}")]
+    FootLock(String),
     #[error("the fixed file: {0}")]
     Model(#[from] kinema_bvh::ModelError),
     #[error("cannot write the fixed file: {0}")]
@@ -172,6 +178,17 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     // After the repairs, so that bridged frames are unrolled with the rest.
     if options.unroll {
         repair::unroll(&joints, &mut rows, &mut changes);
+    }
+    if options.foot_lock {
+        foot_lock::foot_lock(
+            &rig,
+            &joints,
+            &mut rows,
+            (figure.up, figure.height),
+            motion.frame_time(),
+            &mut changes,
+        )
+        .map_err(FixError::FootLock)?;
     }
     let repaired = rows.clone();
     if options.face.is_some() || options.in_place || options.ground {
