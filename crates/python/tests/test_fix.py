@@ -55,3 +55,17 @@ def test_a_fix_that_cannot_apply_is_a_value_error(options, ref):
     walk = kinema.load(ref.need_file("cmu_12_01_walk_crlf.bvh"))
     with pytest.raises(ValueError):
         walk.fix(**options)
+
+
+def test_foot_lock_pins_the_planted_feet(ref):
+    walk = kinema.load(ref.need_file("cmu_12_01_walk_crlf.bvh"))
+    locked, changes = walk.fix(foot_lock=True)
+    locks = [c for c in changes if c["fix"] == "foot-lock"]
+    assert len(locks) >= 2
+    ankle = walk.point_names.index(locks[0]["joint"])
+    first, last = locks[0]["first_frame"], locks[0]["last_frame"]
+    quarter = (last - first) // 4
+    middle = locked.positions(range(first + quarter, last - quarter + 1))[:, ankle]
+    assert np.linalg.norm(middle - middle.mean(axis=0), axis=-1).max() < 1e-3 * walk.height
+    with pytest.raises(ValueError, match="no leg"):
+        kinema.load(ref.need_file("bvh_anim_test_simple.bvh")).fix(foot_lock=True)
