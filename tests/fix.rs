@@ -89,6 +89,13 @@ fn the_safe_fixes_mend_injected_glitches_and_leave_the_rest_alone() {
         "{after:?}"
     );
     let fixes: Vec<&str> = fixed.changes.iter().map(|change| change.fix).collect();
+    // The flip's return is lint's second pop; bridging the first mends both, once.
+    assert_eq!(
+        fixes.iter().filter(|fix| **fix == "despike").count(),
+        1,
+        "{:?}",
+        fixed.changes
+    );
     for expected in ["unroll", "fill", "despike"] {
         assert!(fixes.contains(&expected), "{fixes:?}");
     }

@@ -1286,6 +1286,10 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     // is read whole, for its curves and glitches.
     let opened = &state.stage.characters[0].file;
     assert!(!opened.motion_dropped && opened.bvh.motion().frame_count() > 0);
+    // A fix in the clip opened on its own keeps the library to go back to.
+    harness.state_mut().fix_findings(0, &[]);
+    harness.run_steps(1);
+    assert!(harness.state().library.is_some(), "still in the library");
     harness.get_by_label("Back to library").click();
     harness.run_steps(3);
     let state = harness.state();
@@ -1294,6 +1298,10 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
         state.stage.characters.len(),
         walks,
         "back to the filtered tiles"
+    );
+    assert!(
+        state.stage.characters.iter().all(|c| c.file.motion_dropped),
+        "the clip read whole goes back as a tile holds it, on the spot and without its values"
     );
 }
 

@@ -222,7 +222,7 @@ fn video(
     )?;
     let (fps, size) = super::export::rate_and_size(args, format, frame_time);
     // The sheet's angles: from higher up than for one clip.
-    let camera = super::export::camera_settings(
+    let mut camera = super::export::camera_settings(
         args,
         crate::camera::OrbitCamera {
             yaw: 0.0,
@@ -231,6 +231,8 @@ fn video(
             ..Default::default()
         },
     )?;
+    // A grid is held still: the rule that follows a travelling clip is for one clip.
+    camera.follow_when_travelling = false;
     let job = Job {
         stage,
         options,

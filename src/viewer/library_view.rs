@@ -39,11 +39,16 @@ pub struct Entry {
     /// Known once loaded, for sorting.
     pub duration: f64,
     pub joints: usize,
+    /// The tile, kept aside while its clip is open on its own (read whole): it goes back
+    /// as it was, already on the GPU, when the grid comes back.
+    held_tile: Option<Box<Character>>,
 }
 
 impl Entry {
     /// A load's outcome: the character (and what sorting needs of it), or its error.
     fn take(&mut self, loaded: crate::library::Loaded) {
+        // Read again from the file: a tile kept aside is out of date.
+        self.held_tile = None;
         self.state = match loaded {
             Ok(character) => {
                 self.duration = character.evaluator.duration();
@@ -98,6 +103,7 @@ impl Library {
                 state: EntryState::Loading,
                 duration: 0.0,
                 joints: 0,
+                held_tile: None,
             })
             .collect();
         Ok(Library {
@@ -212,10 +218,15 @@ fn lay_out(viewer: &mut Viewer) {
         return;
     };
     let characters = std::mem::take(&mut viewer.stage.characters);
-    for (character, &entry) in characters.into_iter().zip(&library.shown) {
+    for (character, &index) in characters.into_iter().zip(&library.shown) {
         // `usize::MAX`: a tile reloaded from disk meanwhile; its old character goes.
-        if let Some(entry) = library.entries.get_mut(entry) {
-            entry.state = EntryState::Ready(Box::new(character));
+        if let Some(entry) = library.entries.get_mut(index) {
+            // The clip that was open on its own (read whole, travel and all) gives way to
+            // the tile it was opened from.
+            let tile = (library.focus.is_none() && !character.file.motion_dropped)
+                .then(|| entry.held_tile.take())
+                .flatten();
+            entry.state = EntryState::Ready(tile.unwrap_or(Box::new(character)));
         }
     }
     // A clip opened on its own is read whole again: tiles hold no channel values.
@@ -223,10 +234,13 @@ fn lay_out(viewer: &mut Viewer) {
         && let Some(entry) = library.entries.get_mut(focus)
         && matches!(&entry.state, EntryState::Ready(c) if c.file.motion_dropped)
     {
-        entry.state = match crate::library::load::load_one(&entry.path, focus) {
+        let loaded = match crate::library::load::load_one(&entry.path, focus) {
             Ok(character) => EntryState::Ready(Box::new(character)),
             Err(error) => EntryState::Failed(error),
         };
+        if let EntryState::Ready(tile) = std::mem::replace(&mut entry.state, loaded) {
+            entry.held_tile = Some(tile);
+        }
     }
     let visible = library.visible();
     let mut shown = Vec::new();
@@ -281,6 +295,9 @@ pub fn focus(viewer: &mut Viewer, index: Option<usize>) {
         library.focus = index;
         library.dirty = true;
     }
+    // Fixes made to a clip opened on its own belong to it: back in the grid they are gone
+    // (the tile is read again from its file), and so is their history.
+    viewer.edits.clear();
     if index.is_some() {
         // A clip on its own is seen as any file is: the grid's front view was for rows.
         viewer.camera = crate::camera::OrbitCamera::default();

@@ -210,8 +210,12 @@ impl Viewer {
     /// Shows `files` instead of what was shown, side by side on one timeline. The clock
     /// keeps its time when the same files come back (a reload).
     pub fn replace_files(&mut self, files: Vec<MotionFile>) {
-        // Files read again (opened, or changed on disk) start a new history.
+        // Files read again (opened, or changed on disk) start a new history; files opened
+        // from the library view (Ctrl+O, a drop) leave it.
         self.edits.clear();
+        if !files.is_empty() {
+            self.library = None;
+        }
         let up = self.view.up;
         self.show_files(files.into_iter().map(|file| (file, up)).collect());
     }
@@ -252,8 +256,6 @@ impl Viewer {
         if characters.is_empty() {
             return;
         }
-        // Files opened from the library view (Ctrl+O, a drop) leave it.
-        self.library = None;
         let shown = &self.stage.characters;
         let reload = characters.len() == shown.len()
             && characters

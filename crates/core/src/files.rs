@@ -7,6 +7,7 @@
 use std::fs::File;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A file that takes its name only on `commit`.
 #[derive(Debug)]
@@ -17,15 +18,21 @@ pub struct PendingFile {
 }
 
 impl PendingFile {
-    /// Creates `.NAME.kinema-PID.partial` beside `path` (the process id keeps two writers
-    /// of one path apart): an unwritable or missing directory fails here, before any work.
+    /// Creates `.NAME.kinema-PID-N.partial` beside `path` (the process id and a count keep
+    /// two writers of one path apart, in two processes or two threads): an unwritable or
+    /// missing directory fails here, before any work.
     pub fn create(path: &Path) -> io::Result<(PendingFile, File)> {
+        static WRITES: AtomicUsize = AtomicUsize::new(0);
         let name = path
             .file_name()
             .ok_or_else(|| io::Error::other("the output path names no file"))?
             .to_string_lossy();
-        let temp = path.with_file_name(format!(".{name}.kinema-{}.partial", std::process::id()));
-        let file = File::create(&temp)?;
+        let count = WRITES.fetch_add(1, Ordering::Relaxed);
+        let temp = path.with_file_name(format!(
+            ".{name}.kinema-{}-{count}.partial",
+            std::process::id()
+        ));
+        let file = File::options().write(true).create_new(true).open(&temp)?;
         Ok((
             PendingFile {
                 temp,

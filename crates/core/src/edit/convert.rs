@@ -281,6 +281,23 @@ pub(super) fn rotation_channels(joint: &Joint) -> (Vec<Axis>, Vec<usize>) {
         .unzip()
 }
 
+/// The joints that carry the figure's travel: each with position channels and none above it
+/// (the root, or the hips under a root that does not move).
+pub(super) fn travelling_joints(joints: &[Joint]) -> Vec<usize> {
+    let moves = |joint: &Joint| position_columns(joint).iter().any(Option::is_some);
+    let mut carried = vec![false; joints.len()];
+    let mut travelling = Vec::new();
+    for (index, joint) in joints.iter().enumerate() {
+        // Pre-order: a parent comes before its children.
+        let above = joint.parent().is_some_and(|parent| carried[parent]);
+        if moves(joint) && !above {
+            travelling.push(index);
+        }
+        carried[index] = above || moves(joint);
+    }
+    travelling
+}
+
 /// Each joint with position channels: its X, Y, Z columns where present.
 pub(super) fn position_columns(joint: &Joint) -> [Option<usize>; 3] {
     let mut columns = [None; 3];

@@ -3,10 +3,11 @@
 
 use kinema_bvh::{Bvh, ModelError, Motion};
 
-use super::convert::position_columns;
+use super::convert::{position_columns, travelling_joints};
 use crate::analysis::UpAxis;
 
-/// `bvh` with every root's position channels along the two floor axes (those beside `up`)
+/// `bvh` with the position channels that carry its travel (each root's, or the top-most
+/// joint's with any under a root that has none) along the two floor axes (those beside `up`)
 /// held at their first frame's values. Its height (a jump, a crouch), its rotations (a turn
 /// on the spot) and every other joint stay as they are. The values are changed where they
 /// are, not copied (a library holds thousands); the parser's warnings are not carried over.
@@ -18,7 +19,7 @@ pub fn hold_roots_in_place(bvh: Bvh, up: UpAxis) -> Result<Bvh, ModelError> {
         motion.channel_count(),
     );
     let mut values = motion.into_values();
-    for root in skeleton.roots() {
+    for root in travelling_joints(skeleton.joints()) {
         let columns = position_columns(&skeleton.joints()[root]);
         for (axis, column) in columns.into_iter().enumerate() {
             let Some(column) = column.filter(|_| axis != up.index()) else {

@@ -132,6 +132,24 @@ pub fn fixable(kind: FindingKind) -> bool {
 /// Repairs just `findings` (the viewer's Fix and "Fix all of this kind"), each with the fix
 /// for its kind, checked as `fix` is.
 pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixError> {
+    // The values the parser held for NaN are mended with any fix: the fixed motion is
+    // parsed back clean, and would no longer say where they were.
+    let mut findings = findings.to_vec();
+    let held = original
+        .warnings()
+        .iter()
+        .any(|w| matches!(w.kind(), kinema_bvh::WarningKind::NonFiniteValues { .. }));
+    if held && !findings.iter().any(|f| f.kind == FindingKind::NonFinite) {
+        findings.push(Finding {
+            frame: 0,
+            last_frame: 0,
+            time: 0.0,
+            joint: String::new(),
+            kind: FindingKind::NonFinite,
+            detail: "values written as NaN or inf".into(),
+        });
+    }
+    let findings = findings.as_slice();
     let kinds = |wanted: &[FindingKind]| findings.iter().any(|f| wanted.contains(&f.kind));
     let options = FixOptions {
         fill: kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
@@ -148,12 +166,10 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     let mut joints: Vec<Joint> = original.skeleton().joints().to_vec();
     let end_sites: Vec<EndSite> = original.skeleton().end_sites().to_vec();
     let width = motion.channel_count();
-    let mut rows: repair::Rows = motion
-        .values()
-        .chunks_exact(width.max(1))
-        .map(<[f32]>::to_vec)
+    // Frame by frame, so a skeleton without channels keeps its frame count.
+    let mut rows: repair::Rows = (0..motion.frame_count())
+        .map(|frame| motion.frame(frame).unwrap_or(&[]).to_vec())
         .collect();
-    rows.truncate(motion.frame_count());
     let mut changes = Vec::new();
     if options.fill {
         repair::fill(
@@ -250,19 +266,31 @@ fn place_checked(
         place::in_place(rig, joints, rows, up, options.keep_facing, changes);
         let placed = measure(joints, rows)?;
         let mut pose = placed.new_pose();
-        let mut roots = rows.iter().map(|row| {
+        // Each joint that carried the travel, flat on the floor, frame by frame.
+        let carriers = crate::edit::convert::travelling_joints(joints);
+        let mut carried = rows.iter().map(|row| {
             placed.evaluate_values(row, TranslationMode::Auto, &mut pose);
-            let mut root = pose.position(0);
-            root[up.index()] = 0.0;
-            root
+            carriers
+                .iter()
+                .map(|&joint| {
+                    let mut at = pose.position(joint);
+                    at[up.index()] = 0.0;
+                    at
+                })
+                .collect::<Vec<_>>()
         });
-        if let Some(first) = roots.next()
-            && let Some(moved) = roots
-                .map(|root| root.distance(first))
+        if let Some(first) = carried.next()
+            && let Some(moved) = carried
+                .flat_map(|now| {
+                    now.iter()
+                        .zip(&first)
+                        .map(|(a, b)| a.distance(*b))
+                        .collect::<Vec<_>>()
+                })
                 .find(|d| *d > 1e-3 * height)
         {
             return Err(FixError::Check(format!(
-                "after --in-place the root still travels {moved}"
+                "after --in-place the figure still travels {moved}"
             )));
         }
     }

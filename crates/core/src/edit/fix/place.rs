@@ -7,7 +7,7 @@ use kinema_bvh::Joint;
 
 use super::{Change, FixError};
 use crate::analysis::UpAxis;
-use crate::edit::convert::{position_columns, reorient, rotation_channels};
+use crate::edit::convert::{position_columns, reorient, rotation_channels, travelling_joints};
 use crate::pose::{Pose, Rig, TranslationMode, euler};
 
 use super::repair::Rows;
@@ -24,8 +24,10 @@ pub(super) fn in_place(
     changes: &mut Vec<Change>,
 ) {
     let last = rows.len().saturating_sub(1);
-    for root in (0..joints.len()).filter(|&j| joints[j].parent().is_none()) {
-        let columns = position_columns(&joints[root]);
+    // The travel: the top-most joints with position channels (the root, or the hips under
+    // a root that stands still).
+    for carrier in travelling_joints(joints) {
+        let columns = position_columns(&joints[carrier]);
         for (axis, column) in columns.into_iter().enumerate() {
             let Some(column) = column.filter(|_| axis != up.index()) else {
                 continue;
@@ -35,6 +37,8 @@ pub(super) fn in_place(
                 row[column] = first;
             }
         }
+    }
+    for root in (0..joints.len()).filter(|&j| joints[j].parent().is_none()) {
         if !keep_facing {
             let (axes, rotation_columns) = rotation_channels(&joints[root]);
             if !axes.is_empty() && !rows.is_empty() {

@@ -62,13 +62,15 @@ pub(super) fn unroll(joints: &[Joint], rows: &mut Rows, changes: &mut Vec<Change
 /// Replaces frames `bad` of `joint` (its rotation and position channels) by playback's blend
 /// of the good frames on either side: slerp for the rotation, written back nearest the lerp
 /// of the angles, lerp for positions. At an end of the clip, the one good side is held.
+/// Returns whether any value changed.
 pub(super) fn interpolate_run(
     rig: &Rig,
     joints: &[Joint],
     rows: &mut Rows,
     joint: usize,
     bad: RangeInclusive<usize>,
-) {
+) -> bool {
+    let original: Vec<Vec<f32>> = bad.clone().filter_map(|f| rows.get(f).cloned()).collect();
     let (first, last) = (*bad.start(), *bad.end());
     let before = first.checked_sub(1);
     let after = (last + 1 < rows.len()).then_some(last + 1);
@@ -76,7 +78,7 @@ pub(super) fn interpolate_run(
         (Some(a), Some(b)) => (a, b),
         (Some(a), None) => (a, a),
         (None, Some(b)) => (b, b),
-        (None, None) => return,
+        (None, None) => return false,
     };
     let (axes, rotation_columns) = rotation_channels(&joints[joint]);
     let positions = position_columns(&joints[joint]);
@@ -85,7 +87,7 @@ pub(super) fn interpolate_run(
         rig.local_rotation(joint, &start),
         rig.local_rotation(joint, &end),
     );
-    for frame in bad {
+    for frame in bad.clone() {
         let blend = if to == from {
             0.0
         } else {
@@ -108,6 +110,7 @@ pub(super) fn interpolate_run(
             }
         }
     }
+    bad.zip(original).any(|(frame, was)| rows[frame] != was)
 }
 
 /// Frozen runs inside motion (lint's `frozen`: the first row of a run is the last good one)
@@ -125,8 +128,13 @@ pub(super) fn fill(
         if bad.is_empty() {
             continue;
         }
+        let mut changed = false;
         for joint in 0..joints.len() {
-            interpolate_run(rig, joints, rows, joint, bad.clone());
+            changed |= interpolate_run(rig, joints, rows, joint, bad.clone());
+        }
+        // A run to the clip's end has no good frame after it to bridge to.
+        if !changed {
+            continue;
         }
         changes.push(Change {
             fix: "fill",
@@ -159,7 +167,9 @@ pub(super) fn fill(
         frames.sort_unstable();
         frames.dedup();
         for run in runs(frames) {
-            interpolate_run(rig, joints, rows, joint, run.clone());
+            if !interpolate_run(rig, joints, rows, joint, run.clone()) {
+                continue;
+            }
             changes.push(Change {
                 fix: "fill",
                 joint: joints[joint].name().to_owned(),
@@ -182,6 +192,9 @@ pub(super) fn despike(
     changes: &mut Vec<Change>,
 ) {
     let names = rig.point_names();
+    // What this pass bridged, per joint: a pop's return, reported as a pop of its own, is
+    // measured from a frame already mended and must be left alone.
+    let mut bridged: Vec<(usize, RangeInclusive<usize>)> = Vec::new();
     for finding in findings {
         let returned_within = match finding.kind {
             FindingKind::RotationPop | FindingKind::RootPop => MAX_SPIKE_FRAMES,
@@ -196,6 +209,12 @@ pub(super) fn despike(
         let Some(before) = finding.frame.checked_sub(1) else {
             continue;
         };
+        if bridged
+            .iter()
+            .any(|(j, run)| *j == joint && (run.contains(&before) || run.contains(&finding.frame)))
+        {
+            continue;
+        }
         let last = (finding.frame + returned_within).min(rows.len().saturating_sub(1));
         let pop = distance(rig, joints, &rows[before], &rows[finding.frame], joint);
         let back = (finding.frame + 1..=last).find(|&frame| {
@@ -208,7 +227,10 @@ pub(super) fn despike(
             continue;
         };
         let bad = finding.frame..=back - 1;
-        interpolate_run(rig, joints, rows, joint, bad.clone());
+        if !interpolate_run(rig, joints, rows, joint, bad.clone()) {
+            continue;
+        }
+        bridged.push((joint, bad.clone()));
         changes.push(Change {
             fix: "despike",
             joint: finding.joint.clone(),
