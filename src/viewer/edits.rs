@@ -10,7 +10,7 @@ use kinema_bvh::Bvh;
 use super::Viewer;
 use crate::analysis::lint::Finding;
 use crate::motion_file::MotionFile;
-use crate::stage::UpChoice;
+use crate::stage::{Character, UpChoice};
 
 /// One edit of one file's motion: what it was and what it became.
 #[derive(Clone, Debug)]
@@ -188,30 +188,35 @@ impl Viewer {
         }
     }
 
-    /// Character `index` shows `bvh` instead of its motion, at the same time, with the
-    /// same selection; the rest stay as they are.
-    fn show_motion(&mut self, index: usize, bvh: Bvh) {
-        let files = self
-            .stage
-            .characters
-            .iter()
-            .enumerate()
-            .map(|(shown, character)| {
-                let file = if shown == index {
-                    MotionFile::new(
-                        character.file.path.clone(),
-                        character.file.name.clone(),
-                        bvh.clone(),
-                    )
-                } else {
-                    character.file.clone()
-                };
-                (file, character.up_choice)
-            })
-            .collect::<Vec<(MotionFile, UpChoice)>>();
+    /// Shows the files again, the `index`th as `change` makes it (its file and up axis
+    /// choice); the clock and the selection stay.
+    pub(super) fn show_changed(
+        &mut self,
+        index: usize,
+        change: impl FnOnce(&Character) -> (MotionFile, UpChoice),
+    ) {
+        let mut change = Some(change);
+        let files = (self.stage.characters.iter().enumerate())
+            .map(
+                |(shown, character)| match change.take_if(|_| shown == index) {
+                    Some(change) => change(character),
+                    None => (character.file.clone(), character.up_choice),
+                },
+            )
+            .collect();
         let selected = self.selected;
         self.show_files(files);
         self.selected = selected;
+    }
+
+    /// Character `index` shows `bvh` instead of its motion, at the same time, with the
+    /// same selection; the rest stay as they are.
+    fn show_motion(&mut self, index: usize, bvh: Bvh) {
+        self.show_changed(index, |character| {
+            let file = &character.file;
+            let edited = MotionFile::new(file.path.clone(), file.name.clone(), bvh);
+            (edited, character.up_choice)
+        });
     }
 
     /// Writes character `index`'s motion, as edited, to `path` through the writer. The

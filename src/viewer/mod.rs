@@ -223,23 +223,7 @@ impl Viewer {
     /// Stands the `index`th file along `up` instead: the motion, the clock and the
     /// selection stay; the camera frames it again.
     pub fn set_up_choice(&mut self, index: usize, up: UpChoice) {
-        let files = self
-            .stage
-            .characters
-            .iter()
-            .enumerate()
-            .map(|(shown, character)| {
-                let choice = if shown == index {
-                    up
-                } else {
-                    character.up_choice
-                };
-                (character.file.clone(), choice)
-            })
-            .collect();
-        let selected = self.selected;
-        self.show_files(files);
-        self.selected = selected;
+        self.show_changed(index, |character| (character.file.clone(), up));
         self.fit_requested = true;
     }
 

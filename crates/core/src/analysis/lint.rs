@@ -141,20 +141,31 @@ const FROZEN_NEIGHBOUR_SECONDS: f64 = 0.25;
 /// the motion around them.
 const FROZEN_AT_EDGE_SECONDS: f64 = 0.25;
 
+impl Finding {
+    /// Values the parser held for NaN or inf: the whole file's, at no one frame or joint.
+    pub fn non_finite(detail: String) -> Finding {
+        Finding {
+            frame: 0,
+            last_frame: 0,
+            time: 0.0,
+            joint: String::new(),
+            kind: FindingKind::NonFinite,
+            detail,
+        }
+    }
+}
+
 /// Every finding in `bvh`, in frame order.
 pub fn lint(bvh: &Bvh, rig: &Rig, thresholds: &Thresholds) -> Vec<Finding> {
     let motion = bvh.motion();
     let mut findings = Vec::new();
     for warning in bvh.warnings() {
         if let WarningKind::NonFiniteValues { .. } = warning.kind() {
-            findings.push(Finding {
-                frame: 0,
-                last_frame: 0,
-                time: 0.0,
-                joint: String::new(),
-                kind: FindingKind::NonFinite,
-                detail: format!("line {}: {}", warning.line(), warning.kind()),
-            });
+            findings.push(Finding::non_finite(format!(
+                "line {}: {}",
+                warning.line(),
+                warning.kind()
+            )));
         }
     }
     if motion.frame_count() < 2 {

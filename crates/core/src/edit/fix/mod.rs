@@ -140,14 +140,7 @@ pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixEr
         .iter()
         .any(|w| matches!(w.kind(), kinema_bvh::WarningKind::NonFiniteValues { .. }));
     if held && !findings.iter().any(|f| f.kind == FindingKind::NonFinite) {
-        findings.push(Finding {
-            frame: 0,
-            last_frame: 0,
-            time: 0.0,
-            joint: String::new(),
-            kind: FindingKind::NonFinite,
-            detail: "values written as NaN or inf".into(),
-        });
+        findings.push(Finding::non_finite("values written as NaN or inf".into()));
     }
     let findings = findings.as_slice();
     let kinds = |wanted: &[FindingKind]| findings.iter().any(|f| wanted.contains(&f.kind));
