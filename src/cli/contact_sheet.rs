@@ -143,15 +143,12 @@ fn names_under_cells(
         .iter()
         .zip(names)
         .filter_map(|(cell, name)| {
-            let anchor = cell.name_anchor(floor);
-            let half = glam::Vec3::X * cell.size.x * 0.5;
-            let left = headless.camera.project(anchor - half, size, radius)?;
-            let right = headless.camera.project(anchor + half, size, radius)?;
-            let middle = left.lerp(right, 0.5);
+            let (middle, width) =
+                cell.name_on_screen(floor, |point| headless.camera.project(point, size, radius))?;
             Some(PlacedName {
                 text: name.clone(),
                 at: [middle.x, middle.y + 2.0],
-                width: (right.x - left.x) * 0.95,
+                width,
             })
         })
         .collect();

@@ -54,6 +54,19 @@ impl Cell {
         Vec3::new(self.center().x, floor, self.stand().y + NAME_GAP)
     }
 
+    /// Where its name goes on screen, through `project` (display space to the screen), and
+    /// how wide it may be there: the library view and contact sheets place names alike.
+    pub fn name_on_screen(
+        &self,
+        floor: f32,
+        project: impl Fn(Vec3) -> Option<Vec2>,
+    ) -> Option<(Vec2, f32)> {
+        let anchor = self.name_anchor(floor);
+        let half = Vec3::X * self.size.x * 0.5;
+        let (left, right) = (project(anchor - half)?, project(anchor + half)?);
+        Some((left.lerp(right, 0.5), (right.x - left.x) * 0.95))
+    }
+
     /// The box its figure may fill, on the floor at `floor`: what is framed and picked.
     pub fn figure_box(&self, floor: f32) -> Bounds {
         let stand = self.stand();

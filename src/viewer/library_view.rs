@@ -9,7 +9,6 @@ use std::path::PathBuf;
 
 use egui::text::{LayoutJob, TextFormat, TextWrapping};
 use egui::{Color32, RichText};
-use glam::Vec3;
 
 use super::Viewer;
 use crate::library::grid::{Cell, arrange};
@@ -446,13 +445,10 @@ fn one_line(text: &str, font: egui::FontId, color: Color32, width: f32) -> Layou
 
 /// Where `cell`'s name goes on screen (its top middle) and how wide it may be.
 fn name_place(viewer: &Viewer, cell: &Cell, floor: f32) -> Option<(egui::Pos2, f32)> {
-    let anchor = cell.name_anchor(floor);
-    let half = Vec3::X * cell.size.x * 0.5;
-    let (left, right) = (
-        viewer.project(anchor - half)?,
-        viewer.project(anchor + half)?,
-    );
-    Some((left.lerp(right, 0.5), (right.x - left.x) * 0.95))
+    let (at, width) = cell.name_on_screen(floor, |point| {
+        viewer.project(point).map(|p| glam::Vec2::new(p.x, p.y))
+    })?;
+    Some((egui::pos2(at.x, at.y), width))
 }
 
 /// The screen rectangle of `cell`'s figure box: what its figure fills, and where a failed

@@ -1,7 +1,6 @@
 //! `Motion.fix`: `kinema fix` for Python, the same core fixes under the same rule for which
 //! run (`FixOptions::or_safe_fixes`).
 
-use kinema_core::analysis::UpAxis;
 use kinema_core::edit::{self, FixOptions};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -18,14 +17,9 @@ pub fn fix<'py>(
     options: FixOptions,
     face: Option<&str>,
 ) -> PyResult<(Motion, Vec<Bound<'py, PyDict>>)> {
-    let face = match face {
-        None => None,
-        Some(name) => Some(UpAxis::from_name(name).ok_or_else(|| {
-            PyValueError::new_err(format!(
-                "face: expected \"x\", \"-x\", \"y\", \"-y\", \"z\" or \"-z\", got {name:?}"
-            ))
-        })?),
-    };
+    let face = face
+        .map(|name| crate::tools::axis_option("face", name))
+        .transpose()?;
     if options.keep_facing && !options.in_place {
         return Err(PyValueError::new_err(
             "keep_facing: only with in_place=True",

@@ -94,6 +94,12 @@ fn option_error(name: &str, expected: &str, got: &str) -> PyErr {
     PyValueError::new_err(format!("{name}: expected {expected}, got {got:?}"))
 }
 
+/// An axis direction given by name to option `name` (`convert(up=)`, `fix(face=)`).
+pub fn axis_option(name: &str, value: &str) -> PyResult<UpAxis> {
+    UpAxis::from_name(value)
+        .ok_or_else(|| option_error(name, "\"x\", \"-x\", \"y\", \"-y\", \"z\" or \"-z\"", value))
+}
+
 pub fn convert(py: Python<'_>, motion: &Motion, request: ConvertRequest) -> PyResult<Motion> {
     let lengths = match (request.scale, request.units.as_deref()) {
         (Some(_), Some(_)) => {
@@ -115,12 +121,11 @@ pub fn convert(py: Python<'_>, motion: &Motion, request: ConvertRequest) -> PyRe
         ),
         (None, None) => Lengths::Unchanged,
     };
-    let up = match request.up.as_deref() {
-        None => None,
-        Some(name) => Some(UpAxis::from_name(name).ok_or_else(|| {
-            option_error("up", "\"x\", \"-x\", \"y\", \"-y\", \"z\" or \"-z\"", name)
-        })?),
-    };
+    let up = request
+        .up
+        .as_deref()
+        .map(|name| axis_option("up", name))
+        .transpose()?;
     let translation = match request.translation.as_deref() {
         None => None,
         Some("replace") => Some(TranslationRule::Replace),

@@ -95,11 +95,16 @@ impl UpAxis {
         } else {
             (0, direction.x < 0.0)
         };
+        UpAxis::along(index, negative)
+    }
+
+    /// The direction along coordinate `index` (0 = X, 1 = Y, 2 = Z), negative or not.
+    pub fn along(index: usize, negative: bool) -> UpAxis {
         [
             [UpAxis::X, UpAxis::NegX],
             [UpAxis::Y, UpAxis::NegY],
             [UpAxis::Z, UpAxis::NegZ],
-        ][index][usize::from(negative)]
+        ][index.min(2)][usize::from(negative)]
     }
 
     /// The turn that stands a figure of this file Y-up: the one rule the display, the floor,
@@ -177,11 +182,7 @@ pub(super) fn guess_up_axis_with_size(
         Some(body) if body[index].abs() > 0.5 * body.length() => body[index] < 0.0,
         _ => floor_is_on_the_high_side(rig, motion, mode, index),
     };
-    [
-        [UpAxis::X, UpAxis::NegX],
-        [UpAxis::Y, UpAxis::NegY],
-        [UpAxis::Z, UpAxis::NegZ],
-    ][index][usize::from(negative)]
+    UpAxis::along(index, negative)
 }
 
 /// Y unless the figure is clearly taller along Z than along Y and at least as long along Z

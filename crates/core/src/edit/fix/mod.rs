@@ -114,7 +114,7 @@ pub enum FixError {
 pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
     let rig = Rig::new(original.skeleton(), original.motion())?;
     let findings = lint(original, &rig, &Thresholds::default());
-    fix_with(original, options, &findings)
+    fix_with(original, &rig, options, &findings)
 }
 
 /// Whether a finding of this kind has a fix: pops (when they return), frozen runs and
@@ -149,13 +149,18 @@ pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixEr
         despike: kinds(&[FindingKind::RotationPop, FindingKind::RootPop]),
         ..FixOptions::none()
     };
-    fix_with(original, &options, findings)
+    let rig = Rig::new(original.skeleton(), original.motion())?;
+    fix_with(original, &rig, &options, findings)
 }
 
-fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Result<Fixed, FixError> {
-    let rig = Rig::new(original.skeleton(), original.motion())?;
+fn fix_with(
+    original: &Bvh,
+    rig: &Rig,
+    options: &FixOptions,
+    findings: &[Finding],
+) -> Result<Fixed, FixError> {
     let motion = original.motion();
-    let figure = stature(&rig, motion, TranslationMode::Auto);
+    let figure = stature(rig, motion, TranslationMode::Auto);
     let mut joints: Vec<Joint> = original.skeleton().joints().to_vec();
     let end_sites: Vec<EndSite> = original.skeleton().end_sites().to_vec();
     let width = motion.channel_count();
@@ -166,7 +171,7 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     let mut changes = Vec::new();
     if options.fill {
         repair::fill(
-            &rig,
+            rig,
             &joints,
             &mut rows,
             findings,
@@ -176,7 +181,7 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     }
     if options.despike {
         repair::despike(
-            &rig,
+            rig,
             &joints,
             &mut rows,
             findings,
@@ -190,7 +195,7 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     }
     if options.foot_lock {
         foot_lock::foot_lock(
-            &rig,
+            rig,
             &joints,
             &mut rows,
             (figure.up, figure.height),
@@ -202,7 +207,7 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     let repaired = rows.clone();
     if options.face.is_some() || options.in_place || options.ground {
         place_checked(
-            &rig,
+            rig,
             (&mut joints, &end_sites),
             &mut rows,
             (figure.up, figure.height),
@@ -217,7 +222,7 @@ fn fix_with(original: &Bvh, options: &FixOptions, findings: &[Finding]) -> Resul
     )?;
     let text = kinema_bvh::to_string(&fixed)?;
     let reparsed = kinema_bvh::parse(text.as_bytes())?;
-    check_repairs(original, &rig, &repaired, &changes, figure.height)?;
+    check_repairs(original, rig, &repaired, &changes, figure.height)?;
     Ok(Fixed {
         bvh: reparsed,
         text,
