@@ -6,6 +6,10 @@
 //! The curves panel's cost is measured on the UI alone (egui's run and tessellation, which
 //! is all the panel adds to), with and without six curves of a 4,918-frame clip and of a
 //! 100,000-frame one, side by side in one run. Targets: 1 ms and 2 ms.
+//!
+//! The waveform lane's cost, on the UI alone too: a 10-minute clip without sound, with a
+//! 10-minute 48 kHz stereo sound (its columns kept from frame to frame), and with the offset
+//! dragged every frame (the columns computed again each time). Target: 0.3 ms over none.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -120,5 +124,56 @@ fn curves_frame(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, viewer_frame, curves_frame);
+/// 10 minutes of 48 kHz stereo: a tone whose loudness swells and falls every second.
+fn ten_minute_sound() -> kinema::sound::Sound {
+    let frames = 600 * 48_000;
+    let samples = (0..frames)
+        .flat_map(|i| {
+            let t = i as f32 / 48_000.0;
+            let loudness = (t * std::f32::consts::PI).sin().abs();
+            let value = (loudness * 20_000.0 * (t * 440.0 * std::f32::consts::TAU).sin()) as i16;
+            [value, value / 2]
+        })
+        .collect();
+    kinema::sound::Sound::new("ten_minutes.wav".into(), 48_000, 2, samples)
+}
+
+fn waveform_frame(c: &mut Criterion) {
+    const FILE: &str = "corpus/cmu_01_01_fairmotion.bvh";
+    let Some(path) = kinema_testkit::file(FILE) else {
+        println!("skipped waveform: {FILE} is only in ../shared, which is not here");
+        return;
+    };
+    let sound = std::sync::Arc::new(ten_minute_sound());
+    let ctx = egui::Context::default();
+    let mut group = c.benchmark_group("waveform lane (egui run + tessellation, 10-minute clip)");
+    for (name, with_sound, drag_offset) in [
+        ("no sound", false, false),
+        ("10-minute WAV", true, false),
+        ("10-minute WAV, offset dragged", true, true),
+    ] {
+        let text = std::fs::read(&path).unwrap();
+        let frame_rate = 120;
+        let long = kinema_testkit::synthetic::repeat_motion_to_frames(&text, 600 * frame_rate);
+        let bvh = kinema_bvh::read(long.as_slice(), Some(long.len() as u64)).unwrap();
+        let mut viewer = open(&path, bvh);
+        viewer.curves.open = false;
+        viewer.sound.track = with_sound.then(|| std::sync::Arc::clone(&sound));
+        ui_frame(&ctx, &mut viewer);
+        let mut offset = 0.0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                if drag_offset {
+                    offset = if offset == 0.0 { 1.0 } else { 0.0 };
+                    viewer.sound.set_offset_ms(offset);
+                }
+                ui_frame(&ctx, &mut viewer);
+                viewer.clock.advance(Duration::from_micros(16_667));
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, viewer_frame, curves_frame, waveform_frame);
 criterion_main!(benches);

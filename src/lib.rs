@@ -11,6 +11,7 @@ pub mod headless;
 pub mod library;
 pub mod motion_file;
 pub mod render;
+pub mod sound;
 pub mod stage;
 pub mod viewer;
 

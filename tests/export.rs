@@ -59,6 +59,7 @@ fn job(format: Format, path: &Path, frames: usize, fps: f64) -> Job {
         path: path.to_owned(),
         label: None,
         fk_on_gpu: false,
+        sound: None,
     }
 }
 

@@ -386,3 +386,46 @@ fn foot_lock_pins_planted_feet_and_keeps_the_legs_whole() {
     let error = fix(&chain, &options).unwrap_err().to_string();
     assert!(error.contains("no leg"), "{error}");
 }
+
+/// Foot-sliding findings of `bvh` (lint's defaults).
+fn slides(bvh: &kinema_bvh::Bvh) -> Vec<kinema::analysis::lint::Finding> {
+    let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+    lint(bvh, &rig, &Thresholds::default())
+        .into_iter()
+        .filter(|finding| finding.kind == FindingKind::FootSliding)
+        .collect()
+}
+
+#[test]
+fn sliding_feet_have_a_fix_in_the_viewer() {
+    assert!(kinema::edit::fixable(FindingKind::FootSliding));
+    assert!(!kinema::edit::fixable(FindingKind::BelowFloor));
+    // The viewer's Fix on one slide (`fix_findings`): the foot lock over the clip.
+    let (mut before, mut after) = (0, 0);
+    for file in [
+        "corpus/cmu_12_01_walk_crlf.bvh",
+        "corpus/fair1_dab.bvh",
+        "corpus/mixamo_gangnam_style.bvh",
+        "wild/makehuman_zombiewalk_xyz_24fps.bvh",
+        "wild/truebones_chicken_walk_crlf_6ch.bvh",
+    ] {
+        let Some(path) = common::file(file) else {
+            eprintln!("skipped: {file} is only in ../shared");
+            continue;
+        };
+        let bvh = kinema_bvh::load(&path).unwrap();
+        let found = slides(&bvh);
+        assert!(!found.is_empty(), "{file} slides");
+        let fixed = kinema::edit::fix_findings(&bvh, &found[..1]).unwrap();
+        let left = slides(&fixed.bvh).len();
+        eprintln!(
+            "{file}: {} foot slides, {left} after the foot lock",
+            found.len()
+        );
+        if file.contains("cmu_12_01") {
+            assert_eq!(left, 0, "the walk's slide is pinned");
+        }
+        (before, after) = (before + found.len(), after + left);
+    }
+    assert!(after < before, "{before} slides, {after} after");
+}

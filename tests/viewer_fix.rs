@@ -140,3 +140,45 @@ fn snapshot_of_the_glitch_list_with_its_fix_buttons() {
     harness.run_steps(3);
     harness.snapshot("viewer_fix_ghost");
 }
+
+#[test]
+fn the_curves_show_the_fix_beside_the_motion_before_it() {
+    let dir = common::out_dir("viewer_fix", "curves");
+    let (file, column) = flipped_take(&dir);
+    let bvh = kinema_bvh::load(&file).unwrap();
+    let elbow = (bvh.skeleton().joints().iter())
+        .position(|joint| joint.name() == "LeftElbow")
+        .unwrap();
+    let mut viewer = Viewer::new(vec![MotionFile::from_path(file, bvh)], 1);
+    viewer.selected = Some((0, elbow));
+    viewer.curves.open = true;
+    let mut harness = common::ui::rendered_harness(viewer, egui::vec2(1100.0, 800.0));
+    harness.state_mut().clock.playing = false;
+    harness.state_mut().clock.seek_frame(FLIP_FRAME);
+    harness.run_steps(3);
+    assert!(harness.state().curves.before().is_none(), "no fix yet");
+    harness.get_all_by_label("Fix").next().unwrap().click();
+    harness.run_steps(3);
+    let before = harness
+        .state()
+        .curves
+        .before()
+        .expect("the curves before the fix");
+    let flipped = before
+        .curves
+        .iter()
+        .find(|c| c.name == "Zrotation")
+        .unwrap();
+    let now = harness.state().curves.set().unwrap();
+    let fixed = now.curves.iter().find(|c| c.name == "Zrotation").unwrap();
+    assert!(
+        (flipped.value(FLIP_FRAME).unwrap() - fixed.value(FLIP_FRAME).unwrap()).abs() > 90.0,
+        "column {column}: the flip before, bridged now"
+    );
+    harness.get_by_label("before fix");
+    harness.snapshot("viewer_fix_curves");
+    // Undone, there is no fix to show.
+    harness.get_by_label("Undo").click();
+    harness.run_steps(3);
+    assert!(harness.state().curves.before().is_none());
+}

@@ -243,6 +243,7 @@ fn video(
         path: output.to_owned(),
         label: None,
         fk_on_gpu: args.fk == super::Fk::Gpu,
+        sound: None,
     };
     super::export::run_job(job)
 }

@@ -130,8 +130,50 @@ pub fn run(
         path: output.to_owned(),
         label,
         fk_on_gpu: args.fk == super::Fk::Gpu,
+        sound: sound_clip(args, format, range),
     };
     run_job(job)
+}
+
+/// The sound a video of `args` carries: `--audio`, else the file beside the motion with its
+/// stem; none with `--no-audio` or in a GIF or PNGs (said, when `--audio` asked for it). A
+/// sound that cannot be read is a warning: the video is made without it.
+fn sound_clip(
+    args: &RenderArgs,
+    format: Format,
+    range: TimeRange,
+) -> Option<crate::export::SoundClip> {
+    if args.no_audio {
+        return None;
+    }
+    let video = matches!(format, Format::Mp4 | Format::Webm);
+    if !video {
+        if args.audio.is_some() {
+            eprintln!("kinema: note: a GIF or PNG has no sound; --audio is not used");
+        }
+        return None;
+    }
+    let path = args
+        .audio
+        .clone()
+        .or_else(|| crate::sound::beside(&args.file))?;
+    match crate::sound::decode(&path) {
+        Ok(sound) => {
+            let offset = args.audio_offset / 1000.0;
+            eprintln!("kinema: sound: {}", path.display());
+            if let Some(note) = sound.fit_note(range.end - range.start, range.start + offset) {
+                eprintln!("kinema: note: {note}");
+            }
+            Some(crate::export::SoundClip {
+                sound: std::sync::Arc::new(sound),
+                offset,
+            })
+        }
+        Err(error) => {
+            eprintln!("kinema: warning: {error}; the video has no sound");
+            None
+        }
+    }
 }
 
 /// The frame rate (`--fps`, else `format`'s default for frames `frame_time` apart) and the

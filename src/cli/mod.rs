@@ -44,6 +44,10 @@ pub struct Cli {
     /// In the viewer, which file axis is up: auto (guessed), x, -x, y, -y, z or -z.
     #[arg(long, value_name = "AXIS", default_value = "auto", value_parser = up_choice_arg, allow_hyphen_values = true)]
     pub up: UpChoice,
+    /// In the viewer, the sound to play with the motion (default: a .wav, .flac, .ogg or
+    /// .mp3 with the first file's name beside it).
+    #[arg(long, value_name = "FILE")]
+    pub audio: Option<PathBuf>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -272,6 +276,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 cli.copies as usize,
                 cli.fk.map(|fk| fk == Fk::Gpu),
                 cli.up,
+                cli.audio,
             )?;
             Ok(ExitCode::SUCCESS)
         }

@@ -178,6 +178,22 @@ pub struct RenderArgs {
     /// pass and instance kernel, drawn from where they are written (`--bench` times both).
     #[arg(long, value_enum, default_value_t = super::Fk::Cpu)]
     pub fk: super::Fk,
+    /// The sound to put in an MP4 or WebM (default: a .wav, .flac, .ogg or .mp3 with the
+    /// motion's name beside it). A GIF has none.
+    #[arg(long, value_name = "FILE", conflicts_with = "no_audio")]
+    pub audio: Option<PathBuf>,
+    /// No sound in the video, even with one beside the motion.
+    #[arg(long)]
+    pub no_audio: bool,
+    /// Where the motion's first frame is in the sound, in milliseconds (positive: the
+    /// sound's start is skipped).
+    #[arg(
+        long,
+        value_name = "MS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub audio_offset: f64,
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
     #[command(flatten)]
     pub look: super::look::LookArgs,

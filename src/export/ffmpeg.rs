@@ -1,5 +1,6 @@
-//! MP4 (H.264) and WebM (VP9) through an `ffmpeg` subprocess, fed raw RGBA frames on its
-//! stdin. Kinema links no codec: ffmpeg is found on PATH, or at `KINEMA_FFMPEG`.
+//! MP4 (H.264, AAC sound) and WebM (VP9, Opus sound) through an `ffmpeg` subprocess, fed
+//! raw RGBA frames on its stdin and, for sound, a WAV of the exported range. Kinema links no
+//! codec: ffmpeg is found on PATH, or at `KINEMA_FFMPEG`.
 
 use std::collections::VecDeque;
 use std::ffi::OsString;
@@ -78,6 +79,14 @@ impl Output {
         arguments.extend(["-pix_fmt", pixels]);
         arguments
     }
+
+    /// The sound's codec: what each container's players all decode.
+    fn audio_arguments(&self) -> [&'static str; 4] {
+        match self.codec {
+            Codec::H264 => ["-c:a", "aac", "-b:a", "192k"],
+            Codec::Vp9 => ["-c:a", "libopus", "-b:a", "128k"],
+        }
+    }
 }
 
 /// The ffmpeg to run: `KINEMA_FFMPEG` when set, else the first `ffmpeg` on PATH.
@@ -120,8 +129,14 @@ pub struct FfmpegSink {
 }
 
 impl FfmpegSink {
-    /// Starts `ffmpeg` writing `output`'s RGBA frames to `path` (overwriting it).
-    pub fn start(ffmpeg: &Path, output: Output, path: &Path) -> Result<FfmpegSink, ExportError> {
+    /// Starts `ffmpeg` writing `output`'s RGBA frames to `path` (overwriting it), with the
+    /// sound in the WAV file `sound` when there is one (as long as the video: `Sound::cut`).
+    pub fn start(
+        ffmpeg: &Path,
+        output: Output,
+        path: &Path,
+        sound: Option<&Path>,
+    ) -> Result<FfmpegSink, ExportError> {
         let (width, height) = output.size;
         let mut command = Command::new(ffmpeg);
         command
@@ -131,7 +146,20 @@ impl FfmpegSink {
             .arg(format!("{width}x{height}"))
             .arg("-framerate")
             .arg(frame_rate(output.fps))
-            .args(["-i", "pipe:0", "-an"])
+            .args(["-i", "pipe:0"]);
+        match sound {
+            Some(sound) => {
+                command
+                    .arg("-i")
+                    .arg(sound)
+                    .args(["-map", "0:v:0", "-map", "1:a:0"])
+                    .args(output.audio_arguments());
+            }
+            None => {
+                command.arg("-an");
+            }
+        }
+        command
             .args(output.arguments())
             .arg("-y")
             .arg(path)

@@ -189,6 +189,17 @@ pub struct Job {
     pub label: Option<LabelText>,
     /// Pose the figures and build their instances on the GPU (`--fk gpu`).
     pub fk_on_gpu: bool,
+    /// The sound muxed into an MP4 or WebM (a GIF and PNGs have none).
+    pub sound: Option<SoundClip>,
+}
+
+/// A sound to put in a video: the exported range's part of it, padded with silence or cut
+/// so it lasts exactly as long as the video.
+#[derive(Clone, Debug)]
+pub struct SoundClip {
+    pub sound: std::sync::Arc<crate::sound::Sound>,
+    /// Where the motion's time 0 is in the sound, seconds.
+    pub offset: f64,
 }
 
 /// A finished export.
@@ -278,6 +289,7 @@ pub fn run(
         path,
         label,
         fk_on_gpu,
+        sound,
     } = job;
     // Everything that can be refused is refused before the GPU starts.
     let range = TimeRange::new(range.start, range.end)?;
@@ -320,6 +332,15 @@ pub fn run(
         label,
         ..Shot::plan(&headless, &camera, range, fps)
     };
+    // The exported range's sound, in a hidden WAV beside the output that ffmpeg reads; never
+    // committed, so it goes when this returns.
+    let sound_file = match (&ffmpeg, sound) {
+        (Some(_), Some(clip)) => {
+            let seconds = shot.times.len() as f64 / fps;
+            Some(write_sound(&path, &clip, range.start, seconds)?)
+        }
+        _ => None,
+    };
     let (sink, pending): (Box<dyn FrameSink>, _) = match (destination, ffmpeg) {
         (Destination::Directory(sequence), _) => (Box::new(sequence), None),
         (Destination::File(pending, file), Some(ffmpeg)) => {
@@ -336,7 +357,12 @@ pub fn run(
                 size: (width, height),
                 fps,
             };
-            let sink = ffmpeg::FfmpegSink::start(&ffmpeg, output, pending.temp_path())?;
+            let sink = ffmpeg::FfmpegSink::start(
+                &ffmpeg,
+                output,
+                pending.temp_path(),
+                sound_file.as_ref().map(output::PendingFile::temp_path),
+            )?;
             (Box::new(sink), Some(pending))
         }
         (Destination::File(pending, file), None) => {
@@ -364,6 +390,25 @@ pub fn run(
         frames: shot.times.len(),
         gpu: headless.gpu.describe(),
     })
+}
+
+/// `seconds` of `clip`'s sound from motion time `start`, as a hidden WAV beside `path`.
+fn write_sound(
+    path: &Path,
+    clip: &SoundClip,
+    start: f64,
+    seconds: f64,
+) -> Result<output::PendingFile, ExportError> {
+    let (pending, file) = output::PendingFile::create(&path.with_extension("sound.wav"))?;
+    let samples = clip.sound.cut(start + clip.offset, seconds);
+    let mut writer = std::io::BufWriter::new(file);
+    crate::sound::wav::write(&mut writer, clip.sound.rate, clip.sound.channels, &samples)
+        .and_then(|()| std::io::Write::flush(&mut writer))
+        .map_err(|error| ExportError::Output {
+            path: pending.temp_path().to_owned(),
+            error,
+        })?;
+    Ok(pending)
 }
 
 /// Renders every frame of `shot` into `sink` and finishes it.

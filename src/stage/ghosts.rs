@@ -39,6 +39,8 @@ impl GhostLook {
 /// The motion before a fix, as a character standing where the fixed one stands, and the
 /// frames the fix changed: the ghost shows there (and a few frames around).
 pub struct BeforeFix {
+    /// The character it shows the motion before the fix of.
+    pub index: usize,
     pub character: Character,
     pub frames: Vec<RangeInclusive<usize>>,
 }

@@ -45,11 +45,13 @@ fn waker(proxy: &EventLoopProxy<Wake>) -> impl Fn() + Clone + Send + 'static {
 /// Opens the window on `files` (none: the embedded sample) and runs until it is closed.
 /// `fk_on_gpu`: FK on the GPU or the CPU (`--fk`); `None` keeps the saved choice.
 /// `up`: the up axis of the files opened (`--up`; the library guesses each clip's own).
+/// `audio`: the sound to play with them (`--audio`; else the one beside the first file).
 pub fn run(
     files: Vec<PathBuf>,
     copies: usize,
     fk_on_gpu: Option<bool>,
     up: crate::stage::UpChoice,
+    audio: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let launched = Instant::now();
     if files.iter().any(|path| path.is_dir()) {
@@ -77,8 +79,12 @@ pub fn run(
     };
     let mut viewer = Viewer::new(Vec::new(), copies);
     viewer.view.up = up;
-    viewer.replace_files(shown);
+    // Before the files are shown, so their offsets are known when the sound arrives.
     viewer.apply_settings(&loaded.settings);
+    if let Some(audio) = audio {
+        viewer.sound.request(audio);
+    }
+    viewer.replace_files(shown);
     // `--fk` holds for this session; what is remembered is only changed in the View menu.
     if let Some(on) = fk_on_gpu {
         viewer.view.fk_on_gpu = on;
@@ -421,6 +427,7 @@ impl App {
         let elapsed = started - self.last_frame;
         self.last_frame = started;
         self.take_in_files();
+        self.open_sound_device();
         let Some(state) = &mut self.window else {
             return;
         };
@@ -459,11 +466,34 @@ impl App {
         }
     }
 
+    /// Opens the sound device once a motion has sound (never before: with no sound card,
+    /// ALSA writes to stderr as it looks for one). Without one the motion plays silently.
+    fn open_sound_device(&mut self) {
+        let Some(sound) = self.viewer.sound.output_wanted() else {
+            return;
+        };
+        let opened = crate::sound::device::DeviceOutput::open(sound).map(|device| {
+            log::info!("sound: {}", device.description);
+            Box::new(device) as Box<dyn kinema_core::sound_sync::SoundOutput>
+        });
+        if let Some(note) = self.viewer.sound.set_output(opened) {
+            self.viewer.notice = Some(note);
+        }
+    }
+
     /// Dropped files, finished loads (then watched, and remembered as recent), the Open
     /// dialog and the Recent menu.
     fn take_in_files(&mut self) {
         let mut requested = std::mem::take(&mut self.dropped);
         requested.append(&mut self.viewer.requested_paths);
+        // A sound dropped (or opened) goes with the motion shown; the rest are motions.
+        let (sounds, motions): (Vec<PathBuf>, Vec<PathBuf>) = requested
+            .into_iter()
+            .partition(|path| crate::sound::is_audio(path));
+        if let Some(sound) = sounds.into_iter().last() {
+            self.viewer.sound.attach(sound);
+        }
+        let requested = motions;
         if !requested.is_empty() {
             self.viewer.open_paths(requested, waker(&self.proxy));
         }

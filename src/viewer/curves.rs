@@ -4,7 +4,9 @@
 //! Ctrl+wheel (or a pinch) zooms, a double click shows the whole clip again.
 //!
 //! Each frame draws only what the pixels can show (`Curve::decimate`), so a long clip costs
-//! what a short one does; the series themselves are computed once per joint.
+//! what a short one does; the series themselves are computed once per joint. After a fix,
+//! each curve it changed is drawn faded under the new one as it was before ("before fix"),
+//! so the change shows where it was made.
 
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Span, VLine};
@@ -25,10 +27,14 @@ pub struct CurvesPanel {
     pub span: Option<(f64, f64)>,
     /// The curves of the selected joint, computed when the selection changes.
     set: Option<CurveSet>,
+    /// The same joint's curves before the last fix of its file, while its ghost shows.
+    before: Option<CurveSet>,
     /// Where a range selection started (seconds).
     selecting_from: Option<f64>,
-    /// Per shown curve, this frame's pixel columns (kept to reuse their memory).
+    /// Per shown curve, this frame's pixel columns (kept to reuse their memory), and its
+    /// "before fix" curve's.
     columns: Vec<Vec<Option<(f32, f32)>>>,
+    before_columns: Vec<Vec<Option<(f32, f32)>>>,
     /// Each plot's rectangle last frame, in points, top to bottom (for tests and tools).
     pub plot_rects: Vec<egui::Rect>,
 }
@@ -42,8 +48,10 @@ impl Default for CurvesPanel {
             show_speed: false,
             span: None,
             set: None,
+            before: None,
             selecting_from: None,
             columns: Vec::new(),
+            before_columns: Vec::new(),
             plot_rects: Vec::new(),
         }
     }
@@ -53,7 +61,13 @@ impl CurvesPanel {
     /// Drops the computed curves (the files or the position-channel rule changed).
     pub fn invalidate(&mut self) {
         self.set = None;
+        self.before = None;
         self.span = None;
+    }
+
+    /// The curves before the last fix, when one of the shown joint's file is in view.
+    pub fn before(&self) -> Option<&CurveSet> {
+        self.before.as_ref()
     }
 
     /// The curves shown, if computed.
@@ -105,6 +119,9 @@ fn refresh(viewer: &mut Viewer) {
     };
     if viewer.curves.set.as_ref().is_none_or(|set| set.key != key) {
         viewer.curves.set = Some(CurveSet::new(key, &shown.file.bvh, &shown.evaluator));
+        let before = (viewer.stage.before_fix.as_ref()).filter(|b| b.index == character);
+        viewer.curves.before =
+            before.map(|b| CurveSet::new(key, &b.character.file.bvh, &b.character.evaluator));
     }
 }
 
@@ -142,23 +159,36 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let columns = (width * ui.ctx().pixels_per_point()).clamp(1.0, 8192.0) as usize;
     viewer.curves.plot_rects.clear();
     let mut buffers = std::mem::take(&mut viewer.curves.columns);
+    let mut before_buffers = std::mem::take(&mut viewer.curves.before_columns);
+    let before_set = viewer.curves.before.take();
     for group in groups {
         let shown: Vec<usize> = (0..set.curves.len())
             .filter(|&i| set.curves[i].group == group)
             .collect();
         buffers.resize_with(buffers.len().max(shown.len()), Vec::new);
-        let mut y_range: Option<(f32, f32)> = None;
-        for (slot, &curve) in shown.iter().enumerate() {
-            let range =
-                set.curves[curve].columns(set.frame_time, start, end, columns, &mut buffers[slot]);
-            y_range = match (y_range, range) {
-                (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
-                (a, b) => a.or(b),
-            };
-        }
+        before_buffers.resize_with(before_buffers.len().max(shown.len()), Vec::new);
+        let changed = changed_curves(&set, before_set.as_ref(), &shown);
+        let y_range = fill_columns(
+            &set,
+            (&shown, &changed),
+            (start, end, columns),
+            (&mut buffers, &mut before_buffers),
+        );
         let (y0, y1) = padded(y_range.unwrap_or((-1.0, 1.0)));
         let time = viewer.clock.time();
         let loop_range = viewer.clock.range();
+        // Under the curves, faded: one legend entry ("before fix") toggles them all.
+        let before_lines: Vec<ColumnCurve> = (shown.iter().enumerate())
+            .filter(|&(slot, _)| changed[slot].is_some())
+            .map(|(slot, &curve)| {
+                ColumnCurve::new(
+                    "before fix",
+                    AXIS_COLORS[set.curves[curve].axis.min(3)].gamma_multiply(0.55),
+                    (start, end),
+                    &before_buffers[slot],
+                )
+            })
+            .collect();
         let lines: Vec<ColumnCurve> = shown
             .iter()
             .enumerate()
@@ -190,7 +220,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             .fill(Color32::from_rgba_unmultiplied(120, 160, 255, 28)),
                     );
                 }
-                for line in lines {
+                for line in before_lines.into_iter().chain(lines) {
                     plot.add(line);
                 }
                 plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
@@ -199,7 +229,70 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         interact(ui, viewer, &response, whole);
     }
     viewer.curves.columns = buffers;
+    viewer.curves.before_columns = before_buffers;
+    viewer.curves.before = before_set;
     viewer.curves.set = Some(set);
+}
+
+/// Whether two curves hold the same values (NaN equal to NaN): an unchanged curve has no
+/// "before" to draw.
+fn same_values(a: &super::curve_data::Curve, b: &super::curve_data::Curve) -> bool {
+    a.len() == b.len()
+        && (0..a.len()).all(|f| a.value(f).map(f32::to_bits) == b.value(f).map(f32::to_bits))
+}
+
+/// For each shown curve, the curve a fix changed as it was before (the same joint: the same
+/// curves in order), or `None` where the fix left it alone.
+fn changed_curves<'a>(
+    set: &CurveSet,
+    before: Option<&'a CurveSet>,
+    shown: &[usize],
+) -> Vec<Option<&'a super::curve_data::Curve>> {
+    shown
+        .iter()
+        .map(|&curve| {
+            let old = before?.curves.get(curve)?;
+            (!same_values(old, &set.curves[curve])).then_some(old)
+        })
+        .collect()
+}
+
+/// Pixel columns of one frame's column buffers, a curve's and its "before fix" curve's.
+type ColumnBuffers<'b> = (
+    &'b mut [Vec<Option<(f32, f32)>>],
+    &'b mut [Vec<Option<(f32, f32)>>],
+);
+
+/// This frame's pixel columns of the shown curves (and of their "before fix" curves), over
+/// `start..end` seconds in `columns` columns; the value range they cover.
+fn fill_columns(
+    set: &CurveSet,
+    (shown, changed): (&[usize], &[Option<&super::curve_data::Curve>]),
+    (start, end, columns): (f64, f64, usize),
+    (buffers, before_buffers): ColumnBuffers<'_>,
+) -> Option<(f32, f32)> {
+    let mut y_range: Option<(f32, f32)> = None;
+    for (slot, &curve) in shown.iter().enumerate() {
+        let range =
+            set.curves[curve].columns(set.frame_time, start, end, columns, &mut buffers[slot]);
+        // The old values count too: the spike a fix took out stays in view.
+        let before_range = changed[slot].and_then(|before| {
+            before.columns(
+                set.frame_time,
+                start,
+                end,
+                columns,
+                &mut before_buffers[slot],
+            )
+        });
+        for range in [range, before_range] {
+            y_range = match (y_range, range) {
+                (Some((a, b)), Some((c, d))) => Some((a.min(c), b.max(d))),
+                (a, b) => a.or(b),
+            };
+        }
+    }
+    y_range
 }
 
 fn padded((lo, hi): (f32, f32)) -> (f64, f64) {

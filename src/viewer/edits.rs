@@ -89,7 +89,12 @@ impl Viewer {
             }
         };
         if fixed.changes.is_empty() {
+            use crate::analysis::lint::FindingKind::{RootPop, RotationPop};
+            let pops = findings
+                .iter()
+                .all(|f| matches!(f.kind, RotationPop | RootPop));
             self.notice = Some(match findings {
+                _ if !pops => "Nothing to fix: no planted foot to pin".to_owned(),
                 [one] => format!(
                     "Nothing to fix at frame {}: the {} does not return within 4 frames (a step in \
                      the capture, not a spike)",
@@ -162,6 +167,7 @@ impl Viewer {
             character.set_scale(scale);
             character.placement = placement;
             crate::stage::BeforeFix {
+                index: edit.character,
                 character,
                 frames: edit.frames.clone(),
             }

@@ -27,6 +27,8 @@ pub struct ExportSettings {
     pub turntable_degrees_per_second: f32,
     /// Where it goes; empty: beside the first file, named after it.
     pub path: String,
+    /// Put the motion's sound in an MP4 or WebM, when it has one.
+    pub with_sound: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,6 +84,7 @@ impl Default for ExportSettings {
             camera: CameraChoice::CurrentView,
             turntable_degrees_per_second: 30.0,
             path: String::new(),
+            with_sound: true,
         }
     }
 }
@@ -199,6 +202,7 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
         path: path.clone(),
         label: None,
         fk_on_gpu: false,
+        sound: sound_clip(viewer, settings),
     };
     let done = Arc::new(AtomicUsize::new(0));
     let total = Arc::new(AtomicUsize::new(0));
@@ -228,6 +232,28 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
 }
 
 /// The Export window: its controls while idle, progress and Cancel while running.
+/// The Sound row, when the motion has a sound: whether the video carries it.
+fn sound_row(ui: &mut egui::Ui, settings: &mut ExportSettings, track: &crate::sound::Sound) {
+    ui.label("Sound");
+    ui.add_enabled(
+        settings.format != FormatChoice::Gif,
+        egui::Checkbox::new(&mut settings.with_sound, track.name()),
+    )
+    .on_hover_text("The exported range's sound, with the offset set under the timeline")
+    .on_disabled_hover_text("A GIF has no sound");
+    ui.end_row();
+}
+
+/// The sound an export of `settings` carries: the motion's, with its offset, in a video.
+fn sound_clip(viewer: &Viewer, settings: &ExportSettings) -> Option<export::SoundClip> {
+    let wanted = settings.with_sound && settings.format != FormatChoice::Gif;
+    let sound = viewer.sound.track.clone().filter(|_| wanted)?;
+    Some(export::SoundClip {
+        sound,
+        offset: viewer.sound.offset_ms / 1000.0,
+    })
+}
+
 pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
     if !viewer.export_open && viewer.export.is_none() {
         return;
@@ -268,6 +294,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .display()
         .to_string();
     let loop_range = viewer.clock.range();
+    let sound = viewer.sound.track.clone();
     let settings = &mut viewer.export_settings;
     egui::Grid::new("export settings")
         .num_columns(2)
@@ -363,6 +390,10 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 }
             });
             ui.end_row();
+
+            if let Some(track) = &sound {
+                sound_row(ui, settings, track);
+            }
 
             ui.label("File");
             ui.add(

@@ -18,10 +18,12 @@ pub mod panels;
 pub mod scene_view;
 pub mod screenshot;
 pub mod settings;
+pub mod sound;
 mod startup;
 pub mod surface;
 mod timeline;
 mod toolbar;
+mod waveform;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -38,7 +40,6 @@ use crate::stage::{
     draw_data,
 };
 use document::Loading;
-use settings::Settings;
 
 /// What the view shows besides the motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,6 +144,8 @@ pub struct Viewer {
     pub glitches: glitches::GlitchPanel,
     /// Fixes made in the viewer, to undo and redo.
     pub edits: edits::EditHistory,
+    /// The sound beside the motion, its waveform and its device.
+    pub sound: sound::SoundPanel,
     /// Compare: B against a reference A, with two or more files open.
     pub compare: compare_panel::ComparePanel,
     /// The library view (`kinema DIR`): every clip under some folders as tiles.
@@ -183,6 +186,7 @@ impl Viewer {
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
             edits: edits::EditHistory::default(),
+            sound: sound::SoundPanel::default(),
             compare: compare_panel::ComparePanel::default(),
             library: None,
             gpu_fk_error: None,
@@ -266,6 +270,9 @@ impl Viewer {
             self.clock.playing = playing;
             self.selected = None;
             self.fit_requested = true;
+            let first = self.stage.characters.first();
+            self.sound
+                .motion_shown(first.and_then(|c| c.file.path.as_deref()));
         }
     }
 
@@ -363,6 +370,10 @@ impl Viewer {
     /// another frame should follow (playing or loading).
     pub fn update(&mut self, elapsed: Duration) -> bool {
         self.clock.advance(elapsed);
+        if let Some(note) = self.sound.poll(&self.clock) {
+            self.notice = Some(note);
+        }
+        self.sound.step(&mut self.clock);
         let library_loading = library_view::update(self);
         compare_panel::update(self);
         let options = self.stage_options();
@@ -414,7 +425,11 @@ impl Viewer {
             self.camera.target = *root;
         }
         let exporting = export_dialog::poll(self);
-        self.clock.playing || !self.loading.is_empty() || exporting || library_loading
+        self.clock.playing
+            || !self.loading.is_empty()
+            || exporting
+            || library_loading
+            || self.sound.decoding()
     }
 
     /// Whether the camera follows the first figure's root now: as the user set Follow root,
@@ -479,50 +494,6 @@ impl Viewer {
             ),
             None => (PathBuf::new(), "kinema".to_owned()),
         }
-    }
-
-    /// Takes the remembered view toggles, speed, loop and recent files.
-    pub fn apply_settings(&mut self, settings: &Settings) {
-        self.view.bones = settings.bones;
-        self.view.joints = settings.joints;
-        self.view.names = settings.names;
-        self.view.grid = settings.grid;
-        self.view.follow_override = settings.follow_root_override;
-        self.view.stats = settings.stats;
-        self.view.shadows = settings.shadows;
-        self.view.capsules = settings.capsules;
-        self.view.light_theme = settings.light_theme;
-        self.view.fk_on_gpu = settings.fk_on_gpu;
-        self.view.overlays = settings.overlays.sanitized();
-        self.set_translation_mode(settings.translation_mode());
-        self.clock.set_speed(settings.speed);
-        self.clock.looping = settings.looping;
-        self.curves.open = settings.curves;
-        self.curves.show_world = settings.curve_world;
-        self.curves.show_speed = settings.curve_speed;
-        self.recent = settings.recent_existing().map(Into::into).collect();
-    }
-
-    /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
-    /// there as files are opened).
-    pub fn store_settings(&self, settings: &mut Settings) {
-        settings.bones = self.view.bones;
-        settings.joints = self.view.joints;
-        settings.names = self.view.names;
-        settings.grid = self.view.grid;
-        settings.follow_root_override = self.view.follow_override;
-        settings.stats = self.view.stats;
-        settings.shadows = self.view.shadows;
-        settings.capsules = self.view.capsules;
-        settings.light_theme = self.view.light_theme;
-        settings.fk_on_gpu = self.view.fk_on_gpu;
-        settings.overlays = self.view.overlays;
-        settings.set_translation_mode(self.view.translation);
-        settings.speed = self.clock.speed();
-        settings.looping = self.clock.looping;
-        settings.curves = self.curves.open;
-        settings.curve_world = self.curves.show_world;
-        settings.curve_speed = self.curves.show_speed;
     }
 
     /// This frame's draw data for the 3D view (through the one frame path, as headless), and

@@ -81,6 +81,9 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         if input.consume_key(Modifiers::NONE, Key::L) {
             clock.looping = !clock.looping;
         }
+        if input.consume_key(Modifiers::NONE, Key::M) {
+            viewer.sound.toggle_mute();
+        }
         if input.consume_key(Modifiers::NONE, Key::A) {
             clock.set_range_end_here(true);
         }
@@ -524,6 +527,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Home / End", "first / last frame"),
     ("[ / ]", "slower / faster"),
     ("L", "loop on / off"),
+    ("M", "mute the sound (it plays at 1× only)"),
     ("A / B", "A–B loop: start / end at the current time"),
     ("X", "clear the A–B loop"),
     ("G", "curves of the selected joint on / off"),

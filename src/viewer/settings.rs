@@ -63,6 +63,11 @@ pub struct Settings {
     pub curve_speed: bool,
     /// Most recent first, absolute, at most [`MAX_RECENT`].
     pub recent: Vec<PathBuf>,
+    /// Sound muted (M).
+    pub muted: bool,
+    /// The sound offset set for a motion file, in milliseconds, most recent first, at most
+    /// `sound::MAX_OFFSETS`.
+    pub sound_offsets: Vec<(PathBuf, f64)>,
 }
 
 impl Default for Settings {
@@ -87,6 +92,8 @@ impl Default for Settings {
             curve_world: true,
             curve_speed: false,
             recent: Vec::new(),
+            muted: false,
+            sound_offsets: Vec::new(),
         }
     }
 }
@@ -175,8 +182,62 @@ impl Settings {
             self.window_size = None;
         }
         self.recent.truncate(MAX_RECENT);
+        // A JSON number is finite, but an hour of offset is a typo, not a sync.
+        self.sound_offsets
+            .retain(|(_, ms)| ms.is_finite() && ms.abs() <= 3_600_000.0);
+        self.sound_offsets.truncate(super::sound::MAX_OFFSETS);
         self.overlays = self.overlays.sanitized();
         self
+    }
+}
+
+impl super::Viewer {
+    /// Takes the remembered view toggles, speed, loop and recent files.
+    pub fn apply_settings(&mut self, settings: &Settings) {
+        self.view.bones = settings.bones;
+        self.view.joints = settings.joints;
+        self.view.names = settings.names;
+        self.view.grid = settings.grid;
+        self.view.follow_override = settings.follow_root_override;
+        self.view.stats = settings.stats;
+        self.view.shadows = settings.shadows;
+        self.view.capsules = settings.capsules;
+        self.view.light_theme = settings.light_theme;
+        self.view.fk_on_gpu = settings.fk_on_gpu;
+        self.view.overlays = settings.overlays.sanitized();
+        self.set_translation_mode(settings.translation_mode());
+        self.clock.set_speed(settings.speed);
+        self.clock.looping = settings.looping;
+        self.curves.open = settings.curves;
+        self.curves.show_world = settings.curve_world;
+        self.curves.show_speed = settings.curve_speed;
+        self.recent = settings.recent_existing().map(Into::into).collect();
+        self.sound.muted = settings.muted;
+        self.sound.offsets.clone_from(&settings.sound_offsets);
+    }
+
+    /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
+    /// there as files are opened).
+    pub fn store_settings(&self, settings: &mut Settings) {
+        settings.bones = self.view.bones;
+        settings.joints = self.view.joints;
+        settings.names = self.view.names;
+        settings.grid = self.view.grid;
+        settings.follow_root_override = self.view.follow_override;
+        settings.stats = self.view.stats;
+        settings.shadows = self.view.shadows;
+        settings.capsules = self.view.capsules;
+        settings.light_theme = self.view.light_theme;
+        settings.fk_on_gpu = self.view.fk_on_gpu;
+        settings.overlays = self.view.overlays;
+        settings.set_translation_mode(self.view.translation);
+        settings.speed = self.clock.speed();
+        settings.looping = self.clock.looping;
+        settings.curves = self.curves.open;
+        settings.curve_world = self.curves.show_world;
+        settings.curve_speed = self.curves.show_speed;
+        settings.muted = self.sound.muted;
+        settings.sound_offsets.clone_from(&self.sound.offsets);
     }
 }
 
@@ -341,6 +402,8 @@ mod tests {
             curve_world: false,
             curve_speed: true,
             recent: vec![PathBuf::from("/a/b.bvh"), PathBuf::from("/c d/é.bvh")],
+            muted: true,
+            sound_offsets: vec![(PathBuf::from("/a/b.bvh"), -120.0)],
         };
         settings.save(&path).unwrap();
         let loaded = load(&path);

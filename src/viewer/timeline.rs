@@ -15,7 +15,7 @@ pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         viewer.glitches.marks(&viewer.stage.characters).to_vec()
     };
     let clock = &mut viewer.clock;
-    ui.horizontal(|ui| {
+    let rail = ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
             clock.to_start();
         }
@@ -64,6 +64,7 @@ pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
             );
         }
         glitch_marks(ui, &slider.rect, &marks, &to_x);
+        let rail_shown = rail.clone();
         ui.label(format!("{} / {}", clock.frame(), last));
         loop_range_buttons(ui, clock);
         ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
@@ -95,7 +96,9 @@ pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 Sampling::Interpolate
             };
         }
+        rail_shown
     });
+    super::waveform::lane(ui, viewer, rail.inner);
 }
 
 /// Where a slider's values lie along x: egui insets the rail by the handle's radius.

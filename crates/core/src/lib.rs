@@ -4,7 +4,8 @@
 //! - [`pose`]: forward kinematics (the rules: docs/fk.md), slerp, the translation rules;
 //! - [`analysis`]: bounds, figure size, units, up axis, lint, compare;
 //! - [`edit`]: the conversions behind `kinema convert`, checked by FK;
-//! - [`playback`]: the playback clock (pure logic; whatever drives it lives in the app);
+//! - [`playback`]: the playback clock (pure logic; whatever drives it lives in the app), and
+//!   [`sound_sync`]: the clock kept on a sound device's clock while sound plays;
 //! - [`files`]: outputs written whole or not at all; [`scan`]: every `.bvh` under folders.
 
 pub mod analysis;
@@ -13,3 +14,4 @@ pub mod files;
 pub mod playback;
 pub mod pose;
 pub mod scan;
+pub mod sound_sync;

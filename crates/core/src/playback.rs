@@ -22,6 +22,9 @@ pub struct Clock {
     pub sampling: Sampling,
     /// The A–B loop: play (and loop) only from A to B seconds. `None`: the whole clip.
     range: Option<(f64, f64)>,
+    /// How many times the time jumped rather than ran: seeks, steps, loop wraps. Sound
+    /// playing beside the motion follows a jump at once (`SoundSync`).
+    jumps: u64,
 }
 
 impl Clock {
@@ -40,20 +43,23 @@ impl Clock {
             looping: true,
             sampling: Sampling::Interpolate,
             range: None,
+            jumps: 0,
         }
     }
 
     /// Keeps the current time (clamped) for a motion that was reloaded or replaced.
     pub fn retime(&mut self, frame_count: usize, frame_time: f64) {
         let time = self.time;
-        let (playing, speed, looping, sampling, range) = (
+        let (playing, speed, looping, sampling, range, jumps) = (
             self.playing,
             self.speed,
             self.looping,
             self.sampling,
             self.range,
+            self.jumps,
         );
         *self = Clock::new(frame_count, frame_time);
+        self.jumps = jumps;
         (self.playing, self.speed, self.looping, self.sampling) =
             (playing, speed, looping, sampling);
         if let Some((start, end)) = range {
@@ -163,6 +169,7 @@ impl Clock {
         if !self.playing && !self.looping && self.time >= end {
             // Play at the end of a non-looping clip (or A–B range) starts it again.
             self.time = start;
+            self.jumps += 1;
         }
         self.playing = !self.playing;
     }
@@ -178,12 +185,14 @@ impl Clock {
         let from = if (start..=end).contains(&self.time) {
             self.time
         } else {
+            self.jumps += 1;
             start
         };
         let next = from + elapsed.as_secs_f64() * self.speed;
         if next >= end {
             if self.looping {
                 self.time = start + (next - start).rem_euclid(end - start);
+                self.jumps += 1;
             } else {
                 self.time = end;
                 self.playing = false;
@@ -196,11 +205,31 @@ impl Clock {
 
     /// Moves to `seconds`, clamped to the clip.
     pub fn seek(&mut self, seconds: f64) {
+        self.jumps += 1;
         self.time = if seconds.is_finite() {
             seconds.clamp(0.0, self.duration)
         } else {
             0.0
         };
+    }
+
+    /// How many times the time jumped (a seek, a step, a loop's wrap) rather than ran.
+    pub fn jumps(&self) -> u64 {
+        self.jumps
+    }
+
+    /// Moves the time by `seconds` without counting a jump, within the clip (or the A–B
+    /// loop while it plays): how a playing clock is pulled onto the sound device's clock.
+    pub fn nudge(&mut self, seconds: f64) {
+        if !seconds.is_finite() {
+            return;
+        }
+        let (start, end) = if self.playing {
+            self.play_range()
+        } else {
+            (0.0, self.duration)
+        };
+        self.time = (self.time + seconds).clamp(start, end);
     }
 
     pub fn seek_frame(&mut self, frame: usize) {

@@ -117,8 +117,10 @@ pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
     fix_with(original, &rig, options, &findings)
 }
 
-/// Whether a finding of this kind has a fix: pops (when they return), frozen runs and
-/// non-finite values.
+/// Whether a finding of this kind has a fix: pops (when they return), frozen runs,
+/// non-finite values and sliding feet (the foot lock, over the whole clip: a contact is only
+/// found among the others). A dip below the floor has none yet: `--ground` moves the whole
+/// clip, which leaves a dip as deep under the floor it finds.
 pub fn fixable(kind: FindingKind) -> bool {
     matches!(
         kind,
@@ -126,6 +128,7 @@ pub fn fixable(kind: FindingKind) -> bool {
             | FindingKind::RootPop
             | FindingKind::Frozen
             | FindingKind::NonFinite
+            | FindingKind::FootSliding
     )
 }
 
@@ -147,6 +150,7 @@ pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixEr
     let options = FixOptions {
         fill: kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
         despike: kinds(&[FindingKind::RotationPop, FindingKind::RootPop]),
+        foot_lock: kinds(&[FindingKind::FootSliding]),
         ..FixOptions::none()
     };
     let rig = Rig::new(original.skeleton(), original.motion())?;
