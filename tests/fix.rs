@@ -399,7 +399,6 @@ fn slides(bvh: &kinema_bvh::Bvh) -> Vec<kinema::analysis::lint::Finding> {
 #[test]
 fn sliding_feet_have_a_fix_in_the_viewer() {
     assert!(kinema::edit::fixable(FindingKind::FootSliding));
-    assert!(!kinema::edit::fixable(FindingKind::BelowFloor));
     // The viewer's Fix on one slide (`fix_findings`): the foot lock over the clip.
     let (mut before, mut after) = (0, 0);
     for file in [
@@ -428,4 +427,93 @@ fn sliding_feet_have_a_fix_in_the_viewer() {
         (before, after) = (before + found.len(), after + left);
     }
     assert!(after < before, "{before} slides, {after} after");
+}
+
+/// The jumping jacks with the root lowered in a smooth dip, `depth` of the figure's height
+/// at its deepest, over `DIP`.
+const DIP: std::ops::RangeInclusive<usize> = 50..=60;
+
+fn dipped(depth: f32) -> (kinema_bvh::Bvh, kinema_bvh::Bvh, f32) {
+    let path = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let clean = kinema_bvh::load(&path).unwrap();
+    let rig = Rig::new(clean.skeleton(), clean.motion()).unwrap();
+    let height = kinema::analysis::stature(&rig, clean.motion(), TranslationMode::Auto).height;
+    let column = common::column(&clean, "Hips", "Yposition");
+    let broken = common::with_values(&clean, |values, width| {
+        for frame in DIP {
+            let phase = (frame - DIP.start() + 1) as f32 / (DIP.count() + 1) as f32;
+            values[frame * width + column] -= depth * height * (std::f32::consts::PI * phase).sin();
+        }
+    });
+    (clean, broken, height)
+}
+
+#[test]
+fn a_dip_under_the_floor_is_lifted_out() {
+    let (clean, broken, height) = dipped(0.2);
+    let rig = Rig::new(broken.skeleton(), broken.motion()).unwrap();
+    let dips: Vec<_> = lint(&broken, &rig, &Thresholds::default())
+        .into_iter()
+        .filter(|finding| finding.kind == FindingKind::BelowFloor)
+        .collect();
+    assert!(
+        dips.iter().any(|finding| DIP.contains(&finding.frame)),
+        "{dips:?}"
+    );
+    assert!(kinema::edit::fixable(FindingKind::BelowFloor));
+    // The viewer's Fix: just that finding.
+    let fixed = kinema::edit::fix_findings(&broken, &dips[..1]).unwrap();
+    assert!(
+        fixed.changes.iter().all(|c| c.fix == "lift") && !fixed.changes.is_empty(),
+        "{:?}",
+        fixed.changes
+    );
+    assert!(
+        !kinds(&fixed.bvh)
+            .iter()
+            .any(|&(kind, _)| kind == FindingKind::BelowFloor),
+        "{:?}",
+        kinds(&fixed.bvh)
+    );
+    // Frames outside the dip keep their values; inside, the figure is back near the clean
+    // take (lifted to the floor, where the clean take stood).
+    let motion = |bvh: &kinema_bvh::Bvh, frame: usize| bvh.motion().frame(frame).unwrap().to_vec();
+    let lifted: Vec<usize> = fixed
+        .changes
+        .iter()
+        .flat_map(|c| c.frames.clone())
+        .collect();
+    for frame in 0..broken.motion().frame_count() {
+        if !lifted.contains(&frame) {
+            assert_eq!(
+                motion(&fixed.bvh, frame),
+                motion(&broken, frame),
+                "frame {frame}"
+            );
+        }
+    }
+    let column = common::column(&clean, "Hips", "Yposition");
+    let worst = DIP
+        .map(|frame| (motion(&fixed.bvh, frame)[column] - motion(&clean, frame)[column]).abs())
+        .fold(0.0, f32::max);
+    eprintln!("dip of 0.2 × {height:.1}: lifted to within {worst:.3} of the clean take");
+    assert!(worst < 0.05 * height, "{worst}");
+    // From the command line too.
+    let dir = out_dir("lift");
+    let input = dir.join("dipped.bvh");
+    std::fs::write(&input, kinema_bvh::to_string(&broken).unwrap()).unwrap();
+    let output = dir.join("lifted.bvh");
+    let run = kinema(&[
+        "fix",
+        input.to_str().unwrap(),
+        "--lift",
+        "-o",
+        output.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(String::from_utf8_lossy(&run.stdout).contains("lift"));
 }

@@ -203,39 +203,41 @@ fn m_mutes_and_the_offset_is_kept_for_the_file() {
 
 #[test]
 fn ten_minutes_on_a_fast_device_keep_the_viewer_in_sync() {
-    // A 10-minute clip (the jumping jacks played from the sound's side: a long loop of
-    // their own), the device's clock 0.1 % fast, frames at an uneven 60 Hz.
+    // The jumping jacks' rows repeated to 10 minutes, played once through; the device's
+    // clock 0.1 % fast (0.6 s over the 10 minutes by the wall clock), frames at an uneven
+    // 60 Hz. Compared at every frame with where the device is heard, exactly.
     let dir = common::out_dir("sound", "drift");
-    let (motion, _) = take_with_sound(&dir, 5.0);
+    let source = common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap();
+    let long = kinema_testkit::synthetic::repeat_motion_to_frames(
+        &std::fs::read(source).unwrap(),
+        10 * 60 * 30,
+    );
+    let motion = dir.join("jacks.bvh");
+    std::fs::write(&motion, long).unwrap();
+    sound::wav::write_file(&dir.join("jacks.wav"), RATE, 2, &clicks(2.0)).unwrap();
     let mut viewer = viewer_with_sound(&motion);
     let device = SimulatedOutput::new(1.001, 512.0 / 48_000.0);
     assert_eq!(viewer.sound.set_output(Ok(Box::new(device.clone()))), None);
-    viewer.clock.looping = true;
+    viewer.clock.looping = false;
     viewer.clock.playing = true;
     let frame_time = viewer.clock.frame_time();
-    let (mut wall, mut frame, mut worst) = (0.0, 0usize, 0.0f64);
-    while wall < 600.0 {
+    let (mut frame, mut worst) = (0usize, 0.0f64);
+    while viewer.clock.playing {
         let dt = 1.0 / 60.0 + [0.0, 0.003, -0.002, 0.001][frame % 4];
         device.run(dt);
         viewer.update(Duration::from_secs_f64(dt));
-        // Each loop's wrap moves the sound back with the motion; in between, compare.
-        let gap = (device.exact() - viewer.clock.time()).abs();
-        if gap < 1.0 {
-            worst = worst.max(gap);
+        if viewer.clock.playing {
+            worst = worst.max((device.exact() - viewer.clock.time()).abs());
         }
-        wall += dt;
         frame += 1;
     }
+    eprintln!("10 minutes at 1.001: the motion within {worst:.4} s of the sound");
+    assert!(viewer.clock.duration() > 599.0);
     assert!(
         worst <= frame_time,
         "{worst} s apart, a frame is {frame_time} s"
     );
-    let loops = (600.0 / viewer.clock.duration()) as usize;
-    assert!(
-        device.starts() >= loops,
-        "{} starts for {loops} loops",
-        device.starts()
-    );
+    assert_eq!(device.starts(), 1, "started once, never moved by jitter");
 }
 
 #[test]

@@ -34,6 +34,9 @@ pub struct FixArgs {
     /// Planted feet pinned with two-bone IK (hip, knee, ankle), blending in and out.
     #[arg(long)]
     pub foot_lock: bool,
+    /// Where the lowest point dips under the floor, the root raised so it stays on it.
+    #[arg(long)]
+    pub lift: bool,
     /// The root's travel across the floor removed, and its turns unless --keep-facing.
     #[arg(long)]
     pub in_place: bool,
@@ -69,6 +72,7 @@ pub fn run(args: &FixArgs) -> anyhow::Result<ExitCode> {
         fill: args.fill,
         despike: args.despike,
         foot_lock: args.foot_lock,
+        lift: args.lift,
         in_place: args.in_place,
         keep_facing: args.keep_facing,
         ground: args.ground,

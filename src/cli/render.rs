@@ -191,7 +191,8 @@ pub struct RenderArgs {
         long,
         value_name = "MS",
         default_value_t = 0.0,
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = crate::sound::offset_arg
     )]
     pub audio_offset: f64,
     /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).

@@ -116,6 +116,9 @@ pub fn decode(path: &Path) -> Result<Sound, SoundError> {
     let Some((rate, channels)) = layout.filter(|_| !samples.is_empty()) else {
         return Err(SoundError::Empty { path: name });
     };
+    if rate == 0 {
+        return Err(unsupported("a sample rate of 0 Hz".into()));
+    }
     let kept = if channels == 2 { 2 } else { 1 };
     Ok(Sound::new(path.to_owned(), rate, kept, samples))
 }

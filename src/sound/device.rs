@@ -5,7 +5,9 @@
 //! the device's buffer (at the device's rate and channel count: the sound is resampled by
 //! taking the nearest sample, which is plenty for speech and music cues beside a motion)
 //! and notes when that buffer will be heard. `heard` is that note plus the wall time since,
-//! so it moves smoothly between callbacks rather than a buffer at a time.
+//! so it moves smoothly between callbacks rather than a buffer at a time, and keeps moving
+//! if the device stalls: the motion plays on, and when the device comes back the gap is
+//! large and the sound is moved to the motion.
 //!
 //! Open it only when a motion has sound: with no sound card, ALSA writes to stderr as the
 //! device is looked for, and a launch without sound must stay quiet.
@@ -25,9 +27,9 @@ struct Playhead {
     playing: bool,
     /// Seconds into the sound of the next sample the callback writes.
     next: f64,
-    /// The last buffer written: when it was written, where in the sound it starts, how long
-    /// it lasts and how long until it is heard.
-    written: Option<(Instant, f64, Duration, Duration)>,
+    /// The last buffer written: when it was written, where in the sound it starts and how
+    /// long until it is heard.
+    written: Option<(Instant, f64, Duration)>,
 }
 
 /// A stream on the default output device. Dropping it closes the stream.
@@ -92,35 +94,31 @@ fn build<T: SizedSample + FromSample<f32>>(
 ) -> Result<cpal::Stream, String> {
     let channels = usize::from(config.channels).max(1);
     let step = 1.0 / f64::from(config.sample_rate.max(1));
-    let rate = f64::from(sound.rate);
     let playhead = Arc::clone(playhead);
     let callback = move |data: &mut [T], info: &cpal::OutputCallbackInfo| {
-        let mut head = playhead.lock().unwrap_or_else(PoisonError::into_inner);
-        let frames = data.len() / channels;
+        // The audio thread never waits: the UI holds the lock for a few instructions, and a
+        // buffer of silence is better than a late one.
+        let mut head = match playhead.try_lock() {
+            Ok(head) => head,
+            Err(std::sync::TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
+            Err(std::sync::TryLockError::WouldBlock) => {
+                data.fill(T::from_sample(0.0));
+                return;
+            }
+        };
         if !head.playing {
             data.fill(T::from_sample(0.0));
             return;
         }
         let start = head.next;
-        for (i, frame) in data.chunks_mut(channels).enumerate() {
-            let at = ((start + i as f64 * step) * rate).round() as i64;
-            for (channel, out) in frame.iter_mut().enumerate() {
-                let value = if channel < 2 {
-                    sound.sample(at, channel)
-                } else {
-                    0
-                };
-                *out = T::from_sample(f32::from(value) / 32768.0);
-            }
-        }
+        fill(data, channels, &sound, start, step);
         let stamp = info.timestamp();
         let latency = stamp
             .playback
             .checked_duration_since(stamp.callback)
             .unwrap_or_default();
-        let length = Duration::from_secs_f64(frames as f64 * step);
-        head.written = Some((Instant::now(), start, length, latency));
-        head.next = start + frames as f64 * step;
+        head.written = Some((Instant::now(), start, latency));
+        head.next = start + (data.len() / channels) as f64 * step;
     };
     let on_error = |error: cpal::Error| log::warn!("audio output: {error}");
     device
@@ -128,15 +126,44 @@ fn build<T: SizedSample + FromSample<f32>>(
         .map_err(|error| format!("the audio device refuses the stream: {error}"))
 }
 
+/// The device's buffer from `start` seconds into the sound, a frame every `step` seconds
+/// (nearest sample): left and right on the first two channels, both mixed on a mono device,
+/// silence on any others.
+fn fill<T: SizedSample + FromSample<f32>>(
+    data: &mut [T],
+    channels: usize,
+    sound: &Sound,
+    start: f64,
+    step: f64,
+) {
+    let rate = f64::from(sound.rate);
+    let level = |value: i16| f32::from(value) / 32768.0;
+    for (i, frame) in data.chunks_mut(channels).enumerate() {
+        let at = ((start + i as f64 * step) * rate).round() as i64;
+        let (left, right) = (level(sound.sample(at, 0)), level(sound.sample(at, 1)));
+        if let [mono] = frame {
+            *mono = T::from_sample((left + right) / 2.0);
+            continue;
+        }
+        for (channel, out) in frame.iter_mut().enumerate() {
+            *out = T::from_sample(match channel {
+                0 => left,
+                1 => right,
+                _ => 0.0,
+            });
+        }
+    }
+}
+
 impl SoundOutput for DeviceOutput {
     fn heard(&self) -> f64 {
         let head = self.lock();
         match head.written {
-            // The buffer written at `at` starts being heard `latency` later, and plays on
-            // for its length; between callbacks the wall clock fills in.
-            Some((at, start, length, latency)) => {
-                let since = at.elapsed().saturating_sub(latency).min(length * 2);
-                start + since.as_secs_f64()
+            // The buffer written at `at` starts being heard `latency` later (until then, the
+            // ones before it are); between callbacks, and if they stall, the wall clock
+            // carries on.
+            Some((at, start, latency)) => {
+                start + at.elapsed().as_secs_f64() - latency.as_secs_f64()
             }
             None => head.next,
         }
@@ -150,7 +177,8 @@ impl SoundOutput for DeviceOutput {
         let mut head = self.lock();
         head.playing = true;
         head.next = seconds;
-        head.written = None;
+        // Heard from now on, until the first callback says when.
+        head.written = Some((Instant::now(), seconds, Duration::ZERO));
     }
 
     fn pause(&mut self) {

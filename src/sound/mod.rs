@@ -15,6 +15,22 @@ use std::path::{Path, PathBuf};
 pub use decode::{SoundError, decode};
 pub use peaks::Peaks;
 
+/// The largest sound offset taken, either way: an hour is a typo, not a sync (the viewer's
+/// offset box, `--audio-offset` and the settings all hold to it).
+pub const MAX_OFFSET_MS: f64 = 3_600_000.0;
+
+/// `text` as a sound offset in milliseconds, for `--audio-offset`.
+pub fn offset_arg(text: &str) -> Result<f64, String> {
+    let ms: f64 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number of milliseconds"))?;
+    if ms.is_finite() && ms.abs() <= MAX_OFFSET_MS {
+        Ok(ms)
+    } else {
+        Err(format!("an offset is at most ±{MAX_OFFSET_MS} ms"))
+    }
+}
+
 /// The audio files picked up beside a motion, in the order they are looked for.
 pub const EXTENSIONS: [&str; 4] = ["wav", "flac", "ogg", "mp3"];
 
@@ -116,7 +132,8 @@ impl Sound {
         let count = (length.max(0.0) * rate).round() as usize;
         let channels = usize::from(self.channels);
         let mut samples = Vec::with_capacity(count * channels);
-        for frame in first..first + count as i64 {
+        // `as` saturates, and so does the end: a wild offset cuts silence, never overflows.
+        for frame in first..first.saturating_add(count as i64) {
             for channel in 0..channels {
                 samples.push(self.sample(frame, channel));
             }

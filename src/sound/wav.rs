@@ -21,8 +21,14 @@ pub fn write(writer: &mut impl Write, rate: u32, channels: u16, samples: &[i16])
     header.extend_from_slice(b"data");
     header.extend_from_slice(&data_bytes.to_le_bytes());
     writer.write_all(&header)?;
-    let bytes: Vec<u8> = samples.iter().flat_map(|s| s.to_le_bytes()).collect();
-    writer.write_all(&bytes)
+    // A block at a time, so a long cut is not held twice in memory.
+    let mut block = Vec::with_capacity(64 * 1024);
+    for chunk in samples.chunks(32 * 1024) {
+        block.clear();
+        block.extend(chunk.iter().flat_map(|s| s.to_le_bytes()));
+        writer.write_all(&block)?;
+    }
+    Ok(())
 }
 
 /// `write` into a new file at `path`.

@@ -54,6 +54,8 @@ pub fn run(
     audio: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let launched = Instant::now();
+    // Beside the display connection and everything else up to the window (see early_gpu).
+    let early_gpu = super::early_gpu::EarlyGpu::start();
     if files.iter().any(|path| path.is_dir()) {
         // A folder with nothing to show is said before any window opens.
         crate::library::find_bvh_files(&files)?;
@@ -112,6 +114,7 @@ pub fn run(
         log_frames: std::env::var_os("KINEMA_LOG_FRAMES").is_some(),
         logged_frame: None,
         fk_flag: fk_on_gpu,
+        early_gpu,
     };
     event_loop
         .run_app(&mut app)
@@ -144,6 +147,8 @@ struct App {
     logged_frame: Option<usize>,
     /// `--fk`, when given: not saved as the remembered choice unless changed since.
     fk_flag: Option<bool>,
+    /// The GPU starting on its thread, until the window takes it.
+    early_gpu: super::early_gpu::EarlyGpu,
 }
 
 struct WindowState {
@@ -169,12 +174,37 @@ struct UiFrame {
     wants_repaint: bool,
 }
 
+/// The window's GPU the old way, after the window: an instance with the display's handle
+/// (which GL needs to present), and an adapter that can present to the window.
+fn window_gpu(
+    event_loop: &ActiveEventLoop,
+    window: &Arc<Window>,
+) -> anyhow::Result<(Gpu, wgpu::Surface<'static>)> {
+    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
+    let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+        event_loop.owned_display_handle(),
+    ));
+    descriptor.backends = backends;
+    let instance = wgpu::Instance::new(descriptor);
+    let surface = instance
+        .create_surface(Arc::clone(window))
+        .context("cannot draw into the window")?;
+    let gpu = Gpu::with_instance(
+        instance,
+        backends,
+        Some(&surface),
+        AdapterPreference::Hardware,
+    )?;
+    Ok((gpu, surface))
+}
+
 impl WindowState {
     fn new(
         event_loop: &ActiveEventLoop,
         title: &str,
         size: Option<[u32; 2]>,
         startup: &mut Startup,
+        early: &mut super::early_gpu::EarlyGpu,
     ) -> anyhow::Result<WindowState> {
         let [width, height] = size.unwrap_or([1280, 760]);
         let attributes = Window::default_attributes()
@@ -186,28 +216,27 @@ impl WindowState {
                 .context("cannot create a window")?,
         );
         startup.mark("window created");
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
-        let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-            event_loop.owned_display_handle(),
-        ));
-        descriptor.backends = backends;
-        let instance = wgpu::Instance::new(descriptor);
-        let surface = instance
-            .create_surface(Arc::clone(&window))
-            .context("cannot draw into the window")?;
-        let gpu = Gpu::with_instance(
-            instance,
-            backends,
-            Some(&surface),
-            AdapterPreference::Hardware,
-        )?;
-        startup.mark("instance, adapter and device");
+        let started = early.take().and_then(|ready| {
+            let surface = super::early_gpu::surface_for(&ready, &window)?;
+            Some((ready, surface))
+        });
+        let (gpu, surface, samples, scene) = match started {
+            Some((ready, surface)) => {
+                startup.mark("GPU and scene pipelines, started beside the display connection");
+                (ready.gpu, surface, ready.samples, ready.scene)
+            }
+            None => {
+                let (gpu, surface) = window_gpu(event_loop, &window)?;
+                startup.mark("instance, adapter and device");
+                let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
+                let scene = SceneView::new(&gpu.device, samples);
+                startup.mark("scene pipelines and meshes");
+                (gpu, surface, samples, scene)
+            }
+        };
         let inner = window.inner_size();
         let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
         startup.mark("surface configured");
-        let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
-        let scene = SceneView::new(&gpu.device, samples);
-        startup.mark("scene pipelines and meshes");
         let egui_state = egui_winit::State::new(
             egui::Context::default(),
             egui::ViewportId::ROOT,
@@ -356,7 +385,13 @@ impl ApplicationHandler<Wake> for App {
         }
         let title = self.viewer.title();
         let size = self.settings.window_size;
-        match WindowState::new(event_loop, &title, size, &mut self.startup) {
+        match WindowState::new(
+            event_loop,
+            &title,
+            size,
+            &mut self.startup,
+            &mut self.early_gpu,
+        ) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.window = Some(state);
@@ -491,7 +526,12 @@ impl App {
             .into_iter()
             .partition(|path| crate::sound::is_audio(path));
         if let Some(sound) = sounds.into_iter().last() {
-            self.viewer.sound.attach(sound);
+            // With motions dropped too, it goes with them once they are shown.
+            if motions.is_empty() {
+                self.viewer.sound.attach(sound);
+            } else {
+                self.viewer.sound.request(sound);
+            }
         }
         let requested = motions;
         if !requested.is_empty() {

@@ -27,8 +27,10 @@ pub struct CurvesPanel {
     pub span: Option<(f64, f64)>,
     /// The curves of the selected joint, computed when the selection changes.
     set: Option<CurveSet>,
-    /// The same joint's curves before the last fix of its file, while its ghost shows.
+    /// The same joint's curves before the last fix of its file, while its ghost shows, and
+    /// for each curve whether the fix changed it (found once, when they are computed).
     before: Option<CurveSet>,
+    changed: Vec<bool>,
     /// Where a range selection started (seconds).
     selecting_from: Option<f64>,
     /// Per shown curve, this frame's pixel columns (kept to reuse their memory), and its
@@ -49,6 +51,7 @@ impl Default for CurvesPanel {
             span: None,
             set: None,
             before: None,
+            changed: Vec::new(),
             selecting_from: None,
             columns: Vec::new(),
             before_columns: Vec::new(),
@@ -120,8 +123,17 @@ fn refresh(viewer: &mut Viewer) {
     if viewer.curves.set.as_ref().is_none_or(|set| set.key != key) {
         viewer.curves.set = Some(CurveSet::new(key, &shown.file.bvh, &shown.evaluator));
         let before = (viewer.stage.before_fix.as_ref()).filter(|b| b.index == character);
-        viewer.curves.before =
+        let before =
             before.map(|b| CurveSet::new(key, &b.character.file.bvh, &b.character.evaluator));
+        let set = viewer.curves.set.as_ref();
+        viewer.curves.changed = set.map_or_else(Vec::new, |set| {
+            let differs = |(i, curve)| {
+                let old = before.as_ref().and_then(|b| b.curves.get(i));
+                old.is_some_and(|old| !same_values(old, curve))
+            };
+            set.curves.iter().enumerate().map(differs).collect()
+        });
+        viewer.curves.before = before;
     }
 }
 
@@ -167,7 +179,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .collect();
         buffers.resize_with(buffers.len().max(shown.len()), Vec::new);
         before_buffers.resize_with(before_buffers.len().max(shown.len()), Vec::new);
-        let changed = changed_curves(&set, before_set.as_ref(), &shown);
+        let changed = changed_curves(&viewer.curves.changed, before_set.as_ref(), &shown);
         let y_range = fill_columns(
             &set,
             (&shown, &changed),
@@ -244,7 +256,7 @@ fn same_values(a: &super::curve_data::Curve, b: &super::curve_data::Curve) -> bo
 /// For each shown curve, the curve a fix changed as it was before (the same joint: the same
 /// curves in order), or `None` where the fix left it alone.
 fn changed_curves<'a>(
-    set: &CurveSet,
+    changed: &[bool],
     before: Option<&'a CurveSet>,
     shown: &[usize],
 ) -> Vec<Option<&'a super::curve_data::Curve>> {
@@ -252,7 +264,7 @@ fn changed_curves<'a>(
         .iter()
         .map(|&curve| {
             let old = before?.curves.get(curve)?;
-            (!same_values(old, &set.curves[curve])).then_some(old)
+            changed.get(curve).copied().unwrap_or(false).then_some(old)
         })
         .collect()
 }

@@ -89,20 +89,7 @@ impl Viewer {
             }
         };
         if fixed.changes.is_empty() {
-            use crate::analysis::lint::FindingKind::{RootPop, RotationPop};
-            let pops = findings
-                .iter()
-                .all(|f| matches!(f.kind, RotationPop | RootPop));
-            self.notice = Some(match findings {
-                _ if !pops => "Nothing to fix: no planted foot to pin".to_owned(),
-                [one] => format!(
-                    "Nothing to fix at frame {}: the {} does not return within 4 frames (a step in \
-                     the capture, not a spike)",
-                    one.frame,
-                    one.kind.name()
-                ),
-                _ => "Nothing to fix: none of these returns within 4 frames".to_owned(),
-            });
+            self.notice = Some(nothing_to_fix(findings));
             return;
         }
         let frames: Vec<String> = fixed
@@ -252,6 +239,32 @@ impl Viewer {
             .map_err(|error| format!("cannot write {}: {error}", path.display()))?;
         self.notice = Some(format!("Saved {}", path.display()));
         Ok(())
+    }
+}
+
+/// Why fixing `findings` changed nothing, in the words of their kind.
+fn nothing_to_fix(findings: &[Finding]) -> String {
+    use crate::analysis::lint::FindingKind;
+    let why = |kind: FindingKind| match kind {
+        FindingKind::RotationPop | FindingKind::RootPop => {
+            "it does not return within 4 frames (a step in the capture, not a spike)"
+        }
+        FindingKind::Frozen | FindingKind::NonFinite => {
+            "there is no good frame after it to bridge to"
+        }
+        FindingKind::FootSliding => "the foot lock found no planted foot to pin",
+        FindingKind::BelowFloor => "the lift found no dip to take out",
+        _ => "this kind has no fix",
+    };
+    match findings {
+        [one] => format!(
+            "Nothing to fix at frame {}: the {}: {}",
+            one.frame,
+            one.kind.name(),
+            why(one.kind)
+        ),
+        [first, ..] => format!("Nothing to fix: {}", why(first.kind)),
+        [] => "Nothing to fix".to_owned(),
     }
 }
 

@@ -182,9 +182,8 @@ impl Settings {
             self.window_size = None;
         }
         self.recent.truncate(MAX_RECENT);
-        // A JSON number is finite, but an hour of offset is a typo, not a sync.
         self.sound_offsets
-            .retain(|(_, ms)| ms.is_finite() && ms.abs() <= 3_600_000.0);
+            .retain(|(_, ms)| ms.abs() <= crate::sound::MAX_OFFSET_MS);
         self.sound_offsets.truncate(super::sound::MAX_OFFSETS);
         self.overlays = self.overlays.sanitized();
         self

@@ -187,6 +187,8 @@ impl SoundPanel {
         if !ms.is_finite() {
             return;
         }
+        let max = crate::sound::MAX_OFFSET_MS;
+        let ms = ms.clamp(-max, max);
         self.offset_ms = ms;
         // The sound moves to the motion at once instead of pulling the motion slowly.
         self.sync = SoundSync::default();

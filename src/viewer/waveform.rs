@@ -41,7 +41,10 @@ pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::Range
         }
         let offset = viewer.sound.offset_ms / 1000.0;
         let rate = f64::from(track.rate);
-        let columns = rect.width().round().max(1.0) as usize;
+        // One column per physical pixel, as the curves are drawn.
+        let columns = (rect.width() * ui.ctx().pixels_per_point())
+            .round()
+            .max(1.0) as usize;
         let start = offset * rate;
         let end = (duration + offset) * rate;
         let key = (columns, start.to_bits(), end.to_bits());
@@ -85,6 +88,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer, track: &crate::sound::Sound)
     if ui
         .add(
             egui::DragValue::new(&mut offset)
+                .range(-crate::sound::MAX_OFFSET_MS..=crate::sound::MAX_OFFSET_MS)
                 .speed(1.0)
                 .suffix(" ms")
                 .max_decimals(0),

@@ -473,10 +473,11 @@ impl Motion {
     /// What lint finds, repaired (as `kinema fix`): with no fix named, the safe ones
     /// (`unroll`: Euler continuity; `fill`: frozen runs and NaN bridged; `despike`: pops
     /// that return); naming any runs only those. `foot_lock` pins planted feet with IK;
+    /// `lift` raises the roots where the lowest point dips under the floor;
     /// `in_place` (with `keep_facing`), `ground`
     /// and `face` (a horizontal axis: "x", "-z", …) place the motion. Checked by FK like
     /// `convert`. Returns the fixed motion and a dict per change.
-    #[pyo3(signature = (*, unroll = false, fill = false, despike = false, foot_lock = false, in_place = false, keep_facing = false, ground = false, face = None))]
+    #[pyo3(signature = (*, unroll = false, fill = false, despike = false, foot_lock = false, lift = false, in_place = false, keep_facing = false, ground = false, face = None))]
     #[allow(clippy::too_many_arguments)]
     fn fix<'py>(
         &self,
@@ -485,6 +486,7 @@ impl Motion {
         fill: bool,
         despike: bool,
         foot_lock: bool,
+        lift: bool,
         in_place: bool,
         keep_facing: bool,
         ground: bool,
@@ -495,6 +497,7 @@ impl Motion {
             fill,
             despike,
             foot_lock,
+            lift,
             in_place,
             keep_facing,
             ground,

@@ -69,3 +69,28 @@ def test_foot_lock_pins_the_planted_feet(ref):
     assert np.linalg.norm(middle - middle.mean(axis=0), axis=-1).max() < 1e-3 * walk.height
     with pytest.raises(ValueError, match="no leg"):
         kinema.load(ref.need_file("bvh_anim_test_simple.bvh")).fix(foot_lock=True)
+
+
+def test_lift_takes_a_dip_under_the_floor_out(ref):
+    clean = kinema.load(ref.need_file("cmu_jumping_jacks_animdraw.bvh"))
+    column = next(i for i, (joint, kind) in enumerate(clean.channels) if joint == 0 and kind == "Yposition")
+    lines = clean.to_bvh().splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("Frame Time:")) + 1
+    dip = range(50, 61)
+    for frame in dip:
+        values = lines[first + frame].split()
+        # A smooth dip a fifth of the figure's height deep at frame 55.
+        depth = 0.2 * clean.height * np.sin(np.pi * (frame - 49) / 12)
+        values[column] = repr(float(float(values[column]) - depth))
+        lines[first + frame] = " ".join(values)
+    dipped = kinema.load(("\n".join(lines) + "\n").encode())
+    assert any(f["kind"] == "below-floor" for f in dipped.lint())
+    fixed, changes = dipped.fix(lift=True)
+    assert changes and all(c["fix"] == "lift" for c in changes), changes
+    assert not any(f["kind"] == "below-floor" for f in fixed.lint())
+    # The lift covers each whole dip (from where the lowest point goes under the floor to
+    # where it is back): the frames outside what it reports keep their values.
+    lifted = {f for c in changes for f in range(c["first_frame"], c["last_frame"] + 1)}
+    assert set(dip) <= lifted, (sorted(lifted), list(dip))
+    outside = [f for f in range(dipped.frame_count) if f not in lifted]
+    np.testing.assert_array_equal(fixed.values[outside], dipped.values[outside])

@@ -418,9 +418,7 @@ impl Context<'_> {
                     .unwrap_or((0, 0.0))
             })
             .collect();
-        let mut heights: Vec<f32> = lowest.iter().map(|(_, h)| *h).collect();
-        heights.sort_by(f32::total_cmp);
-        let floor = heights[heights.len() / 2];
+        let floor = floor_from_lowest(&mut lowest.iter().map(|(_, h)| *h).collect::<Vec<_>>());
 
         let below = floor - self.thresholds.below_floor_fraction * height;
         let mut run: Option<usize> = None;
@@ -577,4 +575,15 @@ impl Context<'_> {
             }
         }
     }
+}
+
+/// The floor a figure stands on: where it is most of the time, the median over frames of
+/// its lowest point's height (`lowest`, one per frame, is reordered). Lint's below-floor
+/// and foot checks, `--ground` and `--lift` all stand on this one.
+pub fn floor_from_lowest(lowest: &mut [f32]) -> f32 {
+    if lowest.is_empty() {
+        return 0.0;
+    }
+    lowest.sort_by(f32::total_cmp);
+    lowest[lowest.len() / 2]
 }

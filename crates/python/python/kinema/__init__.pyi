@@ -139,6 +139,7 @@ class Motion:
         fill: bool = False,
         despike: bool = False,
         foot_lock: bool = False,
+        lift: bool = False,
         in_place: bool = False,
         keep_facing: bool = False,
         ground: bool = False,
@@ -147,7 +148,8 @@ class Motion:
         """What lint finds, repaired as ``kinema fix`` does. With no fix named, the safe ones:
         ``unroll`` (Euler continuity, positions unchanged), ``fill`` (frozen runs and NaN
         bridged by slerp and lerp), ``despike`` (pops that return); naming any runs only those.
-        ``foot_lock`` pins planted feet with two-bone IK (hip, knee, ankle).
+        ``foot_lock`` pins planted feet with two-bone IK (hip, knee, ankle); ``lift`` raises
+        the roots where the lowest point dips under the floor, so it stays on it.
         ``in_place`` (turns kept with ``keep_facing``), ``ground`` and ``face`` place the
         motion. Returns the fixed motion and a dict per change: "fix", "joint" ("" for every
         joint), "first_frame", "last_frame", "detail". ValueError for a fix that cannot apply."""

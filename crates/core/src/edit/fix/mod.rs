@@ -6,6 +6,7 @@
 //! each placing fix is measured on the figure it made.
 
 mod foot_lock;
+mod lift;
 mod place;
 mod repair;
 
@@ -25,6 +26,8 @@ pub struct FixOptions {
     pub despike: bool,
     /// Planted feet pinned with two-bone IK.
     pub foot_lock: bool,
+    /// Dips under the floor lifted out (lint's below-floor).
+    pub lift: bool,
     /// Travel across the floor removed; with `keep_facing`, the turns kept.
     pub in_place: bool,
     pub keep_facing: bool,
@@ -40,6 +43,7 @@ impl Default for FixOptions {
             fill: true,
             despike: true,
             foot_lock: false,
+            lift: false,
             in_place: false,
             keep_facing: false,
             ground: false,
@@ -62,7 +66,7 @@ impl FixOptions {
     /// The rule of `kinema fix` and `Motion.fix`: with no fix named, the safe ones; naming
     /// any (a repair or a placing) applies only those named.
     pub fn or_safe_fixes(self) -> FixOptions {
-        let named = self.unroll || self.fill || self.despike;
+        let named = self.unroll || self.fill || self.despike || self.lift;
         let placing = self.foot_lock || self.in_place || self.ground || self.face.is_some();
         if named || placing {
             self
@@ -100,6 +104,8 @@ pub enum FixError {
     Face(String),
     #[error("foot-lock: {0}")]
     FootLock(String),
+    #[error("lift: {0}")]
+    Lift(String),
     #[error("the fixed file: {0}")]
     Model(#[from] kinema_bvh::ModelError),
     #[error("cannot write the fixed file: {0}")]
@@ -118,9 +124,9 @@ pub fn fix(original: &Bvh, options: &FixOptions) -> Result<Fixed, FixError> {
 }
 
 /// Whether a finding of this kind has a fix: pops (when they return), frozen runs,
-/// non-finite values and sliding feet (the foot lock, over the whole clip: a contact is only
-/// found among the others). A dip below the floor has none yet: `--ground` moves the whole
-/// clip, which leaves a dip as deep under the floor it finds.
+/// non-finite values, sliding feet (the foot lock, over the whole clip: a contact is only
+/// found among the others) and dips below the floor (the lift). A bone-length change has
+/// none: which length is right is not in the file.
 pub fn fixable(kind: FindingKind) -> bool {
     matches!(
         kind,
@@ -129,6 +135,7 @@ pub fn fixable(kind: FindingKind) -> bool {
             | FindingKind::Frozen
             | FindingKind::NonFinite
             | FindingKind::FootSliding
+            | FindingKind::BelowFloor
     )
 }
 
@@ -151,6 +158,7 @@ pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixEr
         fill: kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
         despike: kinds(&[FindingKind::RotationPop, FindingKind::RootPop]),
         foot_lock: kinds(&[FindingKind::FootSliding]),
+        lift: kinds(&[FindingKind::BelowFloor]),
         ..FixOptions::none()
     };
     let rig = Rig::new(original.skeleton(), original.motion())?;
@@ -196,6 +204,12 @@ fn fix_with(
     // After the repairs, so that bridged frames are unrolled with the rest.
     if options.unroll {
         repair::unroll(&joints, &mut rows, &mut changes);
+    }
+    // Before the foot lock, which pins the feet where the lift left them.
+    if options.lift {
+        // Half lint's depth, so what lint would still call a dip is lifted too.
+        let threshold = 0.5 * Thresholds::default().below_floor_fraction * figure.height;
+        lift::lift(rig, &joints, &mut rows, figure.up, threshold, &mut changes)?;
     }
     if options.foot_lock {
         foot_lock::foot_lock(

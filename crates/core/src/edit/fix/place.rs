@@ -144,8 +144,7 @@ pub(super) fn floor_height(rig: &Rig, rows: &Rows, up: UpAxis) -> f32 {
         rig.evaluate_values(&[], TranslationMode::Auto, &mut pose);
         lowest.push(lowest_point(&pose, up));
     }
-    lowest.sort_by(f32::total_cmp);
-    lowest[lowest.len() / 2]
+    crate::analysis::lint::floor_from_lowest(&mut lowest)
 }
 
 /// The way the figure faces at the first frame, flat on the floor (zero if straight up).
