@@ -54,8 +54,6 @@ pub fn run(
     audio: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let launched = Instant::now();
-    // Beside the display connection and everything else up to the window (see early_gpu).
-    let early_gpu = super::early_gpu::EarlyGpu::start();
     if files.iter().any(|path| path.is_dir()) {
         // A folder with nothing to show is said before any window opens.
         crate::library::find_bvh_files(&files)?;
@@ -114,7 +112,6 @@ pub fn run(
         log_frames: std::env::var_os("KINEMA_LOG_FRAMES").is_some(),
         logged_frame: None,
         fk_flag: fk_on_gpu,
-        early_gpu,
     };
     event_loop
         .run_app(&mut app)
@@ -147,8 +144,6 @@ struct App {
     logged_frame: Option<usize>,
     /// `--fk`, when given: not saved as the remembered choice unless changed since.
     fk_flag: Option<bool>,
-    /// The GPU starting on its thread, until the window takes it.
-    early_gpu: super::early_gpu::EarlyGpu,
 }
 
 struct WindowState {
@@ -204,7 +199,6 @@ impl WindowState {
         title: &str,
         size: Option<[u32; 2]>,
         startup: &mut Startup,
-        early: &mut super::early_gpu::EarlyGpu,
     ) -> anyhow::Result<WindowState> {
         let [width, height] = size.unwrap_or([1280, 760]);
         let attributes = Window::default_attributes()
@@ -216,27 +210,14 @@ impl WindowState {
                 .context("cannot create a window")?,
         );
         startup.mark("window created");
-        let started = early.take().and_then(|ready| {
-            let surface = super::early_gpu::surface_for(&ready, &window)?;
-            Some((ready, surface))
-        });
-        let (gpu, surface, samples, scene) = match started {
-            Some((ready, surface)) => {
-                startup.mark("GPU and scene pipelines, started beside the display connection");
-                (ready.gpu, surface, ready.samples, ready.scene)
-            }
-            None => {
-                let (gpu, surface) = window_gpu(event_loop, &window)?;
-                startup.mark("instance, adapter and device");
-                let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
-                let scene = SceneView::new(&gpu.device, samples);
-                startup.mark("scene pipelines and meshes");
-                (gpu, surface, samples, scene)
-            }
-        };
+        let (gpu, surface) = window_gpu(event_loop, &window)?;
+        startup.mark("instance, adapter and device");
         let inner = window.inner_size();
         let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
         startup.mark("surface configured");
+        let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
+        let scene = SceneView::new(&gpu.device, samples);
+        startup.mark("scene pipelines and meshes");
         let egui_state = egui_winit::State::new(
             egui::Context::default(),
             egui::ViewportId::ROOT,
@@ -385,13 +366,7 @@ impl ApplicationHandler<Wake> for App {
         }
         let title = self.viewer.title();
         let size = self.settings.window_size;
-        match WindowState::new(
-            event_loop,
-            &title,
-            size,
-            &mut self.startup,
-            &mut self.early_gpu,
-        ) {
+        match WindowState::new(event_loop, &title, size, &mut self.startup) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.window = Some(state);
@@ -472,11 +447,14 @@ impl App {
         }
         state.window.set_title(&self.viewer.title());
         let ui = state.run_ui(&mut self.viewer);
+        self.startup
+            .mark("UI laid out (the first pass builds the font atlas)");
         let wants_repaint = ui.wants_repaint;
         let pixels_per_point = ui.pixels_per_point;
         let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
         let posed = state.gpu_posing.pose(&state.gpu, &mut self.viewer);
         let drawn = state.paint(&self.viewer, ui, posed);
+        self.startup.mark("frame encoded, submitted and presented");
         if std::mem::take(&mut self.viewer.screenshot_requested) {
             self.take_screenshot(pixels_per_point);
         }

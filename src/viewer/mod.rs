@@ -8,7 +8,6 @@ pub mod compare_panel;
 pub mod curve_data;
 pub mod curves;
 pub mod document;
-mod early_gpu;
 pub mod edits;
 pub mod export_dialog;
 pub mod glitches;
