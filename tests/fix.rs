@@ -456,24 +456,26 @@ fn a_dip_under_the_floor_is_lifted_out() {
         .into_iter()
         .filter(|finding| finding.kind == FindingKind::BelowFloor)
         .collect();
-    assert!(
-        dips.iter().any(|finding| DIP.contains(&finding.frame)),
-        "{dips:?}"
-    );
+    let injected: Vec<_> = dips
+        .iter()
+        .filter(|finding| DIP.contains(&finding.frame))
+        .cloned()
+        .collect();
+    assert!(!injected.is_empty(), "{dips:?}");
     assert!(kinema::edit::fixable(FindingKind::BelowFloor));
-    // The viewer's Fix: just that finding.
-    let fixed = kinema::edit::fix_findings(&broken, &dips[..1]).unwrap();
+    // The viewer's Fix: just that finding, its dip lifted whole.
+    let fixed = kinema::edit::fix_findings(&broken, &injected[..1]).unwrap();
     assert!(
         fixed.changes.iter().all(|c| c.fix == "lift") && !fixed.changes.is_empty(),
         "{:?}",
         fixed.changes
     );
+    let left = kinds(&fixed.bvh);
     assert!(
-        !kinds(&fixed.bvh)
+        !left
             .iter()
-            .any(|&(kind, _)| kind == FindingKind::BelowFloor),
-        "{:?}",
-        kinds(&fixed.bvh)
+            .any(|&(kind, frame)| kind == FindingKind::BelowFloor && DIP.contains(&frame)),
+        "{left:?}"
     );
     // Frames outside the dip keep their values; inside, the figure is back near the clean
     // take (lifted to the floor, where the clean take stood).
@@ -516,4 +518,33 @@ fn a_dip_under_the_floor_is_lifted_out() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(String::from_utf8_lossy(&run.stdout).contains("lift"));
+}
+
+#[test]
+fn a_dip_is_lifted_along_any_up_axis() {
+    let (_, broken, _) = dipped(0.2);
+    for up in [
+        kinema::analysis::UpAxis::NegY,
+        kinema::analysis::UpAxis::Z,
+        kinema::analysis::UpAxis::NegX,
+    ] {
+        let options = kinema::edit::ConvertOptions {
+            up: Some(up),
+            ..Default::default()
+        };
+        let turned = kinema::edit::convert(&broken, &options).unwrap().bvh;
+        let in_dip = |bvh: &kinema_bvh::Bvh| {
+            kinds(bvh)
+                .into_iter()
+                .filter(|&(kind, frame)| kind == FindingKind::BelowFloor && DIP.contains(&frame))
+                .count()
+        };
+        assert!(in_dip(&turned) > 0, "{up}: the dip is found");
+        let lift = FixOptions {
+            lift: true,
+            ..FixOptions::none()
+        };
+        let fixed = fix(&turned, &lift).unwrap_or_else(|e| panic!("{up}: {e}"));
+        assert_eq!(in_dip(&fixed.bvh), 0, "{up}: lifted out");
+    }
 }

@@ -169,8 +169,8 @@ struct UiFrame {
     wants_repaint: bool,
 }
 
-/// The window's GPU the old way, after the window: an instance with the display's handle
-/// (which GL needs to present), and an adapter that can present to the window.
+/// The window's GPU: an instance with the display's handle (which GL needs to present), and
+/// an adapter that can present to the window.
 fn window_gpu(
     event_loop: &ActiveEventLoop,
     window: &Arc<Window>,
@@ -446,15 +446,21 @@ impl App {
             return;
         }
         state.window.set_title(&self.viewer.title());
+        // The first frame's own steps, once it shows the motion (as `report_frame` counts).
+        let showing = !self.viewer.stage.characters.is_empty() && self.viewer.loading.is_empty();
         let ui = state.run_ui(&mut self.viewer);
-        self.startup
-            .mark("UI laid out (the first pass builds the font atlas)");
+        if showing {
+            self.startup
+                .mark("UI laid out (the first pass builds the font atlas)");
+        }
         let wants_repaint = ui.wants_repaint;
         let pixels_per_point = ui.pixels_per_point;
         let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
         let posed = state.gpu_posing.pose(&state.gpu, &mut self.viewer);
         let drawn = state.paint(&self.viewer, ui, posed);
-        self.startup.mark("frame encoded, submitted and presented");
+        if showing {
+            self.startup.mark("frame encoded, submitted and presented");
+        }
         if std::mem::take(&mut self.viewer.screenshot_requested) {
             self.take_screenshot(pixels_per_point);
         }

@@ -313,7 +313,10 @@ impl Viewer {
             }
         }
         self.error = (!errors.is_empty()).then(|| errors.join("\n"));
-        if !files.is_empty() {
+        if files.is_empty() {
+            // A sound meant for these files does not go with the next ones instead.
+            self.sound.cancel_request();
+        } else {
             self.replace_files(files);
         }
         true

@@ -69,6 +69,11 @@ impl SoundPanel {
         self.requested = Some(path);
     }
 
+    /// The files the requested sound was for did not open.
+    pub fn cancel_request(&mut self) {
+        self.requested = None;
+    }
+
     /// Other files are shown, the first of them `first` (`None`: the sample): its sound is
     /// the one asked for with `--audio`, else the one beside it, else none.
     pub fn motion_shown(&mut self, first: Option<&Path>) {

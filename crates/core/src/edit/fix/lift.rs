@@ -1,64 +1,53 @@
 //! `--lift`: where the figure's lowest point dips under the floor (lint's below-floor), the
-//! roots are raised along the up axis by just as much, so it stays on the floor. The floor
-//! is lint's: the median over frames of the lowest point (`lint::floor_from_lowest`).
+//! joints that carry the travel are raised along the up axis by just as much, so it stays on
+//! the floor. The floor is lint's: the median over frames of the lowest point
+//! (`lint::floor_from_lowest`).
 //!
-//! The lift runs over each whole dip, from where the lowest point goes under the floor to
-//! where it comes back, so it starts and ends at zero and is as smooth as the foot's own
-//! path: no blend is needed. Frames outside the dips keep their values.
+//! Each dip lint found is lifted whole, from where the lowest point goes under the floor to
+//! where it is back on it (to within a thousandth of the figure's height), so the lift starts
+//! and ends at next to nothing: no blend is needed, and frames outside the dips keep their
+//! values. Dips lint did not report are left alone.
+
+use std::ops::RangeInclusive;
 
 use kinema_bvh::Joint;
 
 use super::repair::Rows;
 use super::{Change, FixError};
 use crate::analysis::UpAxis;
-use crate::analysis::lint::floor_from_lowest;
-use crate::edit::convert::position_columns;
+use crate::analysis::lint::{Finding, FindingKind, floor_from_lowest};
+use crate::edit::convert::{position_columns, travelling_joints};
 use crate::pose::{Rig, TranslationMode};
 
-/// Raises the roots over every dip deeper than `threshold` (file units) under the floor.
+/// Raises the travel over each dip that contains one of lint's below-floor `findings`.
 pub(super) fn lift(
     rig: &Rig,
     joints: &[Joint],
     rows: &mut Rows,
-    up: UpAxis,
-    threshold: f32,
+    (up, height): (UpAxis, f32),
+    findings: &[Finding],
     changes: &mut Vec<Change>,
 ) -> Result<(), FixError> {
-    let mut pose = rig.new_pose();
-    let lowest: Vec<(usize, f32)> = rows
+    let found: Vec<RangeInclusive<usize>> = findings
         .iter()
-        .map(|row| {
-            rig.evaluate_values(row, TranslationMode::Auto, &mut pose);
-            pose.positions().map(|p| up.height_of(p)).enumerate().fold(
-                (0, f32::INFINITY),
-                |low, (point, h)| {
-                    if h < low.1 { (point, h) } else { low }
-                },
-            )
-        })
+        .filter(|f| f.kind == FindingKind::BelowFloor)
+        .map(|f| f.frame..=f.last_frame.max(f.frame))
         .collect();
+    if found.is_empty() {
+        return Ok(());
+    }
+    let lowest = lowest_points(rig, rows, up);
     let floor = floor_from_lowest(&mut lowest.iter().map(|&(_, h)| h).collect::<Vec<_>>());
     let need: Vec<f32> = lowest.iter().map(|&(_, h)| (floor - h).max(0.0)).collect();
-    let dips = dips(&need, threshold);
+    let dips = dips(&need, &found, 1e-3 * height);
     if dips.is_empty() {
         return Ok(());
     }
-    let roots: Vec<usize> = (0..joints.len())
-        .filter(|&j| joints[j].parent().is_none())
-        .collect();
-    let mut columns = Vec::new();
-    for &root in &roots {
-        let column = position_columns(&joints[root])[up.index()].ok_or_else(|| {
-            FixError::Lift(format!(
-                "the root `{}` has no {up} position channel to raise",
-                joints[root].name()
-            ))
-        })?;
-        columns.push(column);
-    }
+    let carriers = carriers(joints, up)?;
+    let names: Vec<&str> = carriers.iter().map(|&(j, _)| joints[j].name()).collect();
     for dip in dips {
         for frame in dip.clone() {
-            for &column in &columns {
+            for &(_, column) in &carriers {
                 rows[frame][column] += need[frame] * up.sign();
             }
         }
@@ -68,7 +57,7 @@ pub(super) fn lift(
             .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
         changes.push(Change {
             fix: "lift",
-            joint: joints[roots[0]].name().to_owned(),
+            joint: names.join(","),
             frames: dip,
             detail: format!(
                 "raised by up to {deepest:.3} so `{}` stays on the floor at {floor:.3}",
@@ -76,29 +65,94 @@ pub(super) fn lift(
             ),
         });
     }
+    // Measured on what it made: the lowest point of every lifted frame on the floor.
+    let after = lowest_points(rig, rows, up);
+    let lifted = changes.iter().filter(|c| c.fix == "lift");
+    for frame in lifted.flat_map(|c| c.frames.clone()) {
+        if after[frame].1 < floor - 1e-3 * height {
+            return Err(FixError::Check(format!(
+                "after --lift frame {frame} is {} under the floor",
+                floor - after[frame].1
+            )));
+        }
+    }
     Ok(())
 }
 
-/// The frames of each dip that goes deeper than `threshold`: the whole run around it where
-/// the lowest point is under the floor at all.
-fn dips(need: &[f32], threshold: f32) -> Vec<std::ops::RangeInclusive<usize>> {
-    let mut dips = Vec::new();
-    let mut frame = 0;
-    while frame < need.len() {
-        if need[frame] <= threshold {
-            frame += 1;
-            continue;
+/// Each frame's lowest point and its height along `up`.
+fn lowest_points(rig: &Rig, rows: &Rows, up: UpAxis) -> Vec<(usize, f32)> {
+    let mut pose = rig.new_pose();
+    rows.iter()
+        .map(|row| {
+            rig.evaluate_values(row, TranslationMode::Auto, &mut pose);
+            pose.positions().map(|p| up.height_of(p)).enumerate().fold(
+                (0, f32::INFINITY),
+                |low, (point, h)| {
+                    if h < low.1 { (point, h) } else { low }
+                },
+            )
+        })
+        .collect()
+}
+
+/// The joints that carry the travel (`travelling_joints`: a root, or the hips under a still
+/// root) and their up position column. A carrier under a joint that turns cannot be raised
+/// along the up axis by its own channel, so that is refused.
+fn carriers(joints: &[Joint], up: UpAxis) -> Result<Vec<(usize, usize)>, FixError> {
+    let turns = |joint: &Joint| joint.channels().iter().any(|c| c.kind().is_rotation());
+    let mut carriers = Vec::new();
+    for carrier in travelling_joints(joints) {
+        let joint = &joints[carrier];
+        let mut above = joint.parent();
+        while let Some(parent) = above {
+            if turns(&joints[parent]) {
+                return Err(FixError::Lift(format!(
+                    "`{}` carries the travel under `{}`, which turns: it cannot be raised \
+                     along {up}",
+                    joint.name(),
+                    joints[parent].name()
+                )));
+            }
+            above = joints[parent].parent();
         }
-        let mut first = frame;
-        while first > 0 && need[first - 1] > 0.0 {
+        let column = position_columns(joint)[up.index()].ok_or_else(|| {
+            FixError::Lift(format!(
+                "`{}` has no {up} position channel to raise",
+                joint.name()
+            ))
+        })?;
+        carriers.push((carrier, column));
+    }
+    if carriers.is_empty() {
+        return Err(FixError::Lift(
+            "no joint has position channels to raise".into(),
+        ));
+    }
+    Ok(carriers)
+}
+
+/// The whole dip around each of `found`: the run, through it, where the lowest point is more
+/// than `epsilon` under the floor. Dips that overlap are one.
+fn dips(need: &[f32], found: &[RangeInclusive<usize>], epsilon: f32) -> Vec<RangeInclusive<usize>> {
+    let under = |frame: usize| need.get(frame).is_some_and(|&n| n > epsilon);
+    let mut dips: Vec<RangeInclusive<usize>> = Vec::new();
+    for range in found {
+        let Some(mut first) = range.clone().find(|&f| under(f)) else {
+            continue;
+        };
+        let mut last = range.clone().rev().find(|&f| under(f)).unwrap_or(first);
+        while first > 0 && under(first - 1) {
             first -= 1;
         }
-        let mut last = frame;
-        while last + 1 < need.len() && need[last + 1] > 0.0 {
+        while under(last + 1) {
             last += 1;
         }
-        dips.push(first..=last);
-        frame = last + 1;
+        match dips.last_mut() {
+            Some(previous) if *previous.end() + 1 >= first => {
+                *previous = *previous.start()..=last.max(*previous.end());
+            }
+            _ => dips.push(first..=last),
+        }
     }
     dips
 }
@@ -110,7 +164,12 @@ mod tests {
     #[test]
     fn a_dip_runs_from_under_the_floor_to_back_on_it() {
         let need = [0.0, 0.1, 0.5, 1.2, 0.4, 0.0, 0.0, 0.3, 0.0, 2.0];
-        assert_eq!(dips(&need, 1.0), vec![1..=4, 9..=9]);
-        assert_eq!(dips(&need, 5.0), vec![]);
+        // Found at frame 3 and at frame 9: each whole dip around them; frame 7 was not found.
+        assert_eq!(dips(&need, &[3..=3, 9..=9], 0.01), vec![1..=4, 9..=9]);
+        // Two findings in one dip make one.
+        assert_eq!(dips(&need, &[2..=2, 4..=4], 0.01), vec![1..=4]);
+        // Under epsilon is on the floor.
+        assert_eq!(dips(&need, &[2..=2], 0.2), vec![2..=4]);
+        assert_eq!(dips(&need, &[5..=6], 0.01), vec![]);
     }
 }

@@ -207,9 +207,8 @@ fn fix_with(
     }
     // Before the foot lock, which pins the feet where the lift left them.
     if options.lift {
-        // Half lint's depth, so what lint would still call a dip is lifted too.
-        let threshold = 0.5 * Thresholds::default().below_floor_fraction * figure.height;
-        lift::lift(rig, &joints, &mut rows, figure.up, threshold, &mut changes)?;
+        let figure_up = (figure.up, figure.height);
+        lift::lift(rig, &joints, &mut rows, figure_up, findings, &mut changes)?;
     }
     if options.foot_lock {
         foot_lock::foot_lock(
