@@ -13,6 +13,20 @@ use kinema::pose::{Rig, TranslationMode};
 
 use common::kinema;
 
+/// `kinema fix INPUT FLAGS… -o OUTPUT`, which must succeed: what it printed.
+fn fix_command(input: &std::path::Path, output: &std::path::Path, flags: &[&str]) -> String {
+    let mut args = vec!["fix", input.to_str().unwrap()];
+    args.extend(flags);
+    args.extend(["-o", output.to_str().unwrap()]);
+    let run = kinema(&args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    String::from_utf8_lossy(&run.stdout).into_owned()
+}
+
 fn out_dir(name: &str) -> PathBuf {
     common::out_dir("fix", name)
 }
@@ -169,18 +183,7 @@ fn the_command_writes_what_it_checked_and_reports_each_change() {
     let input = dir.join("broken.bvh");
     std::fs::write(&input, text).unwrap();
     let output = dir.join("fixed.bvh");
-    let run = kinema(&[
-        "fix",
-        input.to_str().unwrap(),
-        "-o",
-        output.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let printed = String::from_utf8_lossy(&run.stdout);
+    let printed = fix_command(&input, &output, &[]);
     assert!(
         printed.contains(&format!("frame {FLIP_FRAME}: LeftElbow: despike")),
         "{printed}"
@@ -505,19 +508,7 @@ fn a_dip_under_the_floor_is_lifted_out() {
     let input = dir.join("dipped.bvh");
     std::fs::write(&input, kinema_bvh::to_string(&broken).unwrap()).unwrap();
     let output = dir.join("lifted.bvh");
-    let run = kinema(&[
-        "fix",
-        input.to_str().unwrap(),
-        "--lift",
-        "-o",
-        output.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    assert!(String::from_utf8_lossy(&run.stdout).contains("lift"));
+    assert!(fix_command(&input, &output, &["--lift"]).contains("lift"));
 }
 
 #[test]
