@@ -57,6 +57,32 @@ pub struct Character {
 }
 
 impl Character {
+    /// Another character the same in every way (its posing data, look, place and size)
+    /// but its own `id`: what an export draws on its own thread. A library tile's file
+    /// holds no channel values (its evaluator does), so it cannot be made again from the
+    /// file.
+    pub fn duplicate(&self) -> Character {
+        Character {
+            id: crate::unique_id(),
+            file: self.file.clone(),
+            evaluator: self.evaluator.clone(),
+            up: self.up,
+            up_choice: self.up_choice,
+            style: self.style.clone(),
+            colors: self.colors,
+            light_colors: self.light_colors,
+            display_from_file: self.display_from_file,
+            bounds: self.bounds,
+            figure_size: self.figure_size,
+            widest_pose: self.widest_pose,
+            placement: self.placement,
+            motion_notes: self.motion_notes.clone(),
+            joint_colors: self.joint_colors.clone(),
+            scale: self.scale,
+            time_offset: self.time_offset,
+        }
+    }
+
     /// `index`: its place among the characters shown, which picks its colour.
     pub fn new(
         file: MotionFile,

@@ -10,7 +10,7 @@ use std::sync::mpsc;
 
 use crate::export::{self, CameraSettings, ExportError, Exported, Format, Job, TimeRange};
 use crate::render::AdapterPreference;
-use crate::stage::{Character, Stage, UpChoice};
+use crate::stage::{Character, Stage};
 
 use super::Viewer;
 
@@ -128,6 +128,21 @@ pub fn default_path(viewer: &Viewer, format: FormatChoice) -> PathBuf {
     dir.join(format!("{stem}.{}", format.extension()))
 }
 
+/// The export draws on its own thread and device: it gets its own stage of the figures
+/// shown, each where it stands (side by side, or in the library's cells) and posed from the
+/// same data (a library tile's file holds no channel values: `Character::duplicate`).
+pub fn export_stage(viewer: &Viewer) -> Result<Stage, String> {
+    let shown = &viewer.stage.characters;
+    if shown.is_empty() {
+        return Err("nothing to export: no motion is open".into());
+    }
+    let mut stage = Stage::new(shown.iter().map(Character::duplicate).collect());
+    for (copy, character) in stage.characters.iter_mut().zip(shown) {
+        copy.placement = character.placement;
+    }
+    Ok(stage)
+}
+
 /// Starts exporting what the viewer shows with `settings`.
 pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport, String> {
     let path = if settings.path.trim().is_empty() {
@@ -135,22 +150,7 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
     } else {
         PathBuf::from(settings.path.trim())
     };
-    // The export draws on its own thread and device: it gets its own stage of the same files.
-    let mut characters = Vec::new();
-    for (index, character) in viewer.stage.characters.iter().enumerate() {
-        let copy = Character::new(
-            character.file.clone(),
-            index,
-            UpChoice::Fixed(character.up),
-            viewer.view.translation,
-        )
-        .map_err(|error| format!("{}: {error}", character.name()))?;
-        characters.push(copy);
-    }
-    if characters.is_empty() {
-        return Err("nothing to export: no motion is open".into());
-    }
-    let stage = Stage::new(characters);
+    let stage = export_stage(viewer)?;
     let (start, end) = settings.range.unwrap_or((0.0, stage.duration()));
     // The last frame is included: the range ends just after it.
     let range = TimeRange::new(start, end + 1e-6).map_err(|e| e.to_string())?;

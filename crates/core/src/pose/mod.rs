@@ -107,6 +107,7 @@ impl FramePosition {
     }
 }
 
+#[derive(Clone)]
 pub struct PoseEvaluator {
     rig: Rig,
     frame_count: usize,
