@@ -57,6 +57,9 @@ pub fn run(
     if files.iter().any(|path| path.is_dir()) {
         // A folder with nothing to show is said before any window opens.
         crate::library::find_bvh_files(&files)?;
+        if audio.is_some() {
+            eprintln!("kinema: note: --audio goes with a motion, not a library: it is not used");
+        }
     }
     let event_loop = EventLoop::<Wake>::with_user_event()
         .build()
