@@ -239,12 +239,18 @@ fn the_window_draws_a_crowd_with_fk_on_the_gpu_as_with_fk_on_the_cpu() {
         xdotool(&display, &["key", "Home"]);
         let mut frame = None;
         // Each key once its frame is shown: egui counts a key pressed twice in one frame once.
+        // A key the X server lost (it happens on a busy machine) is pressed again.
         for step in 1..=steps {
-            std::thread::sleep(Duration::from_millis(200));
-            xdotool(&display, &["key", "Right"]);
-            let deadline = std::time::Instant::now() + Duration::from_secs(10);
-            while frame != Some(step) && std::time::Instant::now() < deadline {
-                frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+            for _attempt in 0..3 {
+                std::thread::sleep(Duration::from_millis(200));
+                xdotool(&display, &["key", "Right"]);
+                let deadline = std::time::Instant::now() + Duration::from_secs(4);
+                while frame < Some(step) && std::time::Instant::now() < deadline {
+                    frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+                }
+                if frame >= Some(step) {
+                    break;
+                }
             }
         }
         std::thread::sleep(Duration::from_millis(800));
