@@ -147,7 +147,11 @@ impl SoundPanel {
                 self.sync = SoundSync::default();
                 note
             }
-            Err(error) => Some(format!("{error}. The motion plays without sound.")),
+            Err(error) => {
+                let why = error.to_string();
+                let why = why.trim_end().trim_end_matches('.');
+                Some(format!("{why}. The motion plays without sound."))
+            }
         }
     }
 
@@ -169,6 +173,8 @@ impl SoundPanel {
             }
             Err(why) => {
                 self.output = Output::Failed;
+                // cpal's own messages end with a full stop.
+                let why = why.trim_end().trim_end_matches('.');
                 Some(format!("No sound: {why}. The motion plays silently."))
             }
         }
