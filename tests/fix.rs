@@ -257,19 +257,10 @@ fn in_place_ground_and_face_are_checked_by_fk() {
     };
     // On the spot, facing the first frame's way, on the floor, facing -x.
     let output = dir.join("placed.bvh");
-    let run = kinema(&[
-        "fix",
-        input,
-        "-o",
-        output.to_str().unwrap(),
-        "--in-place",
-        "--ground",
-        "--face=-x",
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+    fix_command(
+        std::path::Path::new(input),
+        &output,
+        &["--in-place", "--ground", "--face=-x"],
     );
     let placed = positions(output.to_str().unwrap());
     let root0 = placed[0][0];

@@ -104,7 +104,8 @@ impl Viewer {
                 }
             })
             .collect();
-        let (count, one_frame) = (fixed.changes.len(), !frames[0].contains('–'));
+        let first = &fixed.changes[0].frames;
+        let (count, one_frame) = (fixed.changes.len(), first.start() == first.end());
         let summary = format!(
             "{count} {} fixed ({} {})",
             if count == 1 { "glitch" } else { "glitches" },

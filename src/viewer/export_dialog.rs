@@ -231,7 +231,6 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
     })
 }
 
-/// The Export window: its controls while idle, progress and Cancel while running.
 /// The Sound row, when the motion has a sound: whether the video carries it.
 fn sound_row(ui: &mut egui::Ui, settings: &mut ExportSettings, track: &crate::sound::Sound) {
     ui.label("Sound");
@@ -254,6 +253,7 @@ fn sound_clip(viewer: &Viewer, settings: &ExportSettings) -> Option<export::Soun
     })
 }
 
+/// The Export window: its controls while idle, progress and Cancel while running.
 pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
     if !viewer.export_open && viewer.export.is_none() {
         return;

@@ -114,7 +114,7 @@ impl SoundPanel {
         self.decoding.is_some()
     }
 
-    /// Waits for the sound being decoded (tests, and `kinema render`, have nothing else to do).
+    /// Waits for the sound being decoded (for tests, which have nothing else to do).
     pub fn wait(&mut self, clock: &Clock) -> Option<String> {
         let result = self.decoding.take()?.recv().ok()?;
         self.take(result, motion_length(clock))

@@ -64,7 +64,6 @@ pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
             );
         }
         glitch_marks(ui, &slider.rect, &marks, &to_x);
-        let rail_shown = rail.clone();
         ui.label(format!("{} / {}", clock.frame(), last));
         loop_range_buttons(ui, clock);
         ui.label(format!("{:.2} s / {:.2} s", clock.time(), clock.duration()));
@@ -96,7 +95,7 @@ pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 Sampling::Interpolate
             };
         }
-        rail_shown
+        rail
     });
     super::waveform::lane(ui, viewer, rail.inner);
 }

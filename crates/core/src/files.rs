@@ -79,9 +79,7 @@ mod tests {
     use super::*;
 
     fn dir(name: &str) -> PathBuf {
-        kinema_testkit::fresh_dir(
-            std::env::temp_dir().join(format!("kinema-files-{name}-{}", std::process::id())),
-        )
+        kinema_testkit::temp_scratch(&format!("files-{name}"))
     }
 
     #[test]

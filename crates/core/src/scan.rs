@@ -80,9 +80,7 @@ mod tests {
     use super::*;
 
     fn scratch(name: &str) -> PathBuf {
-        kinema_testkit::fresh_dir(
-            std::env::temp_dir().join(format!("kinema-scan-{name}-{}", std::process::id())),
-        )
+        kinema_testkit::temp_scratch(&format!("scan-{name}"))
     }
 
     #[test]

@@ -179,6 +179,12 @@ pub fn fresh_dir(dir: PathBuf) -> PathBuf {
     dir
 }
 
+/// A fresh scratch folder `kinema-NAME-PID` in the system's temporary directory, for unit
+/// tests, which have no `CARGO_TARGET_TMPDIR`.
+pub fn temp_scratch(name: &str) -> PathBuf {
+    fresh_dir(std::env::temp_dir().join(format!("kinema-{name}-{}", std::process::id())))
+}
+
 /// The names of what is in `dir`, sorted.
 pub fn file_names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
