@@ -579,8 +579,8 @@ impl Context<'_> {
 
 /// The floor a figure stands on: where it is most of the time, the median over frames of
 /// its lowest point's height (`lowest`, one per frame, is reordered). Lint's below-floor
-/// and foot checks, `--ground` and `--lift` stand on this one (the foot lock takes its own
-/// median, of the feet alone).
+/// and foot checks, `--ground`, `--lift` and the foot lock (over the feet alone) stand on
+/// this one.
 pub fn floor_from_lowest(lowest: &mut [f32]) -> f32 {
     if lowest.is_empty() {
         return 0.0;

@@ -59,7 +59,8 @@ pub(super) fn foot_lock(
             legs.iter().map(|leg| pose.position(leg.ankle)).collect()
         })
         .collect();
-    let mut floor: Vec<f32> = ankles
+    // Each frame's lowest foot; the floor is their median (lint's rule, over the feet).
+    let lowest_foot: Vec<f32> = ankles
         .iter()
         .map(|feet| {
             feet.iter()
@@ -67,20 +68,17 @@ pub(super) fn foot_lock(
                 .fold(f32::MAX, f32::min)
         })
         .collect();
-    floor.sort_by(f32::total_cmp);
-    let Some(&floor) = floor.get(floor.len() / 2) else {
+    if lowest_foot.is_empty() {
         return Ok(());
-    };
+    }
+    let floor = crate::analysis::lint::floor_from_lowest(&mut lowest_foot.clone());
     let contact = floor + thresholds.contact_height_fraction * height;
     let min_frames = ((thresholds.min_contact_seconds / frame_time).ceil() as usize).max(3);
     for (index, leg) in legs.iter().enumerate() {
         let planted: Vec<usize> = (0..rows.len())
             .filter(|&frame| {
                 let foot = up.height_of(ankles[frame][index]);
-                let lowest = ankles[frame]
-                    .iter()
-                    .map(|&p| up.height_of(p))
-                    .fold(f32::MAX, f32::min);
+                let lowest = lowest_foot[frame];
                 // Slow across the floor too: a slide, not the roll from heel to toe that
                 // starts the next step.
                 let step = |from: usize, to: usize| {

@@ -17,7 +17,7 @@ use super::{Change, FixError};
 use crate::analysis::UpAxis;
 use crate::analysis::lint::{Finding, FindingKind, floor_from_lowest};
 use crate::edit::convert::{position_columns, travelling_joints};
-use crate::pose::{Rig, TranslationMode};
+use crate::pose::{Pose, Rig, TranslationMode};
 
 /// Raises the travel over each dip that contains one of lint's below-floor `findings`.
 pub(super) fn lift(
@@ -45,7 +45,7 @@ pub(super) fn lift(
     }
     let carriers = carriers(joints, up)?;
     let names: Vec<&str> = carriers.iter().map(|&(j, _)| joints[j].name()).collect();
-    for dip in dips {
+    for dip in &dips {
         for frame in dip.clone() {
             for &(_, column) in &carriers {
                 rows[frame][column] += need[frame] * up.sign();
@@ -58,7 +58,7 @@ pub(super) fn lift(
         changes.push(Change {
             fix: "lift",
             joint: names.join(","),
-            frames: dip,
+            frames: dip.clone(),
             detail: format!(
                 "raised by up to {deepest:.3} so `{}` stays on the floor at {floor:.3}",
                 rig.point_names()[point]
@@ -66,13 +66,13 @@ pub(super) fn lift(
         });
     }
     // Measured on what it made: the lowest point of every lifted frame on the floor.
-    let after = lowest_points(rig, rows, up);
-    let lifted = changes.iter().filter(|c| c.fix == "lift");
-    for frame in lifted.flat_map(|c| c.frames.clone()) {
-        if after[frame].1 < floor - 1e-3 * height {
+    let mut pose = rig.new_pose();
+    for frame in dips.into_iter().flatten() {
+        let (_, lowest) = lowest_at(rig, &rows[frame], up, &mut pose);
+        if lowest < floor - 1e-3 * height {
             return Err(FixError::Check(format!(
                 "after --lift frame {frame} is {} under the floor",
-                floor - after[frame].1
+                floor - lowest
             )));
         }
     }
@@ -83,16 +83,14 @@ pub(super) fn lift(
 fn lowest_points(rig: &Rig, rows: &Rows, up: UpAxis) -> Vec<(usize, f32)> {
     let mut pose = rig.new_pose();
     rows.iter()
-        .map(|row| {
-            rig.evaluate_values(row, TranslationMode::Auto, &mut pose);
-            pose.positions().map(|p| up.height_of(p)).enumerate().fold(
-                (0, f32::INFINITY),
-                |low, (point, h)| {
-                    if h < low.1 { (point, h) } else { low }
-                },
-            )
-        })
+        .map(|row| lowest_at(rig, row, up, &mut pose))
         .collect()
+}
+
+/// `row`'s lowest point (`place::lowest_point`).
+fn lowest_at(rig: &Rig, row: &[f32], up: UpAxis, pose: &mut Pose) -> (usize, f32) {
+    rig.evaluate_values(row, TranslationMode::Auto, pose);
+    super::place::lowest_point(pose, up)
 }
 
 /// The joints that carry the travel (`travelling_joints`: a root, or the hips under a still

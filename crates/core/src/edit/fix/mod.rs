@@ -142,20 +142,16 @@ pub fn fixable(kind: FindingKind) -> bool {
 /// Repairs just `findings` (the viewer's Fix and "Fix all of this kind"), each with the fix
 /// for its kind, checked as `fix` is.
 pub fn fix_findings(original: &Bvh, findings: &[Finding]) -> Result<Fixed, FixError> {
-    // The values the parser held for NaN are mended with any fix: the fixed motion is
-    // parsed back clean, and would no longer say where they were.
-    let mut findings = findings.to_vec();
+    // The values the parser held for NaN are mended with any fix (`fill` mends them
+    // wherever the warnings put them): the fixed motion is parsed back clean, and would no
+    // longer say where they were.
     let held = original
         .warnings()
         .iter()
         .any(|w| matches!(w.kind(), kinema_bvh::WarningKind::NonFiniteValues { .. }));
-    if held && !findings.iter().any(|f| f.kind == FindingKind::NonFinite) {
-        findings.push(Finding::non_finite("values written as NaN or inf".into()));
-    }
-    let findings = findings.as_slice();
     let kinds = |wanted: &[FindingKind]| findings.iter().any(|f| wanted.contains(&f.kind));
     let options = FixOptions {
-        fill: kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
+        fill: held || kinds(&[FindingKind::Frozen, FindingKind::NonFinite]),
         despike: kinds(&[FindingKind::RotationPop, FindingKind::RootPop]),
         foot_lock: kinds(&[FindingKind::FootSliding]),
         lift: kinds(&[FindingKind::BelowFloor]),

@@ -137,12 +137,12 @@ pub(super) fn floor_height(rig: &Rig, rows: &Rows, up: UpAxis) -> f32 {
         .iter()
         .map(|row| {
             rig.evaluate_values(row, TranslationMode::Auto, &mut pose);
-            lowest_point(&pose, up)
+            lowest_point(&pose, up).1
         })
         .collect();
     if lowest.is_empty() {
         rig.evaluate_values(&[], TranslationMode::Auto, &mut pose);
-        lowest.push(lowest_point(&pose, up));
+        lowest.push(lowest_point(&pose, up).1);
     }
     crate::analysis::lint::floor_from_lowest(&mut lowest)
 }
@@ -160,10 +160,14 @@ pub(super) fn first_facing(rig: &Rig, rows: &Rows, up: UpAxis) -> Vec3 {
     (facing - axis * facing.dot(axis)).normalize_or_zero()
 }
 
-fn lowest_point(pose: &Pose, up: UpAxis) -> f32 {
-    pose.positions()
-        .map(|p| up.height_of(p))
-        .fold(f32::INFINITY, f32::min)
+/// The pose's lowest point (the first, where several are as low) and its height along `up`.
+pub(super) fn lowest_point(pose: &Pose, up: UpAxis) -> (usize, f32) {
+    pose.positions().map(|p| up.height_of(p)).enumerate().fold(
+        (0, f32::INFINITY),
+        |low, (point, height)| {
+            if height < low.1 { (point, height) } else { low }
+        },
+    )
 }
 
 /// Turns the whole motion about the up axis (through the origin) so that at the first frame

@@ -143,10 +143,7 @@ pub(super) fn fill(
             detail: format!("a frozen run bridged ({})", finding.detail),
         });
     }
-    // The parser's NaN and inf, where lint's finding of them is among those to fix.
-    if !findings.iter().any(|f| f.kind == FindingKind::NonFinite) {
-        return;
-    }
+    // The values the parser held for NaN and inf (its warnings say where).
     let width = rows.first().map_or(0, Vec::len).max(1);
     let owner = channel_owners(joints, width);
     let mut held: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
