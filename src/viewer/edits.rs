@@ -128,45 +128,37 @@ impl Viewer {
             summary,
             frames: fixed.changes.iter().map(|c| c.frames.clone()).collect(),
         };
-        self.show_motion(index, fixed.bvh);
-        self.show_before_ghost(&edit);
+        self.show_edited(&edit, fixed.bvh);
         self.edits.done.push(edit);
     }
 
-    /// The motion before `edit`, as a ghost where the fixed figure stands, over the frames
-    /// the edit changed.
-    fn show_before_ghost(&mut self, edit: &Edit) {
-        let Some(shown) = self.stage.characters.get(edit.character) else {
+    /// Character `edit.character` shows `bvh`, and the motion it replaces (the one shown
+    /// until now, `edit.before`) shows as a ghost where the new figure stands, over the frames
+    /// the edit changed. The ghost is the figure that was shown, not one built again.
+    fn show_edited(&mut self, edit: &Edit, bvh: Bvh) {
+        let before = (self.stage.characters.get(edit.character)).map(Character::duplicate);
+        self.show_motion(edit.character, bvh);
+        let (Some(mut character), Some(shown)) =
+            (before, self.stage.characters.get(edit.character))
+        else {
             return;
         };
-        let file = MotionFile::new(
-            shown.file.path.clone(),
-            shown.file.name.clone(),
-            edit.before.clone(),
-        );
-        let (placement, scale) = (shown.placement, shown.scale());
-        let built = crate::stage::Character::new(
-            file,
-            edit.character,
-            shown.up_choice,
-            self.view.translation,
-        );
-        self.stage.before_fix = built.ok().map(|mut character| {
-            character.set_scale(scale);
-            character.placement = placement;
-            crate::stage::BeforeFix {
-                index: edit.character,
-                character,
-                frames: edit.frames.clone(),
-            }
+        character.set_scale(shown.scale());
+        character.placement = shown.placement;
+        character.time_offset = shown.time_offset;
+        character.joint_colors = None;
+        self.stage.before_fix = Some(crate::stage::BeforeFix {
+            index: edit.character,
+            character,
+            frames: edit.frames.clone(),
         });
     }
 
     /// Takes back the last edit.
     pub fn undo(&mut self) {
         if let Some(edit) = self.edits.done.pop() {
+            // The ghost goes with the edit (the stage shown again has none); redo brings both.
             self.show_motion(edit.character, edit.before.clone());
-            // The ghost is of the edit before this one, if any; shown again by redo.
             self.notice = Some(format!("Undone: {}", edit.summary));
             self.edits.undone.push(edit);
         }
@@ -175,8 +167,7 @@ impl Viewer {
     /// Makes the last undone edit again.
     pub fn redo(&mut self) {
         if let Some(edit) = self.edits.undone.pop() {
-            self.show_motion(edit.character, edit.after.clone());
-            self.show_before_ghost(&edit);
+            self.show_edited(&edit, edit.after.clone());
             self.notice = Some(format!("Redone: {}", edit.summary));
             self.edits.done.push(edit);
         }
