@@ -13,6 +13,7 @@ use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::sound;
 use kinema::viewer::Viewer;
+use kinema::viewer::export_dialog::FormatChoice;
 use kinema_core::sound_sync::{SimulatedOutput, SoundOutput};
 
 const RATE: u32 = 22_050;
@@ -387,4 +388,24 @@ fn an_unreadable_sound_beside_a_render_is_a_warning_and_the_video_is_made() {
         "{stderr}"
     );
     assert!(!has_audio(&out));
+}
+
+#[test]
+fn an_mp4_from_the_export_window_carries_the_sound() {
+    let dir = common::out_dir("sound", "export-window");
+    let (motion, _) = take_with_sound(&dir, 1.0);
+    let mut viewer = viewer_with_sound(&motion);
+    assert!(viewer.sound.track.is_some());
+    viewer.clock.playing = false;
+    let mut harness = common::ui::harness(viewer);
+    harness.run_steps(2);
+    let out = dir.join("jacks.mp4");
+    let settings = common::ui::small_export(FormatChoice::Mp4, &out);
+    // The window offers the sound (its name is under the timeline too).
+    harness.get_by_label("Export…").click();
+    harness.run_steps(2);
+    assert_eq!(harness.get_all_by_label("jacks.wav").count(), 2);
+    let notice = common::ui::run_export(&mut harness, settings);
+    assert!(notice.starts_with("Exported"), "{notice}");
+    assert!(has_audio(&out));
 }

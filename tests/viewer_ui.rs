@@ -417,32 +417,11 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     viewer.clock.playing = false;
     let mut harness = harness(viewer);
     harness.run_steps(2);
-    harness.get_by_label("Export…").click();
-    harness.run_steps(2);
     let gif = dir.join("jacks.gif");
-    harness.state_mut().export_settings = ExportSettings {
-        format: FormatChoice::Gif,
-        range: Some((0.0, 0.5)),
-        fps: Some(10.0),
-        size: (64, 48),
-        path: gif.display().to_string(),
-        ..ExportSettings::default()
-    };
-    harness.run_steps(1);
-    harness.get_by_label("Start export").click();
-    harness.run_steps(1);
-    assert!(
-        harness.state().export.is_some(),
-        "it runs in the background"
+    let notice = common::ui::run_export(
+        &mut harness,
+        common::ui::small_export(FormatChoice::Gif, &gif),
     );
-    let deadline = Instant::now() + Duration::from_secs(120);
-    while harness.state().export.is_some() {
-        assert!(Instant::now() < deadline, "the export never finished");
-        // The UI keeps running meanwhile.
-        harness.run_steps(1);
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let notice = harness.state().notice.clone().unwrap_or_default();
     assert!(
         notice.starts_with("Exported"),
         "{notice} / {:?}",

@@ -142,3 +142,45 @@ pub fn library_harness(name: &str, count: usize) -> Harness<'static, Viewer> {
     finish_library(&mut harness);
     harness
 }
+
+/// The Export window's settings for a small, quick clip: 0–0.5 s at 10 fps, 64×48, to `path`.
+pub fn small_export(
+    format: kinema::viewer::export_dialog::FormatChoice,
+    path: &std::path::Path,
+) -> kinema::viewer::export_dialog::ExportSettings {
+    kinema::viewer::export_dialog::ExportSettings {
+        format,
+        range: Some((0.0, 0.5)),
+        fps: Some(10.0),
+        size: (64, 48),
+        path: path.display().to_string(),
+        ..Default::default()
+    }
+}
+
+/// Opens Export…, sets `settings`, starts it and runs the UI until it is done: the notice it
+/// left. The export runs in the background, the UI going on meanwhile.
+pub fn run_export(
+    harness: &mut Harness<'static, Viewer>,
+    settings: kinema::viewer::export_dialog::ExportSettings,
+) -> String {
+    use egui_kittest::kittest::Queryable;
+    harness.get_by_label("Export…").click();
+    harness.run_steps(2);
+    harness.state_mut().export_settings = settings;
+    harness.run_steps(1);
+    harness.get_by_label("Start export").click();
+    harness.run_steps(1);
+    assert!(
+        harness.state().export.is_some(),
+        "it runs in the background: {:?}",
+        harness.state().error
+    );
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while harness.state().export.is_some() {
+        assert!(Instant::now() < deadline, "the export never finished");
+        harness.run_steps(1);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    harness.state().notice.clone().unwrap_or_default()
+}
