@@ -66,16 +66,19 @@ fn viewer_frame(c: &mut Criterion) {
     );
 }
 
+/// `path`'s motion rows repeated to `frames` frames.
+fn repeated(path: &Path, frames: usize) -> kinema_bvh::Bvh {
+    let text = std::fs::read(path).unwrap();
+    let long = kinema_testkit::synthetic::repeat_motion_to_frames(&text, frames);
+    kinema_bvh::read(long.as_slice(), Some(long.len() as u64)).unwrap()
+}
+
 /// The root's six channels as curves, playing, on a clip of `frames` frames (the file's own
 /// when `None`, else its rows repeated).
 fn curves_viewer(path: &Path, frames: Option<usize>, curves: bool) -> Viewer {
     let bvh = match frames {
         None => kinema_bvh::load(path).unwrap(),
-        Some(frames) => {
-            let text = std::fs::read(path).unwrap();
-            let long = kinema_testkit::synthetic::repeat_motion_to_frames(&text, frames);
-            kinema_bvh::read(long.as_slice(), Some(long.len() as u64)).unwrap()
-        }
+        Some(frames) => repeated(path, frames),
     };
     let mut viewer = open(path, bvh);
     viewer.selected = Some((0, 0));
@@ -146,17 +149,15 @@ fn waveform_frame(c: &mut Criterion) {
     };
     let sound = std::sync::Arc::new(ten_minute_sound());
     let ctx = egui::Context::default();
+    // 10 minutes at the file's 120 fps.
+    let ten_minutes = repeated(&path, 600 * 120);
     let mut group = c.benchmark_group("waveform lane (egui run + tessellation, 10-minute clip)");
     for (name, with_sound, drag_offset) in [
         ("no sound", false, false),
         ("10-minute WAV", true, false),
         ("10-minute WAV, offset dragged", true, true),
     ] {
-        let text = std::fs::read(&path).unwrap();
-        let frame_rate = 120;
-        let long = kinema_testkit::synthetic::repeat_motion_to_frames(&text, 600 * frame_rate);
-        let bvh = kinema_bvh::read(long.as_slice(), Some(long.len() as u64)).unwrap();
-        let mut viewer = open(&path, bvh);
+        let mut viewer = open(&path, ten_minutes.clone());
         viewer.curves.open = false;
         viewer.sound.track = with_sound.then(|| std::sync::Arc::clone(&sound));
         ui_frame(&ctx, &mut viewer);
