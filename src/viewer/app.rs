@@ -450,7 +450,7 @@ impl App {
         }
         state.window.set_title(&self.viewer.title());
         // The first frame's own steps, once it shows the motion (as `report_frame` counts).
-        let showing = !self.viewer.stage.characters.is_empty() && self.viewer.loading.is_empty();
+        let showing = self.viewer.shows_motion();
         let ui = state.run_ui(&mut self.viewer);
         if showing {
             self.startup
@@ -578,7 +578,7 @@ impl App {
                 eprintln!("kinema: frame {frame}");
             }
         }
-        if !self.viewer.stage.characters.is_empty() && self.viewer.loading.is_empty() {
+        if self.viewer.shows_motion() {
             self.startup.first_frame();
         }
     }

@@ -276,6 +276,12 @@ impl Viewer {
         }
     }
 
+    /// Whether a motion is shown and nothing is loading: a launch's first frame is the first
+    /// one drawn so.
+    pub fn shows_motion(&self) -> bool {
+        !self.stage.characters.is_empty() && self.loading.is_empty()
+    }
+
     /// Frame count and frame time of the longest motion: the shared timeline.
     fn longest_clip(&self) -> (usize, f64) {
         self.stage.longest().map_or((0, 1.0 / 30.0), |c| {
