@@ -1,5 +1,6 @@
-//! Opening a BVH file for any front end: the parse result with its path, and errors and
-//! warnings spelled the compiler way (`path:line:col: error: message`).
+//! Opening a motion file for any front end (a BVH, or a skinned and animated glTF read as
+//! one): the parse result with its path, and errors and warnings spelled the compiler way
+//! (`path:line:col: error: message`).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -51,13 +52,34 @@ impl MotionFile {
 #[derive(Debug, thiserror::Error)]
 pub struct FileError {
     pub path: PathBuf,
-    pub error: LoadError,
+    pub error: OpenError,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error(transparent)]
+    Bvh(#[from] LoadError),
+    #[error(transparent)]
+    Gltf(#[from] kinema_core::gltf::GltfError),
+}
+
+/// Whether a path names a glTF file (`.glb`, `.gltf`, any case), which opens through
+/// `kinema_core::gltf::import_file`.
+pub fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|extension| extension.to_str())
+        .and_then(kinema_core::gltf::GltfFormat::from_extension)
+        .is_some()
 }
 
 impl fmt::Display for FileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let path = self.path.display();
-        match &self.error {
+        let error = match &self.error {
+            OpenError::Bvh(error) => error,
+            OpenError::Gltf(error) => return write!(f, "{path}: error: {error}"),
+        };
+        match error {
             LoadError::Parse(error) => {
                 write!(
                     f,
@@ -75,7 +97,12 @@ impl fmt::Display for FileError {
 }
 
 pub fn open(path: &Path) -> Result<Bvh, FileError> {
-    kinema_bvh::load(path).map_err(|error| FileError {
+    let opened = if is_gltf(path) {
+        kinema_core::gltf::import_file(path).map_err(OpenError::from)
+    } else {
+        kinema_bvh::load(path).map_err(OpenError::from)
+    };
+    opened.map_err(|error| FileError {
         path: path.to_owned(),
         error,
     })

@@ -122,6 +122,30 @@ fn keys_step_play_and_change_speed() {
 }
 
 #[test]
+fn a_gltf_motion_opens_as_a_bvh_does() {
+    let dir = common::out_dir("viewer_ui", "gltf");
+    let walk = common::require_file!("corpus/cmu_12_01_walk_crlf.bvh");
+    let bvh = kinema_bvh::load(&walk).unwrap();
+    let exported = kinema_core::gltf::export(&bvh, &Default::default(), "walk").unwrap();
+    let glb = dir.join("walk.glb");
+    std::fs::write(&glb, exported.bytes).unwrap();
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.open_paths(vec![glb], || {});
+    finish_loading(&mut viewer);
+    let character = &viewer.stage.characters[0];
+    assert_eq!(character.name(), "walk.glb");
+    assert_eq!(
+        character.evaluator.frame_count(),
+        bvh.motion().frame_count()
+    );
+    assert_eq!(
+        character.file.bvh.skeleton().joints()[0].name(),
+        "Hips",
+        "the skin's joints, named as in the BVH"
+    );
+}
+
+#[test]
 fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     let bad = common::require_file!("malformed/fairmotion_01_01_merge_conflict.bvh");

@@ -633,8 +633,11 @@ impl App {
             return;
         }
         let picked = rfd::FileDialog::new()
-            .add_filter("BVH motion", &["bvh", "BVH"])
-            .set_title("Open BVH files")
+            .add_filter(
+                "Motion (BVH, glTF)",
+                &["bvh", "BVH", "glb", "GLB", "gltf", "GLTF"],
+            )
+            .set_title("Open motion files")
             .pick_files();
         if let Some(paths) = picked.filter(|p| !p.is_empty()) {
             self.viewer.open_paths(paths, waker(&self.proxy));

@@ -61,7 +61,10 @@ impl Loading {
                 Err(mpsc::TryRecvError::Disconnected) => {
                     self.finished = Some(Err(FileError {
                         path: self.path.clone(),
-                        error: std::io::Error::other("the loading thread stopped").into(),
+                        error: kinema_bvh::LoadError::from(std::io::Error::other(
+                            "the loading thread stopped",
+                        ))
+                        .into(),
                     }))
                 }
             }
@@ -84,9 +87,13 @@ impl Loading {
 }
 
 fn load_counting(path: &Path, counter: Arc<AtomicU64>) -> Result<Bvh, FileError> {
+    if crate::motion_file::is_gltf(path) {
+        // Small next to its BVH (binary floats): read whole, with no progress to show.
+        return crate::motion_file::open(path);
+    }
     let failed = |error: kinema_bvh::LoadError| FileError {
         path: path.to_owned(),
-        error,
+        error: error.into(),
     };
     let file = std::fs::File::open(path).map_err(|e| failed(e.into()))?;
     let len = file.metadata().ok().map(|m| m.len());

@@ -3,14 +3,17 @@
 //!
 //! - [`pose`]: forward kinematics (the rules: docs/fk.md), slerp, the translation rules;
 //! - [`analysis`]: bounds, figure size, units, up axis, lint, compare;
-//! - [`edit`]: the conversions behind `kinema convert`, checked by FK;
+//! - [`edit`]: the conversions behind `kinema convert`, checked by FK; [`gltf`]: glTF 2.0
+//!   out, with [`body`]'s mannequin skinned to the joints;
 //! - [`playback`]: the playback clock (pure logic; whatever drives it lives in the app), and
 //!   [`sound_sync`]: the clock kept on a sound device's clock while sound plays;
 //! - [`files`]: outputs written whole or not at all; [`scan`]: every `.bvh` under folders.
 
 pub mod analysis;
+pub mod body;
 pub mod edit;
 pub mod files;
+pub mod gltf;
 pub mod playback;
 pub mod pose;
 pub mod scan;

@@ -150,6 +150,7 @@ pub fn convert(py: Python<'_>, motion: &Motion, request: ConvertRequest) -> PyRe
         up,
         translation,
         renames: request.rename,
+        ..ConvertOptions::default()
     };
     let converted = py
         .detach(|| edit::convert(&motion.bvh, &options))

@@ -13,6 +13,7 @@ use std::ops::Range;
 use glam::{DQuat, DVec3};
 use kinema_bvh::{Axis, Bvh, EndSite, Joint, Motion, Skeleton};
 
+use super::miss::WorstMiss;
 use crate::analysis::{Stature, Units, UpAxis, guess_up_axis, stature};
 use crate::pose::{
     PoseEvaluator, Rig, RigError, Sampling, TranslationMode, TranslationRule, Wrap, euler,
@@ -37,8 +38,13 @@ pub struct ConvertOptions {
     /// Resample to this many frames per second.
     pub fps: Option<f64>,
     pub lengths: Lengths,
-    /// Stand the figure with this axis up (from the axis guessed from the pose).
+    /// Stand the figure with this axis up (from `source_up`).
     pub up: Option<UpAxis>,
+    /// The input's units, for `Lengths::Units` (guessed from the figure's height when not
+    /// given).
+    pub source_units: Option<Units>,
+    /// The input's up axis, for `up` (guessed from the pose when not given).
+    pub source_up: Option<UpAxis>,
     /// Rewrite every joint's position channels to mean this (the source is read as `auto`).
     pub translation: Option<TranslationRule>,
     /// Joint renames, `(from, to)`, applied in order.
@@ -72,7 +78,7 @@ pub enum ConvertError {
     #[error("scale {0}: expected a positive number")]
     Scale(f32),
     #[error(
-        "units: the file's units cannot be told from its figure ({0:.2} units tall); give a scale instead"
+        "units: the file's units cannot be told from its figure ({0:.2} units tall); give its units or a scale instead"
     )]
     UnknownUnits(f32),
     #[error("units: `{0}` is not a unit to convert to (m, cm, mm or in)")]
@@ -124,13 +130,14 @@ pub fn convert(original: &Bvh, options: &ConvertOptions) -> Result<Converted, Co
         }
         None => TranslationMode::Auto,
     };
-    let scale = scale_factor(options.lengths, &input_rig, motion)?;
+    let scale = scale_factor(options.lengths, options.source_units, &input_rig, motion)?;
     if scale != 1.0 {
         apply_scale(&mut joints, &mut end_sites, &mut rows, scale);
     }
     let up = match options.up {
         Some(target) => {
-            let from = guess_up_axis(&input_rig, motion, TranslationMode::Auto);
+            let from = (options.source_up)
+                .unwrap_or_else(|| guess_up_axis(&input_rig, motion, TranslationMode::Auto));
             let rotation = from.turn_to(target);
             reorient(&mut joints, &mut rows, rotation)?;
             rotation
@@ -334,7 +341,12 @@ fn rewrite_translations(
     }
 }
 
-fn scale_factor(lengths: Lengths, rig: &Rig, motion: &Motion) -> Result<f32, ConvertError> {
+fn scale_factor(
+    lengths: Lengths,
+    source_units: Option<Units>,
+    rig: &Rig,
+    motion: &Motion,
+) -> Result<f32, ConvertError> {
     let target = match lengths {
         Lengths::Unchanged => return Ok(1.0),
         Lengths::Scale(scale) if scale.is_finite() && scale > 0.0 => return Ok(scale),
@@ -344,8 +356,13 @@ fn scale_factor(lengths: Lengths, rig: &Rig, motion: &Motion) -> Result<f32, Con
     let to = target
         .metres()
         .ok_or(ConvertError::NotAUnit(target.name()))?;
-    let Stature { height, units, .. } = stature(rig, motion, TranslationMode::Auto);
-    let from = units.metres().ok_or(ConvertError::UnknownUnits(height))?;
+    let from = match source_units {
+        Some(units) => units.metres().ok_or(ConvertError::NotAUnit(units.name()))?,
+        None => {
+            let Stature { height, units, .. } = stature(rig, motion, TranslationMode::Auto);
+            units.metres().ok_or(ConvertError::UnknownUnits(height))?
+        }
+    };
     Ok((from / to) as f32)
 }
 
@@ -445,8 +462,7 @@ fn check(
     let result = PoseEvaluator::new(converted.skeleton(), converted.motion(), output_mode)?;
     let (mut expected, mut got) = (source.new_pose(), result.new_pose());
     let start = first_frame as f64 * source.frame_time();
-    let mut scale_of_figure = 0.0f32;
-    let mut worst = (0.0f32, 0usize, 0usize);
+    let mut worst = WorstMiss::default();
     for (frame, &time) in times.iter().enumerate() {
         source.evaluate_time(
             start + time,
@@ -457,21 +473,15 @@ fn check(
         result.evaluate_frame(frame, &mut got);
         for (point, (want, have)) in expected.positions().zip(got.positions()).enumerate() {
             let want = (transform.up * (want * transform.scale).as_dvec3()).as_vec3();
-            scale_of_figure = scale_of_figure.max(want.abs().max_element());
-            let error = want.distance(have);
-            if error > worst.0 {
-                worst = (error, frame, point);
-            }
+            worst.note(want, have, frame, point);
         }
     }
-    let tolerance = 1e-4 * scale_of_figure.max(1.0);
-    if worst.0 > tolerance {
-        let (error, frame, point) = worst;
+    if worst.fails() {
         return Err(ConvertError::Mismatch {
-            point: result.rig().point_names()[point].clone(),
-            frame,
-            error,
-            tolerance,
+            point: result.rig().point_names()[worst.point].clone(),
+            frame: worst.frame,
+            error: worst.error,
+            tolerance: worst.tolerance(),
         });
     }
     Ok(())

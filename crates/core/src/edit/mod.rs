@@ -5,7 +5,9 @@
 mod convert;
 mod fix;
 mod in_place;
+mod miss;
 
 pub use convert::{ConvertError, ConvertOptions, Converted, Lengths, convert};
 pub use fix::{Change, FixError, FixOptions, Fixed, fix, fix_findings, fixable};
 pub use in_place::hold_roots_in_place;
+pub(crate) use miss::WorstMiss;
