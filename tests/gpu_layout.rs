@@ -51,6 +51,12 @@ fn matches(format: wgpu::VertexFormat, inner: &TypeInner) -> bool {
         wgpu::VertexFormat::Float32x4 | wgpu::VertexFormat::Unorm8x4 => {
             float_vector(VectorSize::Quad)
         }
+        wgpu::VertexFormat::Uint16x4 => {
+            matches!(inner, TypeInner::Vector { size: VectorSize::Quad, scalar } if scalar.kind == ScalarKind::Uint && scalar.width == 4)
+        }
+        wgpu::VertexFormat::Uint32 => {
+            matches!(inner, TypeInner::Scalar(scalar) if scalar.kind == ScalarKind::Uint && scalar.width == 4)
+        }
         other => panic!("add {other:?} to this test"),
     }
 }

@@ -397,7 +397,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 }
 
 #[test]
-fn the_look_menu_switches_shadows_capsules_and_the_light_theme() {
+fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     use kinema::stage::{BoneStyle, Theme};
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.clock.playing = false;
@@ -429,6 +429,23 @@ fn the_look_menu_switches_shadows_capsules_and_the_light_theme() {
     let (draw, _) = viewer.scene_draw_data(1.0);
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
+
+    // Body: the skeleton's mannequin instead of its bones, skinned every frame.
+    harness.get_by_label("Look").click();
+    harness.run_steps(2);
+    harness.get_by_label("Body").click();
+    harness.run_steps(2);
+    let viewer = harness.state();
+    assert_eq!(viewer.stage.look().bones, BoneStyle::Body);
+    let (draw, _) = viewer.scene_draw_data(1.0);
+    assert_eq!(draw.bodies.len(), 1);
+    assert!(draw.bodies[0].mesh.vertex_count() > 1000);
+    assert_eq!(viewer.stage.bone_instance_count(), 0);
+    assert_eq!(
+        viewer.gpu_fk_blocker().as_deref(),
+        Some("a body"),
+        "posed on the CPU, and the View menu says why"
+    );
 }
 
 #[test]

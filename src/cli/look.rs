@@ -24,6 +24,8 @@ pub enum BonesArg {
     Octahedron,
     /// Cylinders with round ends.
     Capsule,
+    /// A smooth mannequin made from the skeleton, skinned to its joints.
+    Body,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -84,6 +86,7 @@ impl LookArgs {
             bones: match self.bones {
                 BonesArg::Octahedron => BoneStyle::Octahedron,
                 BonesArg::Capsule => BoneStyle::Capsule,
+                BonesArg::Body => BoneStyle::Body,
             },
             shadows: self.shadows == OnOff::On,
             transparent: self.background == BackgroundArg::Transparent,

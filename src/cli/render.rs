@@ -14,7 +14,7 @@ use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
 use crate::render::AdapterPreference;
 use crate::render::offscreen::Image;
-use crate::stage::{Character, Stage, StageOptions, UpChoice};
+use crate::stage::{BoneStyle, Character, Stage, StageOptions, UpChoice};
 
 /// `WxH`, e.g. `1280x720`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -359,16 +359,21 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let joints = character.evaluator.rig().joint_count();
     let duration = character.evaluator.duration().max(1e-3);
     let size = args.size.unwrap_or(DEFAULT_SIZE);
+    let look = args.look.look();
     let mut headless = Headless::new(
         AdapterPreference::Hardware,
         Stage::new(vec![character]),
-        StageOptions::default(),
+        StageOptions {
+            look,
+            ..StageOptions::default()
+        },
         size.width,
         size.height,
         args.msaa,
     )?;
     println!(
-        "kinema render --bench: {name} ({joints} joints), {}x{}, {}",
+        "kinema render --bench: {name} ({joints} joints, {:?}), {}x{}, {}",
+        look.bones,
         size.width,
         size.height,
         headless.gpu.describe()
@@ -390,7 +395,9 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         "CPU ms",
         "GPU ms"
     );
-    for copies in [1usize, 100, 1000, 10_000] {
+    // Lavapipe takes seconds for one frame of 10,000 bodies (30 million vertices).
+    let most = if look.bones == BoneStyle::Body { 1000 } else { 10_000 };
+    for copies in [1usize, 100, 1000, 10_000].into_iter().filter(|&c| c <= most) {
         headless.options.copies = copies;
         let bounds = headless.stage.bounds(copies);
         headless

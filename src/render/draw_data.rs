@@ -4,7 +4,7 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use super::gpu_data::{LineVertex, MeshInstance};
+use super::gpu_data::{LineVertex, MeshInstance, SkinMatrix};
 use super::shadow::ShadowMap;
 
 /// Where the frame is seen from.
@@ -108,6 +108,18 @@ pub enum BoneMesh {
     Cylinder,
 }
 
+/// One skinned body: its mesh (kept on the GPU under `key` while frames draw it) and this
+/// frame's skin matrices, one per joint, in the mesh's joint order.
+#[derive(Clone, Copy, Debug)]
+pub struct BodyDraw<'a> {
+    /// Which body this is, from frame to frame: its mesh is uploaded once per key.
+    pub key: u64,
+    pub mesh: &'a kinema_core::body::BodyMesh,
+    pub skin: &'a [SkinMatrix],
+    /// Linear RGB as unorm8.
+    pub color: [u8; 4],
+}
+
 /// Instances in draw order, in as many pieces as they were built in (one per thread).
 pub type Parts<'a, T> = Vec<&'a [T]>;
 
@@ -166,6 +178,8 @@ pub struct DrawData<'a> {
     /// More opaque figures, already on the GPU; they cast and receive shadows as `bones`
     /// and `joints` do.
     pub gpu_instances: Option<GpuInstances<'a>>,
+    /// Opaque skinned bodies; they cast and receive shadows as the bones do.
+    pub bodies: Vec<BodyDraw<'a>>,
 }
 
 impl Default for DrawData<'_> {
@@ -185,6 +199,7 @@ impl Default for DrawData<'_> {
             shadow_map: None,
             sphere_detail: SphereDetail::default(),
             gpu_instances: None,
+            bodies: Vec::new(),
         }
     }
 }

@@ -138,6 +138,69 @@ impl LineVertex {
     }
 }
 
+/// `BodyVertexIn` locations 0 to 3 in shaders/body.wgsl: one vertex of a skinned body.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct BodyVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    /// Indices into the body's skin matrices.
+    pub joints: [u16; 4],
+    pub weights: [f32; 4],
+}
+
+const _: () = assert!(size_of::<BodyVertex>() == 48);
+
+impl BodyVertex {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Uint16x4, 3 => Float32x4
+    ];
+
+    pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
+        buffer_layout::<BodyVertex>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Vertex)
+    }
+}
+
+/// `BodyVertexIn` locations 4 and 5 in shaders/body.wgsl: one body drawn (an instance).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct BodyInstance {
+    /// Linear RGB as unorm8.
+    pub color: [u8; 4],
+    /// Where the body's skin matrices start in the frame's list.
+    pub first_matrix: u32,
+}
+
+impl BodyInstance {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+        wgpu::vertex_attr_array![4 => Unorm8x4, 5 => Uint32];
+
+    pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
+        buffer_layout::<BodyInstance>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Instance)
+    }
+}
+
+/// `SkinMatrix` in shaders/body.wgsl: one joint's `world_from_joint · joint_from_bind` (the
+/// world matrix times the inverse of the joint's bind pose), rows of 3x4.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SkinMatrix {
+    pub rows: [[f32; 4]; 3],
+}
+
+impl SkinMatrix {
+    pub fn from_affine(transform: &glam::Affine3A) -> SkinMatrix {
+        let m = glam::Mat4::from(*transform);
+        SkinMatrix {
+            rows: [
+                m.row(0).to_array(),
+                m.row(1).to_array(),
+                m.row(2).to_array(),
+            ],
+        }
+    }
+}
+
 /// A vertex buffer of `T`s read through `attributes`.
 fn buffer_layout<T>(
     attributes: &'static [wgpu::VertexAttribute],
@@ -166,7 +229,7 @@ pub struct StructLayout {
 
 /// Every struct above, as the layout test reads them.
 pub fn layouts() -> Vec<StructLayout> {
-    use super::{GRID_WGSL, LINES_WGSL, SKELETON_WGSL};
+    use super::{BODY_WGSL, GRID_WGSL, LINES_WGSL, SKELETON_WGSL};
     vec![
         StructLayout {
             wgsl_name: "Scene",
@@ -242,6 +305,39 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("color", offset_of!(LineVertex, color)),
             ],
             attributes: Some(&LineVertex::ATTRIBUTES),
+        },
+        StructLayout {
+            wgsl_name: "BodyVertexIn",
+            wgsl_source: BODY_WGSL,
+            size: size_of::<BodyVertex>(),
+            fields: vec![
+                ("position", offset_of!(BodyVertex, position)),
+                ("normal", offset_of!(BodyVertex, normal)),
+                ("joints", offset_of!(BodyVertex, joints)),
+                ("weights", offset_of!(BodyVertex, weights)),
+            ],
+            attributes: Some(&BodyVertex::ATTRIBUTES),
+        },
+        StructLayout {
+            wgsl_name: "BodyVertexIn",
+            wgsl_source: BODY_WGSL,
+            size: size_of::<BodyInstance>(),
+            fields: vec![
+                ("color", offset_of!(BodyInstance, color)),
+                ("first_matrix", offset_of!(BodyInstance, first_matrix)),
+            ],
+            attributes: Some(&BodyInstance::ATTRIBUTES),
+        },
+        StructLayout {
+            wgsl_name: "SkinMatrix",
+            wgsl_source: BODY_WGSL,
+            size: size_of::<SkinMatrix>(),
+            fields: vec![
+                ("row_0", offset_of!(SkinMatrix, rows)),
+                ("row_1", offset_of!(SkinMatrix, rows) + 16),
+                ("row_2", offset_of!(SkinMatrix, rows) + 32),
+            ],
+            attributes: None,
         },
     ]
 }

@@ -4,6 +4,8 @@
 //! image (`text`). It names no skeleton, camera or file: `stage` turns motion
 //! into `DrawData`, and the window, `kinema render` and the tests hand that in.
 
+mod body;
+mod buffers;
 pub mod draw_data;
 pub mod gpu;
 pub mod gpu_data;
@@ -15,11 +17,11 @@ pub mod shadow;
 pub mod text;
 
 pub use draw_data::{
-    BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, InstanceCount, Parts, SphereDetail,
-    View,
+    BodyDraw, BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, InstanceCount, Parts,
+    SphereDetail, View,
 };
 pub use gpu::{AdapterPreference, Gpu, GpuError};
-pub use gpu_data::{LineVertex, MeshInstance};
+pub use gpu_data::{LineVertex, MeshInstance, SkinMatrix};
 pub use scene::{FrameBuffers, RenderTargets, SceneRenderer};
 pub use shadow::ShadowMap;
 
@@ -28,6 +30,12 @@ pub use shadow::ShadowMap;
 pub const SKELETON_WGSL: &str = concat!(
     include_str!("../../shaders/scene.wgsl"),
     include_str!("../../shaders/skeleton.wgsl")
+);
+/// Skinned bodies: after the skeleton shader, whose vertex output and lighting they share.
+pub const BODY_WGSL: &str = concat!(
+    include_str!("../../shaders/scene.wgsl"),
+    include_str!("../../shaders/skeleton.wgsl"),
+    include_str!("../../shaders/body.wgsl")
 );
 pub const GRID_WGSL: &str = concat!(
     include_str!("../../shaders/scene.wgsl"),
@@ -53,8 +61,9 @@ pub const FK_DRAW_WGSL: &str = concat!(
 );
 
 /// Every shader the renderer compiles: its file name and the exact source.
-pub const SHADERS: [(&str, &str); 5] = [
+pub const SHADERS: [(&str, &str); 6] = [
     ("skeleton.wgsl", SKELETON_WGSL),
+    ("body.wgsl", BODY_WGSL),
     ("grid.wgsl", GRID_WGSL),
     ("lines.wgsl", LINES_WGSL),
     ("fk.wgsl", FK_WGSL),

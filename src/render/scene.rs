@@ -15,86 +15,17 @@
 //! alpha, so over a transparent background the image keeps true coverage (`offscreen` turns
 //! it back into straight alpha for PNG).
 
-use bytemuck::Pod;
 use glam::{Mat4, Vec4};
-use wgpu::util::DeviceExt;
 
+use super::body::{BodyBuffers, BodyPipelines};
+use super::buffers::{GpuMesh, GrowingBuffer};
 use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
 use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
-use super::mesh::{self, Mesh};
+use super::mesh;
 use super::pipelines::{PipelineSpec, scene_layout, scene_pipeline};
 use super::shadow::{ShadowPass, ShadowTarget};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// A vertex buffer that grows when a frame needs more room and is otherwise reused.
-struct GrowingBuffer {
-    label: &'static str,
-    buffer: wgpu::Buffer,
-    capacity: u64,
-    len: u32,
-}
-
-impl GrowingBuffer {
-    fn new(device: &wgpu::Device, label: &'static str, initial_bytes: u64) -> GrowingBuffer {
-        GrowingBuffer {
-            label,
-            buffer: Self::create(device, label, initial_bytes),
-            capacity: initial_bytes,
-            len: 0,
-        }
-    }
-
-    fn create(device: &wgpu::Device, label: &'static str, size: u64) -> wgpu::Buffer {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        })
-    }
-
-    /// Uploads `parts` back to back, as one list.
-    fn write<T: Pod>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, parts: &[&[T]]) {
-        let item_size = std::mem::size_of::<T>() as u64;
-        let count: usize = parts.iter().map(|part| part.len()).sum();
-        let needed = count as u64 * item_size;
-        if needed > self.capacity {
-            self.capacity = needed.next_power_of_two().max(self.capacity * 2);
-            self.buffer = Self::create(device, self.label, self.capacity);
-        }
-        let mut offset = 0;
-        for part in parts.iter().filter(|part| !part.is_empty()) {
-            queue.write_buffer(&self.buffer, offset, bytemuck::cast_slice(part));
-            offset += part.len() as u64 * item_size;
-        }
-        self.len = count as u32;
-    }
-}
-
-struct GpuMesh {
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
-}
-
-impl GpuMesh {
-    fn new(device: &wgpu::Device, label: &str, mesh: &Mesh) -> GpuMesh {
-        GpuMesh {
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytemuck::cast_slice(&mesh.vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytemuck::cast_slice(&mesh.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
-            index_count: mesh.indices.len() as u32,
-        }
-    }
-}
 
 /// Pipelines, meshes and layouts: made once per device and colour format, never changed.
 pub struct SceneRenderer {
@@ -112,6 +43,7 @@ pub struct SceneRenderer {
     cylinder_mesh: GpuMesh,
     /// Icospheres of 20, 80 and 320 triangles, by `SphereDetail`.
     joint_meshes: [GpuMesh; 3],
+    bodies: BodyPipelines,
 }
 
 /// One frame's draw data on the GPU. Each view (a window, an offscreen target, one of several
@@ -134,6 +66,7 @@ pub struct FrameBuffers {
     indirect: wgpu::Buffer,
     /// The index counts `indirect` holds, written only when they change.
     indirect_index_counts: Option<[u32; 3]>,
+    bodies: BodyBuffers,
 }
 
 const INDIRECT_ARGS: u64 = std::mem::size_of::<wgpu::util::DrawIndexedIndirectArgs>() as u64;
@@ -239,9 +172,17 @@ impl SceneRenderer {
             false,
             blended,
         );
+        let bodies = BodyPipelines::new(
+            device,
+            &scene_layout,
+            &shadow_pass,
+            sample_count,
+            color_format,
+        );
         SceneRenderer {
             color_format,
             sample_count,
+            bodies,
             scene_layout,
             mesh_pipeline,
             ghost_pipeline,
@@ -308,6 +249,7 @@ impl SceneRenderer {
                 mapped_at_creation: false,
             }),
             indirect_index_counts: None,
+            bodies: BodyBuffers::new(device),
         }
     }
 
@@ -379,6 +321,7 @@ impl SceneRenderer {
             .ghost_joints
             .write(device, queue, &draw.ghost_joints);
         buffers.lines.write(device, queue, &draw.lines);
+        (buffers.bodies).prepare(device, queue, &self.bodies, &draw.bodies);
         let shadow_count: usize = draw.shadows.iter().map(|part| part.len()).sum();
         let mut floor_items = Vec::with_capacity(shadow_count + 1);
         // The grid, or without it (and with a shadow map) the bare floor that catches shadows.
@@ -507,6 +450,7 @@ impl SceneRenderer {
             buffers,
             gpu.map(|gpu| (gpu, INDIRECT_JOINTS)),
         );
+        buffers.bodies.draw(&mut pass, self.bodies.pipeline());
         // Blended passes after everything opaque, nearest last: the floor (under all), the
         // ghosts, then lines on top of the ghosts.
         if buffers.floor.len > 0 {
@@ -576,6 +520,7 @@ impl SceneRenderer {
                         .as_ref()
                         .map(|gpu| (gpu, INDIRECT_SHADOW_JOINTS)),
                 );
+                buffers.bodies.draw(pass, self.bodies.shadow_pipeline());
             },
         );
     }

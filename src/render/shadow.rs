@@ -183,29 +183,7 @@ impl ShadowPass {
             bind_group_layouts: &[Some(scene_layout)],
             immediate_size: 0,
         });
-        // Front faces culled: the map holds the casters' far sides (see above).
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow pass"),
-            layout: Some(&pass_layout),
-            vertex: wgpu::VertexState {
-                module: shader,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: mesh_buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Front),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                ..depth_test(true)
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = caster_pipeline(device, &pass_layout, shader, "vs_shadow", mesh_buffers);
         ShadowPass {
             layout,
             sampler,
@@ -285,6 +263,41 @@ impl ShadowPass {
         pass.set_bind_group(0, scene, &[]);
         draw(&mut pass, &self.pipeline);
     }
+}
+
+/// A depth-only pipeline drawing casters into a shadow map with `entry` (its vertex stage),
+/// for the bones and joints and for skinned bodies alike. Front faces culled: the map holds
+/// the casters' far sides (see above). `layout` must leave group 1 empty: the pass writes
+/// the texture that group holds.
+pub(super) fn caster_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    entry: &'static str,
+    buffers: &[Option<wgpu::VertexBufferLayout>],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shadow pass"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: Some(wgpu::Face::Front),
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: SHADOW_FORMAT,
+            ..depth_test(true)
+        }),
+        multisample: Default::default(),
+        fragment: None,
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 #[cfg(test)]

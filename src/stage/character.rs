@@ -3,8 +3,11 @@
 //! display space (Y-up, file units). The viewer's panels, the 3D view and `kinema render` all
 //! read this one type.
 
+use std::sync::{Arc, OnceLock};
+
 use glam::{Mat4, Vec3};
 
+use super::body::BodyModel;
 use super::look::Theme;
 use super::skeleton::{SkeletonColors, SkeletonStyle};
 use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
@@ -54,6 +57,8 @@ pub struct Character {
     /// Seconds this character lags the shared clock: it shows `time − time_offset` (compare's
     /// offset of B against A).
     pub time_offset: f64,
+    /// Its body, made the first time it is drawn as one.
+    body: OnceLock<Arc<BodyModel>>,
 }
 
 impl Character {
@@ -80,6 +85,7 @@ impl Character {
             joint_colors: self.joint_colors.clone(),
             scale: self.scale,
             time_offset: self.time_offset,
+            body: self.body.clone(),
         }
     }
 
@@ -139,7 +145,15 @@ impl Character {
             joint_colors: None,
             scale: 1.0,
             time_offset: 0.0,
+            body: OnceLock::new(),
         })
+    }
+
+    /// The mannequin of its skeleton, made on first use (a library of skeletons drawn as
+    /// bones never makes one).
+    pub fn body(&self) -> &BodyModel {
+        self.body
+            .get_or_init(|| super::body::shared(self.evaluator.rig()))
     }
 
     /// The name shown for it (the file name, or the sample's).

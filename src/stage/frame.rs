@@ -101,15 +101,16 @@ pub fn draw_data<'a>(
     });
     let mut floor = stage.floor(settings.copies);
     (floor.tone, floor.line) = look.floor_colors();
-    let (bones, joints, shadows) = match settings.only {
+    let (bones, joints, shadows, bodies) = match settings.only {
         Some(character) => {
             let parts = stage.character_parts(character);
-            (parts.bones, parts.joints, parts.shadows)
+            (parts.bones, parts.joints, parts.shadows, parts.bodies)
         }
         None => (
             stage.bones().to_vec(),
             stage.joints().to_vec(),
             stage.shadows().to_vec(),
+            stage.bodies(),
         ),
     };
     // Ghosts and trails are built for every character together; a view of one character
@@ -135,7 +136,8 @@ pub fn draw_data<'a>(
         bones,
         bone_mesh: match look.bones {
             BoneStyle::Octahedron => BoneMesh::Octahedron,
-            BoneStyle::Capsule => BoneMesh::Cylinder,
+            // A body's ghosts (onion skin, strobes) are drawn as capsules.
+            BoneStyle::Capsule | BoneStyle::Body => BoneMesh::Cylinder,
         },
         joints,
         ghost_bones,
@@ -147,6 +149,7 @@ pub fn draw_data<'a>(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
         ),
         gpu_instances: None,
+        bodies,
     }
 }
 

@@ -71,8 +71,10 @@ const SHADOW_REACH: f32 = 1.25;
 
 /// Why `options` cannot be drawn by the GPU path, if they cannot.
 pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
-    if options.look.bones != BoneStyle::Octahedron {
+    if options.look.bones == BoneStyle::Capsule {
         Some("capsule bones")
+    } else if options.look.bones == BoneStyle::Body {
+        Some("a body")
     } else if options.selected.is_some() {
         Some("a selected joint")
     } else if options.onion.is_some() {

@@ -25,6 +25,9 @@ pub enum BoneStyle {
     Octahedron,
     /// A cylinder with round ends: a smooth, even figure.
     Capsule,
+    /// A smooth mannequin made from the skeleton (torso, head, hands and feet where the names
+    /// say which is which), skinned to its joints on the GPU.
+    Body,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

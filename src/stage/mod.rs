@@ -16,8 +16,10 @@
 //! window, `kinema render`, the benches and the tests all draw through; `look` is how the
 //! figures look (theme, bone style, shadows, background).
 
+mod body;
 mod bounds;
 mod character;
+mod figures;
 mod frame;
 mod ghosts;
 mod gpu_figures;
@@ -27,6 +29,7 @@ mod skeleton;
 mod strobe;
 mod trails;
 
+pub use body::BodyModel;
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, clip_from_world, draw_data};
 pub use ghosts::BeforeFix;
@@ -37,11 +40,12 @@ pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances
 pub use strobe::Strobe;
 pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 
-use glam::{Mat4, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 
 use crate::analysis::Bounds;
 use crate::pose::{Pose, Sampling, Wrap};
-use crate::render::{ContactShadow, LineVertex, MeshInstance};
+use crate::render::{BodyDraw, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
+use figures::{CONTACT_SHADOW_WITH_MAP, build_figures, pose_figure};
 use ghosts::GhostLook;
 use trails::TrailBuilder;
 
@@ -86,6 +90,9 @@ struct ThreadOutput {
     bones: Vec<MeshInstance>,
     joints: Vec<MeshInstance>,
     shadows: Vec<ContactShadow>,
+    /// Skin matrices of the figures drawn as bodies, and which figure each run is.
+    skins: Vec<SkinMatrix>,
+    bodies: Vec<BodyFigure>,
     /// Display-space points of copy 0 of each character this thread built (others stay
     /// empty): what the viewer labels and picks, so it need not evaluate the pose again.
     first_copy_positions: Vec<Vec<Vec3>>,
@@ -100,6 +107,15 @@ struct FigureStart {
     bones: usize,
     joints: usize,
     shadows: usize,
+    bodies: usize,
+}
+
+/// One figure drawn as a body: its character, its colour and where its skin matrices start.
+#[derive(Clone, Copy, Debug)]
+struct BodyFigure {
+    character: usize,
+    first_skin: usize,
+    color: [u8; 4],
 }
 
 /// One character's share of the last build's opaque instances and contact shadows (all its
@@ -108,6 +124,7 @@ pub struct CharacterParts<'a> {
     pub bones: Vec<&'a [MeshInstance]>,
     pub joints: Vec<&'a [MeshInstance]>,
     pub shadows: Vec<&'a [ContactShadow]>,
+    pub bodies: Vec<BodyDraw<'a>>,
 }
 
 /// Below this many characters (all copies counted) a second thread costs more than it saves.
@@ -244,6 +261,7 @@ impl Stage {
             bones: Vec::new(),
             joints: Vec::new(),
             shadows: Vec::new(),
+            bodies: Vec::new(),
         };
         for output in &self.per_thread {
             let starts = &output.figure_starts;
@@ -265,8 +283,37 @@ impl Stage {
             parts.shadows.push(
                 &output.shadows[from.shadows..to.map_or(output.shadows.len(), |e| e.shadows)],
             );
+            let bodies = from.bodies..to.map_or(output.bodies.len(), |e| e.bodies);
+            parts.bodies.extend(self.body_draws(output, bodies));
         }
         parts
+    }
+
+    /// The bodies the last build drew (every copy of every character drawn as one).
+    pub fn bodies(&self) -> Vec<BodyDraw<'_>> {
+        (self.per_thread.iter())
+            .flat_map(|output| self.body_draws(output, 0..output.bodies.len()))
+            .collect()
+    }
+
+    fn body_draws<'a>(
+        &'a self,
+        output: &'a ThreadOutput,
+        range: std::ops::Range<usize>,
+    ) -> impl Iterator<Item = BodyDraw<'a>> + 'a {
+        range.map(move |index| {
+            let figure = output.bodies[index];
+            let end =
+                (output.bodies.get(index + 1)).map_or(output.skins.len(), |next| next.first_skin);
+            let character = &self.characters[figure.character];
+            let body = character.body();
+            BodyDraw {
+                key: body.key,
+                mesh: &body.mesh,
+                skin: &output.skins[figure.first_skin..end],
+                color: figure.color,
+            }
+        })
     }
 
     pub fn shadows(&self) -> [&[ContactShadow]; 3] {
@@ -323,6 +370,8 @@ impl Stage {
             output.bones.clear();
             output.joints.clear();
             output.shadows.clear();
+            output.skins.clear();
+            output.bodies.clear();
             output.figure_starts.clear();
             output.first_copy_positions.clear();
         }
@@ -562,116 +611,6 @@ impl Stage {
             );
             build_figures(characters, 0..0, copies, moment, floor, options, second);
         }
-    }
-}
-
-/// Builds figures `range` (character-major: figure = character * copies + copy) into `output`.
-fn build_figures(
-    characters: &[Character],
-    range: std::ops::Range<usize>,
-    copies: usize,
-    moment: Moment,
-    floor: f32,
-    options: &StageOptions,
-    output: &mut ThreadOutput,
-) {
-    output.bones.clear();
-    output.joints.clear();
-    output.shadows.clear();
-    output.figure_starts.clear();
-    if output.poses.len() != characters.len() {
-        output.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
-    }
-    output
-        .first_copy_positions
-        .resize_with(characters.len(), Vec::new);
-    for figure in range {
-        let (index, copy) = (figure / copies, figure % copies);
-        output.figure_starts.push(FigureStart {
-            character: index,
-            bones: output.bones.len(),
-            joints: output.joints.len(),
-            shadows: output.shadows.len(),
-        });
-        let character = &characters[index];
-        let pose = &mut output.poses[index];
-        let display_from_file = pose_figure(character, copy, copies, moment, options, pose);
-        let selected = options
-            .selected
-            .filter(|(c, _)| *c == index && copy == 0)
-            .map(|(_, point)| point);
-        append_instances(
-            &SkeletonDraw {
-                rig: character.evaluator.rig(),
-                style: &character.style,
-                pose,
-                display_from_file,
-                colors: character.colors_in(options.look.theme),
-                selected,
-                joint_colors: character.joint_colors.as_deref(),
-                show_bones: options.show_bones,
-                show_joints: options.show_joints,
-                bone_style: options.look.bones,
-            },
-            &mut output.positions,
-            &mut output.bones,
-            &mut output.joints,
-        );
-        let mut shadow = contact_shadow(&output.positions, floor, character.figure_size.y);
-        // Under the key light's own shadow the disc only darkens the contact.
-        if options.look.shadows {
-            shadow.strength *= CONTACT_SHADOW_WITH_MAP;
-        }
-        output.shadows.push(shadow);
-        if copy == 0 {
-            let shown = &mut output.first_copy_positions[index];
-            shown.clear();
-            shown.extend(output.positions.iter().map(|&p| Vec3::from(p)));
-        }
-    }
-}
-
-/// Evaluates copy `copy` of `character` at `moment` into `pose`; returns where the figure
-/// stands, as display from file.
-fn pose_figure(
-    character: &Character,
-    copy: usize,
-    copies: usize,
-    moment: Moment,
-    options: &StageOptions,
-    pose: &mut Pose,
-) -> Mat4 {
-    let (offset, time_fraction) = Stage::copy_placement(character, copy, copies);
-    let time =
-        moment.seconds - character.time_offset + time_fraction * character.evaluator.duration();
-    character
-        .evaluator
-        .evaluate_time(time, options.wrap, options.sampling, pose);
-    Mat4::from_translation(character.placement + offset + moment.shift)
-        * character.display_from_file
-}
-
-/// How strong contact shadows are beside the shadow map, against alone.
-const CONTACT_SHADOW_WITH_MAP: f32 = 0.5;
-
-/// A soft disc under the figure, darker when its lowest point is near the floor. `points`
-/// are the figure's display-space positions.
-fn contact_shadow(points: &[Vec3A], floor: f32, height: f32) -> ContactShadow {
-    let mut sum = Vec3A::ZERO;
-    let mut min = Vec3A::splat(f32::MAX);
-    let mut max = Vec3A::splat(f32::MIN);
-    for &p in points {
-        sum += p;
-        min = min.min(p);
-        max = max.max(p);
-    }
-    let center = sum / (points.len().max(1) as f32);
-    let spread = (max.x - min.x).max(max.z - min.z);
-    let lift = ((min.y - floor) / (0.5 * height)).clamp(0.0, 1.0);
-    ContactShadow {
-        center_xz: [center.x, center.z],
-        radius: (spread * 0.6).max(height * 0.22),
-        strength: 0.5 * (1.0 - 0.7 * lift),
     }
 }
 

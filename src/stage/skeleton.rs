@@ -221,7 +221,7 @@ pub fn append_instances(
             } else {
                 draw.colors.bone
             };
-            if draw.bone_style == BoneStyle::Capsule {
+            if draw.bone_style != BoneStyle::Octahedron {
                 radius *= CAPSULE_RADIUS;
                 for cap in [start, end] {
                     joints.push(sphere(cap.into(), radius, color));

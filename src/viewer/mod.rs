@@ -53,9 +53,10 @@ pub struct ViewToggles {
     pub follow_override: Option<bool>,
     pub translation: TranslationMode,
     pub stats: bool,
-    /// The figure's look (the Look menu): shadows, capsule bones, the light theme.
+    /// The figure's look (the Look menu): shadows, capsule bones, a body, the light theme.
     pub shadows: bool,
     pub capsules: bool,
+    pub body: bool,
     pub light_theme: bool,
     /// Onion skin and trails (the Overlays menu).
     pub overlays: overlays_menu::Overlays,
@@ -80,6 +81,7 @@ impl Default for ViewToggles {
             stats: false,
             shadows: true,
             capsules: false,
+            body: false,
             light_theme: false,
             overlays: overlays_menu::Overlays::default(),
             match_sizes: false,
@@ -365,7 +367,9 @@ impl Viewer {
             } else {
                 Theme::Dark
             },
-            bones: if self.view.capsules {
+            bones: if self.view.body {
+                BoneStyle::Body
+            } else if self.view.capsules {
                 BoneStyle::Capsule
             } else {
                 BoneStyle::Octahedron

@@ -46,6 +46,8 @@ pub struct Settings {
     /// The Look menu.
     pub shadows: bool,
     pub capsules: bool,
+    /// Look ▸ Body (over capsules or octahedra).
+    pub body: bool,
     pub light_theme: bool,
     /// View ▸ FK on the GPU.
     pub fk_on_gpu: bool,
@@ -82,6 +84,7 @@ impl Default for Settings {
             stats: false,
             shadows: true,
             capsules: false,
+            body: false,
             light_theme: false,
             fk_on_gpu: false,
             overlays: Overlays::default(),
@@ -201,6 +204,7 @@ impl super::Viewer {
         self.view.stats = settings.stats;
         self.view.shadows = settings.shadows;
         self.view.capsules = settings.capsules;
+        self.view.body = settings.body;
         self.view.light_theme = settings.light_theme;
         self.view.fk_on_gpu = settings.fk_on_gpu;
         self.view.overlays = settings.overlays.sanitized();
@@ -226,6 +230,7 @@ impl super::Viewer {
         settings.stats = self.view.stats;
         settings.shadows = self.view.shadows;
         settings.capsules = self.view.capsules;
+        settings.body = self.view.body;
         settings.light_theme = self.view.light_theme;
         settings.fk_on_gpu = self.view.fk_on_gpu;
         settings.overlays = self.view.overlays;
@@ -362,7 +367,7 @@ mod tests {
         assert_eq!(s.window_size, None);
         assert!(s.bones && s.joints && s.grid && s.looping);
         assert!(!s.names && s.follow_root_override.is_none() && !s.stats);
-        assert!(s.shadows && !s.capsules && !s.light_theme && !s.fk_on_gpu);
+        assert!(s.shadows && !s.capsules && !s.body && !s.light_theme && !s.fk_on_gpu);
         assert_eq!(s.translation_mode(), TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
         assert!(s.curves && s.curve_world && !s.curve_speed);
@@ -383,6 +388,7 @@ mod tests {
             stats: true,
             shadows: false,
             capsules: true,
+            body: true,
             light_theme: true,
             fk_on_gpu: true,
             overlays: Overlays {

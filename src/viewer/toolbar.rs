@@ -55,11 +55,13 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .on_hover_text("Soft shadows from the key light");
         ui.checkbox(&mut viewer.view.capsules, "Capsules")
             .on_hover_text("Bones as capsules instead of octahedra");
+        ui.checkbox(&mut viewer.view.body, "Body")
+            .on_hover_text("A smooth mannequin made from the skeleton, skinned to its joints");
         ui.checkbox(&mut viewer.view.light_theme, "Light theme")
             .on_hover_text("Dark figures on white, for papers");
     })
     .response
-    .on_hover_text("Shadows, bone style, theme");
+    .on_hover_text("Shadows, bone style, body, theme");
 }
 
 /// View ▾: the fixed views of Blender's numpad, orthographic, following the root.

@@ -54,17 +54,30 @@ pub fn mannequin(
     if figure <= 0.0 {
         return body;
     }
+    let length_of = |point: usize, parent: usize| rest[parent].distance(rest[point]);
+    // The head is one ball, along its longest bone (to its top, not to the eyes).
+    let mut longest_from = vec![0.0f32; parents.len()];
+    for (point, parent) in parents.iter().enumerate() {
+        if let Some(parent) = *parent {
+            longest_from[parent] = longest_from[parent].max(length_of(point, parent));
+        }
+    }
     for (point, parent) in parents.iter().enumerate() {
         let Some(parent) = *parent else { continue };
         let (start, end) = (rest[parent], rest[point]);
-        let length = start.distance(end);
+        let length = length_of(point, parent);
         if !length.is_finite() || length < 1e-3 * figure {
             continue;
         }
         let role = Role::of(&names[parent]);
-        // The torso narrows into a leg or an arm (hips to thigh, chest to collarbone).
+        if role == Role::Hidden || (role == Role::Head && length < longest_from[parent]) {
+            continue;
+        }
+        // The torso narrows into a leg or an arm (hips to thigh, chest to collarbone), and
+        // into the neck, so that the chest does not end in a dome beside the head.
         let taper = match role {
             Role::Torso if is_sided(&names[point]) => 0.5,
+            Role::Torso if matches!(Role::of(&names[point]), Role::Neck | Role::Head) => 0.4,
             role => role.taper(),
         };
         // The head is a ball around the middle of its bone, not a capsule along all of it.
@@ -111,6 +124,9 @@ enum Role {
     Foot,
     /// Anything else: arms, legs, tails, an animal's or a robot's parts.
     Limb,
+    /// Inside another part, or a marker past its end (eyes, a jaw, `HeadTop_End`, 3ds Max's
+    /// `Nub`s): no capsule, or it would stick out of the head or the fingertips.
+    Hidden,
 }
 
 impl Role {
@@ -119,7 +135,12 @@ impl Role {
         // The part after a namespace or prefix (`mixamorig:Spine`, `Bip01 Spine`).
         let word = lower.rsplit([':', ' ', '|']).next().unwrap_or(&lower);
         let has = |parts: &[&str]| parts.iter().any(|part| word.contains(part));
-        if has(&["head"]) && !has(&["end", "top"]) {
+        if has(&[
+            "eye", "jaw", "nub", "headtop", "head_top", "headend", "head_end",
+        ]) || word.ends_with("_end")
+        {
+            Role::Hidden
+        } else if has(&["head"]) {
             Role::Head
         } else if has(&["neck"]) {
             Role::Neck
@@ -151,7 +172,7 @@ impl Role {
             Role::Hand => limb.min(0.025 * figure),
             Role::Finger => limb.min(0.007 * figure),
             Role::Foot => limb.min(0.028 * figure),
-            Role::Limb => limb,
+            Role::Limb | Role::Hidden => limb,
         }
     }
 
@@ -412,7 +433,9 @@ mod tests {
             ("R_Hip", Role::Limb),
             ("Neck1", Role::Neck),
             ("Head", Role::Head),
-            ("HeadTop_End", Role::Limb),
+            ("mixamorig:HeadTop_End", Role::Hidden),
+            ("LeftEye", Role::Hidden),
+            ("Bip01 R Finger0Nub", Role::Hidden),
             ("LeftHandIndex1", Role::Finger),
             ("RightHand", Role::Hand),
             ("LeftToeBase", Role::Foot),

@@ -1,0 +1,65 @@
+// A skinned body (src/render/body.rs): each vertex blends up to four of its body's skin
+// matrices (linear blend skinning: world_from_joint · joint_from_bind, from the same world
+// matrices the bones are drawn from), then is lit exactly as the bones are: this file is
+// compiled after shaders/scene.wgsl and shaders/skeleton.wgsl, whose VertexOut and fs_mesh
+// it uses. The layouts of BodyVertexIn and SkinMatrix are checked against
+// src/render/gpu_data.rs (BodyVertex, BodyInstance, SkinMatrix) by tests/gpu_layout.rs.
+
+struct BodyVertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    // Joint indices into the body's own skin matrices, and their weights (summing to 1).
+    @location(2) joints: vec4<u32>,
+    @location(3) weights: vec4<f32>,
+    // Per body (the instance): linear RGB in unorm8, and where its skin matrices start.
+    @location(4) color: vec4<f32>,
+    @location(5) first_matrix: u32,
+};
+
+// Rows of a 3x4 matrix: xyz the linear part, w the translation.
+struct SkinMatrix {
+    row_0: vec4<f32>,
+    row_1: vec4<f32>,
+    row_2: vec4<f32>,
+};
+
+@group(2) @binding(0) var<storage, read> skin_matrices: array<SkinMatrix>;
+
+fn blended_skin(in: BodyVertexIn) -> SkinMatrix {
+    var blend = SkinMatrix(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    for (var k = 0u; k < 4u; k++) {
+        let weight = in.weights[k];
+        if weight > 0.0 {
+            let skin = skin_matrices[in.first_matrix + in.joints[k]];
+            blend.row_0 += weight * skin.row_0;
+            blend.row_1 += weight * skin.row_1;
+            blend.row_2 += weight * skin.row_2;
+        }
+    }
+    return blend;
+}
+
+fn skinned_position(skin: SkinMatrix, position: vec3<f32>) -> vec3<f32> {
+    let p = vec4<f32>(position, 1.0);
+    return vec3<f32>(dot(skin.row_0, p), dot(skin.row_1, p), dot(skin.row_2, p));
+}
+
+@vertex
+fn vs_body(in: BodyVertexIn) -> VertexOut {
+    let skin = blended_skin(in);
+    let world = skinned_position(skin, in.position);
+    var out: VertexOut;
+    out.clip = scene.clip_from_world * vec4<f32>(world, 1.0);
+    // Skin matrices are rotations times one uniform scale, and a blend of them is near one:
+    // the linear part carries the normal, which fs_mesh normalizes.
+    out.world_normal = vec3<f32>(dot(skin.row_0.xyz, in.normal), dot(skin.row_1.xyz, in.normal), dot(skin.row_2.xyz, in.normal));
+    out.world_position = world;
+    out.color = in.color;
+    return out;
+}
+
+// Depth only, from the key light.
+@vertex
+fn vs_body_shadow(in: BodyVertexIn) -> @builtin(position) vec4<f32> {
+    return scene.light_clip_from_world * vec4<f32>(skinned_position(blended_skin(in), in.position), 1.0);
+}

@@ -1,0 +1,89 @@
+//! A character drawn as a body: the mannequin `kinema_core::body` makes from its skeleton's
+//! rest pose (the bind pose, as in the glTF export), and each frame's skin matrices, from the
+//! same world matrices the bones are drawn from.
+//!
+//! Characters with the same skeleton (a library of one actor's takes) share one model, and so
+//! one mesh on the GPU: `shared` keeps each model while any character holds it.
+
+use std::collections::BTreeMap;
+use std::hash::{Hash, Hasher};
+use std::sync::{Arc, Mutex, Weak};
+
+use glam::{Affine3A, Mat4, Vec3};
+use kinema_core::body::{BodyMesh, mannequin};
+
+use crate::pose::{Pose, Rig, TranslationMode};
+use crate::render::SkinMatrix;
+
+#[derive(Debug)]
+pub struct BodyModel {
+    /// The same for every skeleton of the same names, parents and OFFSETs.
+    pub key: u64,
+    pub mesh: BodyMesh,
+    /// Per joint, the inverse of its world transform at rest.
+    joint_from_bind: Vec<Affine3A>,
+}
+
+/// The model of `rig`'s skeleton, made once for all characters that have it.
+pub fn shared(rig: &Rig) -> Arc<BodyModel> {
+    static MODELS: Mutex<BTreeMap<u64, Weak<BodyModel>>> = Mutex::new(BTreeMap::new());
+    let key = skeleton_key(rig);
+    let mut models = MODELS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(model) = models.get(&key).and_then(Weak::upgrade) {
+        return model;
+    }
+    let model = Arc::new(BodyModel::new(rig, key));
+    models.retain(|_, model| model.strong_count() > 0);
+    models.insert(key, Arc::downgrade(&model));
+    model
+}
+
+fn skeleton_key(rig: &Rig) -> u64 {
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    for point in 0..rig.point_count() {
+        rig.point_names()[point].hash(&mut hasher);
+        rig.parent(point).hash(&mut hasher);
+        rig.offset(point)
+            .to_array()
+            .map(f32::to_bits)
+            .hash(&mut hasher);
+    }
+    hasher.finish()
+}
+
+impl BodyModel {
+    fn new(rig: &Rig, key: u64) -> BodyModel {
+        let mut rest = rig.new_pose();
+        // An empty frame is the rest pose: every joint at its OFFSET, unturned.
+        rig.evaluate_values(&[], TranslationMode::Auto, &mut rest);
+        let positions: Vec<Vec3> = rest.positions().collect();
+        let parents: Vec<Option<usize>> = (0..rig.point_count()).map(|p| rig.parent(p)).collect();
+        let mesh = mannequin(rig.point_names(), &parents, rig.joint_count(), &positions);
+        let joint_from_bind = rest.world_from_point[..rig.joint_count()]
+            .iter()
+            .map(|world| world.inverse())
+            .collect();
+        BodyModel {
+            key,
+            mesh,
+            joint_from_bind,
+        }
+    }
+
+    /// `pose`'s skin matrices in display space, one per joint, onto `out`. A joint whose
+    /// rest transform cannot be inverted (NaN in the file) gets the identity: no NaN vertex.
+    pub fn append_skin(&self, pose: &Pose, display_from_file: Mat4, out: &mut Vec<SkinMatrix>) {
+        let display = Affine3A::from_mat4(display_from_file);
+        for (world, joint_from_bind) in pose.world_from_point.iter().zip(&self.joint_from_bind) {
+            let skin = display * *world * *joint_from_bind;
+            let skin = if skin.is_finite() {
+                skin
+            } else {
+                Affine3A::IDENTITY
+            };
+            out.push(SkinMatrix::from_affine(&skin));
+        }
+    }
+}

@@ -1,0 +1,204 @@
+//! The body (Look ▸ Body, `render --bones body`): golden images in both themes from the front
+//! and the side on lavapipe, the body covering the skeleton it is skinned to at any frame, a
+//! crowd sharing one mesh, and bones of zero length or NaN that draw no NaN.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use kinema::camera::ViewPreset;
+use kinema::headless::Headless;
+use kinema::motion_file::MotionFile;
+use kinema::pose::{Sampling, TranslationMode, Wrap};
+use kinema::render::AdapterPreference;
+use kinema::render::offscreen::Image;
+use kinema::stage::{BoneStyle, Character, Look, Stage, StageOptions, Theme, UpChoice};
+use kinema_testkit::golden;
+
+fn stage(path: &Path) -> Stage {
+    let bvh = kinema_bvh::load(path).unwrap();
+    let file = MotionFile::from_path(path.to_owned(), bvh);
+    let character = Character::new(file, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+    Stage::new(vec![character])
+}
+
+fn always(name: &str) -> PathBuf {
+    common::file(&format!("corpus/{name}")).unwrap_or_else(|| panic!("{name} is vendored"))
+}
+
+/// Single-sample, software adapter: the same pixels on every machine with this Mesa.
+fn headless(file: &Path, look: Look, view: Option<ViewPreset>, size: (u32, u32)) -> Headless {
+    let options = StageOptions {
+        look,
+        wrap: Wrap::Clamp,
+        sampling: Sampling::Nearest,
+        ..StageOptions::default()
+    };
+    let mut headless = Headless::new(
+        AdapterPreference::Software,
+        stage(file),
+        options,
+        size.0,
+        size.1,
+        1,
+    )
+    .expect("a Vulkan adapter: the test command installs mesa-vulkan-drivers (lavapipe)");
+    if let Some(view) = view {
+        headless.camera.set_view(view);
+    }
+    headless
+}
+
+fn render_at(headless: &mut Headless, frame: usize) -> Image {
+    let time = frame as f64 * headless.stage.characters[0].evaluator.frame_time();
+    headless.fit_moments(&[time]);
+    headless.render(time).unwrap()
+}
+
+fn body(theme: Theme) -> Look {
+    Look {
+        theme,
+        bones: BoneStyle::Body,
+        ..Look::default()
+    }
+}
+
+/// Compares with tests/golden/NAME.png within `kinema_testkit::golden`'s tolerance
+/// (`UPDATE_GOLDEN=1` rewrites it; a failure leaves NAME-actual.png and NAME-diff.png in
+/// target/tmp/golden-failures).
+fn assert_matches_golden(name: &str, image: &Image) {
+    golden::assert_matches_golden(
+        name,
+        image.width,
+        image.height,
+        &image.pixels,
+        env!("CARGO_TARGET_TMPDIR"),
+    );
+}
+
+#[test]
+fn golden_body_dark_front_and_light_side() {
+    let jacks = always("cmu_jumping_jacks_animdraw.bvh");
+    let mut front = headless(&jacks, body(Theme::Dark), None, (320, 240));
+    assert_matches_golden(
+        "body_dark_jumping_jacks_frame30",
+        &render_at(&mut front, 30),
+    );
+    let walk = always("cmu_12_01_walk_crlf.bvh");
+    let mut side = headless(
+        &walk,
+        body(Theme::Light),
+        Some(ViewPreset::Right),
+        (320, 240),
+    );
+    assert_matches_golden("body_light_side_walk_frame200", &render_at(&mut side, 200));
+}
+
+/// Pixels that are not the background (its colour at the corner).
+fn figure_pixels(image: &Image) -> Vec<(u32, u32)> {
+    let background = image.pixel(1, 1);
+    let mut pixels = Vec::new();
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let p = image.pixel(x, y);
+            let differs = (0..3).any(|c| p[c].abs_diff(background[c]) > 40);
+            if differs {
+                pixels.push((x, y));
+            }
+        }
+    }
+    pixels
+}
+
+#[test]
+fn the_body_covers_the_skeleton_it_is_skinned_to_at_every_frame_shown() {
+    // No grid and no shadows: what differs from the background is the figure.
+    let file = always("cmu_jumping_jacks_animdraw.bvh");
+    for frame in [0, 30, 60, 100] {
+        let mut images = Vec::new();
+        for bones in [BoneStyle::Octahedron, BoneStyle::Body] {
+            let look = Look {
+                bones,
+                shadows: false,
+                ..Look::default()
+            };
+            let mut headless = headless(&file, look, Some(ViewPreset::Front), (240, 240));
+            headless.show_grid = false;
+            images.push(render_at(&mut headless, frame));
+        }
+        let (skeleton, body) = (figure_pixels(&images[0]), figure_pixels(&images[1]));
+        assert!(
+            body.len() > skeleton.len() * 2,
+            "frame {frame}: the body is fuller"
+        );
+        let body_set: std::collections::HashSet<_> = body.iter().copied().collect();
+        let covered = skeleton.iter().filter(|p| body_set.contains(p)).count();
+        assert!(
+            covered as f64 > 0.9 * skeleton.len() as f64,
+            "frame {frame}: the body covers {covered} of the skeleton's {} pixels",
+            skeleton.len()
+        );
+    }
+}
+
+#[test]
+fn a_crowd_of_one_skeleton_shares_one_mesh() {
+    let file = always("cmu_12_01_walk_crlf.bvh");
+    let mut headless = headless(&file, body(Theme::Dark), None, (160, 120));
+    headless.options.copies = 25;
+    let image = render_at(&mut headless, 10);
+    assert!(!figure_pixels(&image).is_empty());
+    let bodies = headless.stage.bodies();
+    assert_eq!(bodies.len(), 25, "one body per copy");
+    assert!(
+        bodies
+            .iter()
+            .all(|b| b.key == bodies[0].key && std::ptr::eq(b.mesh, bodies[0].mesh))
+    );
+    let joints = headless.stage.characters[0].evaluator.rig().joint_count();
+    assert!(
+        bodies.iter().all(|b| b.skin.len() == joints),
+        "a skin matrix per joint"
+    );
+    assert_eq!(
+        headless.stage.bone_instance_count(),
+        0,
+        "no bones under the bodies"
+    );
+}
+
+#[test]
+fn zero_length_and_nan_bones_draw_no_nan() {
+    let walk = kinema_bvh::load(always("cmu_12_01_walk_crlf.bvh")).unwrap();
+    let column = common::column(&walk, "LeftForeArm", "Zrotation");
+    let broken = common::with_values(&walk, |values, channels| {
+        for frame in 0..20 {
+            values[frame * channels + column] = f32::NAN;
+        }
+    });
+    let file = MotionFile::new(None, "broken".into(), broken);
+    let character = Character::new(file, 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+    let stage = Stage::new(vec![character]);
+    let options = StageOptions {
+        look: body(Theme::Dark),
+        ..StageOptions::default()
+    };
+    let mut headless =
+        Headless::new(AdapterPreference::Software, stage, options, 160, 120, 1).unwrap();
+    headless.fit_moments(&[0.5]);
+    let image = headless.render(5.0 / 120.0).unwrap();
+    for body in headless.stage.bodies() {
+        assert!(body.mesh.positions.iter().flatten().all(|v| v.is_finite()));
+        assert!(
+            body.skin
+                .iter()
+                .flat_map(|m| m.rows)
+                .flatten()
+                .all(|v| v.is_finite())
+        );
+    }
+    assert!(
+        !figure_pixels(&image).is_empty(),
+        "the rest of the figure is drawn"
+    );
+}
