@@ -396,8 +396,15 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
         "GPU ms"
     );
     // Lavapipe takes seconds for one frame of 10,000 bodies (30 million vertices).
-    let most = if look.bones == BoneStyle::Body { 1000 } else { 10_000 };
-    for copies in [1usize, 100, 1000, 10_000].into_iter().filter(|&c| c <= most) {
+    let most = if look.bones == BoneStyle::Body {
+        1000
+    } else {
+        10_000
+    };
+    for copies in [1usize, 100, 1000, 10_000]
+        .into_iter()
+        .filter(|&c| c <= most)
+    {
         headless.options.copies = copies;
         let bounds = headless.stage.bounds(copies);
         headless

@@ -4,7 +4,8 @@
 //! How it works: a body's mesh is uploaded once, kept under its `BodyDraw::key` for as long
 //! as frames draw it (dropped the first frame that does not). Every frame uploads all bodies'
 //! skin matrices into one storage buffer and one `BodyInstance` per body (its colour and
-//! where its matrices start); each body is then one indexed draw of one instance.
+//! where its matrices start); each run of bodies with one mesh (a crowd of one skeleton) is
+//! then one instanced draw.
 
 use std::collections::HashMap;
 
@@ -115,8 +116,9 @@ pub(super) struct BodyBuffers {
     instances: GrowingBuffer,
     /// Group 2, rebuilt when `skins` grows.
     bind_group: Option<wgpu::BindGroup>,
-    /// This frame's bodies, in instance order.
-    drawn: Vec<u64>,
+    /// This frame's draws: a mesh and its run of instances.
+    drawn: Vec<(u64, std::ops::Range<u32>)>,
+    skin_scratch: Vec<SkinMatrix>,
 }
 
 impl BodyBuffers {
@@ -137,6 +139,7 @@ impl BodyBuffers {
             ),
             bind_group: None,
             drawn: Vec::new(),
+            skin_scratch: Vec::new(),
         }
     }
 
@@ -164,10 +167,18 @@ impl BodyBuffers {
                 first_matrix,
             });
             first_matrix += body.skin.len() as u32;
-            self.drawn.push(body.key);
+            let instance = instances.len() as u32 - 1;
+            match self.drawn.last_mut() {
+                Some((key, run)) if *key == body.key => run.end = instance + 1,
+                _ => self.drawn.push((body.key, instance..instance + 1)),
+            }
         }
-        let skins: Vec<&[SkinMatrix]> = drawn.iter().map(|body| body.skin).collect();
-        let grown = self.skins.write(device, queue, &skins);
+        // One upload of every body's matrices: a queue write per body costs more than the copy.
+        self.skin_scratch.clear();
+        for body in &drawn {
+            self.skin_scratch.extend_from_slice(body.skin);
+        }
+        let grown = self.skins.write(device, queue, &[&self.skin_scratch[..]]);
         self.instances.write(device, queue, &[&instances[..]]);
         if grown || self.bind_group.is_none() {
             self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -189,14 +200,13 @@ impl BodyBuffers {
         pass.set_pipeline(pipeline);
         pass.set_bind_group(2, bind_group, &[]);
         pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
-        for (instance, key) in self.drawn.iter().enumerate() {
+        for (key, instances) in &self.drawn {
             let Some(mesh) = self.meshes.get(key) else {
                 continue;
             };
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            let instance = instance as u32;
-            pass.draw_indexed(0..mesh.index_count, 0, instance..instance + 1);
+            pass.draw_indexed(0..mesh.index_count, 0, instances.clone());
         }
     }
 }
