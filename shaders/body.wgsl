@@ -11,6 +11,8 @@ struct BodyVertexIn {
     // Joint indices into the body's own skin matrices, and their weights (summing to 1).
     @location(2) joints: vec4<u32>,
     @location(3) weights: vec4<f32>,
+    // Linear RGB in unorm8: a rigged character's own colours; white for the mannequin.
+    @location(6) vertex_color: vec4<f32>,
     // Per body (the instance): linear RGB in unorm8, and where its skin matrices start.
     @location(4) color: vec4<f32>,
     @location(5) first_matrix: u32,
@@ -54,7 +56,7 @@ fn vs_body(in: BodyVertexIn) -> VertexOut {
     // the linear part carries the normal, which fs_mesh normalizes.
     out.world_normal = vec3<f32>(dot(skin.row_0.xyz, in.normal), dot(skin.row_1.xyz, in.normal), dot(skin.row_2.xyz, in.normal));
     out.world_position = world;
-    out.color = in.color;
+    out.color = in.color * in.vertex_color;
     return out;
 }
 

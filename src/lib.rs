@@ -3,6 +3,7 @@
 //! The library holds everything the `kinema` binary runs, so that tests drive the same code.
 
 pub mod camera;
+pub mod character;
 pub mod cli;
 pub mod desktop;
 pub mod export;

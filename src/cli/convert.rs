@@ -63,6 +63,10 @@ pub struct ConvertArgs {
     /// the nodes).
     #[arg(long)]
     pub no_mesh: bool,
+    /// Retarget the motion onto this rigged character (.glb) and write the character with
+    /// it (-o OUT.glb): joints matched by name, rest poses aligned by bone directions.
+    #[arg(long, value_name = "CHARACTER.glb")]
+    pub onto: Option<PathBuf>,
     /// Rename a joint: FROM=TO (repeatable).
     #[arg(long, value_name = "FROM=TO")]
     pub rename: Vec<String>,
@@ -70,6 +74,9 @@ pub struct ConvertArgs {
 
 pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
     let extension = super::known_extension(&args.output, &["bvh", "glb", "gltf"])?;
+    if let Some(character) = &args.onto {
+        return run_onto(args, character);
+    }
     if let Some(format) = GltfFormat::from_extension(extension) {
         return run_gltf(args, format);
     }
@@ -90,6 +97,60 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
         motion.frame_count(),
         motion.frames_per_second(),
         args.input.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Result<ExitCode> {
+    if super::known_extension(&args.output, &["glb"]).is_err() {
+        bail!("--onto writes the character with the motion: -o must name a .glb");
+    }
+    if args.trim.is_some()
+        || args.fps.is_some()
+        || args.scale.is_some()
+        || args.units.is_some()
+        || args.up.is_some()
+    {
+        bail!(
+            "--onto takes the whole motion as it is: convert it first for --trim, --fps, --scale, --units or --up"
+        );
+    }
+    let Some(bvh) = super::open_or_report(&args.input) else {
+        return Ok(ExitCode::FAILURE);
+    };
+    let character = crate::character::open(character_path)?;
+    let fixes = crate::character::saved_fixes(character_path);
+    let retargeted = kinema_core::retarget::retarget(&bvh, &character, &fixes)
+        .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;
+    let name = args
+        .input
+        .file_stem()
+        .map_or_else(|| "motion".into(), |stem| stem.to_string_lossy());
+    let bytes = kinema_core::retarget::write_onto(&character, &retargeted, &name)
+        .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;
+    kinema_core::files::write_whole(&args.output, &bytes)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    let unmapped = retargeted.map.unmapped_targets(character.joint_count());
+    eprintln!(
+        "kinema convert: {} ({} frames onto {}: {} of its {} joints matched, travel scaled {:.3}{}; checked)",
+        args.output.display(),
+        retargeted.frames.len(),
+        character_path.display(),
+        retargeted.map.pairs.len(),
+        character.joint_count(),
+        retargeted.travel_scale,
+        if unmapped.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; unmatched: {}",
+                unmapped
+                    .iter()
+                    .map(|&j| character.names[j].as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     );
     Ok(ExitCode::SUCCESS)
 }

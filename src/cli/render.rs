@@ -169,6 +169,9 @@ pub struct RenderArgs {
     /// Which file axis is up: auto (guessed from the pose), x, -x, y, -y, z or -z.
     #[arg(long, value_name = "AXIS", default_value = "auto", value_parser = super::up_choice_arg, allow_hyphen_values = true)]
     pub up: UpChoice,
+    /// Draw the motion on this rigged character (.glb), retargeted (see `convert --onto`).
+    #[arg(long, value_name = "CHARACTER.glb")]
+    pub character: Option<PathBuf>,
     /// Multisampling: 4 where the GPU supports it, or 1 for exact, repeatable images.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=4))]
     pub msaa: u32,
@@ -230,8 +233,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let mode: TranslationMode = args.translation.into();
     let file = MotionFile::from_path(args.file.clone(), bvh);
-    let character = Character::new(file, 0, args.up, mode)
-        .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?;
+    let character = match &args.character {
+        Some(path) => {
+            crate::character::OnCharacter::open(path)?
+                .retarget(&file, 0, mode)?
+                .0
+        }
+        None => Character::new(file, 0, args.up, mode)
+            .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?,
+    };
     let frame_time = character.evaluator.frame_time();
     let frame_count = character.evaluator.frame_count();
     if args.bench {

@@ -218,6 +218,7 @@ fn upload(device: &wgpu::Device, mesh: &kinema_core::body::BodyMesh) -> GpuBody 
             normal: mesh.normals[v],
             joints: mesh.joints[v],
             weights: mesh.weights[v],
+            color: mesh.colors.get(v).copied().unwrap_or([255; 4]),
         })
         .collect();
     GpuBody {

@@ -147,13 +147,15 @@ pub struct BodyVertex {
     /// Indices into the body's skin matrices.
     pub joints: [u16; 4],
     pub weights: [f32; 4],
+    /// Linear RGB as unorm8, times the body's colour: white for the mannequin.
+    pub color: [u8; 4],
 }
 
-const _: () = assert!(size_of::<BodyVertex>() == 48);
+const _: () = assert!(size_of::<BodyVertex>() == 52);
 
 impl BodyVertex {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
-        0 => Float32x3, 1 => Float32x3, 2 => Uint16x4, 3 => Float32x4
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Uint16x4, 3 => Float32x4, 6 => Unorm8x4
     ];
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
@@ -315,6 +317,7 @@ pub fn layouts() -> Vec<StructLayout> {
                 ("normal", offset_of!(BodyVertex, normal)),
                 ("joints", offset_of!(BodyVertex, joints)),
                 ("weights", offset_of!(BodyVertex, weights)),
+                ("vertex_color", offset_of!(BodyVertex, color)),
             ],
             attributes: Some(&BodyVertex::ATTRIBUTES),
         },

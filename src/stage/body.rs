@@ -11,7 +11,9 @@ use std::sync::{Arc, Mutex, Weak};
 
 use glam::{Affine3A, Mat4, Vec3};
 use kinema_core::body::{BodyMesh, mannequin};
+use kinema_core::retarget::RiggedCharacter;
 
+use crate::analysis::Bounds;
 use crate::pose::{Pose, Rig, TranslationMode};
 use crate::render::SkinMatrix;
 
@@ -20,6 +22,12 @@ pub struct BodyModel {
     /// The same for every skeleton of the same names, parents and OFFSETs.
     pub key: u64,
     pub mesh: BodyMesh,
+    /// A rigged character's own mesh and colours (drawn in white light, whatever the
+    /// skeleton's tint), not the mannequin.
+    pub own_colors: bool,
+    /// How far the mesh reaches beyond its joints at rest, below and above (a character's
+    /// big head over its head joint), for framing.
+    pub reach: (Vec3, Vec3),
     /// Per joint, the inverse of its world transform at rest.
     joint_from_bind: Vec<Affine3A>,
 }
@@ -68,7 +76,45 @@ impl BodyModel {
         BodyModel {
             key,
             mesh,
+            own_colors: false,
+            reach: (Vec3::ZERO, Vec3::ZERO),
             joint_from_bind,
+        }
+    }
+
+    /// A rigged character's mesh, bound as its file binds it, for the motion retargeted onto
+    /// its skeleton (whose joints are the character's, in the same order).
+    pub fn of_character(character: &RiggedCharacter) -> BodyModel {
+        let rest = character.rest_joints();
+        let skin_at_rest: Vec<Affine3A> = (rest.iter().zip(&character.joint_from_bind))
+            .map(|(&(position, rotation), bind)| {
+                Affine3A::from_rotation_translation(rotation, position) * *bind
+            })
+            .collect();
+        let mesh = &character.body;
+        let vertices = (0..mesh.vertex_count()).map(|v| {
+            let mut at = Vec3::ZERO;
+            for (joint, weight) in mesh.joints[v].iter().zip(mesh.weights[v]) {
+                if let Some(skin) = skin_at_rest.get(usize::from(*joint)) {
+                    at += weight * skin.transform_point3(Vec3::from(mesh.positions[v]));
+                }
+            }
+            at
+        });
+        let joints = rest.iter().map(|(position, _)| *position);
+        let reach = match (Bounds::of_points(vertices), Bounds::of_points(joints)) {
+            (Some(mesh), Some(joints)) => (
+                (mesh.min - joints.min).min(Vec3::ZERO),
+                (mesh.max - joints.max).max(Vec3::ZERO),
+            ),
+            _ => (Vec3::ZERO, Vec3::ZERO),
+        };
+        BodyModel {
+            key: crate::unique_id(),
+            mesh: character.body.clone(),
+            own_colors: true,
+            reach,
+            joint_from_bind: character.joint_from_bind.clone(),
         }
     }
 

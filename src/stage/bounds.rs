@@ -87,7 +87,9 @@ impl Stage {
                         &mut pose,
                     );
                     let points = pose.positions().map(|p| display.transform_point3(p));
-                    if let Some(bounds) = Bounds::of_points(points) {
+                    if let Some(mut bounds) = Bounds::of_points(points) {
+                        let (below, above) = character.reach();
+                        (bounds.min, bounds.max) = (bounds.min + below, bounds.max + above);
                         all = Some(all.map_or(bounds, |all| all.union(bounds)));
                     }
                 }

@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 use glam::{Mat4, Vec3};
 
 use super::body::BodyModel;
-use super::look::Theme;
+use super::look::{BoneStyle, Theme};
 use super::skeleton::{SkeletonColors, SkeletonStyle};
 use crate::analysis::{Bounds, UpAxis, guess_up_axis, motion_notes, typical_pose_size};
 use crate::camera::{display_from_file, transform_bounds};
@@ -149,8 +149,37 @@ impl Character {
         })
     }
 
+    /// This character drawn with `body` (a rigged character's mesh) rather than bones or
+    /// the mannequin, whatever the bone style.
+    pub fn with_body(self, body: Arc<BodyModel>) -> Character {
+        // Framed around the mesh, not only its joints (display space is the file's here:
+        // a character's motion stands Y up in metres).
+        let bounds = Bounds {
+            min: self.bounds.min + body.reach.0,
+            max: self.bounds.max + body.reach.1,
+        };
+        Character {
+            bounds,
+            body: OnceLock::from(body),
+            ..self
+        }
+    }
+
+    /// How far its mesh reaches beyond its joints (a character's own; none otherwise).
+    pub fn reach(&self) -> (Vec3, Vec3) {
+        match self.body.get() {
+            Some(body) if body.own_colors => body.reach,
+            _ => (Vec3::ZERO, Vec3::ZERO),
+        }
+    }
+
+    /// Whether it is drawn as a body with `style`: always when it has a character's own.
+    pub fn draws_as_body(&self, style: BoneStyle) -> bool {
+        style == BoneStyle::Body || self.body.get().is_some_and(|body| body.own_colors)
+    }
+
     /// The mannequin of its skeleton, made on first use (a library of skeletons drawn as
-    /// bones never makes one).
+    /// bones never makes one), or the character's mesh it was given.
     pub fn body(&self) -> &BodyModel {
         self.body
             .get_or_init(|| super::body::shared(self.evaluator.rig()))

@@ -4,7 +4,6 @@
 
 use glam::{Mat4, Vec3, Vec3A};
 
-use super::look::BoneStyle;
 use super::skeleton::{SkeletonDraw, append_instances};
 use super::{BodyFigure, Character, FigureStart, Moment, Stage, StageOptions, ThreadOutput};
 use crate::pose::Pose;
@@ -48,7 +47,7 @@ pub(super) fn build_figures(
             .selected
             .filter(|(c, _)| *c == index && copy == 0)
             .map(|(_, point)| point);
-        let as_body = options.look.bones == BoneStyle::Body;
+        let as_body = character.draws_as_body(options.look.bones);
         let colors = character.colors_in(options.look.theme);
         append_instances(
             &SkeletonDraw {
@@ -69,12 +68,17 @@ pub(super) fn build_figures(
             &mut output.joints,
         );
         if as_body {
+            let body = character.body();
             output.bodies.push(BodyFigure {
                 character: index,
                 first_skin: output.skins.len(),
-                color: colors.bone,
+                color: if body.own_colors {
+                    [255; 4]
+                } else {
+                    colors.bone
+                },
             });
-            (character.body()).append_skin(pose, display_from_file, &mut output.skins);
+            body.append_skin(pose, display_from_file, &mut output.skins);
         }
         let mut shadow = contact_shadow(&output.positions, floor, character.figure_size.y);
         // Under the key light's own shadow the disc only darkens the contact.

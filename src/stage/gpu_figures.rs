@@ -75,6 +75,12 @@ pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str
         Some("capsule bones")
     } else if options.look.bones == BoneStyle::Body {
         Some("a body")
+    } else if stage
+        .characters
+        .iter()
+        .any(|c| c.draws_as_body(options.look.bones))
+    {
+        Some("a character")
     } else if options.selected.is_some() {
         Some("a selected joint")
     } else if options.onion.is_some() {

@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 pub use kinema_testkit::{file, file_name, require_file, set_name, valid_files};
 
 pub mod ui;
+pub mod validator;
 
 /// `kinema ARGS…`, run to the end: the binary these tests were built with.
 pub fn kinema(args: &[&str]) -> std::process::Output {

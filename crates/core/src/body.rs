@@ -22,6 +22,9 @@ pub struct BodyMesh {
     pub joints: Vec<[u16; 4]>,
     /// Sum to 1.
     pub weights: Vec<[f32; 4]>,
+    /// Each vertex's colour, linear RGB as unorm8 (a rigged character's own); empty: the
+    /// whole body takes the colour it is drawn in.
+    pub colors: Vec<[u8; 4]>,
     /// Counter-clockwise triangles seen from outside.
     pub indices: Vec<u32>,
 }

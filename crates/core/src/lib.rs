@@ -16,5 +16,6 @@ pub mod files;
 pub mod gltf;
 pub mod playback;
 pub mod pose;
+pub mod retarget;
 pub mod scan;
 pub mod sound_sync;

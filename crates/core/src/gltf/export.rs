@@ -61,7 +61,7 @@ pub struct Conversion {
     pub height: f32,
 }
 
-pub(super) fn conversion(
+pub(crate) fn conversion(
     rig: &Rig,
     motion: &Motion,
     mode: TranslationMode,

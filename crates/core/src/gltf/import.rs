@@ -159,14 +159,15 @@ fn frame_times(scene: &Scene, frame_time: Option<f64>) -> Result<(f64, Vec<f32>)
 }
 
 /// The skin's joints as a BVH hierarchy: pre-order, each after its parent.
-struct Hierarchy {
+#[derive(Clone, Debug)]
+pub(crate) struct Hierarchy {
     /// Scene node of each BVH joint.
-    nodes: Vec<usize>,
-    parents: Vec<Option<usize>>,
+    pub nodes: Vec<usize>,
+    pub parents: Vec<Option<usize>>,
 }
 
 impl Hierarchy {
-    fn new(scene: &Scene, skin_nodes: &[usize]) -> Result<Hierarchy, GltfError> {
+    pub(crate) fn new(scene: &Scene, skin_nodes: &[usize]) -> Result<Hierarchy, GltfError> {
         if skin_nodes.is_empty() {
             return Err(GltfError::Invalid(
                 "the first skin has no joints".to_owned(),
@@ -214,7 +215,7 @@ impl Hierarchy {
 
     /// `rest_nodes`: every scene node's rest pose in the BVH's space; `rest` and `frames`:
     /// the joints'.
-    fn to_bvh(
+    pub(crate) fn to_bvh(
         &self,
         scene: &Scene,
         rest_nodes: &[(Vec3, Quat)],
@@ -336,7 +337,7 @@ fn bvh_name(name: &str, joint: usize) -> String {
 }
 
 /// The BVH's FK at every frame against the world positions it was made from.
-fn check(bvh: &Bvh, frames: &[Vec<(Vec3, Quat)>]) -> Result<(), GltfError> {
+pub(crate) fn check(bvh: &Bvh, frames: &[Vec<(Vec3, Quat)>]) -> Result<(), GltfError> {
     let rig = Rig::new(bvh.skeleton(), bvh.motion())?;
     let mut pose = rig.new_pose();
     let mut worst = WorstMiss::default();

@@ -4,7 +4,7 @@
 //! against kinema's FK. And back in (`import`): a skinned, animated glTF as a BVH motion.
 
 mod check;
-mod container;
+pub(crate) mod container;
 mod export;
 mod import;
 mod scene;
@@ -13,7 +13,9 @@ use std::ops::Range;
 
 use kinema_bvh::Bvh;
 
+pub(crate) use export::conversion;
 pub use export::{Conversion, SourceLengths, UNKNOWN_UNITS_HEIGHT_M};
+pub(crate) use import::{Hierarchy, check as check_bvh_against};
 pub use import::{import, import_file};
 pub use scene::{Property, Scene, SceneNode, Track};
 

@@ -96,6 +96,11 @@ impl Scene {
         })
     }
 
+    /// Every node, each after its parent.
+    pub fn parents_first(&self) -> &[usize] {
+        &self.order
+    }
+
     /// Every node's world transform at rest (no animation applied), into `world`.
     pub fn rest_world(&self, world: &mut Vec<Affine3A>) {
         self.compose(&self.rest_locals(), world);

@@ -1,0 +1,130 @@
+//! Rigged characters for the front ends: opening one (`--character`, Look ▸ Character…,
+//! `convert --onto`) with anyhow's context, and the joint-map fixes a user saved for it,
+//! kept in the config folder keyed by the character's file.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use kinema_core::retarget::{MapFixes, RiggedCharacter, Slot, all_slots};
+
+pub fn open(path: &Path) -> anyhow::Result<RiggedCharacter> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    RiggedCharacter::from_bytes(bytes).with_context(|| format!("{}", path.display()))
+}
+
+/// Where the fixes for `character` are kept: `characters/<file stem>-<hash of its path>.json`
+/// beside the viewer's settings (`viewer::settings::default_path`).
+fn fixes_file(character: &Path) -> Option<PathBuf> {
+    use std::hash::{Hash, Hasher};
+    let absolute = std::fs::canonicalize(character).unwrap_or_else(|_| character.to_owned());
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    absolute.hash(&mut hasher);
+    let stem = character.file_stem()?.to_string_lossy().into_owned();
+    Some(
+        crate::viewer::settings::default_path()?
+            .parent()?
+            .join("characters")
+            .join(format!("{stem}-{:016x}.json", hasher.finish())),
+    )
+}
+
+#[derive(serde::Serialize, serde::Deserialize, Default)]
+struct SavedFixes {
+    /// Slot name → joint name, or null for an empty slot.
+    character: std::collections::BTreeMap<String, Option<String>>,
+    motion: std::collections::BTreeMap<String, Option<String>>,
+}
+
+fn slot_named(name: &str) -> Option<Slot> {
+    all_slots()
+        .into_iter()
+        .find(|slot| slot.to_string() == name)
+}
+
+/// The fixes saved for `character`; none when nothing was saved or the file is unreadable.
+pub fn saved_fixes(character: &Path) -> MapFixes {
+    let saved: SavedFixes = fixes_file(character)
+        .and_then(|file| std::fs::read(file).ok())
+        .and_then(|bytes| serde_json::from_slice(&bytes).ok())
+        .unwrap_or_default();
+    let table = |entries: std::collections::BTreeMap<String, Option<String>>| {
+        entries
+            .into_iter()
+            .filter_map(|(slot, joint)| Some((slot_named(&slot)?, joint)))
+            .collect()
+    };
+    MapFixes {
+        character: table(saved.character),
+        motion: table(saved.motion),
+    }
+}
+
+/// Keeps `fixes` for `character`, written whole.
+pub fn save_fixes(character: &Path, fixes: &MapFixes) -> anyhow::Result<()> {
+    let file = fixes_file(character).context("no config folder to keep the joint map in")?;
+    let table = |entries: &std::collections::BTreeMap<Slot, Option<String>>| {
+        entries
+            .iter()
+            .map(|(slot, joint)| (slot.to_string(), joint.clone()))
+            .collect()
+    };
+    let saved = SavedFixes {
+        character: table(&fixes.character),
+        motion: table(&fixes.motion),
+    };
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let text = serde_json::to_vec_pretty(&saved)?;
+    kinema_core::files::write_whole(&file, &text)
+        .with_context(|| format!("cannot write {}", file.display()))
+}
+
+/// A rigged character the motions shown are retargeted onto: its file, what was read of it,
+/// its mesh ready to draw and the joint-map fixes saved for it.
+pub struct OnCharacter {
+    pub path: PathBuf,
+    pub rigged: std::sync::Arc<RiggedCharacter>,
+    pub body: std::sync::Arc<crate::stage::BodyModel>,
+    pub fixes: MapFixes,
+}
+
+impl OnCharacter {
+    pub fn open(path: &Path) -> anyhow::Result<OnCharacter> {
+        let rigged = open(path)?;
+        let body = crate::stage::BodyModel::of_character(&rigged);
+        Ok(OnCharacter {
+            path: path.to_owned(),
+            rigged: std::sync::Arc::new(rigged),
+            body: std::sync::Arc::new(body),
+            fixes: saved_fixes(path),
+        })
+    }
+
+    pub fn name(&self) -> String {
+        self.path.file_name().map_or_else(
+            || "character".to_owned(),
+            |name| name.to_string_lossy().into_owned(),
+        )
+    }
+
+    /// `file`'s motion on the character, as a stage character drawn with the character's
+    /// mesh, and the joint map it was retargeted by.
+    pub fn retarget(
+        &self,
+        file: &crate::motion_file::MotionFile,
+        index: usize,
+        mode: crate::pose::TranslationMode,
+    ) -> anyhow::Result<(crate::stage::Character, kinema_core::retarget::JointMap)> {
+        let retargeted = kinema_core::retarget::retarget(&file.bvh, &self.rigged, &self.fixes)
+            .with_context(|| format!("{} onto {}", file.name, self.name()))?;
+        let name = format!("{} on {}", file.name, self.name());
+        let motion = crate::motion_file::MotionFile::new(file.path.clone(), name, retargeted.bvh);
+        // The retargeted motion is in the character's space: metres, Y up.
+        let up = crate::stage::UpChoice::Fixed(crate::analysis::UpAxis::Y);
+        let character = crate::stage::Character::new(motion, index, up, mode)
+            .context("the retargeted skeleton")?
+            .with_body(self.body.clone());
+        Ok((character, retargeted.map))
+    }
+}
