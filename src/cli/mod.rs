@@ -48,6 +48,10 @@ pub struct Cli {
     /// .mp3 with the first file's name beside it).
     #[arg(long, value_name = "FILE")]
     pub audio: Option<PathBuf>,
+    /// In the viewer, retarget the motions onto this rigged character (.glb), as Look ▸
+    /// Character… does.
+    #[arg(long, value_name = "CHARACTER.glb")]
+    pub character: Option<PathBuf>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -277,6 +281,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 cli.fk.map(|fk| fk == Fk::Gpu),
                 cli.up,
                 cli.audio,
+                cli.character,
             )?;
             Ok(ExitCode::SUCCESS)
         }

@@ -52,6 +52,7 @@ pub fn run(
     fk_on_gpu: Option<bool>,
     up: crate::stage::UpChoice,
     audio: Option<PathBuf>,
+    character: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let launched = Instant::now();
     if files.iter().any(|path| path.is_dir()) {
@@ -86,6 +87,10 @@ pub fn run(
     viewer.apply_settings(&loaded.settings);
     if let Some(audio) = audio {
         viewer.sound.request(audio);
+    }
+    if let Some(character) = &character {
+        // Before the files are shown: they are retargeted as they arrive.
+        viewer.set_character(Some(character));
     }
     viewer.replace_files(shown);
     // `--fk` holds for this session; what is remembered is only changed in the View menu.
@@ -541,6 +546,9 @@ impl App {
         if std::mem::take(&mut self.viewer.open_requested) {
             self.open_dialog();
         }
+        if std::mem::take(&mut self.viewer.character.pick_requested) {
+            self.character_dialog();
+        }
     }
 
     /// F12 or the Screenshot button: the 3D view at its size on screen, to a PNG; the path
@@ -641,6 +649,25 @@ impl App {
             .pick_files();
         if let Some(paths) = picked.filter(|p| !p.is_empty()) {
             self.viewer.open_paths(paths, waker(&self.proxy));
+        }
+    }
+
+    /// Look ▸ Character…: a rigged character to retarget onto, in a native dialog.
+    fn character_dialog(&mut self) {
+        if std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_none() {
+            self.viewer.notice = Some(
+                "No file dialog can be shown here (no desktop session bus): name the character \
+                 with --character on the command line."
+                    .into(),
+            );
+            return;
+        }
+        let picked = rfd::FileDialog::new()
+            .add_filter("Rigged character (glTF binary)", &["glb", "GLB"])
+            .set_title("Retarget onto a character")
+            .pick_file();
+        if let Some(path) = picked {
+            self.viewer.set_character(Some(&path));
         }
     }
 

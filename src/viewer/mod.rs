@@ -3,6 +3,7 @@
 //! window renders the 3D scene under it into the rect the UI left free.
 
 pub mod app;
+pub mod character_panel;
 pub mod column_curve;
 pub mod compare_panel;
 pub mod curve_data;
@@ -36,8 +37,7 @@ use crate::playback::Clock;
 use crate::pose::TranslationMode;
 use crate::render::DrawData;
 use crate::stage::{
-    BoneStyle, Character, FrameSettings, FrameTarget, Look, Stage, StageOptions, Theme, UpChoice,
-    draw_data,
+    BoneStyle, FrameSettings, FrameTarget, Look, Stage, StageOptions, Theme, UpChoice, draw_data,
 };
 use document::Loading;
 
@@ -124,6 +124,8 @@ pub struct Viewer {
     pub second_scene_texture: Option<egui::TextureId>,
     /// Set when files should be chosen in a dialog (Ctrl+O, the Open button).
     pub open_requested: bool,
+    /// Look ▸ Character…: the rigged character the motions are retargeted onto.
+    pub character: character_panel::CharacterPanel,
     /// Files to open, chosen in the UI (the Recent menu); the window opens them.
     pub requested_paths: Vec<PathBuf>,
     /// Recently opened files that still exist, most recent first, for the Recent menu.
@@ -182,6 +184,7 @@ impl Viewer {
             export_settings: export_dialog::ExportSettings::default(),
             export: None,
             open_requested: false,
+            character: character_panel::CharacterPanel::default(),
             fit_requested: true,
             fit_whole_clip: false,
             follow_paused: false,
@@ -233,14 +236,15 @@ impl Viewer {
         self.fit_requested = true;
     }
 
-    /// `replace_files`, each file with its own up axis choice.
+    /// `replace_files`, each file with its own up axis choice (on the rigged character, when
+    /// one is chosen).
     fn show_files(&mut self, files: Vec<(MotionFile, UpChoice)>) {
+        self.files_shown(&files);
         let mut characters = Vec::new();
         for (file, up) in files {
-            let name = file.name.clone();
-            match Character::new(file, characters.len(), up, self.view.translation) {
+            match self.stage_character(file, characters.len(), up) {
                 Ok(character) => characters.push(character),
-                Err(error) => self.error = Some(format!("{name}: inconsistent skeleton: {error}")),
+                Err(error) => self.error = Some(error),
             }
         }
         if characters.is_empty() {

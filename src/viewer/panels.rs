@@ -42,6 +42,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     overlays(ui.ctx(), viewer);
     super::export_dialog::window(ui.ctx(), viewer);
     super::edits::save_as_window(ui.ctx(), viewer);
+    super::character_panel::window(ui.ctx(), viewer);
 }
 
 fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {

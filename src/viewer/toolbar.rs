@@ -59,6 +59,19 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .on_hover_text("A smooth mannequin made from the skeleton, skinned to its joints");
         ui.checkbox(&mut viewer.view.light_theme, "Light theme")
             .on_hover_text("Dark figures on white, for papers");
+        ui.separator();
+        if ui
+            .button("Character…")
+            .on_hover_text("Retarget the motion onto a rigged character (.glb)")
+            .clicked()
+        {
+            viewer.character.pick_requested = true;
+            ui.close();
+        }
+        if viewer.character.on.is_some() {
+            ui.checkbox(&mut viewer.character.window_open, "Joint map")
+                .on_hover_text("How the character's joints were matched, to change");
+        }
     })
     .response
     .on_hover_text("Shadows, bone style, body, theme");

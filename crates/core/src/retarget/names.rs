@@ -253,9 +253,20 @@ pub fn slots(names: &[String], parents: &[Option<usize>]) -> Vec<Option<Slot>> {
             joint = parents[j];
         }
         if joint == Some(hips) && !path.is_empty() {
-            // `path` runs from the top down.
-            slots[path[0]] = Some(Slot::Chest);
-            if path.len() > 1 {
+            // `path` runs from the top down. The chest is where the arms branch off, when
+            // that is on it (CMU's `thorax` under `lowerneck`), else its top.
+            let arm = |side| {
+                slots.iter().position(
+                    |s| matches!(s, Some(Slot::Shoulder(x) | Slot::UpperArm(x)) if *x == side),
+                )
+            };
+            let branch = arm(Side::Left)
+                .zip(arm(Side::Right))
+                .and_then(|(left, right)| common_ancestor(parents, left, right))
+                .and_then(|ancestor| path.iter().position(|&j| j == ancestor));
+            let chest = branch.unwrap_or(0);
+            slots[path[chest]] = Some(Slot::Chest);
+            if path.len() > chest + 1 {
                 slots[*path.last().unwrap_or(&path[0])] = Some(Slot::Spine);
             }
         }
@@ -386,6 +397,36 @@ mod tests {
             slot_of(&names, &parents, "left_foot"),
             Some(Slot::Toes(Side::Left))
         );
+    }
+
+    #[test]
+    fn the_chest_is_where_the_arms_branch_off() {
+        // CMU's ASF names: the collars hang from `thorax`, below two neck joints.
+        let names = [
+            "hips",
+            "lowerback",
+            "upperback",
+            "thorax",
+            "lowerneck",
+            "Neck",
+            "Head",
+            "LeftCollar",
+            "RightCollar",
+        ];
+        let parents = [
+            None,
+            Some(0),
+            Some(1),
+            Some(2),
+            Some(3),
+            Some(4),
+            Some(5),
+            Some(3),
+            Some(3),
+        ];
+        assert_eq!(slot_of(&names, &parents, "thorax"), Some(Slot::Chest));
+        assert_eq!(slot_of(&names, &parents, "lowerback"), Some(Slot::Spine));
+        assert_eq!(slot_of(&names, &parents, "lowerneck"), None);
     }
 
     #[test]

@@ -1,0 +1,253 @@
+//! Look ▸ Character…: the motions shown, retargeted onto a rigged character (`--character`
+//! on the command line), and the Character window that shows how its joints were matched:
+//! how many, which of the character's stayed unmatched, and per slot which joint of the
+//! motion and of the character fills it, for the user to change. A change is saved for that
+//! character (`crate::character::save_fixes`) and the motions are retargeted again.
+
+use std::path::Path;
+
+use kinema_core::retarget::{JointMap, Slot, all_slots};
+
+use super::Viewer;
+use crate::character::OnCharacter;
+use crate::motion_file::MotionFile;
+use crate::stage::{Character, UpChoice};
+
+#[derive(Default)]
+pub struct CharacterPanel {
+    pub on: Option<OnCharacter>,
+    pub window_open: bool,
+    /// Set by Look ▸ Character…: the window shows a file dialog.
+    pub pick_requested: bool,
+    /// The motions shown, as opened: retargeting starts again from these.
+    sources: Vec<(MotionFile, UpChoice)>,
+    /// Per motion shown: its name, its joints' names and how they were matched.
+    pub maps: Vec<MotionMap>,
+}
+
+pub struct MotionMap {
+    pub motion: String,
+    pub motion_joints: Vec<String>,
+    pub map: JointMap,
+}
+
+impl CharacterPanel {
+    /// The character's joints no motion joint drives, by name (for the first motion).
+    pub fn unmatched(&self) -> Vec<String> {
+        let (Some(on), Some(first)) = (&self.on, self.maps.first()) else {
+            return Vec::new();
+        };
+        (first
+            .map
+            .unmapped_targets(on.rigged.joint_count())
+            .into_iter())
+        .map(|joint| on.rigged.names[joint].clone())
+        .collect()
+    }
+}
+
+impl Viewer {
+    /// Retargets the motions shown onto the character at `path` (`None`: back to their own
+    /// skeletons). A character that cannot be read is said, and nothing changes.
+    pub fn set_character(&mut self, path: Option<&Path>) {
+        let on = match path.map(OnCharacter::open).transpose() {
+            Ok(on) => on,
+            Err(error) => {
+                self.error = Some(format!("{error:#}"));
+                return;
+            }
+        };
+        if self.character.on.is_none() {
+            // Shown so far on their own skeletons: these are the motions as opened.
+            self.character.sources = (self.stage.characters.iter())
+                .map(|c| (c.file.clone(), c.up_choice))
+                .collect();
+        }
+        self.character.window_open = on.is_some();
+        self.character.on = on;
+        self.show_sources_again();
+    }
+
+    /// Makes the stage's character for `file`: on the rigged character when one is chosen.
+    pub(super) fn stage_character(
+        &mut self,
+        file: MotionFile,
+        index: usize,
+        up: UpChoice,
+    ) -> Result<Character, String> {
+        let Some(on) = &self.character.on else {
+            let name = file.name.clone();
+            return Character::new(file, index, up, self.view.translation)
+                .map_err(|error| format!("{name}: inconsistent skeleton: {error}"));
+        };
+        match on.retarget(&file, index, self.view.translation) {
+            Ok((character, map)) => {
+                self.character.maps.push(MotionMap {
+                    motion: file.name.clone(),
+                    motion_joints: (file.bvh.skeleton().joints().iter())
+                        .map(|joint| joint.name().to_owned())
+                        .collect(),
+                    map,
+                });
+                Ok(character)
+            }
+            Err(error) => Err(format!("{error:#}")),
+        }
+    }
+
+    /// Before the files are made into characters: remember them as opened when a character
+    /// is on, and forget the last maps.
+    pub(super) fn files_shown(&mut self, files: &[(MotionFile, UpChoice)]) {
+        self.character.maps.clear();
+        if self.character.on.is_some() {
+            self.character.sources = files.to_vec();
+        }
+    }
+
+    /// Fills `slot` with `joint` (`None`: empty) on the character's side or the motion's,
+    /// keeps that for the character and retargets again.
+    pub fn fix_slot(&mut self, character_side: bool, slot: Slot, joint: Option<String>) {
+        let Some(on) = &mut self.character.on else {
+            return;
+        };
+        let fixes = if character_side {
+            &mut on.fixes.character
+        } else {
+            &mut on.fixes.motion
+        };
+        fixes.insert(slot, joint);
+        if let Err(error) = crate::character::save_fixes(&on.path, &on.fixes) {
+            self.notice = Some(format!("the joint map is not kept: {error:#}"));
+        }
+        self.show_sources_again();
+    }
+
+    fn show_sources_again(&mut self) {
+        let sources = std::mem::take(&mut self.character.sources);
+        if sources.is_empty() {
+            return;
+        }
+        self.show_files(sources);
+    }
+}
+
+/// The Character window.
+pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
+    let Some(on) = &viewer.character.on else {
+        return;
+    };
+    let mut open = viewer.character.window_open;
+    let mut fix: Option<(bool, Slot, Option<String>)> = None;
+    let mut remove = false;
+    let name = on.name();
+    let character_joints = on.rigged.names.clone();
+    egui::Window::new("Character")
+        .open(&mut open)
+        .default_width(420.0)
+        .show(ctx, |ui| {
+            ui.horizontal(|ui| {
+                ui.label(format!("{name}: {} joints", character_joints.len()));
+                if ui.button("Change…").clicked() {
+                    viewer.character.pick_requested = true;
+                }
+                if ui
+                    .button("None")
+                    .on_hover_text("Back to the motions' own skeletons")
+                    .clicked()
+                {
+                    remove = true;
+                }
+            });
+            for shown in &viewer.character.maps {
+                ui.separator();
+                let unmatched = shown.map.unmapped_targets(character_joints.len());
+                ui.label(format!(
+                    "{}: {} of {} joints matched",
+                    shown.motion,
+                    character_joints.len() - unmatched.len(),
+                    character_joints.len()
+                ));
+                let names: Vec<&str> = unmatched
+                    .iter()
+                    .map(|&j| character_joints[j].as_str())
+                    .collect();
+                ui.label(if names.is_empty() {
+                    "Unmatched: none".to_owned()
+                } else {
+                    format!("Unmatched: {}", names.join(", "))
+                });
+            }
+            let Some(first) = viewer.character.maps.first() else {
+                return;
+            };
+            ui.separator();
+            egui::ScrollArea::vertical()
+                .max_height(320.0)
+                .show(ui, |ui| {
+                    egui::Grid::new("joint map").striped(true).show(ui, |ui| {
+                        ui.strong("Slot");
+                        ui.strong("Motion");
+                        ui.strong("Character");
+                        ui.end_row();
+                        for slot in all_slots() {
+                            ui.label(slot.to_string());
+                            let motion = first
+                                .map
+                                .source_slots
+                                .get(&slot)
+                                .map(|&j| first.motion_joints[j].clone());
+                            let character = first
+                                .map
+                                .target_slots
+                                .get(&slot)
+                                .map(|&j| character_joints[j].clone());
+                            for (character_side, chosen, joints) in [
+                                (false, motion, &first.motion_joints),
+                                (true, character, &character_joints),
+                            ] {
+                                let id = format!("{slot} {character_side}");
+                                let shown = chosen.clone().unwrap_or_else(|| "—".to_owned());
+                                let side = if character_side {
+                                    "character"
+                                } else {
+                                    "motion"
+                                };
+                                let combo = egui::ComboBox::from_id_salt(id)
+                                    .selected_text(shown)
+                                    .show_ui(ui, |ui| {
+                                        if ui.selectable_label(chosen.is_none(), "—").clicked() {
+                                            fix = Some((character_side, slot, None));
+                                        }
+                                        for joint in joints {
+                                            let picked = chosen.as_deref() == Some(joint.as_str());
+                                            if ui.selectable_label(picked, joint).clicked() {
+                                                fix = Some((
+                                                    character_side,
+                                                    slot,
+                                                    Some(joint.clone()),
+                                                ));
+                                            }
+                                        }
+                                    });
+                                // Named for screen readers (and the UI tests): its slot and side.
+                                combo.response.widget_info(|| {
+                                    egui::WidgetInfo::labeled(
+                                        egui::Role::ComboBox,
+                                        true,
+                                        format!("{slot}: {side} joint"),
+                                    )
+                                });
+                            }
+                            ui.end_row();
+                        }
+                    });
+                });
+        });
+    viewer.character.window_open = open;
+    if let Some((character_side, slot, joint)) = fix {
+        viewer.fix_slot(character_side, slot, joint);
+    }
+    if remove {
+        viewer.set_character(None);
+    }
+}
