@@ -202,3 +202,31 @@ fn zero_length_and_nan_bones_draw_no_nan() {
         "the rest of the figure is drawn"
     );
 }
+
+#[test]
+fn golden_retargeted_character() {
+    // KayKit (vendored, CC0) doing the sample's jumping jacks, arms out.
+    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
+    let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
+    let path = always("cmu_jumping_jacks_animdraw.bvh");
+    let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
+    let (character, _) = on.retarget(&file, 0, TranslationMode::Auto).unwrap();
+    let options = StageOptions {
+        wrap: Wrap::Clamp,
+        sampling: Sampling::Nearest,
+        ..StageOptions::default()
+    };
+    let mut headless = Headless::new(
+        AdapterPreference::Software,
+        Stage::new(vec![character]),
+        options,
+        320,
+        240,
+        1,
+    )
+    .unwrap();
+    assert_matches_golden(
+        "character_kaykit_jumping_jacks_frame20",
+        &render_at(&mut headless, 20),
+    );
+}

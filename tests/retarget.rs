@@ -94,12 +94,14 @@ fn lowest_median(frames: &[Vec<(Vec3, Quat)>]) -> f32 {
 
 #[test]
 fn the_shared_characters_walk_with_every_matched_bone_along_the_motions() {
-    let Some(shared) = kinema_testkit::shared_or_skip("retarget onto ../shared/characters") else {
-        return;
-    };
     let walk = kinema_bvh::load(common::require_file!("corpus/cmu_12_01_walk_crlf.bvh")).unwrap();
     for (name, matched) in [("kaykit_mannequin", 18), ("robot_expressive", 17)] {
-        let character = character(&shared.join(format!("characters/{name}.glb")));
+        // KayKit is vendored; RobotExpressive comes from ../shared when it is there.
+        let Some(path) = common::character_file(&format!("{name}.glb")) else {
+            eprintln!("{name}: not in this set, skipped");
+            continue;
+        };
+        let character = character(&path);
         let retargeted = retarget(&walk, &character, &MapFixes::default()).unwrap();
         assert_eq!(
             retargeted.map.pairs.len(),
@@ -223,15 +225,14 @@ fn characters_of_other_skeletons_follow_motions_of_other_names_and_proportions()
 
 #[test]
 fn convert_onto_writes_the_character_with_the_motion_and_the_validator_passes() {
-    let Some(shared) = kinema_testkit::shared_or_skip("convert --onto the shared characters")
-    else {
-        return;
-    };
     let dir = out_dir("onto");
     let walk = common::require_file!("corpus/cmu_12_01_walk_crlf.bvh");
     let mut written = Vec::new();
     for name in ["kaykit_mannequin", "robot_expressive"] {
-        let hero = shared.join(format!("characters/{name}.glb"));
+        let Some(hero) = common::character_file(&format!("{name}.glb")) else {
+            eprintln!("{name}: not in this set, skipped");
+            continue;
+        };
         let out = dir.join(format!("walk_{name}.glb"));
         let output = kinema(&[
             "convert",

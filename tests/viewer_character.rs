@@ -10,14 +10,12 @@ use kinema_core::retarget::{Side, Slot};
 
 #[test]
 fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
-    let Some(shared) = kinema_testkit::shared_or_skip("Look ▸ Character… with KayKit") else {
-        return;
-    };
+    // KayKit is vendored (CC0): this test runs on any clone.
+    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
     // The joint map is kept beside the settings: here, not in the user's folder.
     let config = common::out_dir("viewer_character", "config");
     // SAFETY of the process environment: this test binary runs this one test.
     unsafe { std::env::set_var("KINEMA_CONFIG", config.join("settings.json")) };
-    let kaykit = shared.join("characters/kaykit_mannequin.glb");
 
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.clock.playing = false;

@@ -19,6 +19,18 @@ pub fn kinema(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// A rigged character: the vendored copy (`tests/data/characters`, the CC0 KayKit) or the
+/// full set's (`../shared/characters`); `None` when neither has it.
+pub fn character_file(name: &str) -> Option<std::path::PathBuf> {
+    let vendored = kinema_testkit::vendored_dir().join("characters").join(name);
+    if vendored.is_file() {
+        return Some(vendored);
+    }
+    kinema_testkit::shared_dir()
+        .map(|shared| shared.join("characters").join(name))
+        .filter(|path| path.is_file())
+}
+
 /// An empty folder for a test's files, `target/tmp/GROUP/NAME`.
 pub fn out_dir(group: &str, name: &str) -> std::path::PathBuf {
     kinema_testkit::fresh_dir(
