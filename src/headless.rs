@@ -319,6 +319,9 @@ fn frame_draw_data<'a>(
             only: None,
         },
     );
-    draw.gpu_instances = gpu_stage.map(|gpu_stage| gpu_stage.instances(options));
+    if let Some(gpu_stage) = gpu_stage {
+        draw.gpu_instances = Some(gpu_stage.instances(stage, options));
+        draw.bodies = gpu_stage.bodies(stage, options);
+    }
     draw
 }

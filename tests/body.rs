@@ -157,14 +157,24 @@ fn a_crowd_of_one_skeleton_shares_one_mesh() {
     );
     let joints = headless.stage.characters[0].evaluator.rig().joint_count();
     assert!(
-        bodies.iter().all(|b| b.skin.len() == joints),
-        "a skin matrix per joint"
+        bodies
+            .iter()
+            .all(|b| listed(b).len() == joints && b.binds.len() == joints),
+        "a world and a bind matrix per joint"
     );
     assert_eq!(
         headless.stage.bone_instance_count(),
         0,
         "no bones under the bodies"
     );
+}
+
+/// The world matrices of a body posed on the CPU.
+fn listed<'a>(body: &kinema::render::BodyDraw<'a>) -> &'a [kinema::render::SkinMatrix] {
+    match body.worlds {
+        kinema::render::BodyWorlds::Listed(worlds) => worlds,
+        kinema::render::BodyWorlds::OnGpu(_) => panic!("posed on the CPU"),
+    }
 }
 
 #[test]
@@ -190,7 +200,7 @@ fn zero_length_and_nan_bones_draw_no_nan() {
     for body in headless.stage.bodies() {
         assert!(body.mesh.positions.iter().flatten().all(|v| v.is_finite()));
         assert!(
-            body.skin
+            listed(&body)
                 .iter()
                 .flat_map(|m| m.rows)
                 .flatten()
@@ -229,4 +239,61 @@ fn golden_retargeted_character() {
         "character_kaykit_jumping_jacks_frame20",
         &render_at(&mut headless, 20),
     );
+}
+
+/// Pixels of `a` and `b` that differ by more than the golden tolerance in a channel.
+fn differing(a: &Image, b: &Image) -> usize {
+    (a.pixels.chunks(4).zip(b.pixels.chunks(4)))
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > golden::CHANNEL_TOLERANCE))
+        .count()
+}
+
+#[test]
+fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
+    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
+    let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
+    let path = always("cmu_jumping_jacks_animdraw.bvh");
+    let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
+    let mannequins = || stage(&path);
+    let character = || {
+        Stage::new(vec![
+            on.retarget(&file, 0, TranslationMode::Auto).unwrap().0,
+        ])
+    };
+    for (what, make, copies) in [
+        ("9 mannequins", &mannequins as &dyn Fn() -> Stage, 9),
+        ("a retargeted character", &character, 1),
+    ] {
+        let mut images = Vec::new();
+        for fk_on_gpu in [false, true] {
+            let options = StageOptions {
+                look: body(Theme::Dark),
+                copies,
+                wrap: Wrap::Clamp,
+                sampling: Sampling::Nearest,
+                ..StageOptions::default()
+            };
+            let mut headless =
+                Headless::new(AdapterPreference::Software, make(), options, 240, 180, 1).unwrap();
+            headless.fk_on_gpu = fk_on_gpu;
+            images.push(render_at(&mut headless, 20));
+            if fk_on_gpu {
+                assert_eq!(
+                    headless.stage.bodies().len(),
+                    0,
+                    "{what}: nothing posed on the CPU"
+                );
+            }
+        }
+        let allowed = (240.0 * 180.0 * golden::PIXEL_FRACTION_TOLERANCE) as usize;
+        let differ = differing(&images[0], &images[1]);
+        assert!(
+            !figure_pixels(&images[1]).is_empty(),
+            "{what}: drawn on the GPU path"
+        );
+        assert!(
+            differ <= allowed,
+            "{what}: {differ} pixels differ between CPU and GPU FK (at most {allowed})"
+        );
+    }
 }

@@ -939,7 +939,7 @@ fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
         .unwrap();
     gpu.queue.submit([encoder.finish()]);
     let mut draw = draw_data(&stage, &camera, target, &settings);
-    draw.gpu_instances = Some(figures.instances(&options));
+    draw.gpu_instances = Some(figures.instances(&stage, &options));
     offscreen.draw(&gpu, &renderer, &draw).unwrap();
     let on_gpu = offscreen.read(&gpu).unwrap();
     let allowed = (f64::from(width * height) * golden::PIXEL_FRACTION_TOLERANCE) as usize;

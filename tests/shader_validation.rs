@@ -49,13 +49,16 @@ fn every_file_in_shaders_is_compiled() {
         .collect();
     files.sort();
     // Shared text put in front of other shaders: the scene's uniforms before the scene's
-    // shaders, the FK kernels' structs before the FK kernels. Every shader has its prelude:
-    // one compiled without it (or with the other) fails here.
-    let prelude_of = |file: &str| {
+    // shaders (and the skeleton's vertex output and lighting before the body's), the FK
+    // kernels' structs before the FK kernels. Every shader has its prelude: one compiled
+    // without it (or with another) fails here.
+    let prelude_of = |file: &str| -> &[&str] {
         if file.starts_with("fk") {
-            "fk_shared.wgsl"
+            &["fk_shared.wgsl"]
+        } else if file == "body.wgsl" {
+            &["scene.wgsl", "skeleton.wgsl"]
         } else {
-            "scene.wgsl"
+            &["scene.wgsl"]
         }
     };
     let preludes = ["scene.wgsl", "fk_shared.wgsl"];
@@ -68,11 +71,13 @@ fn every_file_in_shaders_is_compiled() {
             .find(|(name, _)| name == file)
             .unwrap_or_else(|| panic!("shaders/{file} is not in kinema::render::SHADERS"));
         let own = std::fs::read_to_string(dir.join(file)).unwrap();
-        let prelude = std::fs::read_to_string(dir.join(prelude_of(file))).unwrap();
+        let prelude: String = (prelude_of(file).iter())
+            .map(|prelude| std::fs::read_to_string(dir.join(prelude)).unwrap())
+            .collect();
         assert!(
             *source == prelude + &own,
             "{file}: the compiled text is not {} followed by the file",
-            prelude_of(file)
+            prelude_of(file).join(" and ")
         );
     }
 }

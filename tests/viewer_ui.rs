@@ -442,9 +442,9 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);
     assert_eq!(viewer.stage.bone_instance_count(), 0);
     assert_eq!(
-        viewer.gpu_fk_blocker().as_deref(),
-        Some("a body"),
-        "posed on the CPU, and the View menu says why"
+        viewer.gpu_fk_blocker(),
+        None,
+        "FK on the GPU poses bodies too"
     );
 }
 

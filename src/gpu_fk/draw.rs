@@ -430,6 +430,7 @@ impl GpuFigures {
             },
             shadows: &self.shadows.buffer,
             shadow_count: self.figure_count as u32,
+            worlds: &self.world.buffer,
         }
     }
 }

@@ -2,17 +2,18 @@
 //! shaders/body.wgsl) and each view's GPU copy of them.
 //!
 //! How it works: a body's mesh is uploaded once, kept under its `BodyDraw::key` for as long
-//! as frames draw it (dropped the first frame that does not). Every frame uploads all bodies'
-//! skin matrices into one storage buffer and one `BodyInstance` per body (its colour and
-//! where its matrices start); each run of bodies with one mesh (a crowd of one skeleton) is
-//! then one instanced draw.
+//! as frames draw it (dropped the first frame that does not). Every frame uploads the world
+//! matrices of the bodies the CPU posed (GPU FK's stay where it wrote them), each mesh's bind
+//! matrices once, and one `BodyInstance` per body (its colour, where it stands, where its
+//! matrices start); each run of bodies with one mesh (a crowd of one skeleton) is then one
+//! instanced draw. The shader skins with display · world · bind: the one rule for both.
 
 use std::collections::HashMap;
 
 use wgpu::util::DeviceExt;
 
 use super::buffers::GrowingBuffer;
-use super::draw_data::BodyDraw;
+use super::draw_data::{BodyDraw, BodyWorlds};
 use super::gpu_data::{BodyInstance, BodyVertex, SkinMatrix};
 use super::pipelines::{PipelineSpec, scene_pipeline};
 use super::shadow::{ShadowPass, caster_pipeline};
@@ -33,18 +34,19 @@ impl BodyPipelines {
         sample_count: u32,
         color_format: wgpu::TextureFormat,
     ) -> BodyPipelines {
+        let matrices = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
         let skin_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("skin matrices"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            label: Some("body matrices"),
+            entries: &[matrices(0), matrices(1)],
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("body.wgsl"),
@@ -112,26 +114,29 @@ struct GpuBody {
 /// One view's bodies on the GPU.
 pub(super) struct BodyBuffers {
     meshes: HashMap<u64, GpuBody>,
-    skins: GrowingBuffer,
+    /// This frame's world matrices (of bodies posed on the CPU) and bind matrices (each
+    /// mesh's once).
+    worlds: GrowingBuffer,
+    binds: GrowingBuffer,
     instances: GrowingBuffer,
-    /// Group 2, rebuilt when `skins` grows.
+    /// Group 2: the world matrices (the list above or GPU FK's output) and the binds.
     bind_group: Option<wgpu::BindGroup>,
     /// This frame's draws: a mesh and its run of instances.
     drawn: Vec<(u64, std::ops::Range<u32>)>,
-    skin_scratch: Vec<SkinMatrix>,
+    world_scratch: Vec<SkinMatrix>,
+    bind_scratch: Vec<SkinMatrix>,
 }
 
 impl BodyBuffers {
     pub(super) fn new(device: &wgpu::Device) -> BodyBuffers {
         let matrix = std::mem::size_of::<SkinMatrix>() as u64;
+        let storage = |label| {
+            GrowingBuffer::with_usage(device, label, 64 * matrix, wgpu::BufferUsages::STORAGE)
+        };
         BodyBuffers {
             meshes: HashMap::new(),
-            skins: GrowingBuffer::with_usage(
-                device,
-                "skin matrices",
-                64 * matrix,
-                wgpu::BufferUsages::STORAGE,
-            ),
+            worlds: storage("body world matrices"),
+            binds: storage("body bind matrices"),
             instances: GrowingBuffer::new(
                 device,
                 "body instances",
@@ -139,57 +144,79 @@ impl BodyBuffers {
             ),
             bind_group: None,
             drawn: Vec::new(),
-            skin_scratch: Vec::new(),
+            world_scratch: Vec::new(),
+            bind_scratch: Vec::new(),
         }
     }
 
+    /// Uploads `bodies`; those posed by GPU FK read `gpu_worlds`.
     pub(super) fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         pipelines: &BodyPipelines,
         bodies: &[BodyDraw],
+        gpu_worlds: Option<&wgpu::Buffer>,
     ) {
         self.meshes
             .retain(|key, _| bodies.iter().any(|body| body.key == *key));
         self.drawn.clear();
-        let drawn: Vec<&BodyDraw> = (bodies.iter())
-            .filter(|body| !body.mesh.indices.is_empty())
-            .collect();
-        let mut instances = Vec::with_capacity(drawn.len());
-        let mut first_matrix = 0u32;
-        for body in &drawn {
+        self.world_scratch.clear();
+        self.bind_scratch.clear();
+        let mut first_binds: HashMap<u64, u32> = HashMap::new();
+        let mut instances = Vec::with_capacity(bodies.len());
+        for body in bodies.iter().filter(|body| !body.mesh.indices.is_empty()) {
+            let first_world = match body.worlds {
+                BodyWorlds::Listed(worlds) => {
+                    let first = self.world_scratch.len() as u32;
+                    self.world_scratch.extend_from_slice(worlds);
+                    first
+                }
+                BodyWorlds::OnGpu(first) if gpu_worlds.is_some() => first,
+                // Posed on a GPU whose matrices this frame does not hold: not drawn.
+                BodyWorlds::OnGpu(_) => continue,
+            };
             self.meshes
                 .entry(body.key)
                 .or_insert_with(|| upload(device, body.mesh));
+            let scratch = &mut self.bind_scratch;
+            let first_bind = *first_binds.entry(body.key).or_insert_with(|| {
+                let first = scratch.len() as u32;
+                scratch.extend_from_slice(body.binds);
+                first
+            });
             instances.push(BodyInstance {
                 color: body.color,
-                first_matrix,
+                first_world,
+                first_bind,
+                display: body.display,
             });
-            first_matrix += body.skin.len() as u32;
             let instance = instances.len() as u32 - 1;
             match self.drawn.last_mut() {
                 Some((key, run)) if *key == body.key => run.end = instance + 1,
                 _ => self.drawn.push((body.key, instance..instance + 1)),
             }
         }
-        // One upload of every body's matrices: a queue write per body costs more than the copy.
-        self.skin_scratch.clear();
-        for body in &drawn {
-            self.skin_scratch.extend_from_slice(body.skin);
-        }
-        let grown = self.skins.write(device, queue, &[&self.skin_scratch[..]]);
+        // One upload of each list: a queue write per body costs more than the copy.
+        self.worlds.write(device, queue, &[&self.world_scratch[..]]);
+        self.binds.write(device, queue, &[&self.bind_scratch[..]]);
         self.instances.write(device, queue, &[&instances[..]]);
-        if grown || self.bind_group.is_none() {
-            self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("skin matrices"),
-                layout: &pipelines.skin_layout,
-                entries: &[wgpu::BindGroupEntry {
+        // Made anew each frame: the buffers grow, and GPU FK's comes and goes.
+        let worlds = gpu_worlds.unwrap_or(&self.worlds.buffer);
+        self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("body matrices"),
+            layout: &pipelines.skin_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: self.skins.buffer.as_entire_binding(),
-                }],
-            }));
-        }
+                    resource: worlds.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: self.binds.buffer.as_entire_binding(),
+                },
+            ],
+        }));
     }
 
     /// Draws this frame's bodies with `pipeline` (the colour pass's or the shadow pass's).

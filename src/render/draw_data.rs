@@ -108,16 +108,29 @@ pub enum BoneMesh {
     Cylinder,
 }
 
-/// One skinned body: its mesh (kept on the GPU under `key` while frames draw it) and this
-/// frame's skin matrices, one per joint, in the mesh's joint order.
+/// One skinned body: its mesh (kept on the GPU under `key` while frames draw it) with one
+/// bind matrix per joint, where it stands, and this frame's world matrices of its joints.
 #[derive(Clone, Copy, Debug)]
 pub struct BodyDraw<'a> {
-    /// Which body this is, from frame to frame: its mesh is uploaded once per key.
+    /// Which mesh this is, from frame to frame: uploaded once per key.
     pub key: u64,
     pub mesh: &'a kinema_core::body::BodyMesh,
-    pub skin: &'a [SkinMatrix],
+    /// Per joint, joint_from_bind.
+    pub binds: &'a [SkinMatrix],
+    /// display_from_file, rows.
+    pub display: [[f32; 4]; 3],
+    pub worlds: BodyWorlds<'a>,
     /// Linear RGB as unorm8.
     pub color: [u8; 4],
+}
+
+/// Where a body's joints' world matrices (file space, joints in order) are.
+#[derive(Clone, Copy, Debug)]
+pub enum BodyWorlds<'a> {
+    /// Posed on the CPU: uploaded with the frame.
+    Listed(&'a [SkinMatrix]),
+    /// Posed by GPU FK: from this index of `GpuInstances::worlds`.
+    OnGpu(u32),
 }
 
 /// Instances in draw order, in as many pieces as they were built in (one per thread).
@@ -135,6 +148,9 @@ pub struct GpuInstances<'a> {
     pub joint_count: InstanceCount<'a>,
     pub shadows: &'a wgpu::Buffer,
     pub shadow_count: u32,
+    /// FK's world matrices (`WorldTransform` rows, STORAGE usage), which bodies posed on the
+    /// GPU (`BodyWorlds::OnGpu`) read.
+    pub worlds: &'a wgpu::Buffer,
 }
 
 /// How many instances a GPU-written list holds.
@@ -178,7 +194,8 @@ pub struct DrawData<'a> {
     /// More opaque figures, already on the GPU; they cast and receive shadows as `bones`
     /// and `joints` do.
     pub gpu_instances: Option<GpuInstances<'a>>,
-    /// Opaque skinned bodies; they cast and receive shadows as the bones do.
+    /// Opaque skinned bodies; they cast and receive shadows as the bones do. Those posed on
+    /// the GPU read `gpu_instances`' world matrices.
     pub bodies: Vec<BodyDraw<'a>>,
 }
 

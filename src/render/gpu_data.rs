@@ -163,27 +163,35 @@ impl BodyVertex {
     }
 }
 
-/// `BodyVertexIn` locations 4 and 5 in shaders/body.wgsl: one body drawn (an instance).
+/// `BodyVertexIn` locations 4, 5 and 7 to 10 in shaders/body.wgsl: one body drawn (an
+/// instance).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct BodyInstance {
     /// Linear RGB as unorm8.
     pub color: [u8; 4],
-    /// Where the body's skin matrices start in the frame's list.
-    pub first_matrix: u32,
+    /// Where its joints' world matrices start in the frame's list (or GPU FK's output).
+    pub first_world: u32,
+    /// Where its mesh's bind matrices start in the frame's list.
+    pub first_bind: u32,
+    /// display_from_file, rows of 3x4.
+    pub display: [[f32; 4]; 3],
 }
 
+const _: () = assert!(size_of::<BodyInstance>() == 60);
+
 impl BodyInstance {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
-        wgpu::vertex_attr_array![4 => Unorm8x4, 5 => Uint32];
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
+        4 => Unorm8x4, 5 => Uint32, 7 => Uint32, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
+    ];
 
     pub fn buffer_layout() -> wgpu::VertexBufferLayout<'static> {
         buffer_layout::<BodyInstance>(&Self::ATTRIBUTES, wgpu::VertexStepMode::Instance)
     }
 }
 
-/// `SkinMatrix` in shaders/body.wgsl: one joint's `world_from_joint · joint_from_bind` (the
-/// world matrix times the inverse of the joint's bind pose), rows of 3x4.
+/// `SkinMatrix` in shaders/body.wgsl: rows of a 3x4 affine matrix, a joint's world matrix or a
+/// mesh's bind matrix (laid out as GPU FK's `WorldTransform`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SkinMatrix {
@@ -192,15 +200,27 @@ pub struct SkinMatrix {
 
 impl SkinMatrix {
     pub fn from_affine(transform: &glam::Affine3A) -> SkinMatrix {
-        let m = glam::Mat4::from(*transform);
+        SkinMatrix::from_mat4(&glam::Mat4::from(*transform))
+    }
+
+    /// The top three rows of `matrix` (an affine one).
+    pub fn from_mat4(matrix: &glam::Mat4) -> SkinMatrix {
         SkinMatrix {
             rows: [
-                m.row(0).to_array(),
-                m.row(1).to_array(),
-                m.row(2).to_array(),
+                matrix.row(0).to_array(),
+                matrix.row(1).to_array(),
+                matrix.row(2).to_array(),
             ],
         }
     }
+
+    pub const IDENTITY: SkinMatrix = SkinMatrix {
+        rows: [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ],
+    };
 }
 
 /// A vertex buffer of `T`s read through `attributes`.
@@ -327,7 +347,11 @@ pub fn layouts() -> Vec<StructLayout> {
             size: size_of::<BodyInstance>(),
             fields: vec![
                 ("color", offset_of!(BodyInstance, color)),
-                ("first_matrix", offset_of!(BodyInstance, first_matrix)),
+                ("first_world", offset_of!(BodyInstance, first_world)),
+                ("first_bind", offset_of!(BodyInstance, first_bind)),
+                ("display_0", offset_of!(BodyInstance, display)),
+                ("display_1", offset_of!(BodyInstance, display) + 16),
+                ("display_2", offset_of!(BodyInstance, display) + 32),
             ],
             attributes: Some(&BodyInstance::ATTRIBUTES),
         },

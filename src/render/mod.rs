@@ -17,8 +17,8 @@ pub mod shadow;
 pub mod text;
 
 pub use draw_data::{
-    BodyDraw, BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, InstanceCount, Parts,
-    SphereDetail, View,
+    BodyDraw, BodyWorlds, BoneMesh, ContactShadow, DrawData, Floor, GpuInstances, InstanceCount,
+    Parts, SphereDetail, View,
 };
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use gpu_data::{LineVertex, MeshInstance, SkinMatrix};

@@ -321,7 +321,8 @@ impl SceneRenderer {
             .ghost_joints
             .write(device, queue, &draw.ghost_joints);
         buffers.lines.write(device, queue, &draw.lines);
-        (buffers.bodies).prepare(device, queue, &self.bodies, &draw.bodies);
+        let gpu_worlds = draw.gpu_instances.as_ref().map(|gpu| gpu.worlds);
+        (buffers.bodies).prepare(device, queue, &self.bodies, &draw.bodies, gpu_worlds);
         let shadow_count: usize = draw.shadows.iter().map(|part| part.len()).sum();
         let mut floor_items = Vec::with_capacity(shadow_count + 1);
         // The grid, or without it (and with a shadow map) the bare floor that catches shadows.

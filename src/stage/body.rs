@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
 use std::sync::{Arc, Mutex, Weak};
 
-use glam::{Affine3A, Mat4, Vec3};
+use glam::{Affine3A, Vec3};
 use kinema_core::body::{BodyMesh, mannequin};
 use kinema_core::retarget::RiggedCharacter;
 
@@ -28,8 +28,9 @@ pub struct BodyModel {
     /// How far the mesh reaches beyond its joints at rest, below and above (a character's
     /// big head over its head joint), for framing.
     pub reach: (Vec3, Vec3),
-    /// Per joint, the inverse of its world transform at rest.
-    joint_from_bind: Vec<Affine3A>,
+    /// Per joint, what takes the mesh's bind space into the joint's frame: the inverse of
+    /// its world transform at rest (a rigged character's: its file's `joint_from_bind`).
+    pub binds: Vec<SkinMatrix>,
 }
 
 /// The model of `rig`'s skeleton, made once for all characters that have it.
@@ -69,7 +70,7 @@ impl BodyModel {
         let positions: Vec<Vec3> = rest.positions().collect();
         let parents: Vec<Option<usize>> = (0..rig.point_count()).map(|p| rig.parent(p)).collect();
         let mesh = mannequin(rig.point_names(), &parents, rig.joint_count(), &positions);
-        let joint_from_bind = rest.world_from_point[..rig.joint_count()]
+        let joint_from_bind: Vec<Affine3A> = rest.world_from_point[..rig.joint_count()]
             .iter()
             .map(|world| world.inverse())
             .collect();
@@ -78,7 +79,10 @@ impl BodyModel {
             mesh,
             own_colors: false,
             reach: (Vec3::ZERO, Vec3::ZERO),
-            joint_from_bind,
+            binds: joint_from_bind
+                .iter()
+                .map(SkinMatrix::from_affine)
+                .collect(),
         }
     }
 
@@ -114,22 +118,27 @@ impl BodyModel {
             mesh: character.body.clone(),
             own_colors: true,
             reach,
-            joint_from_bind: character.joint_from_bind.clone(),
+            binds: (character.joint_from_bind.iter())
+                .map(SkinMatrix::from_affine)
+                .collect(),
         }
     }
 
-    /// `pose`'s skin matrices in display space, one per joint, onto `out`. A joint whose
-    /// rest transform cannot be inverted (NaN in the file) gets the identity: no NaN vertex.
-    pub fn append_skin(&self, pose: &Pose, display_from_file: Mat4, out: &mut Vec<SkinMatrix>) {
-        let display = Affine3A::from_mat4(display_from_file);
-        for (world, joint_from_bind) in pose.world_from_point.iter().zip(&self.joint_from_bind) {
-            let skin = display * *world * *joint_from_bind;
-            let skin = if skin.is_finite() {
-                skin
+    /// The colour it is drawn in, for a skeleton tinted `tint`: a character's own colours
+    /// under white light, the mannequin in the skeleton's tint.
+    pub fn color(&self, tint: [u8; 4]) -> [u8; 4] {
+        if self.own_colors { [255; 4] } else { tint }
+    }
+
+    /// `pose`'s joints' world matrices (file space), one per joint, onto `out`. A joint whose
+    /// transform is not a number (NaN in the file) gets the identity: no NaN vertex.
+    pub fn append_worlds(&self, pose: &Pose, out: &mut Vec<SkinMatrix>) {
+        for world in pose.world_from_point.iter().take(self.binds.len()) {
+            out.push(if world.is_finite() {
+                SkinMatrix::from_affine(world)
             } else {
-                Affine3A::IDENTITY
-            };
-            out.push(SkinMatrix::from_affine(&skin));
+                SkinMatrix::IDENTITY
+            });
         }
     }
 }

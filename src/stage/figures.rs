@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3, Vec3A};
 use super::skeleton::{SkeletonDraw, append_instances};
 use super::{BodyFigure, Character, FigureStart, Moment, Stage, StageOptions, ThreadOutput};
 use crate::pose::Pose;
-use crate::render::ContactShadow;
+use crate::render::{ContactShadow, SkinMatrix};
 
 /// Builds figures `range` (character-major: figure = character * copies + copy) into `output`.
 pub(super) fn build_figures(
@@ -22,7 +22,7 @@ pub(super) fn build_figures(
     output.bones.clear();
     output.joints.clear();
     output.shadows.clear();
-    output.skins.clear();
+    output.worlds.clear();
     output.bodies.clear();
     output.figure_starts.clear();
     if output.poses.len() != characters.len() {
@@ -71,14 +71,11 @@ pub(super) fn build_figures(
             let body = character.body();
             output.bodies.push(BodyFigure {
                 character: index,
-                first_skin: output.skins.len(),
-                color: if body.own_colors {
-                    [255; 4]
-                } else {
-                    colors.bone
-                },
+                first_world: output.worlds.len(),
+                display: SkinMatrix::from_mat4(&display_from_file).rows,
+                color: body.color(colors.bone),
             });
-            body.append_skin(pose, display_from_file, &mut output.skins);
+            body.append_worlds(pose, &mut output.worlds);
         }
         let mut shadow = contact_shadow(&output.positions, floor, character.figure_size.y);
         // Under the key light's own shadow the disc only darkens the contact.

@@ -26,7 +26,7 @@ use crate::gpu_fk::{
     gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
 };
 use crate::pose::{Sampling, TranslationMode, Wrap};
-use crate::render::{Gpu, GpuInstances};
+use crate::render::{BodyDraw, BodyWorlds, Gpu, GpuInstances};
 
 /// What the figure layout was made from; a change lays the figures out again.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,6 +62,16 @@ pub struct GpuStage {
     layout: Option<LayoutKey>,
     /// This frame's clock per character, kept to reuse its allocation.
     clocks: Vec<Clock>,
+    /// Per figure of the layout: its character, where its points start in FK's output and
+    /// where it stands, for the bodies drawn from it.
+    body_figures: Vec<BodyFigure>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct BodyFigure {
+    character: usize,
+    first_world: u32,
+    display: [[f32; 4]; 3],
 }
 
 /// How far a figure's shadow may fall from it, in figure heights (the key light is at least
@@ -73,14 +83,6 @@ const SHADOW_REACH: f32 = 1.25;
 pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
     if options.look.bones == BoneStyle::Capsule {
         Some("capsule bones")
-    } else if options.look.bones == BoneStyle::Body {
-        Some("a body")
-    } else if stage
-        .characters
-        .iter()
-        .any(|c| c.draws_as_body(options.look.bones))
-    {
-        Some("a character")
     } else if options.selected.is_some() {
         Some("a selected joint")
     } else if options.onion.is_some() {
@@ -121,6 +123,7 @@ impl GpuStage {
             figures: GpuFigures::new(&gpu.device),
             layout: None,
             clocks: Vec::new(),
+            body_figures: Vec::new(),
         };
         gpu_stage.sync(gpu, stage)?;
         Ok(gpu_stage)
@@ -251,6 +254,8 @@ impl GpuStage {
         };
         let mut looks: Vec<PointLook> = Vec::new();
         let mut figures = Vec::with_capacity(stage.characters.len() * copies);
+        self.body_figures.clear();
+        let mut first_world = 0u32;
         for (clock_index, (character, &skeleton)) in
             (0u32..).zip(stage.characters.iter().zip(&self.skeletons))
         {
@@ -271,6 +276,16 @@ impl GpuStage {
                 let display = Mat4::from_translation(character.placement + offset)
                     * character.display_from_file;
                 let rows = display.transpose();
+                self.body_figures.push(BodyFigure {
+                    character: clock_index as usize,
+                    first_world,
+                    display: [
+                        rows.x_axis.to_array(),
+                        rows.y_axis.to_array(),
+                        rows.z_axis.to_array(),
+                    ],
+                });
+                first_world += character.evaluator.rig().point_count() as u32;
                 figures.push(FigureLayout {
                     skeleton,
                     rows: [
@@ -298,10 +313,36 @@ impl GpuStage {
         )
     }
 
-    /// The instances the last `update` wrote, for `DrawData::gpu_instances`.
-    pub fn instances(&self, options: &StageOptions) -> GpuInstances<'_> {
-        self.figures
-            .instances(options.show_bones, options.show_joints)
+    /// The instances the last `update` wrote, for `DrawData::gpu_instances` (no bones or
+    /// joints where the figures are drawn as bodies).
+    pub fn instances(&self, stage: &Stage, options: &StageOptions) -> GpuInstances<'_> {
+        let bodies = (stage.characters.iter()).any(|c| c.draws_as_body(options.look.bones));
+        self.figures.instances(
+            options.show_bones && !bodies,
+            options.show_joints && !bodies,
+        )
+    }
+
+    /// The bodies of the figures the last `update` posed, for `DrawData::bodies`: skinned
+    /// from FK's world matrices where it wrote them.
+    pub fn bodies<'a>(&'a self, stage: &'a Stage, options: &StageOptions) -> Vec<BodyDraw<'a>> {
+        (self.body_figures.iter())
+            .filter_map(|figure| {
+                let character = stage.characters.get(figure.character)?;
+                if !character.draws_as_body(options.look.bones) {
+                    return None;
+                }
+                let body = character.body();
+                Some(BodyDraw {
+                    key: body.key,
+                    mesh: &body.mesh,
+                    binds: &body.binds,
+                    display: figure.display,
+                    worlds: BodyWorlds::OnGpu(figure.first_world),
+                    color: body.color(character.colors_in(options.look.theme).bone),
+                })
+            })
+            .collect()
     }
 
     /// Bones and joints the last pass submitted wrote: those of the figures in view

@@ -44,7 +44,7 @@ use glam::{Vec3, Vec3A};
 
 use crate::analysis::Bounds;
 use crate::pose::{Pose, Sampling, Wrap};
-use crate::render::{BodyDraw, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
+use crate::render::{BodyDraw, BodyWorlds, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
 use figures::{CONTACT_SHADOW_WITH_MAP, build_figures, pose_figure};
 use ghosts::GhostLook;
 use trails::TrailBuilder;
@@ -90,8 +90,9 @@ struct ThreadOutput {
     bones: Vec<MeshInstance>,
     joints: Vec<MeshInstance>,
     shadows: Vec<ContactShadow>,
-    /// Skin matrices of the figures drawn as bodies, and which figure each run is.
-    skins: Vec<SkinMatrix>,
+    /// World matrices of the joints of the figures drawn as bodies (file space), and which
+    /// figure each run is.
+    worlds: Vec<SkinMatrix>,
     bodies: Vec<BodyFigure>,
     /// Display-space points of copy 0 of each character this thread built (others stay
     /// empty): what the viewer labels and picks, so it need not evaluate the pose again.
@@ -110,11 +111,13 @@ struct FigureStart {
     bodies: usize,
 }
 
-/// One figure drawn as a body: its character, its colour and where its skin matrices start.
+/// One figure drawn as a body: its character, its colour, where it stands (display from
+/// file, rows) and where its joints' world matrices start.
 #[derive(Clone, Copy, Debug)]
 struct BodyFigure {
     character: usize,
-    first_skin: usize,
+    first_world: usize,
+    display: [[f32; 4]; 3],
     color: [u8; 4],
 }
 
@@ -304,13 +307,15 @@ impl Stage {
         range.map(move |index| {
             let figure = output.bodies[index];
             let end =
-                (output.bodies.get(index + 1)).map_or(output.skins.len(), |next| next.first_skin);
+                (output.bodies.get(index + 1)).map_or(output.worlds.len(), |next| next.first_world);
             let character = &self.characters[figure.character];
             let body = character.body();
             BodyDraw {
                 key: body.key,
                 mesh: &body.mesh,
-                skin: &output.skins[figure.first_skin..end],
+                binds: &body.binds,
+                display: figure.display,
+                worlds: BodyWorlds::Listed(&output.worlds[figure.first_world..end]),
                 color: figure.color,
             }
         })
@@ -370,7 +375,7 @@ impl Stage {
             output.bones.clear();
             output.joints.clear();
             output.shadows.clear();
-            output.skins.clear();
+            output.worlds.clear();
             output.bodies.clear();
             output.figure_starts.clear();
             output.first_copy_positions.clear();

@@ -300,6 +300,7 @@ impl WindowState {
         let (mut draw, view_size) = viewer.scene_draw_data(ui.pixels_per_point);
         if !commands.is_empty() {
             draw.gpu_instances = self.gpu_posing.instances(viewer);
+            draw.bodies.extend(self.gpu_posing.bodies(viewer));
         }
         let scene_commands = self.scene.paint(
             &self.gpu.device,
@@ -564,11 +565,12 @@ impl App {
                 .max(1.0) as u32,
         );
         let gpu_instances = state.gpu_posing.instances(&self.viewer);
+        let gpu_bodies = state.gpu_posing.bodies(&self.viewer);
         match super::screenshot::take(
             &state.gpu,
             state.scene.renderer(),
             &self.viewer,
-            gpu_instances,
+            gpu_instances.map(|instances| (instances, gpu_bodies)),
             size,
         ) {
             Ok(path) => self.viewer.notice = Some(format!("Screenshot saved: {}", path.display())),

@@ -5,7 +5,7 @@
 //! together) has another, made anew for each new stage.
 
 use super::{Viewer, library_view};
-use crate::render::{Gpu, GpuInstances};
+use crate::render::{BodyDraw, Gpu, GpuInstances};
 use crate::stage::GpuStage;
 
 #[derive(Default)]
@@ -101,7 +101,20 @@ impl GpuPosing {
     }
 
     /// The instances the last `pose` wrote for what `viewer` shows, when this frame draws them.
-    pub fn instances(&self, viewer: &Viewer) -> Option<GpuInstances<'_>> {
+    pub fn instances<'a>(&'a self, viewer: &Viewer) -> Option<GpuInstances<'a>> {
+        let figures = self.shown(viewer)?;
+        Some(figures.instances(&viewer.stage, &viewer.stage_options()))
+    }
+
+    /// The bodies the last `pose` posed for what `viewer` shows, when this frame draws them.
+    pub fn bodies<'a>(&'a self, viewer: &'a Viewer) -> Vec<BodyDraw<'a>> {
+        match self.shown(viewer) {
+            Some(figures) => figures.bodies(&viewer.stage, &viewer.stage_options()),
+            None => Vec::new(),
+        }
+    }
+
+    fn shown(&self, viewer: &Viewer) -> Option<&GpuStage> {
         if !viewer.fk_draws_on_gpu() {
             return None;
         }
@@ -109,6 +122,6 @@ impl GpuPosing {
             Slot::Library(id) => self.library.as_ref().filter(|(held, _)| *held == id),
             Slot::Clip(id) => self.clip.as_ref().filter(|(held, _)| *held == id),
         };
-        figures.map(|(_, figures)| figures.instances(&viewer.stage_options()))
+        figures.map(|(_, figures)| figures)
     }
 }
