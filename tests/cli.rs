@@ -633,16 +633,19 @@ fn vendored_library(name: &str) -> std::path::PathBuf {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     let vendored = kinema_testkit::vendored_dir();
-    let entries = std::fs::read_dir(&vendored)
-        .unwrap()
-        .chain(std::fs::read_dir(vendored.join("malformed")).unwrap());
-    for (i, entry) in entries.enumerate() {
-        let source = entry.unwrap().path();
-        if source.extension().is_some_and(|e| e == "bvh") {
-            let folder = dir.join(format!("part{}", i % 3));
-            std::fs::create_dir_all(&folder).unwrap();
-            std::fs::copy(&source, folder.join(source.file_name().unwrap())).unwrap();
-        }
+    // The .bvh files by name, dealt into three folders in turn: the same folders whatever
+    // else tests/data holds and whatever order the file system lists it in.
+    let mut files: Vec<std::path::PathBuf> = [vendored.clone(), vendored.join("malformed")]
+        .iter()
+        .flat_map(|folder| std::fs::read_dir(folder).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "bvh"))
+        .collect();
+    files.sort_by_key(|path| path.file_name().map(|name| name.to_owned()));
+    for (i, source) in files.iter().enumerate() {
+        let folder = dir.join(format!("part{}", i % 3));
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::copy(source, folder.join(source.file_name().unwrap())).unwrap();
     }
     dir
 }

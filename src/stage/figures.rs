@@ -19,12 +19,7 @@ pub(super) fn build_figures(
     options: &StageOptions,
     output: &mut ThreadOutput,
 ) {
-    output.bones.clear();
-    output.joints.clear();
-    output.shadows.clear();
-    output.worlds.clear();
-    output.bodies.clear();
-    output.figure_starts.clear();
+    output.clear_figures();
     if output.poses.len() != characters.len() {
         output.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
     }

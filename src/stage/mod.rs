@@ -102,6 +102,18 @@ struct ThreadOutput {
     figure_starts: Vec<FigureStart>,
 }
 
+impl ThreadOutput {
+    /// Forgets the figures built (instances, bodies, where each figure starts).
+    fn clear_figures(&mut self) {
+        self.bones.clear();
+        self.joints.clear();
+        self.shadows.clear();
+        self.worlds.clear();
+        self.bodies.clear();
+        self.figure_starts.clear();
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 struct FigureStart {
     character: usize,
@@ -372,12 +384,7 @@ impl Stage {
     /// (`GpuStage`) draws no CPU ones beside them.
     pub fn clear_figures(&mut self) {
         for output in &mut self.per_thread {
-            output.bones.clear();
-            output.joints.clear();
-            output.shadows.clear();
-            output.worlds.clear();
-            output.bodies.clear();
-            output.figure_starts.clear();
+            output.clear_figures();
             output.first_copy_positions.clear();
         }
         self.clear_ghosts();
