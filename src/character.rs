@@ -109,17 +109,29 @@ impl OnCharacter {
     }
 
     /// `file`'s motion on the character, as a stage character drawn with the character's
-    /// mesh, and the joint map it was retargeted by.
+    /// mesh, and the joint map it was retargeted by. `up`: the motion's up axis (`Auto`:
+    /// guessed).
     pub fn retarget(
         &self,
         file: &crate::motion_file::MotionFile,
         index: usize,
+        up: crate::stage::UpChoice,
         mode: crate::pose::TranslationMode,
     ) -> anyhow::Result<(crate::stage::Character, kinema_core::retarget::JointMap)> {
-        let retargeted = kinema_core::retarget::retarget(&file.bvh, &self.rigged, &self.fixes)
-            .with_context(|| format!("{} onto {}", file.name, self.name()))?;
+        // Always from the motion as opened: never a retargeted one retargeted again.
+        let file = file.as_opened();
+        let up = match up {
+            crate::stage::UpChoice::Auto => None,
+            crate::stage::UpChoice::Fixed(axis) => Some(axis),
+        };
+        let source = (kinema_core::gltf::SourceLengths::Guess, up);
+        let retargeted =
+            kinema_core::retarget::retarget_from(&file.bvh, source, &self.rigged, &self.fixes)
+                .with_context(|| format!("{} onto {}", file.name, self.name()))?;
         let name = format!("{} on {}", file.name, self.name());
-        let motion = crate::motion_file::MotionFile::new(file.path.clone(), name, retargeted.bvh);
+        let mut motion =
+            crate::motion_file::MotionFile::new(file.path.clone(), name, retargeted.bvh);
+        motion.retargeted_from = Some(std::sync::Arc::new(file.clone()));
         // The retargeted motion is in the character's space: metres, Y up.
         let up = crate::stage::UpChoice::Fixed(crate::analysis::UpAxis::Y);
         let character = crate::stage::Character::new(motion, index, up, mode)

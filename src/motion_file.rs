@@ -19,6 +19,9 @@ pub struct MotionFile {
     /// The channel values were let go (a library tile draws from its evaluator alone);
     /// opening it reads the file again.
     pub motion_dropped: bool,
+    /// The motion as opened, when this is it retargeted onto a rigged character: what the
+    /// viewer goes back to (another character, none, the up axis chosen again).
+    pub retargeted_from: Option<std::sync::Arc<MotionFile>>,
 }
 
 impl MotionFile {
@@ -35,7 +38,13 @@ impl MotionFile {
             bvh,
             warnings,
             motion_dropped: false,
+            retargeted_from: None,
         }
+    }
+
+    /// The motion as opened: this one, or the one it was retargeted from.
+    pub fn as_opened(&self) -> &MotionFile {
+        self.retargeted_from.as_deref().unwrap_or(self)
     }
 
     /// Named after the file.

@@ -220,7 +220,9 @@ fn golden_retargeted_character() {
     let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
     let path = always("cmu_jumping_jacks_animdraw.bvh");
     let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
-    let (character, _) = on.retarget(&file, 0, TranslationMode::Auto).unwrap();
+    let (character, _) = on
+        .retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
+        .unwrap();
     let options = StageOptions {
         wrap: Wrap::Clamp,
         sampling: Sampling::Nearest,
@@ -257,7 +259,9 @@ fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
     let mannequins = || stage(&path);
     let character = || {
         Stage::new(vec![
-            on.retarget(&file, 0, TranslationMode::Auto).unwrap().0,
+            on.retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
+                .unwrap()
+                .0,
         ])
     };
     for (what, make, copies) in [
@@ -296,4 +300,30 @@ fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
             "{what}: {differ} pixels differ between CPU and GPU FK (at most {allowed})"
         );
     }
+}
+
+#[test]
+fn a_characters_onion_skin_is_its_skeleton() {
+    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
+    let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
+    let path = always("cmu_jumping_jacks_animdraw.bvh");
+    let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
+    let (character, _) = on
+        .retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
+        .unwrap();
+    let mut stage = Stage::new(vec![character]);
+    let options = StageOptions {
+        onion: Some(kinema::stage::OnionSkin::default()),
+        ..StageOptions::default()
+    };
+    stage.build(1.0, &options);
+    assert_eq!(
+        stage.bodies().len(),
+        1,
+        "the character itself, with its mesh"
+    );
+    assert!(
+        !stage.ghost_bones().is_empty(),
+        "its ghosts: translucent bones"
+    );
 }

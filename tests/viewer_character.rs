@@ -64,6 +64,18 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
         Some(&Some("hand.l".to_owned()))
     );
 
+    // Shown again (the up axis chosen anew, as an edit or undo does): from the motion as
+    // opened, not the retargeted one retargeted again.
+    harness
+        .state_mut()
+        .set_up_choice(0, kinema::stage::UpChoice::Auto);
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().stage.characters[0].name(),
+        "cmu_jumping_jacks_animdraw.bvh on kaykit_mannequin.glb"
+    );
+    harness.get_by_label("Unmatched: root, wrist.l, hand.r");
+
     // None: back to the motion's own skeleton.
     harness.get_by_label("None").click();
     harness.run_steps(2);

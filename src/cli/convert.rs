@@ -107,12 +107,16 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
     }
     if args.trim.is_some()
         || args.fps.is_some()
-        || args.scale.is_some()
         || args.units.is_some()
         || args.up.is_some()
+        || args.translation.is_some()
+        || !args.rename.is_empty()
+        || args.no_mesh
     {
         bail!(
-            "--onto takes the whole motion as it is: convert it first for --trim, --fps, --scale, --units or --up"
+            "--onto takes the whole motion as it is, onto the character's own mesh: convert it \
+             first for --trim, --fps, --units, --up, --translation or --rename (--from-units, \
+             --scale and --from-up say what the motion is in)"
         );
     }
     let Some(bvh) = super::open_or_report(&args.input) else {
@@ -120,7 +124,13 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
     };
     let character = crate::character::open(character_path)?;
     let fixes = crate::character::saved_fixes(character_path);
-    let retargeted = kinema_core::retarget::retarget(&bvh, &character, &fixes)
+    let lengths = match (args.scale, args.from_units) {
+        (Some(scale), _) => SourceLengths::Scale(scale),
+        (None, Some(units)) => SourceLengths::Units(units.into()),
+        (None, None) => SourceLengths::Guess,
+    };
+    let source = (lengths, args.from_up);
+    let retargeted = kinema_core::retarget::retarget_from(&bvh, source, &character, &fixes)
         .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;
     let name = args
         .input

@@ -236,7 +236,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let character = match &args.character {
         Some(path) => {
             crate::character::OnCharacter::open(path)?
-                .retarget(&file, 0, mode)?
+                .retarget(&file, 0, args.up, mode)?
                 .0
         }
         None => Character::new(file, 0, args.up, mode)

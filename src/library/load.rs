@@ -48,6 +48,7 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         bvh,
         warnings,
         motion_dropped,
+        retargeted_from,
     } = MotionFile::from_path(path.to_owned(), open(path).map_err(|e| e.to_string())?);
     let rig = Rig::new(bvh.skeleton(), bvh.motion()).map_err(|e| inconsistent(&e))?;
     // Guessed once, before the travel is held (which does not change it).
@@ -58,6 +59,7 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         bvh: hold_roots_in_place(bvh, up).map_err(|e| inconsistent(&e))?,
         warnings,
         motion_dropped,
+        retargeted_from,
     };
     let mut character = Character::new(file, index, UpChoice::Fixed(up), TranslationMode::Auto)
         .map_err(|e| inconsistent(&e))?;

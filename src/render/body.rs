@@ -74,10 +74,9 @@ impl BodyPipelines {
                 module: &module,
                 entry: ("vs_body", "fs_mesh"),
                 buffers: &buffers,
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
+                // Both faces: a character's double-sided parts (hair, capes) and its mirrored
+                // rigid parts (their winding turned inside out) show as its file means them.
+                primitive: wgpu::PrimitiveState::default(),
                 depth_write: true,
                 target: Some(color_format.into()),
             },
@@ -167,6 +166,12 @@ impl BodyBuffers {
         let mut instances = Vec::with_capacity(bodies.len());
         for body in bodies.iter().filter(|body| !body.mesh.indices.is_empty()) {
             let first_world = match body.worlds {
+                // One frame's bodies are posed one way (the stage's one posing decision):
+                // the world matrices bound are the CPU's list or GPU FK's, never both.
+                BodyWorlds::Listed(_) if gpu_worlds.is_some() => {
+                    debug_assert!(false, "bodies posed on the CPU and the GPU in one frame");
+                    continue;
+                }
                 BodyWorlds::Listed(worlds) => {
                     let first = self.world_scratch.len() as u32;
                     self.world_scratch.extend_from_slice(worlds);

@@ -42,7 +42,7 @@ pub(super) fn build_figures(
             .selected
             .filter(|(c, _)| *c == index && copy == 0)
             .map(|(_, point)| point);
-        let as_body = character.draws_as_body(options.look.bones);
+        let as_body = !output.skeletons_only && character.draws_as_body(options.look.bones);
         let colors = character.colors_in(options.look.theme);
         append_instances(
             &SkeletonDraw {

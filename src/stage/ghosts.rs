@@ -6,7 +6,6 @@ use std::ops::{Range, RangeInclusive};
 
 use glam::Vec3;
 
-use super::look::{BoneStyle, Look};
 use super::{Character, Moment, Stage, StageOptions, build_figures};
 use crate::render::{ContactShadow, MeshInstance};
 
@@ -73,7 +72,6 @@ impl Stage {
         let single = StageOptions {
             copies: 1,
             selected: None,
-            look: as_ghosts(options.look),
             ..options.clone()
         };
         build_figures(
@@ -115,10 +113,7 @@ impl Stage {
     ) {
         let floor = self.floor_height();
         let scratch = &mut self.ghost_scratch;
-        let options = &StageOptions {
-            look: as_ghosts(options.look),
-            ..options.clone()
-        };
+        let options = &StageOptions { ..options.clone() };
         build_figures(
             &self.characters,
             figures,
@@ -143,17 +138,5 @@ impl Stage {
                     ..*shadow
                 }));
         }
-    }
-}
-
-/// Ghosts are translucent bones: a figure drawn as a body has capsule ghosts, which read as
-/// the same figure without a translucent body's overlapping layers.
-fn as_ghosts(look: Look) -> Look {
-    match look.bones {
-        BoneStyle::Body => Look {
-            bones: BoneStyle::Capsule,
-            ..look
-        },
-        _ => look,
     }
 }

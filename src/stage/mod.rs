@@ -100,6 +100,9 @@ struct ThreadOutput {
     /// Where each figure's instances start in `bones`, `joints` and `shadows`, in build
     /// order, with its character: what one view of a single character draws.
     figure_starts: Vec<FigureStart>,
+    /// Every figure as its skeleton, never as a body: ghosts (translucent bones, drawn as
+    /// capsules where the figure is a body).
+    skeletons_only: bool,
 }
 
 impl ThreadOutput {
@@ -156,7 +159,7 @@ pub struct Stage {
     ghosts: ThreadOutput,
     /// The motion a fix replaced, drawn as a ghost over the frames it changed (the viewer).
     pub before_fix: Option<ghosts::BeforeFix>,
-    /// Where ghosts are built before they are faded into `ghosts`.
+    /// Where ghosts are built before they are faded into `ghosts` (`skeletons_only`).
     ghost_scratch: ThreadOutput,
     /// The trails of the last build, and the samples they are kept from.
     trails: TrailBuilder,
@@ -205,7 +208,10 @@ impl Stage {
             per_thread: Default::default(),
             ghosts: ThreadOutput::default(),
             before_fix: None,
-            ghost_scratch: ThreadOutput::default(),
+            ghost_scratch: ThreadOutput {
+                skeletons_only: true,
+                ..ThreadOutput::default()
+            },
             trails: TrailBuilder::default(),
             split: 0,
             copies: 1,

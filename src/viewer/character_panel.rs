@@ -60,7 +60,7 @@ impl Viewer {
         if self.character.on.is_none() {
             // Shown so far on their own skeletons: these are the motions as opened.
             self.character.sources = (self.stage.characters.iter())
-                .map(|c| (c.file.clone(), c.up_choice))
+                .map(|c| (c.file.as_opened().clone(), c.up_choice))
                 .collect();
         }
         self.character.window_open = on.is_some();
@@ -75,12 +75,17 @@ impl Viewer {
         index: usize,
         up: UpChoice,
     ) -> Result<Character, String> {
+        // A motion shown on a character goes back to itself (as opened) before anything.
+        let file = match &file.retargeted_from {
+            Some(opened) => (**opened).clone(),
+            None => file,
+        };
         let Some(on) = &self.character.on else {
             let name = file.name.clone();
             return Character::new(file, index, up, self.view.translation)
                 .map_err(|error| format!("{name}: inconsistent skeleton: {error}"));
         };
-        match on.retarget(&file, index, self.view.translation) {
+        match on.retarget(&file, index, up, self.view.translation) {
             Ok((character, map)) => {
                 self.character.maps.push(MotionMap {
                     motion: file.name.clone(),
@@ -100,7 +105,9 @@ impl Viewer {
     pub(super) fn files_shown(&mut self, files: &[(MotionFile, UpChoice)]) {
         self.character.maps.clear();
         if self.character.on.is_some() {
-            self.character.sources = files.to_vec();
+            self.character.sources = (files.iter())
+                .map(|(file, up)| (file.as_opened().clone(), *up))
+                .collect();
         }
     }
 

@@ -188,23 +188,11 @@ impl Role {
     }
 }
 
-/// Whether a name says left or right (`LeftHip`, `LHipJoint`, `hip.l`, `R_Hip`, `rHip`):
-/// sided hips and shoulders are legs' and arms' joints, not the torso's.
+/// Whether a name says left or right (`LeftHip`, `LHipJoint`, `hip.l`, `R_Hip`,
+/// `Bip01 L Thigh`): sided hips and shoulders are legs' and arms' joints, not the torso's.
+/// The retargeting's reading of a name decides it, so the two never disagree.
 fn is_sided(name: &str) -> bool {
-    let word = name.rsplit([':', ' ', '|']).next().unwrap_or(name);
-    let lower = word.to_ascii_lowercase();
-    if lower.contains("left") || lower.contains("right") {
-        return true;
-    }
-    let bytes = word.as_bytes();
-    let side_letter = |b: u8| matches!(b.to_ascii_lowercase(), b'l' | b'r');
-    let starts_sided = bytes.len() > 1
-        && side_letter(bytes[0])
-        && (bytes[1].is_ascii_uppercase() || matches!(bytes[1], b'_' | b'.' | b'-'));
-    let ends_sided = bytes.len() > 2
-        && side_letter(bytes[bytes.len() - 1])
-        && matches!(bytes[bytes.len() - 2], b'_' | b'.' | b'-');
-    starts_sided || ends_sided
+    crate::retarget::side_in_name(name).is_some()
 }
 
 struct Bone {

@@ -10,6 +10,7 @@ use serde_json::{Value, json};
 
 use super::GltfError;
 use super::container::{ARRAY_BUFFER, Binary};
+use super::keys::Keys;
 use crate::analysis::{Stature, Units, UpAxis, stature};
 use crate::body::{BodyMesh, mannequin};
 use crate::pose::{Rig, TranslationMode};
@@ -134,20 +135,10 @@ impl Take {
         for (joint, parent) in parents.iter().enumerate().take(joint_count) {
             let turned = parent.is_none() && turn != Quat::IDENTITY;
             if !rig.rotation_channels(joint).is_empty() || (turned && !frames.is_empty()) {
-                let mut previous = Quat::IDENTITY;
-                let track = frames
-                    .iter()
-                    .map(|values| {
-                        let mut rotation = root_turn(joint) * rig.local_rotation(joint, values);
-                        // Neighbouring keys in one hemisphere: LINEAR then turns the short way
-                        // in every player, not only those that check.
-                        if rotation.dot(previous) < 0.0 {
-                            rotation = -rotation;
-                        }
-                        previous = rotation;
-                        rotation
-                    })
-                    .collect();
+                let track = super::keys::continuous(
+                    (frames.iter())
+                        .map(|values| root_turn(joint) * rig.local_rotation(joint, values)),
+                );
                 rotations.push((joint, track));
             }
             if rig.position_columns(joint).iter().any(Option::is_some) {
@@ -283,45 +274,18 @@ impl Take {
     }
 
     fn animation(&self, binary: &mut Binary, name: &str) -> Result<Value, GltfError> {
-        let times: Vec<f32> = (0..self.frame_count)
-            .map(|f| (f as f64 * self.frame_time) as f32)
-            .collect();
-        if let Some(frame) = times.windows(2).position(|pair| pair[1] <= pair[0]) {
-            return Err(GltfError::Options(format!(
-                "frame time {} s: frames {frame} and {} fall on the same glTF time (a 32-bit float)",
-                self.frame_time,
-                frame + 1
-            )));
-        }
-        let input = binary.floats(&times, 1, "SCALAR", None, true);
-        let mut samplers = Vec::new();
-        let mut channels = Vec::new();
-        let mut add =
-            |binary: &mut Binary, node: usize, path: &str, values: Vec<f32>, width: usize| {
-                let output = binary.floats(
-                    &values,
-                    width,
-                    if width == 4 { "VEC4" } else { "VEC3" },
-                    None,
-                    false,
-                );
-                channels.push(
-                    json!({ "sampler": samplers.len(), "target": { "node": node, "path": path } }),
-                );
-                samplers
-                    .push(json!({ "input": input, "output": output, "interpolation": "LINEAR" }));
-            };
+        let mut keys = Keys::new(binary, self.frame_count, self.frame_time)?;
         for (joint, track) in &self.rotations {
             let values: Vec<f32> = track.iter().flat_map(|q| q.to_array()).collect();
             check_finite(&values, 4, &self.names[*joint], "rotation")?;
-            add(binary, *joint, "rotation", values, 4);
+            keys.add(binary, *joint, "rotation", &values);
         }
         for (joint, track) in &self.translations {
             let values: Vec<f32> = track.iter().flat_map(|t| t.to_array()).collect();
             check_finite(&values, 3, &self.names[*joint], "translation")?;
-            add(binary, *joint, "translation", values, 3);
+            keys.add(binary, *joint, "translation", &values);
         }
-        Ok(json!({ "name": name, "channels": channels, "samplers": samplers }))
+        Ok(keys.animation(name))
     }
 }
 

@@ -92,7 +92,7 @@ fn from_document(
     let skin_nodes: Vec<usize> = skin.joints().map(|node| node.index()).collect();
     let hierarchy = Hierarchy::new(&scene, &skin_nodes)?;
     let source = source_of(document);
-    let (frame_time, times) = frame_times(&scene, source.frame_time)?;
+    let (frame_time, times) = frame_times(&scene, source.frame_time, hierarchy.nodes.len())?;
 
     // glTF world → the BVH's own space: undo the up turn and the unit scale.
     let to_bvh = source.up.turn_to(UpAxis::Y).inverse().as_quat();
@@ -112,17 +112,24 @@ fn from_document(
         .iter()
         .map(|&node| rest_nodes[node])
         .collect();
-    let frames: Vec<Vec<(Vec3, Quat)>> = times
-        .iter()
-        .map(|&seconds| {
-            scene.world_at(seconds, &mut world);
-            hierarchy
-                .nodes
-                .iter()
-                .map(|&node| in_bvh(&world[node]))
-                .collect()
-        })
-        .collect();
+    let mut frames: Vec<Vec<(Vec3, Quat)>> = Vec::with_capacity(times.len());
+    for &seconds in &times {
+        scene.world_at(seconds, &mut world);
+        let pose: Vec<(Vec3, Quat)> = (hierarchy.nodes.iter())
+            .map(|&node| in_bvh(&world[node]))
+            .collect();
+        // A zero scale or a zero quaternion in the file leaves a joint nowhere.
+        if let Some(joint) = pose
+            .iter()
+            .position(|(p, q)| !p.is_finite() || !q.is_finite())
+        {
+            return Err(GltfError::Invalid(format!(
+                "node `{}` at {seconds} s has a transform that is not a number (a zero scale or a zero rotation?)",
+                scene.nodes[hierarchy.nodes[joint]].name
+            )));
+        }
+        frames.push(pose);
+    }
     let bvh = hierarchy.to_bvh(&scene, &rest_nodes, &rest, &frames, frame_time)?;
     check(&bvh, &frames)?;
     Ok(bvh)
@@ -130,7 +137,18 @@ fn from_document(
 
 /// The frame time and each frame's time: kinema's own frame time where the file says it,
 /// else the smallest step between distinct key times.
-fn frame_times(scene: &Scene, frame_time: Option<f64>) -> Result<(f64, Vec<f32>), GltfError> {
+/// Keys closer than this are one key written twice (f32 times of separate tracks differ in
+/// their last bits), not a rate of 10 kHz.
+const SMALLEST_STEP: f64 = 1e-4;
+
+/// Most joint-frames an import makes (about 0.5 GB of poses and channel values).
+const MAX_JOINT_FRAMES: usize = 10_000_000;
+
+fn frame_times(
+    scene: &Scene,
+    frame_time: Option<f64>,
+    joint_count: usize,
+) -> Result<(f64, Vec<f32>), GltfError> {
     let keys = scene.key_times();
     let (Some(&first), Some(&last)) = (keys.first(), keys.last()) else {
         return Err(GltfError::Invalid("the animation has no keys".to_owned()));
@@ -138,7 +156,7 @@ fn frame_times(scene: &Scene, frame_time: Option<f64>) -> Result<(f64, Vec<f32>)
     let smallest = keys
         .windows(2)
         .map(|pair| f64::from(pair[1] - pair[0]))
-        .filter(|step| *step > 1e-6)
+        .filter(|step| *step > SMALLEST_STEP)
         .fold(f64::INFINITY, f64::min);
     let step = frame_time.unwrap_or(if smallest.is_finite() {
         smallest
@@ -147,9 +165,9 @@ fn frame_times(scene: &Scene, frame_time: Option<f64>) -> Result<(f64, Vec<f32>)
     });
     let duration = f64::from(last - first);
     let count = (duration / step + 1e-3).floor() as usize + 1;
-    if count > MAX_FRAMES {
+    if count > MAX_FRAMES || count.saturating_mul(joint_count.max(1)) > MAX_JOINT_FRAMES {
         return Err(GltfError::Invalid(format!(
-            "the animation's keys are {step} s apart over {duration} s: {count} frames, more than {MAX_FRAMES}"
+            "the animation's keys are {step} s apart over {duration} s: {count} frames of {joint_count} joints, more than kinema reads ({MAX_FRAMES} frames, {MAX_JOINT_FRAMES} joint-frames)"
         )));
     }
     let times = (0..count)

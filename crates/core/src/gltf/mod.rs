@@ -7,6 +7,7 @@ mod check;
 pub(crate) mod container;
 mod export;
 mod import;
+pub(crate) mod keys;
 mod scene;
 
 use std::ops::Range;

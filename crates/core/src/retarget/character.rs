@@ -197,6 +197,16 @@ impl RiggedCharacter {
                     }
                     (None, None) => continue,
                 };
+                // Every attribute of a primitive has one entry per vertex (the spec's rule,
+                // which a broken file may not keep).
+                if normals.len() != positions.len() || weights.len() != positions.len() {
+                    return Err(RetargetError::Read(format!(
+                        "a mesh of the character has {} positions but {} normals and {} joint weights",
+                        positions.len(),
+                        normals.len(),
+                        weights.len()
+                    )));
+                }
                 for (v, position) in positions.iter().enumerate() {
                     let (position, normal) = match &rigid {
                         Some((_, to_bind)) => (
@@ -216,8 +226,16 @@ impl RiggedCharacter {
                     body.weights.push(weights[v].1);
                     body.colors.push(color[v]);
                 }
+                // An index past the primitive's vertices is refused below; one past u32
+                // saturates there too, rather than wrap onto another primitive's vertex.
                 match reader.read_indices() {
-                    Some(indices) => body.indices.extend(indices.into_u32().map(|i| first + i)),
+                    Some(indices) => body.indices.extend(indices.into_u32().map(|i| {
+                        if i < positions.len() as u32 {
+                            first + i
+                        } else {
+                            u32::MAX
+                        }
+                    })),
                     None => body
                         .indices
                         .extend((0..positions.len() as u32).map(|i| first + i)),

@@ -21,8 +21,8 @@ mod solve;
 mod write;
 
 pub use character::RiggedCharacter;
-pub use names::{Side, Slot, all_slots};
-pub use solve::{Retargeted, retarget};
+pub use names::{Side, Slot, all_slots, side_in_name};
+pub use solve::{Retargeted, retarget, retarget_from};
 pub use write::write_onto;
 
 use std::collections::BTreeMap;

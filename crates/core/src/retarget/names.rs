@@ -5,7 +5,7 @@
 //! `upperarm.l`), 3ds Max (`Bip01 L Thigh`), `Model_` prefixes and any case.
 //!
 //! How it works: a name loses its namespace or prefix, its side (left/right, `L`/`R` before
-//! or after a separator) and its separators and trailing digits; what is left ("upleg",
+//! or after a separator) and its separators and digits at either end; what is left ("upleg",
 //! "forearm", "spine") names a part. Along each limb, a part already taken by a joint above
 //! moves the next one down the chain (Biovision's and SMPL's `LeftShoulder` below a collar is
 //! the upper arm; KayKit's `hand.l` below `wrist.l` has no slot). The spine is structural:
@@ -127,27 +127,33 @@ fn parse(name: &str) -> (String, Option<Side>) {
                 .map(|(_, t)| *t)
                 .collect();
         } else {
-            // `LHipJoint`, `RShoulder`, `lShldr`: a capital L or R before a capital letter.
-            let original = word.trim_start_matches(|c: char| !c.is_ascii_alphabetic());
-            let bytes = original.as_bytes();
-            if bytes.len() > 2
-                && matches!(bytes[0], b'L' | b'R' | b'l' | b'r')
-                && bytes[1].is_ascii_uppercase()
+            // `LHipJoint`, `RShoulder`, `lShldr`: a capital L or R before a capital letter, in
+            // the name as written (its case), past the prefix taken off. `to_ascii_lowercase`
+            // keeps every byte where it was, so one offset serves both.
+            let cased = &word.as_bytes()[lower.len() - rest.len()..];
+            if let Some(at) = cased.iter().position(u8::is_ascii_alphabetic)
+                && cased.len() > at + 2
+                && matches!(cased[at], b'L' | b'R' | b'l' | b'r')
+                && cased[at + 1].is_ascii_uppercase()
             {
-                side = Some(if bytes[0].eq_ignore_ascii_case(&b'l') {
+                side = Some(if cased[at].eq_ignore_ascii_case(&b'l') {
                     Side::Left
                 } else {
                     Side::Right
                 });
-                core = core[1..].to_owned();
+                // An ASCII letter: a character boundary on both sides.
+                core.remove(at);
             }
         }
     }
     let core: String = core.chars().filter(|c| c.is_ascii_alphanumeric()).collect();
-    let core = core
-        .trim_end_matches(|c: char| c.is_ascii_digit())
-        .to_owned();
+    let core = core.trim_matches(|c: char| c.is_ascii_digit()).to_owned();
     (core, side)
+}
+
+/// The side a joint's name says, if any.
+pub fn side_in_name(name: &str) -> Option<Side> {
+    parse(name).1
 }
 
 fn part_of(name: &str) -> Option<Part> {
@@ -353,6 +359,19 @@ mod tests {
             part_of("LHipJoint"),
             None,
             "CMU's pelvis side bone is no slot"
+        );
+        assert_eq!(
+            part_of("Model_LThigh"),
+            Some(Part::Limb(Slot::UpperLeg(Side::Left)))
+        );
+        // Not ASCII, or a digit first: no panic, and no letter lost from the wrong place.
+        assert_eq!(
+            part_of("éLArm"),
+            Some(Part::Limb(Slot::UpperArm(Side::Left)))
+        );
+        assert_eq!(
+            part_of("1LThigh"),
+            Some(Part::Limb(Slot::UpperLeg(Side::Left)))
         );
         assert_eq!(part_of("Hips"), Some(Part::Hips));
         assert_eq!(part_of("pelvis"), Some(Part::Hips));

@@ -76,8 +76,19 @@ fn frame(up: Vec3, left: Vec3) -> Option<Mat3> {
     Some(Mat3::from_cols(left, up, left.cross(up)))
 }
 
+/// `motion` on `character`, its units and up axis guessed.
 pub fn retarget(
     motion: &Bvh,
+    character: &RiggedCharacter,
+    fixes: &MapFixes,
+) -> Result<Retargeted, RetargetError> {
+    retarget_from(motion, (SourceLengths::Guess, None), character, fixes)
+}
+
+/// `motion`, in the units and with the up axis given (`None`: guessed), on `character`.
+pub fn retarget_from(
+    motion: &Bvh,
+    (lengths, up): (SourceLengths, Option<UpAxis>),
     character: &RiggedCharacter,
     fixes: &MapFixes,
 ) -> Result<Retargeted, RetargetError> {
@@ -98,7 +109,7 @@ pub fn retarget(
     }
     // The motion in the character's space: metres, Y up, as the glTF export has it.
     let mode = TranslationMode::Auto;
-    let conversion = conversion(&rig, motion.motion(), mode, SourceLengths::Guess, None)?;
+    let conversion = conversion(&rig, motion.motion(), mode, lengths, up)?;
     let turn = conversion.source_up.turn_to(UpAxis::Y).as_quat();
     let scale = conversion.scale;
     let mut pose = rig.new_pose();
@@ -255,7 +266,7 @@ fn alignments(
     aligned
 }
 
-/// Hip to ankle, averaged over the legs both skeletons have.
+/// Hip to ankle, averaged over the skeleton's legs that have all three joints.
 fn leg_length(
     slots: &std::collections::BTreeMap<Slot, usize>,
     rest: &[(Vec3, Quat)],

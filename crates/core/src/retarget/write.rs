@@ -11,6 +11,7 @@ use super::{RetargetError, Retargeted, RiggedCharacter};
 use crate::edit::WorstMiss;
 use crate::gltf::Scene;
 use crate::gltf::container::{self, Binary};
+use crate::gltf::keys::{Keys, continuous};
 
 /// The `.glb` of `character` animated by `retargeted`, as an animation named `name`.
 pub fn write_onto(
@@ -31,48 +32,33 @@ pub fn write_onto(
         accessors: take_array(&mut document, "accessors"),
     };
     let locals = node_locals(character, retargeted);
-    let frame_count = retargeted.frames.len();
-    let times: Vec<f32> = (0..frame_count)
-        .map(|f| (f as f64 * retargeted.frame_time) as f32)
-        .collect();
-    let input = binary.floats(&times, 1, "SCALAR", None, true);
-    let mut channels = Vec::new();
-    let mut samplers = Vec::new();
+    let mut keys = Keys::new(&mut binary, retargeted.frames.len(), retargeted.frame_time)?;
     for (joint, &node) in character.hierarchy.nodes.iter().enumerate() {
         let rest = &character.scene.nodes[node];
         let track = &locals[joint];
-        let mut previous = Quat::IDENTITY;
-        let rotations: Vec<f32> = track
+        let rotations: Vec<f32> = continuous(track.iter().map(|(_, rotation)| *rotation))
             .iter()
-            .flat_map(|(_, rotation)| {
-                let rotation = if rotation.dot(previous) < 0.0 {
-                    -*rotation
-                } else {
-                    *rotation
-                };
-                previous = rotation;
-                rotation.to_array()
-            })
+            .flat_map(|rotation| rotation.to_array())
             .collect();
-        let mut add =
-            |binary: &mut Binary, path: &str, values: &[f32], kind: &str, width: usize| {
-                let output = binary.floats(values, width, kind, None, false);
-                channels.push(
-                    json!({ "sampler": samplers.len(), "target": { "node": node, "path": path } }),
-                );
-                samplers
-                    .push(json!({ "input": input, "output": output, "interpolation": "LINEAR" }));
-            };
-        add(&mut binary, "rotation", &rotations, "VEC4", 4);
+        keys.add(&mut binary, node, "rotation", &rotations);
         let moves = track
             .iter()
             .any(|(t, _)| t.distance(rest.translation) > 1e-6);
         if moves {
             let translations: Vec<f32> = track.iter().flat_map(|(t, _)| t.to_array()).collect();
-            add(&mut binary, "translation", &translations, "VEC3", 3);
+            keys.add(&mut binary, node, "translation", &translations);
+        }
+        // An animated node may not have a `matrix` (the spec): the same rest pose as TRS.
+        let json_node = &mut document["nodes"][node];
+        if let Some(object) = json_node.as_object_mut()
+            && object.remove("matrix").is_some()
+        {
+            object.insert("translation".into(), json!(rest.translation.to_array()));
+            object.insert("rotation".into(), json!(rest.rotation.to_array()));
+            object.insert("scale".into(), json!(rest.scale.to_array()));
         }
     }
-    document["animations"] = json!([{ "name": name, "channels": channels, "samplers": samplers }]);
+    document["animations"] = json!([keys.animation(name)]);
     document["bufferViews"] = json!(binary.views);
     document["accessors"] = json!(binary.accessors);
     let bytes = container::glb(document, binary.bytes);
