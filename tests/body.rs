@@ -213,16 +213,21 @@ fn zero_length_and_nan_bones_draw_no_nan() {
     );
 }
 
-#[test]
-fn golden_retargeted_character() {
-    // KayKit (vendored, CC0) doing the sample's jumping jacks, arms out.
+/// KayKit's mannequin (vendored, CC0) doing the sample's jumping jacks.
+fn kaykit_doing_jacks() -> Character {
     let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
     let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
     let path = always("cmu_jumping_jacks_animdraw.bvh");
     let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
-    let (character, _) = on
-        .retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
-        .unwrap();
+    on.retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
+        .unwrap()
+        .0
+}
+
+#[test]
+fn golden_retargeted_character() {
+    // Arms out, at frame 20.
+    let character = kaykit_doing_jacks();
     let options = StageOptions {
         wrap: Wrap::Clamp,
         sampling: Sampling::Nearest,
@@ -252,18 +257,9 @@ fn differing(a: &Image, b: &Image) -> usize {
 
 #[test]
 fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
-    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
-    let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
     let path = always("cmu_jumping_jacks_animdraw.bvh");
-    let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
     let mannequins = || stage(&path);
-    let character = || {
-        Stage::new(vec![
-            on.retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
-                .unwrap()
-                .0,
-        ])
-    };
+    let character = || Stage::new(vec![kaykit_doing_jacks()]);
     for (what, make, copies) in [
         ("9 mannequins", &mannequins as &dyn Fn() -> Stage, 9),
         ("a retargeted character", &character, 1),
@@ -304,13 +300,7 @@ fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
 
 #[test]
 fn a_characters_onion_skin_is_its_skeleton() {
-    let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
-    let on = kinema::character::OnCharacter::open(&kaykit).unwrap();
-    let path = always("cmu_jumping_jacks_animdraw.bvh");
-    let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
-    let (character, _) = on
-        .retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)
-        .unwrap();
+    let character = kaykit_doing_jacks();
     let mut stage = Stage::new(vec![character]);
     let options = StageOptions {
         onion: Some(kinema::stage::OnionSkin::default()),
