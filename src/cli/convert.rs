@@ -124,12 +124,7 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
     };
     let character = crate::character::open(character_path)?;
     let fixes = crate::character::saved_fixes(character_path);
-    let lengths = match (args.scale, args.from_units) {
-        (Some(scale), _) => SourceLengths::Scale(scale),
-        (None, Some(units)) => SourceLengths::Units(units.into()),
-        (None, None) => SourceLengths::Guess,
-    };
-    let source = (lengths, args.from_up);
+    let source = (source_lengths(args), args.from_up);
     let retargeted = kinema_core::retarget::retarget_from(&bvh, source, &character, &fixes)
         .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;
     let name = args
@@ -177,17 +172,12 @@ fn run_gltf(args: &ConvertArgs, format: GltfFormat) -> anyhow::Result<ExitCode> 
     let Some(bvh) = super::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
-    let lengths = match (args.scale, args.from_units) {
-        (Some(scale), _) => SourceLengths::Scale(scale),
-        (None, Some(units)) => SourceLengths::Units(units.into()),
-        (None, None) => SourceLengths::Guess,
-    };
     let options = GltfOptions {
         trim: args.trim.map(|range| range.start..range.end_exclusive),
         fps: args.fps,
         renames: renames(args)?,
         translation: args.translation.map_or(TranslationMode::Auto, Into::into),
-        lengths,
+        lengths: source_lengths(args),
         up: args.from_up,
         mesh: !args.no_mesh,
         format,
@@ -227,6 +217,16 @@ fn run_gltf(args: &ConvertArgs, format: GltfFormat) -> anyhow::Result<ExitCode> 
         args.input.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the input's lengths are in, for a glTF output or `--onto`: `--scale` metres per unit,
+/// `--from-units`, or the guess.
+fn source_lengths(args: &ConvertArgs) -> SourceLengths {
+    match (args.scale, args.from_units) {
+        (Some(scale), _) => SourceLengths::Scale(scale),
+        (None, Some(units)) => SourceLengths::Units(units.into()),
+        (None, None) => SourceLengths::Guess,
+    }
 }
 
 fn renames(args: &ConvertArgs) -> anyhow::Result<Vec<(String, String)>> {

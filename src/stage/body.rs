@@ -15,7 +15,7 @@ use kinema_core::retarget::RiggedCharacter;
 
 use crate::analysis::Bounds;
 use crate::pose::{Pose, Rig, TranslationMode};
-use crate::render::SkinMatrix;
+use crate::render::{BodyDraw, BodyWorlds, SkinMatrix};
 
 #[derive(Debug)]
 pub struct BodyModel {
@@ -128,6 +128,24 @@ impl BodyModel {
     /// under white light, the mannequin in the skeleton's tint.
     pub fn color(&self, tint: [u8; 4]) -> [u8; 4] {
         if self.own_colors { [255; 4] } else { tint }
+    }
+
+    /// This body drawn standing at `display` (display from file, rows) with its joints'
+    /// world matrices at `worlds`, in `color` (`BodyModel::color`).
+    pub fn draw<'a>(
+        &'a self,
+        display: [[f32; 4]; 3],
+        worlds: BodyWorlds<'a>,
+        color: [u8; 4],
+    ) -> BodyDraw<'a> {
+        BodyDraw {
+            key: self.key,
+            mesh: &self.mesh,
+            binds: &self.binds,
+            display,
+            worlds,
+            color,
+        }
     }
 
     /// `pose`'s joints' world matrices (file space), one per joint, onto `out`. A joint whose

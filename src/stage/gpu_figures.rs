@@ -333,14 +333,8 @@ impl GpuStage {
                     return None;
                 }
                 let body = character.body();
-                Some(BodyDraw {
-                    key: body.key,
-                    mesh: &body.mesh,
-                    binds: &body.binds,
-                    display: figure.display,
-                    worlds: BodyWorlds::OnGpu(figure.first_world),
-                    color: body.color(character.colors_in(options.look.theme).bone),
-                })
+                let color = body.color(character.colors_in(options.look.theme).bone);
+                Some(body.draw(figure.display, BodyWorlds::OnGpu(figure.first_world), color))
             })
             .collect()
     }

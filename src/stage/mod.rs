@@ -326,16 +326,8 @@ impl Stage {
             let figure = output.bodies[index];
             let end =
                 (output.bodies.get(index + 1)).map_or(output.worlds.len(), |next| next.first_world);
-            let character = &self.characters[figure.character];
-            let body = character.body();
-            BodyDraw {
-                key: body.key,
-                mesh: &body.mesh,
-                binds: &body.binds,
-                display: figure.display,
-                worlds: BodyWorlds::Listed(&output.worlds[figure.first_world..end]),
-                color: figure.color,
-            }
+            let worlds = BodyWorlds::Listed(&output.worlds[figure.first_world..end]);
+            (self.characters[figure.character].body()).draw(figure.display, worlds, figure.color)
         })
     }
 

@@ -14,7 +14,7 @@ use glam::{Affine3A, Quat, Vec3};
 use kinema_bvh::{Axis, Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton};
 
 use super::GltfError;
-use super::scene::Scene;
+use super::scene::{Scene, placed};
 use crate::analysis::UpAxis;
 use crate::edit::WorstMiss;
 use crate::pose::{Rig, TranslationMode, euler};
@@ -98,7 +98,7 @@ fn from_document(
     let to_bvh = source.up.turn_to(UpAxis::Y).inverse().as_quat();
     let scale = 1.0 / source.metres_per_unit;
     let in_bvh = |world: &Affine3A| -> (Vec3, Quat) {
-        let (_, rotation, translation) = world.to_scale_rotation_translation();
+        let (translation, rotation) = placed(world);
         (
             to_bvh * (scale * translation),
             (to_bvh * rotation).normalize(),

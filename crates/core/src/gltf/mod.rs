@@ -18,7 +18,7 @@ pub(crate) use export::conversion;
 pub use export::{Conversion, SourceLengths, UNKNOWN_UNITS_HEIGHT_M};
 pub(crate) use import::{Hierarchy, check as check_bvh_against};
 pub use import::{import, import_file};
-pub use scene::{Property, Scene, SceneNode, Track};
+pub use scene::{Property, Scene, SceneNode, Track, placed};
 
 use crate::analysis::UpAxis;
 use crate::edit::{self, ConvertError, ConvertOptions};

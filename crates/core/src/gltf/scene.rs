@@ -154,6 +154,13 @@ impl Scene {
     }
 }
 
+/// Where `transform` puts its origin and how it turns (normalized), without its scale: a
+/// joint's world transform as a BVH has it, whose joints are rigid.
+pub fn placed(transform: &Affine3A) -> (Vec3, Quat) {
+    let (_, rotation, translation) = transform.to_scale_rotation_translation();
+    (translation, rotation.normalize())
+}
+
 fn parents_first(nodes: &[SceneNode]) -> Result<Vec<usize>, GltfError> {
     let mut children = vec![Vec::new(); nodes.len()];
     let mut stack = Vec::new();

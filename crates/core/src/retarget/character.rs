@@ -12,7 +12,7 @@ use glam::{Affine3A, Mat4, Quat, Vec2, Vec3};
 
 use super::RetargetError;
 use crate::body::BodyMesh;
-use crate::gltf::{Hierarchy, Scene};
+use crate::gltf::{Hierarchy, Scene, placed};
 
 /// The most vertices a character may bring: a few hundred thousand is a detailed game
 /// character; more is not a character to preview.
@@ -100,12 +100,13 @@ impl RiggedCharacter {
     /// Each joint's world position and rotation at rest.
     pub fn rest_joints(&self) -> Vec<(Vec3, Quat)> {
         (self.hierarchy.nodes.iter())
-            .map(|&node| {
-                let (_, rotation, translation) =
-                    self.rest_nodes[node].to_scale_rotation_translation();
-                (translation, rotation.normalize())
-            })
+            .map(|&node| placed(&self.rest_nodes[node]))
             .collect()
+    }
+
+    /// Each node's world position and rotation at rest.
+    pub(super) fn rest_placed_nodes(&self) -> Vec<(Vec3, Quat)> {
+        self.rest_nodes.iter().map(placed).collect()
     }
 
     fn joint_of_node(&self, node: usize) -> Option<usize> {
@@ -254,8 +255,8 @@ impl RiggedCharacter {
 
 /// The rotation and translation of `transform`, without its scale.
 fn rigid(transform: &Affine3A) -> Affine3A {
-    let (_, rotation, translation) = transform.to_scale_rotation_translation();
-    Affine3A::from_rotation_translation(rotation.normalize(), translation)
+    let (translation, rotation) = placed(transform);
+    Affine3A::from_rotation_translation(rotation, translation)
 }
 
 /// Weights summing to 1 (RobotExpressive's hands sum to up to 1.75); none: all to the first.

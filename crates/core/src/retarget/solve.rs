@@ -8,7 +8,7 @@ use super::names::{Side, Slot};
 use super::{JointMap, MapFixes, RetargetError, RiggedCharacter};
 use crate::analysis::UpAxis;
 use crate::analysis::lint::floor_from_lowest;
-use crate::gltf::{SourceLengths, check_bvh_against, conversion};
+use crate::gltf::{SourceLengths, check_bvh_against, conversion, placed};
 use crate::pose::{Rig, TranslationMode};
 
 /// The motion on the character's skeleton.
@@ -118,7 +118,7 @@ pub fn retarget_from(
         pose.world_from_point[..rig.joint_count()]
             .iter()
             .map(|world| {
-                let (_, rotation, translation) = world.to_scale_rotation_translation();
+                let (translation, rotation) = placed(world);
                 (turn * (scale * translation), (turn * rotation).normalize())
             })
             .collect()
@@ -150,12 +150,7 @@ pub fn retarget_from(
         .collect();
     keep_feet_on_the_floor(&mut frames, &target_rest);
 
-    let rest_nodes: Vec<(Vec3, Quat)> = (character.rest_nodes.iter())
-        .map(|world| {
-            let (_, rotation, translation) = world.to_scale_rotation_translation();
-            (translation, rotation.normalize())
-        })
-        .collect();
+    let rest_nodes = character.rest_placed_nodes();
     let frame_time = motion.motion().frame_time();
     let bvh = character.hierarchy.to_bvh(
         &character.scene,

@@ -9,9 +9,9 @@ use serde_json::{Value, json};
 
 use super::{RetargetError, Retargeted, RiggedCharacter};
 use crate::edit::WorstMiss;
-use crate::gltf::Scene;
 use crate::gltf::container::{self, Binary};
 use crate::gltf::keys::{Keys, continuous};
+use crate::gltf::{Scene, placed};
 
 /// The `.glb` of `character` animated by `retargeted`, as an animation named `name`.
 pub fn write_onto(
@@ -112,9 +112,8 @@ fn node_locals(character: &RiggedCharacter, retargeted: &Retargeted) -> Vec<Vec<
                     let (position, rotation) = frame[joint];
                     let local =
                         parent.inverse() * Affine3A::from_rotation_translation(rotation, position);
-                    let (_, local_rotation, local_translation) =
-                        local.to_scale_rotation_translation();
-                    locals[joint].push((local_translation, local_rotation.normalize()));
+                    let (local_translation, local_rotation) = placed(&local);
+                    locals[joint].push((local_translation, local_rotation));
                     parent
                         * Affine3A::from_scale_rotation_translation(
                             rest.scale,
