@@ -35,6 +35,7 @@ mod number;
 mod reader;
 mod trailing;
 mod warning;
+mod whitespace;
 mod writer;
 
 pub use error::{Found, LoadError, ParseError, ParseErrorKind};

@@ -2,6 +2,8 @@
 //!
 //! Rows are not lines: exporters wrap long rows, so values are read as one stream and cut
 //! into rows afterwards. Large inputs are split at a line break and scanned on two threads.
+//! The scan does not count lines as it goes: a chunk's lines are counted at its end in one
+//! vectorised pass, and the line of an error counted back from the chunk's start.
 //!
 //! How it works: `MotionBuilder` is fed the motion text in chunks of whole lines (one chunk
 //! for an in-memory parse, many for a streaming one) and then finished, so both paths share
@@ -15,9 +17,10 @@ use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::header::MotionHeader;
 use crate::lenient::implicit_joints_proven;
 use crate::model::Motion;
-use crate::number::{Scanned, scan_f32};
+use crate::number::{Scanned, scan_common_f32, scan_f32};
 use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
 use crate::warning::{Warning, WarningKind};
+use crate::whitespace::{BLOCK, whitespace_mask};
 
 /// Where a chunk of motion text begins: its first line and that line's start, which may lie
 /// before the chunk (the motion header's last line).
@@ -48,59 +51,84 @@ pub(crate) fn scan_values(
     out: &mut Vec<f32>,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
-    let mut line = start.line;
-    let mut line_start = start.line_start;
-    let mut i = 0;
-    let len = bytes.len();
-    loop {
-        while i < len {
-            let byte = bytes[i];
-            if byte == b' ' || byte == b'\t' {
-                i += 1;
-            } else if byte == b'\n' {
-                i += 1;
-                line += 1;
-                line_start = i;
-            } else if byte == b'\r' {
-                i += 1;
-                if bytes.get(i) != Some(&b'\n') {
-                    line += 1;
-                    line_start = i;
-                }
-            } else if byte == 0x0b || byte == 0x0c {
-                i += 1;
-            } else {
-                break;
+    // A chunk starts a line, so its first byte starts a token unless it is whitespace.
+    let mut whitespace_before = 1u64;
+    for block in (0..bytes.len()).step_by(BLOCK) {
+        let whitespace = whitespace_mask(bytes, block);
+        let mut token_starts = !whitespace & ((whitespace << 1) | whitespace_before);
+        whitespace_before = whitespace >> (BLOCK - 1);
+        while token_starts != 0 {
+            let at = block + token_starts.trailing_zeros() as usize;
+            token_starts &= token_starts - 1;
+            if let Some((value, _)) = scan_common_f32(bytes, at) {
+                out.push(value);
+                continue;
             }
-        }
-        if i >= len {
-            return Ok(line);
-        }
-        let (scanned, end) = scan_f32(bytes, i);
-        match scanned {
-            Scanned::Value(value) => out.push(value),
-            Scanned::NotANumber => {
-                return Err(value_error(bytes, line, line_start, i, end));
-            }
-            Scanned::OutOfRange => {
-                out.push(f32::NAN);
-                if non_finite.is_none() {
-                    *non_finite = Some(first_non_finite(bytes, line, line_start, i, end));
+            // Any other spelling; a token is a whole run of non-whitespace either way.
+            let (scanned, end) = scan_f32(bytes, at);
+            match scanned {
+                Scanned::Value(value) => out.push(value),
+                Scanned::NotANumber => return Err(value_error(bytes, start, at, end)),
+                Scanned::OutOfRange => {
+                    out.push(f32::NAN);
+                    if non_finite.is_none() {
+                        *non_finite = Some(first_non_finite(bytes, start, at, end));
+                    }
                 }
             }
         }
-        i = end;
     }
+    Ok(start.line + line_breaks(bytes))
+}
+
+/// Line breaks in `bytes`: each LF, and each CR not followed by an LF (a CRLF is one break,
+/// an old Mac file's lone CR another). A CR that ends `bytes` counts: chunks are cut after
+/// whole line breaks only (`after_last_line_break`).
+///
+/// Counted in runs of 255 into a byte-wide sum, with `&` and `|` rather than `&&` and `||`, so
+/// that the compiler compares and adds 16 bytes at a time.
+pub(crate) fn line_breaks(bytes: &[u8]) -> usize {
+    let Some(&last) = bytes.last() else {
+        return 0;
+    };
+    if !bytes.contains(&b'\r') {
+        return bytes
+            .chunks(255)
+            .map(|run| {
+                run.iter()
+                    .fold(0u8, |sum, &byte| sum + u8::from(byte == b'\n'))
+            })
+            .map(usize::from)
+            .sum();
+    }
+    // Each byte with the one after it; the last byte has none.
+    let pairs = bytes.len() - 1;
+    let mut breaks = usize::from(last == b'\n' || last == b'\r');
+    for from in (0..pairs).step_by(255) {
+        let to = (from + 255).min(pairs);
+        let run = bytes[from..to].iter().zip(&bytes[from + 1..=to]);
+        let sum = run.fold(0u8, |sum, (&byte, &next)| {
+            sum + u8::from((byte == b'\n') | ((byte == b'\r') & (next != b'\n')))
+        });
+        breaks += usize::from(sum);
+    }
+    breaks
+}
+
+/// The line of byte `at` of a chunk and the index where that line starts (the chunk's own
+/// `line_start` while `at` is still on the chunk's first line).
+fn line_of(bytes: &[u8], start: ChunkStart, at: usize) -> (usize, usize) {
+    let before = &bytes[..at];
+    let line_start = before
+        .iter()
+        .rposition(|&byte| byte == b'\n' || byte == b'\r')
+        .map_or(start.line_start, |index| index + 1);
+    (start.line + line_breaks(before), line_start)
 }
 
 #[cold]
-fn value_error(
-    bytes: &[u8],
-    line: usize,
-    line_start: usize,
-    start: usize,
-    end: usize,
-) -> ParseError {
+fn value_error(bytes: &[u8], chunk: ChunkStart, start: usize, end: usize) -> ParseError {
+    let (line, line_start) = line_of(bytes, chunk, start);
     ParseError {
         line,
         // A chunk that starts mid-line (rare) reports columns from the chunk start.
@@ -113,13 +141,8 @@ fn value_error(
 }
 
 #[cold]
-fn first_non_finite(
-    bytes: &[u8],
-    line: usize,
-    line_start: usize,
-    start: usize,
-    end: usize,
-) -> FirstNonFinite {
+fn first_non_finite(bytes: &[u8], chunk: ChunkStart, start: usize, end: usize) -> FirstNonFinite {
+    let (line, line_start) = line_of(bytes, chunk, start);
     let token = match Found::token(&bytes[start..end]) {
         Found::Token(text) => text,
         Found::EndOfLine | Found::EndOfFile => String::new(),

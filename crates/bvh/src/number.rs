@@ -1,13 +1,14 @@
 //! Number scanning: one pass that finds the end of a token and its value together.
 //!
-//! How it works: digits accumulate into a u64 mantissa and a decimal exponent. When the
-//! mantissa fits in f32's 24-bit significand and |exponent| <= 10, both `m` and `10^e` are
-//! exact in f32, so one IEEE multiply or divide gives the correctly rounded result (Clinger's
-//! fast path). Longer mantissas (up to 53 bits, |exponent| <= 22) go through f64 the same
-//! way and are rounded once more to f32, which is exact except exactly halfway between two
-//! f32s (`through_f64`). That covers nearly every value in real mocap files; anything else
-//! goes to `str::parse::<f32>`, which is correct for all inputs. Either way the result is the f32
-//! nearest to the decimal, so writing with `{}` and parsing back is exact.
+//! How it works: digits accumulate into a u64 mantissa and a decimal exponent. A mantissa of
+//! up to 53 bits with |exponent| <= 22 is multiplied in f64 by the power of ten (or its
+//! reciprocal), which lands within two f64 ulps of the decimal; rounding that to f32 gives the
+//! f32 nearest the decimal unless it lies within those ulps of a point halfway between two
+//! f32s, which is checked and left to std (`through_f64`). A multiply, not Clinger's divide:
+//! the divide's latency was the scan's critical path. That covers nearly every value in real
+//! mocap files; anything else goes to `str::parse::<f32>`, which is correct for all inputs.
+//! Either way the result is the f32 nearest to the decimal, so writing with `{}` and parsing
+//! back is exact.
 
 /// Outcome of scanning one token.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,8 +26,6 @@ pub(crate) enum Scanned {
 pub(crate) fn is_space(byte: u8) -> bool {
     matches!(byte, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
 }
-
-const POW10: [f32; 11] = [1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
 
 /// Index of the first whitespace byte at or after `from`, or `bytes.len()`.
 #[inline]
@@ -59,14 +58,15 @@ fn leading_digit_count(word: u64) -> usize {
     (flags.trailing_zeros() / 8) as usize
 }
 
-/// The value of the first `count` (1..=8) digits of `word`, by SWAR: the digits are shifted to
+/// The value of the first `count` (0..=8) digits of `word`, by SWAR: the digits are shifted to
 /// the top and the freed low bytes filled with '0', then all eight are combined at once.
 #[inline(always)]
 fn swar_digits_value(word: u64, count: usize) -> u64 {
     let word = if count >= 8 {
         word
     } else {
-        (word << (64 - 8 * count)) | (0x3030_3030_3030_3030u64 >> (8 * count))
+        // Two shifts, so that a count of 0 shifts by 64 in all and keeps nothing.
+        (word << 1 << (63 - 8 * count)) | (0x3030_3030_3030_3030u64 >> (8 * count))
     };
     let mut value = word.wrapping_sub(0x3030_3030_3030_3030);
     value = value.wrapping_mul(10).wrapping_add(value >> 8);
@@ -109,6 +109,46 @@ fn scan_digits(bytes: &[u8], mut i: usize) -> (u64, usize) {
         i += 1;
     }
     (value, i - start)
+}
+
+/// The 8 bytes from `at` as a little-endian word, or `None` within 8 bytes of the end.
+#[inline(always)]
+fn word_at(bytes: &[u8], at: usize) -> Option<u64> {
+    let chunk = bytes.get(at..at + 8)?;
+    Some(u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8])))
+}
+
+/// Reads the spelling nearly every mocap value has: an optional `-`, 1 to 7 digits, then a
+/// point and up to 7 digits or nothing, then whitespace (`-12.345678`, `0.0000`, `90`). Two
+/// 8-byte loads and no branch on the digits or the sign, which real files mix at random. Returns the value and the index
+/// of the whitespace after it, or `None` for any other spelling (and near the end of
+/// `bytes`), which `scan_f32` then reads; both give the same f32.
+#[inline(always)]
+pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)> {
+    let negative = *bytes.get(start)? == b'-';
+    let integer_start = start + usize::from(negative);
+    let integer_word = word_at(bytes, integer_start)?;
+    let integer_digits = leading_digit_count(integer_word);
+    // With 1 to 7 digits (checked below) the byte after them is in the word; the mask keeps
+    // the shift in range for the other counts.
+    let after_integer = (integer_word >> ((8 * integer_digits) & 63)) as u8;
+    let fraction_start = integer_start + integer_digits + usize::from(after_integer == b'.');
+    // Without a point this word starts at the byte after the digits, which is not a digit.
+    let fraction_word = word_at(bytes, fraction_start)?;
+    let fraction_digits = leading_digit_count(fraction_word);
+    let end = fraction_start + fraction_digits;
+    let terminator = *bytes.get(end)?;
+    let common = (1..=7).contains(&integer_digits) & (fraction_digits <= 7) & is_space(terminator);
+    if !common {
+        return None;
+    }
+    let mantissa = swar_digits_value(integer_word, integer_digits) * POW10_U64[fraction_digits]
+        + swar_digits_value(fraction_word, fraction_digits);
+    // At most 14 digits: exact in f64 (through i64, one instruction where u64 takes five),
+    // and the product lies between 1e-7 and 1e7, or is 0, so f32's range is no concern.
+    let magnitude = unambiguous_f32(mantissa as i64 as f64 * NEG_POW10_F64[fraction_digits])?;
+    let signed = magnitude.to_bits() | (u32::from(negative) << 31);
+    Some((f32::from_bits(signed), end))
 }
 
 /// Scans the number that starts at `start` (a non-space byte) and returns it with the index
@@ -163,23 +203,9 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
     if digits <= 19 {
         // At most 19 digits: exact in u64.
         let mantissa = integer * POW10_U64[fraction_digits] + fraction;
-        if mantissa <= 1 << 24 && (-10..=10).contains(&exponent) {
-            let m = mantissa as f32;
-            let magnitude = if exponent >= 0 {
-                m * POW10[exponent as usize]
-            } else {
-                m / POW10[(-exponent) as usize]
-            };
-            return (
-                Scanned::Value(if negative { -magnitude } else { magnitude }),
-                i,
-            );
-        }
         if let Some(magnitude) = through_f64(mantissa, exponent) {
-            return (
-                Scanned::Value(if negative { -magnitude } else { magnitude }),
-                i,
-            );
+            let signed = magnitude.to_bits() | (u32::from(negative) << 31);
+            return (Scanned::Value(f32::from_bits(signed)), i);
         }
     }
     // The grammar above admits only ASCII sign, digits, '.', 'e', so this is valid UTF-8 and
@@ -192,11 +218,11 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
 }
 
 /// `mantissa × 10^exponent` rounded to f32, for mantissas of up to 53 bits and |exponent|
-/// <= 22 (more digits than f32's fast path takes: `-12.3456789`), or `None` to leave it to
-/// `str::parse`. Both factors are exact in f64, so one multiply or divide gives the f64
-/// nearest the decimal; rounding that to f32 gives the f32 nearest the decimal too, unless it
-/// lands exactly halfway between two f32s (then the decimal itself may lie just off the
-/// halfway point, on either side): that rare case, and subnormals, are refused.
+/// <= 22, or `None` to leave it to `str::parse`.
+///
+/// `m` is exact in f64 and `10^e` (e >= 0) is too, so `m × 10^e` is the f64 nearest the
+/// decimal; `10^-e` is within half an f64 ulp, so `m × 10^-e` is within two ulps of the
+/// decimal (`nearest_f32` takes it from there).
 #[inline]
 fn through_f64(mantissa: u64, exponent: i32) -> Option<f32> {
     if mantissa > 1 << 53 || !(-22..=22).contains(&exponent) {
@@ -206,22 +232,50 @@ fn through_f64(mantissa: u64, exponent: i32) -> Option<f32> {
     let value = if exponent >= 0 {
         m * POW10_F64[exponent as usize]
     } else {
-        m / POW10_F64[(-exponent) as usize]
+        m * NEG_POW10_F64[(-exponent) as usize]
     };
-    if value == 0.0 {
-        return Some(0.0);
+    nearest_f32(value)
+}
+
+/// The f32 nearest a decimal, from a non-negative f64 within two f64 ulps of it, or `None`
+/// where the value is subnormal or beyond f32 or `unambiguous_f32` refuses it.
+#[inline]
+fn nearest_f32(value: f64) -> Option<f32> {
+    // `value` is not negative, so its bits order as it does.
+    const LOWEST: u64 = (f32::MIN_POSITIVE as f64).to_bits();
+    const HIGHEST: u64 = (f32::MAX as f64).to_bits();
+    let bits = value.to_bits();
+    let normal = bits.wrapping_sub(LOWEST) < HIGHEST - LOWEST;
+    if normal | (bits == 0) {
+        unambiguous_f32(value)
+    } else {
+        None
     }
-    // f32 keeps the top 23 of f64's 52 fraction bits: halfway is the 29 dropped bits at
-    // exactly 1000…0.
+}
+
+/// A non-negative f64 within two f64 ulps of a decimal, rounded to f32: the f32 nearest the
+/// decimal, unless a point halfway between two f32s lies within those two ulps (the 29 bits
+/// f32 drops within `HALFWAY_MARGIN` of 1000…0, about one value in 30 million), where the
+/// decimal may round either way: then `None`. In f32's normal range (or 0) only.
+#[inline(always)]
+fn unambiguous_f32(value: f64) -> Option<f32> {
+    // f32 keeps the top 23 of f64's 52 fraction bits.
     const DROPPED: u64 = (1 << 29) - 1;
-    let halfway = value.to_bits() & DROPPED == 1 << 28;
-    let in_normal_range = (f64::from(f32::MIN_POSITIVE)..=f64::from(f32::MAX)).contains(&value);
-    (!halfway && in_normal_range).then_some(value as f32)
+    const HALFWAY_MARGIN: u64 = 4;
+    let dropped = value.to_bits() & DROPPED;
+    let near_halfway = dropped.wrapping_sub((1 << 28) - HALFWAY_MARGIN) <= 2 * HALFWAY_MARGIN;
+    (!near_halfway).then_some(value as f32)
 }
 
 const POW10_F64: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The f64s nearest 10^-n (Rust's literals are correctly rounded).
+const NEG_POW10_F64: [f64; 23] = [
+    1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14,
+    1e-15, 1e-16, 1e-17, 1e-18, 1e-19, 1e-20, 1e-21, 1e-22,
 ];
 
 #[cold]
@@ -352,6 +406,7 @@ mod tests {
             state ^= state << 17;
             state
         };
+        let mut common_reads = 0;
         for _ in 0..400_000 {
             let integer_digits = (next() % 12) as usize;
             let fraction_digits = (next() % 18) as usize;
@@ -374,6 +429,19 @@ mod tests {
             let trailing = [" ", "\t", "\n", ""][(next() % 4) as usize];
             let input = format!("{text}{trailing}xyzw1234");
             let (scanned, end) = scan_f32(input.as_bytes(), 0);
+            // The common spelling's path, where it reads the token, agrees to the bit.
+            if let Some((value, common_end)) = scan_common_f32(input.as_bytes(), 0) {
+                common_reads += 1;
+                assert_eq!(
+                    (Scanned::Value(value), common_end),
+                    (scanned, end),
+                    "{text:?}"
+                );
+                assert_eq!(
+                    Some(value.to_bits()),
+                    text.parse::<f32>().ok().map(f32::to_bits)
+                );
+            }
             match text.parse::<f32>() {
                 Ok(expected) if !trailing.is_empty() && expected.is_finite() => {
                     assert_eq!(end, text.len(), "{text:?}");
@@ -391,6 +459,8 @@ mod tests {
                 ),
             }
         }
+        // About a quarter of the spellings are common ones.
+        assert!(common_reads > 50_000, "{common_reads}");
     }
 
     #[test]

@@ -1,0 +1,99 @@
+//! Where the whitespace is, 64 bytes at a time: the motion scan finds every token's start
+//! from these masks, so that reading one number never waits on the length of the one before
+//! (a chain of dependent loads that had set the scan's pace).
+//!
+//! The rule itself is `number::is_space`; on x86_64 the mask is computed with SSE2, which
+//! every x86_64 CPU has, 16 bytes to an instruction, and elsewhere byte by byte with that
+//! rule. A test checks the two agree on every byte value in every position.
+
+/// Bytes a mask covers.
+pub(crate) const BLOCK: usize = 64;
+
+/// Bit k set where byte `from + k` is whitespace (`is_space`); past the end of `bytes`, every
+/// bit is set, as if the text went on in whitespace.
+#[inline]
+pub(crate) fn whitespace_mask(bytes: &[u8], from: usize) -> u64 {
+    match bytes.get(from..from + BLOCK) {
+        Some(block) => block_mask(block.try_into().unwrap_or(&[b' '; BLOCK])),
+        None => {
+            let mut padded = [b' '; BLOCK];
+            let rest = &bytes[from.min(bytes.len())..];
+            padded[..rest.len()].copy_from_slice(rest);
+            block_mask(&padded)
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn block_mask(block: &[u8; BLOCK]) -> u64 {
+    use std::arch::x86_64::{
+        _mm_cmpeq_epi8, _mm_loadu_si128, _mm_min_epu8, _mm_movemask_epi8, _mm_or_si128,
+        _mm_set1_epi8, _mm_sub_epi8,
+    };
+    let mut mask = 0u64;
+    for (index, sixteen) in block.chunks_exact(16).enumerate() {
+        // SAFETY: SSE2 is part of the x86_64 baseline, so every x86_64 CPU runs these; the
+        // load reads the 16 bytes of `sixteen`, at any alignment.
+        let bits = unsafe {
+            let bytes = _mm_loadu_si128(sixteen.as_ptr().cast());
+            let blank = _mm_cmpeq_epi8(bytes, _mm_set1_epi8(b' ' as i8));
+            // Tab, LF, vertical tab, form feed and CR are 9..=13: shifted down by 9 they are
+            // the bytes whose unsigned minimum with 4 is themselves.
+            let shifted = _mm_sub_epi8(bytes, _mm_set1_epi8(9));
+            let control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(4)), shifted);
+            _mm_movemask_epi8(_mm_or_si128(blank, control)) as u16
+        };
+        mask |= u64::from(bits) << (16 * index);
+    }
+    mask
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn block_mask(block: &[u8; BLOCK]) -> u64 {
+    block.iter().enumerate().fold(0, |mask, (index, &byte)| {
+        mask | (u64::from(crate::number::is_space(byte)) << index)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::number::is_space;
+
+    fn by_rule(bytes: &[u8], from: usize) -> u64 {
+        (0..BLOCK).fold(0, |mask, k| {
+            let space = bytes.get(from + k).is_none_or(|&byte| is_space(byte));
+            mask | (u64::from(space) << k)
+        })
+    }
+
+    #[test]
+    fn agrees_with_the_rule_on_every_byte_in_every_position() {
+        for byte in 0..=255u8 {
+            for position in 0..BLOCK {
+                let mut block = [b'7'; BLOCK];
+                block[position] = byte;
+                assert_eq!(
+                    whitespace_mask(&block, 0),
+                    by_rule(&block, 0),
+                    "byte {byte:#04x} at {position}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_end_reads_as_whitespace() {
+        let text = b"1.5\t-2\r\n3";
+        for from in 0..=text.len() + 3 {
+            assert_eq!(
+                whitespace_mask(text, from),
+                by_rule(text, from),
+                "from {from}"
+            );
+        }
+        assert_eq!(whitespace_mask(text, 0) & 0b1_1111_1111, 0b0_1100_1000);
+    }
+}
