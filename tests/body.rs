@@ -6,6 +6,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use common::golden;
 use kinema::camera::ViewPreset;
 use kinema::headless::Headless;
 use kinema::motion_file::MotionFile;
@@ -13,7 +14,6 @@ use kinema::pose::{Sampling, TranslationMode, Wrap};
 use kinema::render::AdapterPreference;
 use kinema::render::offscreen::Image;
 use kinema::stage::{BoneStyle, Character, Look, Stage, StageOptions, Theme, UpChoice};
-use kinema_testkit::golden;
 
 fn stage(path: &Path) -> Stage {
     let bvh = kinema_bvh::load(path).unwrap();
@@ -63,7 +63,7 @@ fn body(theme: Theme) -> Look {
     }
 }
 
-/// Compares with tests/golden/NAME.png within `kinema_testkit::golden`'s tolerance
+/// Compares with tests/golden/NAME.png within `common::golden`'s tolerance
 /// (`UPDATE_GOLDEN=1` rewrites it; a failure leaves NAME-actual.png and NAME-diff.png in
 /// target/tmp/golden-failures).
 fn assert_matches_golden(name: &str, image: &Image) {

@@ -231,7 +231,7 @@ fn render_writes_a_png_of_the_requested_size() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let image = kinema::render::offscreen::Image::load_png(&out).unwrap();
+    let image = common::golden::load_png(&out).unwrap();
     assert_eq!((image.width, image.height), (200, 100));
 }
 
@@ -281,7 +281,7 @@ fn render_png(args: &[&str], out: &std::path::Path) -> kinema::render::offscreen
         "{args:?}: {}",
         String::from_utf8_lossy(&output.stderr)
     );
-    kinema::render::offscreen::Image::load_png(out).unwrap()
+    common::golden::load_png(out).unwrap()
 }
 
 #[test]
@@ -674,8 +674,8 @@ fn render_grid_draws_a_library_contact_sheet() {
     // The broken file is named with its error; the others are in the sheet.
     assert!(stderr.contains("bvhio_a_motion_only.bvh:"), "{stderr}");
     assert!(stderr.contains("13 clips, 1 left out"), "{stderr}");
-    let image = kinema::render::offscreen::Image::load_png(&out).unwrap();
-    kinema_testkit::golden::assert_matches_golden(
+    let image = common::golden::load_png(&out).unwrap();
+    common::golden::assert_matches_golden(
         "library_contact_sheet",
         image.width,
         image.height,
@@ -733,13 +733,13 @@ fn render_grid_plays_the_library_as_a_video() {
     };
     let cpu = frames_of("cpu");
     assert_eq!(cpu.len(), 6, "0.6 s at 10 fps");
-    let allowed = (240.0 * 136.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
-    let moved = kinema_testkit::golden::differing_pixels(&cpu[0], &cpu[5]);
+    let allowed = (240.0 * 136.0 * common::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let moved = common::golden::differing_pixels(&cpu[0], &cpu[5]);
     assert!(moved > allowed, "the tiles play: {moved} pixels changed");
     let gpu = frames_of("gpu");
     assert_eq!(gpu.len(), cpu.len());
     for (index, (a, b)) in cpu.iter().zip(&gpu).enumerate() {
-        let differing = kinema_testkit::golden::differing_pixels(a, b);
+        let differing = common::golden::differing_pixels(a, b);
         assert!(
             differing <= allowed,
             "frame {index}: --fk gpu differs in {differing} pixels"
@@ -761,18 +761,18 @@ fn render_fk_gpu_draws_the_image_fk_cpu_draws() {
         ];
         render_png(&[&args[..], &[out.to_str().unwrap()]].concat(), &out)
     };
-    let allowed = (240.0 * 135.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let allowed = (240.0 * 135.0 * common::golden::PIXEL_FRACTION_TOLERANCE) as usize;
     for copies in ["1", "100"] {
         let cpu = render("cpu", copies, "1.25");
         let gpu = render("gpu", copies, "1.25");
-        let differing = kinema_testkit::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        let differing = common::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
         assert!(
             differing <= allowed,
             "--copies {copies}: --fk gpu differs from --fk cpu in {differing} pixels (at most {allowed})"
         );
         // The comparison notices a different pose.
         let later = render("gpu", copies, "2.5");
-        let moved = kinema_testkit::golden::differing_pixels(&cpu.pixels, &later.pixels);
+        let moved = common::golden::differing_pixels(&cpu.pixels, &later.pixels);
         assert!(
             moved > allowed,
             "--copies {copies}: only {moved} pixels moved"
@@ -814,20 +814,20 @@ fn a_frame_sequence_with_fk_gpu_matches_fk_cpu_frame_by_frame() {
         assert_eq!(names.len(), 4, "--fk {fk}: {names:?}");
         names
             .iter()
-            .map(|name| kinema::render::offscreen::Image::load_png(&out.join(name)).unwrap())
+            .map(|name| common::golden::load_png(&out.join(name)).unwrap())
             .collect::<Vec<_>>()
     };
     let (cpu, gpu) = (sequence("cpu"), sequence("gpu"));
-    let allowed = (240.0 * 135.0 * kinema_testkit::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+    let allowed = (240.0 * 135.0 * common::golden::PIXEL_FRACTION_TOLERANCE) as usize;
     for (index, (cpu, gpu)) in cpu.iter().zip(&gpu).enumerate() {
-        let differing = kinema_testkit::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        let differing = common::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
         assert!(
             differing <= allowed,
             "frame {index}: --fk gpu differs from --fk cpu in {differing} pixels (at most {allowed})"
         );
     }
     // Each frame is its own moment on the GPU too, not the first one repeated.
-    let moved = kinema_testkit::golden::differing_pixels(&gpu[0].pixels, &gpu[3].pixels);
+    let moved = common::golden::differing_pixels(&gpu[0].pixels, &gpu[3].pixels);
     assert!(moved > allowed, "only {moved} pixels moved over 3 frames");
 }
 

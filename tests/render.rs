@@ -8,6 +8,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use common::golden;
 use glam::{Vec2, Vec3};
 use kinema::camera::OrbitCamera;
 use kinema::headless::Headless;
@@ -20,7 +21,6 @@ use kinema::stage::{
     BoneStyle, Character, Look, OnionSkin, Spacing, Stage, StageOptions, Strobe, Theme, Trails,
     UpChoice,
 };
-use kinema_testkit::golden;
 
 fn stage(path: &Path) -> Stage {
     let bvh = kinema_bvh::load(path).unwrap();
@@ -80,7 +80,7 @@ fn failure_dir() -> PathBuf {
     golden::failure_dir(env!("CARGO_TARGET_TMPDIR"))
 }
 
-/// Compares with tests/golden/NAME.png within `kinema_testkit::golden`'s tolerance
+/// Compares with tests/golden/NAME.png within `common::golden`'s tolerance
 /// (`UPDATE_GOLDEN=1` rewrites it; a failure leaves NAME-actual.png and NAME-diff.png in
 /// `failure_dir()`).
 fn assert_matches_golden(name: &str, actual: &Image) {
@@ -215,7 +215,7 @@ fn look_golden_transparent_background() {
     // What reached the PNG reads back with the same alpha.
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("transparent.png");
     image.save_png(&path).unwrap();
-    assert_eq!(Image::load_png(&path).unwrap(), image);
+    assert_eq!(common::golden::load_png(&path).unwrap(), image);
 }
 
 #[test]
@@ -580,8 +580,7 @@ fn images_are_written_as_png_of_the_requested_size() {
     let image = headless.render(0.0).unwrap();
     let path: &Path = &PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("simple.png");
     image.save_png(path).unwrap();
-    let back = Image::load_png(path).unwrap();
-    assert_eq!(back, image);
+    assert_eq!(common::golden::load_png(path).unwrap(), image);
 }
 
 #[test]
@@ -958,4 +957,18 @@ fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
         .sum();
     let [_, drawn_joints] = figures.drawn_counts(&gpu).unwrap();
     assert_eq!(drawn_joints as usize, joints);
+}
+
+#[test]
+fn golden_tolerances_are_the_stated_ones() {
+    use common::golden::{differing_pixels, pixels_differ};
+    let base = [100u8, 100, 100, 255];
+    assert!(!pixels_differ(&base, &[124, 76, 100, 255]));
+    assert!(pixels_differ(&base, &[125, 100, 100, 255]));
+    // Alpha does not count.
+    assert!(!pixels_differ(&base, &[100, 100, 100, 0]));
+    assert_eq!(
+        differing_pixels(&[base, base].concat(), &[base, [0; 4]].concat()),
+        1
+    );
 }

@@ -352,7 +352,7 @@ fn a_gpu_error_reaches_the_error_banner() {
 
 #[test]
 fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
-    use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT};
+    use kinema::render::offscreen::OFFSCREEN_FORMAT;
     use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
     let dir = kinema_testkit::fresh_dir(
         std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("screenshot"),
@@ -381,7 +381,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     let saved =
         kinema::viewer::screenshot::take(&gpu, &renderer, viewer, None, (200, 150)).unwrap();
     assert_eq!(saved, dir.join("walk_frame00012.png"));
-    let image = Image::load_png(&saved).unwrap();
+    let image = common::golden::load_png(&saved).unwrap();
     assert_eq!((image.width, image.height), (200, 150));
     let background = image.pixel(0, 0);
     let drawn = image
@@ -1454,7 +1454,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     gpu.queue.submit([pass]);
     let on_gpu = render(harness.state(), Some(&posing));
     let allowed = (size.0 as f64 * size.1 as f64 * 0.002) as usize;
-    let differing = kinema_testkit::golden::differing_pixels(&on_cpu.pixels, &on_gpu.pixels);
+    let differing = common::golden::differing_pixels(&on_cpu.pixels, &on_gpu.pixels);
     // Kept for a look, and for a failure.
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     on_cpu.save_png(&out.join("library-cpu.png")).unwrap();
@@ -1465,7 +1465,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     );
     // Drawn at all: without the figures the picture is another.
     let empty = render(harness.state(), None);
-    assert!(kinema_testkit::golden::differing_pixels(&empty.pixels, &on_gpu.pixels) > allowed);
+    assert!(common::golden::differing_pixels(&empty.pixels, &on_gpu.pixels) > allowed);
 
     let (library_bytes, _) = posing.uploaded_bytes();
     assert!(library_bytes > 0);
@@ -1499,7 +1499,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
         "{after} bytes after, {library_bytes} before"
     );
     let again = render(harness.state(), Some(&posing));
-    let differing = kinema_testkit::golden::differing_pixels(&on_cpu.pixels, &again.pixels);
+    let differing = common::golden::differing_pixels(&on_cpu.pixels, &again.pixels);
     assert!(
         differing <= allowed,
         "back in the grid: {differing} pixels differ"

@@ -66,27 +66,6 @@ impl Image {
             .map_err(std::io::Error::other)?;
         writer.finish().map_err(std::io::Error::other)
     }
-
-    pub fn load_png(path: &Path) -> std::io::Result<Image> {
-        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path)?));
-        let mut reader = decoder.read_info().map_err(std::io::Error::other)?;
-        let mut pixels = vec![0; reader.output_buffer_size().unwrap_or(0)];
-        let info = reader
-            .next_frame(&mut pixels)
-            .map_err(std::io::Error::other)?;
-        if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
-            return Err(std::io::Error::other(format!(
-                "{}: not 8-bit RGBA",
-                path.display()
-            )));
-        }
-        pixels.truncate(info.buffer_size());
-        Ok(Image {
-            width: info.width,
-            height: info.height,
-            pixels,
-        })
-    }
 }
 
 /// Where the time of one frame went.

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 #[allow(unused_imports)]
 pub use kinema_testkit::{file, file_name, require_file, set_name, valid_files};
 
+pub mod golden;
 pub mod ui;
 pub mod validator;
 

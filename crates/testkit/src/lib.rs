@@ -8,10 +8,10 @@
 //! vendored one otherwise; tests of one particular file look for it in both and, when neither
 //! has it, say so and skip.
 //!
-//! Besides: the sets' manifests ([`manifest`]), golden-image comparison for the GPU tests
-//! ([`golden`]) and large inputs made from real files for benches ([`synthetic`]).
+//! Besides: the sets' manifests ([`manifest`]) and large inputs made from real files for
+//! benches ([`synthetic`]). Golden images are the app's tests' own (`tests/common/golden.rs`),
+//! on the app's image type.
 
-pub mod golden;
 pub mod manifest;
 pub mod measure;
 pub mod synthetic;

@@ -11,56 +11,36 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
+use kinema::render::offscreen::Image;
+
 /// A pixel differs when any colour channel differs by more than this (of 255).
 pub const CHANNEL_TOLERANCE: u8 = 24;
 /// An image matches when at most this fraction of its pixels differ.
 pub const PIXEL_FRACTION_TOLERANCE: f64 = 0.005;
 
-/// Tightly packed RGBA8 pixels, top row first.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Image {
-    pub width: u32,
-    pub height: u32,
-    pub pixels: Vec<u8>,
-}
-
-impl Image {
-    pub fn save_png(&self, path: &Path) -> io::Result<()> {
-        let file = io::BufWriter::new(std::fs::File::create(path)?);
-        let mut encoder = png::Encoder::new(file, self.width, self.height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-        let mut writer = encoder.write_header().map_err(io::Error::other)?;
-        writer
-            .write_image_data(&self.pixels)
-            .map_err(io::Error::other)?;
-        writer.finish().map_err(io::Error::other)
+/// Reads an 8-bit RGBA PNG (what `Image::save_png` writes).
+pub fn load_png(path: &Path) -> io::Result<Image> {
+    let decoder = png::Decoder::new(io::BufReader::new(std::fs::File::open(path)?));
+    let mut reader = decoder.read_info().map_err(io::Error::other)?;
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap_or(0)];
+    let info = reader.next_frame(&mut pixels).map_err(io::Error::other)?;
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(io::Error::other(format!(
+            "{}: not 8-bit RGBA",
+            path.display()
+        )));
     }
-
-    pub fn load_png(path: &Path) -> io::Result<Image> {
-        let decoder = png::Decoder::new(io::BufReader::new(std::fs::File::open(path)?));
-        let mut reader = decoder.read_info().map_err(io::Error::other)?;
-        let mut pixels = vec![0; reader.output_buffer_size().unwrap_or(0)];
-        let info = reader.next_frame(&mut pixels).map_err(io::Error::other)?;
-        if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
-            return Err(io::Error::other(format!(
-                "{}: not 8-bit RGBA",
-                path.display()
-            )));
-        }
-        pixels.truncate(info.buffer_size());
-        Ok(Image {
-            width: info.width,
-            height: info.height,
-            pixels,
-        })
-    }
+    pixels.truncate(info.buffer_size());
+    Ok(Image {
+        width: info.width,
+        height: info.height,
+        pixels,
+    })
 }
 
 /// `tests/golden` in the repository.
 pub fn golden_dir() -> PathBuf {
-    crate::repo_dir().join("tests/golden")
+    kinema_testkit::repo_dir().join("tests/golden")
 }
 
 /// `golden-failures/` under `target_tmpdir` (pass `env!("CARGO_TARGET_TMPDIR")`), created.
@@ -104,7 +84,7 @@ pub fn assert_matches_golden(
         actual.save_png(&golden_path).unwrap();
         return;
     }
-    let expected = Image::load_png(&golden_path).unwrap_or_else(|e| {
+    let expected = load_png(&golden_path).unwrap_or_else(|e| {
         panic!(
             "{}: {e} (UPDATE_GOLDEN=1 creates it)",
             golden_path.display()
@@ -147,36 +127,5 @@ pub fn assert_matches_golden(
             actual_path.display(),
             diff_path.display()
         );
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tolerances_are_the_stated_ones() {
-        let base = [100u8, 100, 100, 255];
-        assert!(!pixels_differ(&base, &[124, 76, 100, 255]));
-        assert!(pixels_differ(&base, &[125, 100, 100, 255]));
-        // Alpha does not count.
-        assert!(!pixels_differ(&base, &[100, 100, 100, 0]));
-        assert_eq!(
-            differing_pixels(&[base, base].concat(), &[base, [0; 4]].concat()),
-            1
-        );
-    }
-
-    #[test]
-    fn png_round_trips() {
-        let image = Image {
-            width: 3,
-            height: 2,
-            pixels: (0..24).collect(),
-        };
-        let path = std::env::temp_dir().join("kinema_testkit_round_trip.png");
-        image.save_png(&path).unwrap();
-        assert_eq!(Image::load_png(&path).unwrap(), image);
-        std::fs::remove_file(&path).unwrap();
     }
 }
