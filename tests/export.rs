@@ -46,20 +46,13 @@ fn options() -> StageOptions {
 
 /// `frames` frames at `fps` from the walk's start, single-sampled on the software adapter.
 fn job(format: Format, path: &Path, frames: usize, fps: f64) -> Job {
+    let range = TimeRange::new(0.0, frames as f64 / fps).unwrap();
     Job {
-        stage: stage(),
-        options: options(),
-        camera: CameraSettings::default(),
-        range: TimeRange::new(0.0, frames as f64 / fps).unwrap(),
         fps,
         size: SIZE,
         samples: 1,
         adapter: AdapterPreference::Software,
-        format,
-        path: path.to_owned(),
-        label: None,
-        fk_on_gpu: false,
-        sound: None,
+        ..Job::new(stage(), options(), range, format, path.to_owned())
     }
 }
 
@@ -489,7 +482,7 @@ fn labels_are_painted_on_exported_frames() {
         }
         let output = kinema(&args, &[]);
         assert!(output.status.success(), "{}", stderr(&output));
-        Image::load_png(&out.join("frame_00003.png")).unwrap()
+        common::golden::load_png(&out.join("frame_00003.png")).unwrap()
     };
     let (plain, labelled) = (render("plain", false), render("labelled", true));
     // The label sits in the top-left corner; elsewhere the frames are the same.

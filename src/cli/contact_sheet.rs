@@ -231,19 +231,12 @@ fn video(
     // A grid is held still: the rule that follows a travelling clip is for one clip.
     camera.follow_when_travelling = false;
     let job = Job {
-        stage,
-        options,
         camera,
-        range,
         fps,
         size: (size.width, size.height),
         samples: args.msaa,
-        adapter: AdapterPreference::Hardware,
-        format,
-        path: output.to_owned(),
-        label: None,
         fk_on_gpu: args.fk == super::Fk::Gpu,
-        sound: None,
+        ..Job::new(stage, options, range, format, output.to_owned())
     };
     super::export::run_job(job)
 }

@@ -13,7 +13,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use super::render::{DEFAULT_SIZE, RenderArgs, Size, check_frame};
 use crate::export::{CameraSettings, ExportError, Format, Job, LabelText, TimeRange};
 use crate::pose::Wrap;
-use crate::render::AdapterPreference;
 use crate::render::text::Label;
 use crate::stage::{Character, Stage, StageOptions};
 
@@ -104,33 +103,35 @@ pub fn run(
         label
     });
     let trails = args.overlays.trails(character.evaluator.rig())?;
-    let job = Job {
-        stage: Stage::new(vec![character]),
-        options: StageOptions {
-            copies: args.copies as usize,
-            // A single figure stops at its last frame; a crowd's copies, each at another
-            // moment, loop, or most would stand still by the end.
-            wrap: if args.copies > 1 {
-                Wrap::Loop
-            } else {
-                Wrap::Clamp
-            },
-            look: args.look.look(),
-            onion: args.overlays.onion(),
-            trails,
-            ..StageOptions::default()
+    let options = StageOptions {
+        copies: args.copies as usize,
+        // A single figure stops at its last frame; a crowd's copies, each at another
+        // moment, loop, or most would stand still by the end.
+        wrap: if args.copies > 1 {
+            Wrap::Loop
+        } else {
+            Wrap::Clamp
         },
+        look: args.look.look(),
+        onion: args.overlays.onion(),
+        trails,
+        ..StageOptions::default()
+    };
+    let job = Job {
         camera,
-        range,
         fps,
         size: (size.width, size.height),
         samples: args.msaa,
-        adapter: AdapterPreference::Hardware,
-        format,
-        path: output.to_owned(),
         label,
         fk_on_gpu: args.fk == super::Fk::Gpu,
         sound: sound_clip(args, format, range),
+        ..Job::new(
+            Stage::new(vec![character]),
+            options,
+            range,
+            format,
+            output.to_owned(),
+        )
     };
     run_job(job)
 }

@@ -193,6 +193,35 @@ pub struct Job {
     pub sound: Option<SoundClip>,
 }
 
+impl Job {
+    /// An export of `stage` over `range` to `path` with what most exports take: the default
+    /// camera, 30 frames a second, 1280×720, 4× MSAA on a hardware adapter, no label, FK on
+    /// the CPU and no sound. A caller names what differs: `Job { fps, ..Job::new(…) }`.
+    pub fn new(
+        stage: Stage,
+        options: StageOptions,
+        range: TimeRange,
+        format: Format,
+        path: PathBuf,
+    ) -> Job {
+        Job {
+            stage,
+            options,
+            camera: CameraSettings::default(),
+            range,
+            fps: 30.0,
+            size: (1280, 720),
+            samples: 4,
+            adapter: AdapterPreference::Hardware,
+            format,
+            path,
+            label: None,
+            fk_on_gpu: false,
+            sound: None,
+        }
+    }
+}
+
 /// A sound to put in a video: the exported range's part of it, padded with silence or cut
 /// so it lasts exactly as long as the video.
 #[derive(Clone, Debug)]

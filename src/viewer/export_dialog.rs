@@ -9,7 +9,6 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use crate::export::{self, CameraSettings, ExportError, Exported, Format, Job, TimeRange};
-use crate::render::AdapterPreference;
 use crate::stage::{Character, Stage};
 
 use super::Viewer;
@@ -190,19 +189,13 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
     let mut options = viewer.stage_options();
     options.selected = None;
     let job = Job {
-        stage,
-        options,
         camera,
-        range,
         fps,
         size: settings.size,
-        samples: 4,
-        adapter: AdapterPreference::Hardware,
-        format,
-        path: path.clone(),
-        label: None,
-        fk_on_gpu: false,
+        // Posed where the window poses them, by the same rule.
+        fk_on_gpu: viewer.fk_draws_on_gpu(),
         sound: sound_clip(viewer, settings),
+        ..Job::new(stage, options, range, format, path.clone())
     };
     let done = Arc::new(AtomicUsize::new(0));
     let total = Arc::new(AtomicUsize::new(0));
