@@ -195,6 +195,27 @@ impl Headless {
             self.text = None;
             self.gpu_stage = None;
         }
+        let (built, drawn) = self.record_posed(build, seconds, |frame| {
+            frame
+                .offscreen
+                .draw_after(frame.gpu, frame.renderer, frame.compute, frame.draw)
+        })?;
+        let FrameTiming { encode, gpu } = drawn?;
+        Ok(HeadlessTiming {
+            pose_and_instances: built,
+            encode,
+            gpu,
+        })
+    }
+
+    /// Poses the figures (`pose`), gathers the frame's draw data and hands both to `record`
+    /// (draw and wait, or submit); returns how long the posing took with what `record` gave.
+    fn record_posed<R>(
+        &mut self,
+        build: impl FnOnce(&mut Stage, &StageOptions),
+        seconds: f64,
+        record: impl FnOnce(PosedFrame<'_>) -> R,
+    ) -> Result<(Duration, R), OffscreenError> {
         let started = Instant::now();
         let compute = self.pose(build, seconds)?;
         let built = started.elapsed();
@@ -206,14 +227,23 @@ impl Headless {
             self.show_grid,
             self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu),
         );
-        let FrameTiming { encode, gpu } =
-            self.offscreen
-                .draw_after(&self.gpu, &self.renderer, compute, &draw)?;
-        Ok(HeadlessTiming {
-            pose_and_instances: built,
-            encode,
-            gpu,
-        })
+        let label = match &self.label {
+            Some(label) => Some((
+                self.text
+                    .get_or_insert_with(|| TextPainter::new(&self.gpu.device, TEXT_VIEW_FORMAT)),
+                label,
+            )),
+            None => None,
+        };
+        let recorded = record(PosedFrame {
+            offscreen: &mut self.offscreen,
+            gpu: &self.gpu,
+            renderer: &self.renderer,
+            compute,
+            draw: &draw,
+            label,
+        });
+        Ok((built, recorded))
     }
 
     pub fn render(&mut self, seconds: f64) -> Result<Image, OffscreenError> {
@@ -261,26 +291,18 @@ impl Headless {
             // device.
             return Err(OffscreenError::Gpu("the GPU device was lost".into()));
         }
-        let compute = self.pose(|stage, options| stage.build(seconds, options), seconds)?;
-        let draw = frame_draw_data(
-            &self.stage,
-            &self.camera,
-            &self.offscreen,
-            &self.options,
-            self.show_grid,
-            self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu),
-        );
-        let label = match &self.label {
-            Some(label) => Some((
-                self.text
-                    .get_or_insert_with(|| TextPainter::new(&self.gpu.device, TEXT_VIEW_FORMAT)),
-                label,
-            )),
-            None => None,
-        };
-        Ok(self
-            .offscreen
-            .submit(&self.gpu, &self.renderer, compute, &draw, label, readback))
+        let build = |stage: &mut Stage, options: &StageOptions| stage.build(seconds, options);
+        let (_, pending) = self.record_posed(build, seconds, |frame| {
+            frame.offscreen.submit(
+                frame.gpu,
+                frame.renderer,
+                frame.compute,
+                frame.draw,
+                frame.label,
+                readback,
+            )
+        })?;
+        Ok(pending)
     }
 
     /// Waits for a frame `submit` started and returns its image, in `pixels` (any contents;
@@ -297,6 +319,17 @@ impl Headless {
             None => Ok(image),
         }
     }
+}
+
+/// A posed frame, ready to record: the target, the GPU FK pass that posed it (if it was
+/// posed there), what it draws, and the label with its painter.
+struct PosedFrame<'a> {
+    offscreen: &'a mut Offscreen,
+    gpu: &'a Gpu,
+    renderer: &'a SceneRenderer,
+    compute: Option<wgpu::CommandEncoder>,
+    draw: &'a DrawData<'a>,
+    label: Option<(&'a mut TextPainter, &'a Label)>,
 }
 
 /// The stage's last build as a frame of the whole offscreen target: `stage::draw_data`, the

@@ -25,7 +25,9 @@ use super::gpu_data::{
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
 use crate::render::gpu_data::FloorInstance;
-use crate::render::{FK_DRAW_WGSL, Gpu, GpuInstances, InstanceCount, MeshInstance};
+use crate::render::{
+    FK_DRAW_WGSL, Gpu, GpuInstances, InstanceCount, MeshInstance, unmapped_buffer,
+};
 
 /// The instance kernel, made once per device.
 pub struct FigurePipeline {
@@ -111,22 +113,8 @@ impl Grown {
         Grown {
             label,
             usage,
-            buffer: Self::create(device, label, usage, 256),
+            buffer: unmapped_buffer(device, label, 256, usage),
         }
-    }
-
-    fn create(
-        device: &wgpu::Device,
-        label: &str,
-        usage: wgpu::BufferUsages,
-        size: u64,
-    ) -> wgpu::Buffer {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage,
-            mapped_at_creation: false,
-        })
     }
 
     /// Room for `bytes` (the buffer starts at 256: empty bindings are not allowed).
@@ -136,7 +124,7 @@ impl Grown {
             return Ok(());
         }
         let size = super::buffers::grown_size(gpu, self.buffer.size(), bytes);
-        self.buffer = Self::create(&gpu.device, self.label, self.usage, size);
+        self.buffer = unmapped_buffer(&gpu.device, self.label, size, self.usage);
         Ok(())
     }
 

@@ -6,6 +6,21 @@ use wgpu::util::DeviceExt;
 
 use super::mesh::Mesh;
 
+/// A buffer of `size` bytes, filled later by the queue (GPU FK's buffers too).
+pub(crate) fn unmapped_buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
 /// A vertex buffer that grows when a frame needs more room and is otherwise reused.
 pub(super) struct GrowingBuffer {
     label: &'static str,
@@ -36,24 +51,10 @@ impl GrowingBuffer {
         GrowingBuffer {
             label,
             usage,
-            buffer: Self::create(device, label, initial_bytes, usage),
+            buffer: unmapped_buffer(device, label, initial_bytes, usage),
             capacity: initial_bytes,
             len: 0,
         }
-    }
-
-    fn create(
-        device: &wgpu::Device,
-        label: &'static str,
-        size: u64,
-        usage: wgpu::BufferUsages,
-    ) -> wgpu::Buffer {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage,
-            mapped_at_creation: false,
-        })
     }
 
     /// Uploads `parts` back to back, as one list. Returns whether the buffer was made anew
@@ -70,7 +71,7 @@ impl GrowingBuffer {
         let grown = needed > self.capacity;
         if grown {
             self.capacity = needed.next_power_of_two().max(self.capacity * 2);
-            self.buffer = Self::create(device, self.label, self.capacity, self.usage);
+            self.buffer = unmapped_buffer(device, self.label, self.capacity, self.usage);
         }
         let mut offset = 0;
         for part in parts.iter().filter(|part| !part.is_empty()) {

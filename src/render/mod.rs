@@ -6,6 +6,7 @@
 
 mod body;
 mod buffers;
+pub(crate) use buffers::unmapped_buffer;
 pub mod draw_data;
 pub mod gpu;
 pub mod gpu_data;

@@ -6,7 +6,7 @@ use std::ops::{Range, RangeInclusive};
 
 use glam::Vec3;
 
-use super::{Character, Moment, Stage, StageOptions, build_figures};
+use super::{Character, Moment, Stage, StageOptions, ThreadOutput, build_figures};
 use crate::render::{ContactShadow, MeshInstance};
 
 /// How a set of ghosts is drawn: how opaque, tinted how (a linear RGB colour and how far
@@ -88,13 +88,7 @@ impl Stage {
             tint: Some((Vec3::new(1.0, 0.25, 0.2), 0.6)),
             shadows: false,
         };
-        let alpha = (look.opacity * 255.0).round() as u8;
-        let faded = |instance: &MeshInstance| MeshInstance {
-            color: look.color(instance.color, alpha),
-            ..*instance
-        };
-        self.ghosts.bones.extend(scratch.bones.iter().map(faded));
-        self.ghosts.joints.extend(scratch.joints.iter().map(faded));
+        fade_into(&mut self.ghosts, scratch, look);
     }
 
     pub(super) fn clear_ghosts(&mut self) {
@@ -113,7 +107,6 @@ impl Stage {
     ) {
         let floor = self.floor_height();
         let scratch = &mut self.ghost_scratch;
-        let options = &StageOptions { ..options.clone() };
         build_figures(
             &self.characters,
             figures,
@@ -123,20 +116,26 @@ impl Stage {
             options,
             scratch,
         );
-        let alpha = (look.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
-        let faded = |instance: &MeshInstance| MeshInstance {
-            color: look.color(instance.color, alpha),
-            ..*instance
-        };
-        self.ghosts.bones.extend(scratch.bones.iter().map(faded));
-        self.ghosts.joints.extend(scratch.joints.iter().map(faded));
-        if look.shadows {
-            self.ghosts
-                .shadows
-                .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
-                    strength: shadow.strength * look.opacity,
-                    ..*shadow
-                }));
-        }
+        fade_into(&mut self.ghosts, scratch, look);
+    }
+}
+
+/// Adds the figures `build_figures` left in `scratch` to `ghosts`, faded and tinted as
+/// `look` says.
+fn fade_into(ghosts: &mut ThreadOutput, scratch: &ThreadOutput, look: GhostLook) {
+    let alpha = (look.opacity.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let faded = |instance: &MeshInstance| MeshInstance {
+        color: look.color(instance.color, alpha),
+        ..*instance
+    };
+    ghosts.bones.extend(scratch.bones.iter().map(faded));
+    ghosts.joints.extend(scratch.joints.iter().map(faded));
+    if look.shadows {
+        ghosts
+            .shadows
+            .extend(scratch.shadows.iter().map(|shadow| ContactShadow {
+                strength: shadow.strength * look.opacity,
+                ..*shadow
+            }));
     }
 }
