@@ -91,15 +91,28 @@ pub(crate) fn line_breaks(bytes: &[u8]) -> usize {
     let Some(&last) = bytes.last() else {
         return 0;
     };
-    if !bytes.contains(&b'\r') {
-        return bytes
-            .chunks(255)
-            .map(|run| {
-                run.iter()
-                    .fold(0u8, |sum, &byte| sum + u8::from(byte == b'\n'))
+    // LFs and CRs in one pass; without a CR, the LFs are the answer.
+    let (feeds, returns) = bytes
+        .chunks(255)
+        .map(|run| {
+            run.iter().fold((0u8, 0u8), |(feeds, returns), &byte| {
+                (
+                    feeds + u8::from(byte == b'\n'),
+                    returns + u8::from(byte == b'\r'),
+                )
             })
-            .map(usize::from)
-            .sum();
+        })
+        .fold(
+            (0usize, 0usize),
+            |(feeds, returns), (run_feeds, run_returns)| {
+                (
+                    feeds + usize::from(run_feeds),
+                    returns + usize::from(run_returns),
+                )
+            },
+        );
+    if returns == 0 {
+        return feeds;
     }
     // Each byte with the one after it; the last byte has none.
     let pairs = bytes.len() - 1;

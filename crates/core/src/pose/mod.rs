@@ -42,6 +42,9 @@ pub struct Pose {
     pub world_from_point: Vec<Affine3A>,
     /// Scratch: each joint's local transform for the pose being evaluated.
     parent_from_joint: Vec<Affine3A>,
+    /// Scratch for `Rig::evaluate_values`: the frame's turns and local rotations.
+    turns: turn::Turns,
+    local_rotations: Vec<Quat>,
 }
 
 impl Pose {
@@ -137,8 +140,9 @@ impl PoseEvaluator {
         let frame_count = motion.frame_count();
 
         let mut rotations = Vec::with_capacity(frame_count * joint_count);
+        let mut turns = turn::Turns::default();
         for values in motion.frames() {
-            rotations.extend((0..joint_count).map(|joint| rig.local_rotation(joint, values)));
+            rig.local_rotations_into(values, &mut turns, &mut rotations);
         }
 
         let mut translated_slot = vec![None; joint_count];

@@ -6,8 +6,9 @@
 use glam::{Affine3A, Quat, Vec3};
 use kinema_bvh::{Axis, Motion, Skeleton};
 
+use super::Pose;
 use super::translation::{self, PositionColumns, TranslationMode, TranslationRule};
-use super::{Pose, turn};
+use super::turn::{self, Turns};
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum RigError {
@@ -34,6 +35,21 @@ pub(crate) struct JointDrive {
 impl JointDrive {
     pub fn has_position_channels(&self) -> bool {
         self.positions.iter().any(Option::is_some)
+    }
+
+    fn rotation_channels(&self) -> &[(Axis, u32)] {
+        &self.rotations[..usize::from(self.rotation_count)]
+    }
+
+    /// The product of its rotation channels' turns (half-angle sine and cosine, one per
+    /// channel in CHANNELS order), each intrinsic.
+    #[inline]
+    fn turned(&self, turns: impl Iterator<Item = (f32, f32)>) -> Quat {
+        let mut rotation = [0.0, 0.0, 0.0, 1.0];
+        for (&(axis, _), turn) in self.rotation_channels().iter().zip(turns) {
+            rotation = turn::then_about_axis(rotation, axis, turn);
+        }
+        turn::renormalized(rotation)
     }
 }
 
@@ -166,8 +182,7 @@ impl Rig {
 
     /// The rotation channels of `joint` in CHANNELS order: axis and motion column.
     pub fn rotation_channels(&self, joint: usize) -> &[(Axis, u32)] {
-        let drive = &self.drives[joint];
-        &drive.rotations[..usize::from(drive.rotation_count)]
+        self.drives[joint].rotation_channels()
     }
 
     /// Motion column of the X, Y and Z position channels of `joint`, where present.
@@ -227,12 +242,30 @@ impl Rig {
         if frame.is_empty() {
             return Quat::IDENTITY;
         }
-        let mut rotation = [0.0, 0.0, 0.0, 1.0];
-        for &(axis, column) in &drive.rotations[..usize::from(drive.rotation_count)] {
-            let turn = turn::half_angle_sin_cos(frame[column as usize]);
-            rotation = turn::then_about_axis(rotation, axis, turn);
+        let turns = drive.rotation_channels().iter();
+        drive.turned(turns.map(|&(_, column)| turn::half_angle_sin_cos(frame[column as usize])))
+    }
+
+    /// `local_rotation` of every joint, in joint order, appended to `out` (`turns` is
+    /// scratch). The same values to the bit, faster over a whole frame: the half-angle sines
+    /// and cosines of all its rotation channels come first, four at a time (`Turns`), and
+    /// then their products.
+    pub(crate) fn local_rotations_into(
+        &self,
+        frame: &[f32],
+        turns: &mut Turns,
+        out: &mut Vec<Quat>,
+    ) {
+        if frame.is_empty() {
+            out.extend(std::iter::repeat_n(Quat::IDENTITY, self.joint_count));
+            return;
         }
-        turn::renormalized(rotation)
+        let channels = self.drives.iter().flat_map(JointDrive::rotation_channels);
+        let mut next = turns.compute(channels.map(|&(_, column)| frame[column as usize]));
+        out.extend(self.drives.iter().map(|drive| {
+            let count = drive.rotation_channels().len();
+            drive.turned(next.by_ref().take(count))
+        }));
     }
 
     /// Local translation of `joint` for one frame's values (empty for the rest pose).
@@ -264,6 +297,7 @@ impl Rig {
         let Pose {
             world_from_point,
             parent_from_joint,
+            ..
         } = pose;
         let joint_count = self.joint_count;
         let parents = &self.parents[..joint_count];
@@ -290,15 +324,18 @@ impl Rig {
         Pose {
             world_from_point: vec![Affine3A::IDENTITY; self.point_count()],
             parent_from_joint: vec![Affine3A::IDENTITY; self.joint_count],
+            ..Pose::default()
         }
     }
 
     /// One frame straight from the motion values (empty: the rest pose), with no cache: for
     /// passes over every frame of files too large to cache (bounds in `kinema info`).
     pub fn evaluate_values(&self, frame: &[f32], mode: TranslationMode, pose: &mut Pose) {
-        for joint in 0..self.joint_count {
+        pose.local_rotations.clear();
+        self.local_rotations_into(frame, &mut pose.turns, &mut pose.local_rotations);
+        for (joint, &rotation) in pose.local_rotations.iter().enumerate() {
             pose.parent_from_joint[joint] = Affine3A::from_rotation_translation(
-                self.local_rotation(joint, frame),
+                rotation,
                 self.local_translation(joint, frame, mode),
             );
         }

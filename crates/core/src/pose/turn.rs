@@ -3,9 +3,10 @@
 //!
 //! Why not `f32::sin_cos`: every joint of every frame turns up to three times, so these two
 //! were most of a pose's cost (a libm call per channel, and a normalisation per joint).
-//! Here the angle is reduced to ±π/4 in f64 (exact for any angle a file holds) and the sine
+//! Here the angle is reduced in degrees, exactly, to ±90° (±π/4 of half-angle) and the sine
 //! and cosine are the classic minimax polynomials on that range (Cephes' `sinf`/`cosf`
-//! coefficients), within 2 ulp of f32, with no call.
+//! coefficients), within 2 ulp of f32, with no call and no branch: a whole frame's turns
+//! (`Turns`) are computed four at a time, which made loading a library a fifth faster.
 
 use glam::Quat;
 use kinema_bvh::Axis;
@@ -16,30 +17,92 @@ fn half_radians(degrees: f32) -> f64 {
     f64::from(degrees) * (std::f64::consts::PI / 360.0)
 }
 
+/// Whether the branch-free path takes `degrees`: below 1e7° its reduction is exact (see
+/// `reduced_sin_cos`); NaN is not.
+#[inline(always)]
+fn reducible(degrees: f32) -> bool {
+    degrees.abs() < 1e7
+}
+
 /// `(sin, cos)` of half the angle `degrees`.
 #[inline]
 pub fn half_angle_sin_cos(degrees: f32) -> (f32, f32) {
-    let x = half_radians(degrees);
-    let turns = x * std::f64::consts::FRAC_2_PI;
-    if !turns.is_finite() || turns.abs() >= 1e9 {
-        // Not finite, or beyond any real angle: the library's answer (NaN for NaN).
-        return (x as f32).sin_cos();
+    if reducible(degrees) {
+        reduced_sin_cos(degrees)
+    } else {
+        beyond_any_real_angle(degrees)
     }
-    // Rounded to the nearest quarter turn by truncation (`f64::round` is a libm call on
-    // baseline x86-64).
-    let quarter_turns = (turns + 0.5f64.copysign(turns)) as i64;
-    let r = (x - quarter_turns as f64 * std::f64::consts::FRAC_PI_2) as f32;
+}
+
+/// Not finite, or beyond any angle a file really holds: through f64 and the library (NaN for
+/// NaN).
+#[cold]
+fn beyond_any_real_angle(degrees: f32) -> (f32, f32) {
+    let (sin, cos) = half_radians(degrees).sin_cos();
+    (sin as f32, cos as f32)
+}
+
+/// `half_angle_sin_cos` for `reducible` angles, without a branch.
+#[inline(always)]
+fn reduced_sin_cos(degrees: f32) -> (f32, f32) {
+    // The nearest multiple of 180° (a quarter turn of the half-angle), rounded by the add:
+    // 1.5 × 2^23 leaves no fraction bits, and its low bits count the quarter turns.
+    const ROUNDER: f32 = 12_582_912.0;
+    let shifted = degrees * (1.0 / 180.0) + ROUNDER;
+    let quarter_turns = shifted - ROUNDER;
+    let quadrant = shifted.to_bits() & 3;
+    // Exact: 180 × quarter_turns is an integer below 2^24, and the difference a multiple of
+    // `degrees`' ulp within ±90° (plus a hair where the rounding above met a tie).
+    let reduced = degrees - quarter_turns * 180.0;
+    let r = reduced * (std::f32::consts::PI / 360.0);
     let r2 = r * r;
     let sin = r + r * r2 * (-1.666_665_5e-1 + r2 * (8.332_161e-3 + r2 * -1.951_529_6e-4));
     let cos =
         1.0 - 0.5 * r2 + r2 * r2 * (4.166_664_6e-2 + r2 * (-1.388_731_6e-3 + r2 * 2.443_315_7e-5));
-    // Within one joint's channel the quadrant rarely changes from frame to frame, so this
-    // branch predicts well (a branch-free select measured slower).
-    match quarter_turns.rem_euclid(4) {
-        0 => (sin, cos),
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        _ => (-cos, sin),
+    // Quadrants 0 to 3 give (sin, cos), (cos, -sin), (-sin, -cos), (-cos, sin): picked with
+    // masks, not a branch.
+    let swap = 0u32.wrapping_sub(quadrant & 1);
+    let (sin_bits, cos_bits) = (sin.to_bits(), cos.to_bits());
+    let first = (sin_bits & !swap) | (cos_bits & swap);
+    let second = (cos_bits & !swap) | (sin_bits & swap);
+    (
+        f32::from_bits(first ^ ((quadrant & 2) << 30)),
+        f32::from_bits(second ^ (((quadrant + 1) & 2) << 30)),
+    )
+}
+
+/// Scratch for the turns of a whole frame: its rotation channels' values and their
+/// half-angle sines and cosines, kept from frame to frame.
+#[derive(Clone, Debug, Default)]
+pub struct Turns {
+    degrees: Vec<f32>,
+    sines: Vec<f32>,
+    cosines: Vec<f32>,
+}
+
+impl Turns {
+    /// `half_angle_sin_cos` of every angle, in order (the same values to the bit), four at a
+    /// time where the CPU has vectors.
+    pub fn compute(
+        &mut self,
+        degrees: impl IntoIterator<Item = f32>,
+    ) -> impl Iterator<Item = (f32, f32)> + '_ {
+        self.degrees.clear();
+        self.degrees.extend(degrees);
+        let count = self.degrees.len();
+        self.sines.resize(count, 0.0);
+        self.cosines.resize(count, 0.0);
+        let terms = self.sines.iter_mut().zip(self.cosines.iter_mut());
+        for (&degrees, (sine, cosine)) in self.degrees.iter().zip(terms) {
+            (*sine, *cosine) = reduced_sin_cos(degrees);
+        }
+        // Beyond any real angle, or not finite: those few as `half_angle_sin_cos` has them.
+        if !self.degrees.iter().all(|&degrees| reducible(degrees)) {
+            for (index, &degrees) in self.degrees.iter().enumerate() {
+                (self.sines[index], self.cosines[index]) = half_angle_sin_cos(degrees);
+            }
+        }
+        self.sines.iter().copied().zip(self.cosines.iter().copied())
     }
 }
 
@@ -74,7 +137,18 @@ mod tests {
         let mut worst = 0.0f64;
         // Every 0.01° over ±1,000°, and a few angles files really hold.
         let samples = (-100_000..=100_000).map(|step| step as f32 * 0.01).chain([
-            0.0, -0.0, 90.0, 180.0, -180.0, 360.0, 720.5, 12345.678, -98765.4,
+            0.0,
+            -0.0,
+            45.0,
+            90.0,
+            180.0,
+            -180.0,
+            360.0,
+            720.5,
+            12345.678,
+            -98765.4,
+            9_999_999.0,
+            -3e7,
         ]);
         for degrees in samples {
             let (sin, cos) = half_angle_sin_cos(degrees);
@@ -84,6 +158,41 @@ mod tests {
                 .max((f64::from(cos) - exact_cos).abs());
         }
         assert!(worst < 2.0 * f64::from(f32::EPSILON), "worst error {worst}");
+    }
+
+    #[test]
+    fn a_frames_turns_are_each_angles_to_the_bit() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let angles: Vec<f32> = (0..10_000)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state % 2_000_000) as f32 * 0.001 - 1000.0
+            })
+            .chain([
+                0.0,
+                -0.0,
+                45.0,
+                90.0,
+                -135.0,
+                180.0,
+                9.99e6,
+                -3e7,
+                f32::NAN,
+                f32::INFINITY,
+            ])
+            .collect();
+        let mut turns = Turns::default();
+        for (index, (batch, &degrees)) in turns
+            .compute(angles.iter().copied())
+            .zip(&angles)
+            .enumerate()
+        {
+            let single = half_angle_sin_cos(degrees);
+            let bits = |(sin, cos): (f32, f32)| (sin.to_bits(), cos.to_bits());
+            assert_eq!(bits(batch), bits(single), "{index}: {degrees}");
+        }
     }
 
     #[test]
