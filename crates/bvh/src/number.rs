@@ -58,17 +58,30 @@ fn leading_digit_count(word: u64) -> usize {
     (flags.trailing_zeros() / 8) as usize
 }
 
-/// The value of the first `count` (0..=8) digits of `word`, by SWAR: the digits are shifted to
+/// The value of the first `count` (1..=8) digits of `word`, by SWAR: the digits are shifted to
 /// the top and the freed low bytes filled with '0', then all eight are combined at once.
 #[inline(always)]
 fn swar_digits_value(word: u64, count: usize) -> u64 {
     let word = if count >= 8 {
         word
     } else {
-        // Two shifts, so that a count of 0 shifts by 64 in all and keeps nothing.
-        (word << 1 << (63 - 8 * count)) | (0x3030_3030_3030_3030u64 >> (8 * count))
+        (word << (64 - 8 * count)) | (0x3030_3030_3030_3030u64 >> (8 * count))
     };
-    let mut value = word.wrapping_sub(0x3030_3030_3030_3030);
+    eight_digits_value(word.wrapping_sub(0x3030_3030_3030_3030))
+}
+
+/// The first `count` (0..=7) digits of `word` as if zeros followed them to eight digits:
+/// their value × 10^(8 - count). A mask instead of `swar_digits_value`'s shifts; a byte
+/// past the digits may borrow from the one above it, which the mask drops.
+#[inline(always)]
+fn swar_digits_scaled(word: u64, count: usize) -> u64 {
+    let digits = word.wrapping_sub(0x3030_3030_3030_3030) & ((1u64 << (8 * count)) - 1);
+    eight_digits_value(digits)
+}
+
+/// Eight digit values (0..=9), the first in the low byte, combined into one number.
+#[inline(always)]
+fn eight_digits_value(mut value: u64) -> u64 {
     value = value.wrapping_mul(10).wrapping_add(value >> 8);
     const MASK: u64 = 0x0000_00FF_0000_00FF;
     const MUL1: u64 = 0x000F_4240_0000_0064;
@@ -142,11 +155,12 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     if !common {
         return None;
     }
-    let mantissa = swar_digits_value(integer_word, integer_digits) * POW10_U64[fraction_digits]
-        + swar_digits_value(fraction_word, fraction_digits);
-    // At most 14 digits: exact in f64 (through i64, one instruction where u64 takes five),
-    // and the product lies between 1e-7 and 1e7, or is 0, so f32's range is no concern.
-    let magnitude = unambiguous_f32(mantissa as i64 as f64 * NEG_POW10_F64[fraction_digits])?;
+    // The digits as one integer over 10^8: integer × 10^8 + fraction × 10^(8 - digits). It
+    // is below 10^15, exact in f64 (through i64, one instruction where u64 takes five), and
+    // the value lies between 1e-8 and 1e7, or is 0, so f32's range is no concern.
+    let eighths = swar_digits_scaled(integer_word, integer_digits) * POW10_U64[integer_digits]
+        + swar_digits_scaled(fraction_word, fraction_digits);
+    let magnitude = unambiguous_f32(eighths as i64 as f64 * NEG_POW10_F64[8])?;
     let signed = magnitude.to_bits() | (u32::from(negative) << 31);
     Some((f32::from_bits(signed), end))
 }
