@@ -1,7 +1,8 @@
 //! Opening a library of 2,000 files (`scripts/make-library`: the corpus and wild files linked
 //! again and again): the time from the first file queued to the last one's tile ready (parsed,
 //! FK-cached, bounded, as the library view holds it), and the peak memory against the target
-//! of 1.5× the motion data as f32 + 100 MB. `cargo bench --bench library_open`.
+//! of 1.5× the motion data as f32 (#22; it was 1.5× + 100 MB), and the time against 1.5 s.
+//! `cargo bench --bench library_open`.
 //!
 //! As in `info_memory`, the loading runs in a fresh child process so its peak RSS is its own.
 
@@ -38,11 +39,11 @@ fn main() {
         panic!("unexpected output: {numbers:?}");
     };
     let peak_mb = peak_kb * 1024.0 / 1e6;
-    let target_mb = 1.5 * motion_mb + 100.0;
+    let target_mb = 1.5 * motion_mb;
     let workers = kinema::library::load::default_workers();
     println!("library of {FILES} files ({files_mb:.0} MB of BVH text), {workers} workers:");
     println!(
-        "  open      {seconds:8.2} s    target <= 3 s   ({loaded} tiles; {cpu:.2} s of CPU on {workers} cores)"
+        "  open      {seconds:8.2} s    target <= 1.5 s ({loaded} tiles; {cpu:.2} s of CPU on {workers} cores)"
     );
     println!(
         "  peak RSS  {peak_mb:8.1} MB   target <= {target_mb:.1} MB   ({motion_mb:.1} MB of f32 motion, {:.2}x)",
