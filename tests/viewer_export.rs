@@ -4,7 +4,7 @@
 
 mod common;
 
-use kinema::viewer::export_dialog::export_stage;
+use kinema::viewer::export_dialog::{ExportSettings, export_stage, job};
 
 #[test]
 fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
@@ -38,4 +38,17 @@ fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
         "the clips play: {} s",
         stage.duration()
     );
+}
+
+/// The Export window poses the figures where the window does: on the GPU when its figures
+/// come from GPU FK, on the CPU when they do not (or cannot: compare's two views).
+#[test]
+fn the_export_poses_where_the_window_poses() {
+    let mut viewer = common::ui::viewer("cmu_12_01_walk_crlf.bvh");
+    let settings = ExportSettings::default();
+    viewer.view.fk_on_gpu = false;
+    assert!(!job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the CPU");
+    viewer.view.fk_on_gpu = true;
+    assert!(viewer.fk_draws_on_gpu());
+    assert!(job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the GPU");
 }

@@ -144,6 +144,38 @@ pub fn export_stage(viewer: &Viewer) -> Result<Stage, String> {
 
 /// Starts exporting what the viewer shows with `settings`.
 pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport, String> {
+    let job = job(viewer, settings)?;
+    let path = job.path.clone();
+    let done = Arc::new(AtomicUsize::new(0));
+    let total = Arc::new(AtomicUsize::new(0));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (sender, result) = mpsc::channel();
+    let (thread_done, thread_total, thread_cancel) =
+        (Arc::clone(&done), Arc::clone(&total), Arc::clone(&cancel));
+    std::thread::spawn(move || {
+        let outcome = export::run(
+            job,
+            |frames_done, frames_total| {
+                thread_done.store(frames_done, Ordering::Relaxed);
+                thread_total.store(frames_total, Ordering::Relaxed);
+            },
+            &thread_cancel,
+        );
+        // The viewer may have closed; then nobody waits for the result.
+        let _ = sender.send(outcome);
+    });
+    Ok(RunningExport {
+        path,
+        done,
+        total,
+        cancel,
+        result,
+    })
+}
+
+/// The export of what the viewer shows with `settings`: its stage, camera and range, posed
+/// where the window poses them.
+pub fn job(viewer: &Viewer, settings: &ExportSettings) -> Result<Job, String> {
     let path = if settings.path.trim().is_empty() {
         default_path(viewer, settings.format)
     } else {
@@ -188,39 +220,14 @@ pub fn start(viewer: &Viewer, settings: &ExportSettings) -> Result<RunningExport
     };
     let mut options = viewer.stage_options();
     options.selected = None;
-    let job = Job {
+    Ok(Job {
         camera,
         fps,
         size: settings.size,
         // Posed where the window poses them, by the same rule.
         fk_on_gpu: viewer.fk_draws_on_gpu(),
         sound: sound_clip(viewer, settings),
-        ..Job::new(stage, options, range, format, path.clone())
-    };
-    let done = Arc::new(AtomicUsize::new(0));
-    let total = Arc::new(AtomicUsize::new(0));
-    let cancel = Arc::new(AtomicBool::new(false));
-    let (sender, result) = mpsc::channel();
-    let (thread_done, thread_total, thread_cancel) =
-        (Arc::clone(&done), Arc::clone(&total), Arc::clone(&cancel));
-    std::thread::spawn(move || {
-        let outcome = export::run(
-            job,
-            |frames_done, frames_total| {
-                thread_done.store(frames_done, Ordering::Relaxed);
-                thread_total.store(frames_total, Ordering::Relaxed);
-            },
-            &thread_cancel,
-        );
-        // The viewer may have closed; then nobody waits for the result.
-        let _ = sender.send(outcome);
-    });
-    Ok(RunningExport {
-        path,
-        done,
-        total,
-        cancel,
-        result,
+        ..Job::new(stage, options, range, format, path)
     })
 }
 
