@@ -133,9 +133,10 @@ fn word_at(bytes: &[u8], at: usize) -> Option<u64> {
 
 /// Reads the spelling nearly every mocap value has: an optional `-`, 1 to 7 digits, then a
 /// point and up to 7 digits or nothing, then whitespace (`-12.345678`, `0.0000`, `90`). Two
-/// 8-byte loads and no branch on the digits or the sign, which real files mix at random. Returns the value and the index
-/// of the whitespace after it, or `None` for any other spelling (and near the end of
-/// `bytes`), which `scan_f32` then reads; both give the same f32.
+/// 8-byte loads and no branch on the digits or the sign, which real files mix at random.
+/// Returns the value and the index of the whitespace after it, or `None` for any other
+/// spelling (and near the end of `bytes`), which `scan_f32` then reads; both give the same
+/// f32.
 #[inline(always)]
 pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)> {
     let negative = *bytes.get(start)? == b'-';
@@ -157,7 +158,7 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     }
     // The digits as one integer over 10^8: integer × 10^8 + fraction × 10^(8 - digits). It
     // is below 10^15, exact in f64 (through i64, one instruction where u64 takes five), and
-    // the value lies between 1e-8 and 1e7, or is 0, so f32's range is no concern.
+    // the value lies between 1e-7 and 1e7, or is 0, so f32's range is no concern.
     let eighths = swar_digits_scaled(integer_word, integer_digits) * POW10_U64[integer_digits]
         + swar_digits_scaled(fraction_word, fraction_digits);
     let magnitude = unambiguous_f32(eighths as i64 as f64 * NEG_POW10_F64[8])?;
