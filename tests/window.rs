@@ -233,28 +233,51 @@ fn the_window_draws_a_crowd_with_fk_on_the_gpu_as_with_fk_on_the_cpu() {
         let window = common::find_window(&display, &title, Duration::from_secs(60));
         xdotool(&display, &["windowfocus", "--sync", &window]);
         std::thread::sleep(Duration::from_millis(1000));
-        latest_frame(&kinema, Duration::from_secs(10)).expect("kinema reports its frame");
-        xdotool(&display, &["key", "space"]);
-        std::thread::sleep(Duration::from_millis(300));
-        xdotool(&display, &["key", "Home"]);
-        let mut frame = None;
+        // The frame shown, from kinema's reports (it reports each change).
+        let mut frame =
+            latest_frame(&kinema, Duration::from_secs(10)).expect("kinema reports its frame");
+        let follow = |frame: &mut usize, wait: Duration| {
+            let reported = latest_frame(&kinema, wait);
+            *frame = reported.unwrap_or(*frame);
+            reported.is_some()
+        };
+        // Paused once no frame comes for half a second; a key the X server lost (it happens
+        // on a busy machine) is pressed again, here and below.
+        for _attempt in 0..3 {
+            xdotool(&display, &["key", "space"]);
+            std::thread::sleep(Duration::from_millis(300));
+            follow(&mut frame, Duration::from_millis(100));
+            if !follow(&mut frame, Duration::from_millis(500)) {
+                break;
+            }
+        }
+        for _attempt in 0..3 {
+            xdotool(&display, &["key", "Home"]);
+            let deadline = std::time::Instant::now() + Duration::from_secs(4);
+            while frame != 0 && std::time::Instant::now() < deadline {
+                follow(&mut frame, Duration::from_millis(500));
+            }
+            if frame == 0 {
+                break;
+            }
+        }
         // Each key once its frame is shown: egui counts a key pressed twice in one frame once.
-        // A key the X server lost (it happens on a busy machine) is pressed again.
         for step in 1..=steps {
             for _attempt in 0..3 {
                 std::thread::sleep(Duration::from_millis(200));
                 xdotool(&display, &["key", "Right"]);
                 let deadline = std::time::Instant::now() + Duration::from_secs(4);
-                while frame < Some(step) && std::time::Instant::now() < deadline {
-                    frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+                while frame < step && std::time::Instant::now() < deadline {
+                    follow(&mut frame, Duration::from_millis(500));
                 }
-                if frame >= Some(step) {
+                if frame >= step {
                     break;
                 }
             }
         }
         std::thread::sleep(Duration::from_millis(800));
-        let frame = latest_frame(&kinema, Duration::from_millis(500)).or(frame);
+        follow(&mut frame, Duration::from_millis(500));
+        let frame = Some(frame);
         let shot = screenshot(&display);
         drop(kinema);
         // Wait until the window is gone before the next one looks for its title.
