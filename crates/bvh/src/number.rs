@@ -92,14 +92,20 @@ fn eight_digits_value(mut value: u64) -> u64 {
         >> 32
 }
 
+/// The 8 bytes from `at` as a little-endian word, or `None` within 8 bytes of the end.
+#[inline(always)]
+fn word_at(bytes: &[u8], at: usize) -> Option<u64> {
+    let chunk = bytes.get(at..at + 8)?;
+    Some(u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8])))
+}
+
 /// A run of digits from `i`: its value (wrapping past 19 digits; callers check the count)
 /// and how many digits it has.
 #[inline(always)]
 fn scan_digits(bytes: &[u8], mut i: usize) -> (u64, usize) {
     let start = i;
     let mut value = 0u64;
-    while let Some(chunk) = bytes.get(i..i + 8) {
-        let word = u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+    while let Some(word) = word_at(bytes, i) {
         let count = leading_digit_count(word);
         if count == 0 {
             return (value, i - start);
@@ -122,13 +128,6 @@ fn scan_digits(bytes: &[u8], mut i: usize) -> (u64, usize) {
         i += 1;
     }
     (value, i - start)
-}
-
-/// The 8 bytes from `at` as a little-endian word, or `None` within 8 bytes of the end.
-#[inline(always)]
-fn word_at(bytes: &[u8], at: usize) -> Option<u64> {
-    let chunk = bytes.get(at..at + 8)?;
-    Some(u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8])))
 }
 
 /// Reads the spelling nearly every mocap value has: an optional `-`, 1 to 7 digits, then a
@@ -162,8 +161,14 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     let eighths = swar_digits_scaled(integer_word, integer_digits) * POW10_U64[integer_digits]
         + swar_digits_scaled(fraction_word, fraction_digits);
     let magnitude = unambiguous_f32(eighths as i64 as f64 * NEG_POW10_F64[8])?;
-    let signed = magnitude.to_bits() | (u32::from(negative) << 31);
-    Some((f32::from_bits(signed), end))
+    Some((with_sign(magnitude, negative), end))
+}
+
+/// `magnitude` (never negative) with its sign bit set when `negative`: no branch on a sign
+/// that real files mix at random, and `-0.000` reads as -0.0.
+#[inline(always)]
+fn with_sign(magnitude: f32, negative: bool) -> f32 {
+    f32::from_bits(magnitude.to_bits() | (u32::from(negative) << 31))
 }
 
 /// Scans the number that starts at `start` (a non-space byte) and returns it with the index
@@ -219,8 +224,7 @@ pub(crate) fn scan_f32(bytes: &[u8], start: usize) -> (Scanned, usize) {
         // At most 19 digits: exact in u64.
         let mantissa = integer * POW10_U64[fraction_digits] + fraction;
         if let Some(magnitude) = through_f64(mantissa, exponent) {
-            let signed = magnitude.to_bits() | (u32::from(negative) << 31);
-            return (Scanned::Value(f32::from_bits(signed)), i);
+            return (Scanned::Value(with_sign(magnitude, negative)), i);
         }
     }
     // The grammar above admits only ASCII sign, digits, '.', 'e', so this is valid UTF-8 and

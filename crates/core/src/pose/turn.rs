@@ -6,7 +6,8 @@
 //! Here the angle is reduced in degrees, exactly, to ±90° (±π/4 of half-angle) and the sine
 //! and cosine are the classic minimax polynomials on that range (Cephes' `sinf`/`cosf`
 //! coefficients), within 2 ulp of f32, with no call and no branch: a whole frame's turns
-//! (`Turns`) are computed four at a time, which made loading a library a fifth faster.
+//! (`Turns`) are computed four at a time, which took their share of loading a library from
+//! about a third of its CPU time to a fifth.
 
 use glam::Quat;
 use kinema_bvh::Axis;
