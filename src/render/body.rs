@@ -202,6 +202,11 @@ impl BodyBuffers {
                 _ => self.drawn.push((body.key, instance..instance + 1)),
             }
         }
+        if self.drawn.is_empty() {
+            // No bodies this frame (every frame drawn as bones): nothing to upload or bind,
+            // and `draw` draws nothing.
+            return;
+        }
         // One upload of each list: a queue write per body costs more than the copy.
         self.worlds.write(device, queue, &[&self.world_scratch[..]]);
         self.binds.write(device, queue, &[&self.bind_scratch[..]]);
