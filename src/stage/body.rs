@@ -70,19 +70,16 @@ impl BodyModel {
         let positions: Vec<Vec3> = rest.positions().collect();
         let parents: Vec<Option<usize>> = (0..rig.point_count()).map(|p| rig.parent(p)).collect();
         let mesh = mannequin(rig.point_names(), &parents, rig.joint_count(), &positions);
-        let joint_from_bind: Vec<Affine3A> = rest.world_from_point[..rig.joint_count()]
+        let binds = rest.world_from_point[..rig.joint_count()]
             .iter()
-            .map(|world| world.inverse())
+            .map(|world| bind_matrix(&world.inverse()))
             .collect();
         BodyModel {
             key,
             mesh,
             own_colors: false,
             reach: (Vec3::ZERO, Vec3::ZERO),
-            binds: joint_from_bind
-                .iter()
-                .map(SkinMatrix::from_affine)
-                .collect(),
+            binds,
         }
     }
 
@@ -118,9 +115,7 @@ impl BodyModel {
             mesh: character.body.clone(),
             own_colors: true,
             reach,
-            binds: (character.joint_from_bind.iter())
-                .map(SkinMatrix::from_affine)
-                .collect(),
+            binds: character.joint_from_bind.iter().map(bind_matrix).collect(),
         }
     }
 
@@ -158,5 +153,16 @@ impl BodyModel {
                 SkinMatrix::IDENTITY
             });
         }
+    }
+}
+
+/// A joint's inverse bind matrix as the shader takes it; one that is not finite (a file's
+/// broken inverse bind) binds as the identity, as a world matrix that is not finite draws
+/// (`append_worlds`), so no vertex comes out NaN.
+fn bind_matrix(joint_from_bind: &Affine3A) -> SkinMatrix {
+    if joint_from_bind.is_finite() {
+        SkinMatrix::from_affine(joint_from_bind)
+    } else {
+        SkinMatrix::IDENTITY
     }
 }
