@@ -5,16 +5,14 @@
 // src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs. It reads no scene uniforms; fk_shared.wgsl
 // (NONE, FkCharacter, WorldTransform) is put in front of it.
 
-// `FkPoint.flags`: the joint's position channels are added to OFFSET (else they replace it).
-const FLAG_ADD: u32 = 1u;
-// `FkPoint.flags`: the rotation is a stored quaternion (x, y, z, w) from rotation_columns[0]
-// on, and the position columns hold the whole local translation (a motion uploaded from the
-// CPU evaluator's caches: src/gpu_fk/tables.rs, `add_evaluated`).
-const FLAG_QUATERNION: u32 = 2u;
-// Quaternions with a dot product above 1 - 0.15 are blended with Eberly's series (as on the
-// CPU, src/pose/slerp.rs); further apart with the exact formula.
-const SERIES_MIN_X_MINUS_1: f32 = -0.15;
-const SERIES_TERMS: u32 = 6u;
+// From the prelude (src/shaders.rs, written from the Rust constants):
+// - `FkPoint.flags`: FLAG_ADD, the joint's position channels are added to OFFSET (else they
+//   replace it); FLAG_QUATERNION, the rotation is a stored quaternion (x, y, z, w) from
+//   rotation_columns[0] on, and the position columns hold the whole local translation (a
+//   motion uploaded from the CPU evaluator's caches: src/gpu_fk/tables.rs, `add_evaluated`);
+// - quaternions with a dot product above 1 + SERIES_MIN_X_MINUS_1 are blended with
+//   SERIES_TERMS terms of Eberly's series (as on the CPU, crates/core/src/pose/slerp.rs);
+//   further apart with the exact formula.
 
 struct FkSkeleton {
     first_point: u32,

@@ -10,10 +10,10 @@
 // from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
 // fk_shared.wgsl (NONE, FkCharacter, WorldTransform) is put in front of it, as in front of
 // fk.wgsl.
-// `MeshInstance` (src/render/gpu_data.rs) is 13 words: 12 floats of rows, one packed colour.
-const INSTANCE_WORDS: u32 = 13u;
-// `FloorInstance` is 5 floats: centre x, z, radius, kind (1 = contact shadow), strength.
-const SHADOW_WORDS: u32 = 5u;
+// `MeshInstance` and `FloorInstance` (src/render/gpu_data.rs) are written as words: how many
+// (INSTANCE_WORDS, SHADOW_WORDS) and where each field starts (INSTANCE_ROWS_WORD, ...) come
+// from the prelude src/shaders.rs writes from the Rust structs, as do the drawing rules
+// (SHORTEST_BONE_IN_RADII, SHADOW_RADIUS_OF_SPREAD, ...: src/stage/rules.rs).
 
 // One figure as drawn: where it stands (display_from_file with its placement, as rows) and
 // where its slots are.
@@ -56,12 +56,9 @@ struct FigureClock {
     copy_frames: f32,
 };
 
-// `Clock.flags`: the clip loops (else it holds its ends); frames snap to the nearest; the
-// time is not a number, so the figure shows frame 0.
-const CLOCK_LOOP: u32 = 1u;
-const CLOCK_NEAREST: u32 = 2u;
-const CLOCK_STILL: u32 = 4u;
-
+// `Clock.flags` (from the prelude): CLOCK_LOOP, the clip loops (else it holds its ends);
+// CLOCK_NEAREST, frames snap to the nearest; CLOCK_STILL, the time is not a number, so the
+// figure shows frame 0.
 // Per character: where it is in its clip, in frames (wrapped to it when it loops).
 struct Clock {
     frames: f32,
@@ -183,14 +180,15 @@ fn write_instance(
     t: vec3<f32>,
     color: u32,
 ) {
-    var words: array<u32, 13>;
+    var words: array<u32, INSTANCE_WORDS>;
     for (var row = 0u; row < 3u; row++) {
-        words[row * 4u] = bitcast<u32>(x[row]);
-        words[row * 4u + 1u] = bitcast<u32>(y[row]);
-        words[row * 4u + 2u] = bitcast<u32>(z[row]);
-        words[row * 4u + 3u] = bitcast<u32>(t[row]);
+        let first_of_row = INSTANCE_ROWS_WORD + row * 4u;
+        words[first_of_row] = bitcast<u32>(x[row]);
+        words[first_of_row + 1u] = bitcast<u32>(y[row]);
+        words[first_of_row + 2u] = bitcast<u32>(z[row]);
+        words[first_of_row + 3u] = bitcast<u32>(t[row]);
     }
-    words[12] = color;
+    words[INSTANCE_COLOR_WORD] = color;
     let first = slot * INSTANCE_WORDS;
     for (var i = 0u; i < INSTANCE_WORDS; i++) {
         if is_bone {
@@ -234,13 +232,22 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     let visible = in_view(low - vec3(figure.cull_margin), high + vec3(figure.cull_margin));
     let center = sum / f32(max(figure.point_count, 1u));
     let spread = max(high.x - low.x, high.z - low.z);
-    let lift = clamp((low.y - figure.floor) / (0.5 * figure.figure_height), 0.0, 1.0);
-    let first = id.x * SHADOW_WORDS;
+    let lift = clamp(
+        (low.y - figure.floor) / (SHADOW_LIFT_OF_HEIGHT * figure.figure_height),
+        0.0,
+        1.0,
+    );
+    let radius = max(
+        spread * SHADOW_RADIUS_OF_SPREAD,
+        figure.figure_height * SHADOW_RADIUS_OF_HEIGHT,
+    );
+    let strength = SHADOW_STRENGTH * (1.0 - SHADOW_LIFT_FADE * lift) * figure.shadow_scale;
+    let first = id.x * SHADOW_WORDS + SHADOW_CENTER_SIZE_KIND_WORD;
     shadows[first] = center.x;
     shadows[first + 1u] = center.z;
-    shadows[first + 2u] = select(0.0, max(spread * 0.6, figure.figure_height * 0.22), visible);
-    shadows[first + 3u] = 1.0;
-    shadows[first + 4u] = select(0.0, 0.5 * (1.0 - 0.7 * lift) * figure.shadow_scale, visible);
+    shadows[first + 2u] = select(0.0, radius, visible);
+    shadows[first + 3u] = FLOOR_CONTACT_SHADOW;
+    shadows[id.x * SHADOW_WORDS + SHADOW_STRENGTH_WORD] = select(0.0, strength, visible);
     if !visible {
         return;
     }
@@ -274,13 +281,13 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         let along = end - start;
         let length = length(along);
         let radius = look.bone_radius;
-        if length <= radius * 0.05 {
+        if length <= radius * SHORTEST_BONE_IN_RADII {
             continue;
         }
         let axis = along / length;
         let parent_x = figure_vector(figure, vec3(parent.row_0.x, parent.row_1.x, parent.row_2.x));
         var side = parent_x - axis * dot(parent_x, axis);
-        if dot(side, side) < 1e-8 {
+        if dot(side, side) < PARALLEL_ROLL_SQUARED {
             side = any_orthonormal(axis);
         }
         side = normalize(side);

@@ -1,8 +1,7 @@
 // What the two GPU FK kernels (fk.wgsl, fk_draw.wgsl) share, put in front of each (WGSL has
-// no includes; src/render/mod.rs joins them as it does scene.wgsl for the scene's shaders).
-
-// "No column" in a channel table; "no parent" for a root; "no slot".
-const NONE: u32 = 0xffffffffu;
+// no includes; src/shaders.rs joins them as it does scene.wgsl for the scene's shaders). NONE
+// ("no column" in a channel table, "no parent" for a root) and the other constants shared
+// with Rust come before it, in the prelude src/shaders.rs writes from the Rust constants.
 
 // Which frames to blend: `blend` 0 shows `frame`; towards 1, `next`.
 struct FkCharacter {

@@ -22,6 +22,12 @@ struct FloorOut {
     @location(4) @interpolate(flat) strength: f32,
 };
 
+// Whether a floor instance's kind (a float; FLOOR_GRID, FLOOR_CONTACT_SHADOW or
+// FLOOR_SHADOW_ONLY, from the prelude src/shaders.rs writes) is `kind`.
+fn is_kind(value: f32, kind: f32) -> bool {
+    return abs(value - kind) < 0.5;
+}
+
 @vertex
 fn vs_floor(@builtin(vertex_index) vertex: u32, in: FloorIn) -> FloorOut {
     // Two triangles: corners (-1,-1) (1,-1) (1,1) and (-1,-1) (1,1) (-1,1).
@@ -33,7 +39,7 @@ fn vs_floor(@builtin(vertex_index) vertex: u32, in: FloorIn) -> FloorOut {
     let size = in.center_size_kind.z;
     let xz = center + corners[vertex] * size;
     // Contact shadows sit a hair above the grid so that the two never fight.
-    let lift = select(0.0, scene.floor.y * 1e-3, abs(in.center_size_kind.w - 1.0) < 0.5);
+    let lift = select(0.0, scene.floor.y * 1e-3, is_kind(in.center_size_kind.w, FLOOR_CONTACT_SHADOW));
     var out: FloorOut;
     out.clip = scene.clip_from_world * vec4<f32>(xz.x, scene.floor.x + lift, xz.y, 1.0);
     out.world_xz = xz;
@@ -53,7 +59,7 @@ fn fs_floor(in: FloorOut) -> @location(0) vec4<f32> {
     let minor_width = fwidth(minor);
     let major_width = fwidth(major);
 
-    if abs(in.kind - 1.0) < 0.5 {
+    if is_kind(in.kind, FLOOR_CONTACT_SHADOW) {
         let r = length(in.world_xz - in.center) / in.size;
         let falloff = 1.0 - smoothstep(0.0, 1.0, r);
         return vec4<f32>(0.0, 0.0, 0.0, in.strength * falloff * falloff);
@@ -61,7 +67,7 @@ fn fs_floor(in: FloorOut) -> @location(0) vec4<f32> {
     // The key light's shadow as a layer of black over the floor.
     let floor_point = vec3<f32>(in.world_xz.x, scene.floor.x, in.world_xz.y);
     let shade = (1.0 - key_light_visibility(floor_point, vec3<f32>(0.0, 1.0, 0.0))) * scene.shadow.y;
-    if in.kind > 1.5 {
+    if is_kind(in.kind, FLOOR_SHADOW_ONLY) {
         return vec4<f32>(0.0, 0.0, 0.0, shade);
     }
 

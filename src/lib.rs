@@ -12,6 +12,7 @@ pub mod headless;
 pub mod library;
 pub mod motion_file;
 pub mod render;
+pub mod shaders;
 pub mod sound;
 pub mod stage;
 pub mod viewer;

@@ -1,6 +1,8 @@
-//! The Pod structs the CPU uploads (`kinema::render::gpu_data`, `kinema::gpu_fk::gpu_data`) against the structs the WGSL
-//! declares, read with naga from the exact shader strings the renderer compiles: uniform
-//! structs by size and member offsets, vertex inputs by location, type and byte offset.
+//! The Pod structs the CPU uploads (`kinema::render::gpu_data`, `kinema::gpu_fk::gpu_data`)
+//! against the structs the WGSL declares, read with naga from the exact shader strings the GPU
+//! compiles: uniform and storage structs by size and member offsets, vertex inputs by
+//! location, type and byte offset. And the other way round: every struct a shader shares with
+//! the CPU (a uniform's, a storage buffer's, a vertex input's) has its Rust twin here.
 
 use kinema::render::gpu_data::{StructLayout, layouts};
 use naga::{ScalarKind, TypeInner, VectorSize};
@@ -130,11 +132,16 @@ fn check(layout: &StructLayout) -> Vec<String> {
     problems
 }
 
-#[test]
-fn every_pod_struct_matches_its_wgsl_struct() {
+fn all_layouts() -> Vec<StructLayout> {
     let mut layouts = layouts();
     layouts.extend(kinema::gpu_fk::gpu_data::layouts());
-    assert!(layouts.len() >= 9);
+    layouts
+}
+
+#[test]
+fn every_pod_struct_matches_its_wgsl_struct() {
+    let layouts = all_layouts();
+    assert!(layouts.len() >= 21);
     let problems: Vec<String> = layouts.iter().flat_map(check).collect();
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
@@ -146,4 +153,96 @@ fn the_check_notices_a_wrong_offset() {
     layout.fields[2].1 += 4;
     let problems = check(&layout);
     assert_eq!(problems.len(), 1, "{problems:?}");
+}
+
+/// The structs of `module` that hold what the CPU writes or reads: those of its uniform and
+/// storage buffers (and the structs inside them) and its vertex shaders' inputs. A vertex
+/// shader's output, read only by its fragment shader, stays inside the GPU.
+fn shared_with_the_cpu(module: &naga::Module) -> Vec<String> {
+    fn add(module: &naga::Module, ty: naga::Handle<naga::Type>, names: &mut Vec<String>) {
+        match &module.types[ty].inner {
+            TypeInner::Struct { members, .. } => {
+                let name = module.types[ty].name.clone().unwrap_or_default();
+                if !names.contains(&name) {
+                    names.push(name);
+                }
+                for member in members {
+                    add(module, member.ty, names);
+                }
+            }
+            TypeInner::Array { base, .. } => add(module, *base, names),
+            _ => {}
+        }
+    }
+    let mut names = Vec::new();
+    for (_, global) in module.global_variables.iter() {
+        if matches!(
+            global.space,
+            naga::AddressSpace::Uniform | naga::AddressSpace::Storage { .. }
+        ) {
+            add(module, global.ty, &mut names);
+        }
+    }
+    for entry in &module.entry_points {
+        if entry.stage == naga::ShaderStage::Vertex {
+            for argument in &entry.function.arguments {
+                add(module, argument.ty, &mut names);
+            }
+        }
+    }
+    names
+}
+
+#[test]
+fn every_struct_a_shader_shares_with_the_cpu_has_a_rust_twin() {
+    let layouts = all_layouts();
+    let mut missing = Vec::new();
+    let mut checked = 0;
+    for (file, source) in kinema::shaders::all() {
+        for name in shared_with_the_cpu(&module(source)) {
+            checked += 1;
+            let twin = layouts
+                .iter()
+                .any(|layout| layout.wgsl_name == name && layout.wgsl_source == source);
+            if !twin {
+                missing.push(format!("{file}: {name}"));
+            }
+        }
+    }
+    // Scene, VertexIn, FloorIn, LineIn, BodyVertexIn, SkinMatrix and the FK kernels' ten.
+    assert!(checked >= 18, "only {checked} shared structs found");
+    assert!(
+        missing.is_empty(),
+        "no Rust layout (gpu_struct!) checks these WGSL structs:\n{}",
+        missing.join("\n")
+    );
+}
+
+#[test]
+fn the_instance_words_gpu_fk_writes_are_the_rust_structs() {
+    // GPU FK writes `MeshInstance`s and `FloorInstance`s as arrays of words; the renderer
+    // reads them back as vertex buffers of those structs. The word counts and field starts
+    // the kernel uses are the prelude's, written from the structs.
+    use kinema::render::MeshInstance;
+    use kinema::render::gpu_data::FloorInstance;
+    use kinema::shaders::Value;
+    let constants = kinema::shaders::shared_constants();
+    let word = |name: &str| match constants.iter().find(|(n, _)| *n == name) {
+        Some((_, Value::U32(value))) => *value as usize * 4,
+        other => panic!("{name}: {other:?}"),
+    };
+    assert_eq!(word("INSTANCE_WORDS"), size_of::<MeshInstance>());
+    assert_eq!(
+        word("INSTANCE_ROWS_WORD"),
+        std::mem::offset_of!(MeshInstance, rows)
+    );
+    assert_eq!(
+        word("INSTANCE_COLOR_WORD"),
+        std::mem::offset_of!(MeshInstance, color)
+    );
+    assert_eq!(word("SHADOW_WORDS"), size_of::<FloorInstance>());
+    assert_eq!(
+        word("SHADOW_STRENGTH_WORD"),
+        std::mem::offset_of!(FloorInstance, strength)
+    );
 }

@@ -7,7 +7,7 @@
 use wgpu::util::DeviceExt;
 
 use super::GpuFkError;
-use super::gpu_data::{FkPoint, FkSkeleton};
+use super::gpu_data::{FkPage, FkPoint, FkSkeleton};
 use super::tables::{Bases, MotionTables};
 use crate::render::Gpu;
 
@@ -134,7 +134,9 @@ impl GpuMotion {
                         .device
                         .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                             label: Some("fk page number"),
-                            contents: bytemuck::cast_slice(&[number, 0, 0, 0]),
+                            contents: bytemuck::bytes_of(&FkPage {
+                                number: [number, 0, 0, 0],
+                            }),
                             usage: wgpu::BufferUsages::UNIFORM,
                         }),
                 });

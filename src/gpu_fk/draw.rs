@@ -17,17 +17,17 @@ use std::num::NonZeroU64;
 
 use wgpu::util::DeviceExt;
 
+use std::mem::offset_of;
+
 use super::GpuFkError;
 use super::buffers::{GpuMotion, check_binding_size};
 use super::gpu_data::{
-    Clock, Cull, DrawFigure, FigureClock, FkCharacter, PointLook, WorldTransform,
+    Clock, Cull, DrawFigure, Drawn, FigureClock, FkCharacter, PointLook, WorldTransform,
 };
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
 use crate::render::gpu_data::FloorInstance;
-use crate::render::{
-    FK_DRAW_WGSL, Gpu, GpuInstances, InstanceCount, MeshInstance, unmapped_buffer,
-};
+use crate::render::{Gpu, GpuInstances, InstanceCount, MeshInstance, unmapped_buffer};
 
 /// The instance kernel, made once per device.
 pub struct FigurePipeline {
@@ -72,7 +72,7 @@ impl FigurePipeline {
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk_draw.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(FK_DRAW_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::FK_DRAW.as_str().into()),
         });
         FigurePipeline {
             pipeline: super::compute::pipeline(device, &module, &layout, "instances"),
@@ -188,7 +188,7 @@ impl GpuFigures {
             shadows: Grown::new(device, "gpu contact shadows", drawn),
             drawn: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("gpu bones and joints drawn"),
-                size: 8,
+                size: size_of::<Drawn>() as u64,
                 usage: U::STORAGE | U::COPY_SRC | U::COPY_DST,
                 mapped_at_creation: false,
             }),
@@ -391,8 +391,10 @@ impl GpuFigures {
     /// read back and waited for, for tests and benchmarks, not per frame.
     pub fn read_drawn(&self, gpu: &Gpu) -> Result<[u32; 2], GpuFkError> {
         let encoder = gpu.device.create_command_encoder(&Default::default());
-        let bytes = super::compute::read_back(gpu, encoder, &self.drawn, 8)?;
-        Ok(bytemuck::pod_read_unaligned(&bytes))
+        let size = size_of::<Drawn>() as u64;
+        let bytes = super::compute::read_back(gpu, encoder, &self.drawn, size)?;
+        let drawn: Drawn = bytemuck::pod_read_unaligned(&bytes);
+        Ok([drawn.bones, drawn.joints])
     }
 
     /// What the renderer draws: `show_bones` and `show_joints` leave either out.
@@ -402,7 +404,7 @@ impl GpuFigures {
             bone_count: if show_bones && self.figure_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
-                    offset: 0,
+                    offset: offset_of!(Drawn, bones) as u64,
                 }
             } else {
                 InstanceCount::Known(0)
@@ -411,7 +413,7 @@ impl GpuFigures {
             joint_count: if show_joints && self.figure_count > 0 && self.joint_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
-                    offset: 4,
+                    offset: offset_of!(Drawn, joints) as u64,
                 }
             } else {
                 InstanceCount::Known(0)

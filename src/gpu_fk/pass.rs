@@ -12,7 +12,7 @@ use super::buffers::{GpuMotion, check_binding_size};
 use super::gpu_data::{FkCharacter, WorldTransform};
 use super::tables::SkeletonId;
 use crate::pose::FramePosition;
-use crate::render::{FK_WGSL, Gpu};
+use crate::render::Gpu;
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in shaders/fk.wgsl.
 pub(super) const WORKGROUP_SIZE: u32 = 64;
@@ -50,7 +50,7 @@ impl FkPipeline {
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(FK_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::FK.as_str().into()),
         });
         let pipeline = super::compute::pipeline(device, &module, &layout, "evaluate");
         FkPipeline { layout, pipeline }

@@ -50,7 +50,7 @@ impl BodyPipelines {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("body.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(super::BODY_WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::BODY.as_str().into()),
         });
         let buffers = [
             Some(BodyVertex::buffer_layout()),

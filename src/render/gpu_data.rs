@@ -1,50 +1,109 @@
 //! Everything the CPU hands the GPU byte for byte: `#[repr(C)]` Pod structs that a WGSL file
 //! declares too, each with its vertex buffer layout.
 //!
-//! The WGSL side is checked, not trusted: `tests/gpu_layout.rs` reads every struct below from
-//! the shaders the renderer compiles (with naga) and compares sizes, field offsets and
-//! vertex-attribute types with [`layouts`]. Change one side and the test says which field.
+//! The WGSL side is checked, not trusted: each struct is declared through [`gpu_struct!`],
+//! which reads its member names and offsets from the struct itself, and `tests/gpu_layout.rs`
+//! compares them (sizes, offsets, vertex-attribute types) with the struct of the same name in
+//! the shader the renderer compiles, read with naga. Every struct a shader shares with the CPU
+//! must have its twin here or in `gpu_fk::gpu_data`: the test lists any without one.
 
-use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
-use std::mem::{offset_of, size_of};
+use std::mem::size_of;
 
-/// `Scene` in shaders/scene.wgsl: the per-frame uniforms every scene shader reads.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct SceneUniforms {
-    pub clip_from_world: [[f32; 4]; 4],
-    pub eye: [f32; 4],
-    /// xyz: unit vector towards the key light.
-    pub light_direction: [f32; 4],
-    pub key_color: [f32; 4],
-    pub sky_color: [f32; 4],
-    pub ground_color: [f32; 4],
-    /// x: floor height, y: grid spacing, z: grid fade distance.
-    pub floor: [f32; 4],
-    /// xz: where the grid is centred.
-    pub grid_center: [f32; 4],
-    /// The floor's own tone (linear RGB, opacity) and its grid lines' colour (linear RGB).
-    pub floor_tone: [f32; 4],
-    pub floor_line: [f32; 4],
-    /// World to the key light's shadow-map clip space (orthographic, depth 0..1).
-    pub light_clip_from_world: [[f32; 4]; 4],
-    /// x: 1 with the shadow map, 0 without; y: how dark a full shadow makes the floor;
-    /// zw: the PCF tap step in shadow-map uv.
-    pub shadow: [f32; 4],
-    /// x: how far receivers move along their normal before the lookup (world units);
-    /// y: depth bias (light clip units).
-    pub shadow_bias: [f32; 4],
+/// Declares a `#[repr(C)]` Pod struct that WGSL declares too (`as "WgslName"`) and its
+/// [`GpuStruct`] impl, whose members are read from the fields themselves, so a layout is
+/// written once. A field WGSL spells as several members (a matrix's rows in a vertex input,
+/// which cannot hold arrays) names them after `=>`; one WGSL lacks (padding), `=> []`.
+macro_rules! gpu_struct {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident as $wgsl:literal {
+            $(
+                $(#[$field_meta:meta])*
+                pub $field:ident : $field_ty:ty $(=> [$($member:ident),*])?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $name {
+            $( $(#[$field_meta])* pub $field: $field_ty, )*
+        }
+
+        impl $crate::render::gpu_data::GpuStruct for $name {
+            const WGSL_NAME: &'static str = $wgsl;
+
+            fn members() -> Vec<(&'static str, usize)> {
+                let mut members = Vec::new();
+                $(
+                    let names: &[&'static str] =
+                        $crate::render::gpu_data::gpu_struct!(@names $field $(, [$($member),*])?);
+                    // The members of one field split its bytes evenly (rows of a matrix).
+                    let stride = size_of::<$field_ty>() / names.len().max(1);
+                    for (i, name) in names.iter().enumerate() {
+                        members.push((*name, std::mem::offset_of!($name, $field) + i * stride));
+                    }
+                )*
+                members
+            }
+        }
+    };
+    (@names $field:ident) => { &[stringify!($field)] };
+    (@names $field:ident, [$($member:ident),*]) => { &[$(stringify!($member)),*] };
+}
+pub(crate) use gpu_struct;
+
+/// A Pod struct with a WGSL twin: its WGSL name and its members as WGSL names them, with
+/// their byte offsets, in order. Made by [`gpu_struct!`].
+pub trait GpuStruct: bytemuck::Pod {
+    const WGSL_NAME: &'static str;
+    fn members() -> Vec<(&'static str, usize)>;
+}
+
+/// `FloorInstance` kinds (`center_size_kind[3]`, shared with grid.wgsl and fk_draw.wgsl
+/// through the prelude `crate::shaders` writes): the grid, a contact shadow, and the bare
+/// floor that catches the shadow map's shadows when the grid is off.
+pub const FLOOR_GRID: f32 = 0.0;
+pub const FLOOR_CONTACT_SHADOW: f32 = 1.0;
+pub const FLOOR_SHADOW_ONLY: f32 = 2.0;
+
+gpu_struct! {
+    /// `Scene` in shaders/scene.wgsl: the per-frame uniforms every scene shader reads.
+    pub struct SceneUniforms as "Scene" {
+        pub clip_from_world: [[f32; 4]; 4],
+        pub eye: [f32; 4],
+        /// xyz: unit vector towards the key light.
+        pub light_direction: [f32; 4],
+        pub key_color: [f32; 4],
+        pub sky_color: [f32; 4],
+        pub ground_color: [f32; 4],
+        /// x: floor height, y: grid spacing, z: grid fade distance.
+        pub floor: [f32; 4],
+        /// xz: where the grid is centred.
+        pub grid_center: [f32; 4],
+        /// The floor's own tone (linear RGB, opacity) and its grid lines' colour (linear RGB).
+        pub floor_tone: [f32; 4],
+        pub floor_line: [f32; 4],
+        /// World to the key light's shadow-map clip space (orthographic, depth 0..1).
+        pub light_clip_from_world: [[f32; 4]; 4],
+        /// x: 1 with the shadow map, 0 without; y: how dark a full shadow makes the floor;
+        /// zw: the PCF tap step in shadow-map uv.
+        pub shadow: [f32; 4],
+        /// x: how far receivers move along their normal before the lookup (world units);
+        /// y: depth bias (light clip units).
+        pub shadow_bias: [f32; 4],
+    }
 }
 
 const _: () = assert!(size_of::<SceneUniforms>() == 304);
 
-/// `VertexIn` locations 0 and 1 in shaders/skeleton.wgsl: one vertex of the bone or joint mesh.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
+gpu_struct! {
+    /// `VertexIn` locations 0 and 1 in shaders/skeleton.wgsl: one vertex of the bone or joint mesh.
+    pub struct Vertex as "VertexIn" {
+        pub position: [f32; 3],
+        pub normal: [f32; 3],
+    }
 }
 
 impl Vertex {
@@ -56,15 +115,16 @@ impl Vertex {
     }
 }
 
-/// `VertexIn` locations 2 to 5 in shaders/skeleton.wgsl: one bone or joint (or ghost) mesh
-/// placed in the world. 52 bytes: a 1000-character crowd uploads about 3 MB a frame.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct MeshInstance {
-    /// Rows of the 3x4 `world_from_mesh` matrix; `w` is the translation.
-    pub rows: [[f32; 4]; 3],
-    /// Linear RGB as unorm8; alpha is the opacity of translucent (ghost) instances.
-    pub color: [u8; 4],
+gpu_struct! {
+    /// `VertexIn` locations 2 to 5 in shaders/skeleton.wgsl: one bone or joint (or ghost) mesh
+    /// placed in the world. 52 bytes: a 1000-character crowd uploads about 3 MB a frame.
+    #[derive(PartialEq)]
+    pub struct MeshInstance as "VertexIn" {
+        /// Rows of the 3x4 `world_from_mesh` matrix; `w` is the translation.
+        pub rows: [[f32; 4]; 3] => [row_0, row_1, row_2],
+        /// Linear RGB as unorm8; alpha is the opacity of translucent (ghost) instances.
+        pub color: [u8; 4],
+    }
 }
 
 const _: () = assert!(size_of::<MeshInstance>() == 52);
@@ -97,13 +157,13 @@ impl MeshInstance {
     }
 }
 
-/// `FloorIn` in shaders/grid.wgsl: the grid (kind 0) or one contact shadow (kind 1).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct FloorInstance {
-    /// x, z: centre; half size (grid) or radius (shadow); kind.
-    pub center_size_kind: [f32; 4],
-    pub strength: f32,
+gpu_struct! {
+    /// `FloorIn` in shaders/grid.wgsl: the grid (kind 0) or one contact shadow (kind 1).
+    pub struct FloorInstance as "FloorIn" {
+        /// x, z: centre; half size (grid) or radius (shadow); kind.
+        pub center_size_kind: [f32; 4],
+        pub strength: f32,
+    }
 }
 
 const _: () = assert!(size_of::<FloorInstance>() == 20);
@@ -117,14 +177,15 @@ impl FloorInstance {
     }
 }
 
-/// `LineIn` in shaders/lines.wgsl: one end of a world-space line segment (trails, guides).
-/// Segments are consecutive pairs.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct LineVertex {
-    pub position: [f32; 3],
-    /// Linear RGB and opacity, unorm8.
-    pub color: [u8; 4],
+gpu_struct! {
+    /// `LineIn` in shaders/lines.wgsl: one end of a world-space line segment (trails, guides).
+    /// Segments are consecutive pairs.
+    #[derive(PartialEq)]
+    pub struct LineVertex as "LineIn" {
+        pub position: [f32; 3],
+        /// Linear RGB and opacity, unorm8.
+        pub color: [u8; 4],
+    }
 }
 
 const _: () = assert!(size_of::<LineVertex>() == 16);
@@ -138,17 +199,18 @@ impl LineVertex {
     }
 }
 
-/// `BodyVertexIn` locations 0 to 3 in shaders/body.wgsl: one vertex of a skinned body.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct BodyVertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-    /// Indices into the body's skin matrices.
-    pub joints: [u16; 4],
-    pub weights: [f32; 4],
-    /// Linear RGB as unorm8, times the body's colour: white for the mannequin.
-    pub color: [u8; 4],
+gpu_struct! {
+    /// `BodyVertexIn` locations 0 to 3 in shaders/body.wgsl: one vertex of a skinned body.
+    #[derive(PartialEq)]
+    pub struct BodyVertex as "BodyVertexIn" {
+        pub position: [f32; 3],
+        pub normal: [f32; 3],
+        /// Indices into the body's skin matrices.
+        pub joints: [u16; 4],
+        pub weights: [f32; 4],
+        /// Linear RGB as unorm8, times the body's colour: white for the mannequin.
+        pub color: [u8; 4] => [vertex_color],
+    }
 }
 
 const _: () = assert!(size_of::<BodyVertex>() == 52);
@@ -163,19 +225,20 @@ impl BodyVertex {
     }
 }
 
-/// `BodyVertexIn` locations 4, 5 and 7 to 10 in shaders/body.wgsl: one body drawn (an
-/// instance).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct BodyInstance {
-    /// Linear RGB as unorm8.
-    pub color: [u8; 4],
-    /// Where its joints' world matrices start in the frame's list (or GPU FK's output).
-    pub first_world: u32,
-    /// Where its mesh's bind matrices start in the frame's list.
-    pub first_bind: u32,
-    /// display_from_file, rows of 3x4.
-    pub display: [[f32; 4]; 3],
+gpu_struct! {
+    /// `BodyVertexIn` locations 4, 5 and 7 to 10 in shaders/body.wgsl: one body drawn (an
+    /// instance).
+    #[derive(PartialEq)]
+    pub struct BodyInstance as "BodyVertexIn" {
+        /// Linear RGB as unorm8.
+        pub color: [u8; 4],
+        /// Where its joints' world matrices start in the frame's list (or GPU FK's output).
+        pub first_world: u32,
+        /// Where its mesh's bind matrices start in the frame's list.
+        pub first_bind: u32,
+        /// display_from_file, rows of 3x4.
+        pub display: [[f32; 4]; 3] => [display_0, display_1, display_2],
+    }
 }
 
 const _: () = assert!(size_of::<BodyInstance>() == 60);
@@ -190,12 +253,13 @@ impl BodyInstance {
     }
 }
 
-/// `SkinMatrix` in shaders/body.wgsl: rows of a 3x4 affine matrix, a joint's world matrix or a
-/// mesh's bind matrix (laid out as GPU FK's `WorldTransform`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct SkinMatrix {
-    pub rows: [[f32; 4]; 3],
+gpu_struct! {
+    /// `SkinMatrix` in shaders/body.wgsl: rows of a 3x4 affine matrix, a joint's world matrix or a
+    /// mesh's bind matrix (laid out as GPU FK's `WorldTransform`).
+    #[derive(PartialEq)]
+    pub struct SkinMatrix as "SkinMatrix" {
+        pub rows: [[f32; 4]; 3] => [row_0, row_1, row_2],
+    }
 }
 
 impl SkinMatrix {
@@ -235,136 +299,66 @@ fn buffer_layout<T>(
     }
 }
 
-/// How one Rust struct is laid out, for comparing with the WGSL struct of the same role.
+/// How one Rust struct is laid out, for comparing with the WGSL struct of the same name.
 pub struct StructLayout {
     /// The WGSL struct's name.
     pub wgsl_name: &'static str,
     /// The shader that declares it, as the renderer compiles it.
     pub wgsl_source: &'static str,
     pub size: usize,
-    /// Field name and byte offset, in order.
+    /// Member name (as WGSL names it) and byte offset, in order.
     pub fields: Vec<(&'static str, usize)>,
-    /// For vertex inputs: the attributes the pipeline declares; `None` for uniforms, whose
-    /// WGSL member offsets must equal `fields`.
+    /// For vertex inputs: the attributes the pipeline declares; `None` for uniform and
+    /// storage structs, whose WGSL member offsets must equal `fields`.
     pub attributes: Option<&'static [wgpu::VertexAttribute]>,
+}
+
+impl StructLayout {
+    /// A uniform or storage struct `T` as the shader `wgsl_source` declares it.
+    pub fn of<T: GpuStruct>(wgsl_source: &'static str) -> StructLayout {
+        StructLayout {
+            wgsl_name: T::WGSL_NAME,
+            wgsl_source,
+            size: size_of::<T>(),
+            fields: T::members(),
+            attributes: None,
+        }
+    }
+
+    /// A vertex buffer of `T`s read through `attributes`.
+    pub fn vertex<T: GpuStruct>(
+        wgsl_source: &'static str,
+        attributes: &'static [wgpu::VertexAttribute],
+    ) -> StructLayout {
+        StructLayout {
+            attributes: Some(attributes),
+            ..StructLayout::of::<T>(wgsl_source)
+        }
+    }
 }
 
 /// Every struct above, as the layout test reads them.
 pub fn layouts() -> Vec<StructLayout> {
-    use super::{BODY_WGSL, GRID_WGSL, LINES_WGSL, SKELETON_WGSL};
-    vec![
-        StructLayout {
-            wgsl_name: "Scene",
-            wgsl_source: SKELETON_WGSL,
-            size: size_of::<SceneUniforms>(),
-            fields: vec![
-                (
-                    "clip_from_world",
-                    offset_of!(SceneUniforms, clip_from_world),
-                ),
-                ("eye", offset_of!(SceneUniforms, eye)),
-                (
-                    "light_direction",
-                    offset_of!(SceneUniforms, light_direction),
-                ),
-                ("key_color", offset_of!(SceneUniforms, key_color)),
-                ("sky_color", offset_of!(SceneUniforms, sky_color)),
-                ("ground_color", offset_of!(SceneUniforms, ground_color)),
-                ("floor", offset_of!(SceneUniforms, floor)),
-                ("grid_center", offset_of!(SceneUniforms, grid_center)),
-                ("floor_tone", offset_of!(SceneUniforms, floor_tone)),
-                ("floor_line", offset_of!(SceneUniforms, floor_line)),
-                (
-                    "light_clip_from_world",
-                    offset_of!(SceneUniforms, light_clip_from_world),
-                ),
-                ("shadow", offset_of!(SceneUniforms, shadow)),
-                ("shadow_bias", offset_of!(SceneUniforms, shadow_bias)),
-            ],
-            attributes: None,
-        },
-        StructLayout {
-            wgsl_name: "VertexIn",
-            wgsl_source: SKELETON_WGSL,
-            size: size_of::<Vertex>(),
-            fields: vec![
-                ("position", offset_of!(Vertex, position)),
-                ("normal", offset_of!(Vertex, normal)),
-            ],
-            attributes: Some(&Vertex::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "VertexIn",
-            wgsl_source: SKELETON_WGSL,
-            size: size_of::<MeshInstance>(),
-            fields: vec![
-                ("row_0", offset_of!(MeshInstance, rows)),
-                ("row_1", offset_of!(MeshInstance, rows) + 16),
-                ("row_2", offset_of!(MeshInstance, rows) + 32),
-                ("color", offset_of!(MeshInstance, color)),
-            ],
-            attributes: Some(&MeshInstance::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "FloorIn",
-            wgsl_source: GRID_WGSL,
-            size: size_of::<FloorInstance>(),
-            fields: vec![
-                (
-                    "center_size_kind",
-                    offset_of!(FloorInstance, center_size_kind),
-                ),
-                ("strength", offset_of!(FloorInstance, strength)),
-            ],
-            attributes: Some(&FloorInstance::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "LineIn",
-            wgsl_source: LINES_WGSL,
-            size: size_of::<LineVertex>(),
-            fields: vec![
-                ("position", offset_of!(LineVertex, position)),
-                ("color", offset_of!(LineVertex, color)),
-            ],
-            attributes: Some(&LineVertex::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "BodyVertexIn",
-            wgsl_source: BODY_WGSL,
-            size: size_of::<BodyVertex>(),
-            fields: vec![
-                ("position", offset_of!(BodyVertex, position)),
-                ("normal", offset_of!(BodyVertex, normal)),
-                ("joints", offset_of!(BodyVertex, joints)),
-                ("weights", offset_of!(BodyVertex, weights)),
-                ("vertex_color", offset_of!(BodyVertex, color)),
-            ],
-            attributes: Some(&BodyVertex::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "BodyVertexIn",
-            wgsl_source: BODY_WGSL,
-            size: size_of::<BodyInstance>(),
-            fields: vec![
-                ("color", offset_of!(BodyInstance, color)),
-                ("first_world", offset_of!(BodyInstance, first_world)),
-                ("first_bind", offset_of!(BodyInstance, first_bind)),
-                ("display_0", offset_of!(BodyInstance, display)),
-                ("display_1", offset_of!(BodyInstance, display) + 16),
-                ("display_2", offset_of!(BodyInstance, display) + 32),
-            ],
-            attributes: Some(&BodyInstance::ATTRIBUTES),
-        },
-        StructLayout {
-            wgsl_name: "SkinMatrix",
-            wgsl_source: BODY_WGSL,
-            size: size_of::<SkinMatrix>(),
-            fields: vec![
-                ("row_0", offset_of!(SkinMatrix, rows)),
-                ("row_1", offset_of!(SkinMatrix, rows) + 16),
-                ("row_2", offset_of!(SkinMatrix, rows) + 32),
-            ],
-            attributes: None,
-        },
-    ]
+    use crate::shaders::{BODY, GRID, LINES, SKELETON};
+    // scene.wgsl is in front of each scene shader, skeleton.wgsl in front of the body's too:
+    // each compiled shader is checked on its own.
+    let mut layouts: Vec<StructLayout> = [&SKELETON, &BODY, &GRID, &LINES]
+        .into_iter()
+        .map(|source| StructLayout::of::<SceneUniforms>(source))
+        .collect();
+    for source in [&SKELETON, &BODY] {
+        layouts.push(StructLayout::vertex::<Vertex>(source, &Vertex::ATTRIBUTES));
+        layouts.push(StructLayout::vertex::<MeshInstance>(
+            source,
+            &MeshInstance::ATTRIBUTES,
+        ));
+    }
+    layouts.extend([
+        StructLayout::vertex::<FloorInstance>(&GRID, &FloorInstance::ATTRIBUTES),
+        StructLayout::vertex::<LineVertex>(&LINES, &LineVertex::ATTRIBUTES),
+        StructLayout::vertex::<BodyVertex>(&BODY, &BodyVertex::ATTRIBUTES),
+        StructLayout::vertex::<BodyInstance>(&BODY, &BodyInstance::ATTRIBUTES),
+        StructLayout::of::<SkinMatrix>(&BODY),
+    ]);
+    layouts
 }

@@ -20,7 +20,10 @@ use glam::{Mat4, Vec4};
 use super::body::{BodyBuffers, BodyPipelines};
 use super::buffers::{GpuMesh, GrowingBuffer};
 use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
-use super::gpu_data::{FloorInstance, LineVertex, MeshInstance, SceneUniforms, Vertex};
+use super::gpu_data::{
+    FLOOR_CONTACT_SHADOW, FLOOR_GRID, FLOOR_SHADOW_ONLY, FloorInstance, LineVertex, MeshInstance,
+    SceneUniforms, Vertex,
+};
 use super::mesh;
 use super::pipelines::{PipelineSpec, scene_layout, scene_pipeline};
 use super::shadow::{ShadowPass, ShadowTarget};
@@ -90,7 +93,7 @@ impl SceneRenderer {
                 source: wgpu::ShaderSource::Wgsl(source.into()),
             })
         };
-        let skeleton_shader = shader("skeleton.wgsl", super::SKELETON_WGSL);
+        let skeleton_shader = shader("skeleton.wgsl", &crate::shaders::SKELETON);
         let mesh_buffers = [
             Some(Vertex::buffer_layout()),
             Some(MeshInstance::buffer_layout()),
@@ -101,8 +104,8 @@ impl SceneRenderer {
             bind_group_layouts: &[Some(&scene_layout), Some(shadow_pass.layout())],
             immediate_size: 0,
         });
-        let grid_shader = shader("grid.wgsl", super::GRID_WGSL);
-        let line_shader = shader("lines.wgsl", super::LINES_WGSL);
+        let grid_shader = shader("grid.wgsl", &crate::shaders::GRID);
+        let line_shader = shader("lines.wgsl", &crate::shaders::LINES);
         let blended = Some(wgpu::ColorTargetState {
             format: color_format,
             blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
@@ -327,9 +330,9 @@ impl SceneRenderer {
         let mut floor_items = Vec::with_capacity(shadow_count + 1);
         // The grid, or without it (and with a shadow map) the bare floor that catches shadows.
         let floor_kind = if draw.show_grid {
-            Some(0.0)
+            Some(FLOOR_GRID)
         } else {
-            draw.shadow_map.is_some().then_some(2.0)
+            draw.shadow_map.is_some().then_some(FLOOR_SHADOW_ONLY)
         };
         if let Some(kind) = floor_kind {
             floor_items.push(FloorInstance {
@@ -351,7 +354,7 @@ impl SceneRenderer {
                         shadow.center_xz[0],
                         shadow.center_xz[1],
                         shadow.radius,
-                        1.0,
+                        FLOOR_CONTACT_SHADOW,
                     ],
                     strength: shadow.strength,
                 }),

@@ -4,6 +4,10 @@
 
 use glam::{Mat4, Vec3, Vec3A};
 
+use super::rules::{
+    CONTACT_SHADOW_WITH_MAP, SHADOW_LIFT_FADE, SHADOW_LIFT_OF_HEIGHT, SHADOW_RADIUS_OF_HEIGHT,
+    SHADOW_RADIUS_OF_SPREAD, SHADOW_STRENGTH,
+};
 use super::skeleton::{SkeletonDraw, append_instances};
 use super::{BodyFigure, Character, FigureStart, Moment, Stage, StageOptions, ThreadOutput};
 use crate::pose::Pose;
@@ -106,9 +110,6 @@ pub(super) fn pose_figure(
         * character.display_from_file
 }
 
-/// How strong contact shadows are beside the shadow map, against alone.
-pub(super) const CONTACT_SHADOW_WITH_MAP: f32 = 0.5;
-
 /// A soft disc under the figure, darker when its lowest point is near the floor. `points`
 /// are the figure's display-space positions.
 fn contact_shadow(points: &[Vec3A], floor: f32, height: f32) -> ContactShadow {
@@ -122,10 +123,10 @@ fn contact_shadow(points: &[Vec3A], floor: f32, height: f32) -> ContactShadow {
     }
     let center = sum / (points.len().max(1) as f32);
     let spread = (max.x - min.x).max(max.z - min.z);
-    let lift = ((min.y - floor) / (0.5 * height)).clamp(0.0, 1.0);
+    let lift = ((min.y - floor) / (SHADOW_LIFT_OF_HEIGHT * height)).clamp(0.0, 1.0);
     ContactShadow {
         center_xz: [center.x, center.z],
-        radius: (spread * 0.6).max(height * 0.22),
-        strength: 0.5 * (1.0 - 0.7 * lift),
+        radius: (spread * SHADOW_RADIUS_OF_SPREAD).max(height * SHADOW_RADIUS_OF_HEIGHT),
+        strength: SHADOW_STRENGTH * (1.0 - SHADOW_LIFT_FADE * lift),
     }
 }

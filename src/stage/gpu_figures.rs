@@ -20,7 +20,8 @@ use glam::{Mat4, Vec3};
 
 use super::character::Character;
 use super::look::{BoneStyle, Theme};
-use super::{CONTACT_SHADOW_WITH_MAP, Stage, StageOptions};
+use super::rules::CONTACT_SHADOW_WITH_MAP;
+use super::{Stage, StageOptions};
 use crate::gpu_fk::{
     FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, SkeletonId,
     gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},

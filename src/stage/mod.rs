@@ -25,6 +25,7 @@ mod ghosts;
 mod gpu_figures;
 mod look;
 mod onion;
+pub mod rules;
 mod skeleton;
 mod strobe;
 mod trails;
@@ -45,7 +46,7 @@ use glam::{Vec3, Vec3A};
 use crate::analysis::Bounds;
 use crate::pose::{Pose, Sampling, Wrap};
 use crate::render::{BodyDraw, BodyWorlds, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
-use figures::{CONTACT_SHADOW_WITH_MAP, build_figures, pose_figure};
+use figures::{build_figures, pose_figure};
 use ghosts::GhostLook;
 use trails::TrailBuilder;
 

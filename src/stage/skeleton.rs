@@ -16,6 +16,7 @@
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
 use super::look::{BoneStyle, Theme};
+use super::rules::{PARALLEL_ROLL_SQUARED, SHORTEST_BONE_IN_RADII};
 use crate::gpu_fk::gpu_data::{NONE, PointLook};
 use crate::pose::{Pose, Rig};
 use crate::render::MeshInstance;
@@ -204,14 +205,14 @@ pub fn append_instances(
             let along = end - start;
             let length = along.length();
             let mut radius = draw.style.bone_radius[point];
-            if length <= radius * 0.05 {
+            if length <= radius * SHORTEST_BONE_IN_RADII {
                 continue;
             }
             let axis = along / length;
             // Roll from the parent joint's own x axis; any perpendicular if it is parallel.
             let parent_x = display.transform_vector3a(world[parent].matrix3.x_axis);
             let mut side = parent_x - axis * parent_x.dot(axis);
-            if side.length_squared() < 1e-8 {
+            if side.length_squared() < PARALLEL_ROLL_SQUARED {
                 side = axis.any_orthonormal_vector();
             }
             let side = side.normalize();

@@ -13,7 +13,7 @@ mod translation;
 mod turn;
 
 pub use rig::{Rig, RigError};
-pub use slerp::SlerpWeights;
+pub use slerp::{SERIES_MIN_X_MINUS_1, SERIES_TERMS, SlerpWeights};
 pub use translation::{TranslationMode, TranslationRule};
 
 use glam::{Affine3A, Quat, Vec3};

@@ -10,10 +10,11 @@
 use glam::{Quat, Vec4};
 
 /// Enough for |x - 1| <= 0.15: the first dropped term is below 6e-8 (|a_6| < 0.0053 t).
-const TERMS: usize = 6;
+/// GPU FK's slerp (shaders/fk.wgsl) reads this and the next through the generated prelude.
+pub const SERIES_TERMS: usize = 6;
 
 /// Below this `x - 1` the series' truncation error could show; use the exact formula.
-const SERIES_MIN_X_MINUS_1: f32 = -0.15;
+pub const SERIES_MIN_X_MINUS_1: f32 = -0.15;
 
 /// The series coefficients for one blend factor `t` and for `1 - t`.
 #[derive(Clone, Copy, Debug)]
@@ -21,7 +22,7 @@ pub struct SlerpWeights {
     t: f32,
     /// Lane 0: the series for `1 - t` (weight of the start); lane 1: for `t` (the end). Both
     /// polynomials run in one SIMD Horner loop.
-    coefficients: [Vec4; TERMS],
+    coefficients: [Vec4; SERIES_TERMS],
 }
 
 impl SlerpWeights {
@@ -54,8 +55,8 @@ impl SlerpWeights {
 }
 
 /// `a_0 = t`, `a_i = a_{i-1} (t² - i²) / (i (2i + 1))`.
-fn coefficients(t: f32) -> [f32; TERMS] {
-    let mut coefficients = [0.0; TERMS];
+fn coefficients(t: f32) -> [f32; SERIES_TERMS] {
+    let mut coefficients = [0.0; SERIES_TERMS];
     let mut a = t as f64;
     let t2 = (t as f64) * (t as f64);
     for (i, coefficient) in coefficients.iter_mut().enumerate() {
@@ -69,9 +70,9 @@ fn coefficients(t: f32) -> [f32; TERMS] {
 }
 
 #[inline(always)]
-fn horner(coefficients: &[Vec4; TERMS], y: Vec4) -> Vec4 {
-    let mut sum = coefficients[TERMS - 1];
-    for &coefficient in coefficients[..TERMS - 1].iter().rev() {
+fn horner(coefficients: &[Vec4; SERIES_TERMS], y: Vec4) -> Vec4 {
+    let mut sum = coefficients[SERIES_TERMS - 1];
+    for &coefficient in coefficients[..SERIES_TERMS - 1].iter().rev() {
         // Plain multiply-add: `mul_add` is a libm call unless the target has FMA.
         sum = sum * y + coefficient;
     }
