@@ -13,8 +13,8 @@ use kinema::camera::OrbitCamera;
 use kinema::motion_file::MotionFile;
 use kinema::pose::TranslationMode;
 use kinema::stage::{
-    BoneStyle, Character, FrameSettings, FrameTarget, Look, Stage, StageOptions, UpChoice,
-    draw_data,
+    BoneStyle, Character, FrameSettings, FrameTarget, Look, PosedFigures, Stage, StageOptions,
+    UpChoice, draw_data,
 };
 
 fn stage() -> Stage {
@@ -55,7 +55,8 @@ fn body_against_bones(c: &mut Criterion) {
                 b.iter(|| {
                     seconds += 1.0 / 60.0;
                     stage.build(seconds, &options);
-                    let draw = draw_data(&stage, &camera, FrameTarget::whole(1280, 720), &settings);
+                    let target = FrameTarget::whole(1280, 720);
+                    let draw = draw_data(&stage, PosedFigures::Cpu, &camera, target, &settings);
                     black_box((draw.bones.len(), draw.joints.len(), draw.bodies.len()))
                 })
             });

@@ -32,6 +32,9 @@ struct DrawFigure {
     figure_height: f32,
     // Contact shadows are fainter beside the shadow map.
     shadow_scale: f32,
+    // What it draws: FIGURE_BONES, FIGURE_JOINTS (neither for a figure drawn as a body),
+    // FIGURE_CAPSULES (bones as capsules: a cylinder and a sphere at each end).
+    flags: u32,
 };
 
 // How one point of a skeleton is drawn.
@@ -253,8 +256,10 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 
     // Joints: a sphere of the joint's radius at its display position, in slots taken at once.
-    let first_joint = atomicAdd(&drawn.joints, figure.joint_count);
-    for (var point = 0u; point < figure.joint_count; point++) {
+    let draws_joints = (figure.flags & FIGURE_JOINTS) != 0u;
+    let joint_slots = select(0u, figure.joint_count, draws_joints);
+    let first_joint = atomicAdd(&drawn.joints, joint_slots);
+    for (var point = 0u; point < joint_slots; point++) {
         let position = figure_point(figure, translation_of(world_from_point[first_output + point]));
         let look = point_looks[figure.first_look + point];
         let r = look.joint_radius;
@@ -270,7 +275,9 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 
     // Bones: the unit bone from the parent to the point, rolled by the parent's x axis.
-    for (var point = 0u; point < figure.point_count; point++) {
+    let capsules = (figure.flags & FIGURE_CAPSULES) != 0u;
+    let bone_points = select(0u, figure.point_count, (figure.flags & FIGURE_BONES) != 0u);
+    for (var point = 0u; point < bone_points; point++) {
         let look = point_looks[figure.first_look + point];
         if look.parent == NONE {
             continue;
@@ -280,7 +287,7 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         let end = figure_point(figure, translation_of(world_from_point[first_output + point]));
         let along = end - start;
         let length = length(along);
-        let radius = look.bone_radius;
+        var radius = look.bone_radius;
         if length <= radius * SHORTEST_BONE_IN_RADII {
             continue;
         }
@@ -292,6 +299,17 @@ fn instances(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         side = normalize(side);
         let other = cross(side, axis);
+        if capsules {
+            // A capsule: thinner than the octahedron, with a sphere at each end (in the joint
+            // list, as `append_instances` puts them).
+            radius *= CAPSULE_RADIUS;
+            let cap = atomicAdd(&drawn.joints, 2u);
+            let x = vec3(radius, 0.0, 0.0);
+            let y = vec3(0.0, radius, 0.0);
+            let z = vec3(0.0, 0.0, radius);
+            write_instance(false, cap, x, y, z, start, look.bone_color);
+            write_instance(false, cap + 1u, x, y, z, end, look.bone_color);
+        }
         let slot = atomicAdd(&drawn.bones, 1u);
         write_instance(true, slot, side * radius, along, other * radius, start, look.bone_color);
     }

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use glam::{Vec2, Vec3};
 
 use crate::camera::OrbitCamera;
+use crate::posing::{self, Posing};
 use crate::render::offscreen::{
     FrameTiming, Image, OFFSCREEN_FORMAT, Offscreen, OffscreenError, PendingRead, Readback,
     TEXT_VIEW_FORMAT,
@@ -14,7 +15,8 @@ use crate::render::offscreen::{
 use crate::render::text::{Label, TextPainter};
 use crate::render::{AdapterPreference, DrawData, Gpu, GpuError, SceneRenderer};
 use crate::stage::{
-    FrameSettings, FrameTarget, GpuStage, Stage, StageOptions, Strobe, draw_data, gpu_unsupported,
+    FrameSettings, FrameTarget, GpuFrame, GpuStage, PosedFigures, Stage, StageOptions, Strobe,
+    draw_data,
 };
 
 pub struct Headless {
@@ -31,10 +33,20 @@ pub struct Headless {
     pub label: Option<Label>,
     /// Made on the first labelled image.
     text: Option<TextPainter>,
-    /// Pose and build instances on the GPU (`--fk gpu`) instead of `Stage::build`.
+    /// Pose and build instances on the GPU (`--fk gpu`) instead of `Stage::build`, where
+    /// `posing` allows it.
     pub fk_on_gpu: bool,
     /// The GPU's figures, made on the first frame drawn with `fk_on_gpu`.
     gpu_stage: Option<GpuStage>,
+    /// Why GPU FK cannot pose here (it failed to start or to run): the CPU poses instead.
+    gpu_fk_failure: Option<String>,
+}
+
+/// What one frame shows: the stage at one moment, or every moment of a strobe.
+#[derive(Clone, Copy)]
+enum Moments<'a> {
+    At(f64),
+    Strobe(&'a Strobe),
 }
 
 /// Where one frame's time went.
@@ -75,6 +87,7 @@ impl Headless {
             text: None,
             fk_on_gpu: false,
             gpu_stage: None,
+            gpu_fk_failure: None,
         })
     }
 
@@ -125,39 +138,69 @@ impl Headless {
     /// With `fk_on_gpu`, the bones and joints the last frame's GPU pass wrote (those of the
     /// figures in view); waits for the GPU.
     pub fn gpu_drawn_counts(&self) -> Option<[u32; 2]> {
-        let gpu_stage = self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu)?;
+        let gpu_stage = self.gpu_stage.as_ref().filter(|_| self.posing().on_gpu())?;
         gpu_stage.drawn_counts(&self.gpu).ok()
     }
 
     /// Renders the stage at `seconds` and waits for the GPU.
     pub fn draw(&mut self, seconds: f64) -> Result<HeadlessTiming, OffscreenError> {
-        self.draw_built(|stage, options| stage.build(seconds, options), seconds)
+        self.draw_moments(Moments::At(seconds))
     }
 
-    /// With `fk_on_gpu`, records the pass that poses the figures at `seconds` on the GPU and
-    /// writes their instances there (the stage's CPU figures cleared), into the encoder the
-    /// frame is then recorded in; else runs `build`.
-    fn pose(
-        &mut self,
-        build: impl FnOnce(&mut Stage, &StageOptions),
-        seconds: f64,
-    ) -> Result<Option<wgpu::CommandEncoder>, OffscreenError> {
-        if !self.fk_on_gpu {
-            build(&mut self.stage, &self.options);
-            return Ok(None);
+    /// Where this frame's figures are posed (`posing::decide`): on the GPU with
+    /// `fk_on_gpu`, unless GPU FK cannot run on this adapter or failed.
+    pub fn posing(&self) -> Posing {
+        let has_figures = !self.stage.characters.is_empty();
+        posing::decide(self.fk_on_gpu, self.gpu_fk_failure.as_deref(), has_figures)
+    }
+
+    /// Poses the figures of `moments` where `posing` says: on the CPU, `Stage::build`; on
+    /// the GPU, the pass that poses them and writes their instances, recorded into the
+    /// encoder returned (the frame is recorded after it), with the CPU building only the
+    /// overlays around them. A GPU FK failure is kept as the reason the CPU poses from then
+    /// on, this frame included.
+    fn pose(&mut self, moments: Moments<'_>) -> Option<wgpu::CommandEncoder> {
+        if self.posing().on_gpu() {
+            match self.pose_on_gpu(moments) {
+                Ok(encoder) => return Some(encoder),
+                Err(failure) => {
+                    log::warn!("FK on the GPU {failure}; the CPU poses instead");
+                    self.gpu_fk_failure = Some(failure);
+                    self.gpu_stage = None;
+                }
+            }
         }
-        if let Some(reason) = gpu_unsupported(&self.stage, &self.options) {
-            return Err(OffscreenError::Gpu(format!(
-                "FK on the GPU does not draw {reason}; use the CPU's"
-            )));
+        match moments {
+            Moments::At(seconds) => self.stage.build(seconds, &self.options),
+            Moments::Strobe(strobe) => self.stage.build_strobe(strobe, &self.options),
         }
-        let fk_error = |error: crate::gpu_fk::GpuFkError| OffscreenError::Gpu(error.to_string());
-        self.stage.clear_figures();
+        None
+    }
+
+    /// GPU FK's part of `pose`; the error is worded to follow "FK on the GPU".
+    fn pose_on_gpu(&mut self, moments: Moments<'_>) -> Result<wgpu::CommandEncoder, String> {
+        // The CPU's part: no figures, but copy 0's points (for labels) and the stage's look
+        // and copies for the frame, then the overlays around the GPU's figures.
+        let (seconds, shift) = match moments {
+            Moments::At(seconds) => {
+                self.stage.build_shown_positions(seconds, &self.options);
+                self.stage.build_overlays(seconds, &self.options);
+                (seconds, Vec3::ZERO)
+            }
+            Moments::Strobe(strobe) => {
+                let (seconds, shift) = strobe.last_moment();
+                self.stage.build_shown_positions(seconds, &self.options);
+                self.stage.build_strobe_ghosts(strobe, &self.options);
+                (seconds, shift)
+            }
+        };
         let gpu_stage = match &mut self.gpu_stage {
             Some(gpu_stage) => gpu_stage,
-            None => self
-                .gpu_stage
-                .insert(GpuStage::new(&self.gpu, &self.stage).map_err(fk_error)?),
+            None => {
+                let made = GpuStage::new(&self.gpu, &self.stage);
+                self.gpu_stage
+                    .insert(made.map_err(|error| format!("cannot run: {error}"))?)
+            }
         };
         let view = crate::stage::clip_from_world(
             &self.stage,
@@ -166,26 +209,19 @@ impl Headless {
             self.options.copies,
         );
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let frame = GpuFrame {
+            shift,
+            view: Some(view),
+            ..GpuFrame::at(seconds, &self.options)
+        };
         gpu_stage
-            .update(
-                &self.gpu,
-                &self.stage,
-                seconds,
-                &self.options,
-                Some(view),
-                &mut encoder,
-            )
-            .map_err(fk_error)?;
-        Ok(Some(encoder))
+            .update(&self.gpu, &self.stage, &frame, &mut encoder)
+            .map_err(|error| format!("failed: {error}"))?;
+        Ok(encoder)
     }
 
-    /// Builds the stage with `build` and renders it, waiting for the GPU.
-    /// (`seconds`: the moment GPU FK poses instead, with `fk_on_gpu`.)
-    fn draw_built(
-        &mut self,
-        build: impl FnOnce(&mut Stage, &StageOptions),
-        seconds: f64,
-    ) -> Result<HeadlessTiming, OffscreenError> {
+    /// Poses `moments` and renders them, waiting for the GPU.
+    fn draw_moments(&mut self, moments: Moments<'_>) -> Result<HeadlessTiming, OffscreenError> {
         if self.gpu.is_lost() {
             // A reset driver or removed GPU: start again on whatever adapter is there now.
             let size = (self.offscreen.width(), self.offscreen.height());
@@ -194,8 +230,9 @@ impl Headless {
             (self.gpu, self.renderer, self.offscreen) = (gpu, renderer, offscreen);
             self.text = None;
             self.gpu_stage = None;
+            self.gpu_fk_failure = None;
         }
-        let (built, drawn) = self.record_posed(build, seconds, |frame| {
+        let (built, drawn) = self.record_posed(moments, |frame| {
             frame
                 .offscreen
                 .draw_after(frame.gpu, frame.renderer, frame.compute, frame.draw)
@@ -212,12 +249,11 @@ impl Headless {
     /// (draw and wait, or submit); returns how long the posing took with what `record` gave.
     fn record_posed<R>(
         &mut self,
-        build: impl FnOnce(&mut Stage, &StageOptions),
-        seconds: f64,
+        moments: Moments<'_>,
         record: impl FnOnce(PosedFrame<'_>) -> R,
     ) -> Result<(Duration, R), OffscreenError> {
         let started = Instant::now();
-        let compute = self.pose(build, seconds)?;
+        let compute = self.pose(moments);
         let built = started.elapsed();
         let draw = frame_draw_data(
             &self.stage,
@@ -225,7 +261,7 @@ impl Headless {
             &self.offscreen,
             &self.options,
             self.show_grid,
-            self.gpu_stage.as_ref().filter(|_| self.fk_on_gpu),
+            self.gpu_stage.as_ref().filter(|_| compute.is_some()),
         );
         let label = match &self.label {
             Some(label) => Some((
@@ -253,12 +289,7 @@ impl Headless {
 
     /// Every moment of `strobe` in one image (`Stage::build_strobe`).
     pub fn render_strobe(&mut self, strobe: &Strobe) -> Result<Image, OffscreenError> {
-        if self.fk_on_gpu {
-            return Err(OffscreenError::Gpu(
-                "FK on the GPU does not draw a strobe; use the CPU's".into(),
-            ));
-        }
-        self.draw_built(|stage, options| stage.build_strobe(strobe, options), 0.0)?;
+        self.draw_moments(Moments::Strobe(strobe))?;
         self.finish()
     }
 
@@ -291,8 +322,7 @@ impl Headless {
             // device.
             return Err(OffscreenError::Gpu("the GPU device was lost".into()));
         }
-        let build = |stage: &mut Stage, options: &StageOptions| stage.build(seconds, options);
-        let (_, pending) = self.record_posed(build, seconds, |frame| {
+        let (_, pending) = self.record_posed(Moments::At(seconds), |frame| {
             frame.offscreen.submit(
                 frame.gpu,
                 frame.renderer,
@@ -333,7 +363,7 @@ struct PosedFrame<'a> {
 }
 
 /// The stage's last build as a frame of the whole offscreen target: `stage::draw_data`, the
-/// one frame path; with `gpu_stage`, its instances from GPU FK are what is drawn.
+/// one frame path, with the figures `gpu_stage` posed if it posed them, else the stage's.
 fn frame_draw_data<'a>(
     stage: &'a Stage,
     camera: &OrbitCamera,
@@ -342,8 +372,13 @@ fn frame_draw_data<'a>(
     show_grid: bool,
     gpu_stage: Option<&'a GpuStage>,
 ) -> DrawData<'a> {
-    let mut draw = draw_data(
+    let figures = match gpu_stage {
+        Some(gpu_stage) => gpu_stage.posed(stage, options),
+        None => PosedFigures::Cpu,
+    };
+    draw_data(
         stage,
+        figures,
         camera,
         FrameTarget::whole(offscreen.width(), offscreen.height()),
         &FrameSettings {
@@ -351,10 +386,5 @@ fn frame_draw_data<'a>(
             show_grid,
             only: None,
         },
-    );
-    if let Some(gpu_stage) = gpu_stage {
-        draw.gpu_instances = Some(gpu_stage.instances(stage, options));
-        draw.bodies = gpu_stage.bodies(stage, options);
-    }
-    draw
+    )
 }

@@ -11,6 +11,7 @@ pub mod gpu_fk;
 pub mod headless;
 pub mod library;
 pub mod motion_file;
+pub mod posing;
 pub mod render;
 pub mod shaders;
 pub mod sound;

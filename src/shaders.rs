@@ -38,6 +38,7 @@ pub fn shared_constants() -> Vec<(&'static str, Value)> {
         // How a figure is drawn (stage::rules).
         ("SHORTEST_BONE_IN_RADII", F32(rules::SHORTEST_BONE_IN_RADII)),
         ("PARALLEL_ROLL_SQUARED", F32(rules::PARALLEL_ROLL_SQUARED)),
+        ("CAPSULE_RADIUS", F32(rules::CAPSULE_RADIUS)),
         (
             "SHADOW_RADIUS_OF_SPREAD",
             F32(rules::SHADOW_RADIUS_OF_SPREAD),
@@ -82,6 +83,9 @@ pub fn shared_constants() -> Vec<(&'static str, Value)> {
         ("NONE", U32(fk::NONE)),
         ("FLAG_ADD", U32(fk::FLAG_ADD)),
         ("FLAG_QUATERNION", U32(fk::FLAG_QUATERNION)),
+        ("FIGURE_BONES", U32(fk::FIGURE_BONES)),
+        ("FIGURE_JOINTS", U32(fk::FIGURE_JOINTS)),
+        ("FIGURE_CAPSULES", U32(fk::FIGURE_CAPSULES)),
         ("CLOCK_LOOP", U32(fk::CLOCK_LOOP)),
         ("CLOCK_NEAREST", U32(fk::CLOCK_NEAREST)),
         ("CLOCK_STILL", U32(fk::CLOCK_STILL)),

@@ -778,20 +778,37 @@ fn render_fk_gpu_draws_the_image_fk_cpu_draws() {
             "--copies {copies}: only {moved} pixels moved"
         );
     }
-    // What the GPU path does not draw is refused, not drawn differently.
-    let output = kinema(&[
-        "render",
-        &walk,
-        "--fk",
-        "gpu",
-        "--bones",
-        "capsule",
-        "-o",
-        dir.join("capsule.png").to_str().unwrap(),
-    ]);
-    assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("capsule bones"), "{stderr}");
+    // What the CPU draws on and around a figure, the GPU draws too, with no fall back to the
+    // CPU: capsule bones and a strobe here (the strobe's last moment posed on the GPU).
+    let looks = |fk: &str| {
+        let out = dir.join(format!("walk-capsule-strobe-{fk}.png"));
+        let _ = std::fs::remove_file(&out);
+        let output = kinema(&[
+            "render",
+            &walk,
+            "--fk",
+            fk,
+            "--bones",
+            "capsule",
+            "--strobe",
+            "4",
+            "--size",
+            "240x135",
+            "--msaa",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "--fk {fk}: {stderr}");
+        assert!(!stderr.contains("instead"), "--fk {fk} fell back: {stderr}");
+        common::golden::load_png(&out).unwrap()
+    };
+    let differing = common::golden::differing_pixels(&looks("cpu").pixels, &looks("gpu").pixels);
+    assert!(
+        differing <= allowed,
+        "capsules in a strobe: --fk gpu differs from --fk cpu in {differing} pixels"
+    );
 }
 
 #[test]

@@ -49,6 +49,6 @@ fn the_export_poses_where_the_window_poses() {
     viewer.view.fk_on_gpu = false;
     assert!(!job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the CPU");
     viewer.view.fk_on_gpu = true;
-    assert!(viewer.fk_draws_on_gpu());
+    assert!(viewer.posing().on_gpu());
     assert!(job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the GPU");
 }

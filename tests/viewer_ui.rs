@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
+use kinema::stage::PosedFigures;
 
 use kinema::viewer::Viewer;
 
@@ -379,7 +380,8 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
     let saved =
-        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, None, (200, 150)).unwrap();
+        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, PosedFigures::Cpu, (200, 150))
+            .unwrap();
     assert_eq!(saved, dir.join("walk_frame00012.png"));
     let image = common::golden::load_png(&saved).unwrap();
     assert_eq!((image.width, image.height), (200, 150));
@@ -392,7 +394,8 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
     // A second one does not overwrite the first.
     let second =
-        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, None, (200, 150)).unwrap();
+        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, PosedFigures::Cpu, (200, 150))
+            .unwrap();
     assert_eq!(second, dir.join("walk_frame00012-2.png"));
 }
 
@@ -426,7 +429,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
     // Capsules close each bone with a sphere at both ends, in the joints' draw.
     assert!(viewer.stage.joint_instance_count() > joints);
-    let (draw, _) = viewer.scene_draw_data(1.0);
+    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
 
@@ -437,15 +440,10 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     harness.run_steps(2);
     let viewer = harness.state();
     assert_eq!(viewer.stage.look().bones, BoneStyle::Body);
-    let (draw, _) = viewer.scene_draw_data(1.0);
+    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
     assert_eq!(draw.bodies.len(), 1);
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);
     assert_eq!(viewer.stage.bone_instance_count(), 0);
-    assert_eq!(
-        viewer.gpu_fk_blocker(),
-        None,
-        "FK on the GPU poses bodies too"
-    );
 }
 
 #[test]
@@ -936,8 +934,10 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         draw.joints.iter().map(|part| part.len()).sum()
     };
     let joints = state.stage.characters[0].evaluator.rig().joint_count();
-    let (first, _) = state.scene_draw_data(1.0);
-    let (second_draw, _) = state.second_scene_draw_data(1.0).unwrap();
+    let (first, _) = state.scene_draw_data(PosedFigures::Cpu, 1.0);
+    let (second_draw, _) = state
+        .second_scene_draw_data(PosedFigures::Cpu, 1.0)
+        .unwrap();
     assert_eq!(count(&first), joints, "A alone in the first view");
     assert_eq!(count(&second_draw), joints, "B alone in the second");
     let a_root = first.joints[0][0];
@@ -952,6 +952,8 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     let a_at = project(first.view.clip_from_world, &a_root);
     let b_at = project(second_draw.view.clip_from_world, &b_root);
     assert!((a_at - b_at).length() < 1e-3, "{a_at} vs {b_at}");
+    // FK on the GPU draws both views as the CPU does: A alone, B alone in its heat colours.
+    gpu_views_match_cpu(&mut harness, "compare_two_views");
     // A click on B's root in the second view selects it there.
     let b_root_at = {
         let state = harness.state();
@@ -969,6 +971,63 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
     assert!(harness.state().second_viewport.is_none(), "one view again");
+}
+
+/// The viewer's views (the 3D view, and compare's second one) drawn with the stage's CPU
+/// figures, then with FK on the GPU as the window poses them (`GpuPosing`): the same pictures
+/// within the golden tolerance. FK on the GPU is off again after.
+fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
+    use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{AdapterPreference, DrawData, Gpu, SceneRenderer};
+    use kinema::viewer::gpu_posing::GpuPosing;
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let render = |(draw, size): (DrawData<'_>, (u32, u32))| -> Image {
+        let mut offscreen = Offscreen::new(&gpu, &renderer, size.0, size.1);
+        offscreen.draw(&gpu, &renderer, &draw).unwrap();
+        offscreen.read(&gpu).unwrap()
+    };
+    let views = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Vec<Image> {
+        let first = posing.map_or(PosedFigures::Cpu, |posing| posing.posed(viewer));
+        let second = posing.map_or(PosedFigures::Cpu, |posing| posing.posed_second(viewer));
+        let mut images = vec![render(viewer.scene_draw_data(first, 1.0))];
+        images.extend(viewer.second_scene_draw_data(second, 1.0).map(render));
+        images
+    };
+    let on_cpu = views(harness.state(), None);
+    harness.state_mut().view.fk_on_gpu = true;
+    harness.run_steps(2);
+    assert!(
+        harness.state().posing().on_gpu(),
+        "{}",
+        harness.state().posing()
+    );
+    assert_eq!(
+        harness.state().stage.joint_instance_count(),
+        0,
+        "no CPU figures"
+    );
+    let mut posing = GpuPosing::default();
+    let pass = posing.pose(&gpu, harness.state_mut()).expect("posed");
+    gpu.queue.submit([pass]);
+    let on_gpu = views(harness.state(), Some(&posing));
+    assert_eq!(on_cpu.len(), on_gpu.len());
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (view, (cpu, gpu)) in on_cpu.iter().zip(&on_gpu).enumerate() {
+        let pixels = f64::from(cpu.width * cpu.height);
+        let allowed = (pixels * common::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+        let differing = common::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        cpu.save_png(&out.join(format!("{name}-{view}-cpu.png")))
+            .unwrap();
+        gpu.save_png(&out.join(format!("{name}-{view}-gpu.png")))
+            .unwrap();
+        assert!(
+            differing <= allowed,
+            "{name}, view {view}: the GPU's differs from the CPU's in {differing} pixels (at most {allowed})"
+        );
+    }
+    harness.state_mut().view.fk_on_gpu = false;
+    harness.run_steps(2);
 }
 
 #[test]
@@ -1079,7 +1138,7 @@ fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
 
 /// Ghost instances and line vertices in the 3D view's draw data.
 fn overlay_counts(viewer: &Viewer) -> (usize, usize) {
-    let (draw, _) = viewer.scene_draw_data(1.0);
+    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
     let ghosts = draw.ghost_bones.iter().chain(&draw.ghost_joints);
     (
         ghosts.map(|part| part.len()).sum(),
@@ -1355,8 +1414,7 @@ fn snapshot_of_a_library_of_40_clips() {
 }
 
 #[test]
-fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_steps_aside_for_a_selection()
-{
+fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selection_on_the_gpu() {
     let mut crowd = viewer("cmu_jumping_jacks_animdraw.bvh");
     crowd.copies = 25;
     let mut harness = harness(crowd);
@@ -1367,14 +1425,14 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_steps_asi
     let cpu_joints = harness.state().stage.joint_instance_count();
     assert_eq!(cpu_joints, 25 * 31, "the CPU builds every copy's joints");
     let shown_on_cpu = harness.state().pose_positions(0).to_vec();
-    assert!(!harness.state().fk_draws_on_gpu());
+    assert!(!harness.state().posing().on_gpu());
 
     harness.get_by_label("View").click();
     harness.run_steps(2);
     harness.get_by_label("FK on the GPU").click();
     harness.run_steps(3);
     let state = harness.state();
-    assert!(state.view.fk_on_gpu && state.fk_draws_on_gpu());
+    assert!(state.view.fk_on_gpu && state.posing().on_gpu());
     // The GPU draws the figures: the CPU builds no instances, only copy 0's points, for the
     // names, picking and following, and they are the points the CPU drew at this time.
     assert_eq!(state.stage.joint_instance_count(), 0);
@@ -1385,22 +1443,24 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_steps_asi
         assert!(a.distance(*b) < 1e-4, "{a} vs {b}");
     }
 
-    // What the GPU path does not draw yet goes back to the CPU while it is shown, and says so.
+    // A selection is drawn by the GPU too: nothing shown sends the figures back to the CPU.
     harness.key_press(egui::Key::Escape);
     harness.run_steps(2);
     harness.get_by_label("LeftHip").click();
     harness.run_steps(2);
     let state = harness.state();
-    assert!(state.view.fk_on_gpu && !state.fk_draws_on_gpu());
-    assert_eq!(state.gpu_fk_blocker().as_deref(), Some("a selected joint"));
-    assert_eq!(state.stage.joint_instance_count(), 25 * 31);
-    // A GPU that cannot run it: the reason is kept and the CPU draws.
-    harness.state_mut().selected = None;
+    assert!(state.selected.is_some());
+    assert!(state.view.fk_on_gpu && state.posing().on_gpu());
+    assert_eq!(state.stage.joint_instance_count(), 0);
+    // A GPU that cannot run it: the reason is kept, shown, and the CPU draws.
     harness
         .state_mut()
-        .gpu_fk_failed("no compute shaders".into());
+        .gpu_fk_failed("cannot run: no compute shaders".into());
     harness.run_steps(2);
-    assert!(!harness.state().fk_draws_on_gpu());
+    assert_eq!(
+        harness.state().posing().fallback(),
+        Some("cannot run: no compute shaders")
+    );
     assert_eq!(harness.state().stage.joint_instance_count(), 25 * 31);
 }
 
@@ -1437,8 +1497,8 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     let size = (480, 270);
     let render = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Image {
         let mut offscreen = Offscreen::new(&gpu, &renderer, size.0, size.1);
-        let (mut draw, _) = viewer.scene_draw_data_sized(size);
-        draw.gpu_instances = posing.and_then(|posing| posing.instances(viewer));
+        let figures = posing.map_or(PosedFigures::Cpu, |posing| posing.posed(viewer));
+        let (draw, _) = viewer.scene_draw_data_sized(figures, size);
         offscreen.draw(&gpu, &renderer, &draw).unwrap();
         offscreen.read(&gpu).unwrap()
     };
@@ -1446,7 +1506,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
 
     harness.state_mut().view.fk_on_gpu = true;
     harness.run_steps(2);
-    assert!(harness.state().fk_draws_on_gpu());
+    assert!(harness.state().posing().on_gpu());
     // The CPU poses nothing for the tiles.
     assert_eq!(harness.state().stage.joint_instance_count(), 0);
     let mut posing = GpuPosing::default();
@@ -1474,7 +1534,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     harness.state_mut().library.as_mut().unwrap().focus = Some(focused);
     harness.state_mut().library.as_mut().unwrap().mark_dirty();
     harness.run_steps(2);
-    assert!(harness.state().fk_draws_on_gpu());
+    assert!(harness.state().posing().on_gpu());
     assert!(!harness.state().stage.characters[0].file.motion_dropped);
     gpu.queue
         .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);

@@ -249,9 +249,6 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let output = args.output.as_deref().context("-o OUT is required")?;
     let fk_on_gpu = args.fk == super::Fk::Gpu;
-    if fk_on_gpu && args.look.strobe.is_some() {
-        bail!("--fk gpu does not draw a strobe: use --fk cpu");
-    }
     if let Some(format) = super::export::format(args, output)? {
         return super::export::run(character, args, output, format);
     }
@@ -287,12 +284,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.msaa,
     )?;
     apply_view(&mut headless.camera, args);
-    if fk_on_gpu {
-        if let Some(reason) = crate::stage::gpu_unsupported(&headless.stage, &headless.options) {
-            bail!("--fk gpu does not draw {reason}: use --fk cpu");
-        }
-        headless.fk_on_gpu = true;
-    }
+    headless.fk_on_gpu = fk_on_gpu;
     if let Some(count) = args.look.strobe {
         if let Some(range) = args.frames {
             check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
@@ -441,6 +433,11 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
                 if i >= 3 {
                     samples.push(timing);
                 }
+            }
+            if fk_on_gpu && let Some(reason) = headless.posing().fallback() {
+                // The CPU posed these frames: they are not the GPU's column.
+                println!("GPU FK {reason}");
+                samples.clear();
             }
             if !fk_on_gpu {
                 instances =

@@ -75,8 +75,6 @@ pub enum ExportError {
     NoAlpha,
     #[error("the encoder stopped unexpectedly")]
     EncoderStopped,
-    #[error("FK on the GPU does not draw {0}: use the CPU's (--fk cpu)")]
-    GpuFkUnsupported(&'static str),
     #[error("cancelled")]
     Cancelled,
 }
@@ -337,9 +335,6 @@ pub fn run(
         Format::Gif | Format::PngSequence { .. } => None,
     };
     let (width, height) = format.frame_size(size);
-    if fk_on_gpu && let Some(reason) = crate::stage::gpu_unsupported(&stage, &options) {
-        return Err(ExportError::GpuFkUnsupported(reason));
-    }
 
     enum Destination {
         File(output::PendingFile, std::fs::File),

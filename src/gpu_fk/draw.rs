@@ -22,7 +22,8 @@ use std::mem::offset_of;
 use super::GpuFkError;
 use super::buffers::{GpuMotion, check_binding_size};
 use super::gpu_data::{
-    Clock, Cull, DrawFigure, Drawn, FigureClock, FkCharacter, PointLook, WorldTransform,
+    Clock, Cull, DrawFigure, Drawn, FIGURE_CAPSULES, FigureClock, FkCharacter, PointLook,
+    WorldTransform,
 };
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
@@ -99,6 +100,8 @@ pub struct FigureLayout {
     pub copy_frames: f32,
     /// How far outside the view its box may be and it still shows (`DrawFigure::cull_margin`).
     pub cull_margin: f32,
+    /// What it draws (`DrawFigure::flags`).
+    pub flags: u32,
 }
 
 /// A buffer that grows (doubling) when asked for more than it holds.
@@ -261,10 +264,14 @@ impl GpuFigures {
                 floor: figure.floor,
                 figure_height: figure.figure_height,
                 shadow_scale: figure.shadow_scale,
-                padding: 0,
+                flags: figure.flags,
             });
             points += u64::from(point_count);
+            // Room for every joint's sphere, and for capsules a sphere at each bone's ends.
             joints += u64::from(joint_count);
+            if figure.flags & FIGURE_CAPSULES != 0 {
+                joints += 2 * u64::from(point_count);
+            }
         }
         let instance = size_of::<MeshInstance>() as u64;
         let sizes = Sizes::of(figures.len() as u64, points, looks.len() as u64);
@@ -337,7 +344,8 @@ impl GpuFigures {
     /// Each clock this frame (`FigureLayout::clock` indexes them): the only upload per
     /// frame, one per character however many copies it has.
     pub fn set_clocks(&mut self, gpu: &Gpu, clocks: &[Clock]) {
-        debug_assert_eq!(clocks.len(), self.clock_count, "a clock per character");
+        // A clock per character; figures of only some (one view of two) read the first few.
+        debug_assert!(clocks.len() >= self.clock_count, "a clock per character");
         let clocks = &clocks[..clocks.len().min(self.clock_count)];
         if !clocks.is_empty() {
             gpu.queue
@@ -397,11 +405,11 @@ impl GpuFigures {
         Ok([drawn.bones, drawn.joints])
     }
 
-    /// What the renderer draws: `show_bones` and `show_joints` leave either out.
-    pub fn instances(&self, show_bones: bool, show_joints: bool) -> GpuInstances<'_> {
+    /// What the renderer draws: what each figure's flags let the kernel write.
+    pub fn instances(&self) -> GpuInstances<'_> {
         GpuInstances {
             bones: &self.bones.buffer,
-            bone_count: if show_bones && self.figure_count > 0 {
+            bone_count: if self.figure_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
                     offset: offset_of!(Drawn, bones) as u64,
@@ -410,7 +418,7 @@ impl GpuFigures {
                 InstanceCount::Known(0)
             },
             joints: &self.joints.buffer,
-            joint_count: if show_joints && self.figure_count > 0 && self.joint_count > 0 {
+            joint_count: if self.figure_count > 0 && self.joint_count > 0 {
                 InstanceCount::OnGpu {
                     buffer: &self.drawn,
                     offset: offset_of!(Drawn, joints) as u64,

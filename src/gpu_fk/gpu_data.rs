@@ -8,6 +8,12 @@ use crate::render::gpu_data::{StructLayout, gpu_struct};
 /// "No column" in a channel table, "no parent" for a root (`NONE` in the shader).
 pub const NONE: u32 = u32::MAX;
 
+/// `DrawFigure::flags`: the figure's bones are drawn; its joints are; its bones are capsules
+/// (a cylinder and a sphere at each end) rather than octahedra.
+pub const FIGURE_BONES: u32 = 1;
+pub const FIGURE_JOINTS: u32 = 2;
+pub const FIGURE_CAPSULES: u32 = 4;
+
 /// `FkPoint::flags`: the joint's position channels are added to OFFSET, not replacing it.
 pub const FLAG_ADD: u32 = 1;
 
@@ -112,8 +118,8 @@ gpu_struct! {
         pub figure_height: f32,
         /// The contact shadow's strength against a figure alone.
         pub shadow_scale: f32,
-        /// The WGSL struct's size is a multiple of its 16-byte alignment.
-        pub padding: u32 => [],
+        /// What it draws: `FIGURE_BONES`, `FIGURE_JOINTS`, `FIGURE_CAPSULES`.
+        pub flags: u32,
     }
 }
 const _: () = assert!(size_of::<DrawFigure>() == 80);

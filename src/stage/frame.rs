@@ -7,7 +7,7 @@ use glam::Vec3;
 use super::Stage;
 use super::look::BoneStyle;
 use crate::camera::OrbitCamera;
-use crate::render::{BoneMesh, DrawData, ShadowMap, SphereDetail, View};
+use crate::render::{BodyDraw, BoneMesh, DrawData, GpuInstances, ShadowMap, SphereDetail, View};
 
 /// How wide the key light's penumbrae are, as a fraction of the figure's height.
 const SHADOW_SOFTNESS: f32 = 0.012;
@@ -67,7 +67,18 @@ impl Default for FrameSettings {
     }
 }
 
-/// The frame `stage` holds since its last `build`, seen by `camera` in `target`.
+/// The figures a frame draws, as the poser that posed them hands them over: the stage's own
+/// (`Stage::build`, on the CPU: its instance lists and bodies), or GPU FK's
+/// (`GpuStage::posed`: instances in GPU buffers and bodies skinned from its world matrices).
+/// The overlays around them (ghosts, trails) are the stage's either way.
+pub enum PosedFigures<'a> {
+    Cpu,
+    Gpu {
+        instances: GpuInstances<'a>,
+        bodies: Vec<BodyDraw<'a>>,
+    },
+}
+
 /// The view's clip_from_world for `target`: what `draw_data` draws with, and what GPU FK
 /// culls against.
 pub fn clip_from_world(
@@ -79,8 +90,10 @@ pub fn clip_from_world(
     camera.clip_from_world(target.aspect(), stage.scene_radius(copies, camera))
 }
 
+/// The frame of `figures` and the stage's overlays, seen by `camera` in `target`.
 pub fn draw_data<'a>(
     stage: &'a Stage,
+    figures: PosedFigures<'a>,
     camera: &OrbitCamera,
     target: FrameTarget,
     settings: &FrameSettings,
@@ -101,7 +114,7 @@ pub fn draw_data<'a>(
     });
     let mut floor = stage.floor(settings.copies);
     (floor.tone, floor.line) = look.floor_colors();
-    let (bones, joints, shadows, bodies) = match settings.only {
+    let (bones, joints, shadows, mut bodies) = match settings.only {
         Some(character) => {
             let parts = stage.character_parts(character);
             (parts.bones, parts.joints, parts.shadows, parts.bodies)
@@ -112,6 +125,17 @@ pub fn draw_data<'a>(
             stage.shadows().to_vec(),
             stage.bodies(),
         ),
+    };
+    let gpu_instances = match figures {
+        PosedFigures::Cpu => None,
+        PosedFigures::Gpu {
+            instances,
+            bodies: posed,
+        } => {
+            // The stage built no figures of its own: only the overlays' ghosts are there.
+            bodies.extend(posed);
+            Some(instances)
+        }
     };
     // Ghosts and trails are built for every character together; a view of one character
     // leaves them out rather than show another's where it does not stand.
@@ -148,7 +172,7 @@ pub fn draw_data<'a>(
         sphere_detail: SphereDetail::for_radius_pixels(
             stage.typical_joint_radius() * camera.pixels_per_unit_at_target(view_height),
         ),
-        gpu_instances: None,
+        gpu_instances,
         bodies,
     }
 }

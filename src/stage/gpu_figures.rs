@@ -11,8 +11,9 @@
 //! figures out (`gpu_fk::GpuFigures::set_figures`: display transforms, point looks, floor)
 //! only when what decides that layout changes (copies, theme, shadows, placements, scales),
 //! then writes the clocks and submits the compute dispatches (place, FK, instances). `instances` is
-//! what `DrawData::gpu_instances` takes. What the GPU path does not draw (a selection,
-//! per-joint colours, capsule bones, ghosts, trails) is refused by `unsupported`.
+//! what `DrawData::gpu_instances` takes. It draws what `build` draws of the figures: the
+//! selected joint, compare's per-joint colours, capsules, a figure drawn as a body without its
+//! bones; the ghosts and trails around them the CPU builds beside it (`Stage::build_overlays`).
 
 use std::collections::HashMap;
 
@@ -21,13 +22,16 @@ use glam::{Mat4, Vec3};
 use super::character::Character;
 use super::look::{BoneStyle, Theme};
 use super::rules::CONTACT_SHADOW_WITH_MAP;
-use super::{Stage, StageOptions};
+use super::{PosedFigures, Stage, StageOptions};
 use crate::gpu_fk::{
     FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, SkeletonId,
-    gpu_data::{CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, PointLook},
+    gpu_data::{
+        CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, FIGURE_BONES, FIGURE_CAPSULES,
+        FIGURE_JOINTS, PointLook,
+    },
 };
 use crate::pose::{Sampling, TranslationMode, Wrap};
-use crate::render::{BodyDraw, BodyWorlds, Gpu, GpuInstances};
+use crate::render::{BodyDraw, BodyWorlds, Gpu};
 
 /// What the figure layout was made from; a change lays the figures out again.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,9 +39,46 @@ struct LayoutKey {
     copies: usize,
     theme: Theme,
     shadows: bool,
-    /// Per character: display_from_file and placement.
-    characters: Vec<(Mat4, Vec3)>,
+    bones: BoneStyle,
+    show_bones: bool,
+    show_joints: bool,
+    selected: Option<(usize, usize)>,
+    characters: Vec<CharacterKey>,
     floor: f32,
+    /// Where the moment drawn stands off its place (a strobe's last moment).
+    shift: Vec3,
+    only: Option<usize>,
+}
+
+/// What a character's figures are laid out from: display_from_file, placement and its
+/// joints' own colours.
+type CharacterKey = (Mat4, Vec3, Option<Vec<[u8; 4]>>);
+
+/// One frame for `GpuStage::update` to pose.
+#[derive(Clone, Copy)]
+pub struct GpuFrame<'a> {
+    pub seconds: f64,
+    /// Where the moment stands off the figures' places (a strobe's last moment).
+    pub shift: Vec3,
+    pub options: &'a StageOptions,
+    /// Only this character's figures (compare's two views pose one each).
+    pub only: Option<usize>,
+    /// The clip_from_world the frame is drawn with: figures wholly out of it write no
+    /// instances (`None` draws every one).
+    pub view: Option<Mat4>,
+}
+
+impl<'a> GpuFrame<'a> {
+    /// Every figure at `seconds`, unshifted, none culled.
+    pub fn at(seconds: f64, options: &'a StageOptions) -> GpuFrame<'a> {
+        GpuFrame {
+            seconds,
+            shift: Vec3::ZERO,
+            options,
+            only: None,
+            view: None,
+        }
+    }
 }
 
 /// What one upload of a character's motion and rig was made from.
@@ -79,25 +120,6 @@ struct BodyFigure {
 /// about 40° up, so a shadow is at most about 1.2 heights long): a figure this close to the
 /// view is drawn, and casts its shadow into it, though it is itself outside.
 const SHADOW_REACH: f32 = 1.25;
-
-/// Why `options` cannot be drawn by the GPU path, if they cannot.
-pub fn unsupported(stage: &Stage, options: &StageOptions) -> Option<&'static str> {
-    if options.look.bones == BoneStyle::Capsule {
-        Some("capsule bones")
-    } else if options.selected.is_some() {
-        Some("a selected joint")
-    } else if options.onion.is_some() {
-        Some("an onion skin")
-    } else if options.trails.is_some() {
-        Some("trails")
-    } else if stage.characters.iter().any(|c| c.joint_colors.is_some()) {
-        Some("per-joint colours")
-    } else if stage.before_fix.is_some() {
-        Some("the ghost of a fix")
-    } else {
-        None
-    }
-}
 
 impl GpuStage {
     /// Uploads the motions and rigs of `stage`'s characters.
@@ -201,11 +223,16 @@ impl GpuStage {
         &mut self,
         gpu: &Gpu,
         stage: &Stage,
-        seconds: f64,
-        options: &StageOptions,
-        view: Option<Mat4>,
+        frame: &GpuFrame,
         encoder: &mut wgpu::CommandEncoder,
     ) -> Result<(), GpuFkError> {
+        let GpuFrame {
+            seconds,
+            shift,
+            options,
+            only,
+            view,
+        } = *frame;
         if let Err(error) = self.sync(gpu, stage) {
             // Half-synced: start again from nothing next time.
             self.synced.clear();
@@ -216,15 +243,21 @@ impl GpuStage {
             copies,
             theme: options.look.theme,
             shadows: options.look.shadows,
+            bones: options.look.bones,
+            show_bones: options.show_bones,
+            show_joints: options.show_joints,
+            selected: options.selected,
             characters: stage
                 .characters
                 .iter()
-                .map(|c| (c.display_from_file, c.placement))
+                .map(|c| (c.display_from_file, c.placement, c.joint_colors.clone()))
                 .collect(),
             floor: stage.floor_height(),
+            shift,
+            only,
         };
         if self.layout.as_ref() != Some(&key) {
-            self.lay_out(gpu, stage, options, copies)?;
+            self.lay_out(gpu, stage, &key, options)?;
             self.layout = Some(key);
         }
         self.clocks.clear();
@@ -244,9 +277,10 @@ impl GpuStage {
         &mut self,
         gpu: &Gpu,
         stage: &Stage,
+        key: &LayoutKey,
         options: &StageOptions,
-        copies: usize,
     ) -> Result<(), GpuFkError> {
+        let (copies, shift) = (key.copies, key.shift);
         let floor = stage.floor_height();
         let shadow_scale = if options.look.shadows {
             CONTACT_SHADOW_WITH_MAP
@@ -260,11 +294,45 @@ impl GpuStage {
         for (clock_index, (character, &skeleton)) in
             (0u32..).zip(stage.characters.iter().zip(&self.skeletons))
         {
-            let first_look = looks.len() as u32;
-            looks.extend(character.style.point_looks(
+            if key.only.is_some_and(|only| only != clock_index as usize) {
+                continue;
+            }
+            let (rig, colors) = (
                 character.evaluator.rig(),
-                &character.colors_in(options.look.theme),
-            ));
+                character.colors_in(options.look.theme),
+            );
+            let joint_colors = character.joint_colors.as_deref();
+            let first_look = looks.len() as u32;
+            character
+                .style
+                .point_looks(rig, &colors, joint_colors, None, &mut looks);
+            // The selection shows on the first copy only, as `build` draws it: that copy
+            // reads a second set of looks.
+            let index = clock_index as usize;
+            let selected_look = (options.selected)
+                .filter(|(selected, _)| *selected == index)
+                .map(|(_, point)| {
+                    let first = looks.len() as u32;
+                    character.style.point_looks(
+                        rig,
+                        &colors,
+                        joint_colors,
+                        Some(point),
+                        &mut looks,
+                    );
+                    first
+                });
+            let as_body = character.draws_as_body(options.look.bones);
+            let mut flags = 0;
+            if options.show_bones && !as_body {
+                flags |= FIGURE_BONES;
+            }
+            if options.show_joints && !as_body {
+                flags |= FIGURE_JOINTS;
+            }
+            if options.look.bones != BoneStyle::Octahedron {
+                flags |= FIGURE_CAPSULES;
+            }
             let thickest = looks[first_look as usize..]
                 .iter()
                 .map(|look| look.bone_radius.max(look.joint_radius))
@@ -274,7 +342,7 @@ impl GpuStage {
             let frames_per_clip = evaluator.duration() / evaluator.frame_time();
             for copy in 0..copies {
                 let (offset, fraction) = Stage::copy_placement(character, copy, copies);
-                let display = Mat4::from_translation(character.placement + offset)
+                let display = Mat4::from_translation(character.placement + offset + shift)
                     * character.display_from_file;
                 let rows = display.transpose();
                 self.body_figures.push(BodyFigure {
@@ -294,13 +362,17 @@ impl GpuStage {
                         rows.y_axis.to_array(),
                         rows.z_axis.to_array(),
                     ],
-                    first_look,
+                    first_look: match selected_look {
+                        Some(selected) if copy == 0 => selected,
+                        _ => first_look,
+                    },
                     floor,
                     figure_height: character.figure_size.y,
                     shadow_scale,
                     clock: clock_index,
                     copy_frames: (fraction * frames_per_clip) as f32,
                     cull_margin,
+                    flags,
                 });
             }
         }
@@ -314,19 +386,18 @@ impl GpuStage {
         )
     }
 
-    /// The instances the last `update` wrote, for `DrawData::gpu_instances` (no bones or
-    /// joints where the figures are drawn as bodies).
-    pub fn instances(&self, stage: &Stage, options: &StageOptions) -> GpuInstances<'_> {
-        let bodies = (stage.characters.iter()).any(|c| c.draws_as_body(options.look.bones));
-        self.figures.instances(
-            options.show_bones && !bodies,
-            options.show_joints && !bodies,
-        )
+    /// What the last `update` posed, for `draw_data`: the instances it wrote (each figure's
+    /// as its layout says: none where it is drawn as a body) and its bodies.
+    pub fn posed<'a>(&'a self, stage: &'a Stage, options: &StageOptions) -> PosedFigures<'a> {
+        PosedFigures::Gpu {
+            instances: self.figures.instances(),
+            bodies: self.bodies(stage, options),
+        }
     }
 
-    /// The bodies of the figures the last `update` posed, for `DrawData::bodies`: skinned
-    /// from FK's world matrices where it wrote them.
-    pub fn bodies<'a>(&'a self, stage: &'a Stage, options: &StageOptions) -> Vec<BodyDraw<'a>> {
+    /// The bodies of the figures the last `update` posed: skinned from FK's world matrices
+    /// where it wrote them.
+    fn bodies<'a>(&'a self, stage: &'a Stage, options: &StageOptions) -> Vec<BodyDraw<'a>> {
         (self.body_figures.iter())
             .filter_map(|figure| {
                 let character = stage.characters.get(figure.character)?;

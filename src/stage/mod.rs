@@ -32,9 +32,9 @@ mod trails;
 
 pub use body::BodyModel;
 pub use character::{Character, UpChoice};
-pub use frame::{FrameSettings, FrameTarget, clip_from_world, draw_data};
+pub use frame::{FrameSettings, FrameTarget, PosedFigures, clip_from_world, draw_data};
 pub use ghosts::BeforeFix;
-pub use gpu_figures::{GpuStage, unsupported as gpu_unsupported};
+pub use gpu_figures::{GpuFrame, GpuStage};
 pub use look::{BACKGROUND, BoneStyle, Look, Theme};
 pub use onion::{Ghost, MAX_GHOSTS, OnionSkin, Side, Spacing};
 pub use skeleton::{SkeletonColors, SkeletonDraw, SkeletonStyle, append_instances, heat_color};
@@ -459,6 +459,16 @@ impl Stage {
             },
             options,
         );
+        self.build_overlays(seconds, options);
+    }
+
+    /// What a frame at `seconds` draws around its figures, wherever they are posed: the
+    /// onion skin's ghosts, the ghost of a fix and the trails (`build` calls it; a frame
+    /// whose figures GPU FK poses calls it beside `build_shown_positions`).
+    pub fn build_overlays(&mut self, seconds: f64, options: &StageOptions) {
+        // The frame's look (which bone mesh the renderer draws, GPU FK's bones included),
+        // set here too for a frame whose figures the CPU does not build at all.
+        self.look = options.look;
         self.clear_ghosts();
         self.shift_range = (Vec3::ZERO, Vec3::ZERO);
         if let Some(onion) = &options.onion {
@@ -536,17 +546,20 @@ impl Stage {
     /// Every moment of `strobe` in one frame: the last one opaque, as `build` draws it, the
     /// earlier ones as ghosts, fainter the older they are. Their contact shadows fade alike.
     pub fn build_strobe(&mut self, strobe: &Strobe, options: &StageOptions) {
-        let Some((&last, earlier)) = strobe.times.split_last() else {
-            self.build(0.0, options);
+        let (seconds, shift) = strobe.last_moment();
+        if strobe.times.is_empty() {
+            self.build(seconds, options);
             return;
-        };
-        self.build_moment(
-            Moment {
-                seconds: last,
-                shift: strobe.shift(earlier.len()),
-            },
-            options,
-        );
+        }
+        self.build_moment(Moment { seconds, shift }, options);
+        self.build_strobe_ghosts(strobe, options);
+    }
+
+    /// The earlier moments of `strobe` as ghosts, wherever its last moment is posed
+    /// (`build_strobe` calls it; with FK on the GPU, that moment is the GPU's at
+    /// `Strobe::last_moment`).
+    pub fn build_strobe_ghosts(&mut self, strobe: &Strobe, options: &StageOptions) {
+        let earlier = &strobe.times[..strobe.times.len().saturating_sub(1)];
         self.clear_ghosts();
         self.trails.clear();
         let figures = self.characters.len() * options.copies.max(1);

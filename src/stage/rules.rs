@@ -10,6 +10,10 @@ pub const SHORTEST_BONE_IN_RADII: f32 = 0.05;
 /// bone has a squared length below this, the two are parallel and any perpendicular rolls it.
 pub const PARALLEL_ROLL_SQUARED: f32 = 1e-8;
 
+/// A capsule bone's radius against the octahedron's widest: as heavy a figure, not a thicker
+/// one.
+pub const CAPSULE_RADIUS: f32 = 0.62;
+
 /// A contact shadow's radius: this share of the figure's widest spread over the floor…
 pub const SHADOW_RADIUS_OF_SPREAD: f32 = 0.6;
 /// …and at least this share of its height, so a figure seen standing still casts one.

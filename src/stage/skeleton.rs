@@ -16,13 +16,10 @@
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
 use super::look::{BoneStyle, Theme};
-use super::rules::{PARALLEL_ROLL_SQUARED, SHORTEST_BONE_IN_RADII};
+use super::rules::{CAPSULE_RADIUS, PARALLEL_ROLL_SQUARED, SHORTEST_BONE_IN_RADII};
 use crate::gpu_fk::gpu_data::{NONE, PointLook};
 use crate::pose::{Pose, Rig};
 use crate::render::MeshInstance;
-
-/// A capsule's radius against the octahedron's widest: as heavy a figure, not a thicker one.
-const CAPSULE_RADIUS: f32 = 0.62;
 
 /// Bone and joint sizes for one skeleton, in file units.
 #[derive(Clone, Debug)]
@@ -252,18 +249,33 @@ fn sphere(center: Vec3, radius: f32, color: [u8; 4]) -> MeshInstance {
 
 impl SkeletonStyle {
     /// Each point's parent, bone and joint radius and colours, for the GPU's instance kernel
-    /// (shaders/fk_draw.wgsl): what `append_instances` reads, without a selection or
-    /// per-joint colours.
-    pub(super) fn point_looks(&self, rig: &Rig, colors: &SkeletonColors) -> Vec<PointLook> {
-        (0..rig.point_count())
-            .map(|point| PointLook {
+    /// (shaders/fk_draw.wgsl): what `append_instances` reads, with the same precedence: the
+    /// selected point's sphere and bone over a joint's own colour (`joint_colors`, compare's
+    /// heat) over the skeleton's.
+    pub(super) fn point_looks(
+        &self,
+        rig: &Rig,
+        colors: &SkeletonColors,
+        joint_colors: Option<&[[u8; 4]]>,
+        selected: Option<usize>,
+        looks: &mut Vec<PointLook>,
+    ) {
+        looks.extend((0..rig.point_count()).map(|point| {
+            let own = joint_colors.and_then(|colors| colors.get(point).copied());
+            let mut look = PointLook {
                 parent: rig.parent(point).map_or(NONE, |parent| parent as u32),
                 bone_radius: self.bone_radius[point],
                 joint_radius: self.joint_radius.get(point).copied().unwrap_or(0.0),
                 bone_color: u32::from_le_bytes(colors.bone),
-                joint_color: u32::from_le_bytes(colors.joint),
-            })
-            .collect()
+                joint_color: u32::from_le_bytes(own.unwrap_or(colors.joint)),
+            };
+            if selected == Some(point) {
+                look.joint_radius = self.selected_radius;
+                look.joint_color = u32::from_le_bytes(colors.selected);
+                look.bone_color = look.joint_color;
+            }
+            look
+        }));
     }
 
     /// The median joint radius: what decides how round spheres need to be on screen.

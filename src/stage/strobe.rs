@@ -37,6 +37,15 @@ impl Strobe {
         self.step * (index as f32 - middle)
     }
 
+    /// The moment drawn opaque, and where it stands off its place: the last one (time 0,
+    /// unshifted, for a strobe of no moments).
+    pub fn last_moment(&self) -> (f64, Vec3) {
+        match self.times.last() {
+            Some(&last) => (last, self.shift(self.times.len() - 1)),
+            None => (0.0, Vec3::ZERO),
+        }
+    }
+
     /// How opaque moment `index` is drawn: from faint (the oldest) to nearly solid, and
     /// fully opaque for the last.
     pub fn opacity(&self, index: usize) -> f32 {

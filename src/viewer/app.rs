@@ -24,6 +24,7 @@ use super::startup::Startup;
 use super::surface::WindowSurface;
 use super::{Viewer, panels};
 use crate::render::{AdapterPreference, Gpu};
+use crate::stage::PosedFigures;
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
 #[derive(Debug, Clone)]
@@ -165,7 +166,7 @@ struct WindowState {
     samples: u32,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
-    /// The figures posed on the GPU (`Viewer::fk_draws_on_gpu`), made when first needed.
+    /// The figures posed on the GPU (`Viewer::posing`), made when first needed.
     gpu_posing: GpuPosing,
 }
 
@@ -288,6 +289,8 @@ impl WindowState {
     /// Returns false when there was no surface texture to draw into this time.
     /// `posed`: the GPU FK pass of this frame (`GpuPosing::pose`), run before the scene.
     fn paint(&mut self, viewer: &Viewer, ui: UiFrame, posed: Option<wgpu::CommandBuffer>) -> bool {
+        // The GPU's figures when its pass posed them this frame, else the stage's.
+        let on_gpu = posed.is_some();
         let mut commands: Vec<wgpu::CommandBuffer> = posed.into_iter().collect();
         let Some(frame) = self.surface.next_texture(&self.gpu.device) else {
             // The figures posed are submitted all the same: the next frame's pass overwrites
@@ -297,11 +300,14 @@ impl WindowState {
             return false;
         };
         let view = frame.texture.create_view(&Default::default());
-        let (mut draw, view_size) = viewer.scene_draw_data(ui.pixels_per_point);
-        if !commands.is_empty() {
-            draw.gpu_instances = self.gpu_posing.instances(viewer);
-            draw.bodies.extend(self.gpu_posing.bodies(viewer));
-        }
+        let (figures, second_figures) = match on_gpu {
+            true => (
+                self.gpu_posing.posed(viewer),
+                self.gpu_posing.posed_second(viewer),
+            ),
+            false => (PosedFigures::Cpu, PosedFigures::Cpu),
+        };
+        let (draw, view_size) = viewer.scene_draw_data(figures, ui.pixels_per_point);
         let scene_commands = self.scene.paint(
             &self.gpu.device,
             &self.gpu.queue,
@@ -310,7 +316,9 @@ impl WindowState {
             &draw,
         );
         commands.push(scene_commands);
-        if let Some((draw, size)) = viewer.second_scene_draw_data(ui.pixels_per_point) {
+        if let Some((draw, size)) =
+            viewer.second_scene_draw_data(second_figures, ui.pixels_per_point)
+        {
             let samples = self.samples;
             let second = self
                 .second_scene
@@ -556,21 +564,12 @@ impl App {
     /// (or what went wrong) is shown.
     fn take_screenshot(&mut self, pixels_per_point: f32) {
         let Some(state) = &self.window else { return };
-        let size = (
-            (self.viewer.viewport.width() * pixels_per_point)
-                .round()
-                .max(1.0) as u32,
-            (self.viewer.viewport.height() * pixels_per_point)
-                .round()
-                .max(1.0) as u32,
-        );
-        let gpu_instances = state.gpu_posing.instances(&self.viewer);
-        let gpu_bodies = state.gpu_posing.bodies(&self.viewer);
+        let size = self.viewer.view_pixels(pixels_per_point);
         match super::screenshot::take(
             &state.gpu,
             state.scene.renderer(),
             &self.viewer,
-            gpu_instances.map(|instances| (instances, gpu_bodies)),
+            state.gpu_posing.posed(&self.viewer),
             size,
         ) {
             Ok(path) => self.viewer.notice = Some(format!("Screenshot saved: {}", path.display())),
@@ -600,7 +599,7 @@ impl App {
             return false;
         };
         if let Some(error) = state.gpu.take_error() {
-            if self.viewer.fk_draws_on_gpu() {
+            if self.viewer.posing().on_gpu() {
                 // It may be the GPU's FK (a table this GPU cannot bind): pose on the CPU.
                 self.viewer.gpu_fk_error = Some(format!("a GPU error while it ran: {error}"));
             }

@@ -225,7 +225,7 @@ pub fn job(viewer: &Viewer, settings: &ExportSettings) -> Result<Job, String> {
         fps,
         size: settings.size,
         // Posed where the window poses them, by the same rule.
-        fk_on_gpu: viewer.fk_draws_on_gpu(),
+        fk_on_gpu: viewer.posing().on_gpu(),
         sound: sound_clip(viewer, settings),
         ..Job::new(stage, options, range, format, path)
     })

@@ -24,21 +24,20 @@ mod startup;
 pub mod surface;
 mod timeline;
 mod toolbar;
+mod views;
 mod waveform;
 
 use std::path::PathBuf;
 use std::time::Duration;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use crate::camera::OrbitCamera;
 use crate::motion_file::MotionFile;
 use crate::playback::Clock;
 use crate::pose::TranslationMode;
-use crate::render::DrawData;
-use crate::stage::{
-    BoneStyle, FrameSettings, FrameTarget, Look, Stage, StageOptions, Theme, UpChoice, draw_data,
-};
+use crate::posing::Posing;
+use crate::stage::{BoneStyle, Look, Stage, StageOptions, Theme, UpChoice};
 use document::Loading;
 
 /// What the view shows besides the motion.
@@ -63,7 +62,7 @@ pub struct ViewToggles {
     /// Files of different units at one size: each in metres where its units are guessed.
     pub match_sizes: bool,
     /// Pose the figures and build their instances in the GPU's compute pass (`--fk gpu`,
-    /// View ▸ FK on the GPU) whenever what is shown allows it (`Viewer::gpu_fk_blocker`).
+    /// View ▸ FK on the GPU) unless the GPU cannot (`Viewer::posing`).
     pub fk_on_gpu: bool,
     /// Which file axis is up for files opened (`--up`); the side panel sets it per file.
     pub up: UpChoice,
@@ -394,15 +393,17 @@ impl Viewer {
         let library_loading = library_view::update(self);
         compare_panel::update(self);
         let options = self.stage_options();
-        if self.fk_draws_on_gpu() {
+        if self.posing().on_gpu() {
             // The window's `GpuStage` poses and draws the figures; the CPU only what it
-            // labels, picks and follows, and nothing for the library's tiles (picked by cell).
+            // labels, picks and follows (nothing for the library's tiles, picked by cell) and
+            // the overlays around them.
             if library_view::grid_shown(self) {
                 self.stage.clear_figures();
             } else {
                 self.stage
                     .build_shown_positions(self.clock.time(), &options);
             }
+            self.stage.build_overlays(self.clock.time(), &options);
         } else {
             self.stage.build(self.clock.time(), &options);
         }
@@ -461,22 +462,15 @@ impl Viewer {
                 .unwrap_or_else(|| self.stage.travels(self.copies))
     }
 
-    /// Why the figures are posed on the CPU although FK on the GPU is on, if they are: what
-    /// the GPU path does not draw yet (a selection, capsules, overlays, heat colours,
-    /// compare's two views) or an error starting it.
-    pub fn gpu_fk_blocker(&self) -> Option<String> {
-        if let Some(error) = &self.gpu_fk_error {
-            return Some(error.clone());
-        }
-        if self.two_views().is_some() {
-            return Some("compare's two views".into());
-        }
-        crate::stage::gpu_unsupported(&self.stage, &self.stage_options()).map(str::to_owned)
-    }
-
-    /// Whether this frame's figures come from FK on the GPU.
-    pub fn fk_draws_on_gpu(&self) -> bool {
-        self.view.fk_on_gpu && !self.stage.characters.is_empty() && self.gpu_fk_blocker().is_none()
+    /// Where this frame's figures are posed (`posing::decide`, as everywhere): on the GPU
+    /// with View ▸ FK on the GPU, unless it failed to start or to run here.
+    pub fn posing(&self) -> Posing {
+        let has_figures = !self.stage.characters.is_empty();
+        crate::posing::decide(
+            self.view.fk_on_gpu,
+            self.gpu_fk_error.as_deref(),
+            has_figures,
+        )
     }
 
     /// FK on the GPU failed to start: says why and draws this frame on the CPU instead.
@@ -510,119 +504,6 @@ impl Viewer {
                     .map_or_else(|| "kinema".into(), |s| s.to_string_lossy().into_owned()),
             ),
             None => (PathBuf::new(), "kinema".to_owned()),
-        }
-    }
-
-    /// This frame's draw data for the 3D view (through the one frame path, as headless), and
-    /// the view's size in pixels.
-    pub fn scene_draw_data(&self, pixels_per_point: f32) -> (DrawData<'_>, (u32, u32)) {
-        self.scene_draw_data_sized((
-            (self.viewport.width() * pixels_per_point).round().max(1.0) as u32,
-            (self.viewport.height() * pixels_per_point).round().max(1.0) as u32,
-        ))
-    }
-
-    /// The same for a view of `size` pixels (a screenshot, an export). With compare's two
-    /// views, the first shows A alone.
-    pub fn scene_draw_data_sized(&self, size: (u32, u32)) -> (DrawData<'_>, (u32, u32)) {
-        let settings = FrameSettings {
-            copies: self.copies,
-            show_grid: self.view.grid,
-            only: self.two_views().map(|(a, _)| a),
-        };
-        let draw = draw_data(
-            &self.stage,
-            &self.camera,
-            FrameTarget::whole(size.0, size.1),
-            &settings,
-        );
-        (draw, size)
-    }
-
-    /// The 3D view's clip_from_world, as `scene_draw_data` draws it.
-    pub fn scene_clip_from_world(&self) -> glam::Mat4 {
-        let size = (
-            self.viewport.width().round().max(1.0) as u32,
-            self.viewport.height().round().max(1.0) as u32,
-        );
-        crate::stage::clip_from_world(
-            &self.stage,
-            &self.camera,
-            &FrameTarget::whole(size.0, size.1),
-            self.copies,
-        )
-    }
-
-    /// Compare's two views, when chosen: (A, B), each alone in its own view, one timeline.
-    pub fn two_views(&self) -> Option<(usize, usize)> {
-        let compare = &self.compare;
-        (compare.enabled
-            && compare.layout == compare_panel::CompareLayout::TwoViews
-            && self.stage.characters.len() > 1)
-            .then_some((compare.reference, compare.other))
-    }
-
-    /// The second view's camera: the first's, moved by where B stands from A, so B is seen
-    /// exactly as A is (orbit, pan and zoom move both).
-    pub fn second_camera(&self) -> Option<OrbitCamera> {
-        let (a, b) = self.two_views()?;
-        let placement = |i: usize| self.stage.characters.get(i).map(|c| c.placement);
-        Some(OrbitCamera {
-            target: self.camera.target + placement(b)? - placement(a)?,
-            ..self.camera
-        })
-    }
-
-    /// The second view's draw data and size in pixels, when there is one.
-    pub fn second_scene_draw_data(
-        &self,
-        pixels_per_point: f32,
-    ) -> Option<(DrawData<'_>, (u32, u32))> {
-        let ((_, b), rect, camera) = (
-            self.two_views()?,
-            self.second_viewport?,
-            self.second_camera()?,
-        );
-        let size = (
-            (rect.width() * pixels_per_point).round().max(1.0) as u32,
-            (rect.height() * pixels_per_point).round().max(1.0) as u32,
-        );
-        let settings = FrameSettings {
-            copies: self.copies,
-            show_grid: self.view.grid,
-            only: Some(b),
-        };
-        let draw = draw_data(
-            &self.stage,
-            &camera,
-            FrameTarget::whole(size.0, size.1),
-            &settings,
-        );
-        Some((draw, size))
-    }
-
-    /// Where a display-space point lands in the viewport, in points.
-    pub fn project(&self, point: Vec3) -> Option<egui::Pos2> {
-        let size = Vec2::new(self.viewport.width(), self.viewport.height());
-        let radius = self.stage.scene_radius(self.copies, &self.camera);
-        let pixel = self.camera.project(point, size, radius)?;
-        Some(self.viewport.min + egui::vec2(pixel.x, pixel.y))
-    }
-
-    /// Where a display-space point of `character` lands on screen: in the view that shows it
-    /// (compare's two views each show one character; a character in neither is nowhere).
-    pub fn project_for(&self, character: usize, point: Vec3) -> Option<egui::Pos2> {
-        match self.two_views() {
-            None => self.project(point),
-            Some((a, _)) if character == a => self.project(point),
-            Some((_, b)) if character == b => {
-                let (rect, camera) = (self.second_viewport?, self.second_camera()?);
-                let size = Vec2::new(rect.width(), rect.height());
-                let radius = self.stage.scene_radius(self.copies, &camera);
-                let pixel = camera.project(point, size, radius)?;
-                Some(rect.min + egui::vec2(pixel.x, pixel.y))
-            }
-            Some(_) => None,
         }
     }
 

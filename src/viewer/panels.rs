@@ -498,7 +498,7 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
         egui::Area::new(egui::Id::unique("kinema stats"))
             .anchor(Align2::RIGHT_BOTTOM, [-12.0, -48.0])
             .show(ctx, |ui| {
-                let figures = if viewer.fk_draws_on_gpu() {
+                let figures = if viewer.posing().on_gpu() {
                     let characters = viewer.stage.characters.len();
                     format!("{} figures, FK on the GPU", characters * viewer.copies)
                 } else {

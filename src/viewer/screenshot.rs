@@ -7,7 +7,8 @@ use anyhow::Context as _;
 
 use super::Viewer;
 use crate::render::offscreen::Offscreen;
-use crate::render::{BodyDraw, Gpu, GpuInstances, SceneRenderer};
+use crate::render::{Gpu, SceneRenderer};
+use crate::stage::PosedFigures;
 
 /// Where the next screenshot goes: `<file stem>_frame<N>.png` beside the first file shown
 /// (in the working directory for the embedded sample), with `-2`, `-3`, … when taken.
@@ -24,21 +25,17 @@ pub fn path_for(viewer: &Viewer) -> PathBuf {
 }
 
 /// Renders the view at `size` pixels on `gpu` with `renderer` (made for the offscreen
-/// format) and writes it to `path_for(viewer)`; returns that path. `posed_on_gpu`: the
-/// instances and bodies FK on the GPU posed for the frame just shown, when it drew them.
+/// format) and writes it to `path_for(viewer)`; returns that path. `figures`: those of the
+/// frame just shown (FK on the GPU's, or the stage's).
 pub fn take<'a>(
     gpu: &Gpu,
     renderer: &SceneRenderer,
     viewer: &'a Viewer,
-    posed_on_gpu: Option<(GpuInstances<'a>, Vec<BodyDraw<'a>>)>,
+    figures: PosedFigures<'a>,
     size: (u32, u32),
 ) -> anyhow::Result<PathBuf> {
     let mut offscreen = Offscreen::new(gpu, renderer, size.0, size.1);
-    let (mut draw, _) = viewer.scene_draw_data_sized(size);
-    if let Some((instances, bodies)) = posed_on_gpu {
-        draw.gpu_instances = Some(instances);
-        draw.bodies.extend(bodies);
-    }
+    let (draw, _) = viewer.scene_draw_data_sized(figures, size);
     offscreen
         .draw(gpu, renderer, &draw)
         .context("the screenshot could not be drawn")?;

@@ -126,12 +126,9 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.fit_whole_clip = true;
         }
         ui.separator();
-        let hint = match (viewer.view.fk_on_gpu, &viewer.gpu_fk_error, viewer.gpu_fk_blocker()) {
-            (true, Some(error), _) => format!("On, but the CPU poses: FK on the GPU {error}"),
-            (true, None, Some(reason)) => {
-                format!("On, but the CPU poses for now: the GPU does not draw {reason} yet")
-            }
-            _ => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
+        let hint = match viewer.posing().fallback() {
+            Some(reason) => format!("On, but the CPU poses: FK on the GPU {reason}"),
+            None => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
         };
         if ui
             .checkbox(&mut viewer.view.fk_on_gpu, "FK on the GPU")

@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 pub use kinema_testkit::{file, file_name, require_file, set_name, valid_files};
 
 pub mod golden;
+pub mod headless;
 pub mod ui;
 pub mod validator;
 

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use kinema::motion_file::MotionFile;
+use kinema::stage::PosedFigures;
 use kinema::viewer::scene_view::SceneView;
 use kinema::viewer::{Viewer, panels};
 
@@ -52,7 +53,7 @@ pub fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Vi
                 panels::show(ui, viewer);
                 viewer.update(Duration::ZERO);
                 let pixels_per_point = ui.ctx().pixels_per_point();
-                let (draw, size) = viewer.scene_draw_data(pixels_per_point);
+                let (draw, size) = viewer.scene_draw_data(PosedFigures::Cpu, pixels_per_point);
                 let mut renderer = render_state.renderer.write();
                 let mut commands = vec![scene.paint(
                     &render_state.device,
@@ -62,7 +63,9 @@ pub fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Vi
                     &draw,
                 )];
                 // Compare's second view, when shown, as the window paints it.
-                if let Some((draw, size)) = viewer.second_scene_draw_data(pixels_per_point) {
+                if let Some((draw, size)) =
+                    viewer.second_scene_draw_data(PosedFigures::Cpu, pixels_per_point)
+                {
                     commands.push(second.paint(
                         &render_state.device,
                         &render_state.queue,
