@@ -35,14 +35,14 @@ pub struct CompareArgs {
     /// Everything as JSON: mean, max, units, per_joint, per_frame.
     #[arg(long)]
     pub json: bool,
-    #[arg(long, value_enum, default_value_t = super::Translation::Auto)]
-    pub translation: super::Translation,
+    #[arg(long, value_enum, default_value_t = super::args::Translation::Auto)]
+    pub translation: super::args::Translation,
 }
 
 pub fn run(args: &CompareArgs) -> anyhow::Result<ExitCode> {
     let (Some(a), Some(b)) = (
-        super::open_or_report(&args.a),
-        super::open_or_report(&args.b),
+        super::args::open_or_report(&args.a),
+        super::args::open_or_report(&args.b),
     ) else {
         return Ok(ExitCode::FAILURE);
     };

@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 
-use super::render::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
+use super::render_args::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
 use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
 use crate::library::grid::{self, arrange};
@@ -114,7 +114,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let Made::Sheet(output) = made else {
         return bench(headless, shown);
     };
-    headless.fk_on_gpu = args.fk == super::Fk::Gpu;
+    headless.fk_on_gpu = args.fk == super::args::Fk::Gpu;
     let image = headless.render(seconds)?;
     eprintln!(
         "kinema render: {shown} clips{}",
@@ -154,7 +154,7 @@ fn names_under_cells(
         .collect();
     let caption = args.look.label(
         &args.file.display().to_string(),
-        &super::look::moment_text(seconds, None),
+        &super::render_args::moment_text(seconds, None),
     );
     Label {
         text: caption
@@ -191,7 +191,7 @@ fn bench(mut headless: Headless, clips: usize) -> anyhow::Result<ExitCode> {
             }
         }
         let name = if fk_on_gpu { "GPU" } else { "CPU" };
-        if let Some(values) = super::render::medians(&samples) {
+        if let Some(values) = super::render_args::medians(&samples) {
             println!(
                 "{name:>6} | {:>9.3} {:>9.3} {:>9.3} {:>9.3}",
                 values[0], values[1], values[2], values[3]
@@ -235,7 +235,7 @@ fn video(
         fps,
         size: (size.width, size.height),
         samples: args.msaa,
-        fk_on_gpu: args.fk == super::Fk::Gpu,
+        fk_on_gpu: args.fk == super::args::Fk::Gpu,
         ..Job::new(stage, options, range, format, output.to_owned())
     };
     super::export::run_job(job)

@@ -13,8 +13,8 @@ use kinema_core::edit::{self, ConvertOptions, Lengths};
 use kinema_core::gltf::{self, GltfFormat, GltfOptions, SourceLengths};
 use kinema_core::pose::{TranslationMode, TranslationRule};
 
-use super::Translation;
-use super::render::FrameRange;
+use super::args::Translation;
+use super::render_args::FrameRange;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum UnitsArg {
@@ -47,13 +47,13 @@ pub struct ConvertArgs {
     pub units: Option<UnitsArg>,
     /// Reorient the file so that this axis is up (x, -x, y, -y, z or -z), from the input's
     /// (--from-up, else guessed from the pose). glTF is always Y up.
-    #[arg(long, value_name = "AXIS", value_parser = super::up_axis_arg, allow_hyphen_values = true)]
+    #[arg(long, value_name = "AXIS", value_parser = super::args::up_axis_arg, allow_hyphen_values = true)]
     pub up: Option<UpAxis>,
     /// The input's units, instead of the guess.
     #[arg(long, value_enum, value_name = "UNITS")]
     pub from_units: Option<UnitsArg>,
     /// The input's up axis, instead of the guess.
-    #[arg(long, value_name = "AXIS", value_parser = super::up_axis_arg, allow_hyphen_values = true)]
+    #[arg(long, value_name = "AXIS", value_parser = super::args::up_axis_arg, allow_hyphen_values = true)]
     pub from_up: Option<UpAxis>,
     /// BVH: rewrite position channels so that they mean this for every joint (read as
     /// `auto`). glTF: how the input's position channels are read (default auto).
@@ -73,7 +73,7 @@ pub struct ConvertArgs {
 }
 
 pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
-    let extension = super::known_extension(&args.output, &["bvh", "glb", "gltf"])?;
+    let extension = super::args::known_extension(&args.output, &["bvh", "glb", "gltf"])?;
     if let Some(character) = &args.onto {
         return run_onto(args, character);
     }
@@ -83,7 +83,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
     if args.no_mesh {
         bail!("--no-mesh: a .bvh has no mesh (it applies to .glb and .gltf)");
     }
-    let Some(bvh) = super::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
     let converted = edit::convert(&bvh, &options(args)?)
@@ -102,7 +102,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Result<ExitCode> {
-    if super::known_extension(&args.output, &["glb"]).is_err() {
+    if super::args::known_extension(&args.output, &["glb"]).is_err() {
         bail!("--onto writes the character with the motion: -o must name a .glb");
     }
     if args.trim.is_some()
@@ -119,7 +119,7 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
              --scale and --from-up say what the motion is in)"
         );
     }
-    let Some(bvh) = super::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
     let character = crate::character::open(character_path)?;
@@ -169,7 +169,7 @@ fn run_gltf(args: &ConvertArgs, format: GltfFormat) -> anyhow::Result<ExitCode> 
     if args.up.is_some() {
         bail!("--up: glTF is always Y up (--from-up says which axis is up in the input)");
     }
-    let Some(bvh) = super::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
     let options = GltfOptions {

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 
-use super::render::{DEFAULT_SIZE, RenderArgs, Size, check_frame};
+use super::render_args::{DEFAULT_SIZE, RenderArgs, Size, check_frame};
 use crate::export::{CameraSettings, ExportError, Format, Job, LabelText, TimeRange};
 use crate::pose::Wrap;
 use crate::render::text::Label;
@@ -92,7 +92,7 @@ pub fn run(
         let label: LabelText = Box::new(move |seconds| {
             let frame = seconds / frame_time;
             let on_frame = ((frame - frame.round()).abs() < 1e-6).then_some(frame.round() as usize);
-            let moment = super::look::moment_text(seconds, on_frame);
+            let moment = super::render_args::moment_text(seconds, on_frame);
             // `is_some` above: LookArgs::label gives a label whenever --label was given.
             look.label(&name, &moment).unwrap_or(Label {
                 text: moment,
@@ -123,7 +123,7 @@ pub fn run(
         size: (size.width, size.height),
         samples: args.msaa,
         label,
-        fk_on_gpu: args.fk == super::Fk::Gpu,
+        fk_on_gpu: args.fk == super::args::Fk::Gpu,
         sound: sound_clip(args, format, range),
         ..Job::new(
             Stage::new(vec![character]),
@@ -194,7 +194,7 @@ pub(super) fn camera_settings(
     args: &RenderArgs,
     mut start: crate::camera::OrbitCamera,
 ) -> anyhow::Result<CameraSettings> {
-    super::render::apply_view(&mut start, args);
+    super::render_args::apply_view(&mut start, args);
     let mut camera = CameraSettings {
         yaw_degrees: start.yaw.to_degrees(),
         pitch_degrees: start.pitch.to_degrees(),

@@ -46,7 +46,7 @@ pub struct FixArgs {
     #[arg(long)]
     pub ground: bool,
     /// The first frame faces this horizontal axis (for a Y-up file: z, -z, x or -x).
-    #[arg(long, value_name = "AXIS", value_parser = super::up_axis_arg, allow_hyphen_values = true)]
+    #[arg(long, value_name = "AXIS", value_parser = super::args::up_axis_arg, allow_hyphen_values = true)]
     pub face: Option<UpAxis>,
     /// Print the changes as JSON instead of lines.
     #[arg(long)]
@@ -63,8 +63,8 @@ struct ChangeJson<'a> {
 }
 
 pub fn run(args: &FixArgs) -> anyhow::Result<ExitCode> {
-    super::known_extension(&args.output, &["bvh"])?;
-    let Some(bvh) = super::open_or_report(&args.input) else {
+    super::args::known_extension(&args.output, &["bvh"])?;
+    let Some(bvh) = super::args::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
     let options = FixOptions {

@@ -73,7 +73,7 @@ struct WarningJson {
 }
 
 pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<ExitCode> {
-    let Some(bvh) = super::open_or_report(path) else {
+    let Some(bvh) = super::args::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
     let rig = Rig::new(bvh.skeleton(), bvh.motion())

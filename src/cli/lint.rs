@@ -27,7 +27,7 @@ pub fn run(files: &[PathBuf], json: bool) -> anyhow::Result<ExitCode> {
     let mut failed = false;
     let mut all = Vec::new();
     for path in files {
-        let Some(bvh) = super::open_or_report(path) else {
+        let Some(bvh) = super::args::open_or_report(path) else {
             failed = true;
             continue;
         };

@@ -1,6 +1,7 @@
 //! The command line (docs/cli.md). Each subcommand lives in its own module and
 //! returns the process exit code; `main` only parses arguments.
 
+mod args;
 mod check;
 mod compare;
 mod contact_sheet;
@@ -15,15 +16,16 @@ pub mod overlays;
 mod point_source;
 mod positions;
 pub mod render;
+pub mod render_args;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
 use crate::analysis::UpAxis;
-use crate::pose::TranslationMode;
 use crate::stage::UpChoice;
+pub use args::{Fk, Format, Translation, known_extension, up_axis_arg, up_choice_arg};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -101,7 +103,7 @@ pub enum Command {
         up: Option<UpAxis>,
     },
     /// The viewer's renderer, offscreen, to PNG, MP4, WebM or GIF (no display needed).
-    Render(render::RenderArgs),
+    Render(render_args::RenderArgs),
     /// Motion glitches: rotation and root pops, frozen runs, foot sliding, joints below the
     /// floor, changing bone lengths, non-finite values; exit 1 on error-class findings.
     Lint {
@@ -125,120 +127,6 @@ pub enum Command {
     InstallDesktop,
     /// Remove what install-desktop installed and restore the previous default.
     UninstallDesktop,
-}
-
-/// `--up`'s value: one of the six axis directions (`+y` and upper case are taken too).
-pub fn up_axis_arg(text: &str) -> Result<UpAxis, String> {
-    UpAxis::from_name(text)
-        .ok_or_else(|| format!("expected one of x, -x, y, -y, z, -z; found `{text}`"))
-}
-
-/// `--up` where guessing is the default: `auto`, or one of the six axis directions.
-pub fn up_choice_arg(text: &str) -> Result<UpChoice, String> {
-    if text.eq_ignore_ascii_case("auto") {
-        Ok(UpChoice::Auto)
-    } else {
-        up_axis_arg(text)
-            .map(UpChoice::Fixed)
-            .map_err(|error| error.replace("expected one of", "expected auto or one of"))
-    }
-}
-
-/// Refuses an output file whose extension is not one of `known` (lower case, without the
-/// dot), naming them: nothing is written under a name that says another format.
-pub fn known_extension<'a>(output: &std::path::Path, known: &[&'a str]) -> anyhow::Result<&'a str> {
-    let extension = output
-        .extension()
-        .map(|extension| extension.to_string_lossy().to_ascii_lowercase());
-    let found = extension
-        .as_deref()
-        .and_then(|extension| known.iter().find(|&&name| name == extension));
-    match found {
-        Some(name) => Ok(name),
-        None => anyhow::bail!(
-            "-o {}: {}; it writes {}",
-            output.display(),
-            extension.map_or_else(
-                || "no extension".to_owned(),
-                |extension| format!("`.{extension}` is not a format it writes")
-            ),
-            known
-                .iter()
-                .map(|name| format!(".{name}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    Csv,
-    Json,
-    /// A NumPy array, float32 `[frames, points, 3]` (every frame unless `--frame` is given),
-    /// with the point names in OUT.json.
-    Npy,
-}
-
-impl Format {
-    fn extension(self) -> &'static str {
-        match self {
-            Format::Csv => "csv",
-            Format::Json => "json",
-            Format::Npy => "npy",
-        }
-    }
-
-    /// `--format` and `-o` together: the format asked for, whose extension the output must
-    /// have, or the output's extension's format; CSV on standard output.
-    fn for_output(
-        asked: Option<Format>,
-        output: Option<&std::path::Path>,
-    ) -> anyhow::Result<Format> {
-        let Some(output) = output else {
-            return Ok(asked.unwrap_or(Format::Csv));
-        };
-        let all = [Format::Csv, Format::Json, Format::Npy];
-        let named = match asked {
-            Some(format) => known_extension(output, &[format.extension()])?,
-            None => known_extension(output, &all.map(Format::extension))?,
-        };
-        Ok(all
-            .into_iter()
-            .find(|format| format.extension() == named)
-            .unwrap_or(Format::Csv))
-    }
-}
-
-/// Where forward kinematics runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Fk {
-    /// On the CPU (`kinema::pose`).
-    Cpu,
-    /// In a compute shader (`kinema::gpu_fk`), on the GPU Kinema draws with.
-    Gpu,
-}
-
-/// How position channels combine with OFFSET (docs/fk.md).
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum Translation {
-    /// Per joint, what its data shows: values near OFFSET replace it, values near zero are
-    /// added to it (the default).
-    Auto,
-    /// Position channels replace OFFSET on every joint.
-    Replace,
-    /// OFFSET + position channels on every joint (the textbook sum).
-    Add,
-}
-
-impl From<Translation> for TranslationMode {
-    fn from(translation: Translation) -> TranslationMode {
-        match translation {
-            Translation::Auto => TranslationMode::Auto,
-            Translation::Replace => TranslationMode::Replace,
-            Translation::Add => TranslationMode::Add,
-        }
-    }
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -284,17 +172,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 cli.character,
             )?;
             Ok(ExitCode::SUCCESS)
-        }
-    }
-}
-
-/// Opens a file for a subcommand, printing a parse error the compiler way.
-fn open_or_report(path: &std::path::Path) -> Option<kinema_bvh::Bvh> {
-    match crate::motion_file::open(path) {
-        Ok(bvh) => Some(bvh),
-        Err(error) => {
-            eprintln!("{error}");
-            None
         }
     }
 }

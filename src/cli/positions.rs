@@ -8,8 +8,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 use glam::Vec3;
 
+use super::args::{Fk, Format};
 use super::point_source::PointSource;
-use super::{Fk, Format};
 use crate::analysis::{UpAxis, guess_up_axis};
 use crate::pose::{Rig, TranslationMode};
 
@@ -28,7 +28,7 @@ pub fn run(
     output: Option<&Path>,
     up: Option<UpAxis>,
 ) -> anyhow::Result<ExitCode> {
-    let Some(bvh) = super::open_or_report(path) else {
+    let Some(bvh) = super::args::open_or_report(path) else {
         return Ok(ExitCode::FAILURE);
     };
     let frame_count = bvh.motion().frame_count();

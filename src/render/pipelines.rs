@@ -2,7 +2,8 @@
 //! makes them once: each pass differs only in its shader entry points, vertex buffers,
 //! primitive, depth writes and blending.
 
-use super::scene::DEPTH_FORMAT;
+/// The colour pass's depth buffer (the scene's and the bodies' pipelines test against it).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Group 0 of every scene pipeline: the frame's uniforms (scene.wgsl's `SceneUniforms`).
 pub(super) fn scene_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {

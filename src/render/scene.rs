@@ -28,7 +28,7 @@ use super::mesh;
 use super::pipelines::{PipelineSpec, scene_layout, scene_pipeline};
 use super::shadow::{ShadowPass, ShadowTarget};
 
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+pub use super::pipelines::DEPTH_FORMAT;
 
 /// Pipelines, meshes and layouts: made once per device and colour format, never changed.
 pub struct SceneRenderer {
