@@ -111,7 +111,7 @@ fn follow_root_is_the_user_s_remembered_override() {
     assert!(!harness.state().follows_root(), "the user turned it off");
     let mut settings = Settings::default();
     harness.state().store_settings(&mut settings);
-    assert_eq!(settings.follow_root_override, Some(false));
+    assert_eq!(settings.view.follow_override, Some(false));
     // The next session remembers it, on a clip that would have been followed.
     let mut next = Viewer::new(Vec::new(), 1);
     next.apply_settings(&settings);

@@ -308,13 +308,16 @@ fn settings_round_trip_through_the_viewer_and_recent_files_reopen_from_the_menu(
     use kinema::viewer::settings::Settings;
     let walk = common::file("corpus/cmu_12_01_walk_crlf.bvh").expect("vendored");
     let mut settings = Settings {
-        grid: false,
-        names: true,
+        view: kinema::viewer::ViewToggles {
+            grid: false,
+            names: true,
+            translation: TranslationMode::Add,
+            ..Default::default()
+        },
         speed: 2.0,
         looping: false,
         ..Settings::default()
     };
-    settings.set_translation_mode(TranslationMode::Add);
     settings.add_recent(&walk);
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.apply_settings(&settings);
@@ -336,8 +339,10 @@ fn settings_round_trip_through_the_viewer_and_recent_files_reopen_from_the_menu(
     harness.get_by_label("cmu_12_01_walk_crlf.bvh").click();
     harness.run_steps(2);
     assert_eq!(
-        harness.state().requested_paths,
-        [std::path::absolute(&walk).unwrap()]
+        harness.state().requests(),
+        [kinema::viewer::Request::Open(vec![
+            std::path::absolute(&walk).unwrap()
+        ])]
     );
 }
 
@@ -374,7 +379,10 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     harness.run_steps(1);
     harness.key_press(egui::Key::F12);
     harness.run_steps(1);
-    assert!(harness.state().screenshot_requested);
+    assert_eq!(
+        harness.state().requests(),
+        [kinema::viewer::Request::Screenshot]
+    );
     let viewer = harness.state();
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
@@ -1068,7 +1076,7 @@ fn snapshot_of_compare_in_two_views_with_error_heat() {
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 1250.0));
     harness.run_steps(3);
     // Framed on A, as F does; B's view follows.
-    harness.state_mut().fit_requested = true;
+    harness.state_mut().framing = Some(kinema::viewer::Framing::Figure);
     harness.run_steps(3);
     harness.snapshot("viewer_compare");
 }
@@ -1408,7 +1416,7 @@ fn snapshot_of_a_library_of_40_clips() {
     // One moment for every tile, as the snapshot must be the same each run.
     harness.state_mut().clock.playing = false;
     harness.state_mut().clock.seek(0.5);
-    harness.state_mut().fit_requested = true;
+    harness.state_mut().framing = Some(kinema::viewer::Framing::Figure);
     harness.run_steps(3);
     harness.snapshot("viewer_library");
 }

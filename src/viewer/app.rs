@@ -22,7 +22,7 @@ use super::scene_view::SceneView;
 use super::settings::{self, Settings};
 use super::startup::Startup;
 use super::surface::WindowSurface;
-use super::{Viewer, panels};
+use super::{Request, Viewer, panels};
 use crate::render::{AdapterPreference, Gpu};
 use crate::stage::PosedFigures;
 
@@ -478,8 +478,19 @@ impl App {
         if showing {
             self.startup.mark("frame encoded, submitted and presented");
         }
-        if std::mem::take(&mut self.viewer.screenshot_requested) {
-            self.take_screenshot(pixels_per_point);
+        for request in self.viewer.take_requests() {
+            match request {
+                Request::Screenshot => self.take_screenshot(pixels_per_point),
+                Request::OpenDialog => self.open_dialog(),
+                Request::PickCharacter => self.character_dialog(),
+                // Opened with the files dropped, at the start of the next frame.
+                Request::Open(paths) => {
+                    self.dropped.extend(paths);
+                    if let Some(state) = &self.window {
+                        state.window.request_redraw();
+                    }
+                }
+            }
         }
         self.viewer.stats.cpu = started.elapsed();
         self.viewer.stats.fps = if elapsed.as_secs_f32() > 0.0 {
@@ -517,11 +528,10 @@ impl App {
         }
     }
 
-    /// Dropped files, finished loads (then watched, and remembered as recent), the Open
-    /// dialog and the Recent menu.
+    /// Dropped files and those the Recent menu or the Open dialog asked for, and finished
+    /// loads (then watched, and remembered as recent).
     fn take_in_files(&mut self) {
-        let mut requested = std::mem::take(&mut self.dropped);
-        requested.append(&mut self.viewer.requested_paths);
+        let requested = std::mem::take(&mut self.dropped);
         // A sound dropped (or opened) goes with the motion shown; the rest are motions.
         let (sounds, motions): (Vec<PathBuf>, Vec<PathBuf>) = requested
             .into_iter()
@@ -551,12 +561,6 @@ impl App {
             && std::mem::take(&mut library.just_finished)
         {
             self.watch_files();
-        }
-        if std::mem::take(&mut self.viewer.open_requested) {
-            self.open_dialog();
-        }
-        if std::mem::take(&mut self.viewer.character.pick_requested) {
-            self.character_dialog();
         }
     }
 
@@ -617,11 +621,11 @@ impl App {
     /// Writes the settings back, where there is a place for them; a failure is logged, never
     /// fatal.
     fn save_settings(&mut self) {
-        let remembered_fk = self.settings.fk_on_gpu;
+        let remembered_fk = self.settings.view.fk_on_gpu;
         self.viewer.store_settings(&mut self.settings);
         if self.fk_flag == Some(self.viewer.view.fk_on_gpu) {
             // As `--fk` set it: a choice for that session, not a new default.
-            self.settings.fk_on_gpu = remembered_fk;
+            self.settings.view.fk_on_gpu = remembered_fk;
         }
         if let Some(path) = &self.settings_path
             && let Err(error) = self.settings.save(path)

@@ -17,8 +17,6 @@ use crate::stage::{Character, UpChoice};
 pub struct CharacterPanel {
     pub on: Option<OnCharacter>,
     pub window_open: bool,
-    /// Set by Look ▸ Character…: the window shows a file dialog.
-    pub pick_requested: bool,
     /// The motions shown, as opened: retargeting starts again from these.
     sources: Vec<(MotionFile, UpChoice)>,
     /// Per motion shown: its name, its joints' names and how they were matched.
@@ -155,7 +153,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
             ui.horizontal(|ui| {
                 ui.label(format!("{name}: {} joints", character_joints.len()));
                 if ui.button("Change…").clicked() {
-                    viewer.character.pick_requested = true;
+                    viewer.request(super::Request::PickCharacter);
                 }
                 if ui
                     .button("None")

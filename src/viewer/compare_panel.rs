@@ -7,9 +7,9 @@
 use egui::{Color32, RichText};
 use egui_plot::VLine;
 
-use super::Viewer;
 use super::column_curve::{ColumnCurve, time_plot};
 use super::curve_data::{Curve, CurveGroup};
+use super::{Framing, Viewer};
 use crate::analysis::compare::{Align, Comparison, best_offset, compare};
 use crate::analysis::guess_units;
 use crate::pose::TranslationMode;
@@ -299,7 +299,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
             ui.end_row();
         });
     if refit {
-        viewer.fit_requested = true;
+        viewer.framing = Some(Framing::Figure);
     }
 }
 

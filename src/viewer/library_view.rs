@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use egui::text::{LayoutJob, TextFormat, TextWrapping};
 use egui::{Color32, RichText};
 
-use super::Viewer;
+use super::{Framing, Viewer};
 use crate::library::grid::{Cell, arrange};
 use crate::library::{LibraryLoader, ScanError, find_bvh_files};
 use crate::stage::{Character, Stage};
@@ -284,7 +284,7 @@ fn lay_out(viewer: &mut Viewer) {
     viewer.glitches.invalidate();
     viewer.compare.invalidate();
     if was_empty || viewer.library.as_ref().is_some_and(|l| l.focus.is_some()) {
-        viewer.fit_requested = true;
+        viewer.framing = Some(Framing::Figure);
     }
 }
 
@@ -302,7 +302,7 @@ pub fn focus(viewer: &mut Viewer, index: Option<usize>) {
         viewer.camera = crate::camera::OrbitCamera::default();
     }
     update(viewer);
-    viewer.fit_requested = true;
+    viewer.framing = Some(Framing::Figure);
     viewer.clock.playing = true;
 }
 

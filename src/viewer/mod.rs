@@ -40,16 +40,23 @@ use crate::posing::Posing;
 use crate::stage::{BoneStyle, Look, Stage, StageOptions, Theme, UpChoice};
 use document::Loading;
 
-/// What the view shows besides the motion.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What the view shows besides the motion: every toggle, declared, defaulted and saved once
+/// (`Settings` holds one, flattened into its JSON; what is per session is not saved).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct ViewToggles {
     pub bones: bool,
     pub joints: bool,
     pub names: bool,
     pub grid: bool,
     /// The Follow root toggle once the user set it, remembered; `None`: automatic, on when
-    /// the motion travels further than the figure is tall (`Stage::travels`).
+    /// the motion travels further than the figure is tall (`Stage::travels`). (A file from
+    /// before it has a plain `follow_root`, passed over: automatic.)
+    #[serde(rename = "follow_root_override")]
     pub follow_override: Option<bool>,
+    /// Saved as its name, so a mode this version does not know (from a newer one) reads as
+    /// `Auto` instead of breaking the whole file.
+    #[serde(with = "settings::translation_name")]
     pub translation: TranslationMode,
     pub stats: bool,
     /// The figure's look (the Look menu): shadows, capsule bones, a body, the light theme.
@@ -60,11 +67,15 @@ pub struct ViewToggles {
     /// Onion skin and trails (the Overlays menu).
     pub overlays: overlays_menu::Overlays,
     /// Files of different units at one size: each in metres where its units are guessed.
+    /// Per session.
+    #[serde(skip)]
     pub match_sizes: bool,
     /// Pose the figures and build their instances in the GPU's compute pass (`--fk gpu`,
     /// View ▸ FK on the GPU) unless the GPU cannot (`Viewer::posing`).
     pub fk_on_gpu: bool,
     /// Which file axis is up for files opened (`--up`); the side panel sets it per file.
+    /// Per session.
+    #[serde(skip)]
     pub up: UpChoice,
 }
 
@@ -88,6 +99,29 @@ impl Default for ViewToggles {
             up: UpChoice::Auto,
         }
     }
+}
+
+/// What the UI asks of the window, which only the window can do: panels and keys `request`
+/// them, and the window carries them out after the frame (`take_requests`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Request {
+    /// A file dialog to open motions (Ctrl+O, Open…).
+    OpenDialog,
+    /// Open these files (the Recent menu).
+    Open(Vec<PathBuf>),
+    /// The 3D view to a PNG beside the file (F12, Screenshot), by `screenshot::take`.
+    Screenshot,
+    /// A file dialog to choose the rigged character (Look ▸ Character…, Change…).
+    PickCharacter,
+}
+
+/// How the camera is fitted to what is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Framing {
+    /// The figure as it stands now (`Stage::default_framing`), followed if it travels.
+    Figure,
+    /// All of the clip, held there (the follow paused).
+    WholeClip,
 }
 
 /// Time spent per frame, for the stats overlay.
@@ -121,24 +155,19 @@ pub struct Viewer {
     /// Compare's second view (B beside A on one timeline): where it is and its texture.
     pub second_viewport: Option<egui::Rect>,
     pub second_scene_texture: Option<egui::TextureId>,
-    /// Set when files should be chosen in a dialog (Ctrl+O, the Open button).
-    pub open_requested: bool,
     /// Look ▸ Character…: the rigged character the motions are retargeted onto.
     pub character: character_panel::CharacterPanel,
-    /// Files to open, chosen in the UI (the Recent menu); the window opens them.
-    pub requested_paths: Vec<PathBuf>,
     /// Recently opened files that still exist, most recent first, for the Recent menu.
     pub recent: Vec<PathBuf>,
-    /// Set by F12 and the Screenshot button; the window takes it (`screenshot::take`).
-    pub screenshot_requested: bool,
+    /// What the UI asked of the window this frame (`request`, `take_requests`).
+    requests: Vec<Request>,
     /// The Export window: shown, its settings, and the export running in the background.
     pub export_open: bool,
     pub export_settings: export_dialog::ExportSettings,
     pub export: Option<export_dialog::RunningExport>,
-    /// Set when the camera should be fitted to the motion before the next frame: the
-    /// default framing (`Stage::default_framing`), or with `fit_whole_clip`, all of it.
-    pub fit_requested: bool,
-    pub fit_whole_clip: bool,
+    /// How the camera is to be fitted before the next frame, when it is (F, Shift+F, a file
+    /// opened, the library's grid shown).
+    pub framing: Option<Framing>,
     /// Set by panning the view: the camera stops following until it is framed again.
     pub follow_paused: bool,
     /// The curves panel under the 3D view: what it shows and its computed series.
@@ -176,16 +205,13 @@ impl Viewer {
             scene_texture: None,
             second_viewport: None,
             second_scene_texture: None,
-            requested_paths: Vec::new(),
             recent: Vec::new(),
-            screenshot_requested: false,
+            requests: Vec::new(),
             export_open: false,
             export_settings: export_dialog::ExportSettings::default(),
             export: None,
-            open_requested: false,
             character: character_panel::CharacterPanel::default(),
-            fit_requested: true,
-            fit_whole_clip: false,
+            framing: Some(Framing::Figure),
             follow_paused: false,
             curves: curves::CurvesPanel::default(),
             glitches: glitches::GlitchPanel::default(),
@@ -211,7 +237,7 @@ impl Viewer {
         self.library = Some(library);
         self.stage = Stage::new(Vec::new());
         self.clock.playing = true;
-        self.fit_requested = true;
+        self.framing = Some(Framing::Figure);
         Ok(())
     }
 
@@ -232,7 +258,7 @@ impl Viewer {
     /// selection stay; the camera frames it again.
     pub fn set_up_choice(&mut self, index: usize, up: UpChoice) {
         self.show_changed(index, |character| (character.file.clone(), up));
-        self.fit_requested = true;
+        self.framing = Some(Framing::Figure);
     }
 
     /// `replace_files`, each file with its own up axis choice (on the rigged character, when
@@ -274,7 +300,7 @@ impl Viewer {
             self.clock.to_start();
             self.clock.playing = playing;
             self.selected = None;
-            self.fit_requested = true;
+            self.framing = Some(Framing::Figure);
             let first = self.stage.characters.first();
             self.sound
                 .motion_shown(first.and_then(|c| c.file.path.as_deref()));
@@ -338,7 +364,7 @@ impl Viewer {
         self.view.match_sizes = on;
         self.stage.match_sizes(on);
         self.compare.reapply();
-        self.fit_requested = true;
+        self.framing = Some(Framing::Figure);
     }
 
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {
@@ -408,32 +434,30 @@ impl Viewer {
             self.stage.build(self.clock.time(), &options);
         }
         let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
-        if self.fit_requested
-            && let Some(library) = self.library.as_ref().filter(|l| l.focus.is_none())
-        {
-            // The browser's own framing: its first rows, from the front.
-            crate::library::grid::frame(
-                &mut self.camera,
-                &library.cells(),
-                aspect,
-                crate::library::grid::ROWS_IN_VIEW,
-            );
-            self.fit_requested = false;
-            self.fit_whole_clip = false;
-        }
-        if self.fit_requested {
-            let bounds = match self.two_views() {
-                // Each view holds its own figure: both framed as if standing at A's place.
-                Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
-                None if self.fit_whole_clip => self.stage.bounds(self.copies),
-                None => self
-                    .stage
-                    .default_framing(self.copies, self.stage.shown_positions(0)),
-            };
-            self.camera.fit(&bounds, aspect);
-            self.fit_requested = false;
-            self.follow_paused = self.fit_whole_clip;
-            self.fit_whole_clip = false;
+        match self.framing.take() {
+            Some(_) if let Some(library) = self.library.as_ref().filter(|l| l.focus.is_none()) => {
+                // The browser's own framing: its first rows, from the front.
+                crate::library::grid::frame(
+                    &mut self.camera,
+                    &library.cells(),
+                    aspect,
+                    crate::library::grid::ROWS_IN_VIEW,
+                );
+            }
+            Some(framing) => {
+                let whole_clip = framing == Framing::WholeClip;
+                let bounds = match self.two_views() {
+                    // Each view holds its own figure: both framed as if standing at A's place.
+                    Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
+                    None if whole_clip => self.stage.bounds(self.copies),
+                    None => self
+                        .stage
+                        .default_framing(self.copies, self.stage.shown_positions(0)),
+                };
+                self.camera.fit(&bounds, aspect);
+                self.follow_paused = whole_clip;
+            }
+            None => {}
         }
         // Following A in compare's two views (B's view is A's moved by B's place).
         let followed = self.two_views().map_or(0, |(a, _)| a);
@@ -484,6 +508,21 @@ impl Viewer {
     /// the last `update` drew them: the stage's own, so FK runs once per frame.
     pub fn pose_positions(&self, index: usize) -> &[Vec3] {
         self.stage.shown_positions(index)
+    }
+
+    /// Asks the window for what only it can do (see `Request`).
+    pub fn request(&mut self, request: Request) {
+        self.requests.push(request);
+    }
+
+    /// What the UI asked since the last call, in order, for the window to carry out.
+    pub fn take_requests(&mut self) -> Vec<Request> {
+        std::mem::take(&mut self.requests)
+    }
+
+    /// What the UI asked and the window has not taken yet.
+    pub fn requests(&self) -> &[Request] {
+        &self.requests
     }
 
     /// Puts a GPU error no one captured in the error banner (it is logged where it happens).

@@ -5,7 +5,7 @@
 
 use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
-use super::Viewer;
+use super::{Framing, Request, Viewer};
 use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
 use crate::stage::{Character, UpChoice};
@@ -96,11 +96,10 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         }
         // Shift+F first: the plain F matches it too (egui ignores an extra Shift).
         if input.consume_key(Modifiers::SHIFT, Key::F) {
-            viewer.fit_requested = true;
-            viewer.fit_whole_clip = true;
+            viewer.framing = Some(Framing::WholeClip);
         }
         if input.consume_key(Modifiers::NONE, Key::F) {
-            viewer.fit_requested = true;
+            viewer.framing = Some(Framing::Figure);
         }
         for (key, view, opposite) in [
             (Key::Num1, ViewPreset::Front, ViewPreset::Back),
@@ -128,10 +127,10 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             viewer.curves.open = !viewer.curves.open;
         }
         if input.consume_key(Modifiers::COMMAND, Key::O) {
-            viewer.open_requested = true;
+            viewer.request(Request::OpenDialog);
         }
         if input.consume_key(Modifiers::NONE, Key::F12) {
-            viewer.screenshot_requested = true;
+            viewer.request(Request::Screenshot);
         }
         if input.consume_key(Modifiers::NONE, Key::F1)
             || input.consume_key(Modifiers::SHIFT, Key::Questionmark)

@@ -17,9 +17,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::overlays_menu::Overlays;
+use super::ViewToggles;
 use crate::playback::{MAX_SPEED, MIN_SPEED};
-use crate::pose::TranslationMode;
 
 /// How many recent files the Recent menu keeps.
 pub const MAX_RECENT: usize = 10;
@@ -35,27 +34,10 @@ pub struct Settings {
     /// The window's inner size in logical pixels, so it survives a change of display scale;
     /// `None` lets the window system choose.
     pub window_size: Option<[u32; 2]>,
-    pub bones: bool,
-    pub joints: bool,
-    pub names: bool,
-    pub grid: bool,
-    /// The Follow root toggle as the user set it; `None` (and a file from before it, whose
-    /// `follow_root` is passed over): automatic.
-    pub follow_root_override: Option<bool>,
-    pub stats: bool,
-    /// The Look menu.
-    pub shadows: bool,
-    pub capsules: bool,
-    /// Look ▸ Body (over capsules or octahedra).
-    pub body: bool,
-    pub light_theme: bool,
-    /// View ▸ FK on the GPU.
-    pub fk_on_gpu: bool,
-    /// The Overlays menu: onion skin and trails.
-    pub overlays: Overlays,
-    /// A [`TranslationMode::name`]. Kept as a string, not the enum, so a mode this version
-    /// does not know (from a newer one) reads as `Auto` instead of breaking the whole file.
-    pub translation: String,
+    /// What the view shows (View, Look and Overlays menus, FK on the GPU, the translation
+    /// mode), under its own names at the top level of the file.
+    #[serde(flatten)]
+    pub view: ViewToggles,
     /// Playback speed; clamped to `MIN_SPEED..=MAX_SPEED` when read.
     pub speed: f64,
     pub looping: bool,
@@ -76,19 +58,7 @@ impl Default for Settings {
     fn default() -> Settings {
         Settings {
             window_size: None,
-            bones: true,
-            joints: true,
-            names: false,
-            grid: true,
-            follow_root_override: None,
-            stats: false,
-            shadows: true,
-            capsules: false,
-            body: false,
-            light_theme: false,
-            fk_on_gpu: false,
-            overlays: Overlays::default(),
-            translation: TranslationMode::Auto.name().to_owned(),
+            view: ViewToggles::default(),
             speed: 1.0,
             looping: true,
             curves: true,
@@ -110,18 +80,6 @@ pub struct Loaded {
 }
 
 impl Settings {
-    /// The stored translation mode; an unknown name means `Auto`.
-    pub fn translation_mode(&self) -> TranslationMode {
-        TranslationMode::ALL
-            .into_iter()
-            .find(|mode| mode.name() == self.translation)
-            .unwrap_or_default()
-    }
-
-    pub fn set_translation_mode(&mut self, mode: TranslationMode) {
-        self.translation = mode.name().to_owned();
-    }
-
     /// Puts `path` at the front of the recent list. The path is made absolute first, so the
     /// entry still opens when the viewer is next started from another directory, and so the
     /// same file opened by two spellings is one entry.
@@ -188,7 +146,7 @@ impl Settings {
         self.sound_offsets
             .retain(|(_, ms)| ms.abs() <= crate::sound::MAX_OFFSET_MS);
         self.sound_offsets.truncate(super::sound::MAX_OFFSETS);
-        self.overlays = self.overlays.sanitized();
+        self.view.overlays = self.view.overlays.sanitized();
         self
     }
 }
@@ -196,19 +154,14 @@ impl Settings {
 impl super::Viewer {
     /// Takes the remembered view toggles, speed, loop and recent files.
     pub fn apply_settings(&mut self, settings: &Settings) {
-        self.view.bones = settings.bones;
-        self.view.joints = settings.joints;
-        self.view.names = settings.names;
-        self.view.grid = settings.grid;
-        self.view.follow_override = settings.follow_root_override;
-        self.view.stats = settings.stats;
-        self.view.shadows = settings.shadows;
-        self.view.capsules = settings.capsules;
-        self.view.body = settings.body;
-        self.view.light_theme = settings.light_theme;
-        self.view.fk_on_gpu = settings.fk_on_gpu;
-        self.view.overlays = settings.overlays.sanitized();
-        self.set_translation_mode(settings.translation_mode());
+        let session = self.view;
+        self.view = ViewToggles {
+            overlays: settings.view.overlays.sanitized(),
+            match_sizes: session.match_sizes,
+            up: session.up,
+            ..settings.view
+        };
+        self.set_translation_mode(settings.view.translation);
         self.clock.set_speed(settings.speed);
         self.clock.looping = settings.looping;
         self.curves.open = settings.curves;
@@ -222,19 +175,7 @@ impl super::Viewer {
     /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
     /// there as files are opened).
     pub fn store_settings(&self, settings: &mut Settings) {
-        settings.bones = self.view.bones;
-        settings.joints = self.view.joints;
-        settings.names = self.view.names;
-        settings.grid = self.view.grid;
-        settings.follow_root_override = self.view.follow_override;
-        settings.stats = self.view.stats;
-        settings.shadows = self.view.shadows;
-        settings.capsules = self.view.capsules;
-        settings.body = self.view.body;
-        settings.light_theme = self.view.light_theme;
-        settings.fk_on_gpu = self.view.fk_on_gpu;
-        settings.overlays = self.view.overlays;
-        settings.set_translation_mode(self.view.translation);
+        settings.view = self.view;
         settings.speed = self.clock.speed();
         settings.looping = self.clock.looping;
         settings.curves = self.curves.open;
@@ -242,6 +183,26 @@ impl super::Viewer {
         settings.curve_speed = self.curves.show_speed;
         settings.muted = self.sound.muted;
         settings.sound_offsets.clone_from(&self.sound.offsets);
+    }
+}
+
+/// `ViewToggles::translation` as its name (`TranslationMode::name`); a name this version does
+/// not know reads as `Auto`.
+pub(super) mod translation_name {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    use crate::pose::TranslationMode;
+
+    pub fn serialize<S: Serializer>(mode: &TranslationMode, out: S) -> Result<S::Ok, S::Error> {
+        out.serialize_str(mode.name())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(input: D) -> Result<TranslationMode, D::Error> {
+        let name = String::deserialize(input)?;
+        Ok(TranslationMode::ALL
+            .into_iter()
+            .find(|mode| mode.name() == name)
+            .unwrap_or_default())
     }
 }
 
@@ -334,6 +295,8 @@ fn broken(path: &Path, reason: &str) -> Loaded {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pose::TranslationMode;
+    use crate::viewer::overlays_menu::Overlays;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// A fresh directory under the system temp dir, removed on drop.
@@ -365,10 +328,11 @@ mod tests {
     fn defaults_match_the_viewer() {
         let s = Settings::default();
         assert_eq!(s.window_size, None);
-        assert!(s.bones && s.joints && s.grid && s.looping);
-        assert!(!s.names && s.follow_root_override.is_none() && !s.stats);
-        assert!(s.shadows && !s.capsules && !s.body && !s.light_theme && !s.fk_on_gpu);
-        assert_eq!(s.translation_mode(), TranslationMode::Auto);
+        let v = s.view;
+        assert!(v.bones && v.joints && v.grid && s.looping);
+        assert!(!v.names && v.follow_override.is_none() && !v.stats);
+        assert!(v.shadows && !v.capsules && !v.body && !v.light_theme && !v.fk_on_gpu);
+        assert_eq!(v.translation, TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
         assert!(s.curves && s.curve_world && !s.curve_speed);
         assert!(s.recent.is_empty());
@@ -380,27 +344,30 @@ mod tests {
         let path = dir.file(); // parent does not exist yet: save creates it
         let settings = Settings {
             window_size: Some([1280, 720]),
-            bones: false,
-            joints: false,
-            names: true,
-            grid: false,
-            follow_root_override: Some(true),
-            stats: true,
-            shadows: false,
-            capsules: true,
-            body: true,
-            light_theme: true,
-            fk_on_gpu: true,
-            overlays: Overlays {
-                onion: true,
-                onion_before: 2,
-                onion_in_frames: true,
-                trails: true,
-                trail_seconds: 2.5,
-                trail_ends: true,
-                ..Overlays::default()
+            view: ViewToggles {
+                bones: false,
+                joints: false,
+                names: true,
+                grid: false,
+                follow_override: Some(true),
+                stats: true,
+                shadows: false,
+                capsules: true,
+                body: true,
+                light_theme: true,
+                fk_on_gpu: true,
+                overlays: Overlays {
+                    onion: true,
+                    onion_before: 2,
+                    onion_in_frames: true,
+                    trails: true,
+                    trail_seconds: 2.5,
+                    trail_ends: true,
+                    ..Overlays::default()
+                },
+                translation: TranslationMode::Add,
+                ..ViewToggles::default()
             },
-            translation: "add".into(),
             speed: 2.5,
             looping: false,
             curves: false,
@@ -537,7 +504,10 @@ mod tests {
         assert_eq!(
             loaded.settings,
             Settings {
-                names: true,
+                view: ViewToggles {
+                    names: true,
+                    ..ViewToggles::default()
+                },
                 speed: 2.0,
                 ..Settings::default()
             }
@@ -591,14 +561,19 @@ mod tests {
 
     #[test]
     fn translation_round_trips_and_unknown_is_auto() {
-        let mut s = Settings::default();
         for mode in TranslationMode::ALL {
-            s.set_translation_mode(mode);
-            assert_eq!(s.translation, mode.name());
-            assert_eq!(s.translation_mode(), mode);
+            let mut s = Settings::default();
+            s.view.translation = mode;
+            let json = serde_json::to_string(&s).unwrap();
+            assert!(
+                json.contains(&format!("\"translation\":\"{}\"", mode.name())),
+                "{json}"
+            );
+            let read: Settings = serde_json::from_str(&json).unwrap();
+            assert_eq!(read.view.translation, mode);
         }
-        s.translation = "sideways".into();
-        assert_eq!(s.translation_mode(), TranslationMode::Auto);
+        let read: Settings = serde_json::from_str(r#"{"translation": "sideways"}"#).unwrap();
+        assert_eq!(read.view.translation, TranslationMode::Auto);
     }
 
     #[test]
@@ -685,7 +660,7 @@ mod tests {
         fs::write(&path, r#"{"grid": false, "follow_root": false}"#).unwrap();
         let loaded = load(&path);
         assert_eq!(loaded.notice, None);
-        assert!(!loaded.settings.grid);
-        assert_eq!(loaded.settings.follow_root_override, None);
+        assert!(!loaded.settings.view.grid);
+        assert_eq!(loaded.settings.view.follow_override, None);
     }
 }

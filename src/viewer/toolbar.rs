@@ -1,7 +1,7 @@
 //! The toolbar along the top: files, the view toggles, the Look and View menus, recent files
 //! and the translation mode.
 
-use super::Viewer;
+use super::{Framing, Request, Viewer};
 use crate::camera::ViewPreset;
 use crate::pose::{TranslationMode, TranslationRule};
 use crate::stage::Character;
@@ -13,7 +13,7 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .on_hover_text("Open BVH files (Ctrl+O)")
             .clicked()
         {
-            viewer.open_requested = true;
+            viewer.request(Request::OpenDialog);
         }
         recent_menu(ui, viewer);
         ui.separator();
@@ -40,7 +40,7 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .on_hover_text("The 3D view to a PNG beside the file (F12)")
             .clicked()
         {
-            viewer.screenshot_requested = true;
+            viewer.request(Request::Screenshot);
         }
         if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
             viewer.help_open = !viewer.help_open;
@@ -65,7 +65,7 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             .on_hover_text("Retarget the motion onto a rigged character (.glb)")
             .clicked()
         {
-            viewer.character.pick_requested = true;
+            viewer.request(Request::PickCharacter);
             ui.close();
         }
         if viewer.character.on.is_some() {
@@ -119,11 +119,10 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.set_match_sizes(match_sizes);
         }
         if ui.button("Frame the figure").on_hover_text("F").clicked() {
-            viewer.fit_requested = true;
+            viewer.framing = Some(Framing::Figure);
         }
         if ui.button("Frame the whole clip").on_hover_text("Shift+F").clicked() {
-            viewer.fit_requested = true;
-            viewer.fit_whole_clip = true;
+            viewer.framing = Some(Framing::WholeClip);
         }
         ui.separator();
         let hint = match viewer.posing().fallback() {
@@ -162,7 +161,7 @@ fn recent_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 }
             }
             if let Some(path) = chosen {
-                viewer.requested_paths.push(path);
+                viewer.request(Request::Open(vec![path]));
                 ui.close();
             }
         })
