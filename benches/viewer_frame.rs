@@ -61,7 +61,7 @@ fn viewer_frame(c: &mut Criterion) {
                 ui_frame(&ctx, &mut viewer);
                 viewer.update(Duration::from_micros(16_667));
                 // The 3D view's draw data, through the one frame path.
-                black_box(viewer.scene_draw_data(PosedFigures::Cpu, 1.0));
+                black_box(viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0));
             })
         },
     );

@@ -28,7 +28,7 @@ fn figure_on_screen(viewer: &Viewer) -> (f32, egui::Vec2) {
         .iter()
         .fold(egui::Vec2::ZERO, |sum, p| sum + p.to_vec2())
         / points.len() as f32;
-    let view = viewer.viewport;
+    let view = viewer.viewport();
     (
         (bottom - top) / view.height(),
         (middle - view.min.to_vec2()) / view.size(),
@@ -58,7 +58,7 @@ fn a_walk_across_a_room_is_framed_at_the_figure_s_height_and_followed() {
     eprintln!(
         "LAFAN1 walk at 1280x760: the figure is {:.0}% of the 3D view's {:.0} points",
         height * 100.0,
-        viewer.viewport.height()
+        viewer.viewport().height()
     );
     assert!(
         height > 0.4,

@@ -39,7 +39,7 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
     harness.snapshot("viewer_character_window");
     {
         let viewer = harness.state();
-        let (draw, _) = viewer.scene_draw_data(kinema::stage::PosedFigures::Cpu, 1.0);
+        let (draw, _) = viewer.pane_draw_data(0, kinema::stage::PosedFigures::Cpu, 1.0);
         assert_eq!(draw.bodies.len(), 1, "drawn with its own mesh");
         assert_eq!(draw.bodies[0].color, [255; 4], "in its own colours");
         assert!(

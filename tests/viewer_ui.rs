@@ -437,7 +437,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
     // Capsules close each bone with a sphere at both ends, in the joints' draw.
     assert!(viewer.stage.joint_instance_count() > joints);
-    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
+    let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
 
@@ -448,7 +448,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     harness.run_steps(2);
     let viewer = harness.state();
     assert_eq!(viewer.stage.look().bones, BoneStyle::Body);
-    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
+    let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert_eq!(draw.bodies.len(), 1);
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);
     assert_eq!(viewer.stage.bone_instance_count(), 0);
@@ -936,16 +936,15 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     harness.get_by_label("Two views").click_accesskit();
     harness.run_steps(2);
     let state = harness.state();
-    let second = state.second_viewport.expect("a second view");
-    assert!(state.viewport.right() <= second.left() && state.viewport.width() > 100.0);
+    assert_eq!(state.panes().len(), 2, "a second view");
+    let second = state.panes()[1].rect;
+    assert!(state.viewport().right() <= second.left() && state.viewport().width() > 100.0);
     let count = |draw: &kinema::render::DrawData| -> usize {
         draw.joints.iter().map(|part| part.len()).sum()
     };
     let joints = state.stage.characters[0].evaluator.rig().joint_count();
-    let (first, _) = state.scene_draw_data(PosedFigures::Cpu, 1.0);
-    let (second_draw, _) = state
-        .second_scene_draw_data(PosedFigures::Cpu, 1.0)
-        .unwrap();
+    let (first, _) = state.pane_draw_data(0, PosedFigures::Cpu, 1.0);
+    let (second_draw, _) = state.pane_draw_data(1, PosedFigures::Cpu, 1.0);
     assert_eq!(count(&first), joints, "A alone in the first view");
     assert_eq!(count(&second_draw), joints, "B alone in the second");
     let a_root = first.joints[0][0];
@@ -969,7 +968,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
             .project_for(1, state.pose_positions(1)[0])
             .expect("B is in the second view")
     };
-    assert!(harness.state().second_viewport.unwrap().contains(b_root_at));
+    assert!(harness.state().panes()[1].rect.contains(b_root_at));
     click_at(&mut harness, b_root_at);
     assert_eq!(
         harness.state().selected,
@@ -978,7 +977,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     );
     harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
-    assert!(harness.state().second_viewport.is_none(), "one view again");
+    assert_eq!(harness.state().panes().len(), 1, "one view again");
 }
 
 /// The viewer's views (the 3D view, and compare's second one) drawn with the stage's CPU
@@ -996,11 +995,12 @@ fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
         offscreen.read(&gpu).unwrap()
     };
     let views = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Vec<Image> {
-        let first = posing.map_or(PosedFigures::Cpu, |posing| posing.posed(viewer));
-        let second = posing.map_or(PosedFigures::Cpu, |posing| posing.posed_second(viewer));
-        let mut images = vec![render(viewer.scene_draw_data(first, 1.0))];
-        images.extend(viewer.second_scene_draw_data(second, 1.0).map(render));
-        images
+        (0..viewer.panes().len())
+            .map(|pane| {
+                let figures = posing.map_or(PosedFigures::Cpu, |p| p.posed(viewer, pane));
+                render(viewer.pane_draw_data(pane, figures, 1.0))
+            })
+            .collect()
     };
     let on_cpu = views(harness.state(), None);
     harness.state_mut().view.fk_on_gpu = true;
@@ -1146,7 +1146,7 @@ fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
 
 /// Ghost instances and line vertices in the 3D view's draw data.
 fn overlay_counts(viewer: &Viewer) -> (usize, usize) {
-    let (draw, _) = viewer.scene_draw_data(PosedFigures::Cpu, 1.0);
+    let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     let ghosts = draw.ghost_bones.iter().chain(&draw.ghost_joints);
     (
         ghosts.map(|part| part.len()).sum(),
@@ -1255,7 +1255,7 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
         let at = cell.figure_box(0.0).center();
         state
             .project(at)
-            .is_some_and(|p| state.viewport.contains(p))
+            .is_some_and(|p| state.viewport().contains(p))
     };
     for (index, (cell, character)) in library
         .tile_cells
@@ -1275,7 +1275,7 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
     }
     // The wheel scrolls down the rows to the last ones (the error cells come last).
     let last = *library.error_cells.last().map(|(_, cell)| cell).unwrap();
-    let middle = state.viewport.center();
+    let middle = state.viewport().center();
     harness.hover_at(middle);
     harness.run_steps(1);
     for _ in 0..40 {
@@ -1505,8 +1505,8 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     let size = (480, 270);
     let render = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Image {
         let mut offscreen = Offscreen::new(&gpu, &renderer, size.0, size.1);
-        let figures = posing.map_or(PosedFigures::Cpu, |posing| posing.posed(viewer));
-        let (draw, _) = viewer.scene_draw_data_sized(figures, size);
+        let figures = posing.map_or(PosedFigures::Cpu, |posing| posing.posed(viewer, 0));
+        let (draw, _) = viewer.pane_draw_data_sized(0, figures, size);
         offscreen.draw(&gpu, &renderer, &draw).unwrap();
         offscreen.read(&gpu).unwrap()
     };

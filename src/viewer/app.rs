@@ -159,9 +159,9 @@ struct WindowState {
     window: Arc<Window>,
     surface: WindowSurface,
     gpu: Gpu,
-    scene: SceneView,
-    /// Compare's second view, made when first shown.
-    second_scene: Option<SceneView>,
+    /// One per 3D view (`Viewer::panes`), made when first shown: compare's second view's
+    /// with it.
+    scenes: Vec<SceneView>,
     /// The multisampling both views render with.
     samples: u32,
     egui_state: egui_winit::State,
@@ -245,8 +245,7 @@ impl WindowState {
             window,
             surface,
             gpu,
-            scene,
-            second_scene: None,
+            scenes: vec![scene],
             samples,
             egui_state,
             egui_renderer,
@@ -258,8 +257,7 @@ impl WindowState {
     /// changes now, whether or not this frame gets drawn: egui counts on every delta reaching
     /// the renderer.
     fn run_ui(&mut self, viewer: &mut Viewer) -> UiFrame {
-        viewer.scene_texture = self.scene.texture_id();
-        viewer.second_scene_texture = self.second_scene.as_ref().and_then(SceneView::texture_id);
+        viewer.set_pane_textures(self.scenes.iter().map(SceneView::texture_id));
         let raw_input = self.egui_state.take_egui_input(&self.window);
         let ctx = self.egui_state.egui_ctx().clone();
         let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
@@ -300,30 +298,17 @@ impl WindowState {
             return false;
         };
         let view = frame.texture.create_view(&Default::default());
-        let (figures, second_figures) = match on_gpu {
-            true => (
-                self.gpu_posing.posed(viewer),
-                self.gpu_posing.posed_second(viewer),
-            ),
-            false => (PosedFigures::Cpu, PosedFigures::Cpu),
-        };
-        let (draw, view_size) = viewer.scene_draw_data(figures, ui.pixels_per_point);
-        let scene_commands = self.scene.paint(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &mut self.egui_renderer,
-            view_size,
-            &draw,
-        );
-        commands.push(scene_commands);
-        if let Some((draw, size)) =
-            viewer.second_scene_draw_data(second_figures, ui.pixels_per_point)
-        {
-            let samples = self.samples;
-            let second = self
-                .second_scene
-                .get_or_insert_with(|| SceneView::new(&self.gpu.device, samples));
-            commands.push(second.paint(
+        for pane in 0..viewer.panes().len() {
+            let figures = match on_gpu {
+                true => self.gpu_posing.posed(viewer, pane),
+                false => PosedFigures::Cpu,
+            };
+            let (draw, size) = viewer.pane_draw_data(pane, figures, ui.pixels_per_point);
+            if self.scenes.len() <= pane {
+                self.scenes
+                    .push(SceneView::new(&self.gpu.device, self.samples));
+            }
+            commands.push(self.scenes[pane].paint(
                 &self.gpu.device,
                 &self.gpu.queue,
                 &mut self.egui_renderer,
@@ -568,12 +553,12 @@ impl App {
     /// (or what went wrong) is shown.
     fn take_screenshot(&mut self, pixels_per_point: f32) {
         let Some(state) = &self.window else { return };
-        let size = self.viewer.view_pixels(pixels_per_point);
+        let size = self.viewer.pane_pixels(0, pixels_per_point);
         match super::screenshot::take(
             &state.gpu,
-            state.scene.renderer(),
+            state.scenes[0].renderer(),
             &self.viewer,
-            state.gpu_posing.posed(&self.viewer),
+            state.gpu_posing.posed(&self.viewer, 0),
             size,
         ) {
             Ok(path) => self.viewer.notice = Some(format!("Screenshot saved: {}", path.display())),

@@ -1,8 +1,9 @@
 //! FK on the GPU in the window (`Viewer::posing`): which `GpuStage` poses what is shown, when
 //! each is made and let go. The library's grid has its own, kept while that library is open,
 //! so its tiles go up to the GPU once, as they arrive, and stay there while a clip is opened
-//! from it and closed again; anything else shown (a clip, files opened together) has
-//! another, made anew for each new stage, and compare's second view a third, posing B alone.
+//! from it and closed again; anything else shown (a clip, files opened together) has one per
+//! 3D view (`Viewer::panes`), made anew for each new stage: compare's second view poses B
+//! alone.
 
 use super::{Viewer, library_view};
 use crate::render::Gpu;
@@ -10,23 +11,21 @@ use crate::stage::{GpuFrame, GpuStage, PosedFigures};
 
 #[derive(Default)]
 pub struct GpuPosing {
-    /// (library id, its figures).
+    /// (library id, its figures): the main view's while the grid is shown.
     library: Option<(u64, GpuStage)>,
-    /// (stage id, its figures): the first view's.
-    clip: Option<(u64, GpuStage)>,
-    /// (stage id, B's figures) for compare's second view.
-    second: Option<(u64, GpuStage)>,
+    /// Per 3D view (`Viewer::panes`): (stage id, its figures).
+    panes: Vec<Option<(u64, GpuStage)>>,
 }
 
-/// Which of the two poses what `viewer` shows, and the id it must have been made for.
+/// Which poses what pane `pane` of `viewer` shows, and the id it must have been made for.
 enum Slot {
     Library(u64),
     Clip(u64),
 }
 
-fn slot(viewer: &Viewer) -> Slot {
+fn slot(viewer: &Viewer, pane: usize) -> Slot {
     match &viewer.library {
-        Some(library) if library_view::grid_shown(viewer) => Slot::Library(library.id),
+        Some(library) if pane == 0 && library_view::grid_shown(viewer) => Slot::Library(library.id),
         _ => Slot::Clip(viewer.stage.id()),
     }
 }
@@ -42,48 +41,37 @@ fn keep_if(held: &mut Option<(u64, GpuStage)>, id: Option<u64>) {
 }
 
 impl GpuPosing {
-    /// Lets go of figures made for a library or stage no longer shown, then, with FK on the
-    /// GPU, records this frame's pass that poses what is shown and writes its instances
-    /// (uploading what is new on the stage first), for each view. A failure says why in the
+    /// Lets go of figures made for a library, stage or view no longer shown, then, with FK on
+    /// the GPU, records this frame's pass that poses what each view shows and writes its
+    /// instances (uploading what is new on the stage first). A failure says why in the
     /// viewer, which draws on the CPU from then.
     pub fn pose(&mut self, gpu: &Gpu, viewer: &mut Viewer) -> Option<wgpu::CommandBuffer> {
-        let slot = slot(viewer);
         keep_if(&mut self.library, viewer.library.as_ref().map(|l| l.id));
-        let shown_stage = match slot {
-            Slot::Clip(stage) => Some(stage),
-            Slot::Library(_) => None,
-        };
-        keep_if(&mut self.clip, shown_stage);
-        let second_view = viewer.two_views().map(|(_, b)| b);
-        keep_if(
-            &mut self.second,
-            shown_stage.filter(|_| second_view.is_some()),
-        );
+        let panes = viewer.panes().len();
+        self.panes.resize_with(panes, || None);
+        for (pane, held) in self.panes.iter_mut().enumerate() {
+            let shown_stage = match slot(viewer, pane) {
+                Slot::Clip(stage) => Some(stage),
+                Slot::Library(_) => None,
+            };
+            keep_if(held, shown_stage);
+        }
         if !viewer.posing().on_gpu() {
             return None;
         }
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let options = viewer.stage_options();
-        let frame = GpuFrame {
-            only: viewer.first_view_only(),
-            // Culled against the 3D view: a library's tiles out of it cost nothing to draw.
-            view: Some(viewer.scene_clip_from_world()),
-            ..GpuFrame::at(viewer.clock.time(), &options)
-        };
-        let (held, id) = match slot {
-            Slot::Library(id) => (&mut self.library, id),
-            Slot::Clip(id) => (&mut self.clip, id),
-        };
-        let mut views = vec![(held, id, frame)];
-        if let (Some(b), Slot::Clip(id)) = (second_view, slot) {
+        for pane in 0..panes {
             let frame = GpuFrame {
-                only: Some(b),
-                view: viewer.second_clip_from_world(),
-                ..frame
+                only: viewer.panes()[pane].only,
+                // Culled against the view: a library's tiles out of it cost nothing to draw.
+                view: Some(viewer.pane_clip_from_world(pane)),
+                ..GpuFrame::at(viewer.clock.time(), &options)
             };
-            views.push((&mut self.second, id, frame));
-        }
-        for (held, id, frame) in views {
+            let (held, id) = match slot(viewer, pane) {
+                Slot::Library(id) => (&mut self.library, id),
+                Slot::Clip(id) => (&mut self.panes[pane], id),
+            };
             if let Err(failure) = update(gpu, viewer, held, id, &frame, &mut encoder) {
                 *held = None;
                 viewer.gpu_fk_failed(failure);
@@ -99,29 +87,20 @@ impl GpuPosing {
             held.as_ref()
                 .map_or(0, |(_, figures)| figures.uploaded_bytes())
         };
-        (
-            bytes(&self.library),
-            bytes(&self.clip) + bytes(&self.second),
-        )
+        (bytes(&self.library), self.panes.iter().map(bytes).sum())
     }
 
-    /// What the last `pose` posed for the first view, when this frame draws it; else the
+    /// What the last `pose` posed for pane `pane`, when this frame draws it; else the
     /// stage's own figures.
-    pub fn posed<'a>(&'a self, viewer: &'a Viewer) -> PosedFigures<'a> {
-        let figures = match slot(viewer) {
+    pub fn posed<'a>(&'a self, viewer: &'a Viewer, pane: usize) -> PosedFigures<'a> {
+        let figures = match slot(viewer, pane) {
             Slot::Library(id) => held_for(&self.library, id),
-            Slot::Clip(id) => held_for(&self.clip, id),
+            Slot::Clip(id) => self.panes.get(pane).and_then(|held| held_for(held, id)),
         };
-        posed_by(viewer, figures)
-    }
-
-    /// The same for compare's second view.
-    pub fn posed_second<'a>(&'a self, viewer: &'a Viewer) -> PosedFigures<'a> {
-        let figures = match slot(viewer) {
-            Slot::Clip(id) if viewer.two_views().is_some() => held_for(&self.second, id),
-            _ => None,
-        };
-        posed_by(viewer, figures)
+        match figures.filter(|_| viewer.posing().on_gpu()) {
+            Some(figures) => figures.posed(&viewer.stage, &viewer.stage_options()),
+            None => PosedFigures::Cpu,
+        }
     }
 }
 
@@ -129,13 +108,6 @@ fn held_for(held: &Option<(u64, GpuStage)>, id: u64) -> Option<&GpuStage> {
     held.as_ref()
         .filter(|(made_for, _)| *made_for == id)
         .map(|(_, figures)| figures)
-}
-
-fn posed_by<'a>(viewer: &'a Viewer, figures: Option<&'a GpuStage>) -> PosedFigures<'a> {
-    match figures.filter(|_| viewer.posing().on_gpu()) {
-        Some(figures) => figures.posed(&viewer.stage, &viewer.stage_options()),
-        None => PosedFigures::Cpu,
-    }
 }
 
 /// Makes `held` for stage or library `id` if it is not there, and records its pass for

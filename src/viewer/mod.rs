@@ -24,7 +24,7 @@ mod startup;
 pub mod surface;
 mod timeline;
 mod toolbar;
-mod views;
+pub mod views;
 mod waveform;
 
 use std::path::PathBuf;
@@ -147,14 +147,8 @@ pub struct Viewer {
     pub help_open: bool,
     pub loading: Vec<Loading>,
     pub stats: FrameStats,
-    /// Where the 3D view is, in points; set by `panels::show`.
-    pub viewport: egui::Rect,
-    /// The texture the 3D view shows (`scene_view::SceneView::texture_id`), set by whoever
-    /// paints it: the window, or a UI test.
-    pub scene_texture: Option<egui::TextureId>,
-    /// Compare's second view (B beside A on one timeline): where it is and its texture.
-    pub second_viewport: Option<egui::Rect>,
-    pub second_scene_texture: Option<egui::TextureId>,
+    /// The 3D views (`views::Pane`), the main one first; laid out by `panels::show`.
+    panes: Vec<views::Pane>,
     /// Look ▸ Character…: the rigged character the motions are retargeted onto.
     pub character: character_panel::CharacterPanel,
     /// Recently opened files that still exist, most recent first, for the Recent menu.
@@ -201,10 +195,10 @@ impl Viewer {
             help_open: false,
             loading: Vec::new(),
             stats: FrameStats::default(),
-            viewport: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
-            scene_texture: None,
-            second_viewport: None,
-            second_scene_texture: None,
+            panes: vec![views::Pane::new(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(800.0, 600.0),
+            ))],
             recent: Vec::new(),
             requests: Vec::new(),
             export_open: false,
@@ -433,7 +427,8 @@ impl Viewer {
         } else {
             self.stage.build(self.clock.time(), &options);
         }
-        let aspect = (self.viewport.width() / self.viewport.height().max(1.0)).max(1e-3);
+        let viewport = self.viewport();
+        let aspect = (viewport.width() / viewport.height().max(1.0)).max(1e-3);
         match self.framing.take() {
             Some(_) if let Some(library) = self.library.as_ref().filter(|l| l.focus.is_none()) => {
                 // The browser's own framing: its first rows, from the front.

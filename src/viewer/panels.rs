@@ -10,7 +10,8 @@ use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
 use crate::stage::{Character, UpChoice};
 
-/// Draws the whole UI and handles its keys. Sets `viewer.viewport` to the free area.
+/// Draws the whole UI and handles its keys. Lays the 3D views out in the free area
+/// (`Viewer::lay_out_panes`).
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     handle_keys(ui.ctx(), viewer);
     egui::Panel::top("toolbar").show(ui, |ui| super::toolbar::toolbar(ui, viewer));
@@ -319,10 +320,10 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
             egui::pos2(rect.right() - half, rect.top()),
             egui::vec2(half, rect.height()),
         );
-        viewer.viewport = left;
-        viewer.second_viewport = Some(right);
-        super::scene_view::show(ui, left, viewer.scene_texture, theme);
-        super::scene_view::show(ui, right, viewer.second_scene_texture, theme);
+        viewer.lay_out_panes(&[(left, Some(a)), (right, Some(b))]);
+        for pane in viewer.panes() {
+            super::scene_view::show(ui, pane.rect, pane.texture, theme);
+        }
         let painter = ui.painter();
         for (view, character, label) in [(left, a, "A"), (right, b, "B")] {
             let name = viewer
@@ -339,9 +340,8 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
             );
         }
     } else {
-        viewer.viewport = rect;
-        viewer.second_viewport = None;
-        super::scene_view::show(ui, rect, viewer.scene_texture, theme);
+        viewer.lay_out_panes(&[(rect, None)]);
+        super::scene_view::show(ui, rect, viewer.panes()[0].texture, theme);
     }
     let delta = response.drag_delta();
     let shift = ui.input(|i| i.modifiers.shift);
@@ -368,7 +368,11 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
             // is B's, and the camera is A's.
             let toward = response
                 .hover_pos()
-                .filter(|p| !viewer.second_viewport.is_some_and(|r| r.contains(*p)))
+                .filter(|p| {
+                    !viewer.panes()[1..]
+                        .iter()
+                        .any(|pane| pane.rect.contains(*p))
+                })
                 .map_or(viewer.camera.target, |pointer| point_under(viewer, pointer));
             viewer.camera.zoom_toward(factor, toward);
         }
@@ -425,7 +429,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// what zooming towards the cursor moves towards.
 fn point_under(viewer: &Viewer, pointer: egui::Pos2) -> glam::Vec3 {
     let camera = &viewer.camera;
-    let rect = viewer.viewport;
+    let rect = viewer.viewport();
     let ndc = glam::Vec2::new(
         (pointer.x - rect.min.x) / rect.width().max(1.0) * 2.0 - 1.0,
         1.0 - (pointer.y - rect.min.y) / rect.height().max(1.0) * 2.0,

@@ -35,7 +35,7 @@ pub fn take<'a>(
     size: (u32, u32),
 ) -> anyhow::Result<PathBuf> {
     let mut offscreen = Offscreen::new(gpu, renderer, size.0, size.1);
-    let (draw, _) = viewer.scene_draw_data_sized(figures, size);
+    let (draw, _) = viewer.pane_draw_data_sized(0, figures, size);
     offscreen
         .draw(gpu, renderer, &draw)
         .context("the screenshot could not be drawn")?;

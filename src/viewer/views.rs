@@ -1,6 +1,8 @@
-//! The 3D views: the main one and, in compare's two views, a second beside it showing B
-//! alone. What each shows, its camera, its clip_from_world (GPU FK culls against it), its draw
-//! data through the one frame path, and where a point lands in it.
+//! The 3D views, as a list of panes: the main one and, in compare's two views, a second
+//! beside it showing B alone. Each pane has its rectangle (set by `panels::show`), the
+//! texture it shows (set by whoever paints it), the one character it shows if it shows one,
+//! and from those its camera, its clip_from_world (GPU FK culls against it), its draw data
+//! through the one frame path, and where a point lands in it.
 
 use glam::{Vec2, Vec3};
 
@@ -9,79 +11,138 @@ use crate::camera::OrbitCamera;
 use crate::render::DrawData;
 use crate::stage::{FrameSettings, FrameTarget, PosedFigures, draw_data};
 
+/// One 3D view on screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pane {
+    /// Where it is, in points.
+    pub rect: egui::Rect,
+    /// The texture it shows (`scene_view::SceneView::texture_id`), once painted.
+    pub texture: Option<egui::TextureId>,
+    /// The one character it shows (compare's two views show one each); `None`: everyone.
+    pub only: Option<usize>,
+}
+
+impl Pane {
+    pub fn new(rect: egui::Rect) -> Pane {
+        Pane {
+            rect,
+            texture: None,
+            only: None,
+        }
+    }
+}
+
 impl Viewer {
-    /// The 3D view's size in pixels.
-    pub fn view_pixels(&self, pixels_per_point: f32) -> (u32, u32) {
+    /// The 3D views, the main one first; never empty.
+    pub fn panes(&self) -> &[Pane] {
+        &self.panes
+    }
+
+    /// The main 3D view's rectangle, in points.
+    pub fn viewport(&self) -> egui::Rect {
+        self.panes[0].rect
+    }
+
+    /// Lays the views out as `panels::show` found room for them: (rectangle, the one
+    /// character shown) each, the main one first. The textures painted stay with their panes.
+    pub fn lay_out_panes(&mut self, panes: &[(egui::Rect, Option<usize>)]) {
+        self.panes.truncate(panes.len().max(1));
+        for (index, &(rect, only)) in panes.iter().enumerate() {
+            match self.panes.get_mut(index) {
+                Some(pane) => (pane.rect, pane.only) = (rect, only),
+                None => self.panes.push(Pane {
+                    only,
+                    ..Pane::new(rect)
+                }),
+            }
+        }
+    }
+
+    /// The texture each view shows, in the panes' order (the window's or a test's painters).
+    pub fn set_pane_textures(
+        &mut self,
+        textures: impl IntoIterator<Item = Option<egui::TextureId>>,
+    ) {
+        for (pane, texture) in self.panes.iter_mut().zip(textures) {
+            pane.texture = texture;
+        }
+    }
+
+    /// Pane `pane`'s size in pixels.
+    pub fn pane_pixels(&self, pane: usize, pixels_per_point: f32) -> (u32, u32) {
+        let rect = self
+            .panes
+            .get(pane)
+            .map_or(self.viewport(), |pane| pane.rect);
         (
-            (self.viewport.width() * pixels_per_point).round().max(1.0) as u32,
-            (self.viewport.height() * pixels_per_point).round().max(1.0) as u32,
+            (rect.width() * pixels_per_point).round().max(1.0) as u32,
+            (rect.height() * pixels_per_point).round().max(1.0) as u32,
         )
     }
 
-    /// This frame's draw data for the 3D view (through the one frame path, as headless) with
-    /// `figures` (those GPU FK posed, or the stage's), and the view's size in pixels.
-    pub fn scene_draw_data<'a>(
+    /// Pane `pane`'s camera: the main one's, moved by where its character stands from the
+    /// main pane's, so that B is seen in its view exactly as A is in the first (orbit, pan
+    /// and zoom move both).
+    pub fn pane_camera(&self, pane: usize) -> OrbitCamera {
+        let placement = |only: Option<usize>| {
+            only.and_then(|index| self.stage.characters.get(index))
+                .map(|character| character.placement)
+        };
+        let first = self.panes[0].only;
+        match (
+            placement(first),
+            placement(self.panes.get(pane).and_then(|p| p.only)),
+        ) {
+            (Some(from), Some(to)) if pane > 0 => OrbitCamera {
+                target: self.camera.target + to - from,
+                ..self.camera
+            },
+            _ => self.camera,
+        }
+    }
+
+    /// Pane `pane`'s clip_from_world, as its draw data draws it.
+    pub fn pane_clip_from_world(&self, pane: usize) -> glam::Mat4 {
+        let (width, height) = self.pane_pixels(pane, 1.0);
+        crate::stage::clip_from_world(
+            &self.stage,
+            &self.pane_camera(pane),
+            &FrameTarget::whole(width, height),
+            self.copies,
+        )
+    }
+
+    /// This frame's draw data for pane `pane` (through the one frame path, as headless)
+    /// with `figures` (those GPU FK posed for it, or the stage's), and its size in pixels.
+    pub fn pane_draw_data<'a>(
         &'a self,
+        pane: usize,
         figures: PosedFigures<'a>,
         pixels_per_point: f32,
     ) -> (DrawData<'a>, (u32, u32)) {
-        self.scene_draw_data_sized(figures, self.view_pixels(pixels_per_point))
+        self.pane_draw_data_sized(pane, figures, self.pane_pixels(pane, pixels_per_point))
     }
 
-    /// The same for a view of `size` pixels (a screenshot, an export). With compare's two
-    /// views, the first shows A alone.
-    pub fn scene_draw_data_sized<'a>(
+    /// The same at `size` pixels (a screenshot, an export).
+    pub fn pane_draw_data_sized<'a>(
         &'a self,
+        pane: usize,
         figures: PosedFigures<'a>,
         size: (u32, u32),
     ) -> (DrawData<'a>, (u32, u32)) {
         let settings = FrameSettings {
             copies: self.copies,
             show_grid: self.view.grid,
-            only: self.first_view_only(),
+            only: self.panes.get(pane).and_then(|pane| pane.only),
         };
         let draw = draw_data(
             &self.stage,
             figures,
-            &self.camera,
+            &self.pane_camera(pane),
             FrameTarget::whole(size.0, size.1),
             &settings,
         );
         (draw, size)
-    }
-
-    /// The 3D view's clip_from_world, as `scene_draw_data` draws it.
-    pub fn scene_clip_from_world(&self) -> glam::Mat4 {
-        let size = (
-            self.viewport.width().round().max(1.0) as u32,
-            self.viewport.height().round().max(1.0) as u32,
-        );
-        crate::stage::clip_from_world(
-            &self.stage,
-            &self.camera,
-            &FrameTarget::whole(size.0, size.1),
-            self.copies,
-        )
-    }
-
-    /// The one character the first view shows: A, in compare's two views; else everyone.
-    pub fn first_view_only(&self) -> Option<usize> {
-        self.two_views().map(|(a, _)| a)
-    }
-
-    /// The second view's clip_from_world, as `second_scene_draw_data` draws it.
-    pub fn second_clip_from_world(&self) -> Option<glam::Mat4> {
-        let (rect, camera) = (self.second_viewport?, self.second_camera()?);
-        let size = (
-            rect.width().round().max(1.0),
-            rect.height().round().max(1.0),
-        );
-        Some(crate::stage::clip_from_world(
-            &self.stage,
-            &camera,
-            &FrameTarget::whole(size.0 as u32, size.1 as u32),
-            self.copies,
-        ))
     }
 
     /// Compare's two views, when chosen: (A, B), each alone in its own view, one timeline.
@@ -93,70 +154,25 @@ impl Viewer {
             .then_some((compare.reference, compare.other))
     }
 
-    /// The second view's camera: the first's, moved by where B stands from A, so B is seen
-    /// exactly as A is (orbit, pan and zoom move both).
-    pub fn second_camera(&self) -> Option<OrbitCamera> {
-        let (a, b) = self.two_views()?;
-        let placement = |i: usize| self.stage.characters.get(i).map(|c| c.placement);
-        Some(OrbitCamera {
-            target: self.camera.target + placement(b)? - placement(a)?,
-            ..self.camera
-        })
-    }
-
-    /// The second view's draw data with `figures` (B's), and its size in pixels, when there
-    /// is one.
-    pub fn second_scene_draw_data<'a>(
-        &'a self,
-        figures: PosedFigures<'a>,
-        pixels_per_point: f32,
-    ) -> Option<(DrawData<'a>, (u32, u32))> {
-        let ((_, b), rect, camera) = (
-            self.two_views()?,
-            self.second_viewport?,
-            self.second_camera()?,
-        );
-        let size = (
-            (rect.width() * pixels_per_point).round().max(1.0) as u32,
-            (rect.height() * pixels_per_point).round().max(1.0) as u32,
-        );
-        let settings = FrameSettings {
-            copies: self.copies,
-            show_grid: self.view.grid,
-            only: Some(b),
-        };
-        let draw = draw_data(
-            &self.stage,
-            figures,
-            &camera,
-            FrameTarget::whole(size.0, size.1),
-            &settings,
-        );
-        Some((draw, size))
-    }
-
-    /// Where a display-space point lands in the viewport, in points.
+    /// Where a display-space point lands in the main view, in points.
     pub fn project(&self, point: Vec3) -> Option<egui::Pos2> {
-        let size = Vec2::new(self.viewport.width(), self.viewport.height());
-        let radius = self.stage.scene_radius(self.copies, &self.camera);
-        let pixel = self.camera.project(point, size, radius)?;
-        Some(self.viewport.min + egui::vec2(pixel.x, pixel.y))
+        self.project_in(0, point)
     }
 
-    /// Where a display-space point of `character` lands on screen: in the view that shows it
-    /// (compare's two views each show one character; a character in neither is nowhere).
+    fn project_in(&self, pane: usize, point: Vec3) -> Option<egui::Pos2> {
+        let rect = self.panes.get(pane)?.rect;
+        let camera = self.pane_camera(pane);
+        let radius = self.stage.scene_radius(self.copies, &camera);
+        let pixel = camera.project(point, Vec2::new(rect.width(), rect.height()), radius)?;
+        Some(rect.min + egui::vec2(pixel.x, pixel.y))
+    }
+
+    /// Where a display-space point of `character` lands on screen: in the first view that
+    /// shows it (compare's two views each show one character; a character in neither is
+    /// nowhere).
     pub fn project_for(&self, character: usize, point: Vec3) -> Option<egui::Pos2> {
-        match self.two_views() {
-            None => self.project(point),
-            Some((a, _)) if character == a => self.project(point),
-            Some((_, b)) if character == b => {
-                let (rect, camera) = (self.second_viewport?, self.second_camera()?);
-                let size = Vec2::new(rect.width(), rect.height());
-                let radius = self.stage.scene_radius(self.copies, &camera);
-                let pixel = camera.project(point, size, radius)?;
-                Some(rect.min + egui::vec2(pixel.x, pixel.y))
-            }
-            Some(_) => None,
-        }
+        let pane =
+            (self.panes.iter()).position(|pane| pane.only.is_none_or(|only| only == character))?;
+        self.project_in(pane, point)
     }
 }

@@ -48,12 +48,11 @@ pub fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Vi
         .renderer(renderer)
         .build_ui_state(
             move |ui, viewer: &mut Viewer| {
-                viewer.scene_texture = scene.texture_id();
-                viewer.second_scene_texture = second.texture_id();
+                viewer.set_pane_textures([scene.texture_id(), second.texture_id()]);
                 panels::show(ui, viewer);
                 viewer.update(Duration::ZERO);
                 let pixels_per_point = ui.ctx().pixels_per_point();
-                let (draw, size) = viewer.scene_draw_data(PosedFigures::Cpu, pixels_per_point);
+                let (draw, size) = viewer.pane_draw_data(0, PosedFigures::Cpu, pixels_per_point);
                 let mut renderer = render_state.renderer.write();
                 let mut commands = vec![scene.paint(
                     &render_state.device,
@@ -63,9 +62,9 @@ pub fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Vi
                     &draw,
                 )];
                 // Compare's second view, when shown, as the window paints it.
-                if let Some((draw, size)) =
-                    viewer.second_scene_draw_data(PosedFigures::Cpu, pixels_per_point)
-                {
+                if viewer.panes().len() > 1 {
+                    let (draw, size) =
+                        viewer.pane_draw_data(1, PosedFigures::Cpu, pixels_per_point);
                     commands.push(second.paint(
                         &render_state.device,
                         &render_state.queue,
