@@ -7,6 +7,17 @@ use std::path::{Path, PathBuf};
 
 use kinema_bvh::{Bvh, LoadError, Warning};
 
+/// A file's channel values: held in its `Bvh`, or let go once its evaluator had all it
+/// draws from (a library tile: thousands of tiles hold no values twice; opening one reads
+/// the file again).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ChannelValues {
+    #[default]
+    Held,
+    /// The `Bvh` has the hierarchy and no frames; the character's evaluator has the motion.
+    LetGo,
+}
+
 /// A loaded motion: where it came from (`None`: the embedded sample), the name shown for it,
 /// what the parser read, and the parser's warnings spelled the compiler way.
 #[derive(Debug, Clone)]
@@ -16,9 +27,8 @@ pub struct MotionFile {
     pub bvh: Bvh,
     /// `path:line:col: warning: message`, one per parser warning.
     pub warnings: Vec<String>,
-    /// The channel values were let go (a library tile draws from its evaluator alone);
-    /// opening it reads the file again.
-    pub motion_dropped: bool,
+    /// Whether `bvh` holds its channel values, or they were let go (a library tile).
+    pub values: ChannelValues,
     /// The motion as opened, when this is it retargeted onto a rigged character: what the
     /// viewer goes back to (another character, none, the up axis chosen again).
     pub retargeted_from: Option<std::sync::Arc<MotionFile>>,
@@ -37,7 +47,7 @@ impl MotionFile {
             name,
             bvh,
             warnings,
-            motion_dropped: false,
+            values: ChannelValues::Held,
             retargeted_from: None,
         }
     }

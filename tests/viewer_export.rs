@@ -13,7 +13,9 @@ fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
     let shown = &viewer.stage.characters;
     assert!(shown.len() >= 6, "{} tiles shown", shown.len());
     assert!(
-        shown.iter().all(|c| c.file.motion_dropped),
+        shown
+            .iter()
+            .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo),
         "tiles hold no values"
     );
     let stage = export_stage(viewer).unwrap();

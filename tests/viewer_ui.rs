@@ -1306,7 +1306,13 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     assert_eq!(library.error_cells.len(), 2);
     assert_eq!(library.shown.len(), 100, "every real file is a tile");
     assert_eq!(state.stage.characters.len(), 100);
-    assert!(state.stage.characters.iter().all(|c| c.file.motion_dropped));
+    assert!(
+        state
+            .stage
+            .characters
+            .iter()
+            .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo)
+    );
     assert!(state.clock.playing, "all playing at once");
     assert_eq!(state.title(), "Library (102 clips) — Kinema");
     harness.get_by_label_contains("Library: 102 clips");
@@ -1372,7 +1378,10 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     // Tiles hold no channel values (the evaluator has what drawing needs); the opened clip
     // is read whole, for its curves and glitches.
     let opened = &state.stage.characters[0].file;
-    assert!(!opened.motion_dropped && opened.bvh.motion().frame_count() > 0);
+    assert!(
+        opened.values == kinema::motion_file::ChannelValues::Held
+            && opened.bvh.motion().frame_count() > 0
+    );
     // A fix in the clip opened on its own keeps the library to go back to.
     harness.state_mut().fix_findings(0, &[]);
     harness.run_steps(1);
@@ -1387,7 +1396,11 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
         "back to the filtered tiles"
     );
     assert!(
-        state.stage.characters.iter().all(|c| c.file.motion_dropped),
+        state
+            .stage
+            .characters
+            .iter()
+            .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo),
         "the clip read whole goes back as a tile holds it, on the spot and without its values"
     );
 }
@@ -1497,7 +1510,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
             .stage
             .characters
             .iter()
-            .all(|c| c.file.motion_dropped)
+            .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo)
     );
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
@@ -1543,7 +1556,9 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     harness.state_mut().library.as_mut().unwrap().mark_dirty();
     harness.run_steps(2);
     assert!(harness.state().posing().on_gpu());
-    assert!(!harness.state().stage.characters[0].file.motion_dropped);
+    assert!(
+        harness.state().stage.characters[0].file.values == kinema::motion_file::ChannelValues::Held
+    );
     gpu.queue
         .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);
     let (kept, clip_bytes) = posing.uploaded_bytes();

@@ -54,9 +54,22 @@ pub fn run(
     }
     let rig = Rig::new(bvh.skeleton(), bvh.motion())
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
-    let mut source = match fk {
-        Fk::Cpu => PointSource::cpu(&rig, bvh.motion(), mode),
-        Fk::Gpu => PointSource::gpu(&rig, bvh.motion(), mode)?,
+    // The one policy (`kinema::posing`): the GPU when asked, the CPU with a warning saying
+    // why when GPU FK cannot run here.
+    let gpu = (fk == Fk::Gpu).then(|| PointSource::gpu(&rig, bvh.motion(), mode));
+    let failure = match &gpu {
+        Some(Err(error)) => Some(format!("cannot run: {error:#}")),
+        _ => None,
+    };
+    let posing = crate::posing::decide(fk == Fk::Gpu, failure.as_deref(), true);
+    let mut source = match gpu {
+        Some(Ok(source)) if posing.on_gpu() => source,
+        _ => {
+            if let Some(reason) = posing.fallback() {
+                log::warn!("FK on the GPU {reason}; the CPU poses instead");
+            }
+            PointSource::cpu(&rig, bvh.motion(), mode)
+        }
     };
     if let Some(to) = up {
         let from = guess_up_axis(&rig, bvh.motion(), mode);

@@ -11,7 +11,7 @@ use kinema_bvh::{Bvh, Motion};
 
 use crate::analysis::guess_up_axis;
 use crate::edit::hold_roots_in_place;
-use crate::motion_file::{MotionFile, open};
+use crate::motion_file::{ChannelValues, MotionFile, open};
 use crate::pose::{Rig, TranslationMode};
 use crate::stage::{Character, UpChoice};
 
@@ -47,7 +47,7 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         name,
         bvh,
         warnings,
-        motion_dropped,
+        values,
         retargeted_from,
     } = MotionFile::from_path(path.to_owned(), open(path).map_err(|e| e.to_string())?);
     let rig = Rig::new(bvh.skeleton(), bvh.motion()).map_err(|e| inconsistent(&e))?;
@@ -58,7 +58,7 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         name,
         bvh: hold_roots_in_place(bvh, up).map_err(|e| inconsistent(&e))?,
         warnings,
-        motion_dropped,
+        values,
         retargeted_from,
     };
     let mut character = Character::new(file, index, UpChoice::Fixed(up), TranslationMode::Auto)
@@ -69,7 +69,7 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         && let Ok(light) = Bvh::new(bvh.skeleton().clone(), empty)
     {
         character.file.bvh = light;
-        character.file.motion_dropped = true;
+        character.file.values = ChannelValues::LetGo;
     }
     Ok(character)
 }

@@ -30,6 +30,7 @@ use crate::gpu_fk::{
         FIGURE_JOINTS, PointLook,
     },
 };
+use crate::motion_file::ChannelValues;
 use crate::pose::{Sampling, TranslationMode, Wrap};
 use crate::render::{BodyDraw, BodyWorlds, Gpu};
 
@@ -187,7 +188,7 @@ impl GpuStage {
                 Some(&skeleton) => skeleton,
                 None => {
                     let evaluator = &character.evaluator;
-                    let skeleton = if character.file.motion_dropped {
+                    let skeleton = if character.file.values == ChannelValues::LetGo {
                         tables.add_evaluated(evaluator)?
                     } else {
                         let slot = tables.add_motion(character.file.bvh.motion())?;

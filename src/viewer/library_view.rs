@@ -13,6 +13,7 @@ use egui::{Color32, RichText};
 use super::{Framing, Viewer};
 use crate::library::grid::{Cell, arrange};
 use crate::library::{LibraryLoader, ScanError, find_bvh_files};
+use crate::motion_file::ChannelValues;
 use crate::stage::{Character, Stage};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -222,7 +223,7 @@ fn lay_out(viewer: &mut Viewer) {
         if let Some(entry) = library.entries.get_mut(index) {
             // The clip that was open on its own (read whole, travel and all) gives way to
             // the tile it was opened from.
-            let tile = (library.focus.is_none() && !character.file.motion_dropped)
+            let tile = (library.focus.is_none() && character.file.values == ChannelValues::Held)
                 .then(|| entry.held_tile.take())
                 .flatten();
             entry.state = EntryState::Ready(tile.unwrap_or(Box::new(character)));
@@ -231,7 +232,7 @@ fn lay_out(viewer: &mut Viewer) {
     // A clip opened on its own is read whole again: tiles hold no channel values.
     if let Some(focus) = library.focus
         && let Some(entry) = library.entries.get_mut(focus)
-        && matches!(&entry.state, EntryState::Ready(c) if c.file.motion_dropped)
+        && matches!(&entry.state, EntryState::Ready(c) if c.file.values == ChannelValues::LetGo)
     {
         let loaded = match crate::library::load::load_one(&entry.path, focus) {
             Ok(character) => EntryState::Ready(Box::new(character)),
