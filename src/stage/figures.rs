@@ -24,6 +24,8 @@ pub(super) fn build_figures(
     output: &mut ThreadOutput,
 ) {
     output.clear_figures();
+    // Looks are made anew each build (colours, theme and selection may have changed).
+    output.looks_of = None;
     if output.poses.len() != characters.len() {
         output.poses = characters.iter().map(|c| c.evaluator.new_pose()).collect();
     }
@@ -48,15 +50,20 @@ pub(super) fn build_figures(
             .map(|(_, point)| point);
         let as_body = !output.skeletons_only && character.draws_as_body(options.look.bones);
         let colors = character.colors_in(options.look.theme);
+        // The looks change with the character and the selection (copy 0's), not per copy.
+        if output.looks_of != Some((index, selected)) {
+            output.looks.clear();
+            let rig = character.evaluator.rig();
+            let joint_colors = character.joint_colors.as_deref();
+            (character.style).point_looks(rig, &colors, joint_colors, selected, &mut output.looks);
+            output.looks_of = Some((index, selected));
+        }
         append_instances(
             &SkeletonDraw {
-                rig: character.evaluator.rig(),
-                style: &character.style,
                 pose,
                 display_from_file,
-                colors,
-                selected,
-                joint_colors: character.joint_colors.as_deref(),
+                looks: &output.looks,
+                joint_count: character.evaluator.rig().joint_count(),
                 // A body hides the skeleton; its positions still place the shadow.
                 show_bones: options.show_bones && !as_body,
                 show_joints: options.show_joints && !as_body,

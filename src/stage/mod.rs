@@ -44,6 +44,7 @@ pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 use glam::{Vec3, Vec3A};
 
 use crate::analysis::Bounds;
+use crate::gpu_fk::gpu_data::PointLook;
 use crate::pose::{Pose, Sampling, Wrap};
 use crate::render::{BodyDraw, BodyWorlds, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
 use figures::{build_figures, pose_figure};
@@ -104,6 +105,10 @@ struct ThreadOutput {
     /// Every figure as its skeleton, never as a body: ghosts (translucent bones, drawn as
     /// capsules where the figure is a body).
     skeletons_only: bool,
+    /// The point looks of the figures being built, and (character, selected point) they
+    /// were made for.
+    looks: Vec<PointLook>,
+    looks_of: Option<(usize, Option<usize>)>,
 }
 
 impl ThreadOutput {

@@ -144,30 +144,27 @@ pub fn heat_color(t: f32) -> [u8; 4] {
 
 /// One skeleton to draw this frame.
 pub struct SkeletonDraw<'a> {
-    pub rig: &'a Rig,
-    pub style: &'a SkeletonStyle,
     pub pose: &'a Pose,
     /// File space to display space: the up-axis turn and any crowd offset.
     pub display_from_file: Mat4,
-    pub colors: SkeletonColors,
-    /// Highlighted point: its sphere and the bone that ends at it.
-    pub selected: Option<usize>,
-    /// Per joint, a colour instead of the skeleton's (the compare view's error heat).
-    pub joint_colors: Option<&'a [[u8; 4]]>,
+    /// Per point: its parent, radii and colours, the selection and per-joint colours
+    /// applied (`SkeletonStyle::point_looks`): the table GPU FK's instance kernel reads too.
+    pub looks: &'a [PointLook],
+    pub joint_count: usize,
     pub show_bones: bool,
     pub show_joints: bool,
     pub bone_style: BoneStyle,
 }
 
-/// Appends the bones and joints of `draw`. `scratch` holds display-space positions between
-/// calls; nothing allocates once the vectors have grown to the crowd's size.
+/// Appends the bones and joints of `draw`, as shaders/fk_draw.wgsl's `instances` writes them
+/// from the same looks and rules (`super::rules`). `scratch` holds display-space positions
+/// between calls; nothing allocates once the vectors have grown to the crowd's size.
 pub fn append_instances(
     draw: &SkeletonDraw,
     scratch: &mut Vec<Vec3A>,
     bones: &mut Vec<MeshInstance>,
     joints: &mut Vec<MeshInstance>,
 ) {
-    let rig = draw.rig;
     let world = &draw.pose.world_from_point;
     let display = Affine3A::from_mat4(draw.display_from_file);
     scratch.clear();
@@ -177,31 +174,25 @@ pub fn append_instances(
             .map(|transform| display.transform_point3a(transform.translation)),
     );
     let positions = &scratch[..];
+    let looks = &draw.looks[..positions.len().min(draw.looks.len())];
     // Joints first: a figure's first joint instance is its root (`Stage::first_joint`);
     // capsule ends follow.
     if draw.show_joints {
-        for (joint, &position) in positions[..rig.joint_count()].iter().enumerate() {
-            let (radius, color) = if draw.selected == Some(joint) {
-                (draw.style.selected_radius, draw.colors.selected)
-            } else {
-                let color = draw
-                    .joint_colors
-                    .and_then(|colors| colors.get(joint).copied())
-                    .unwrap_or(draw.colors.joint);
-                (draw.style.joint_radius[joint], color)
-            };
-            joints.push(sphere(position.into(), radius, color));
+        for (look, &position) in looks.iter().zip(positions).take(draw.joint_count) {
+            let color = look.joint_color.to_le_bytes();
+            joints.push(sphere(position.into(), look.joint_radius, color));
         }
     }
     if draw.show_bones {
-        for point in 0..rig.point_count() {
-            let Some(parent) = rig.parent(point) else {
+        for (point, look) in looks.iter().enumerate() {
+            if look.parent == NONE {
                 continue;
-            };
+            }
+            let parent = look.parent as usize;
             let (start, end) = (positions[parent], positions[point]);
             let along = end - start;
             let length = along.length();
-            let mut radius = draw.style.bone_radius[point];
+            let mut radius = look.bone_radius;
             if length <= radius * SHORTEST_BONE_IN_RADII {
                 continue;
             }
@@ -214,11 +205,7 @@ pub fn append_instances(
             }
             let side = side.normalize();
             let other = side.cross(axis);
-            let color = if draw.selected == Some(point) {
-                draw.colors.selected
-            } else {
-                draw.colors.bone
-            };
+            let color = look.bone_color.to_le_bytes();
             if draw.bone_style != BoneStyle::Octahedron {
                 radius *= CAPSULE_RADIUS;
                 for cap in [start, end] {
@@ -248,11 +235,11 @@ fn sphere(center: Vec3, radius: f32, color: [u8; 4]) -> MeshInstance {
 }
 
 impl SkeletonStyle {
-    /// Each point's parent, bone and joint radius and colours, for the GPU's instance kernel
-    /// (shaders/fk_draw.wgsl): what `append_instances` reads, with the same precedence: the
-    /// selected point's sphere and bone over a joint's own colour (`joint_colors`, compare's
-    /// heat) over the skeleton's.
-    pub(super) fn point_looks(
+    /// Each point's parent, bone and joint radius and colours: what `append_instances` and
+    /// GPU FK's instance kernel (shaders/fk_draw.wgsl) both draw from, the one place of the
+    /// precedence: the selected point's sphere and bone over a joint's own colour
+    /// (`joint_colors`, compare's heat) over the skeleton's.
+    pub fn point_looks(
         &self,
         rig: &Rig,
         colors: &SkeletonColors,
