@@ -144,26 +144,26 @@ pub struct Viewer {
     pub error: Option<String>,
     /// A message about the file dialog (none available, say).
     pub notice: Option<String>,
-    pub help_open: bool,
-    pub loading: Vec<Loading>,
-    pub stats: FrameStats,
+    help_open: bool,
+    loading: Vec<Loading>,
+    stats: FrameStats,
     /// The 3D views (`views::Pane`), the main one first; laid out by `panels::show`.
     panes: Vec<views::Pane>,
     /// Look ▸ Character…: the rigged character the motions are retargeted onto.
     pub character: character_panel::CharacterPanel,
     /// Recently opened files that still exist, most recent first, for the Recent menu.
-    pub recent: Vec<PathBuf>,
+    recent: Vec<PathBuf>,
     /// What the UI asked of the window this frame (`request`, `take_requests`).
     requests: Vec<Request>,
     /// The Export window: shown, its settings, and the export running in the background.
-    pub export_open: bool,
+    export_open: bool,
     pub export_settings: export_dialog::ExportSettings,
     pub export: Option<export_dialog::RunningExport>,
     /// How the camera is to be fitted before the next frame, when it is (F, Shift+F, a file
     /// opened, the library's grid shown).
     pub framing: Option<Framing>,
     /// Set by panning the view: the camera stops following until it is framed again.
-    pub follow_paused: bool,
+    follow_paused: bool,
     /// The curves panel under the 3D view: what it shows and its computed series.
     pub curves: curves::CurvesPanel,
     /// The glitch finder: its thresholds and each file's findings.
@@ -178,7 +178,7 @@ pub struct Viewer {
     pub library: Option<library_view::Library>,
     /// Why FK on the GPU could not run on this window's GPU ("cannot run: …", "failed: …"),
     /// once it was tried; FK then stays on the CPU until the View menu turns it on again.
-    pub gpu_fk_error: Option<String>,
+    gpu_fk_error: Option<String>,
 }
 
 impl Viewer {
