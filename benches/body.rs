@@ -48,6 +48,7 @@ fn body_against_bones(c: &mut Criterion) {
             };
             let settings = FrameSettings {
                 copies,
+                look: options.look,
                 ..FrameSettings::default()
             };
             let mut seconds = 0.0;

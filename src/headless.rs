@@ -383,6 +383,7 @@ fn frame_draw_data<'a>(
         FrameTarget::whole(offscreen.width(), offscreen.height()),
         &FrameSettings {
             copies: options.copies,
+            look: options.look,
             show_grid,
             only: None,
         },

@@ -432,7 +432,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
         harness.run_steps(2);
     }
     let viewer = harness.state();
-    let look = viewer.stage.look();
+    let look = viewer.look();
     assert!(!look.shadows);
     assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
     // Capsules close each bone with a sphere at both ends, in the joints' draw.
@@ -447,7 +447,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     harness.get_by_label("Body").click();
     harness.run_steps(2);
     let viewer = harness.state();
-    assert_eq!(viewer.stage.look().bones, BoneStyle::Body);
+    assert_eq!(viewer.look().bones, BoneStyle::Body);
     let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert_eq!(draw.bodies.len(), 1);
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);

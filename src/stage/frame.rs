@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::Stage;
-use super::look::BoneStyle;
+use super::look::{BoneStyle, Look};
 use crate::camera::OrbitCamera;
 use crate::render::{BodyDraw, BoneMesh, DrawData, GpuInstances, ShadowMap, SphereDetail, View};
 
@@ -47,10 +47,14 @@ impl FrameTarget {
     }
 }
 
-/// How the frame looks beyond the stage's own options (its `Look` comes with the build).
+/// How the frame is drawn: what of the stage's options the renderer needs, and the view's
+/// own (the grid, the one character shown).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrameSettings {
     pub copies: usize,
+    /// How the figures look (the bone mesh, the theme's background and floor, shadows): as
+    /// the frame's `StageOptions::look` they were built or posed with.
+    pub look: Look,
     pub show_grid: bool,
     /// Draw only this character's figures (a view of one of several files, as compare's
     /// two views do); `None`: everyone.
@@ -61,6 +65,7 @@ impl Default for FrameSettings {
     fn default() -> FrameSettings {
         FrameSettings {
             copies: 1,
+            look: Look::default(),
             show_grid: true,
             only: None,
         }
@@ -99,7 +104,7 @@ pub fn draw_data<'a>(
     settings: &FrameSettings,
 ) -> DrawData<'a> {
     let (_, view_height) = target.view_size();
-    let look = stage.look();
+    let look = settings.look;
     let light_direction = key_light(camera);
     let shadow_map = look.shadows.then(|| {
         let bounds = stage.shadow_bounds(settings.copies);

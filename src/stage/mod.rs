@@ -172,8 +172,6 @@ pub struct Stage {
     /// The first figure the second thread built in the last `build`, and the copies then.
     split: usize,
     copies: usize,
-    /// The look of the last build, which `draw_data` carries on.
-    look: Look,
     /// The smallest and largest shift of the poses of the last build (a strobe's sideways
     /// steps; zero otherwise), for fitting the shadow map around all of them.
     shift_range: (Vec3, Vec3),
@@ -221,7 +219,6 @@ impl Stage {
             trails: TrailBuilder::default(),
             split: 0,
             copies: 1,
-            look: Look::default(),
             shift_range: (Vec3::ZERO, Vec3::ZERO),
         }
     }
@@ -364,11 +361,6 @@ impl Stage {
         self.trails.evaluated()
     }
 
-    /// The look the last build was made with.
-    pub fn look(&self) -> Look {
-        self.look
-    }
-
     /// A box around everything the stage can show over all frames, shifted as the poses of
     /// the last build were: what the shadow map must cover.
     pub fn shadow_bounds(&self, copies: usize) -> Bounds {
@@ -471,9 +463,6 @@ impl Stage {
     /// onion skin's ghosts, the ghost of a fix and the trails (`build` calls it; a frame
     /// whose figures GPU FK poses calls it beside `build_shown_positions`).
     pub fn build_overlays(&mut self, seconds: f64, options: &StageOptions) {
-        // The frame's look (which bone mesh the renderer draws, GPU FK's bones included),
-        // set here too for a frame whose figures the CPU does not build at all.
-        self.look = options.look;
         self.clear_ghosts();
         self.shift_range = (Vec3::ZERO, Vec3::ZERO);
         if let Some(onion) = &options.onion {
@@ -495,7 +484,6 @@ impl Stage {
     /// and follows), and no instances: one pose per character, however many copies.
     pub fn build_shown_positions(&mut self, seconds: f64, options: &StageOptions) {
         self.clear_figures();
-        self.look = options.look;
         self.copies = options.copies.max(1);
         self.split = self.characters.len() * self.copies;
         let moment = Moment {
@@ -602,7 +590,6 @@ impl Stage {
     }
 
     fn build_moment(&mut self, moment: Moment, options: &StageOptions) {
-        self.look = options.look;
         let copies = options.copies.max(1);
         let figures = self.characters.len() * copies;
         let floor = self.floor_height();

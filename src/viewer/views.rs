@@ -132,6 +132,7 @@ impl Viewer {
     ) -> (DrawData<'a>, (u32, u32)) {
         let settings = FrameSettings {
             copies: self.copies,
+            look: self.look(),
             show_grid: self.view.grid,
             only: self.panes.get(pane).and_then(|pane| pane.only),
         };
