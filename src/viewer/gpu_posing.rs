@@ -5,7 +5,7 @@
 //! 3D view (`Viewer::panes`), made anew for each new stage: compare's second view poses B
 //! alone.
 
-use super::{Viewer, library_view};
+use super::{Shown, Viewer};
 use crate::render::Gpu;
 use crate::stage::{GpuFrame, GpuStage, PosedFigures};
 
@@ -25,7 +25,9 @@ enum Slot {
 
 fn slot(viewer: &Viewer, pane: usize) -> Slot {
     match &viewer.library {
-        Some(library) if pane == 0 && library_view::grid_shown(viewer) => Slot::Library(library.id),
+        Some(library) if pane == 0 && viewer.shown() == Shown::LibraryGrid => {
+            Slot::Library(library.id)
+        }
         _ => Slot::Clip(viewer.stage.id()),
     }
 }

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use egui::text::{LayoutJob, TextFormat, TextWrapping};
 use egui::{Color32, RichText};
 
-use super::{Framing, Viewer};
+use super::{Framing, Shown, Viewer};
 use crate::library::grid::{Cell, arrange};
 use crate::library::{LibraryLoader, ScanError, find_bvh_files};
 use crate::motion_file::ChannelValues;
@@ -181,11 +181,6 @@ impl Library {
     }
 }
 
-/// Whether the library grid (not a clip opened from it) is what the window shows.
-pub fn grid_shown(viewer: &Viewer) -> bool {
-    viewer.library.as_ref().is_some_and(|l| l.focus.is_none())
-}
-
 /// Takes in files that finished loading and lays the tiles out when needed. Returns whether
 /// files are still loading.
 pub fn update(viewer: &mut Viewer) -> bool {
@@ -284,7 +279,7 @@ fn lay_out(viewer: &mut Viewer) {
     viewer.curves.invalidate();
     viewer.glitches.invalidate();
     viewer.compare.invalidate();
-    if was_empty || viewer.library.as_ref().is_some_and(|l| l.focus.is_some()) {
+    if was_empty || matches!(viewer.shown(), Shown::LibraryTile(_)) {
         viewer.framing = Some(Framing::Figure);
     }
 }

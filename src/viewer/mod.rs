@@ -39,6 +39,7 @@ use crate::pose::TranslationMode;
 use crate::posing::Posing;
 use crate::stage::{BoneStyle, Look, Stage, StageOptions, Theme, UpChoice};
 use document::Loading;
+pub use views::{Pane, Shown};
 
 /// What the view shows besides the motion: every toggle, declared, defaulted and saved once
 /// (`Settings` holds one, flattened into its JSON; what is per session is not saved).
@@ -417,7 +418,7 @@ impl Viewer {
             // The window's `GpuStage` poses and draws the figures; the CPU only what it
             // labels, picks and follows (nothing for the library's tiles, picked by cell) and
             // the overlays around them.
-            if library_view::grid_shown(self) {
+            if self.shown() == Shown::LibraryGrid {
                 self.stage.clear_figures();
             } else {
                 self.stage
@@ -430,7 +431,10 @@ impl Viewer {
         let viewport = self.viewport();
         let aspect = (viewport.width() / viewport.height().max(1.0)).max(1e-3);
         match self.framing.take() {
-            Some(_) if let Some(library) = self.library.as_ref().filter(|l| l.focus.is_none()) => {
+            Some(_)
+                if self.shown() == Shown::LibraryGrid
+                    && let Some(library) = &self.library =>
+            {
                 // The browser's own framing: its first rows, from the front.
                 crate::library::grid::frame(
                     &mut self.camera,
@@ -474,7 +478,7 @@ impl Viewer {
     /// "the whole clip" holds it, and never over the library's grid.
     pub fn follows_root(&self) -> bool {
         !self.follow_paused
-            && !library_view::grid_shown(self)
+            && self.shown() != Shown::LibraryGrid
             && self
                 .view
                 .follow_override

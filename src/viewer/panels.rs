@@ -5,7 +5,7 @@
 
 use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
 
-use super::{Framing, Request, Viewer};
+use super::{Framing, Request, Shown, Viewer};
 use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
 use crate::stage::{Character, UpChoice};
@@ -19,7 +19,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         egui::Panel::top("library").show(ui, |ui| super::library_view::bar(ui, viewer));
     }
     egui::Panel::bottom("timeline").show(ui, |ui| super::timeline::timeline(ui, viewer));
-    if super::library_view::grid_shown(viewer) {
+    if viewer.shown() == Shown::LibraryGrid {
         // Every clip at once: no inspector or curves (they are for one clip, opened by a
         // click), and no lint of thousands of files.
         egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
@@ -120,7 +120,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             viewer.camera.toggle_orthographic();
         }
         if input.consume_key(Modifiers::NONE, Key::Backspace)
-            && viewer.library.as_ref().is_some_and(|l| l.focus.is_some())
+            && matches!(viewer.shown(), Shown::LibraryTile(_))
         {
             back_to_library = true;
         }
@@ -357,7 +357,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     if response.hovered() {
         let (mut scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
-        if super::library_view::grid_shown(viewer) && scroll != 0.0 {
+        if viewer.shown() == Shown::LibraryGrid && scroll != 0.0 {
             // A browser: the wheel scrolls through the rows; Ctrl+wheel or a pinch zooms.
             super::library_view::scroll(viewer, -scroll, height);
             scroll = 0.0;
@@ -377,7 +377,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.camera.zoom_toward(factor, toward);
         }
     }
-    if super::library_view::grid_shown(viewer) {
+    if viewer.shown() == Shown::LibraryGrid {
         super::library_view::labels(ui, viewer, rect);
         if let Some(pointer) = response.hover_pos()
             && let Some(entry) = super::library_view::tile_at(viewer, pointer)

@@ -3,13 +3,13 @@
 
 use egui::Color32;
 
-use super::Viewer;
+use super::{Shown, Viewer};
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::Sampling;
 
 pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
     // The glitch finder is for clips opened on their own, not thousands of tiles.
-    let marks = if super::library_view::grid_shown(viewer) {
+    let marks = if viewer.shown() == Shown::LibraryGrid {
         Vec::new()
     } else {
         viewer.glitches.marks(&viewer.stage.characters).to_vec()

@@ -7,9 +7,27 @@
 use glam::{Vec2, Vec3};
 
 use super::Viewer;
+use super::compare_panel::CompareLayout;
 use crate::camera::OrbitCamera;
 use crate::render::DrawData;
 use crate::stage::{FrameSettings, FrameTarget, PosedFigures, draw_data};
+
+/// What the viewer shows (`Viewer::shown`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    /// The motions opened, side by side (the sample, files opened together).
+    Clips,
+    /// A library's grid of tiles.
+    LibraryGrid,
+    /// One tile of a library (its index in the library's entries), opened on its own.
+    LibraryTile(usize),
+    /// Compare: B against A, laid out beside it, on it, or in a view of its own.
+    Comparison {
+        a: usize,
+        b: usize,
+        layout: CompareLayout,
+    },
+}
 
 /// One 3D view on screen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,13 +164,33 @@ impl Viewer {
         (draw, size)
     }
 
-    /// Compare's two views, when chosen: (A, B), each alone in its own view, one timeline.
-    pub fn two_views(&self) -> Option<(usize, usize)> {
+    /// What the viewer shows, read from its state in this one place.
+    pub fn shown(&self) -> Shown {
         let compare = &self.compare;
-        (compare.enabled
-            && compare.layout == super::compare_panel::CompareLayout::TwoViews
-            && self.stage.characters.len() > 1)
-            .then_some((compare.reference, compare.other))
+        match &self.library {
+            Some(library) => match library.focus {
+                Some(tile) => Shown::LibraryTile(tile),
+                None => Shown::LibraryGrid,
+            },
+            None if compare.enabled && self.stage.characters.len() > 1 => Shown::Comparison {
+                a: compare.reference,
+                b: compare.other,
+                layout: compare.layout,
+            },
+            None => Shown::Clips,
+        }
+    }
+
+    /// Compare's two views, when shown: (A, B), each alone in its own view, one timeline.
+    pub fn two_views(&self) -> Option<(usize, usize)> {
+        match self.shown() {
+            Shown::Comparison {
+                a,
+                b,
+                layout: CompareLayout::TwoViews,
+            } => Some((a, b)),
+            _ => None,
+        }
     }
 
     /// Where a display-space point lands in the main view, in points.
