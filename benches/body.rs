@@ -13,8 +13,8 @@ use kinema::camera::OrbitCamera;
 use kinema::motion_file::MotionFile;
 use kinema::pose::TranslationMode;
 use kinema::stage::{
-    BoneStyle, Character, FrameSettings, FrameTarget, Look, PosedFigures, Stage, StageOptions,
-    UpChoice, draw_data,
+    BoneStyle, Character, Figures, FrameSettings, FrameTarget, Look, PosedFigures, Stage,
+    StageOptions, UpChoice, draw_data,
 };
 
 fn stage() -> Stage {
@@ -28,7 +28,7 @@ fn stage() -> Stage {
 }
 
 fn body_against_bones(c: &mut Criterion) {
-    let mut stage = stage();
+    let stage = stage();
     let mut camera = OrbitCamera::default();
     let mut group = c.benchmark_group("frame on the CPU: pose, figures, draw data");
     for copies in [1usize, 1000] {
@@ -52,12 +52,14 @@ fn body_against_bones(c: &mut Criterion) {
                 ..FrameSettings::default()
             };
             let mut seconds = 0.0;
+            let mut figures = Figures::default();
             group.bench_function(format!("{copies} × {name}"), |b| {
                 b.iter(|| {
                     seconds += 1.0 / 60.0;
-                    stage.build(seconds, &options);
+                    stage.build(seconds, &options, &mut figures);
                     let target = FrameTarget::whole(1280, 720);
-                    let draw = draw_data(&stage, PosedFigures::Cpu, &camera, target, &settings);
+                    let cpu = PosedFigures::Cpu;
+                    let draw = draw_data(&stage, &figures, cpu, &camera, target, &settings);
                     black_box((draw.bones.len(), draw.joints.len(), draw.bodies.len()))
                 })
             });

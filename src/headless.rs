@@ -15,8 +15,8 @@ use crate::render::offscreen::{
 use crate::render::text::{Label, TextPainter};
 use crate::render::{AdapterPreference, DrawData, Gpu, GpuError, SceneRenderer};
 use crate::stage::{
-    FrameSettings, FrameTarget, GpuFrame, GpuStage, PosedFigures, Stage, StageOptions, Strobe,
-    draw_data,
+    Figures, FrameSettings, FrameTarget, GpuFrame, GpuStage, PosedFigures, Stage, StageOptions,
+    Strobe, draw_data,
 };
 
 pub struct Headless {
@@ -26,6 +26,9 @@ pub struct Headless {
     renderer: SceneRenderer,
     offscreen: Offscreen,
     pub stage: Stage,
+    /// What the last frame showed of the stage (`Stage::build`'s output, or the overlays
+    /// and copy 0's points beside GPU FK's figures).
+    pub figures: Figures,
     pub options: StageOptions,
     pub camera: OrbitCamera,
     pub show_grid: bool,
@@ -80,6 +83,7 @@ impl Headless {
             renderer,
             offscreen,
             stage,
+            figures: Figures::default(),
             options,
             camera,
             show_grid: true,
@@ -171,8 +175,11 @@ impl Headless {
             }
         }
         match moments {
-            Moments::At(seconds) => self.stage.build(seconds, &self.options),
-            Moments::Strobe(strobe) => self.stage.build_strobe(strobe, &self.options),
+            Moments::At(seconds) => self.stage.build(seconds, &self.options, &mut self.figures),
+            Moments::Strobe(strobe) => {
+                self.stage
+                    .build_strobe(strobe, &self.options, &mut self.figures)
+            }
         }
         None
     }
@@ -183,14 +190,18 @@ impl Headless {
         // and copies for the frame, then the overlays around the GPU's figures.
         let (seconds, shift) = match moments {
             Moments::At(seconds) => {
-                self.stage.build_shown_positions(seconds, &self.options);
-                self.stage.build_overlays(seconds, &self.options);
+                self.stage
+                    .build_shown_positions(seconds, &self.options, &mut self.figures);
+                self.stage
+                    .build_overlays(seconds, &self.options, &mut self.figures);
                 (seconds, Vec3::ZERO)
             }
             Moments::Strobe(strobe) => {
                 let (seconds, shift) = strobe.last_moment();
-                self.stage.build_shown_positions(seconds, &self.options);
-                self.stage.build_strobe_ghosts(strobe, &self.options);
+                self.stage
+                    .build_shown_positions(seconds, &self.options, &mut self.figures);
+                self.stage
+                    .build_strobe_ghosts(strobe, &self.options, &mut self.figures);
                 (seconds, shift)
             }
         };
@@ -257,6 +268,7 @@ impl Headless {
         let built = started.elapsed();
         let draw = frame_draw_data(
             &self.stage,
+            &self.figures,
             &self.camera,
             &self.offscreen,
             &self.options,
@@ -366,6 +378,7 @@ struct PosedFrame<'a> {
 /// one frame path, with the figures `gpu_stage` posed if it posed them, else the stage's.
 fn frame_draw_data<'a>(
     stage: &'a Stage,
+    built: &'a Figures,
     camera: &OrbitCamera,
     offscreen: &Offscreen,
     options: &StageOptions,
@@ -378,6 +391,7 @@ fn frame_draw_data<'a>(
     };
     draw_data(
         stage,
+        built,
         figures,
         camera,
         FrameTarget::whole(offscreen.width(), offscreen.height()),

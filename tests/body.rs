@@ -148,7 +148,7 @@ fn a_crowd_of_one_skeleton_shares_one_mesh() {
     headless.options.copies = 25;
     let image = render_at(&mut headless, 10);
     assert!(!figure_pixels(&image).is_empty());
-    let bodies = headless.stage.bodies();
+    let bodies = headless.figures.bodies(&headless.stage);
     assert_eq!(bodies.len(), 25, "one body per copy");
     assert!(
         bodies
@@ -163,7 +163,7 @@ fn a_crowd_of_one_skeleton_shares_one_mesh() {
         "a world and a bind matrix per joint"
     );
     assert_eq!(
-        headless.stage.bone_instance_count(),
+        headless.figures.bone_instance_count(),
         0,
         "no bones under the bodies"
     );
@@ -197,7 +197,7 @@ fn zero_length_and_nan_bones_draw_no_nan() {
         Headless::new(AdapterPreference::Software, stage, options, 160, 120, 1).unwrap();
     headless.fit_moments(&[0.5]);
     let image = headless.render(5.0 / 120.0).unwrap();
-    for body in headless.stage.bodies() {
+    for body in headless.figures.bodies(&headless.stage) {
         assert!(body.mesh.positions.iter().flatten().all(|v| v.is_finite()));
         assert!(
             listed(&body)
@@ -279,7 +279,7 @@ fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
             images.push(render_at(&mut headless, 20));
             if fk_on_gpu {
                 assert_eq!(
-                    headless.stage.bodies().len(),
+                    headless.figures.bodies(&headless.stage).len(),
                     0,
                     "{what}: nothing posed on the CPU"
                 );
@@ -301,19 +301,20 @@ fn bodies_posed_by_gpu_fk_are_drawn_as_the_cpu_draws_them() {
 #[test]
 fn a_characters_onion_skin_is_its_skeleton() {
     let character = kaykit_doing_jacks();
-    let mut stage = Stage::new(vec![character]);
+    let stage = Stage::new(vec![character]);
     let options = StageOptions {
         onion: Some(kinema::stage::OnionSkin::default()),
         ..StageOptions::default()
     };
-    stage.build(1.0, &options);
+    let mut figures = kinema::stage::Figures::default();
+    stage.build(1.0, &options, &mut figures);
     assert_eq!(
-        stage.bodies().len(),
+        figures.bodies(&stage).len(),
         1,
         "the character itself, with its mesh"
     );
     assert!(
-        !stage.ghost_bones().is_empty(),
+        !figures.ghost_bones().is_empty(),
         "its ghosts: translucent bones"
     );
 }

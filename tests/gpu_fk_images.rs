@@ -66,7 +66,7 @@ fn check_gpu_fk_matches_cpu(file: &Path, name: &str, options: StageOptions, time
         headless.posing()
     );
     assert_eq!(
-        headless.stage.joint_instance_count(),
+        headless.figures.joint_instance_count(),
         0,
         "{name}: no CPU figures"
     );
@@ -129,7 +129,7 @@ fn check_feature(
     let gpu = headless.render(time).unwrap();
     assert!(headless.posing().on_gpu(), "{name}: {}", headless.posing());
     assert_eq!(
-        headless.stage.joint_instance_count(),
+        headless.figures.joint_instance_count(),
         0,
         "{name}: no CPU figures"
     );
@@ -264,7 +264,7 @@ fn gpu_fk_draws_a_strobe_as_cpu_fk_does() {
     headless.fk_on_gpu = true;
     let gpu = headless.render_strobe(&strobe(0.5)).unwrap();
     assert!(headless.posing().on_gpu(), "{}", headless.posing());
-    assert_eq!(headless.stage.joint_instance_count(), 0, "no CPU figures");
+    assert_eq!(headless.figures.joint_instance_count(), 0, "no CPU figures");
     let elsewhere = headless.render_strobe(&strobe(1.5)).unwrap();
     compare("gpu_fk_strobe", &cpu, &gpu, &elsewhere, 1.5);
 }
@@ -422,7 +422,8 @@ fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
     use kinema::render::offscreen::{OFFSCREEN_FORMAT, Offscreen};
     use kinema::render::{Gpu, SceneRenderer};
     use kinema::stage::{
-        FrameSettings, FrameTarget, GpuFrame, GpuStage, PosedFigures, clip_from_world, draw_data,
+        Figures, FrameSettings, FrameTarget, GpuFrame, GpuStage, PosedFigures, clip_from_world,
+        draw_data,
     };
     let dir = kinema_testkit::vendored_dir();
     let mut tiles = Vec::new();
@@ -461,18 +462,20 @@ fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
     let settings = FrameSettings::default();
     let seconds = 0.7;
 
-    stage.build(seconds, &options);
+    let mut built = Figures::default();
+    stage.build(seconds, &options, &mut built);
     let mut offscreen = Offscreen::new(&gpu, &renderer, width, height);
+    let cpu = PosedFigures::Cpu;
     offscreen
         .draw(
             &gpu,
             &renderer,
-            &draw_data(&stage, PosedFigures::Cpu, &camera, target, &settings),
+            &draw_data(&stage, &built, cpu, &camera, target, &settings),
         )
         .unwrap();
     let cpu = offscreen.read(&gpu).unwrap();
 
-    stage.clear_figures();
+    built.clear();
     let mut figures = GpuStage::with_page_values(&gpu, &stage, largest).unwrap();
     assert!(figures.page_count() >= 3, "{} pages", figures.page_count());
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -484,7 +487,7 @@ fn gpu_fk_draws_tiles_from_many_pages_of_motion_values() {
     figures.update(&gpu, &stage, &frame, &mut encoder).unwrap();
     gpu.queue.submit([encoder.finish()]);
     let posed = figures.posed(&stage, &options);
-    let draw = draw_data(&stage, posed, &camera, target, &settings);
+    let draw = draw_data(&stage, &built, posed, &camera, target, &settings);
     offscreen.draw(&gpu, &renderer, &draw).unwrap();
     let on_gpu = offscreen.read(&gpu).unwrap();
     let allowed = (f64::from(width * height) * golden::PIXEL_FRACTION_TOLERANCE) as usize;

@@ -210,7 +210,7 @@ fn look_golden_strobe() {
         names: Vec::new(),
     });
     let image = headless.render_strobe(&strobe).unwrap();
-    assert_eq!(headless.stage.ghost_joints().len(), 5 * 31);
+    assert_eq!(headless.figures.ghost_joints().len(), 5 * 31);
     assert_matches_golden("look_strobe_walk_6", &image);
 }
 
@@ -239,7 +239,7 @@ fn overlay_golden_onion_skin() {
     };
     let mut headless = headless(&always("cmu_jumping_jacks_animdraw.bvh"), options, 320, 180);
     let image = render_framed(&mut headless, 30);
-    assert_eq!(headless.stage.ghost_joints().len(), 6 * 31);
+    assert_eq!(headless.figures.ghost_joints().len(), 6 * 31);
     assert_matches_golden("overlay_onion_jumping_jacks_frame30", &image);
 }
 
@@ -258,13 +258,13 @@ fn overlay_golden_trails() {
     headless.camera.yaw = -90f32.to_radians();
     let image = render_framed(&mut headless, 260);
     // Every end effector's trail goes through the point where it is drawn.
-    let stage = &headless.stage;
-    let shown = stage.shown_positions(0);
+    let (stage, figures) = (&headless.stage, &headless.figures);
+    let shown = figures.shown_positions(0);
     let rig = stage.characters[0].evaluator.rig();
     let ends = kinema::stage::end_effectors(rig);
     assert_eq!(ends.len(), 7);
     for &end in &ends {
-        let through = stage
+        let through = figures
             .lines()
             .iter()
             .filter(|v| Vec3::from(v.position) == shown[end])
@@ -278,7 +278,11 @@ fn overlay_golden_trails() {
         );
     }
     // About 240 frames a trail, at 120 fps.
-    assert!(stage.lines().len() > 7 * 2 * 230, "{}", stage.lines().len());
+    assert!(
+        figures.lines().len() > 7 * 2 * 230,
+        "{}",
+        figures.lines().len()
+    );
     assert_matches_golden("overlay_trails_walk_frame260", &image);
 }
 
@@ -508,7 +512,7 @@ fn copies_100_draws_100_characters() {
             path.display()
         );
     }
-    assert_eq!(headless.stage.joint_instance_count(), 100 * 31);
+    assert_eq!(headless.figures.joint_instance_count(), 100 * 31);
 }
 
 #[test]

@@ -15,7 +15,7 @@ use kinema::viewer::settings::Settings;
 /// and of its size from the top left.
 fn figure_on_screen(viewer: &Viewer) -> (f32, egui::Vec2) {
     let points: Vec<egui::Pos2> = viewer
-        .stage
+        .figures
         .shown_positions(0)
         .iter()
         .filter_map(|&p| viewer.project(p))

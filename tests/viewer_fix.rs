@@ -65,7 +65,7 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
         harness.state_mut().clock.playing = false;
         harness.state_mut().clock.seek_frame(frame);
         harness.run_steps(2);
-        harness.state().stage.ghost_bones().len()
+        harness.state().figures.ghost_bones().len()
     };
     assert!(
         ghosts_at(&mut harness, FLIP_FRAME) > 0,

@@ -423,7 +423,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
         (look.bones, look.theme),
         (BoneStyle::Octahedron, Theme::Dark)
     );
-    let joints = harness.state().stage.joint_instance_count();
+    let joints = harness.state().figures.joint_instance_count();
 
     for item in ["Shadows", "Capsules", "Light theme"] {
         harness.get_by_label("Look").click();
@@ -436,7 +436,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     assert!(!look.shadows);
     assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
     // Capsules close each bone with a sphere at both ends, in the joints' draw.
-    assert!(viewer.stage.joint_instance_count() > joints);
+    assert!(viewer.figures.joint_instance_count() > joints);
     let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
@@ -451,7 +451,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert_eq!(draw.bodies.len(), 1);
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);
-    assert_eq!(viewer.stage.bone_instance_count(), 0);
+    assert_eq!(viewer.figures.bone_instance_count(), 0);
 }
 
 #[test]
@@ -1011,7 +1011,7 @@ fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
         harness.state().posing()
     );
     assert_eq!(
-        harness.state().stage.joint_instance_count(),
+        harness.state().figures.joint_instance_count(),
         0,
         "no CPU figures"
     );
@@ -1172,7 +1172,7 @@ fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
     click(&mut harness, "Onion skin");
     let (ghosts, lines) = overlay_counts(harness.state());
     // Three ghosts each side (0.1 s apart), each a copy of the pose's bones and joints.
-    let stage = &harness.state().stage;
+    let stage = &harness.state().figures;
     let pose = stage.bone_instance_count() + stage.joint_instance_count();
     assert_eq!((ghosts, lines), (6 * pose, 0));
     click(&mut harness, "Trails");
@@ -1443,7 +1443,7 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
     // Paused, so that both FK paths are asked for the same moment.
     harness.get_by_label("Pause").click();
     harness.run_steps(2);
-    let cpu_joints = harness.state().stage.joint_instance_count();
+    let cpu_joints = harness.state().figures.joint_instance_count();
     assert_eq!(cpu_joints, 25 * 31, "the CPU builds every copy's joints");
     let shown_on_cpu = harness.state().pose_positions(0).to_vec();
     assert!(!harness.state().posing().on_gpu());
@@ -1456,8 +1456,8 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
     assert!(state.view.fk_on_gpu && state.posing().on_gpu());
     // The GPU draws the figures: the CPU builds no instances, only copy 0's points, for the
     // names, picking and following, and they are the points the CPU drew at this time.
-    assert_eq!(state.stage.joint_instance_count(), 0);
-    assert_eq!(state.stage.bone_instance_count(), 0);
+    assert_eq!(state.figures.joint_instance_count(), 0);
+    assert_eq!(state.figures.bone_instance_count(), 0);
     let shown_for_gpu = state.pose_positions(0);
     assert_eq!(shown_for_gpu.len(), shown_on_cpu.len());
     for (a, b) in shown_for_gpu.iter().zip(&shown_on_cpu) {
@@ -1472,7 +1472,7 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
     let state = harness.state();
     assert!(state.selected.is_some());
     assert!(state.view.fk_on_gpu && state.posing().on_gpu());
-    assert_eq!(state.stage.joint_instance_count(), 0);
+    assert_eq!(state.figures.joint_instance_count(), 0);
     // A GPU that cannot run it: the reason is kept, shown, and the CPU draws.
     harness
         .state_mut()
@@ -1482,7 +1482,7 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
         harness.state().posing().fallback(),
         Some("cannot run: no compute shaders")
     );
-    assert_eq!(harness.state().stage.joint_instance_count(), 25 * 31);
+    assert_eq!(harness.state().figures.joint_instance_count(), 25 * 31);
 }
 
 /// The library's grid drawn as the window draws it with FK on the GPU (`GpuPosing`): tiles
@@ -1529,7 +1529,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     harness.run_steps(2);
     assert!(harness.state().posing().on_gpu());
     // The CPU poses nothing for the tiles.
-    assert_eq!(harness.state().stage.joint_instance_count(), 0);
+    assert_eq!(harness.state().figures.joint_instance_count(), 0);
     let mut posing = GpuPosing::default();
     let pass = posing.pose(&gpu, harness.state_mut()).expect("posed");
     gpu.queue.submit([pass]);

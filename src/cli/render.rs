@@ -180,8 +180,8 @@ fn bench(character: Character, args: &RenderArgs) -> anyhow::Result<ExitCode> {
                 samples.clear();
             }
             if !fk_on_gpu {
-                instances =
-                    headless.stage.bone_instance_count() + headless.stage.joint_instance_count();
+                instances = headless.figures.bone_instance_count()
+                    + headless.figures.joint_instance_count();
             }
             columns.push(medians(&samples));
         }

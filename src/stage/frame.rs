@@ -4,8 +4,8 @@
 
 use glam::Vec3;
 
-use super::Stage;
 use super::look::{BoneStyle, Look};
+use super::{Figures, Stage};
 use crate::camera::OrbitCamera;
 use crate::render::{BodyDraw, BoneMesh, DrawData, GpuInstances, ShadowMap, SphereDetail, View};
 
@@ -95,9 +95,11 @@ pub fn clip_from_world(
     camera.clip_from_world(target.aspect(), stage.scene_radius(copies, camera))
 }
 
-/// The frame of `figures` and the stage's overlays, seen by `camera` in `target`.
+/// The frame `built` holds (the stage's figures as the CPU built them, or only the overlays
+/// around the GPU's) with the `figures` its poser handed over, seen by `camera` in `target`.
 pub fn draw_data<'a>(
     stage: &'a Stage,
+    built: &'a Figures,
     figures: PosedFigures<'a>,
     camera: &OrbitCamera,
     target: FrameTarget,
@@ -107,7 +109,7 @@ pub fn draw_data<'a>(
     let look = settings.look;
     let light_direction = key_light(camera);
     let shadow_map = look.shadows.then(|| {
-        let bounds = stage.shadow_bounds(settings.copies);
+        let bounds = built.shadow_bounds(stage, settings.copies);
         let height = stage.figure_height();
         let margin = Vec3::splat(height * CASTER_MARGIN);
         ShadowMap::fitted(
@@ -121,14 +123,14 @@ pub fn draw_data<'a>(
     (floor.tone, floor.line) = look.floor_colors();
     let (bones, joints, shadows, mut bodies) = match settings.only {
         Some(character) => {
-            let parts = stage.character_parts(character);
+            let parts = built.character_parts(stage, character);
             (parts.bones, parts.joints, parts.shadows, parts.bodies)
         }
         None => (
-            stage.bones().to_vec(),
-            stage.joints().to_vec(),
-            stage.shadows().to_vec(),
-            stage.bodies(),
+            built.bones().to_vec(),
+            built.joints().to_vec(),
+            built.shadows().to_vec(),
+            built.bodies(stage),
         ),
     };
     let gpu_instances = match figures {
@@ -147,9 +149,9 @@ pub fn draw_data<'a>(
     let (ghost_bones, ghost_joints, lines) = match settings.only {
         Some(_) => (Vec::new(), Vec::new(), Vec::new()),
         None => (
-            vec![stage.ghost_bones()],
-            vec![stage.ghost_joints()],
-            vec![stage.lines()],
+            vec![built.ghost_bones()],
+            vec![built.ghost_joints()],
+            vec![built.lines()],
         ),
     };
     DrawData {

@@ -6,7 +6,7 @@ use std::ops::{Range, RangeInclusive};
 
 use glam::Vec3;
 
-use super::{Character, Moment, Stage, StageOptions, ThreadOutput, build_figures};
+use super::{Character, Figures, Moment, Stage, StageOptions, ThreadOutput, build_figures};
 use crate::render::{ContactShadow, MeshInstance};
 
 /// How a set of ghosts is drawn: how opaque, tinted how (a linear RGB colour and how far
@@ -50,7 +50,12 @@ const BEFORE_FIX_MARGIN: usize = 3;
 
 impl Stage {
     /// The motion before the last fix, over the frames it changed: half opaque, tinted red.
-    pub(super) fn append_before_fix(&mut self, seconds: f64, options: &StageOptions) {
+    pub(super) fn append_before_fix(
+        &self,
+        out: &mut Figures,
+        seconds: f64,
+        options: &StageOptions,
+    ) {
         let Some(before) = &self.before_fix else {
             return;
         };
@@ -64,7 +69,7 @@ impl Stage {
             return;
         }
         let floor = self.floor_height();
-        let scratch = &mut self.ghost_scratch;
+        let scratch = &mut out.ghost_scratch;
         let moment = Moment {
             seconds,
             shift: Vec3::ZERO,
@@ -88,25 +93,20 @@ impl Stage {
             tint: Some((Vec3::new(1.0, 0.25, 0.2), 0.6)),
             shadows: false,
         };
-        fade_into(&mut self.ghosts, scratch, look);
-    }
-
-    pub(super) fn clear_ghosts(&mut self) {
-        self.ghosts.bones.clear();
-        self.ghosts.joints.clear();
-        self.ghosts.shadows.clear();
+        fade_into(&mut out.ghosts, scratch, look);
     }
 
     /// Builds `figures` at `moment` and adds them to the ghosts, drawn as `look` says.
     pub(super) fn append_ghosts(
-        &mut self,
+        &self,
+        out: &mut Figures,
         figures: Range<usize>,
         moment: Moment,
         options: &StageOptions,
         look: GhostLook,
     ) {
         let floor = self.floor_height();
-        let scratch = &mut self.ghost_scratch;
+        let scratch = &mut out.ghost_scratch;
         build_figures(
             &self.characters,
             figures,
@@ -116,7 +116,7 @@ impl Stage {
             options,
             scratch,
         );
-        fade_into(&mut self.ghosts, scratch, look);
+        fade_into(&mut out.ghosts, scratch, look);
     }
 }
 

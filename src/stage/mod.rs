@@ -1,5 +1,8 @@
 //! The stage: loaded motions turned into what the renderer draws each frame. Shared by the
-//! viewer and `kinema render`, so both show the same thing.
+//! viewer and `kinema render`, so both show the same thing. The `Stage` is the scene (the
+//! characters and where they stand); a frame is built from it by reference into a `Figures`
+//! value (`built.rs`) the caller keeps from frame to frame and hands to `draw_data`, so
+//! nothing is read from the stage in the order it was built.
 //!
 //! Each motion becomes a `Character`: its evaluator, its up-axis turn, its bone sizes and its
 //! bounds over all frames in display space (Y-up, file units). Several characters stand side
@@ -18,6 +21,7 @@
 
 mod body;
 mod bounds;
+mod built;
 mod character;
 mod figures;
 mod frame;
@@ -31,6 +35,7 @@ mod strobe;
 mod trails;
 
 pub use body::BodyModel;
+pub use built::Figures;
 pub use character::{Character, UpChoice};
 pub use frame::{FrameSettings, FrameTarget, PosedFigures, clip_from_world, draw_data};
 pub use ghosts::BeforeFix;
@@ -46,10 +51,9 @@ use glam::{Vec3, Vec3A};
 use crate::analysis::Bounds;
 use crate::gpu_fk::gpu_data::PointLook;
 use crate::pose::{Pose, Sampling, Wrap};
-use crate::render::{BodyDraw, BodyWorlds, ContactShadow, LineVertex, MeshInstance, SkinMatrix};
+use crate::render::{BodyDraw, ContactShadow, MeshInstance, SkinMatrix};
 use figures::{build_figures, pose_figure};
 use ghosts::GhostLook;
-use trails::TrailBuilder;
 
 /// What to draw besides the pose.
 #[derive(Clone, Debug)]
@@ -154,27 +158,14 @@ pub struct CharacterParts<'a> {
 /// Below this many characters (all copies counted) a second thread costs more than it saves.
 const PARALLEL_MIN_FIGURES: usize = 64;
 
-/// Characters plus the per-frame buffers built from them, reused every frame.
+/// The characters and where they stand: what a frame is built from (`build` and its kin
+/// take it by reference and write into a `Figures` the caller keeps).
 pub struct Stage {
     pub characters: Vec<Character>,
     /// Unique to this stage: what was uploaded for one (`GpuStage`) is not taken for another.
     id: u64,
-    /// Two halves of the crowd, built on two threads; drawn in order, as if one list.
-    per_thread: [ThreadOutput; 2],
-    /// The translucent poses of a strobe or an onion skin.
-    ghosts: ThreadOutput,
     /// The motion a fix replaced, drawn as a ghost over the frames it changed (the viewer).
     pub before_fix: Option<ghosts::BeforeFix>,
-    /// Where ghosts are built before they are faded into `ghosts` (`skeletons_only`).
-    ghost_scratch: ThreadOutput,
-    /// The trails of the last build, and the samples they are kept from.
-    trails: TrailBuilder,
-    /// The first figure the second thread built in the last `build`, and the copies then.
-    split: usize,
-    copies: usize,
-    /// The smallest and largest shift of the poses of the last build (a strobe's sideways
-    /// steps; zero otherwise), for fitting the shadow map around all of them.
-    shift_range: (Vec3, Vec3),
 }
 
 /// Places the characters side by side along X, in order, a quarter of the tallest figure
@@ -209,17 +200,7 @@ impl Stage {
         Stage {
             characters,
             id: crate::unique_id(),
-            per_thread: Default::default(),
-            ghosts: ThreadOutput::default(),
             before_fix: None,
-            ghost_scratch: ThreadOutput {
-                skeletons_only: true,
-                ..ThreadOutput::default()
-            },
-            trails: TrailBuilder::default(),
-            split: 0,
-            copies: 1,
-            shift_range: (Vec3::ZERO, Vec3::ZERO),
         }
     }
 
@@ -270,148 +251,9 @@ impl Stage {
         }
     }
 
-    /// The instances built by the last `build`, in draw order (one slice per thread).
-    pub fn bones(&self) -> [&[MeshInstance]; 2] {
-        [&self.per_thread[0].bones, &self.per_thread[1].bones]
-    }
-
-    pub fn joints(&self) -> [&[MeshInstance]; 2] {
-        [&self.per_thread[0].joints, &self.per_thread[1].joints]
-    }
-
-    /// The instances of `character` alone (a view of one of several files).
-    pub fn character_parts(&self, character: usize) -> CharacterParts<'_> {
-        let mut parts = CharacterParts {
-            bones: Vec::new(),
-            joints: Vec::new(),
-            shadows: Vec::new(),
-            bodies: Vec::new(),
-        };
-        for output in &self.per_thread {
-            let starts = &output.figure_starts;
-            let Some(first) = starts.iter().position(|s| s.character == character) else {
-                continue;
-            };
-            let last = starts[first..]
-                .iter()
-                .position(|s| s.character != character)
-                .map_or(starts.len(), |n| first + n);
-            let end = starts.get(last);
-            let (from, to) = (starts[first], end);
-            parts
-                .bones
-                .push(&output.bones[from.bones..to.map_or(output.bones.len(), |e| e.bones)]);
-            parts
-                .joints
-                .push(&output.joints[from.joints..to.map_or(output.joints.len(), |e| e.joints)]);
-            parts.shadows.push(
-                &output.shadows[from.shadows..to.map_or(output.shadows.len(), |e| e.shadows)],
-            );
-            let bodies = from.bodies..to.map_or(output.bodies.len(), |e| e.bodies);
-            parts.bodies.extend(self.body_draws(output, bodies));
-        }
-        parts
-    }
-
-    /// The bodies the last build drew (every copy of every character drawn as one).
-    pub fn bodies(&self) -> Vec<BodyDraw<'_>> {
-        (self.per_thread.iter())
-            .flat_map(|output| self.body_draws(output, 0..output.bodies.len()))
-            .collect()
-    }
-
-    fn body_draws<'a>(
-        &'a self,
-        output: &'a ThreadOutput,
-        range: std::ops::Range<usize>,
-    ) -> impl Iterator<Item = BodyDraw<'a>> + 'a {
-        range.map(move |index| {
-            let figure = output.bodies[index];
-            let end =
-                (output.bodies.get(index + 1)).map_or(output.worlds.len(), |next| next.first_world);
-            let worlds = BodyWorlds::Listed(&output.worlds[figure.first_world..end]);
-            (self.characters[figure.character].body()).draw(figure.display, worlds, figure.color)
-        })
-    }
-
-    pub fn shadows(&self) -> [&[ContactShadow]; 3] {
-        [
-            &self.ghosts.shadows,
-            &self.per_thread[0].shadows,
-            &self.per_thread[1].shadows,
-        ]
-    }
-
-    /// The translucent poses of a strobe (oldest first) or an onion skin (farthest first).
-    pub fn ghost_bones(&self) -> &[MeshInstance] {
-        &self.ghosts.bones
-    }
-
-    pub fn ghost_joints(&self) -> &[MeshInstance] {
-        &self.ghosts.joints
-    }
-
-    /// The trails of the last build: line segments, vertices in pairs.
-    pub fn lines(&self) -> &[LineVertex] {
-        self.trails.lines()
-    }
-
-    /// Frames the last build evaluated for its trails (the rest were kept from before).
-    pub fn trail_frames_evaluated(&self) -> usize {
-        self.trails.evaluated()
-    }
-
-    /// A box around everything the stage can show over all frames, shifted as the poses of
-    /// the last build were: what the shadow map must cover.
-    pub fn shadow_bounds(&self, copies: usize) -> Bounds {
-        let bounds = self.bounds(copies);
-        Bounds {
-            min: bounds.min + self.shift_range.0,
-            max: bounds.max + self.shift_range.1,
-        }
-    }
-
     /// Which stage this is: a new one for every `Stage::new`.
     pub fn id(&self) -> u64 {
         self.id
-    }
-
-    /// Forgets the figures of the last build, so that a frame drawn from the GPU's figures
-    /// (`GpuStage`) draws no CPU ones beside them.
-    pub fn clear_figures(&mut self) {
-        for output in &mut self.per_thread {
-            output.clear_figures();
-            output.first_copy_positions.clear();
-        }
-        self.clear_ghosts();
-        self.trails.clear();
-        self.shift_range = (Vec3::ZERO, Vec3::ZERO);
-    }
-
-    /// Joint instances built by the last `build` (every copy of every character).
-    pub fn joint_instance_count(&self) -> usize {
-        self.per_thread.iter().map(|w| w.joints.len()).sum()
-    }
-
-    /// Bone instances built by the last `build`.
-    pub fn bone_instance_count(&self) -> usize {
-        self.per_thread.iter().map(|w| w.bones.len()).sum()
-    }
-
-    /// Display-space positions of every point (joints, then End Sites) of copy 0 of
-    /// `character` as the last `build` drew it; empty before the first build.
-    pub fn shown_positions(&self, character: usize) -> &[Vec3] {
-        let figure = character * self.copies;
-        let output = &self.per_thread[usize::from(figure >= self.split)];
-        output
-            .first_copy_positions
-            .get(character)
-            .map_or(&[], Vec::as_slice)
-    }
-
-    /// The first joint instance of the last build (character 0, copy 0, its root).
-    pub fn first_joint(&self) -> Option<&MeshInstance> {
-        self.per_thread.iter().find_map(|w| w.joints.first())
     }
 
     /// The median joint radius of the largest character, for choosing sphere detail.
@@ -446,51 +288,58 @@ impl Stage {
             .fold(0.0, f64::max)
     }
 
-    /// Evaluates every character (and copy) at `seconds` and rebuilds the instance lists,
-    /// splitting a large crowd between two threads.
-    pub fn build(&mut self, seconds: f64, options: &StageOptions) {
-        self.build_moment(
-            Moment {
-                seconds,
-                shift: Vec3::ZERO,
-            },
-            options,
-        );
-        self.build_overlays(seconds, options);
+    /// Evaluates every character (and copy) at `seconds` into `out`'s instance lists,
+    /// splitting a large crowd between two threads, with the overlays around them.
+    pub fn build(&self, seconds: f64, options: &StageOptions, out: &mut Figures) {
+        let moment = Moment {
+            seconds,
+            shift: Vec3::ZERO,
+        };
+        self.build_moment(moment, options, out);
+        self.build_overlays(seconds, options, out);
     }
 
     /// What a frame at `seconds` draws around its figures, wherever they are posed: the
     /// onion skin's ghosts, the ghost of a fix and the trails (`build` calls it; a frame
     /// whose figures GPU FK poses calls it beside `build_shown_positions`).
-    pub fn build_overlays(&mut self, seconds: f64, options: &StageOptions) {
-        self.clear_ghosts();
-        self.shift_range = (Vec3::ZERO, Vec3::ZERO);
+    pub fn build_overlays(&self, seconds: f64, options: &StageOptions, out: &mut Figures) {
+        out.adopt(self);
+        out.clear_ghosts();
+        out.shift_range = (Vec3::ZERO, Vec3::ZERO);
         if let Some(onion) = &options.onion {
-            self.append_onion(onion, seconds, options);
+            self.append_onion(out, onion, seconds, options);
         }
-        self.append_before_fix(seconds, options);
+        self.append_before_fix(out, seconds, options);
         match &options.trails {
             Some(trails) => {
-                let mut builder = std::mem::take(&mut self.trails);
-                builder.build(self, trails, seconds, options);
-                self.trails = builder;
+                let Figures {
+                    trails: builder,
+                    per_thread,
+                    copies,
+                    split,
+                    ..
+                } = out;
+                let shown = |character| built::shown_in(per_thread, *copies, *split, character);
+                builder.build(self, trails, seconds, options, shown);
             }
-            None => self.trails.clear(),
+            None => out.trails.clear(),
         }
     }
 
     /// What a frame drawn by FK on the GPU (`GpuStage`) needs of the CPU: copy 0 of each
     /// character evaluated at `seconds` for `shown_positions` (what the viewer labels, picks
     /// and follows), and no instances: one pose per character, however many copies.
-    pub fn build_shown_positions(&mut self, seconds: f64, options: &StageOptions) {
-        self.clear_figures();
-        self.copies = options.copies.max(1);
-        self.split = self.characters.len() * self.copies;
+    pub fn build_shown_positions(&self, seconds: f64, options: &StageOptions, out: &mut Figures) {
+        out.adopt(self);
+        out.clear();
+        out.copies = options.copies.max(1);
+        out.split = self.characters.len() * out.copies;
+        let copies = out.copies;
         let moment = Moment {
             seconds,
             shift: Vec3::ZERO,
         };
-        let output = &mut self.per_thread[0];
+        let output = &mut out.per_thread[0];
         if output.poses.len() != self.characters.len() {
             output.poses = self
                 .characters
@@ -503,7 +352,7 @@ impl Stage {
             .resize_with(self.characters.len(), Vec::new);
         for (index, character) in self.characters.iter().enumerate() {
             let pose = &mut output.poses[index];
-            let display_from_file = pose_figure(character, 0, self.copies, moment, options, pose);
+            let display_from_file = pose_figure(character, 0, copies, moment, options, pose);
             let shown = &mut output.first_copy_positions[index];
             shown.clear();
             shown.extend(
@@ -538,23 +387,24 @@ impl Stage {
 
     /// Every moment of `strobe` in one frame: the last one opaque, as `build` draws it, the
     /// earlier ones as ghosts, fainter the older they are. Their contact shadows fade alike.
-    pub fn build_strobe(&mut self, strobe: &Strobe, options: &StageOptions) {
+    pub fn build_strobe(&self, strobe: &Strobe, options: &StageOptions, out: &mut Figures) {
         let (seconds, shift) = strobe.last_moment();
         if strobe.times.is_empty() {
-            self.build(seconds, options);
+            self.build(seconds, options, out);
             return;
         }
-        self.build_moment(Moment { seconds, shift }, options);
-        self.build_strobe_ghosts(strobe, options);
+        self.build_moment(Moment { seconds, shift }, options, out);
+        self.build_strobe_ghosts(strobe, options, out);
     }
 
     /// The earlier moments of `strobe` as ghosts, wherever its last moment is posed
     /// (`build_strobe` calls it; with FK on the GPU, that moment is the GPU's at
     /// `Strobe::last_moment`).
-    pub fn build_strobe_ghosts(&mut self, strobe: &Strobe, options: &StageOptions) {
+    pub fn build_strobe_ghosts(&self, strobe: &Strobe, options: &StageOptions, out: &mut Figures) {
+        out.adopt(self);
         let earlier = &strobe.times[..strobe.times.len().saturating_sub(1)];
-        self.clear_ghosts();
-        self.trails.clear();
+        out.clear_ghosts();
+        out.trails.clear();
         let figures = self.characters.len() * options.copies.max(1);
         for (index, &seconds) in earlier.iter().enumerate() {
             let moment = Moment {
@@ -566,10 +416,10 @@ impl Stage {
                 tint: None,
                 shadows: true,
             };
-            self.append_ghosts(0..figures, moment, options, look);
+            self.append_ghosts(out, 0..figures, moment, options, look);
         }
         let shifts = (0..strobe.times.len()).map(|index| strobe.shift(index));
-        self.shift_range = shifts.fold((Vec3::ZERO, Vec3::ZERO), |(low, high), shift| {
+        out.shift_range = shifts.fold((Vec3::ZERO, Vec3::ZERO), |(low, high), shift| {
             (low.min(shift), high.max(shift))
         });
     }
@@ -589,16 +439,17 @@ impl Stage {
         all.unwrap_or_else(|| self.bounds(options.copies))
     }
 
-    fn build_moment(&mut self, moment: Moment, options: &StageOptions) {
+    fn build_moment(&self, moment: Moment, options: &StageOptions, out: &mut Figures) {
+        out.adopt(self);
         let copies = options.copies.max(1);
         let figures = self.characters.len() * copies;
         let floor = self.floor_height();
         let characters = &self.characters;
-        let [first, second] = &mut self.per_thread;
         let parallel = figures >= PARALLEL_MIN_FIGURES
             && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
-        self.copies = copies;
-        self.split = if parallel { figures / 2 } else { figures };
+        out.copies = copies;
+        out.split = if parallel { figures / 2 } else { figures };
+        let [first, second] = &mut out.per_thread;
         if parallel {
             let half = figures / 2;
             std::thread::scope(|scope| {

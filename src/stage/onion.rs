@@ -179,7 +179,13 @@ impl OnionSkin {
 
 impl super::Stage {
     /// Ghosts of copy 0 of every character around `seconds`, after the build's own poses.
-    pub(super) fn append_onion(&mut self, onion: &OnionSkin, seconds: f64, options: &StageOptions) {
+    pub(super) fn append_onion(
+        &self,
+        out: &mut super::Figures,
+        onion: &OnionSkin,
+        seconds: f64,
+        options: &StageOptions,
+    ) {
         let copies = options.copies.max(1);
         for index in 0..self.characters.len() {
             let evaluator = &self.characters[index].evaluator;
@@ -205,7 +211,7 @@ impl super::Stage {
                     tint: Some((ghost.side.tint(options.look.theme), TINT_MIX)),
                     shadows: false,
                 };
-                self.append_ghosts(first_copy..first_copy + 1, moment, options, look);
+                self.append_ghosts(out, first_copy..first_copy + 1, moment, options, look);
             }
         }
     }
@@ -303,7 +309,10 @@ mod tests {
     #[test]
     fn the_stage_draws_tinted_ghosts_of_copy_0_and_none_beyond_a_clamped_start() {
         use crate::stage::StageOptions;
-        let mut stage = super::super::sample_stage();
+        let (stage, mut figures) = (
+            super::super::sample_stage(),
+            super::super::Figures::default(),
+        );
         let joints = stage.characters[0].evaluator.rig().joint_count();
         let options = StageOptions {
             copies: 4,
@@ -311,31 +320,36 @@ mod tests {
             onion: Some(skin(2, 3, Spacing::Frames(5))),
             ..StageOptions::default()
         };
-        stage.build(2.0, &options);
-        assert_eq!(stage.ghost_joints().len(), 5 * joints, "copy 0 only");
+        stage.build(2.0, &options, &mut figures);
+        assert_eq!(figures.ghost_joints().len(), 5 * joints, "copy 0 only");
         assert_eq!(
-            stage.joint_instance_count(),
+            figures.joint_instance_count(),
             4 * joints,
             "the poses stay opaque"
         );
         // Farthest first: an after ghost 3 steps away, warm; the last two are the nearest.
-        let first = stage.ghost_joints()[0].color;
+        let first = figures.ghost_joints()[0].color;
         assert!(first[0] > first[2] && first[3] < 50, "{first:?}");
-        let nearest = stage.ghost_joints()[stage.ghost_joints().len() - 1].color;
+        let nearest = figures.ghost_joints()[figures.ghost_joints().len() - 1].color;
         assert!(nearest[3] > first[3], "nearer is more opaque");
-        let colors: Vec<[u8; 4]> = stage.ghost_bones().iter().map(|b| b.color).collect();
+        let colors: Vec<[u8; 4]> = figures.ghost_bones().iter().map(|b| b.color).collect();
         assert!(
             colors.iter().any(|c| u16::from(c[2]) > 2 * u16::from(c[0])),
             "cool ghosts before"
         );
         assert!(colors.iter().all(|c| c[3] < 255));
         // At a clamped start there is nothing before: the three after ghosts only.
-        stage.build(0.0, &options);
-        assert_eq!(stage.ghost_joints().len(), 3 * joints);
-        assert!(stage.ghost_bones().iter().all(|b| b.color[0] > b.color[2]));
+        stage.build(0.0, &options, &mut figures);
+        assert_eq!(figures.ghost_joints().len(), 3 * joints);
+        assert!(
+            figures
+                .ghost_bones()
+                .iter()
+                .all(|b| b.color[0] > b.color[2])
+        );
         // Off: no ghosts.
-        stage.build(0.0, &StageOptions::default());
-        assert!(stage.ghost_joints().is_empty() && stage.ghost_bones().is_empty());
+        stage.build(0.0, &StageOptions::default(), &mut figures);
+        assert!(figures.ghost_joints().is_empty() && figures.ghost_bones().is_empty());
     }
 
     #[test]

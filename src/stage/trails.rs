@@ -243,12 +243,14 @@ impl TrailBuilder {
     }
 
     /// The trails of `stage`, built at `seconds`, whose copy 0 positions are those shown.
-    pub(super) fn build(
+    /// `shown`: copy 0's points of a character at `seconds` (the trails' present moment).
+    pub(super) fn build<'a>(
         &mut self,
         stage: &Stage,
         trails: &Trails,
         seconds: f64,
         options: &StageOptions,
+        shown: impl Fn(usize) -> &'a [Vec3],
     ) {
         self.clear();
         self.characters
@@ -289,7 +291,7 @@ impl TrailBuilder {
                 reach_frames: trails.seconds / evaluator.frame_time(),
                 colors: [Side::Before.tint(theme), Side::After.tint(theme)],
             };
-            let shown = stage.shown_positions(index);
+            let shown = shown(index);
             let Some(CacheKey { points, .. }) = &samples.key else {
                 continue;
             };
@@ -459,8 +461,8 @@ mod tests {
     }
 
     /// The point of the sample highest at frame 0 (the head's End Site).
-    fn top_point(stage: &Stage) -> usize {
-        let shown = stage.shown_positions(0);
+    fn top_point(figures: &super::super::Figures) -> usize {
+        let shown = figures.shown_positions(0);
         (0..shown.len())
             .max_by(|&a, &b| shown[a].y.total_cmp(&shown[b].y))
             .unwrap()
@@ -468,17 +470,20 @@ mod tests {
 
     #[test]
     fn the_trail_passes_through_the_drawn_point_along_the_poses_of_its_frames() {
-        let mut stage = super::super::sample_stage();
-        stage.build(0.0, &StageOptions::default());
-        let top = top_point(&stage);
+        let (stage, mut figures) = (
+            super::super::sample_stage(),
+            super::super::Figures::default(),
+        );
+        stage.build(0.0, &StageOptions::default(), &mut figures);
+        let top = top_point(&figures);
         let frame_time = stage.characters[0].evaluator.frame_time();
         // Between frames 60 and 61, ±0.5 s (a hair over 15 frames): frames 46 to 75 and the
         // current time, so 30 segments of one polyline.
         let now = 60.4 * frame_time;
         let options = options(Wrap::Clamp, vec![(0, top)], 0.5);
-        stage.build(now, &options);
-        let lines = stage.lines();
-        let drawn = stage.shown_positions(0)[top];
+        stage.build(now, &options, &mut figures);
+        let lines = figures.lines();
+        let drawn = figures.shown_positions(0)[top];
         assert_eq!(lines.len(), 2 * 30, "one segment per frame gap");
         let at = |v: &LineVertex| Vec3::from(v.position);
         for pair in lines.chunks(2).collect::<Vec<_>>().windows(2) {
@@ -526,20 +531,26 @@ mod tests {
 
     #[test]
     fn looping_wraps_the_trail_and_breaks_it_where_the_clip_restarts() {
-        let mut stage = super::super::sample_stage();
+        let (stage, mut figures) = (
+            super::super::sample_stage(),
+            super::super::Figures::default(),
+        );
         let frame_time = stage.characters[0].evaluator.frame_time();
         let now = 3.0 * frame_time;
         // ±15 frames around frame 3: clamped, frames 0 to 18 and the current time in one
         // piece; looped, frames -12 to 18 (the clip's end, then its start) in two.
         for (wrap, segments) in [(Wrap::Clamp, 19), (Wrap::Loop, 30)] {
-            stage.build(now, &options(wrap, vec![(0, 0)], 0.5));
-            assert_eq!(stage.lines().len(), 2 * segments, "{wrap:?}");
+            stage.build(now, &options(wrap, vec![(0, 0)], 0.5), &mut figures);
+            assert_eq!(figures.lines().len(), 2 * segments, "{wrap:?}");
         }
     }
 
     #[test]
     fn samples_are_kept_between_frames_and_match_a_fresh_build() {
-        let mut stage = super::super::sample_stage();
+        let (stage, mut figures) = (
+            super::super::sample_stage(),
+            super::super::Figures::default(),
+        );
         let frame_time = stage.characters[0].evaluator.frame_time();
         let options = StageOptions {
             trails: Some(Trails {
@@ -549,26 +560,29 @@ mod tests {
             }),
             ..StageOptions::default()
         };
-        stage.build(2.0, &options);
+        stage.build(2.0, &options, &mut figures);
         // Frames 31 to 90 (±30 frames and a hair around frame 60).
-        assert_eq!(stage.trail_frames_evaluated(), 60);
-        stage.build(2.0, &options);
+        assert_eq!(figures.trail_frames_evaluated(), 60);
+        stage.build(2.0, &options, &mut figures);
         assert_eq!(
-            stage.trail_frames_evaluated(),
+            figures.trail_frames_evaluated(),
             0,
             "paused: nothing evaluated"
         );
         let later = 2.0 + 1.5 * frame_time;
-        stage.build(later, &options);
-        assert!(stage.trail_frames_evaluated() <= 2);
-        let mut fresh = super::super::sample_stage();
-        fresh.build(later, &options);
-        assert_eq!(stage.lines(), fresh.lines());
+        stage.build(later, &options, &mut figures);
+        assert!(figures.trail_frames_evaluated() <= 2);
+        let (fresh, mut fresh_figures) = (
+            super::super::sample_stage(),
+            super::super::Figures::default(),
+        );
+        fresh.build(later, &options, &mut fresh_figures);
+        assert_eq!(figures.lines(), fresh_figures.lines());
         // Backwards too, and a change of points starts again.
-        stage.build(1.9, &options);
-        fresh.build(1.9, &options);
-        assert_eq!(stage.lines(), fresh.lines());
-        stage.build(1.9, &StageOptions::default());
-        assert!(stage.lines().is_empty(), "trails off: no lines");
+        stage.build(1.9, &options, &mut figures);
+        fresh.build(1.9, &options, &mut fresh_figures);
+        assert_eq!(figures.lines(), fresh_figures.lines());
+        stage.build(1.9, &StageOptions::default(), &mut figures);
+        assert!(figures.lines().is_empty(), "trails off: no lines");
     }
 }

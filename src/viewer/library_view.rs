@@ -273,6 +273,7 @@ fn lay_out(viewer: &mut Viewer) {
     library.shown = shown;
     let was_empty = viewer.stage.characters.is_empty();
     viewer.stage = stage;
+    viewer.figures.clear();
     let (frames, frame_time) = viewer.longest_clip();
     viewer.clock.retime(frames, frame_time);
     viewer.selected = None;

@@ -37,7 +37,7 @@ use crate::motion_file::MotionFile;
 use crate::playback::Clock;
 use crate::pose::TranslationMode;
 use crate::posing::Posing;
-use crate::stage::{BoneStyle, Look, Stage, StageOptions, Theme, UpChoice};
+use crate::stage::{BoneStyle, Figures, Look, Stage, StageOptions, Theme, UpChoice};
 use document::Loading;
 pub use views::{Pane, Shown};
 
@@ -135,6 +135,8 @@ pub struct FrameStats {
 
 pub struct Viewer {
     pub stage: Stage,
+    /// What this frame shows of the stage (`update` builds it; the views draw it).
+    pub figures: Figures,
     pub clock: Clock,
     pub camera: OrbitCamera,
     pub view: ViewToggles,
@@ -186,6 +188,7 @@ impl Viewer {
     pub fn new(files: Vec<MotionFile>, copies: usize) -> Viewer {
         let mut viewer = Viewer {
             stage: Stage::new(Vec::new()),
+            figures: Figures::default(),
             clock: Clock::new(0, 1.0 / 30.0),
             camera: OrbitCamera::default(),
             view: ViewToggles::default(),
@@ -231,6 +234,7 @@ impl Viewer {
             library_view::Library::open(roots, crate::library::load::default_workers(), wake)?;
         self.library = Some(library);
         self.stage = Stage::new(Vec::new());
+        self.figures.clear();
         self.clock.playing = true;
         self.framing = Some(Framing::Figure);
         Ok(())
@@ -277,6 +281,7 @@ impl Viewer {
                 .zip(shown)
                 .all(|(a, b)| a.file.path == b.file.path);
         self.stage = Stage::new(characters);
+        self.figures.clear();
         if self.view.match_sizes {
             self.stage.match_sizes(true);
         }
@@ -419,14 +424,16 @@ impl Viewer {
             // labels, picks and follows (nothing for the library's tiles, picked by cell) and
             // the overlays around them.
             if self.shown() == Shown::LibraryGrid {
-                self.stage.clear_figures();
+                self.figures.clear();
             } else {
                 self.stage
-                    .build_shown_positions(self.clock.time(), &options);
+                    .build_shown_positions(self.clock.time(), &options, &mut self.figures);
             }
-            self.stage.build_overlays(self.clock.time(), &options);
+            self.stage
+                .build_overlays(self.clock.time(), &options, &mut self.figures);
         } else {
-            self.stage.build(self.clock.time(), &options);
+            self.stage
+                .build(self.clock.time(), &options, &mut self.figures);
         }
         let viewport = self.viewport();
         let aspect = (viewport.width() / viewport.height().max(1.0)).max(1e-3);
@@ -451,7 +458,7 @@ impl Viewer {
                     None if whole_clip => self.stage.bounds(self.copies),
                     None => self
                         .stage
-                        .default_framing(self.copies, self.stage.shown_positions(0)),
+                        .default_framing(self.copies, self.figures.shown_positions(0)),
                 };
                 self.camera.fit(&bounds, aspect);
                 self.follow_paused = whole_clip;
@@ -461,7 +468,7 @@ impl Viewer {
         // Following A in compare's two views (B's view is A's moved by B's place).
         let followed = self.two_views().map_or(0, |(a, _)| a);
         if self.follows_root()
-            && let Some(root) = self.stage.shown_positions(followed).first()
+            && let Some(root) = self.figures.shown_positions(followed).first()
         {
             self.camera.target = *root;
         }
@@ -500,13 +507,14 @@ impl Viewer {
     pub fn gpu_fk_failed(&mut self, error: String) {
         self.gpu_fk_error = Some(error);
         let options = self.stage_options();
-        self.stage.build(self.clock.time(), &options);
+        self.stage
+            .build(self.clock.time(), &options, &mut self.figures);
     }
 
     /// Display-space positions of every point of character `index` (its first copy) as
     /// the last `update` drew them: the stage's own, so FK runs once per frame.
     pub fn pose_positions(&self, index: usize) -> &[Vec3] {
-        self.stage.shown_positions(index)
+        self.figures.shown_positions(index)
     }
 
     /// Asks the window for what only it can do (see `Request`).
@@ -549,7 +557,7 @@ impl Viewer {
     pub fn pick(&self, pointer: egui::Pos2) -> Option<(usize, usize)> {
         let mut best: Option<((usize, usize), f32)> = None;
         for document in 0..self.stage.characters.len() {
-            let points = self.stage.shown_positions(document);
+            let points = self.figures.shown_positions(document);
             let joints = self.stage.characters[document]
                 .evaluator
                 .rig()

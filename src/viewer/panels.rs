@@ -507,8 +507,8 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
                 } else {
                     format!(
                         "{} bones + {} joints, FK on the CPU",
-                        viewer.stage.bone_instance_count(),
-                        viewer.stage.joint_instance_count()
+                        viewer.figures.bone_instance_count(),
+                        viewer.figures.joint_instance_count()
                     )
                 };
                 ui.label(

@@ -156,6 +156,7 @@ impl Viewer {
         };
         let draw = draw_data(
             &self.stage,
+            &self.figures,
             figures,
             &self.pane_camera(pane),
             FrameTarget::whole(size.0, size.1),
