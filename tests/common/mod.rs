@@ -167,3 +167,47 @@ pub fn with_values(bvh: &kinema_bvh::Bvh, edit: impl FnOnce(&mut [f32], usize)) 
     )
     .unwrap()
 }
+
+/// `kinema ARGS`, which must succeed (else its stderr is the failure).
+pub fn kinema_ok(args: &[&str]) -> std::process::Output {
+    let output = kinema(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// Runs kinema with `args` (a `render` writing `out`) and reads the PNG it wrote.
+pub fn render_png(args: &[&str], out: &std::path::Path) -> kinema::render::offscreen::Image {
+    let output = kinema(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    golden::load_png(out).unwrap()
+}
+
+/// The vendored files (all of them, valid and broken), in nested folders.
+pub fn vendored_library(name: &str) -> std::path::PathBuf {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let vendored = kinema_testkit::vendored_dir();
+    // The .bvh files by name, dealt into three folders in turn: the same folders whatever
+    // else tests/data holds and whatever order the file system lists it in.
+    let mut files: Vec<std::path::PathBuf> = [vendored.clone(), vendored.join("malformed")]
+        .iter()
+        .flat_map(|folder| std::fs::read_dir(folder).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "bvh"))
+        .collect();
+    files.sort_by_key(|path| path.file_name().map(|name| name.to_owned()));
+    for (i, source) in files.iter().enumerate() {
+        let folder = dir.join(format!("part{}", i % 3));
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::copy(source, folder.join(source.file_name().unwrap())).unwrap();
+    }
+    dir
+}

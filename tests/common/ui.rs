@@ -6,6 +6,7 @@
 use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::stage::PosedFigures;
 use kinema::viewer::scene_view::SceneView;
@@ -166,7 +167,6 @@ pub fn run_export(
     harness: &mut Harness<'static, Viewer>,
     settings: kinema::viewer::export_dialog::ExportSettings,
 ) -> String {
-    use egui_kittest::kittest::Queryable;
     harness.get_by_label("Export…").click();
     harness.run_steps(2);
     harness.state_mut().export_settings = settings;
@@ -185,4 +185,122 @@ pub fn run_export(
         std::thread::sleep(Duration::from_millis(50));
     }
     harness.state().notice.clone().unwrap_or_default()
+}
+
+/// A press and release of the primary button at `at`, as a mouse click.
+pub fn click_at(harness: &mut Harness<'static, Viewer>, at: egui::Pos2) {
+    harness.hover_at(at);
+    harness.drag_at(at);
+    harness.run_steps(1);
+    harness.drop_at(at);
+    harness.run_steps(2);
+}
+
+/// A viewer of these vendored corpus files, side by side on one timeline.
+pub fn open_together(files: &[&str]) -> Viewer {
+    let load = |file: &&str| {
+        let path = super::file(&format!("corpus/{file}")).unwrap();
+        let bvh = kinema_bvh::load(&path).unwrap();
+        MotionFile::new(Some(path), (*file).to_owned(), bvh)
+    };
+    Viewer::new(files.iter().map(load).collect(), 1)
+}
+
+/// Selects `joint` by clicking it in the tree; returns the curves panel's plot rectangles.
+pub fn select_in_tree(harness: &mut Harness<'static, Viewer>, joint: &str) -> Vec<egui::Rect> {
+    harness.get_by_label(joint).click();
+    harness.run_steps(3);
+    harness.state().curves.plot_rects.clone()
+}
+
+/// A pointer press, move and release with `button` from `from` to `to`, as a mouse does.
+pub fn drag_with(
+    harness: &mut Harness<'static, Viewer>,
+    button: egui::PointerButton,
+    from: egui::Pos2,
+    to: egui::Pos2,
+) {
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    harness.event(egui::Event::PointerMoved(from));
+    harness.event(press(from, true));
+    harness.run_steps(1);
+    for step in 1..=4 {
+        harness.event(egui::Event::PointerMoved(from.lerp(to, step as f32 / 4.0)));
+        harness.run_steps(1);
+    }
+    harness.event(press(to, false));
+    harness.run_steps(2);
+}
+
+/// The viewer's views (the 3D view, and compare's second one) drawn with the stage's CPU
+/// figures, then with FK on the GPU as the window poses them (`GpuPosing`): the same pictures
+/// within the golden tolerance. FK on the GPU is off again after.
+pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
+    use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{AdapterPreference, DrawData, Gpu, SceneRenderer};
+    use kinema::viewer::gpu_posing::GpuPosing;
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    let render = |(draw, size): (DrawData<'_>, (u32, u32))| -> Image {
+        let mut offscreen = Offscreen::new(&gpu, &renderer, size.0, size.1);
+        offscreen.draw(&gpu, &renderer, &draw).unwrap();
+        offscreen.read(&gpu).unwrap()
+    };
+    let views = |viewer: &Viewer, posing: Option<&GpuPosing>| -> Vec<Image> {
+        (0..viewer.panes().len())
+            .map(|pane| {
+                let figures = posing.map_or(PosedFigures::Cpu, |p| p.posed(viewer, pane));
+                render(viewer.pane_draw_data(pane, figures, 1.0))
+            })
+            .collect()
+    };
+    let on_cpu = views(harness.state(), None);
+    harness.state_mut().view.fk_on_gpu = true;
+    harness.run_steps(2);
+    assert!(
+        harness.state().posing().on_gpu(),
+        "{}",
+        harness.state().posing()
+    );
+    assert_eq!(
+        harness.state().figures.joint_instance_count(),
+        0,
+        "no CPU figures"
+    );
+    let mut posing = GpuPosing::default();
+    let pass = posing.pose(&gpu, harness.state_mut()).expect("posed");
+    gpu.queue.submit([pass]);
+    let on_gpu = views(harness.state(), Some(&posing));
+    assert_eq!(on_cpu.len(), on_gpu.len());
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (view, (cpu, gpu)) in on_cpu.iter().zip(&on_gpu).enumerate() {
+        let pixels = f64::from(cpu.width * cpu.height);
+        let allowed = (pixels * super::golden::PIXEL_FRACTION_TOLERANCE) as usize;
+        let differing = super::golden::differing_pixels(&cpu.pixels, &gpu.pixels);
+        cpu.save_png(&out.join(format!("{name}-{view}-cpu.png")))
+            .unwrap();
+        gpu.save_png(&out.join(format!("{name}-{view}-gpu.png")))
+            .unwrap();
+        assert!(
+            differing <= allowed,
+            "{name}, view {view}: the GPU's differs from the CPU's in {differing} pixels (at most {allowed})"
+        );
+    }
+    harness.state_mut().view.fk_on_gpu = false;
+    harness.run_steps(2);
+}
+
+/// Ghost instances and line vertices in the 3D view's draw data.
+pub fn overlay_counts(viewer: &Viewer) -> (usize, usize) {
+    let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
+    let ghosts = draw.ghost_bones.iter().chain(&draw.ghost_joints);
+    (
+        ghosts.map(|part| part.len()).sum(),
+        draw.lines.iter().map(|part| part.len()).sum(),
+    )
 }
