@@ -186,8 +186,8 @@ impl Headless {
 
     /// GPU FK's part of `pose`; the error is worded to follow "FK on the GPU".
     fn pose_on_gpu(&mut self, moments: Moments<'_>) -> Result<wgpu::CommandEncoder, String> {
-        // The CPU's part: no figures, but copy 0's points (for labels) and the stage's look
-        // and copies for the frame, then the overlays around the GPU's figures.
+        // The CPU's part: no figures, but copy 0's points (for labels, shifted as the GPU's
+        // moment is), then the overlays around the GPU's figures.
         let (seconds, shift) = match moments {
             Moments::At(seconds) => {
                 self.stage
@@ -198,8 +198,9 @@ impl Headless {
             }
             Moments::Strobe(strobe) => {
                 let (seconds, shift) = strobe.last_moment();
-                self.stage
-                    .build_shown_positions(seconds, &self.options, &mut self.figures);
+                let options = &self.options;
+                let figures = &mut self.figures;
+                (self.stage).build_shown_positions_shifted(seconds, shift, options, figures);
                 self.stage
                     .build_strobe_ghosts(strobe, &self.options, &mut self.figures);
                 (seconds, shift)

@@ -190,6 +190,11 @@ fn bench(mut headless: Headless, clips: usize) -> anyhow::Result<ExitCode> {
                 samples.push(timing);
             }
         }
+        if fk_on_gpu && let Some(reason) = headless.posing().fallback() {
+            // The CPU posed these frames: they are not the GPU's row.
+            println!("GPU FK {reason}");
+            continue;
+        }
         let name = if fk_on_gpu { "GPU" } else { "CPU" };
         if let Some(values) = super::render_args::medians(&samples) {
             println!(

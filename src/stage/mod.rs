@@ -330,15 +330,24 @@ impl Stage {
     /// character evaluated at `seconds` for `shown_positions` (what the viewer labels, picks
     /// and follows), and no instances: one pose per character, however many copies.
     pub fn build_shown_positions(&self, seconds: f64, options: &StageOptions, out: &mut Figures) {
+        self.build_shown_positions_shifted(seconds, Vec3::ZERO, options, out);
+    }
+
+    /// The same for a moment standing `shift` off its place (a strobe's last, as
+    /// `build_strobe` shifts it).
+    pub fn build_shown_positions_shifted(
+        &self,
+        seconds: f64,
+        shift: Vec3,
+        options: &StageOptions,
+        out: &mut Figures,
+    ) {
         out.adopt(self);
         out.clear();
         out.copies = options.copies.max(1);
         out.split = self.characters.len() * out.copies;
         let copies = out.copies;
-        let moment = Moment {
-            seconds,
-            shift: Vec3::ZERO,
-        };
+        let moment = Moment { seconds, shift };
         let output = &mut out.per_thread[0];
         if output.poses.len() != self.characters.len() {
             output.poses = self
