@@ -34,6 +34,9 @@ enum Poser<'a> {
         motion: GpuMotion,
         skeleton: SkeletonId,
         frames_per_chunk: usize,
+        /// What the CPU poses from if GPU FK fails while it runs (`kinema::posing`'s
+        /// policy: the CPU, with a warning saying why).
+        fallback: (&'a Rig, &'a Motion, TranslationMode),
     },
 }
 
@@ -59,7 +62,7 @@ impl<'a> PointSource<'a> {
     }
 
     /// The motion uploaded to the GPU the rest of Kinema draws with (hardware first).
-    pub fn gpu(rig: &Rig, motion: &Motion, mode: TranslationMode) -> anyhow::Result<Self> {
+    pub fn gpu(rig: &'a Rig, motion: &'a Motion, mode: TranslationMode) -> anyhow::Result<Self> {
         let gpu = Gpu::headless(AdapterPreference::Hardware).context("--fk gpu needs a GPU")?;
         log::info!("GPU FK on {}", gpu.describe());
         let mut tables = MotionTables::new();
@@ -67,6 +70,7 @@ impl<'a> PointSource<'a> {
         let skeleton = tables
             .add_skeleton(rig, mode, slot)
             .context("uploading the skeleton")?;
+        let fallback = (rig, motion, mode);
         let motion = GpuMotion::upload(&gpu, &tables).context("uploading the motion")?;
         let pipeline = FkPipeline::new(&gpu).context("--fk gpu cannot run here; --fk cpu can")?;
         let bytes_per_frame = rig.point_count().max(1) * size_of::<gpu_fk::WorldTransform>();
@@ -77,6 +81,7 @@ impl<'a> PointSource<'a> {
                 motion,
                 skeleton,
                 frames_per_chunk: (GPU_CHUNK_BYTES / bytes_per_frame).max(1),
+                fallback,
             },
             turn: None,
         })
@@ -113,6 +118,7 @@ impl<'a> PointSource<'a> {
                 pipeline,
                 motion,
                 skeleton,
+                fallback: (rig, cpu_motion, mode),
                 ..
             } => {
                 let characters: Vec<CharacterAt> = frames
@@ -122,8 +128,23 @@ impl<'a> PointSource<'a> {
                         at: FramePosition::on_frame(frame),
                     })
                     .collect();
-                let evaluated = gpu_fk::evaluate(gpu, pipeline, motion, &characters)
-                    .context("GPU forward kinematics")?;
+                // A lost device is not asked (wgpu's buffer helpers panic on one).
+                let evaluated = match gpu.is_lost() {
+                    true => Err(anyhow::anyhow!("the GPU device was lost")),
+                    false => gpu_fk::evaluate(gpu, pipeline, motion, &characters)
+                        .context("GPU forward kinematics"),
+                };
+                let evaluated = match evaluated {
+                    Ok(evaluated) => evaluated,
+                    Err(error) => {
+                        log::warn!("FK on the GPU failed: {error:#}; the CPU poses instead");
+                        *self = PointSource {
+                            turn: self.turn,
+                            ..PointSource::cpu(rig, cpu_motion, *mode)
+                        };
+                        return self.positions(frames, positions);
+                    }
+                };
                 for character in 0..evaluated.character_count() {
                     positions.extend(
                         evaluated
@@ -140,5 +161,48 @@ impl<'a> PointSource<'a> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gpu_that_fails_while_it_runs_leaves_the_cpu_posing_the_same_points() {
+        let bvh = kinema_bvh::parse(include_bytes!("../../assets/sample/jumping_jacks.bvh"))
+            .expect("the sample parses");
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        let mode = TranslationMode::Auto;
+        let Ok(mut gpu_source) = PointSource::gpu(&rig, bvh.motion(), mode) else {
+            eprintln!("skipped: no adapter runs GPU FK here");
+            return;
+        };
+        let frames = [0, 40, 99];
+        let (mut on_gpu, mut on_cpu, mut after_loss) = (Vec::new(), Vec::new(), Vec::new());
+        gpu_source.positions(&frames, &mut on_gpu).unwrap();
+        PointSource::cpu(&rig, bvh.motion(), mode)
+            .positions(&frames, &mut on_cpu)
+            .unwrap();
+        // The device goes (a reset driver, a removed GPU): the next chunk is the CPU's.
+        if let Poser::Gpu { gpu, .. } = &gpu_source.poser {
+            gpu.device.destroy();
+            let _ = gpu.device.poll(wgpu::PollType::Poll);
+            assert!(gpu.is_lost());
+        }
+        gpu_source.positions(&frames, &mut after_loss).unwrap();
+        assert!(
+            matches!(gpu_source.poser, Poser::Cpu { .. }),
+            "the CPU poses now"
+        );
+        assert_eq!(after_loss, on_cpu);
+        // And before the loss the GPU's were the same points, to FK's tolerance (1e-5 of the
+        // figure's height).
+        let (low, high) =
+            (on_cpu.iter()).fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+        assert_eq!(on_gpu.len(), on_cpu.len());
+        for (gpu, cpu) in on_gpu.iter().zip(&on_cpu) {
+            assert!(gpu.distance(*cpu) < 1e-5 * (high - low), "{gpu} vs {cpu}");
+        }
     }
 }
