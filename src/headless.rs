@@ -168,7 +168,7 @@ impl Headless {
             match self.pose_on_gpu(moments) {
                 Ok(encoder) => return Some(encoder),
                 Err(failure) => {
-                    log::warn!("FK on the GPU {failure}; the CPU poses instead");
+                    log::warn!("{}", Posing::CpuInstead(failure.clone()));
                     self.gpu_fk_failure = Some(failure);
                     self.gpu_stage = None;
                 }

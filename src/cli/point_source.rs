@@ -9,6 +9,7 @@ use kinema_bvh::Motion;
 
 use crate::gpu_fk::{self, CharacterAt, FkPipeline, GpuMotion, MotionTables, SkeletonId};
 use crate::pose::{FramePosition, Pose, Rig, TranslationMode};
+use crate::posing::Posing;
 use crate::render::{AdapterPreference, Gpu};
 
 /// Output read back per GPU dispatch: big enough that dispatches are few, small enough that
@@ -128,16 +129,10 @@ impl<'a> PointSource<'a> {
                         at: FramePosition::on_frame(frame),
                     })
                     .collect();
-                // A lost device is not asked (wgpu's buffer helpers panic on one).
-                let evaluated = match gpu.is_lost() {
-                    true => Err(anyhow::anyhow!("the GPU device was lost")),
-                    false => gpu_fk::evaluate(gpu, pipeline, motion, &characters)
-                        .context("GPU forward kinematics"),
-                };
-                let evaluated = match evaluated {
+                let evaluated = match gpu_fk::evaluate(gpu, pipeline, motion, &characters) {
                     Ok(evaluated) => evaluated,
                     Err(error) => {
-                        log::warn!("FK on the GPU failed: {error:#}; the CPU poses instead");
+                        log::warn!("{}", Posing::CpuInstead(format!("failed: {error}")));
                         *self = PointSource {
                             turn: self.turn,
                             ..PointSource::cpu(rig, cpu_motion, *mode)

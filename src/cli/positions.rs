@@ -65,8 +65,8 @@ pub fn run(
     let mut source = match gpu {
         Some(Ok(source)) if posing.on_gpu() => source,
         _ => {
-            if let Some(reason) = posing.fallback() {
-                log::warn!("FK on the GPU {reason}; the CPU poses instead");
+            if posing.fallback().is_some() {
+                log::warn!("{posing}");
             }
             PointSource::cpu(&rig, bvh.motion(), mode)
         }

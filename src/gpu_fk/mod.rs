@@ -67,4 +67,6 @@ pub enum GpuFkError {
     Map(String),
     #[error("the GPU reported an error: {0}")]
     Device(String),
+    #[error("the GPU device was lost")]
+    DeviceLost,
 }

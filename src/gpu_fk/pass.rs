@@ -118,6 +118,10 @@ pub fn evaluate(
     motion: &GpuMotion,
     characters: &[CharacterAt],
 ) -> Result<Evaluated, GpuFkError> {
+    // A lost device is not asked: wgpu's buffer helpers panic on one.
+    if gpu.is_lost() {
+        return Err(GpuFkError::DeviceLost);
+    }
     let mut starts = Vec::with_capacity(characters.len() + 1);
     let mut rows = Vec::with_capacity(characters.len());
     let mut total_points = 0usize;

@@ -234,6 +234,10 @@ impl GpuStage {
             only,
             view,
         } = *frame;
+        // As `gpu_fk::evaluate`: nothing is uploaded to a lost device.
+        if gpu.is_lost() {
+            return Err(GpuFkError::DeviceLost);
+        }
         if let Err(error) = self.sync(gpu, stage) {
             // Half-synced: start again from nothing next time.
             self.synced.clear();
