@@ -176,11 +176,6 @@ impl Figures {
         shown_in(&self.per_thread, self.copies, self.split, character)
     }
 
-    /// The first joint instance of the last build (character 0, copy 0, its root).
-    pub fn first_joint(&self) -> Option<&MeshInstance> {
-        self.per_thread.iter().find_map(|w| w.joints.first())
-    }
-
     /// Forgets the ghosts (a strobe's, an onion skin's, a fix's).
     pub(super) fn clear_ghosts(&mut self) {
         self.ghosts.bones.clear();

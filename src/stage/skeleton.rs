@@ -175,8 +175,7 @@ pub fn append_instances(
     );
     let positions = &scratch[..];
     let looks = &draw.looks[..positions.len().min(draw.looks.len())];
-    // Joints first: a figure's first joint instance is its root (`Stage::first_joint`);
-    // capsule ends follow.
+    // Joints first, the root's first; capsule ends follow.
     if draw.show_joints {
         for (look, &position) in looks.iter().zip(positions).take(draw.joint_count) {
             let color = look.joint_color.to_le_bytes();
