@@ -664,3 +664,48 @@ fn golden_tolerances_are_the_stated_ones() {
         1
     );
 }
+
+#[test]
+fn the_pipeline_cache_is_kept_on_disk_and_read_back() {
+    use kinema::render::pipeline_cache::DiskPipelineCache;
+    use kinema::render::{Gpu, SceneRenderer};
+    let dir = kinema_testkit::temp_scratch("pipeline-cache");
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let kept = DiskPipelineCache::open(&gpu, &dir).expect("Vulkan (lavapipe) has pipeline caches");
+    let renderer = |kept: &DiskPipelineCache| {
+        SceneRenderer::with_cache(
+            &gpu.device,
+            Some(&kept.cache),
+            kinema::render::offscreen::OFFSCREEN_FORMAT,
+            4,
+        )
+    };
+    let _first = renderer(&kept);
+    kept.save().unwrap();
+    let file = std::fs::read(kept.path()).unwrap();
+    assert!(file.starts_with(b"KINPC001"), "written with its header");
+    assert!(
+        kept.path()
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .starts_with("wgpu_pipeline_cache_vulkan"),
+        "named after the adapter: {}",
+        kept.path().display()
+    );
+    // The next launch reads it back and makes its pipelines through it.
+    let again = DiskPipelineCache::open(&gpu, &dir).unwrap();
+    let _second = renderer(&again);
+    again.save().unwrap();
+    // A damaged file is passed over (an empty cache), and replaced by a whole one.
+    std::fs::write(kept.path(), &file[..file.len() / 2]).unwrap();
+    let fresh = DiskPipelineCache::open(&gpu, &dir).unwrap();
+    let _third = renderer(&fresh);
+    fresh.save().unwrap();
+    assert!(std::fs::read(fresh.path()).unwrap().len() >= 24);
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    assert_eq!(gpu.take_error(), None);
+    eprintln!("pipeline cache file: {} bytes", file.len());
+}

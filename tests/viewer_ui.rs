@@ -518,3 +518,60 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         "only the finished GIF, no temporary file"
     );
 }
+
+#[test]
+fn on_a_software_adapter_the_first_frames_are_quick_then_the_view_has_its_msaa() {
+    use kinema::render::{AdapterPreference, Gpu};
+    use kinema::viewer::scene_view::SceneView;
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    assert_eq!(
+        gpu.adapter.get_info().device_type,
+        wgpu::DeviceType::Cpu,
+        "the tests run on lavapipe"
+    );
+    let viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    let mut egui_renderer = egui_wgpu::Renderer::new(
+        &gpu.device,
+        wgpu::TextureFormat::Rgba8Unorm,
+        egui_wgpu::RendererOptions::default(),
+    );
+    let mut scene = SceneView::quick_to_start(&gpu.device, &gpu.adapter, 4, None);
+    let mut paint = |scene: &mut SceneView| {
+        let (draw, _) = viewer.pane_draw_data_sized(0, PosedFigures::Cpu, (160, 120));
+        assert!(draw.shadow_map.is_some(), "the viewer asks for shadows");
+        let commands = scene.paint(
+            &gpu.device,
+            &gpu.queue,
+            &mut egui_renderer,
+            (160, 120),
+            &draw,
+        );
+        gpu.queue.submit([commands]);
+    };
+    assert!(scene.is_quick());
+    assert_eq!(
+        scene.renderer().sample_count(),
+        1,
+        "the first frame: 1 sample"
+    );
+    paint(&mut scene);
+    let first_texture = scene.texture_id().expect("registered with egui");
+    // The second frame starts the MSAA renderer's build; it draws quickly meanwhile.
+    paint(&mut scene);
+    scene.finish_starting(&gpu.device);
+    assert!(!scene.is_quick());
+    assert_eq!(scene.renderer().sample_count(), 4);
+    paint(&mut scene);
+    assert_eq!(
+        scene.texture_id(),
+        Some(first_texture),
+        "egui shows the same texture id, now of the MSAA renderer's image"
+    );
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    assert_eq!(gpu.take_error(), None, "no GPU error on the way");
+    // A GPU that compiles at creation draws the full look from the first frame.
+    let direct = SceneView::new(&gpu.device, 4);
+    assert!(!direct.is_quick());
+}

@@ -108,7 +108,8 @@ fn latest_frame(kinema: &Kinema, timeout: Duration) -> Option<usize> {
 }
 
 /// Starts `kinema ARGS` on `display`, reporting its frames; `config`: a settings folder of
-/// its own (else the user's).
+/// its own (else the user's), with its caches in `config/cache` (else in one folder the
+/// window tests share, never the user's).
 fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::Path>) -> Kinema {
     let mut command = Command::new(env!("CARGO_BIN_EXE_kinema"));
     command
@@ -121,9 +122,15 @@ fn launch(display: &str, args: &[&std::ffi::OsStr], config: Option<&std::path::P
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped());
-    if let Some(config) = config {
-        command.env("XDG_CONFIG_HOME", config);
-    }
+    match config {
+        Some(config) => command
+            .env("XDG_CONFIG_HOME", config)
+            .env("XDG_CACHE_HOME", config.join("cache")),
+        None => command.env(
+            "XDG_CACHE_HOME",
+            std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("window-cache"),
+        ),
+    };
     let mut process = command.spawn().unwrap();
     let stderr = process.stderr.take().unwrap();
     let (sender, frames) = mpsc::channel();
@@ -327,5 +334,15 @@ fn a_clean_launch_prints_nothing() {
     assert!(
         said.is_empty(),
         "a launch with nothing wrong prints nothing at the default log level, but: {said:#?}"
+    );
+    // Once the view drew with all its pipelines, they were kept for the next launch.
+    let kept = config.join("cache/kinema");
+    let names = kinema_testkit::file_names(&kept);
+    assert!(
+        names
+            .iter()
+            .any(|name| name.starts_with("wgpu_pipeline_cache_vulkan")),
+        "the pipeline cache in {}: {names:?}",
+        kept.display()
     );
 }

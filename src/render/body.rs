@@ -29,6 +29,7 @@ pub(super) struct BodyPipelines {
 impl BodyPipelines {
     pub(super) fn new(
         device: &wgpu::Device,
+        cache: Option<&wgpu::PipelineCache>,
         scene_layout: &wgpu::BindGroupLayout,
         shadow_pass: &ShadowPass,
         sample_count: u32,
@@ -67,6 +68,7 @@ impl BodyPipelines {
         });
         let pipeline = scene_pipeline(
             device,
+            cache,
             &layout,
             sample_count,
             PipelineSpec {
@@ -86,8 +88,14 @@ impl BodyPipelines {
             bind_group_layouts: &[Some(scene_layout), None, Some(&skin_layout)],
             immediate_size: 0,
         });
-        let shadow_pipeline =
-            caster_pipeline(device, &shadow_layout, &module, "vs_body_shadow", &buffers);
+        let shadow_pipeline = caster_pipeline(
+            device,
+            cache,
+            &shadow_layout,
+            &module,
+            "vs_body_shadow",
+            &buffers,
+        );
         BodyPipelines {
             skin_layout,
             pipeline,

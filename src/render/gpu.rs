@@ -13,6 +13,8 @@ use std::sync::{Arc, Mutex};
 pub enum GpuError {
     #[error("{0}")]
     NoAdapter(NoAdapter),
+    #[error("cannot draw into the window: {0}")]
+    Surface(#[from] wgpu::CreateSurfaceError),
     #[error("the GPU adapter `{adapter}` refused a device: {source}")]
     Device {
         adapter: String,
@@ -50,6 +52,31 @@ impl fmt::Display for NoAdapter {
     }
 }
 
+/// Runs `attempt` with the backends `WGPU_BACKEND` names or, without it, with Vulkan, Metal
+/// and DX12, and with OpenGL only where they offer no adapter: creating a GL instance wakes
+/// EGL and its display-server probing and loads a second driver (Mesa's GL one, tens of
+/// milliseconds of a launch) for nothing when another backend works.
+pub fn in_backend_order<T>(
+    mut attempt: impl FnMut(wgpu::Backends) -> Result<T, GpuError>,
+) -> Result<T, GpuError> {
+    if let Some(backends) = wgpu::Backends::from_env() {
+        return attempt(backends);
+    }
+    match attempt(wgpu::Backends::PRIMARY) {
+        Err(GpuError::NoAdapter(primary)) => {
+            attempt(wgpu::Backends::GL).map_err(|error| match error {
+                GpuError::NoAdapter(mut gl) => {
+                    gl.backends |= primary.backends;
+                    gl.rejected.extend(primary.rejected);
+                    GpuError::NoAdapter(gl)
+                }
+                other => other,
+            })
+        }
+        other => other,
+    }
+}
+
 /// Which adapter to prefer when several qualify.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum AdapterPreference {
@@ -80,38 +107,11 @@ impl Gpu {
     /// Metal or DX12 are tried first and OpenGL only if they offer nothing: creating a GL
     /// instance wakes EGL and its display-server probing for no reason.
     pub fn headless(preference: AdapterPreference) -> Result<Gpu, GpuError> {
-        let instance_for = |backends: wgpu::Backends| {
+        in_backend_order(|backends| {
             let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
             descriptor.backends = backends;
-            wgpu::Instance::new(descriptor)
-        };
-        match wgpu::Backends::from_env() {
-            Some(backends) => {
-                Gpu::with_instance(instance_for(backends), backends, None, preference)
-            }
-            None => match Gpu::with_instance(
-                instance_for(wgpu::Backends::PRIMARY),
-                wgpu::Backends::PRIMARY,
-                None,
-                preference,
-            ) {
-                Err(GpuError::NoAdapter(primary)) => Gpu::with_instance(
-                    instance_for(wgpu::Backends::GL),
-                    wgpu::Backends::GL,
-                    None,
-                    preference,
-                )
-                .map_err(|error| match error {
-                    GpuError::NoAdapter(mut gl) => {
-                        gl.backends |= primary.backends;
-                        gl.rejected.extend(primary.rejected);
-                        GpuError::NoAdapter(gl)
-                    }
-                    other => other,
-                }),
-                other => other,
-            },
-        }
+            Gpu::with_instance(wgpu::Instance::new(descriptor), backends, None, preference)
+        })
     }
 
     /// A context from `instance` (created for `backends`) whose adapter can present to
@@ -151,7 +151,8 @@ impl Gpu {
         };
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("kinema"),
-            required_features: wgpu::Features::empty(),
+            // A pipeline cache where the backend has one (`pipeline_cache`).
+            required_features: adapter.features() & wgpu::Features::PIPELINE_CACHE,
             // The adapter's own limits, so big crowds can use big buffers where allowed.
             required_limits: adapter.limits(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),

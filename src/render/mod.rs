@@ -12,6 +12,7 @@ pub mod gpu;
 pub mod gpu_data;
 pub mod mesh;
 pub mod offscreen;
+pub mod pipeline_cache;
 mod pipelines;
 pub mod scene;
 pub mod shadow;

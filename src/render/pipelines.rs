@@ -34,9 +34,11 @@ pub(super) struct PipelineSpec<'a> {
     pub target: Option<wgpu::ColorTargetState>,
 }
 
-/// A pipeline of `layout`, drawing at `sample_count` samples, depth-tested.
+/// A pipeline of `layout`, drawing at `sample_count` samples, depth-tested; made through
+/// `cache` where there is one (`pipeline_cache`).
 pub(super) fn scene_pipeline(
     device: &wgpu::Device,
+    cache: Option<&wgpu::PipelineCache>,
     layout: &wgpu::PipelineLayout,
     sample_count: u32,
     spec: PipelineSpec,
@@ -64,7 +66,7 @@ pub(super) fn scene_pipeline(
             targets: &[spec.target],
         }),
         multiview_mask: None,
-        cache: None,
+        cache,
     })
 }
 

@@ -86,6 +86,16 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> SceneRenderer {
+        SceneRenderer::with_cache(device, None, color_format, sample_count)
+    }
+
+    /// As `new`, its pipelines made through `cache` (`pipeline_cache::DiskPipelineCache`).
+    pub fn with_cache(
+        device: &wgpu::Device,
+        cache: Option<&wgpu::PipelineCache>,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> SceneRenderer {
         let scene_layout = scene_layout(device);
         let shader = |label, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -98,7 +108,13 @@ impl SceneRenderer {
             Some(Vertex::buffer_layout()),
             Some(MeshInstance::buffer_layout()),
         ];
-        let shadow_pass = ShadowPass::new(device, &scene_layout, &skeleton_shader, &mesh_buffers);
+        let shadow_pass = ShadowPass::new(
+            device,
+            cache,
+            &scene_layout,
+            &skeleton_shader,
+            &mesh_buffers,
+        );
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
             bind_group_layouts: &[Some(&scene_layout), Some(shadow_pass.layout())],
@@ -127,7 +143,7 @@ impl SceneRenderer {
                 depth_write,
                 target,
             };
-            scene_pipeline(device, &layout, sample_count, spec)
+            scene_pipeline(device, cache, &layout, sample_count, spec)
         };
         let back_faces_culled = wgpu::PrimitiveState {
             cull_mode: Some(wgpu::Face::Back),
@@ -177,6 +193,7 @@ impl SceneRenderer {
         );
         let bodies = BodyPipelines::new(
             device,
+            cache,
             &scene_layout,
             &shadow_pass,
             sample_count,

@@ -142,6 +142,7 @@ impl ShadowPass {
     /// layouts the colour pass draws bones and joints with.
     pub(super) fn new(
         device: &wgpu::Device,
+        cache: Option<&wgpu::PipelineCache>,
         scene_layout: &wgpu::BindGroupLayout,
         shader: &wgpu::ShaderModule,
         mesh_buffers: &[Option<wgpu::VertexBufferLayout>],
@@ -183,7 +184,14 @@ impl ShadowPass {
             bind_group_layouts: &[Some(scene_layout)],
             immediate_size: 0,
         });
-        let pipeline = caster_pipeline(device, &pass_layout, shader, "vs_shadow", mesh_buffers);
+        let pipeline = caster_pipeline(
+            device,
+            cache,
+            &pass_layout,
+            shader,
+            "vs_shadow",
+            mesh_buffers,
+        );
         ShadowPass {
             layout,
             sampler,
@@ -271,6 +279,7 @@ impl ShadowPass {
 /// the texture that group holds.
 pub(super) fn caster_pipeline(
     device: &wgpu::Device,
+    cache: Option<&wgpu::PipelineCache>,
     layout: &wgpu::PipelineLayout,
     shader: &wgpu::ShaderModule,
     entry: &'static str,
@@ -296,7 +305,7 @@ pub(super) fn caster_pipeline(
         multisample: Default::default(),
         fragment: None,
         multiview_mask: None,
-        cache: None,
+        cache,
     })
 }
 

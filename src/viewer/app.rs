@@ -7,24 +7,19 @@
 //! every vsync (Fifo presentation).
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
-use winit::window::{Window, WindowId};
+use winit::window::WindowId;
 
 use super::document;
-use super::gpu_posing::GpuPosing;
-use super::scene_view::SceneView;
 use super::settings::{self, Settings};
 use super::startup::Startup;
-use super::surface::WindowSurface;
-use super::{Request, Viewer, panels};
-use crate::render::{AdapterPreference, Gpu};
-use crate::stage::PosedFigures;
+use super::window::WindowState;
+use super::{Request, Viewer};
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
 #[derive(Debug, Clone)]
@@ -155,212 +150,6 @@ struct App {
     fk_flag: Option<bool>,
 }
 
-struct WindowState {
-    window: Arc<Window>,
-    surface: WindowSurface,
-    gpu: Gpu,
-    /// One per 3D view (`Viewer::panes`), made when first shown: compare's second view's
-    /// with it.
-    scenes: Vec<SceneView>,
-    /// The multisampling both views render with.
-    samples: u32,
-    egui_state: egui_winit::State,
-    egui_renderer: egui_wgpu::Renderer,
-    /// The figures posed on the GPU (`Viewer::posing`), made when first needed.
-    gpu_posing: GpuPosing,
-}
-
-/// The UI's output for one frame, ready to paint.
-struct UiFrame {
-    shapes: Vec<egui::epaint::ClippedShape>,
-    pixels_per_point: f32,
-    free_after_paint: Vec<egui::TextureId>,
-    wants_repaint: bool,
-}
-
-/// The window's GPU: an instance with the display's handle (which GL needs to present), and
-/// an adapter that can present to the window.
-fn window_gpu(
-    event_loop: &ActiveEventLoop,
-    window: &Arc<Window>,
-) -> anyhow::Result<(Gpu, wgpu::Surface<'static>)> {
-    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
-    let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-        event_loop.owned_display_handle(),
-    ));
-    descriptor.backends = backends;
-    let instance = wgpu::Instance::new(descriptor);
-    let surface = instance
-        .create_surface(Arc::clone(window))
-        .context("cannot draw into the window")?;
-    let gpu = Gpu::with_instance(
-        instance,
-        backends,
-        Some(&surface),
-        AdapterPreference::Hardware,
-    )?;
-    Ok((gpu, surface))
-}
-
-impl WindowState {
-    fn new(
-        event_loop: &ActiveEventLoop,
-        title: &str,
-        size: Option<[u32; 2]>,
-        startup: &mut Startup,
-    ) -> anyhow::Result<WindowState> {
-        let [width, height] = size.unwrap_or([1280, 760]);
-        let attributes = Window::default_attributes()
-            .with_title(title)
-            .with_inner_size(winit::dpi::LogicalSize::new(width, height));
-        let window = Arc::new(
-            event_loop
-                .create_window(attributes)
-                .context("cannot create a window")?,
-        );
-        startup.mark("window created");
-        let (gpu, surface) = window_gpu(event_loop, &window)?;
-        startup.mark("instance, adapter and device");
-        let inner = window.inner_size();
-        let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
-        startup.mark("surface configured");
-        let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
-        let scene = SceneView::new(&gpu.device, samples);
-        startup.mark("scene pipelines and meshes");
-        let egui_state = egui_winit::State::new(
-            egui::Context::default(),
-            egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
-            None,
-            Some(gpu.device.limits().max_texture_dimension_2d as usize),
-        );
-        let egui_renderer = egui_wgpu::Renderer::new(
-            &gpu.device,
-            surface.format(),
-            egui_wgpu::RendererOptions::default(),
-        );
-        startup.mark("egui renderer");
-        Ok(WindowState {
-            window,
-            surface,
-            gpu,
-            scenes: vec![scene],
-            samples,
-            egui_state,
-            egui_renderer,
-            gpu_posing: GpuPosing::default(),
-        })
-    }
-
-    /// Runs the UI, hands its platform output to the window and applies its texture
-    /// changes now, whether or not this frame gets drawn: egui counts on every delta reaching
-    /// the renderer.
-    fn run_ui(&mut self, viewer: &mut Viewer) -> UiFrame {
-        viewer.set_pane_textures(self.scenes.iter().map(SceneView::texture_id));
-        let raw_input = self.egui_state.take_egui_input(&self.window);
-        let ctx = self.egui_state.egui_ctx().clone();
-        let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
-        self.egui_state
-            .handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
-        let mut textures = std::mem::take(&mut output.textures_delta);
-        for (id, deltas) in &textures.set {
-            for delta in deltas {
-                self.egui_renderer
-                    .update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
-            }
-        }
-        let free_after_paint: Vec<egui::TextureId> = textures.free.iter().copied().collect();
-        textures.clear();
-        UiFrame {
-            shapes: output.shapes,
-            pixels_per_point: ctx.pixels_per_point(),
-            free_after_paint,
-            wants_repaint: output
-                .viewport_output
-                .get(&egui::ViewportId::ROOT)
-                .is_some_and(|v| v.repaint_delay.is_zero()),
-        }
-    }
-
-    /// Paints the 3D view into its texture, then egui into the surface, and presents.
-    /// Returns false when there was no surface texture to draw into this time.
-    /// `posed`: the GPU FK pass of this frame (`GpuPosing::pose`), run before the scene.
-    fn paint(&mut self, viewer: &Viewer, ui: UiFrame, posed: Option<wgpu::CommandBuffer>) -> bool {
-        // The GPU's figures when its pass posed them this frame, else the stage's.
-        let on_gpu = posed.is_some();
-        let mut commands: Vec<wgpu::CommandBuffer> = posed.into_iter().collect();
-        let Some(frame) = self.surface.next_texture(&self.gpu.device) else {
-            // The figures posed are submitted all the same: the next frame's pass overwrites
-            // them.
-            self.gpu.queue.submit(commands);
-            self.window.request_redraw();
-            return false;
-        };
-        let view = frame.texture.create_view(&Default::default());
-        for pane in 0..viewer.panes().len() {
-            let figures = match on_gpu {
-                true => self.gpu_posing.posed(viewer, pane),
-                false => PosedFigures::Cpu,
-            };
-            let (draw, size) = viewer.pane_draw_data(pane, figures, ui.pixels_per_point);
-            if self.scenes.len() <= pane {
-                self.scenes
-                    .push(SceneView::new(&self.gpu.device, self.samples));
-            }
-            commands.push(self.scenes[pane].paint(
-                &self.gpu.device,
-                &self.gpu.queue,
-                &mut self.egui_renderer,
-                size,
-                &draw,
-            ));
-        }
-        let (width, height) = self.surface.size();
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [width, height],
-            pixels_per_point: ui.pixels_per_point,
-        };
-        let ctx = self.egui_state.egui_ctx();
-        let paint_jobs = ctx.tessellate(ui.shapes, ui.pixels_per_point);
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        commands.extend(self.egui_renderer.update_buffers(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &mut encoder,
-            &paint_jobs,
-            &screen,
-        ));
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.egui_renderer
-                .render(&mut pass.forget_lifetime(), &paint_jobs, &screen);
-        }
-        for id in &ui.free_after_paint {
-            self.egui_renderer.free_texture(id);
-        }
-        commands.push(encoder.finish());
-        self.gpu.queue.submit(commands);
-        self.gpu.queue.present(frame);
-        true
-    }
-}
-
 impl ApplicationHandler<Wake> for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.window.is_some() {
@@ -451,6 +240,13 @@ impl App {
         // The first frame's own steps, once it shows the motion (as `report_frame` counts).
         let showing = self.viewer.shows_motion();
         let ui = state.run_ui(&mut self.viewer);
+        // And its UI pass showed the 3D view's texture, not an empty pane.
+        let showing = showing
+            && self
+                .viewer
+                .panes()
+                .iter()
+                .all(|pane| pane.texture.is_some());
         if showing {
             self.startup
                 .mark("UI laid out (the first pass builds the font atlas)");
@@ -460,6 +256,7 @@ impl App {
         let keep_going = self.viewer.update(elapsed.min(Duration::from_millis(250)));
         let posed = state.gpu_posing.pose(&state.gpu, &mut self.viewer);
         let drawn = state.paint(&self.viewer, ui, posed);
+        state.keep_pipeline_cache();
         if showing {
             self.startup.mark("frame encoded, submitted and presented");
         }
@@ -484,7 +281,7 @@ impl App {
             0.0
         };
         if drawn {
-            self.report_frame();
+            self.report_frame(showing);
         }
         if !self.check_gpu(event_loop) {
             return;
@@ -552,7 +349,12 @@ impl App {
     /// F12 or the Screenshot button: the 3D view at its size on screen, to a PNG; the path
     /// (or what went wrong) is shown.
     fn take_screenshot(&mut self, pixels_per_point: f32) {
-        let Some(state) = &self.window else { return };
+        let Some(state) = &mut self.window else {
+            return;
+        };
+        // A screenshot has the view's whole look, even in the launch's first frames.
+        let device = state.gpu.device.clone();
+        state.scenes()[0].finish_starting(&device);
         let size = self.viewer.pane_pixels(0, pixels_per_point);
         match super::screenshot::take(
             &state.gpu,
@@ -568,7 +370,8 @@ impl App {
 
     /// `KINEMA_LOG_FRAMES` and `KINEMA_REPORT_STARTUP`, for the window test and the
     /// start-up measurement.
-    fn report_frame(&mut self) {
+    /// `showing`: this frame showed the motion in every 3D view.
+    fn report_frame(&mut self, showing: bool) {
         if self.log_frames && !self.viewer.stage.characters.is_empty() {
             let frame = self.viewer.clock.frame();
             if self.logged_frame != Some(frame) {
@@ -576,7 +379,7 @@ impl App {
                 eprintln!("kinema: frame {frame}");
             }
         }
-        if self.viewer.shows_motion() {
+        if showing {
             self.startup.first_frame();
         }
     }

@@ -26,6 +26,7 @@ mod timeline;
 mod toolbar;
 pub mod views;
 mod waveform;
+mod window;
 
 use std::path::PathBuf;
 use std::time::Duration;

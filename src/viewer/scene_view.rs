@@ -7,6 +7,13 @@
 //! last frame's texture id there), `SceneView::paint` renders this frame's scene into the
 //! texture at that size, then egui paints; the texture is ready because its commands are
 //! submitted first.
+//!
+//! On a software adapter (lavapipe, llvmpipe) the first frames are drawn quickly: with one
+//! sample and no shadow map, while the view's own renderer (MSAA) is built on a thread. Such
+//! an adapter compiles a pipeline's shaders when it first draws with it, not when it is
+//! created, so the launch's first frame would otherwise wait for the MSAA and shadow
+//! pipelines to compile and rasterise, the larger part of its time (docs/performance.md,
+//! "Launch, phase by phase"). A GPU compiles at creation, and draws the full look at once.
 
 use crate::render::offscreen::OFFSCREEN_FORMAT;
 use crate::render::{DrawData, FrameBuffers, RenderTargets, SceneRenderer};
@@ -20,6 +27,16 @@ pub struct SceneView {
     buffers: FrameBuffers,
     target: Option<ViewTexture>,
     texture_id: Option<egui::TextureId>,
+    coming: Coming,
+}
+
+/// The renderer a view started quickly is to draw with.
+enum Coming {
+    /// None: the view draws with its own renderer already.
+    Nothing,
+    /// Built once the first frame is painted, at this many samples, through this cache.
+    After(u32, Option<wgpu::PipelineCache>),
+    Building(std::thread::JoinHandle<SceneRenderer>),
 }
 
 struct ViewTexture {
@@ -37,19 +54,98 @@ struct ViewTexture {
 impl SceneView {
     /// `samples`: 4 for MSAA where the device has it, 1 for exact, repeatable images.
     pub fn new(device: &wgpu::Device, samples: u32) -> SceneView {
-        let renderer = SceneRenderer::new(device, OFFSCREEN_FORMAT, samples);
+        SceneView::with_renderer(
+            device,
+            SceneRenderer::new(device, OFFSCREEN_FORMAT, samples),
+        )
+    }
+
+    /// A view drawing at `samples` where `adapter` compiles as it creates pipelines; where it
+    /// compiles at first draw (a software adapter), a view whose first frames are drawn with
+    /// one sample and no shadow map while its renderer at `samples` is built on a thread.
+    pub fn quick_to_start(
+        device: &wgpu::Device,
+        adapter: &wgpu::Adapter,
+        samples: u32,
+        cache: Option<wgpu::PipelineCache>,
+    ) -> SceneView {
+        let compiles_at_first_draw = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let renderer =
+            |samples| SceneRenderer::with_cache(device, cache.as_ref(), OFFSCREEN_FORMAT, samples);
+        if !compiles_at_first_draw || samples == 1 {
+            return SceneView::with_renderer(device, renderer(samples));
+        }
+        SceneView {
+            coming: Coming::After(samples, cache.clone()),
+            ..SceneView::with_renderer(device, renderer(1))
+        }
+    }
+
+    fn with_renderer(device: &wgpu::Device, renderer: SceneRenderer) -> SceneView {
         let buffers = renderer.frame_buffers(device);
         SceneView {
             renderer,
             buffers,
             target: None,
             texture_id: None,
+            coming: Coming::Nothing,
+        }
+    }
+
+    /// Whether this view still draws with the quick renderer of `quick_to_start`.
+    pub fn is_quick(&self) -> bool {
+        !matches!(self.coming, Coming::Nothing)
+    }
+
+    /// Waits for the renderer of `quick_to_start` and draws with it from the next frame on
+    /// (at once where it is not asked for yet): for tests and screenshots.
+    pub fn finish_starting(&mut self, device: &wgpu::Device) {
+        if let Coming::After(samples, cache) = &self.coming {
+            self.coming = Coming::Building(build_on_thread(device, *samples, cache.clone()));
+        }
+        if let Coming::Building(building) = std::mem::replace(&mut self.coming, Coming::Nothing) {
+            self.adopt(device, building);
+        }
+    }
+
+    /// Swaps in the renderer built on a thread once it is done; starts building it from the
+    /// second frame on (the first is painted without a thread beside it).
+    fn advance_start(&mut self, device: &wgpu::Device) {
+        match std::mem::replace(&mut self.coming, Coming::Nothing) {
+            Coming::After(samples, cache) if self.target.is_some() => {
+                self.coming = Coming::Building(build_on_thread(device, samples, cache));
+            }
+            Coming::Building(building) if building.is_finished() => self.adopt(device, building),
+            other => self.coming = other,
+        }
+    }
+
+    fn adopt(&mut self, device: &wgpu::Device, building: std::thread::JoinHandle<SceneRenderer>) {
+        match building.join() {
+            Ok(renderer) => {
+                self.buffers = renderer.frame_buffers(device);
+                self.renderer = renderer;
+                // Its targets have its sample count; the texture id egui shows stays.
+                self.target = None;
+            }
+            // The quick renderer draws on; the panic was printed where it happened.
+            Err(_) => log::error!("building the 3D view's renderer failed"),
         }
     }
 
     /// The scene renderer (offscreen format), for screenshots on the same device.
     pub fn renderer(&self) -> &SceneRenderer {
         &self.renderer
+    }
+
+    /// Shows the view's image under `id`, a texture id registered before the view was made
+    /// (`window::placeholder_texture`); a view that has its own keeps it.
+    pub fn show_as(&mut self, id: egui::TextureId) {
+        if self.texture_id.is_none() {
+            self.texture_id = Some(id);
+            // Its image is made (and `id` pointed at it) when it next paints.
+            self.target = None;
+        }
     }
 
     /// The texture egui shows for this view, once the first frame is painted.
@@ -67,30 +163,18 @@ impl SceneView {
         size: (u32, u32),
         draw: &DrawData,
     ) -> wgpu::CommandBuffer {
-        let size = (size.0.max(1), size.1.max(1));
-        if self
-            .target
-            .as_ref()
-            .is_none_or(|target| target.size != size)
-        {
-            let target = self.create_target(device, size);
-            match self.texture_id {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &target.egui_view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                ),
-                None => {
-                    self.texture_id = Some(egui_renderer.register_native_texture(
-                        device,
-                        &target.egui_view,
-                        wgpu::FilterMode::Linear,
-                    ))
-                }
-            }
-            self.target = Some(target);
-        }
+        self.advance_start(device);
+        let quick_draw;
+        let draw = if self.is_quick() {
+            quick_draw = DrawData {
+                shadow_map: None,
+                ..draw.clone()
+            };
+            &quick_draw
+        } else {
+            draw
+        };
+        self.fit_texture(device, egui_renderer, size);
         let target = self.target.as_ref().expect("created above");
         self.renderer
             .prepare(device, queue, draw, &mut self.buffers);
@@ -105,6 +189,43 @@ impl SceneView {
             &self.buffers,
         );
         encoder.finish()
+    }
+
+    /// Gives the view a texture of `size` pixels registered with egui (its id kept when it
+    /// is made again at another size), unless it has one of that size. Called with a guess
+    /// before the UI's first pass, so that the first frame shows the scene, not an empty
+    /// pane; `paint` fits it to the pane's size.
+    pub fn fit_texture(
+        &mut self,
+        device: &wgpu::Device,
+        egui_renderer: &mut egui_wgpu::Renderer,
+        size: (u32, u32),
+    ) {
+        let size = (size.0.max(1), size.1.max(1));
+        if self
+            .target
+            .as_ref()
+            .is_some_and(|target| target.size == size)
+        {
+            return;
+        }
+        let target = self.create_target(device, size);
+        match self.texture_id {
+            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                device,
+                &target.egui_view,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture_id = Some(egui_renderer.register_native_texture(
+                    device,
+                    &target.egui_view,
+                    wgpu::FilterMode::Linear,
+                ))
+            }
+        }
+        self.target = Some(target);
     }
 
     fn create_target(&self, device: &wgpu::Device, size: (u32, u32)) -> ViewTexture {
@@ -135,6 +256,18 @@ impl SceneView {
             egui_view,
         }
     }
+}
+
+/// The view's renderer at `samples`, built on a thread of its own.
+fn build_on_thread(
+    device: &wgpu::Device,
+    samples: u32,
+    cache: Option<wgpu::PipelineCache>,
+) -> std::thread::JoinHandle<SceneRenderer> {
+    let device = device.clone();
+    std::thread::spawn(move || {
+        SceneRenderer::with_cache(&device, cache.as_ref(), OFFSCREEN_FORMAT, samples)
+    })
 }
 
 /// Shows the view's texture filling `rect` (the 3D view's place in the layout); before the
