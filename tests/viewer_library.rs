@@ -463,3 +463,46 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
         "{replaced} bytes after the mode change, {after} before"
     );
 }
+
+#[test]
+fn a_tiles_bounds_from_a_pose_every_thirtieth_of_a_second_fall_short_of_every_frames_by_under_3_percent()
+ {
+    use kinema::pose::TranslationMode;
+    use kinema::stage::{Character, UpChoice};
+    let mut sampled_some = 0;
+    let mut worst = 0.0f32;
+    for path in kinema_testkit::valid_files() {
+        let Ok(bvh) = kinema_bvh::load(&path) else {
+            continue;
+        };
+        let file = || MotionFile::new(Some(path.clone()), String::new(), bvh.clone());
+        let every = Character::new(file(), 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+        let tile = Character::for_tile(file(), 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
+        let frame_time = bvh.motion().frame_time();
+        sampled_some += usize::from(frame_time < 1.0 / 45.0);
+        // Within every frame's, and short of them by under 3% of the figure's height (the
+        // most in the corpus and wild files: 2.4%, the hands of a pirouette).
+        let tolerance = 0.03 * every.figure_size.y.max(f32::EPSILON);
+        let (all, few) = (every.bounds, tile.bounds);
+        let name = kinema_testkit::file_name(&path);
+        assert!(
+            few.min.cmpge(all.min).all() && few.max.cmple(all.max).all(),
+            "{name}: {few:?} lies within {all:?} (the same poses, fewer of them)"
+        );
+        let short = (few.min - all.min).max(all.max - few.max).max_element();
+        worst = worst.max(short / every.figure_size.y.max(f32::EPSILON));
+        assert!(
+            short <= tolerance,
+            "{name}: short of every frame's bounds by {short} (figure {})",
+            every.figure_size.y
+        );
+    }
+    assert!(
+        sampled_some > 0,
+        "some files are faster than 45 fps, so sampled"
+    );
+    eprintln!(
+        "the most a tile's bounds fell short: {:.2}% of the figure's height",
+        worst * 100.0
+    );
+}

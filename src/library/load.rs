@@ -61,8 +61,9 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         values,
         retargeted_from,
     };
-    let mut character = Character::new(file, index, UpChoice::Fixed(up), TranslationMode::Auto)
-        .map_err(|e| inconsistent(&e))?;
+    let mut character =
+        Character::for_tile(file, index, UpChoice::Fixed(up), TranslationMode::Auto)
+            .map_err(|e| inconsistent(&e))?;
     let bvh = &character.file.bvh;
     let motion = bvh.motion();
     if let Ok(empty) = Motion::new(motion.frame_time(), 0, motion.channel_count(), Vec::new())

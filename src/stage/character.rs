@@ -96,6 +96,39 @@ impl Character {
         up: UpChoice,
         mode: TranslationMode,
     ) -> Result<Character, RigError> {
+        Character::bounded(file, index, up, mode, 1)
+    }
+
+    /// As `new`, for a library tile: its bounds (the tile's framing) from its pose every
+    /// 1/30 s (every frame of a file at 30 fps or slower, every fourth at 120), not every
+    /// frame. Where a point is at its furthest it turns back along that axis, so the
+    /// furthest a sampled pose misses is about a·t²/8: 7 mm at 1/30 s for a hand flung at
+    /// 50 m/s², 2.2 cm for one spun at 2 turns a second (the corpus's pirouette: 2.4% of its
+    /// height, the most of any test file), inside a tile's margin; a clip opened on its own
+    /// is bounded over every frame. That FK over every frame was a ninth of opening a library.
+    pub fn for_tile(
+        file: MotionFile,
+        index: usize,
+        up: UpChoice,
+        mode: TranslationMode,
+    ) -> Result<Character, RigError> {
+        let frame_time = file.bvh.motion().frame_time();
+        let step = if frame_time > 0.0 {
+            ((1.0 / 30.0) / frame_time + 1e-6).floor().max(1.0) as usize
+        } else {
+            1
+        };
+        Character::bounded(file, index, up, mode, step)
+    }
+
+    /// `new`, its bounds from every `step`-th frame (and the last).
+    fn bounded(
+        file: MotionFile,
+        index: usize,
+        up: UpChoice,
+        mode: TranslationMode,
+        step: usize,
+    ) -> Result<Character, RigError> {
         let bvh = &file.bvh;
         let evaluator = PoseEvaluator::new(bvh.skeleton(), bvh.motion(), mode)?;
         let file_size = typical_pose_size(evaluator.rig(), bvh.motion(), mode);
@@ -116,7 +149,7 @@ impl Character {
         let mut pose = evaluator.new_pose();
         evaluator.evaluate_frame(0, &mut pose);
         let style = SkeletonStyle::new(evaluator.rig(), &pose, figure_size.y);
-        let (file_bounds, widest_file_pose) = bounds_over_frames(&evaluator, &mut pose);
+        let (file_bounds, widest_file_pose) = bounds_over_frames(&evaluator, &mut pose, step);
         let bounds = transform_bounds(&file_bounds, display_from_file);
         let widest_pose = transform_bounds(
             &Bounds {
@@ -193,7 +226,7 @@ impl Character {
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {
         self.evaluator.set_translation_mode(mode);
         let mut pose = self.evaluator.new_pose();
-        let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose);
+        let (file_bounds, _) = bounds_over_frames(&self.evaluator, &mut pose, 1);
         self.bounds = transform_bounds(&file_bounds, self.display_from_file);
     }
 
@@ -249,12 +282,16 @@ impl Character {
     }
 }
 
-/// Bounds of every point over every frame, and the largest single-frame extent per axis,
-/// from the evaluator's cache.
-fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose) -> (Bounds, Vec3) {
+/// Bounds of every point over every `step`-th frame and the last (every frame for 1), and
+/// the largest single-frame extent per axis, from the evaluator's cache.
+fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose, step: usize) -> (Bounds, Vec3) {
     let mut bounds: Option<Bounds> = None;
     let mut widest = Vec3::ZERO;
-    for frame in 0..evaluator.frame_count().max(1) {
+    let last = evaluator.frame_count().max(1) - 1;
+    let frames = (0..=last)
+        .step_by(step.max(1))
+        .chain((last % step.max(1) != 0).then_some(last));
+    for frame in frames {
         evaluator.evaluate_frame(frame, pose);
         if let Some(frame_bounds) = Bounds::of_points(pose.positions()) {
             widest = widest.max(frame_bounds.size());
