@@ -288,9 +288,10 @@ fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose, step: usize) -
     let mut bounds: Option<Bounds> = None;
     let mut widest = Vec3::ZERO;
     let last = evaluator.frame_count().max(1) - 1;
+    let step = step.max(1);
     let frames = (0..=last)
-        .step_by(step.max(1))
-        .chain((last % step.max(1) != 0).then_some(last));
+        .step_by(step)
+        .chain((!last.is_multiple_of(step)).then_some(last));
     for frame in frames {
         evaluator.evaluate_frame(frame, pose);
         if let Some(frame_bounds) = Bounds::of_points(pose.positions()) {
