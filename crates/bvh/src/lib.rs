@@ -32,6 +32,8 @@ mod model;
 mod motion;
 mod motion_header;
 mod number;
+#[cfg(target_arch = "x86_64")]
+mod number_sse;
 mod reader;
 mod trailing;
 mod warning;

@@ -51,6 +51,43 @@ pub(crate) fn scan_values(
     out: &mut Vec<f32>,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("ssse3") && std::arch::is_x86_feature_detected!("sse4.1")
+    {
+        // SAFETY: the CPU has both, checked just above.
+        return unsafe { scan_values_sse(bytes, start, out, non_finite) };
+    }
+    scan_values_with(bytes, start, out, non_finite, scan_common_f32)
+}
+
+/// `scan_values` compiled for SSSE3 and SSE4.1, reading the common spelling in vector
+/// registers (`number_sse`) and falling back to the scalar reader near the end.
+///
+/// # Safety
+/// The CPU must have SSSE3 and SSE4.1.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "ssse3,sse4.1")]
+unsafe fn scan_values_sse(
+    bytes: &[u8],
+    start: ChunkStart,
+    out: &mut Vec<f32>,
+    non_finite: &mut Option<FirstNonFinite>,
+) -> Result<usize, ParseError> {
+    scan_values_with(bytes, start, out, non_finite, |bytes, at| {
+        crate::number_sse::scan_common_f32(bytes, at).or_else(|| scan_common_f32(bytes, at))
+    })
+}
+
+/// The scan, with `common` the reader of the common spelling (`scan_common_f32` or a
+/// vector one); every other spelling goes to `scan_f32`.
+#[inline(always)]
+fn scan_values_with(
+    bytes: &[u8],
+    start: ChunkStart,
+    out: &mut Vec<f32>,
+    non_finite: &mut Option<FirstNonFinite>,
+    common: impl Fn(&[u8], usize) -> Option<(f32, usize)>,
+) -> Result<usize, ParseError> {
     // A chunk starts a line, so its first byte starts a token unless it is whitespace.
     let mut whitespace_before = 1u64;
     for block in (0..bytes.len()).step_by(BLOCK) {
@@ -60,7 +97,7 @@ pub(crate) fn scan_values(
         while token_starts != 0 {
             let at = block + token_starts.trailing_zeros() as usize;
             token_starts &= token_starts - 1;
-            if let Some((value, _)) = scan_common_f32(bytes, at) {
+            if let Some((value, _)) = common(bytes, at) {
                 out.push(value);
                 continue;
             }

@@ -155,13 +155,20 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     if !common {
         return None;
     }
-    // The digits as one integer over 10^8: integer × 10^8 + fraction × 10^(8 - digits). It
-    // is below 10^15, exact in f64 (through i64, one instruction where u64 takes five), and
-    // the value lies between 1e-7 and 1e7, or is 0, so f32's range is no concern.
+    // The digits as one integer over 10^8: integer × 10^8 + fraction × 10^(8 - digits); the
+    // value lies between 1e-7 and 1e7, or is 0, so f32's range is no concern.
     let eighths = swar_digits_scaled(integer_word, integer_digits) * POW10_U64[integer_digits]
         + swar_digits_scaled(fraction_word, fraction_digits);
+    Some((eighths_to_f32(eighths, negative)?, end))
+}
+
+/// The f32 nearest `eighths` × 10^-8, negated when `negative`, where that is unambiguous in
+/// f64 (`unambiguous_f32`). `eighths` is below 10^15, exact in f64 (through i64, one
+/// instruction where u64 takes five).
+#[inline(always)]
+pub(crate) fn eighths_to_f32(eighths: u64, negative: bool) -> Option<f32> {
     let magnitude = unambiguous_f32(eighths as i64 as f64 * NEG_POW10_F64[8])?;
-    Some((with_sign(magnitude, negative), end))
+    Some(with_sign(magnitude, negative))
 }
 
 /// `magnitude` (never negative) with its sign bit set when `negative`: no branch on a sign
@@ -415,7 +422,7 @@ mod tests {
     }
 
     /// Many generated spellings, compared bit for bit with std: exercises every digit count
-    /// on both sides of the point, so each SWAR shift is covered.
+    /// on both sides of the point, so each SWAR shift and each vector layout is covered.
     #[test]
     fn agrees_with_std_on_generated_numbers() {
         let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -426,6 +433,10 @@ mod tests {
             state
         };
         let mut common_reads = 0;
+        let mut vector_reads = 0;
+        #[cfg(target_arch = "x86_64")]
+        let vectors = std::arch::is_x86_feature_detected!("ssse3")
+            && std::arch::is_x86_feature_detected!("sse4.1");
         for _ in 0..400_000 {
             let integer_digits = (next() % 12) as usize;
             let fraction_digits = (next() % 18) as usize;
@@ -446,7 +457,8 @@ mod tests {
                 text.push_str(&format!("e{}", (next() % 60) as i32 - 30));
             }
             let trailing = [" ", "\t", "\n", ""][(next() % 4) as usize];
-            let input = format!("{text}{trailing}xyzw1234");
+            // Bytes after the token, so that the vector reader has its 16 to load.
+            let input = format!("{text}{trailing}xyzw1234xyzw1234");
             let (scanned, end) = scan_f32(input.as_bytes(), 0);
             // The common spelling's path, where it reads the token, agrees to the bit.
             if let Some((value, common_end)) = scan_common_f32(input.as_bytes(), 0) {
@@ -460,6 +472,29 @@ mod tests {
                     Some(value.to_bits()),
                     text.parse::<f32>().ok().map(f32::to_bits)
                 );
+            }
+            // So does the vector reader of the same spelling.
+            #[cfg(target_arch = "x86_64")]
+            if vectors {
+                // SAFETY: the CPU has SSSE3 and SSE4.1, checked above.
+                let read = unsafe { crate::number_sse::scan_common_f32(input.as_bytes(), 0) };
+                if let Some((value, vector_end)) = read {
+                    vector_reads += 1;
+                    assert_eq!(
+                        (Scanned::Value(value), vector_end),
+                        (scanned, end),
+                        "{text:?}"
+                    );
+                    assert_eq!(
+                        Some(value.to_bits()),
+                        text.parse::<f32>().ok().map(f32::to_bits),
+                        "{text:?}"
+                    );
+                }
+                // It takes the common spellings but those of 16 bytes (a sign, 7 digits, a
+                // point, 7 digits: their end is past its load), and nothing else.
+                let scalar = scan_common_f32(input.as_bytes(), 0).is_some();
+                assert_eq!(read.is_some(), scalar && text.len() < 16, "{text:?}");
             }
             match text.parse::<f32>() {
                 Ok(expected) if !trailing.is_empty() && expected.is_finite() => {
@@ -480,6 +515,11 @@ mod tests {
         }
         // About a quarter of the spellings are common ones.
         assert!(common_reads > 50_000, "{common_reads}");
+        #[cfg(target_arch = "x86_64")]
+        assert!(
+            !vectors || vector_reads > common_reads * 9 / 10,
+            "{vector_reads}"
+        );
     }
 
     #[test]
