@@ -116,10 +116,23 @@ impl fmt::Display for FileError {
 }
 
 pub fn open(path: &Path) -> Result<Bvh, FileError> {
+    open_with(path, |path| kinema_bvh::load(path))
+}
+
+/// `open` on the calling thread only (`kinema_bvh::load_on_this_thread`), for a library's
+/// workers, which already keep every core busy.
+pub fn open_on_this_thread(path: &Path) -> Result<Bvh, FileError> {
+    open_with(path, |path| kinema_bvh::load_on_this_thread(path))
+}
+
+fn open_with(
+    path: &Path,
+    load_bvh: fn(&Path) -> Result<Bvh, kinema_bvh::LoadError>,
+) -> Result<Bvh, FileError> {
     let opened = if is_gltf(path) {
         kinema_core::gltf::import_file(path).map_err(OpenError::from)
     } else {
-        kinema_bvh::load(path).map_err(OpenError::from)
+        load_bvh(path).map_err(OpenError::from)
     };
     opened.map_err(|error| FileError {
         path: path.to_owned(),

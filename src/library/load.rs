@@ -11,7 +11,7 @@ use kinema_bvh::{Bvh, Motion};
 
 use crate::analysis::guess_up_axis;
 use crate::edit::hold_roots_in_place;
-use crate::motion_file::{ChannelValues, MotionFile, open};
+use crate::motion_file::{ChannelValues, MotionFile, open, open_on_this_thread};
 use crate::pose::{Rig, TranslationMode};
 use crate::stage::{Character, UpChoice};
 
@@ -49,7 +49,10 @@ pub fn load_tile(path: &std::path::Path, index: usize) -> Loaded {
         warnings,
         values,
         retargeted_from,
-    } = MotionFile::from_path(path.to_owned(), open(path).map_err(|e| e.to_string())?);
+    } = MotionFile::from_path(
+        path.to_owned(),
+        open_on_this_thread(path).map_err(|e| e.to_string())?,
+    );
     let rig = Rig::new(bvh.skeleton(), bvh.motion()).map_err(|e| inconsistent(&e))?;
     // Guessed once, before the travel is held (which does not change it).
     let up = guess_up_axis(&rig, bvh.motion(), TranslationMode::Auto);

@@ -31,6 +31,18 @@ pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
     read(file, len)
 }
 
+/// [`load`] on the calling thread only, for callers that already load several files at
+/// once, one per core (a library): a second thread per file would only contend with them.
+///
+/// # Errors
+///
+/// As [`load`].
+pub fn load_on_this_thread(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
+    let file = File::open(path.as_ref())?;
+    let len = file.metadata().ok().map(|metadata| metadata.len());
+    read_chunked(file, len, FIRST_READ_BYTES, MOTION_READ_BYTES, false)
+}
+
 /// Parses a BVH stream. `len`, when known, only sizes the motion buffer up front.
 ///
 /// # Errors
@@ -48,10 +60,21 @@ pub fn read(reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
 /// As [`read`], whatever the sizes.
 #[doc(hidden)]
 pub fn read_in_chunks(
+    reader: impl Read,
+    len: Option<u64>,
+    first_read_bytes: usize,
+    motion_read_bytes: usize,
+) -> Result<Bvh, LoadError> {
+    read_chunked(reader, len, first_read_bytes, motion_read_bytes, true)
+}
+
+/// `read_in_chunks`; `allow_threads`: a large chunk's values may be scanned on two threads.
+fn read_chunked(
     mut reader: impl Read,
     len: Option<u64>,
     first_read_bytes: usize,
     motion_read_bytes: usize,
+    allow_threads: bool,
 ) -> Result<Bvh, LoadError> {
     let first_read_bytes = first_read_bytes.max(1);
     let motion_read_bytes = motion_read_bytes.max(1);
@@ -122,7 +145,7 @@ pub fn read_in_chunks(
                 }
             }
         };
-        builder.feed(&buffer[..usable], true)?;
+        builder.feed(&buffer[..usable], allow_threads)?;
         buffer.drain(..usable);
         if at_end {
             break;

@@ -153,6 +153,9 @@ fn streaming_and_in_memory_parses_agree_whatever_the_chunk_size() {
                 row.file
             );
         }
+        // Loaded on one thread, as a library's workers do (two for a file over 1 MB else).
+        let alone = kinema_bvh::load_on_this_thread(row.path()).unwrap();
+        assert!(alone == whole, "{} loaded on one thread differs", row.file);
     }
 }
 

@@ -93,10 +93,7 @@ impl Turns {
         let count = self.degrees.len();
         self.sines.resize(count, 0.0);
         self.cosines.resize(count, 0.0);
-        let terms = self.sines.iter_mut().zip(self.cosines.iter_mut());
-        for (&degrees, (sine, cosine)) in self.degrees.iter().zip(terms) {
-            (*sine, *cosine) = reduced_sin_cos(degrees);
-        }
+        half_angles(&self.degrees, &mut self.sines, &mut self.cosines);
         // Beyond any real angle, or not finite: those few as `half_angle_sin_cos` has them.
         if !self.degrees.iter().all(|&degrees| reducible(degrees)) {
             for (index, &degrees) in self.degrees.iter().enumerate() {
@@ -104,6 +101,36 @@ impl Turns {
             }
         }
         self.sines.iter().copied().zip(self.cosines.iter().copied())
+    }
+}
+
+/// `reduced_sin_cos` of each of `degrees`, eight at a time on a CPU with AVX2 (checked here,
+/// a cached flag), four with the SSE2 every x86_64 has. The same steps either way, and no
+/// fused multiply-adds (Rust never contracts float arithmetic), so the same bits.
+fn half_angles(degrees: &[f32], sines: &mut [f32], cosines: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        unsafe { half_angles_avx2(degrees, sines, cosines) };
+        return;
+    }
+    half_angles_each(degrees, sines, cosines);
+}
+
+/// `half_angles` compiled for AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn half_angles_avx2(degrees: &[f32], sines: &mut [f32], cosines: &mut [f32]) {
+    half_angles_each(degrees, sines, cosines);
+}
+
+#[inline(always)]
+fn half_angles_each(degrees: &[f32], sines: &mut [f32], cosines: &mut [f32]) {
+    for ((&degrees, sine), cosine) in degrees.iter().zip(sines).zip(cosines) {
+        (*sine, *cosine) = reduced_sin_cos(degrees);
     }
 }
 
