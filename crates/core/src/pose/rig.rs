@@ -61,6 +61,9 @@ pub struct Rig {
     pub(crate) parents: Vec<Option<u32>>,
     pub(crate) offsets: Vec<Vec3>,
     pub(crate) drives: Vec<JointDrive>,
+    /// Every joint's rotation channels' motion columns, joint by joint in CHANNELS order: a
+    /// frame's angles gathered in one plain loop (`local_rotations_into`).
+    rotation_columns: Vec<u32>,
     pub(crate) channel_count: usize,
     names: Vec<String>,
 }
@@ -135,11 +138,17 @@ impl Rig {
             .map(|j| j.name().to_owned())
             .collect();
         names.extend(skeleton.end_site_names());
+        let rotation_columns = drives
+            .iter()
+            .flat_map(JointDrive::rotation_channels)
+            .map(|&(_, column)| column)
+            .collect();
         Ok(Rig {
             joint_count,
             parents,
             offsets,
             drives,
+            rotation_columns,
             channel_count,
             names,
         })
@@ -260,12 +269,17 @@ impl Rig {
             out.extend(std::iter::repeat_n(Quat::IDENTITY, self.joint_count));
             return;
         }
-        let channels = self.drives.iter().flat_map(JointDrive::rotation_channels);
-        let mut next = turns.compute(channels.map(|&(_, column)| frame[column as usize]));
-        out.extend(self.drives.iter().map(|drive| {
+        let degrees = self
+            .rotation_columns
+            .iter()
+            .map(|&column| frame[column as usize]);
+        let (sines, cosines) = turns.compute(degrees);
+        let mut next = sines.iter().copied().zip(cosines.iter().copied());
+        out.reserve(self.drives.len());
+        for drive in &self.drives {
             let count = drive.rotation_channels().len();
-            drive.turned(next.by_ref().take(count))
-        }));
+            out.push(drive.turned(next.by_ref().take(count)));
+        }
     }
 
     /// Local translation of `joint` for one frame's values (empty for the rest pose).
@@ -340,5 +354,42 @@ impl Rig {
             );
         }
         self.compose(pose);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frames_rotations_at_once_are_each_joints_to_the_bit() {
+        // Channel orders of real exporters, a joint of two rotations and one of none.
+        let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n \
+             CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n \
+             JOINT Spine\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Yrotation Xrotation Zrotation\n  \
+             JOINT Neck\n  {\n   OFFSET 0 1 0\n   CHANNELS 2 Xrotation Zrotation\n   \
+             JOINT Head\n   {\n    OFFSET 0 1 0\n    CHANNELS 3 Xposition Yposition Zposition\n    \
+             End Site\n    {\n     OFFSET 0 1 0\n    }\n   }\n  }\n }\n}\n\
+             MOTION\nFrames: 3\nFrame Time: 0.1\n\
+             1 2 3 10 -20 30 45 -135 179.5 -90 12.25 0 0 0\n\
+             0 0 0 0 0 0 0 0 0 0 0 0 0 0\n\
+             -4 5 6 359 -720 0.001 90 180 -45 33.3 -66.6 1 2 3\n";
+        let bvh = kinema_bvh::parse(text.as_bytes()).unwrap();
+        let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
+        let mut turns = Turns::default();
+        for frame in 0..bvh.motion().frame_count() {
+            let values = bvh.motion().frame(frame).unwrap();
+            let mut batch = Vec::new();
+            rig.local_rotations_into(values, &mut turns, &mut batch);
+            assert_eq!(batch.len(), rig.joint_count());
+            for (joint, rotation) in batch.iter().enumerate() {
+                let single = rig.local_rotation(joint, values);
+                assert_eq!(
+                    rotation.to_array().map(f32::to_bits),
+                    single.to_array().map(f32::to_bits),
+                    "frame {frame}, joint {joint}"
+                );
+            }
+        }
     }
 }

@@ -82,12 +82,9 @@ pub struct Turns {
 }
 
 impl Turns {
-    /// `half_angle_sin_cos` of every angle, in order (the same values to the bit), four at a
-    /// time where the CPU has vectors.
-    pub fn compute(
-        &mut self,
-        degrees: impl IntoIterator<Item = f32>,
-    ) -> impl Iterator<Item = (f32, f32)> + '_ {
+    /// `half_angle_sin_cos` of every angle, in order (the same values to the bit), four or
+    /// eight at a time where the CPU has vectors: their sines, then their cosines.
+    pub fn compute(&mut self, degrees: impl IntoIterator<Item = f32>) -> (&[f32], &[f32]) {
         self.degrees.clear();
         self.degrees.extend(degrees);
         let count = self.degrees.len();
@@ -100,7 +97,7 @@ impl Turns {
                 (self.sines[index], self.cosines[index]) = half_angle_sin_cos(degrees);
             }
         }
-        self.sines.iter().copied().zip(self.cosines.iter().copied())
+        (&self.sines, &self.cosines)
     }
 }
 
@@ -212,11 +209,9 @@ mod tests {
             ])
             .collect();
         let mut turns = Turns::default();
-        for (index, (batch, &degrees)) in turns
-            .compute(angles.iter().copied())
-            .zip(&angles)
-            .enumerate()
-        {
+        let (sines, cosines) = turns.compute(angles.iter().copied());
+        let batch = sines.iter().copied().zip(cosines.iter().copied());
+        for (index, (batch, &degrees)) in batch.zip(&angles).enumerate() {
             let single = half_angle_sin_cos(degrees);
             let bits = |(sin, cos): (f32, f32)| (sin.to_bits(), cos.to_bits());
             assert_eq!(bits(batch), bits(single), "{index}: {degrees}");
