@@ -465,7 +465,7 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
 }
 
 #[test]
-fn a_tiles_bounds_from_a_pose_every_thirtieth_of_a_second_fall_short_of_every_frames_by_under_3_percent()
+fn a_tiles_bounds_from_poses_every_thirtieth_of_a_second_and_around_their_extremes_are_every_frames()
  {
     use kinema::pose::TranslationMode;
     use kinema::stage::{Character, UpChoice};
@@ -480,9 +480,10 @@ fn a_tiles_bounds_from_a_pose_every_thirtieth_of_a_second_fall_short_of_every_fr
         let tile = Character::for_tile(file(), 0, UpChoice::Auto, TranslationMode::Auto).unwrap();
         let frame_time = bvh.motion().frame_time();
         sampled_some += usize::from(frame_time < 1.0 / 45.0);
-        // Within every frame's, and short of them by under 3% of the figure's height (the
-        // most in the corpus and wild files: 2.4%, the hands of a pirouette).
-        let tolerance = 0.03 * every.figure_size.y.max(f32::EPSILON);
+        // Within every frame's, and the same to 0.1% of the figure's height: the steps around
+        // the extremes the samples found hold the true ones in every corpus and wild file
+        // (without them a pirouette's hands fell 2.4% short).
+        let tolerance = 0.001 * every.figure_size.y.max(f32::EPSILON);
         let (all, few) = (every.bounds, tile.bounds);
         let name = kinema_testkit::file_name(&path);
         assert!(

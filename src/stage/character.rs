@@ -99,13 +99,14 @@ impl Character {
         Character::bounded(file, index, up, mode, 1)
     }
 
-    /// As `new`, for a library tile: its bounds (the tile's framing) from its pose every
-    /// 1/30 s (every frame of a file at 30 fps or slower, every fourth at 120), not every
-    /// frame. Where a point is at its furthest it turns back along that axis, so the
-    /// furthest a sampled pose misses is about a·t²/8: 7 mm at 1/30 s for a hand flung at
-    /// 50 m/s², 2.2 cm for one spun at 2 turns a second (the corpus's pirouette: 2.4% of its
-    /// height, the most of any test file), inside a tile's margin; a clip opened on its own
-    /// is bounded over every frame. That FK over every frame was a ninth of opening a library.
+    /// As `new`, for a library tile: its bounds (the tile's framing and floor) from its pose
+    /// every 1/30 s (every frame of a file at 30 fps or slower, every fourth at 120) and the
+    /// frames around the extremes those find, not every frame: that FK over every frame was a
+    /// ninth of opening a library. Where a point is at its furthest it turns back along that
+    /// axis, so the samples alone miss at most about a·t²/8 (2.2 cm for a hand spun at 2 turns
+    /// a second: the corpus's pirouette fell 2.4% of its height short); with the frames around
+    /// the extremes, the bounds equal every frame's in every corpus and wild file. A clip
+    /// opened on its own is bounded over every frame.
     pub fn for_tile(
         file: MotionFile,
         index: usize,
@@ -283,25 +284,67 @@ impl Character {
 }
 
 /// Bounds of every point over every `step`-th frame and the last (every frame for 1), and
-/// the largest single-frame extent per axis, from the evaluator's cache.
+/// the largest single-frame extent per axis, from the evaluator's cache. With a step, the
+/// frames around each extreme found are looked at too: a bound's true extreme is nearly
+/// always in the turn the samples found (a foot's lowest point in the step where the lowest
+/// sample is), so the bounds come out exact in nearly every clip, and short of the true ones
+/// by a·t²/8 at most otherwise.
 fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose, step: usize) -> (Bounds, Vec3) {
-    let mut bounds: Option<Bounds> = None;
-    let mut widest = Vec3::ZERO;
     let last = evaluator.frame_count().max(1) - 1;
     let step = step.max(1);
+    let mut extremes = Extremes::default();
     let frames = (0..=last)
         .step_by(step)
         .chain((!last.is_multiple_of(step)).then_some(last));
     for frame in frames {
-        evaluator.evaluate_frame(frame, pose);
-        if let Some(frame_bounds) = Bounds::of_points(pose.positions()) {
-            widest = widest.max(frame_bounds.size());
-            bounds = Some(bounds.map_or(frame_bounds, |all| all.union(frame_bounds)));
+        extremes.include(evaluator, pose, frame);
+    }
+    if step > 1 {
+        let found = extremes.frames;
+        for frame in found.into_iter().flatten() {
+            let near = frame.saturating_sub(step - 1)..=(frame + step - 1).min(last);
+            for neighbour in near.filter(|&k| k % step != 0 && k != last) {
+                extremes.include(evaluator, pose, neighbour);
+            }
         }
     }
-    let bounds = bounds.unwrap_or(Bounds {
+    let bounds = extremes.bounds.unwrap_or(Bounds {
         min: Vec3::ZERO,
         max: Vec3::ZERO,
     });
-    (bounds, widest)
+    (bounds, extremes.widest)
+}
+
+/// Bounds over the frames seen so far, the widest single-frame extent, and the frame of each
+/// of the six bounds (min x, y, z, then max x, y, z).
+#[derive(Default)]
+struct Extremes {
+    bounds: Option<Bounds>,
+    widest: Vec3,
+    frames: [Option<usize>; 6],
+}
+
+impl Extremes {
+    fn include(&mut self, evaluator: &PoseEvaluator, pose: &mut Pose, frame: usize) {
+        evaluator.evaluate_frame(frame, pose);
+        let Some(seen) = Bounds::of_points(pose.positions()) else {
+            return;
+        };
+        self.widest = self.widest.max(seen.size());
+        let Some(all) = &mut self.bounds else {
+            self.bounds = Some(seen);
+            self.frames = [Some(frame); 6];
+            return;
+        };
+        for axis in 0..3 {
+            if seen.min[axis] < all.min[axis] {
+                all.min[axis] = seen.min[axis];
+                self.frames[axis] = Some(frame);
+            }
+            if seen.max[axis] > all.max[axis] {
+                all.max[axis] = seen.max[axis];
+                self.frames[3 + axis] = Some(frame);
+            }
+        }
+    }
 }
