@@ -11,6 +11,7 @@ mod rig;
 mod slerp;
 mod translation;
 mod turn;
+mod turn_plan;
 
 pub use rig::{Rig, RigError};
 pub use slerp::{SERIES_MIN_X_MINUS_1, SERIES_TERMS, SlerpWeights};

@@ -9,6 +9,7 @@ use kinema_bvh::{Axis, Motion, Skeleton};
 use super::Pose;
 use super::translation::{self, PositionColumns, TranslationMode, TranslationRule};
 use super::turn::{self, Turns};
+use super::turn_plan::TurnPlan;
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum RigError {
@@ -61,9 +62,9 @@ pub struct Rig {
     pub(crate) parents: Vec<Option<u32>>,
     pub(crate) offsets: Vec<Vec3>,
     pub(crate) drives: Vec<JointDrive>,
-    /// Every joint's rotation channels' motion columns, joint by joint in CHANNELS order: a
-    /// frame's angles gathered in one plain loop (`local_rotations_into`).
-    rotation_columns: Vec<u32>,
+    /// How a frame's turns are gathered and multiplied, eight joints at a time
+    /// (`local_rotations_into`).
+    turn_plan: TurnPlan,
     pub(crate) channel_count: usize,
     names: Vec<String>,
 }
@@ -138,17 +139,13 @@ impl Rig {
             .map(|j| j.name().to_owned())
             .collect();
         names.extend(skeleton.end_site_names());
-        let rotation_columns = drives
-            .iter()
-            .flat_map(JointDrive::rotation_channels)
-            .map(|&(_, column)| column)
-            .collect();
+        let turn_plan = TurnPlan::new(drives.iter().map(JointDrive::rotation_channels));
         Ok(Rig {
             joint_count,
             parents,
             offsets,
             drives,
-            rotation_columns,
+            turn_plan,
             channel_count,
             names,
         })
@@ -257,8 +254,8 @@ impl Rig {
 
     /// `local_rotation` of every joint, in joint order, appended to `out` (`turns` is
     /// scratch). The same values to the bit, faster over a whole frame: the half-angle sines
-    /// and cosines of all its rotation channels come first, four at a time (`Turns`), and
-    /// then their products.
+    /// and cosines of all its rotation channels come first, eight at a time (`Turns`), and
+    /// then their products, eight joints at a time (`TurnPlan`).
     pub(crate) fn local_rotations_into(
         &self,
         frame: &[f32],
@@ -270,16 +267,15 @@ impl Rig {
             return;
         }
         let degrees = self
-            .rotation_columns
+            .turn_plan
+            .columns()
             .iter()
             .map(|&column| frame[column as usize]);
         let (sines, cosines) = turns.compute(degrees);
-        let mut next = sines.iter().copied().zip(cosines.iter().copied());
-        out.reserve(self.drives.len());
-        for drive in &self.drives {
-            let count = drive.rotation_channels().len();
-            out.push(drive.turned(next.by_ref().take(count)));
-        }
+        let start = out.len();
+        out.resize(start + self.joint_count, Quat::IDENTITY);
+        self.turn_plan
+            .rotations_into(sines, cosines, &mut out[start..]);
     }
 
     /// Local translation of `joint` for one frame's values (empty for the rest pose).
@@ -374,10 +370,21 @@ mod tests {
              1 2 3 10 -20 30 45 -135 179.5 -90 12.25 0 0 0\n\
              0 0 0 0 0 0 0 0 0 0 0 0 0 0\n\
              -4 5 6 359 -720 0.001 90 180 -45 33.3 -66.6 1 2 3\n";
-        let bvh = kinema_bvh::parse(text.as_bytes()).unwrap();
+        let small = kinema_bvh::parse(text.as_bytes()).unwrap();
+        // Real rigs: 30 joints of one order (batches of eight and a part-filled one), and a
+        // hand-made one of mixed orders.
+        let files = ["corpus/cmu_12_01_walk_crlf.bvh", "corpus/bvhio_example.bvh"]
+            .map(|file| kinema_bvh::load(kinema_testkit::file(file).unwrap()).unwrap());
+        for bvh in [small].iter().chain(&files) {
+            rotations_match_each_joint(bvh);
+        }
+    }
+
+    fn rotations_match_each_joint(bvh: &kinema_bvh::Bvh) {
         let rig = Rig::new(bvh.skeleton(), bvh.motion()).unwrap();
         let mut turns = Turns::default();
-        for frame in 0..bvh.motion().frame_count() {
+        let frames = bvh.motion().frame_count();
+        for frame in (0..frames).step_by((frames / 50).max(1)) {
             let values = bvh.motion().frame(frame).unwrap();
             let mut batch = Vec::new();
             rig.local_rotations_into(values, &mut turns, &mut batch);
