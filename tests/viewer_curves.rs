@@ -8,7 +8,7 @@ use kinema::motion_file::MotionFile;
 
 use kinema::viewer::Viewer;
 
-use common::ui::{click_at, drag_with, harness, select_in_tree, viewer};
+use common::ui::{click_at, drag_with, harness, select_in_tree, viewer, wheel};
 
 #[test]
 fn selecting_a_joint_shows_its_curves_and_clicking_a_plot_seeks() {
@@ -115,13 +115,7 @@ fn the_wheel_zooms_and_pans_the_curves_along_time() {
         ((end - start) - duration / 2.0).abs() < duration * 0.02,
         "zoom 2× shows half the clip: {start}–{end} of {duration}"
     );
-    harness.event(egui::Event::MouseWheel {
-        unit: egui::MouseWheelUnit::Point,
-        delta: egui::vec2(0.0, -200.0),
-        phase: egui::TouchPhase::Move,
-        source: egui::MouseWheelSource::Unknown,
-        modifiers: egui::Modifiers::NONE,
-    });
+    wheel(&mut harness, -200.0);
     harness.run_steps(10);
     let (panned, _) = harness.state().curves.span.unwrap();
     assert!(panned > start, "the wheel pans later: {start} → {panned}");

@@ -13,7 +13,7 @@ use kinema::viewer::Viewer;
 
 use common::ui::{
     click_at, finish_library, harness, library_folder, library_harness, overlay_counts,
-    rendered_harness, viewer,
+    rendered_harness, viewer, wheel,
 };
 
 #[test]
@@ -141,13 +141,7 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
     harness.hover_at(middle);
     harness.run_steps(1);
     for _ in 0..40 {
-        harness.event(egui::Event::MouseWheel {
-            unit: egui::MouseWheelUnit::Point,
-            delta: egui::vec2(0.0, -120.0),
-            phase: egui::TouchPhase::Move,
-            source: egui::MouseWheelSource::Unknown,
-            modifiers: egui::Modifiers::NONE,
-        });
+        wheel(&mut harness, -120.0);
         harness.run_steps(2);
     }
     assert!(in_view(harness.state(), &last), "scrolled to the end");

@@ -63,16 +63,12 @@ impl DiskPipelineCache {
 
     /// `save` on a thread of its own (the file is synced to disk before it is renamed),
     /// logging a failure: a cache not written costs the next launch its compile, no more.
-    pub fn save_in_background(&self) {
-        let Some(data) = self.cache.get_data() else {
-            return;
-        };
-        let path = self.path.clone();
+    pub fn save_in_background(self) {
         std::thread::spawn(move || {
-            if let Err(error) = write(&path, &data) {
+            if let Err(error) = self.save() {
                 log::warn!(
                     "cannot keep the pipeline cache in {}: {error}",
-                    path.display()
+                    self.path.display()
                 );
             }
         });

@@ -141,11 +141,8 @@ impl SceneView {
     /// Shows the view's image under `id`, a texture id registered before the view was made
     /// (`window::placeholder_texture`); a view that has its own keeps it.
     pub fn show_as(&mut self, id: egui::TextureId) {
-        if self.texture_id.is_none() {
-            self.texture_id = Some(id);
-            // Its image is made (and `id` pointed at it) when it next paints.
-            self.target = None;
-        }
+        // Its image is made (and `id` pointed at it) when it first paints.
+        self.texture_id.get_or_insert(id);
     }
 
     /// The texture egui shows for this view, once the first frame is painted.
@@ -192,10 +189,8 @@ impl SceneView {
     }
 
     /// Gives the view a texture of `size` pixels registered with egui (its id kept when it
-    /// is made again at another size), unless it has one of that size. Called with a guess
-    /// before the UI's first pass, so that the first frame shows the scene, not an empty
-    /// pane; `paint` fits it to the pane's size.
-    pub fn fit_texture(
+    /// is made again at another size), unless it has one of that size.
+    fn fit_texture(
         &mut self,
         device: &wgpu::Device,
         egui_renderer: &mut egui_wgpu::Renderer,

@@ -26,7 +26,7 @@ pub(super) struct WindowState {
     /// with it. The first is built on a thread while egui starts and runs the first UI
     /// pass, and joined when the first frame paints (`scenes`).
     pub(super) scenes: Vec<SceneView>,
-    pub(super) first_scene: Option<std::thread::JoinHandle<SceneView>>,
+    first_scene: Option<std::thread::JoinHandle<SceneView>>,
     /// The texture id the first view shows, registered before that view exists so that the
     /// first UI pass lays it out (the view's image replaces the placeholder when it paints).
     first_texture: egui::TextureId,
@@ -55,7 +55,7 @@ fn window_gpu(
     event_loop: &ActiveEventLoop,
     window: &Arc<Window>,
 ) -> anyhow::Result<(Gpu, wgpu::Surface<'static>)> {
-    let gpu_and_surface = crate::render::gpu::in_backend_order(|backends| {
+    Ok(crate::render::gpu::in_backend_order(|backends| {
         let mut descriptor = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
             event_loop.owned_display_handle(),
         ));
@@ -69,8 +69,7 @@ fn window_gpu(
             AdapterPreference::Hardware,
         )?;
         Ok((gpu, surface))
-    })?;
-    Ok(gpu_and_surface)
+    })?)
 }
 
 impl WindowState {
@@ -96,9 +95,9 @@ impl WindowState {
         let surface = WindowSurface::new(surface, &gpu, (inner.width, inner.height))?;
         startup.mark("surface configured");
         let samples = gpu.max_msaa_samples(crate::render::offscreen::OFFSCREEN_FORMAT);
+        let pipeline_cache = default_dir().and_then(|dir| DiskPipelineCache::open(&gpu, &dir));
         // Its pipelines take tens of milliseconds to create (on a software adapter,
         // translating every shader): on a second core while egui starts.
-        let pipeline_cache = default_dir().and_then(|dir| DiskPipelineCache::open(&gpu, &dir));
         let first_scene = {
             let (device, adapter) = (gpu.device.clone(), gpu.adapter.clone());
             let cache = pipeline_cache.as_ref().map(|kept| kept.cache.clone());
@@ -163,13 +162,8 @@ impl WindowState {
     /// changes now, whether or not this frame gets drawn: egui counts on every delta reaching
     /// the renderer.
     pub(super) fn run_ui(&mut self, viewer: &mut Viewer) -> UiFrame {
-        let pixels_per_point = self.window.scale_factor() as f32;
-        for (pane, scene) in self.scenes.iter_mut().enumerate() {
-            if scene.texture_id().is_none() {
-                let guess = viewer.pane_pixels(pane, pixels_per_point);
-                scene.fit_texture(&self.gpu.device, &mut self.egui_renderer, guess);
-            }
-        }
+        // Every view made has its texture id: the first under `first_texture`, the others
+        // registered as they first paint.
         let first_still_building = self
             .first_scene
             .is_some()

@@ -187,6 +187,17 @@ pub fn run_export(
     harness.state().notice.clone().unwrap_or_default()
 }
 
+/// The mouse wheel turned by `delta_y` points (negative: scrolled down), where the pointer is.
+pub fn wheel(harness: &mut Harness<'static, Viewer>, delta_y: f32) {
+    harness.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, delta_y),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+}
+
 /// A press and release of the primary button at `at`, as a mouse click.
 pub fn click_at(harness: &mut Harness<'static, Viewer>, at: egui::Pos2) {
     harness.hover_at(at);

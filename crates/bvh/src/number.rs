@@ -130,6 +130,10 @@ fn scan_digits(bytes: &[u8], mut i: usize) -> (u64, usize) {
     (value, i - start)
 }
 
+/// The most digits the common spelling has before its point, and after it: with 7 and 7 the
+/// integer over 10^8 stays below 10^15, exact in f64 (`eighths_to_f32`).
+pub(crate) const COMMON_MAX_DIGITS: usize = 7;
+
 /// Reads the spelling nearly every mocap value has: an optional `-`, 1 to 7 digits, then a
 /// point and up to 7 digits or nothing, then whitespace (`-12.345678`, `0.0000`, `90`). Two
 /// 8-byte loads and no branch on the digits or the sign, which real files mix at random.
@@ -151,7 +155,9 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     let fraction_digits = leading_digit_count(fraction_word);
     let end = fraction_start + fraction_digits;
     let terminator = *bytes.get(end)?;
-    let common = (1..=7).contains(&integer_digits) & (fraction_digits <= 7) & is_space(terminator);
+    let common = (1..=COMMON_MAX_DIGITS).contains(&integer_digits)
+        & (fraction_digits <= COMMON_MAX_DIGITS)
+        & is_space(terminator);
     if !common {
         return None;
     }

@@ -12,14 +12,12 @@
 
 use std::arch::x86_64::{
     __m128i, _mm_cmpeq_epi8, _mm_cvtsi128_si64, _mm_loadu_si128, _mm_madd_epi16, _mm_maddubs_epi16,
-    _mm_min_epu8, _mm_movemask_epi8, _mm_or_si128, _mm_packus_epi32, _mm_set1_epi8, _mm_setr_epi8,
+    _mm_min_epu8, _mm_movemask_epi8, _mm_packus_epi32, _mm_set1_epi8, _mm_setr_epi8,
     _mm_setr_epi16, _mm_shuffle_epi8, _mm_sub_epi8,
 };
 
-use crate::number::eighths_to_f32;
-
-/// Most integer and fraction digits the spelling has (as the scalar reader's).
-const MAX_DIGITS: usize = 7;
+use crate::number::{COMMON_MAX_DIGITS, eighths_to_f32};
+use crate::whitespace::space_lanes;
 
 /// A shuffle per (sign, integer digits, fraction digits): where each of the 16 output
 /// bytes comes from in the token, or 0x80 for a zero. Output bytes 0..8 are the integer's
@@ -58,13 +56,7 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     // SAFETY: the load reads the 16 bytes of `sixteen`, at any alignment.
     let text = unsafe { _mm_loadu_si128(sixteen.as_ptr().cast::<__m128i>()) };
     let mask_of = |lanes: __m128i| _mm_movemask_epi8(lanes) as u32;
-    // Whitespace as `number::is_space` has it: space, or 9..=13.
-    let shifted = _mm_sub_epi8(text, _mm_set1_epi8(9));
-    let space = _mm_or_si128(
-        _mm_cmpeq_epi8(text, _mm_set1_epi8(b' ' as i8)),
-        _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(4)), shifted),
-    );
-    let length = (mask_of(space) | 1 << 16).trailing_zeros() as usize;
+    let length = (mask_of(space_lanes(text)) | 1 << 16).trailing_zeros() as usize;
     let digit_values = _mm_sub_epi8(text, _mm_set1_epi8(b'0' as i8));
     let digits = mask_of(_mm_cmpeq_epi8(
         _mm_min_epu8(digit_values, _mm_set1_epi8(9)),
@@ -81,8 +73,8 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
     let fraction = length.saturating_sub(point_at + 1);
     let common = (not_digits & !point == 0)
         & (not_digits & not_digits.wrapping_sub(1) == 0)
-        & (1..=MAX_DIGITS).contains(&integer)
-        & (fraction <= MAX_DIGITS)
+        & (1..=COMMON_MAX_DIGITS).contains(&integer)
+        & (fraction <= COMMON_MAX_DIGITS)
         & (length < 16);
     if !common {
         return None;

@@ -26,9 +26,7 @@ const MOTION_READ_BYTES: usize = 8 * 1024 * 1024;
 /// [`LoadError::Io`] when the file cannot be opened or read; [`LoadError::Parse`] as
 /// [`parse`](crate::parse) gives it.
 pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
-    let file = File::open(path.as_ref())?;
-    let len = file.metadata().ok().map(|metadata| metadata.len());
-    read(file, len)
+    load_file(path.as_ref(), true)
 }
 
 /// [`load`] on the calling thread only, for callers that already load several files at
@@ -38,9 +36,20 @@ pub fn load(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
 ///
 /// As [`load`].
 pub fn load_on_this_thread(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
-    let file = File::open(path.as_ref())?;
+    load_file(path.as_ref(), false)
+}
+
+/// `path` streamed in the usual buffer sizes, its length sizing the motion buffer.
+fn load_file(path: &Path, allow_threads: bool) -> Result<Bvh, LoadError> {
+    let file = File::open(path)?;
     let len = file.metadata().ok().map(|metadata| metadata.len());
-    read_chunked(file, len, FIRST_READ_BYTES, MOTION_READ_BYTES, false)
+    read_chunked(
+        file,
+        len,
+        FIRST_READ_BYTES,
+        MOTION_READ_BYTES,
+        allow_threads,
+    )
 }
 
 /// Parses a BVH stream. `len`, when known, only sizes the motion buffer up front.

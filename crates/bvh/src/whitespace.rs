@@ -24,25 +24,36 @@ pub(crate) fn whitespace_mask(bytes: &[u8], from: usize) -> u64 {
     }
 }
 
+/// `is_space` of each of 16 bytes, as all-ones lanes: the rule in SSE2 (every x86_64 CPU
+/// has it), for the whitespace masks and the vector number reader (`number_sse`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn space_lanes(bytes: std::arch::x86_64::__m128i) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::{
+        _mm_cmpeq_epi8, _mm_min_epu8, _mm_or_si128, _mm_set1_epi8, _mm_sub_epi8,
+    };
+    // SAFETY: SSE2 is part of the x86_64 baseline, so every x86_64 CPU runs these.
+    unsafe {
+        let blank = _mm_cmpeq_epi8(bytes, _mm_set1_epi8(b' ' as i8));
+        // Tab, LF, vertical tab, form feed and CR are 9..=13: shifted down by 9 they are the
+        // bytes whose unsigned minimum with 4 is themselves.
+        let shifted = _mm_sub_epi8(bytes, _mm_set1_epi8(9));
+        let control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(4)), shifted);
+        _mm_or_si128(blank, control)
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn block_mask(block: &[u8; BLOCK]) -> u64 {
-    use std::arch::x86_64::{
-        _mm_cmpeq_epi8, _mm_loadu_si128, _mm_min_epu8, _mm_movemask_epi8, _mm_or_si128,
-        _mm_set1_epi8, _mm_sub_epi8,
-    };
+    use std::arch::x86_64::{_mm_loadu_si128, _mm_movemask_epi8};
     let mut mask = 0u64;
     for (index, sixteen) in block.chunks_exact(16).enumerate() {
         // SAFETY: SSE2 is part of the x86_64 baseline, so every x86_64 CPU runs these; the
         // load reads the 16 bytes of `sixteen`, at any alignment.
         let bits = unsafe {
             let bytes = _mm_loadu_si128(sixteen.as_ptr().cast());
-            let blank = _mm_cmpeq_epi8(bytes, _mm_set1_epi8(b' ' as i8));
-            // Tab, LF, vertical tab, form feed and CR are 9..=13: shifted down by 9 they are
-            // the bytes whose unsigned minimum with 4 is themselves.
-            let shifted = _mm_sub_epi8(bytes, _mm_set1_epi8(9));
-            let control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(4)), shifted);
-            _mm_movemask_epi8(_mm_or_si128(blank, control)) as u16
+            _mm_movemask_epi8(space_lanes(bytes)) as u16
         };
         mask |= u64::from(bits) << (16 * index);
     }
