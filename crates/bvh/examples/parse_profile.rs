@@ -1,5 +1,5 @@
-//! Parses one file over and over on one thread: a target for a profiler, where criterion's
-//! own work would blur the picture.
+//! Parses one file over and over, on one thread (or two with a third argument `2`): a target
+//! for a profiler, where criterion's own work would blur the picture.
 //!
 //! `cargo build --profile bench -p kinema-bvh --example parse_profile`, then
 //! `valgrind --tool=callgrind --branch-sim=yes target/release/examples/parse_profile FILE 20`
@@ -10,14 +10,21 @@ use std::time::{Duration, Instant};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let path = args.next().ok_or("usage: parse_profile FILE [REPEATS]")?;
+    let path = args
+        .next()
+        .ok_or("usage: parse_profile FILE [REPEATS] [THREADS]")?;
     let repeats: u32 = args.next().map_or(Ok(50), |text| text.parse())?;
+    let parse = match args.next().as_deref() {
+        None | Some("1") => kinema_bvh::parse_single_threaded,
+        Some("2") => kinema_bvh::parse,
+        Some(other) => return Err(format!("THREADS is 1 or 2, not {other}").into()),
+    };
     let bytes = std::fs::read(&path)?;
     let mut best = Duration::MAX;
     let mut values = 0;
     for _ in 0..repeats {
         let started = Instant::now();
-        let bvh = kinema_bvh::parse_single_threaded(std::hint::black_box(&bytes))?;
+        let bvh = parse(std::hint::black_box(&bytes))?;
         best = best.min(started.elapsed());
         values = bvh.motion().values().len();
     }

@@ -35,7 +35,10 @@ mod number;
 #[cfg(target_arch = "x86_64")]
 mod number_sse;
 mod reader;
+#[cfg(target_arch = "x86_64")]
+mod scan_avx512;
 mod trailing;
+mod value_buffer;
 mod warning;
 mod whitespace;
 mod writer;

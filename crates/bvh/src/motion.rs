@@ -52,45 +52,78 @@ pub(crate) fn scan_values(
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("ssse3") && std::arch::is_x86_feature_detected!("sse4.1")
     {
-        // SAFETY: the CPU has both, checked just above.
-        return unsafe { scan_values_sse(bytes, start, out, non_finite) };
+        if crate::scan_avx512::available() {
+            // SAFETY: the CPU has what it needs, checked just above.
+            return unsafe { crate::scan_avx512::scan_values(bytes, start, out, non_finite) };
+        }
+        if std::arch::is_x86_feature_detected!("ssse3")
+            && std::arch::is_x86_feature_detected!("sse4.1")
+        {
+            // SAFETY: the CPU has both, checked just above.
+            unsafe { scan_values_sse(bytes, Resume::CHUNK_START, start, out, non_finite)? };
+            return Ok(start.line + line_breaks(bytes));
+        }
     }
-    scan_values_with(bytes, start, out, non_finite, scan_common_f32)
+    scan_values_with(
+        bytes,
+        Resume::CHUNK_START,
+        start,
+        out,
+        non_finite,
+        scan_common_f32,
+    )?;
+    Ok(start.line + line_breaks(bytes))
 }
 
-/// `scan_values` compiled for SSSE3 and SSE4.1, reading the common spelling in vector
+/// Where a scan picks up: at byte `at`, with `whitespace_before` 1 if the byte before it is
+/// whitespace (so that a token starting at `at` is a new one).
+#[derive(Clone, Copy)]
+pub(crate) struct Resume {
+    pub at: usize,
+    pub whitespace_before: u64,
+}
+
+impl Resume {
+    /// A chunk starts a line, so its first byte starts a token unless it is whitespace.
+    const CHUNK_START: Resume = Resume {
+        at: 0,
+        whitespace_before: 1,
+    };
+}
+
+/// `scan_values_with` compiled for SSSE3 and SSE4.1, reading the common spelling in vector
 /// registers (`number_sse`) and falling back to the scalar reader near the end.
 ///
 /// # Safety
 /// The CPU must have SSSE3 and SSE4.1.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "ssse3,sse4.1")]
-unsafe fn scan_values_sse(
+pub(crate) unsafe fn scan_values_sse(
     bytes: &[u8],
+    from: Resume,
     start: ChunkStart,
     out: &mut Vec<f32>,
     non_finite: &mut Option<FirstNonFinite>,
-) -> Result<usize, ParseError> {
-    scan_values_with(bytes, start, out, non_finite, |bytes, at| {
+) -> Result<(), ParseError> {
+    scan_values_with(bytes, from, start, out, non_finite, |bytes, at| {
         crate::number_sse::scan_common_f32(bytes, at).or_else(|| scan_common_f32(bytes, at))
     })
 }
 
-/// The scan, with `common` the reader of the common spelling (`scan_common_f32` or a
-/// vector one); every other spelling goes to `scan_f32`.
+/// The scan of `bytes[from.at..]`, with `common` the reader of the common spelling
+/// (`scan_common_f32` or a vector one); every other spelling goes to `read_other_spelling`.
 #[inline(always)]
 fn scan_values_with(
     bytes: &[u8],
+    from: Resume,
     start: ChunkStart,
     out: &mut Vec<f32>,
     non_finite: &mut Option<FirstNonFinite>,
     common: impl Fn(&[u8], usize) -> Option<(f32, usize)>,
-) -> Result<usize, ParseError> {
-    // A chunk starts a line, so its first byte starts a token unless it is whitespace.
-    let mut whitespace_before = 1u64;
-    for block in (0..bytes.len()).step_by(BLOCK) {
+) -> Result<(), ParseError> {
+    let mut whitespace_before = from.whitespace_before;
+    for block in (from.at..bytes.len()).step_by(BLOCK) {
         let whitespace = whitespace_mask(bytes, block);
         let mut token_starts = !whitespace & ((whitespace << 1) | whitespace_before);
         whitespace_before = whitespace >> (BLOCK - 1);
@@ -101,21 +134,34 @@ fn scan_values_with(
                 out.push(value);
                 continue;
             }
-            // Any other spelling; a token is a whole run of non-whitespace either way.
-            let (scanned, end) = scan_f32(bytes, at);
-            match scanned {
-                Scanned::Value(value) => out.push(value),
-                Scanned::NotANumber => return Err(value_error(bytes, start, at, end)),
-                Scanned::OutOfRange => {
-                    out.push(f32::NAN);
-                    if non_finite.is_none() {
-                        *non_finite = Some(first_non_finite(bytes, start, at, end));
-                    }
-                }
+            read_other_spelling(bytes, start, at, out, non_finite)?;
+        }
+    }
+    Ok(())
+}
+
+/// Reads the token at `at` in any spelling (`scan_f32`; a token is a whole run of
+/// non-whitespace either way) and appends its value, or a NaN if it is not a finite f32.
+#[inline(always)]
+pub(crate) fn read_other_spelling(
+    bytes: &[u8],
+    start: ChunkStart,
+    at: usize,
+    out: &mut Vec<f32>,
+    non_finite: &mut Option<FirstNonFinite>,
+) -> Result<(), ParseError> {
+    let (scanned, end) = scan_f32(bytes, at);
+    match scanned {
+        Scanned::Value(value) => out.push(value),
+        Scanned::NotANumber => return Err(value_error(bytes, start, at, end)),
+        Scanned::OutOfRange => {
+            out.push(f32::NAN);
+            if non_finite.is_none() {
+                *non_finite = Some(first_non_finite(bytes, start, at, end));
             }
         }
     }
-    Ok(start.line + line_breaks(bytes))
+    Ok(())
 }
 
 /// Line breaks in `bytes`: each LF, and each CR not followed by an LF (a CRLF is one break,
@@ -225,12 +271,11 @@ pub(crate) fn scan_values_parallel(
         return scan_values(bytes, start, out, non_finite);
     };
     let (first, second) = bytes.split_at(split);
-    let mut second_values = Vec::new();
+    // Room for the densest plausible text: one digit and one separator per value.
+    let mut second_values = crate::value_buffer::with_capacity(second.len() / 4);
     let mut second_non_finite = None;
     let (first_result, second_result) = std::thread::scope(|scope| {
         let worker = scope.spawn(|| {
-            // Room for the densest plausible text: one digit and one separator per value.
-            second_values.reserve(second.len() / 4);
             scan_values(
                 second,
                 ChunkStart {
@@ -331,7 +376,7 @@ impl MotionBuilder {
             channel_count,
             declared_values: header.declared_frames.saturating_mul(channel_count as u64),
             implicit_joint_error,
-            values: Vec::with_capacity(capacity),
+            values: crate::value_buffer::with_capacity(capacity),
             line: header.data_line,
             non_finite: None,
             first_row: Vec::new(),

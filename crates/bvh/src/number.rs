@@ -173,7 +173,7 @@ pub(crate) fn scan_common_f32(bytes: &[u8], start: usize) -> Option<(f32, usize)
 /// instruction where u64 takes five).
 #[inline(always)]
 pub(crate) fn eighths_to_f32(eighths: u64, negative: bool) -> Option<f32> {
-    let magnitude = unambiguous_f32(eighths as i64 as f64 * NEG_POW10_F64[8])?;
+    let magnitude = unambiguous_f32(eighths as i64 as f64 * EIGHTH_DIGIT)?;
     Some(with_sign(magnitude, negative))
 }
 
@@ -291,13 +291,21 @@ fn nearest_f32(value: f64) -> Option<f32> {
 /// decimal may round either way: then `None`. In f32's normal range (or 0) only.
 #[inline(always)]
 fn unambiguous_f32(value: f64) -> Option<f32> {
-    // f32 keeps the top 23 of f64's 52 fraction bits.
-    const DROPPED: u64 = (1 << 29) - 1;
-    const HALFWAY_MARGIN: u64 = 4;
-    let dropped = value.to_bits() & DROPPED;
-    let near_halfway = dropped.wrapping_sub((1 << 28) - HALFWAY_MARGIN) <= 2 * HALFWAY_MARGIN;
+    let dropped = value.to_bits() & DROPPED_BITS;
+    let near_halfway = dropped.wrapping_sub(NEAR_HALFWAY_FROM) <= NEAR_HALFWAY_SPAN;
     (!near_halfway).then_some(value as f32)
 }
+
+/// The bits of an f64 that f32 drops: it keeps the top 23 of f64's 52 fraction bits.
+pub(crate) const DROPPED_BITS: u64 = (1 << 29) - 1;
+/// How close (in f64 ulps) to a halfway point between two f32s `unambiguous_f32` refuses.
+const HALFWAY_MARGIN: u64 = 4;
+/// `unambiguous_f32`'s test, for the vector reader too: dropped bits that, less this, are at
+/// most `NEAR_HALFWAY_SPAN` (unsigned) lie within the margin of 1000…0.
+pub(crate) const NEAR_HALFWAY_FROM: u64 = (1 << 28) - HALFWAY_MARGIN;
+pub(crate) const NEAR_HALFWAY_SPAN: u64 = 2 * HALFWAY_MARGIN;
+/// The f64 nearest 10^-8, by which `eighths_to_f32` scales.
+pub(crate) const EIGHTH_DIGIT: f64 = NEG_POW10_F64[8];
 
 const POW10_F64: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,

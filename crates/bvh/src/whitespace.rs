@@ -43,6 +43,21 @@ pub(crate) fn space_lanes(bytes: std::arch::x86_64::__m128i) -> std::arch::x86_6
     }
 }
 
+/// `is_space` of each of 64 bytes as the bits of a mask: the rule in AVX-512BW, for the scan
+/// that reads eight numbers at a time (`scan_avx512`).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+pub(crate) fn space_bits(bytes: std::arch::x86_64::__m512i) -> u64 {
+    use std::arch::x86_64::{
+        _mm512_cmpeq_epi8_mask, _mm512_cmple_epu8_mask, _mm512_set1_epi8, _mm512_sub_epi8,
+    };
+    let blank = _mm512_cmpeq_epi8_mask(bytes, _mm512_set1_epi8(b' ' as i8));
+    // As in `space_lanes`: tab to CR are 9..=13.
+    let shifted = _mm512_sub_epi8(bytes, _mm512_set1_epi8(9));
+    blank | _mm512_cmple_epu8_mask(shifted, _mm512_set1_epi8(4))
+}
+
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn block_mask(block: &[u8; BLOCK]) -> u64 {
@@ -92,6 +107,24 @@ mod tests {
                     "byte {byte:#04x} at {position}"
                 );
             }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_bits_agree_with_the_rule_on_every_byte() {
+        if !(is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512bw")) {
+            return;
+        }
+        for byte in 0..=255u8 {
+            let mut block = [b'7'; BLOCK];
+            for position in [0, 17, 63] {
+                block[position] = byte;
+            }
+            // SAFETY: the CPU has AVX-512F and BW, checked above; the load reads `block`.
+            let bits =
+                unsafe { space_bits(std::arch::x86_64::_mm512_loadu_si512(block.as_ptr().cast())) };
+            assert_eq!(bits, by_rule(&block, 0), "byte {byte:#04x}");
         }
     }
 
