@@ -19,6 +19,7 @@ use crate::lenient::implicit_joints_proven;
 use crate::model::Motion;
 use crate::number::{Scanned, scan_common_f32, scan_f32};
 use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
+use crate::value_buffer::{Slots, ValueSink};
 use crate::warning::{Warning, WarningKind};
 use crate::whitespace::{BLOCK, whitespace_mask};
 
@@ -48,7 +49,7 @@ const PARALLEL_MIN_BYTES: usize = 1 << 20;
 pub(crate) fn scan_values(
     bytes: &[u8],
     start: ChunkStart,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
     #[cfg(target_arch = "x86_64")]
@@ -86,7 +87,7 @@ pub(crate) struct Resume {
 
 impl Resume {
     /// A chunk starts a line, so its first byte starts a token unless it is whitespace.
-    const CHUNK_START: Resume = Resume {
+    pub(crate) const CHUNK_START: Resume = Resume {
         at: 0,
         whitespace_before: 1,
     };
@@ -103,7 +104,7 @@ pub(crate) unsafe fn scan_values_sse(
     bytes: &[u8],
     from: Resume,
     start: ChunkStart,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<(), ParseError> {
     scan_values_with(bytes, from, start, out, non_finite, |bytes, at| {
@@ -118,7 +119,7 @@ fn scan_values_with(
     bytes: &[u8],
     from: Resume,
     start: ChunkStart,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
     common: impl Fn(&[u8], usize) -> Option<(f32, usize)>,
 ) -> Result<(), ParseError> {
@@ -147,7 +148,7 @@ pub(crate) fn read_other_spelling(
     bytes: &[u8],
     start: ChunkStart,
     at: usize,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<(), ParseError> {
     let (scanned, end) = scan_f32(bytes, at);
@@ -271,33 +272,62 @@ pub(crate) fn scan_values_parallel(
         return scan_values(bytes, start, out, non_finite);
     };
     let (first, second) = bytes.split_at(split);
-    // Room for the densest plausible text: one digit and one separator per value.
-    let mut second_values = crate::value_buffer::with_capacity(second.len() / 4);
-    let mut second_non_finite = None;
-    let (first_result, second_result) = std::thread::scope(|scope| {
-        let worker = scope.spawn(|| {
-            scan_values(
-                second,
-                ChunkStart {
+    // Each half's values land in their own run of `out`'s spare room, sized by a count of its
+    // tokens (a value each), so that neither half is copied after.
+    let (first_count, second_count) = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| token_count(second));
+        let first_count = token_count(first);
+        // The worker only counts; a panic there is a bug in this module.
+        (
+            first_count,
+            worker.join().expect("token counting thread panicked"),
+        )
+    });
+    out.reserve(first_count + second_count);
+    let len = out.len();
+    let (first_slots, rest) = out.spare_capacity_mut().split_at_mut(first_count);
+    let second_slots = &mut rest[..second_count];
+    let earlier_non_finite = non_finite.clone();
+    // Each thread keeps its own slots and non-finite note, which it writes at every value:
+    // sharing a cache line with the other thread's had cost more than the second thread won.
+    let ((first_result, first_full), (second_result, second_full, second_non_finite)) =
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| {
+                let mut slots = Slots::new(second_slots);
+                let mut second_non_finite = None;
+                let from_zero = ChunkStart {
                     line: 0,
                     line_start: 0,
-                },
-                &mut second_values,
-                &mut second_non_finite,
+                };
+                let result = scan_values(second, from_zero, &mut slots, &mut second_non_finite);
+                (result, slots.exactly_full(), second_non_finite)
+            });
+            let mut slots = Slots::new(first_slots);
+            let mut first_non_finite = non_finite.clone();
+            let result = scan_values(first, start, &mut slots, &mut first_non_finite);
+            *non_finite = first_non_finite;
+            let first = (result, slots.exactly_full());
+            // The worker only scans; a panic there is a bug in this module.
+            (
+                first,
+                worker.join().expect("motion scanner thread panicked"),
             )
         });
-        let first_result = scan_values(first, start, out, non_finite);
-        // The worker only scans; a panic there is a bug in this module.
-        let second_result = worker.join().expect("motion scanner thread panicked");
-        (first_result, second_result)
-    });
     let first_end_line = first_result?;
     // The second half counted lines from 0: shift them to where it really starts.
     let second_end_line = second_result.map_err(|mut error| {
         error.line += first_end_line;
         error
     })?;
-    out.extend_from_slice(&second_values);
+    if !(first_full && second_full) {
+        // Never: each token gives one value or an error. Should the counts ever disagree,
+        // the plain way is slower but still right.
+        *non_finite = earlier_non_finite;
+        return scan_values(bytes, start, out, non_finite);
+    }
+    // SAFETY: the two runs, `first_count` and then `second_count` slots right after `len`,
+    // each hold a value in every slot (`exactly_full`).
+    unsafe { out.set_len(len + first_count + second_count) };
     // The first half's first non-finite value comes first in the file.
     if non_finite.is_none()
         && let Some(mut second) = second_non_finite
@@ -306,6 +336,16 @@ pub(crate) fn scan_values_parallel(
         *non_finite = Some(second);
     }
     Ok(first_end_line + second_end_line)
+}
+
+/// How many tokens (runs of non-whitespace) `bytes` holds, for a chunk that starts a line.
+fn token_count(bytes: &[u8]) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if crate::scan_avx512::available() {
+        // SAFETY: the CPU has what it needs, checked just above.
+        return unsafe { crate::scan_avx512::token_count(bytes) };
+    }
+    crate::whitespace::token_count(bytes, Resume::CHUNK_START)
 }
 
 /// Index just past the first line break at or after `from`.

@@ -19,17 +19,17 @@
 //! second pass over a large file would read it from memory again.
 
 use std::arch::x86_64::{
-    __m512i, _bzhi_u64, _mm256_castps_si256, _mm256_or_si256, _mm256_slli_epi32,
-    _mm256_storeu_si256, _mm512_add_epi8, _mm512_add_epi64, _mm512_and_si512, _mm512_andnot_si512,
-    _mm512_castpd_si512, _mm512_castsi512_si128, _mm512_castsi512_si256, _mm512_cmpeq_epi8_mask,
-    _mm512_cmple_epu8_mask, _mm512_cmple_epu64_mask, _mm512_cmplt_epu8_mask, _mm512_cvtepi32_pd,
-    _mm512_cvtepi64_epi32, _mm512_cvtepu8_epi64, _mm512_cvtpd_ps, _mm512_extracti64x4_epi64,
-    _mm512_fmadd_pd, _mm512_loadu_si512, _mm512_madd_epi16, _mm512_maddubs_epi16,
-    _mm512_mask_sub_epi64, _mm512_maskz_compress_epi8, _mm512_maskz_permutex2var_epi8,
-    _mm512_mul_pd, _mm512_or_si512, _mm512_packus_epi32, _mm512_permutexvar_epi8,
-    _mm512_permutexvar_epi32, _mm512_popcnt_epi64, _mm512_set1_epi8, _mm512_set1_epi16,
-    _mm512_set1_epi32, _mm512_set1_epi64, _mm512_set1_pd, _mm512_shrdv_epi64, _mm512_slli_epi64,
-    _mm512_srlv_epi64, _mm512_sub_epi8, _mm512_sub_epi64, _mm512_test_epi64_mask, _pdep_u64,
+    __m512i, _bzhi_u64, _mm256_castps_si256, _mm256_or_si256, _mm256_slli_epi32, _mm512_add_epi8,
+    _mm512_add_epi64, _mm512_and_si512, _mm512_andnot_si512, _mm512_castpd_si512,
+    _mm512_castsi512_si128, _mm512_castsi512_si256, _mm512_cmpeq_epi8_mask, _mm512_cmple_epu8_mask,
+    _mm512_cmple_epu64_mask, _mm512_cmplt_epu8_mask, _mm512_cvtepi32_pd, _mm512_cvtepi64_epi32,
+    _mm512_cvtepu8_epi64, _mm512_cvtpd_ps, _mm512_extracti64x4_epi64, _mm512_fmadd_pd,
+    _mm512_loadu_si512, _mm512_madd_epi16, _mm512_maddubs_epi16, _mm512_mask_sub_epi64,
+    _mm512_maskz_compress_epi8, _mm512_maskz_permutex2var_epi8, _mm512_mul_pd, _mm512_or_si512,
+    _mm512_packus_epi32, _mm512_permutexvar_epi8, _mm512_permutexvar_epi32, _mm512_popcnt_epi64,
+    _mm512_set1_epi8, _mm512_set1_epi16, _mm512_set1_epi32, _mm512_set1_epi64, _mm512_set1_pd,
+    _mm512_shrdv_epi64, _mm512_slli_epi64, _mm512_srlv_epi64, _mm512_sub_epi8, _mm512_sub_epi64,
+    _mm512_test_epi64_mask, _pdep_u64,
 };
 
 use crate::error::ParseError;
@@ -37,11 +37,15 @@ use crate::motion::{ChunkStart, FirstNonFinite, Resume, line_breaks, read_other_
 use crate::number::{
     COMMON_MAX_DIGITS, DROPPED_BITS, EIGHTH_DIGIT, NEAR_HALFWAY_FROM, NEAR_HALFWAY_SPAN,
 };
+use crate::value_buffer::ValueSink;
 use crate::whitespace::space_bits;
 
 /// Bytes loaded at once; tokens start in the first half, and a common one (at most 16 bytes)
 /// ends with its whitespace inside.
 const WINDOW: usize = 128;
+
+/// How far ahead of the window the scan asks for the text.
+const PREFETCH_AHEAD: usize = 1024;
 
 /// Tokens read together.
 const LANES: u32 = 8;
@@ -60,11 +64,13 @@ pub(crate) fn available() -> bool {
 ///
 /// # Safety
 /// `available()` must be true.
-#[target_feature(enable = "avx512f,avx512bw,avx512vbmi,avx512vbmi2,avx512vpopcntdq,bmi1,bmi2")]
+#[target_feature(
+    enable = "avx512f,avx512bw,avx512vbmi,avx512vbmi2,avx512vpopcntdq,bmi1,bmi2,popcnt"
+)]
 pub(crate) unsafe fn scan_values(
     bytes: &[u8],
     start: ChunkStart,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<usize, ParseError> {
     let mut resume = Resume {
@@ -75,7 +81,15 @@ pub(crate) unsafe fn scan_values(
     while resume.at + WINDOW <= bytes.len() {
         // SAFETY: the loop's bound keeps the window inside `bytes`.
         let window = unsafe { Window::load(bytes, resume.at) };
-        let space = window.space[0];
+        // The next window's address waits on this one's tokens, so the loads are not the
+        // stream a prefetcher follows unasked: ask, a little ahead. A prefetch never faults.
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            bytes
+                .as_ptr()
+                .wrapping_add(resume.at + PREFETCH_AHEAD)
+                .cast(),
+        );
+        let space = window.space;
         let starts = !space & ((space << 1) | resume.whitespace_before);
         let count = starts.count_ones();
         // Past the eighth token's start, or past the window's first half.
@@ -107,16 +121,46 @@ pub(crate) unsafe fn scan_values(
     Ok(start.line + breaks + line_breaks(&bytes[resume.at..]))
 }
 
-/// The masks of one window, bit k for byte `at + k` (64 bits to a half), and its digits'
-/// values.
+/// `motion::token_count` on a CPU with AVX-512F and BW: 64 bytes to a mask.
+///
+/// # Safety
+/// The CPU must have AVX-512F and BW.
+#[target_feature(enable = "avx512f,avx512bw,popcnt")]
+pub(crate) unsafe fn token_count(bytes: &[u8]) -> usize {
+    let mut from = Resume {
+        at: 0,
+        whitespace_before: 1,
+    };
+    let mut count = 0;
+    while from.at + 64 <= bytes.len() {
+        // SAFETY: the loop's bound keeps the 64 bytes inside `bytes`.
+        let half = unsafe { _mm512_loadu_si512(bytes.as_ptr().add(from.at).cast()) };
+        let space = space_bits(half);
+        count += (!space & ((space << 1) | from.whitespace_before)).count_ones() as usize;
+        from = Resume {
+            at: from.at + 64,
+            whitespace_before: space >> 63,
+        };
+    }
+    count + crate::whitespace::token_count(bytes, from)
+}
+
+/// The masks of one window, bit k for byte `at + k`, and its digits' values.
+///
+/// The masks that each token's lane shifts are kept broadcast to every lane, as one pair of
+/// vectors per mask: kept as pairs of integers, the compiler packed them into vectors of its
+/// own through the stack, and the loads that straddled its stores stalled the scan.
 struct Window {
     at: usize,
-    space: [u64; 2],
+    /// Whitespace in the first half, where tokens start.
+    space: u64,
+    /// Each mask broadcast: its first half, then its second.
+    wide_space: [__m512i; 2],
     /// Bytes that are neither whitespace nor digits.
-    other: [u64; 2],
-    point: [u64; 2],
+    wide_other: [__m512i; 2],
+    wide_point: [__m512i; 2],
     /// In the first half only, where tokens start.
-    minus: u64,
+    wide_minus: __m512i,
     feeds: u64,
     returns: u64,
     /// Whether the byte after the first half is an LF, which makes a CR before it half of a
@@ -132,24 +176,32 @@ impl Window {
     #[inline]
     #[target_feature(enable = "avx512f,avx512bw")]
     unsafe fn load(bytes: &[u8], at: usize) -> Window {
-        let halves: [__m512i; 2] = std::array::from_fn(|half| {
-            // SAFETY: the caller checked that the window's 128 bytes exist.
-            unsafe { _mm512_loadu_si512(bytes.as_ptr().add(at + 64 * half).cast()) }
-        });
-        let digit_values = halves.map(|half| _mm512_sub_epi8(half, _mm512_set1_epi8(b'0' as i8)));
-        let bits = |half: usize, byte: u8| {
-            _mm512_cmpeq_epi8_mask(halves[half], _mm512_set1_epi8(byte as i8))
+        // SAFETY: the caller checked that the window's 128 bytes exist.
+        let (low, high) = unsafe {
+            let text = bytes.as_ptr().add(at);
+            (
+                _mm512_loadu_si512(text.cast()),
+                _mm512_loadu_si512(text.add(64).cast()),
+            )
         };
-        let space = [space_bits(halves[0]), space_bits(halves[1])];
-        let digit = digit_values.map(|values| _mm512_cmple_epu8_mask(values, _mm512_set1_epi8(9)));
+        let zero = _mm512_set1_epi8(b'0' as i8);
+        let digit_values = [_mm512_sub_epi8(low, zero), _mm512_sub_epi8(high, zero)];
+        let is =
+            |half: __m512i, byte: u8| _mm512_cmpeq_epi8_mask(half, _mm512_set1_epi8(byte as i8));
+        let digit = |values: __m512i| _mm512_cmple_epu8_mask(values, _mm512_set1_epi8(9));
+        let wide = |bits: u64| _mm512_set1_epi64(bits as i64);
+        let (space_low, space_high) = (space_bits(low), space_bits(high));
+        let other_low = !(space_low | digit(digit_values[0]));
+        let other_high = !(space_high | digit(digit_values[1]));
         Window {
             at,
-            space,
-            other: [!(space[0] | digit[0]), !(space[1] | digit[1])],
-            point: [bits(0, b'.'), bits(1, b'.')],
-            minus: bits(0, b'-'),
-            feeds: bits(0, b'\n'),
-            returns: bits(0, b'\r'),
+            space: space_low,
+            wide_space: [wide(space_low), wide(space_high)],
+            wide_other: [wide(other_low), wide(other_high)],
+            wide_point: [wide(is(low, b'.')), wide(is(high, b'.'))],
+            wide_minus: wide(is(low, b'-')),
+            feeds: is(low, b'\n'),
+            returns: is(low, b'\r'),
             feed_after: bytes[at + 64] == b'\n',
             digit_values,
         }
@@ -158,7 +210,7 @@ impl Window {
     /// Line breaks among the first `count` (1..=64) bytes, by `motion::line_breaks`'s rule:
     /// each LF, and each CR not followed by an LF.
     #[inline]
-    #[target_feature(enable = "bmi2")]
+    #[target_feature(enable = "bmi2,popcnt")]
     fn line_breaks_before(&self, count: usize) -> usize {
         let feeds_next = (self.feeds >> 1) | (u64::from(self.feed_after) << 63);
         let breaks = self.feeds | (self.returns & !feeds_next);
@@ -168,14 +220,16 @@ impl Window {
 
 /// Reads the first `take` (1..=8) tokens that start at `starts`'s bits in `window`.
 #[inline]
-#[target_feature(enable = "avx512f,avx512bw,avx512vbmi,avx512vbmi2,avx512vpopcntdq,bmi1,bmi2")]
+#[target_feature(
+    enable = "avx512f,avx512bw,avx512vbmi,avx512vbmi2,avx512vpopcntdq,bmi1,bmi2,popcnt"
+)]
 fn read_tokens(
     bytes: &[u8],
     window: &Window,
     starts: u64,
     take: u32,
     start: ChunkStart,
-    out: &mut Vec<f32>,
+    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
 ) -> Result<(), ParseError> {
     let one = _mm512_set1_epi64(1);
@@ -183,21 +237,18 @@ fn read_tokens(
     let positions = _mm512_maskz_compress_epi8(starts, load(&BYTE_INDEX));
     let token_start = _mm512_cvtepu8_epi64(_mm512_castsi512_si128(positions));
     // A mask's bits from each token's start on.
-    let from_start = |halves: [u64; 2]| {
-        let [low, high] = halves.map(|bits| _mm512_set1_epi64(bits as i64));
-        _mm512_shrdv_epi64(low, high, token_start)
-    };
-    let space = from_start(window.space);
+    let from_start = |[low, high]: [__m512i; 2]| _mm512_shrdv_epi64(low, high, token_start);
+    let space = from_start(window.wide_space);
     // The bits before the token's end; as many as its bytes.
     let body = _mm512_andnot_si512(space, _mm512_sub_epi64(space, one));
     let length = _mm512_popcnt_epi64(body);
-    let negative = _mm512_and_si512(
-        _mm512_srlv_epi64(_mm512_set1_epi64(window.minus as i64), token_start),
-        one,
-    );
+    let negative = _mm512_and_si512(_mm512_srlv_epi64(window.wide_minus, token_start), one);
     // The token's bytes that are not digits, but for a leading minus.
-    let others = _mm512_andnot_si512(negative, _mm512_and_si512(from_start(window.other), body));
-    let not_points = _mm512_andnot_si512(from_start(window.point), others);
+    let others = _mm512_andnot_si512(
+        negative,
+        _mm512_and_si512(from_start(window.wide_other), body),
+    );
+    let not_points = _mm512_andnot_si512(from_start(window.wide_point), others);
     // The common spelling has at most one such byte, and it a point.
     let spelled_otherwise = _mm512_test_epi64_mask(not_points, not_points)
         | _mm512_test_epi64_mask(others, _mm512_sub_epi64(others, one));
@@ -255,27 +306,19 @@ fn read_tokens(
 
     let taken = 0xFFu8 >> (LANES - take);
     let read = common & !near_halfway & taken;
-    out.reserve(LANES as usize);
+    // SAFETY: eight f32s are 32 bytes, as the vector is, and any bits are some f32.
+    let values: [f32; LANES as usize] = unsafe { std::mem::transmute(values) };
     if read == taken {
-        let len = out.len();
-        // SAFETY: `reserve` made room for eight more values past `len`, of which the first
-        // `take` are now written; the store is unaligned.
-        unsafe {
-            _mm256_storeu_si256(out.as_mut_ptr().add(len).cast(), values);
-            out.set_len(len + take as usize);
-        }
+        out.push_first(&values, take as usize);
         return Ok(());
     }
     // Some token is another spelling: each in its turn, so that values keep file order.
-    let mut lanes = [0u32; LANES as usize];
-    // SAFETY: the store writes the 32 bytes of `lanes`, unaligned.
-    unsafe { _mm256_storeu_si256(lanes.as_mut_ptr().cast(), values) };
     let mut rest = starts;
-    for (lane, value) in lanes.iter().take(take as usize).enumerate() {
+    for (lane, &value) in values.iter().take(take as usize).enumerate() {
         let at = window.at + rest.trailing_zeros() as usize;
         rest &= rest - 1;
         if read & (1 << lane) != 0 {
-            out.push(f32::from_bits(*value));
+            out.push(value);
         } else {
             read_other_spelling(bytes, start, at, out, non_finite)?;
         }
@@ -407,6 +450,17 @@ mod tests {
             );
         }
         assert_eq!(wide, narrow, "{what}");
+        // The parallel scan sizes each half by these counts: a value per token.
+        if wide.0.is_ok() {
+            // SAFETY: the tests check `available()` first.
+            assert_eq!(unsafe { token_count(bytes) }, wide.1.len(), "{what}");
+            let from = Resume {
+                at: 0,
+                whitespace_before: 1,
+            };
+            let counted = crate::whitespace::token_count(bytes, from);
+            assert_eq!(counted, wide.1.len(), "{what}");
+        }
     }
 
     #[test]

@@ -38,3 +38,86 @@ fn advise_huge_pages(values: &Vec<f32>) {
         }
     }
 }
+
+/// Where a scan puts its values, in file order: a vector that grows as needed, or `Slots`,
+/// a fixed run of a vector's spare room that two threads fill side by side.
+pub(crate) trait ValueSink {
+    fn push(&mut self, value: f32);
+
+    /// Appends the first `take` (at most eight) of `values`.
+    fn push_first(&mut self, values: &[f32; 8], take: usize);
+}
+
+impl ValueSink for Vec<f32> {
+    #[inline(always)]
+    fn push(&mut self, value: f32) {
+        Vec::push(self, value);
+    }
+
+    #[inline(always)]
+    fn push_first(&mut self, values: &[f32; 8], take: usize) {
+        let take = take.min(8);
+        self.reserve(8);
+        let len = self.len();
+        // SAFETY: `reserve` made room for eight values past `len`; all eight are written
+        // (one store, where a copy of `take` would be a loop) and the first `take` kept.
+        unsafe {
+            self.as_mut_ptr()
+                .add(len)
+                .cast::<[f32; 8]>()
+                .write_unaligned(*values);
+            self.set_len(len + take);
+        }
+    }
+}
+
+/// A run of slots filled front to back. A value past the last slot is dropped and marks the
+/// run as overflowed: the caller sized it from a count of the tokens, so that is a bug the
+/// caller answers by scanning again into a vector, never memory written out of bounds.
+pub(crate) struct Slots<'a> {
+    slots: &'a mut [std::mem::MaybeUninit<f32>],
+    filled: usize,
+    overflowed: bool,
+}
+
+impl<'a> Slots<'a> {
+    pub fn new(slots: &'a mut [std::mem::MaybeUninit<f32>]) -> Slots<'a> {
+        Slots {
+            slots,
+            filled: 0,
+            overflowed: false,
+        }
+    }
+
+    /// Whether every slot holds a value and none was dropped.
+    pub fn exactly_full(&self) -> bool {
+        self.filled == self.slots.len() && !self.overflowed
+    }
+}
+
+impl ValueSink for Slots<'_> {
+    #[inline(always)]
+    fn push(&mut self, value: f32) {
+        match self.slots.get_mut(self.filled) {
+            Some(slot) => {
+                slot.write(value);
+                self.filled += 1;
+            }
+            None => self.overflowed = true,
+        }
+    }
+
+    #[inline(always)]
+    fn push_first(&mut self, values: &[f32; 8], take: usize) {
+        let take = take.min(8);
+        match self.slots.get_mut(self.filled..self.filled + 8) {
+            Some(eight) => {
+                for (slot, &value) in eight.iter_mut().zip(values) {
+                    slot.write(value);
+                }
+                self.filled += take;
+            }
+            None => values[..take].iter().for_each(|&value| self.push(value)),
+        }
+    }
+}

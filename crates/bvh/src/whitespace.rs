@@ -24,6 +24,21 @@ pub(crate) fn whitespace_mask(bytes: &[u8], from: usize) -> u64 {
     }
 }
 
+/// How many tokens (runs of non-whitespace) start in `bytes[from.at..]`, by the rule the
+/// scans find them with.
+pub(crate) fn token_count(bytes: &[u8], from: crate::motion::Resume) -> usize {
+    let mut whitespace_before = from.whitespace_before;
+    (from.at..bytes.len())
+        .step_by(BLOCK)
+        .map(|block| {
+            let whitespace = whitespace_mask(bytes, block);
+            let starts = !whitespace & ((whitespace << 1) | whitespace_before);
+            whitespace_before = whitespace >> (BLOCK - 1);
+            starts.count_ones() as usize
+        })
+        .sum()
+}
+
 /// `is_space` of each of 16 bytes, as all-ones lanes: the rule in SSE2 (every x86_64 CPU
 /// has it), for the whitespace masks and the vector number reader (`number_sse`).
 #[cfg(target_arch = "x86_64")]

@@ -586,3 +586,32 @@ fn a_name_ending_in_a_brace_writes_back() {
     assert_eq!(bvh.skeleton().joints()[1].name(), "LeftHandIndex2{");
     assert_writes_back(&bvh);
 }
+
+#[test]
+fn a_bad_value_in_either_half_of_a_large_file_has_its_own_line_and_column() {
+    // As above, over a mebibyte so that `parse` scans two halves on two threads, each into
+    // its own run of the values sized by a count of its tokens.
+    let rows = 80_000;
+    for (bad_row, bad_column) in [(10_000, 4), (39_999, 8), (60_000, 0), (79_999, 3)] {
+        let body: String = (0..rows)
+            .map(|i| {
+                let mut row: Vec<&str> = "1 2 3 4 5 6 7 8 9".split(' ').collect();
+                if i == bad_row {
+                    row[bad_column] = "1.#IND";
+                }
+                row.join(" ") + "\n"
+            })
+            .collect();
+        let header_end = BASE.find("1 2 3").unwrap();
+        let text = format!("{}{body}", &BASE[..header_end]).replace("Frames: 2", "Frames: 80000");
+        let both = parse(text.as_bytes()).unwrap_err();
+        let one = kinema_bvh::parse_single_threaded(text.as_bytes()).unwrap_err();
+        assert_eq!(both, one, "row {bad_row}");
+        let first_row_line = 19;
+        assert_eq!(
+            (both.line(), both.column()),
+            (first_row_line + bad_row, 1 + 2 * bad_column),
+            "row {bad_row}"
+        );
+    }
+}
