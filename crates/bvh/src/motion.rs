@@ -272,28 +272,23 @@ pub(crate) fn scan_values_parallel(
         return scan_values(bytes, start, out, non_finite);
     };
     let (first, second) = bytes.split_at(split);
-    // Each half's values land in their own run of `out`'s spare room, sized by a count of its
-    // tokens (a value each), so that neither half is copied after.
-    let (first_count, second_count) = std::thread::scope(|scope| {
-        let worker = scope.spawn(|| token_count(second));
-        let first_count = token_count(first);
-        // The worker only counts; a panic there is a bug in this module.
-        (
-            first_count,
-            worker.join().expect("token counting thread panicked"),
-        )
-    });
-    out.reserve(first_count + second_count);
-    let len = out.len();
-    let (first_slots, rest) = out.spare_capacity_mut().split_at_mut(first_count);
-    let second_slots = &mut rest[..second_count];
     let earlier_non_finite = non_finite.clone();
-    // Each thread keeps its own slots and non-finite note, which it writes at every value:
-    // sharing a cache line with the other thread's had cost more than the second thread won.
-    let ((first_result, first_full), (second_result, second_full, second_non_finite)) =
+    // Each half's values land in their own run of `out`'s spare room, sized by a count of its
+    // tokens (a value each), so that neither half is copied after. One thread for the second
+    // half both counts and scans it, told its run by a channel: a second thread for the
+    // count had cost more than it saved on a 3 MB file.
+    let len = out.len();
+    let (counts, (first_result, first_full), (second_result, second_full, second_non_finite)) =
         std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                let mut slots = Slots::new(second_slots);
+            let (count_sender, count_receiver) = std::sync::mpsc::channel();
+            let (run_sender, run_receiver) = std::sync::mpsc::channel();
+            let worker = scope.spawn(move || {
+                // Neither channel fails while the other thread runs this scope.
+                let _ = count_sender.send(token_count(second));
+                let run = run_receiver.recv().unwrap_or_default();
+                // Its own slots and non-finite note, written at every value: sharing a cache
+                // line with the other thread's had cost more than the second thread won.
+                let mut slots = Slots::new(run);
                 let mut second_non_finite = None;
                 let from_zero = ChunkStart {
                     line: 0,
@@ -302,16 +297,21 @@ pub(crate) fn scan_values_parallel(
                 let result = scan_values(second, from_zero, &mut slots, &mut second_non_finite);
                 (result, slots.exactly_full(), second_non_finite)
             });
-            let mut slots = Slots::new(first_slots);
+            let first_count = token_count(first);
+            // The worker only counts and scans; a panic there is a bug in this module.
+            let second_count = count_receiver
+                .recv()
+                .expect("motion scanner thread panicked");
+            out.reserve(first_count + second_count);
+            let (first_run, rest) = out.spare_capacity_mut().split_at_mut(first_count);
+            let _ = run_sender.send(&mut rest[..second_count]);
+            let mut slots = Slots::new(first_run);
             let mut first_non_finite = non_finite.clone();
             let result = scan_values(first, start, &mut slots, &mut first_non_finite);
             *non_finite = first_non_finite;
             let first = (result, slots.exactly_full());
-            // The worker only scans; a panic there is a bug in this module.
-            (
-                first,
-                worker.join().expect("motion scanner thread panicked"),
-            )
+            let second = worker.join().expect("motion scanner thread panicked");
+            ((first_count, second_count), first, second)
         });
     let first_end_line = first_result?;
     // The second half counted lines from 0: shift them to where it really starts.
@@ -327,7 +327,7 @@ pub(crate) fn scan_values_parallel(
     }
     // SAFETY: the two runs, `first_count` and then `second_count` slots right after `len`,
     // each hold a value in every slot (`exactly_full`).
-    unsafe { out.set_len(len + first_count + second_count) };
+    unsafe { out.set_len(len + counts.0 + counts.1) };
     // The first half's first non-finite value comes first in the file.
     if non_finite.is_none()
         && let Some(mut second) = second_non_finite
