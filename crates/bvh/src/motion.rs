@@ -135,34 +135,32 @@ fn scan_values_with(
                 out.push(value);
                 continue;
             }
-            read_other_spelling(bytes, start, at, out, non_finite)?;
+            out.push(read_other_spelling(bytes, start, at, non_finite)?);
         }
     }
     Ok(())
 }
 
-/// Reads the token at `at` in any spelling (`scan_f32`; a token is a whole run of
-/// non-whitespace either way) and appends its value, or a NaN if it is not a finite f32.
+/// The value of the token at `at` in any spelling (`scan_f32`; a token is a whole run of
+/// non-whitespace either way), or a NaN if it is not a finite f32, noting the first.
 #[inline(always)]
 pub(crate) fn read_other_spelling(
     bytes: &[u8],
     start: ChunkStart,
     at: usize,
-    out: &mut impl ValueSink,
     non_finite: &mut Option<FirstNonFinite>,
-) -> Result<(), ParseError> {
+) -> Result<f32, ParseError> {
     let (scanned, end) = scan_f32(bytes, at);
     match scanned {
-        Scanned::Value(value) => out.push(value),
-        Scanned::NotANumber => return Err(value_error(bytes, start, at, end)),
+        Scanned::Value(value) => Ok(value),
+        Scanned::NotANumber => Err(value_error(bytes, start, at, end)),
         Scanned::OutOfRange => {
-            out.push(f32::NAN);
             if non_finite.is_none() {
                 *non_finite = Some(first_non_finite(bytes, start, at, end));
             }
+            Ok(f32::NAN)
         }
     }
-    Ok(())
 }
 
 /// Line breaks in `bytes`: each LF, and each CR not followed by an LF (a CRLF is one break,

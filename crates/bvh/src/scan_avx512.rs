@@ -7,7 +7,9 @@
 //! are read together, one to a 64-bit lane:
 //! - each lane shifts the masks to its token's start, which gives the token's length, sign,
 //!   point and whether it has the common spelling (`number::scan_common_f32`'s: an optional
-//!   `-`, 1 to 7 digits, then a point and up to 7 digits or nothing);
+//!   `-`, 1 to 7 digits, then a point and digits or nothing), here with up to 8 digits after
+//!   the point where the one-at-a-time readers take 7: the fraction's field has room for 8,
+//!   and exporters that write six significant digits write `-0.00125237`;
 //! - one byte permute per four tokens lays each one's digits out as two fields of eight, the
 //!   integer's right-aligned and the fraction's left-aligned, and multiply-adds combine them
 //!   into the integer over 10^8 that the scalar reader makes; from there the steps are
@@ -40,7 +42,12 @@ use crate::number::{
 use crate::value_buffer::ValueSink;
 use crate::whitespace::space_bits;
 
-/// Bytes loaded at once; tokens start in the first half, and a common one (at most 16 bytes)
+/// Digits after the point this reader takes: its fraction field's width. With at most
+/// `COMMON_MAX_DIGITS` before the point, the integer over 10^8 stays below 10^15, exact in
+/// f64, which is all `eighths_to_f32`'s steps ask.
+const MAX_FRACTION_DIGITS: i64 = 8;
+
+/// Bytes loaded at once; tokens start in the first half, and a common one (at most 17 bytes)
 /// ends with its whitespace inside.
 const WINDOW: usize = 128;
 
@@ -265,7 +272,7 @@ fn read_tokens(
     let most = _mm512_set1_epi64(COMMON_MAX_DIGITS as i64);
     let common = !spelled_otherwise
         & _mm512_cmple_epu64_mask(_mm512_sub_epi64(integer, one), _mm512_sub_epi64(most, one))
-        & _mm512_cmple_epu64_mask(fraction, most);
+        & _mm512_cmple_epu64_mask(fraction, _mm512_set1_epi64(MAX_FRACTION_DIGITS));
 
     // What lays out each token's digits, a byte each: where in the window its point is, the
     // first of the 16 field bytes that has a digit, and how many do.
@@ -308,20 +315,17 @@ fn read_tokens(
     let read = common & !near_halfway & taken;
     // SAFETY: eight f32s are 32 bytes, as the vector is, and any bits are some f32.
     let values: [f32; LANES as usize] = unsafe { std::mem::transmute(values) };
-    if read == taken {
-        out.push_first(&values, take as usize);
-        return Ok(());
-    }
-    // Some token is another spelling: each in its turn, so that values keep file order.
-    let mut rest = starts;
-    for (lane, &value) in values.iter().take(take as usize).enumerate() {
-        let at = window.at + rest.trailing_zeros() as usize;
-        rest &= rest - 1;
-        if read & (1 << lane) != 0 {
-            out.push(value);
-        } else {
-            read_other_spelling(bytes, start, at, out, non_finite)?;
-        }
+    let first = out.len();
+    out.push_first(&values, take as usize);
+    // A token of another spelling has a placeholder now: its value, in its turn, so that
+    // the first non-finite one noted is the first in the file.
+    let mut others = taken & !read;
+    while others != 0 {
+        let lane = others.trailing_zeros();
+        others &= others - 1;
+        let at = window.at + _pdep_u64(1 << lane, starts).trailing_zeros() as usize;
+        let value = read_other_spelling(bytes, start, at, non_finite)?;
+        out.set(first + lane as usize, value);
     }
     Ok(())
 }
@@ -435,7 +439,11 @@ mod tests {
                     .map(|()| start.line + line_breaks(bytes))
             }
         };
-        let bits = out.iter().map(|value| value.to_bits()).collect();
+        // After an error the values are dropped, and each scan stops where it found it.
+        let bits = match result {
+            Ok(_) => out.iter().map(|value| value.to_bits()).collect(),
+            Err(_) => Vec::new(),
+        };
         (result.map_err(|error| error.to_string()), bits, non_finite)
     }
 
@@ -492,6 +500,44 @@ mod tests {
         println!("{files} files");
     }
 
+    #[test]
+    fn reads_every_common_spelling_as_std_does() {
+        if !available() {
+            return;
+        }
+        // 200,000 random values of 1 to 7 digits and a point and 0 to 8 more, the sign at
+        // random, each as `str::parse::<f32>` reads it.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |below: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % below
+        };
+        let mut text = String::new();
+        for _ in 0..200_000 {
+            if next(2) == 0 {
+                text.push('-');
+            }
+            for _ in 0..=next(7) {
+                text.push(char::from(b'0' + next(10) as u8));
+            }
+            let fraction = next(10);
+            if fraction < 9 {
+                text.push('.');
+                (0..fraction).for_each(|_| text.push(char::from(b'0' + next(10) as u8)));
+            }
+            text.push(if next(8) == 0 { '\n' } else { ' ' });
+        }
+        let (result, bits, _) = scan(text.as_bytes(), true);
+        assert!(result.is_ok());
+        for (token, got) in text.split_ascii_whitespace().zip(&bits) {
+            let expected: f32 = token.parse().unwrap();
+            assert_eq!(*got, expected.to_bits(), "{token}");
+        }
+        assert_eq!(bits.len(), 200_000);
+    }
+
     /// Every spelling the two readers tell apart, at every offset in a window, in rows
     /// broken by each kind of line break.
     #[test]
@@ -500,6 +546,11 @@ mod tests {
             return;
         }
         let spellings = [
+            "-0.00125237",
+            "1234567.12345678",
+            "-1234567.12345678",
+            "0.123456789",
+            "131072.00781250",
             "0",
             "-0",
             "7",

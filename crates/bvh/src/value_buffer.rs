@@ -46,6 +46,12 @@ pub(crate) trait ValueSink {
 
     /// Appends the first `take` (at most eight) of `values`.
     fn push_first(&mut self, values: &[f32; 8], take: usize);
+
+    /// How many values it holds.
+    fn len(&self) -> usize;
+
+    /// Replaces value `index`, one already appended (others are left alone).
+    fn set(&mut self, index: usize, value: f32);
 }
 
 impl ValueSink for Vec<f32> {
@@ -67,6 +73,18 @@ impl ValueSink for Vec<f32> {
                 .cast::<[f32; 8]>()
                 .write_unaligned(*values);
             self.set_len(len + take);
+        }
+    }
+
+    #[inline(always)]
+    fn len(&self) -> usize {
+        Vec::len(self)
+    }
+
+    #[inline(always)]
+    fn set(&mut self, index: usize, value: f32) {
+        if let Some(slot) = self.get_mut(index) {
+            *slot = value;
         }
     }
 }
@@ -118,6 +136,18 @@ impl ValueSink for Slots<'_> {
                 self.filled += take;
             }
             None => values[..take].iter().for_each(|&value| self.push(value)),
+        }
+    }
+
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.filled
+    }
+
+    #[inline(always)]
+    fn set(&mut self, index: usize, value: f32) {
+        if let Some(slot) = self.slots[..self.filled].get_mut(index) {
+            slot.write(value);
         }
     }
 }
