@@ -273,17 +273,19 @@ fn through_f64(mantissa: u64, exponent: i32) -> Option<f32> {
 /// where the value is subnormal or beyond f32 or `unambiguous_f32` refuses it.
 #[inline]
 fn nearest_f32(value: f64) -> Option<f32> {
-    // `value` is not negative, so its bits order as it does.
-    const LOWEST: u64 = (f32::MIN_POSITIVE as f64).to_bits();
-    const HIGHEST: u64 = (f32::MAX as f64).to_bits();
     let bits = value.to_bits();
-    let normal = bits.wrapping_sub(LOWEST) < HIGHEST - LOWEST;
+    let normal = bits.wrapping_sub(F32_NORMAL_LOWEST) < F32_NORMAL_SPAN;
     if normal | (bits == 0) {
         unambiguous_f32(value)
     } else {
         None
     }
 }
+
+/// `nearest_f32`'s range, for the vector reader too: a non-negative f64 (whose bits order as
+/// it does) is in f32's normal range when its bits less this are below `F32_NORMAL_SPAN`.
+pub(crate) const F32_NORMAL_LOWEST: u64 = (f32::MIN_POSITIVE as f64).to_bits();
+pub(crate) const F32_NORMAL_SPAN: u64 = (f32::MAX as f64).to_bits() - F32_NORMAL_LOWEST;
 
 /// A non-negative f64 within two f64 ulps of a decimal, rounded to f32: the f32 nearest the
 /// decimal, unless a point halfway between two f32s lies within those two ulps (the 29 bits
@@ -305,15 +307,15 @@ const HALFWAY_MARGIN: u64 = 4;
 pub(crate) const NEAR_HALFWAY_FROM: u64 = (1 << 28) - HALFWAY_MARGIN;
 pub(crate) const NEAR_HALFWAY_SPAN: u64 = 2 * HALFWAY_MARGIN;
 /// The f64 nearest 10^-8, by which `eighths_to_f32` scales.
-pub(crate) const EIGHTH_DIGIT: f64 = NEG_POW10_F64[8];
+const EIGHTH_DIGIT: f64 = NEG_POW10_F64[8];
 
-const POW10_F64: [f64; 23] = [
+pub(crate) const POW10_F64: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
 /// The f64s nearest 10^-n (Rust's literals are correctly rounded).
-const NEG_POW10_F64: [f64; 23] = [
+pub(crate) const NEG_POW10_F64: [f64; 23] = [
     1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14,
     1e-15, 1e-16, 1e-17, 1e-18, 1e-19, 1e-20, 1e-21, 1e-22,
 ];
