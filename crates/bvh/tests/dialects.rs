@@ -521,26 +521,30 @@ fn nan_inf_and_out_of_range_motion_values_hold_the_previous_frame() {
     assert_writes_back(&bvh);
 }
 
+/// `BASE` with 80,000 rows of `1 2 … 9` (over a mebibyte), `token` at each (row, column).
+fn large_file_with(at: &[(usize, usize)], token: &str) -> String {
+    let body: String = (0..80_000)
+        .map(|i| {
+            let mut row: Vec<&str> = "1 2 3 4 5 6 7 8 9".split(' ').collect();
+            for &(_, column) in at.iter().filter(|(r, _)| *r == i) {
+                row[column] = token;
+            }
+            row.join(" ") + "\n"
+        })
+        .collect();
+    let header_end = BASE.find("1 2 3").unwrap();
+    format!("{}{body}", &BASE[..header_end]).replace("Frames: 2", "Frames: 80000")
+}
+
 #[test]
 fn the_first_non_finite_value_is_found_by_both_scanner_threads_and_every_chunking() {
     // Over a mebibyte of rows, so that `parse` splits the motion between two threads (near
     // row 40,000); once with a non-finite value in each half, once only in the second.
-    let rows = 80_000;
     for (specials, first_row, first_column, first) in [
         (&[(10_000, 0), (60_000, 7)][..], 10_000, 1, "nan"),
         (&[(60_000, 7), (70_000, 0)][..], 60_000, 15, "nan"),
     ] {
-        let body: String = (0..rows)
-            .map(|i| {
-                let mut row: Vec<&str> = "1 2 3 4 5 6 7 8 9".split(' ').collect();
-                if let Some(&(_, column)) = specials.iter().find(|(r, _)| *r == i) {
-                    row[column] = "nan";
-                }
-                row.join(" ") + "\n"
-            })
-            .collect();
-        let header_end = BASE.find("1 2 3").unwrap();
-        let text = format!("{}{body}", &BASE[..header_end]).replace("Frames: 2", "Frames: 80000");
+        let text = large_file_with(specials, "nan");
         let bvh = parse(text.as_bytes()).unwrap();
         assert_eq!(
             bvh,
@@ -591,19 +595,8 @@ fn a_name_ending_in_a_brace_writes_back() {
 fn a_bad_value_in_either_half_of_a_large_file_has_its_own_line_and_column() {
     // As above, over a mebibyte so that `parse` scans two halves on two threads, each into
     // its own run of the values sized by a count of its tokens.
-    let rows = 80_000;
     for (bad_row, bad_column) in [(10_000, 4), (39_999, 8), (60_000, 0), (79_999, 3)] {
-        let body: String = (0..rows)
-            .map(|i| {
-                let mut row: Vec<&str> = "1 2 3 4 5 6 7 8 9".split(' ').collect();
-                if i == bad_row {
-                    row[bad_column] = "1.#IND";
-                }
-                row.join(" ") + "\n"
-            })
-            .collect();
-        let header_end = BASE.find("1 2 3").unwrap();
-        let text = format!("{}{body}", &BASE[..header_end]).replace("Frames: 2", "Frames: 80000");
+        let text = large_file_with(&[(bad_row, bad_column)], "1.#IND");
         let both = parse(text.as_bytes()).unwrap_err();
         let one = kinema_bvh::parse_single_threaded(text.as_bytes()).unwrap_err();
         assert_eq!(both, one, "row {bad_row}");

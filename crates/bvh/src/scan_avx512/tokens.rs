@@ -321,66 +321,41 @@ const fn spread_table(first_field: usize) -> [[u8; 64]; 2] {
     table
 }
 
+/// A 64-byte table whose byte `$byte` (0..64) is `$value`, computed at compile time.
+macro_rules! byte_table {
+    (|$byte:ident| $value:expr) => {{
+        let mut table = [0u8; 64];
+        let mut $byte = 0;
+        while $byte < 64 {
+            table[$byte] = $value;
+            $byte += 1;
+        }
+        table
+    }};
+}
+
 /// Each byte's index among its token's 16 field bytes.
-const FIELD_BYTE: [u8; 64] = {
-    let mut table = [0; 64];
-    let mut byte = 0;
-    while byte < 64 {
-        table[byte] = (byte % 16) as u8;
-        byte += 1;
-    }
-    table
-};
+const FIELD_BYTE: [u8; 64] = byte_table!(|byte| (byte % 16) as u8);
 
 /// Field byte k holds the text's byte `point + k - 8` before the point's field, and
 /// `fraction end + k - 15` after (the fraction's end is its last digit's index).
-const FIELD_OFFSET: [u8; 64] = {
-    let mut table = [0; 64];
-    let mut byte = 0;
-    while byte < 64 {
-        let k = (byte % 16) as u8;
-        table[byte] = if k < 8 {
-            k.wrapping_sub(8)
-        } else {
-            k.wrapping_sub(15)
-        };
-        byte += 1;
+const FIELD_OFFSET: [u8; 64] = byte_table!(|byte| {
+    let k = (byte % 16) as u8;
+    if k < 8 {
+        k.wrapping_sub(8)
+    } else {
+        k.wrapping_sub(15)
     }
-    table
-};
+});
 
 /// The index, within its 128-bit lane, of the first byte of each byte's 64-bit lane.
-const LANE_FIRST_BYTE: [u8; 64] = {
-    let mut table = [0; 64];
-    let mut byte = 0;
-    while byte < 64 {
-        table[byte] = (byte % 16 / 8 * 8) as u8;
-        byte += 1;
-    }
-    table
-};
+const LANE_FIRST_BYTE: [u8; 64] = byte_table!(|byte| (byte % 16 / 8 * 8) as u8);
 
 /// Each byte's index in its 64-bit lane.
-const LANE_BYTE: [u8; 64] = {
-    let mut table = [0; 64];
-    let mut byte = 0;
-    while byte < 64 {
-        table[byte] = (byte % 8) as u8;
-        byte += 1;
-    }
-    table
-};
+const LANE_BYTE: [u8; 64] = byte_table!(|byte| (byte % 8) as u8);
 
 /// 0, 1, …, 63: each byte's index in a half window.
-const BYTE_INDEX: [u8; 64] = {
-    let mut table = [0; 64];
-    let mut byte = 0;
-    while byte < 64 {
-        table[byte] = byte as u8;
-        byte += 1;
-    }
-    table
-};
+const BYTE_INDEX: [u8; 64] = byte_table!(|byte| byte as u8);
 
 /// Where each token's two fields are after the multiply-adds (128-bit lane k holds tokens
 /// k and 4 + k): the integers in token order, then the fractions.
