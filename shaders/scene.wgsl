@@ -40,7 +40,15 @@ struct Scene {
 // a soft edge about five taps wide with no visible steps. Receivers are pushed along their
 // normal (and compared with a small bias) so that lit faces never shadow themselves (acne);
 // the offset is a texel or two, too little to lift a shadow off its caster (peter-panning).
+// False for a pipeline that never draws with a shadow map (`ShadowMaps::CompiledOut`): the
+// sampling below is then compiled out, which a software adapter would otherwise translate
+// at its first draw (about a tenth of a second of a first launch on lavapipe).
+override SHADOW_MAP: bool = true;
+
 fn key_light_visibility(world: vec3<f32>, normal: vec3<f32>) -> f32 {
+    if !SHADOW_MAP {
+        return 1.0;
+    }
     if scene.shadow.x < 0.5 {
         return 1.0;
     }

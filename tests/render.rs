@@ -678,6 +678,7 @@ fn the_pipeline_cache_is_kept_on_disk_and_read_back() {
             Some(&kept.cache),
             kinema::render::offscreen::OFFSCREEN_FORMAT,
             4,
+            kinema::render::ShadowMaps::Sampled,
         )
     };
     let _first = renderer(&kept);

@@ -575,3 +575,40 @@ fn on_a_software_adapter_the_first_frames_are_quick_then_the_view_has_its_msaa()
     let direct = SceneView::new(&gpu.device, 4);
     assert!(!direct.is_quick());
 }
+
+#[test]
+fn a_renderer_without_shadow_sampling_draws_what_one_with_it_draws_without_a_shadow_map() {
+    use kinema::render::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+    use kinema::render::{AdapterPreference, Gpu, SceneRenderer, ShadowMaps};
+    let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
+    let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
+    viewer.update(Duration::from_millis(16));
+    let image = |shadow_maps: ShadowMaps, with_shadow_map: bool| {
+        let renderer =
+            SceneRenderer::with_cache(&gpu.device, None, OFFSCREEN_FORMAT, 1, shadow_maps);
+        let mut offscreen = Offscreen::new(&gpu, &renderer, 160, 120);
+        let (mut draw, _) = viewer.pane_draw_data_sized(0, PosedFigures::Cpu, (160, 120));
+        assert!(draw.shadow_map.is_some(), "the viewer asks for shadows");
+        if !with_shadow_map {
+            draw.shadow_map = None;
+        }
+        offscreen.draw(&gpu, &renderer, &draw).unwrap();
+        offscreen.read(&gpu).unwrap().pixels
+    };
+    let shadowed = image(ShadowMaps::Sampled, true);
+    let unshadowed = image(ShadowMaps::Sampled, false);
+    let compiled_out = image(ShadowMaps::CompiledOut, true);
+    let differing =
+        |a: &[u8], b: &[u8]| a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
+    let shadow_pixels = differing(&shadowed, &unshadowed);
+    assert!(
+        shadow_pixels > 50,
+        "the shadow map darkens what it shadows ({shadow_pixels} pixels differ)"
+    );
+    assert_eq!(
+        differing(&compiled_out, &unshadowed),
+        0,
+        "compiled out, a frame's shadow map is passed over, pixel for pixel"
+    );
+    assert_eq!(gpu.take_error(), None, "no GPU error on the way");
+}

@@ -15,7 +15,7 @@ use wgpu::util::DeviceExt;
 use super::buffers::GrowingBuffer;
 use super::draw_data::{BodyDraw, BodyWorlds};
 use super::gpu_data::{BodyInstance, BodyVertex, SkinMatrix};
-use super::pipelines::{PipelineSpec, scene_pipeline};
+use super::pipelines::{PipelineSpec, ShadowMaps, scene_pipeline};
 use super::shadow::{ShadowPass, caster_pipeline};
 
 /// Made once with the `SceneRenderer`.
@@ -34,6 +34,7 @@ impl BodyPipelines {
         shadow_pass: &ShadowPass,
         sample_count: u32,
         color_format: wgpu::TextureFormat,
+        shadow_maps: ShadowMaps,
     ) -> BodyPipelines {
         let matrices = |binding| wgpu::BindGroupLayoutEntry {
             binding,
@@ -81,6 +82,7 @@ impl BodyPipelines {
                 primitive: wgpu::PrimitiveState::default(),
                 depth_write: true,
                 target: Some(color_format.into()),
+                shadow_maps,
             },
         );
         let shadow_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

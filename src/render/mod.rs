@@ -24,5 +24,5 @@ pub use draw_data::{
 };
 pub use gpu::{AdapterPreference, Gpu, GpuError};
 pub use gpu_data::{LineVertex, MeshInstance, SkinMatrix};
-pub use scene::{FrameBuffers, RenderTargets, SceneRenderer};
+pub use scene::{FrameBuffers, RenderTargets, SceneRenderer, ShadowMaps};
 pub use shadow::ShadowMap;

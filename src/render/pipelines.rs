@@ -22,6 +22,24 @@ pub(super) fn scene_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     })
 }
 
+/// Whether a renderer's pipelines sample the key light's shadow map, or have that compiled
+/// out (`SHADOW_MAP` in scene.wgsl) for a renderer that never draws one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShadowMaps {
+    Sampled,
+    CompiledOut,
+}
+
+impl ShadowMaps {
+    /// The fragment stage's pipeline-overridable constants.
+    fn constants(self) -> &'static [(&'static str, f64)] {
+        match self {
+            ShadowMaps::Sampled => &[],
+            ShadowMaps::CompiledOut => &[("SHADOW_MAP", 0.0)],
+        }
+    }
+}
+
 /// What sets one scene pipeline apart from the others.
 pub(super) struct PipelineSpec<'a> {
     pub label: &'static str,
@@ -32,6 +50,7 @@ pub(super) struct PipelineSpec<'a> {
     pub primitive: wgpu::PrimitiveState,
     pub depth_write: bool,
     pub target: Option<wgpu::ColorTargetState>,
+    pub shadow_maps: ShadowMaps,
 }
 
 /// A pipeline of `layout`, drawing at `sample_count` samples, depth-tested; made through
@@ -62,7 +81,10 @@ pub(super) fn scene_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: spec.module,
             entry_point: Some(spec.entry.1),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.shadow_maps.constants(),
+                ..Default::default()
+            },
             targets: &[spec.target],
         }),
         multiview_mask: None,

@@ -25,8 +25,9 @@ use super::gpu_data::{
     SceneUniforms, Vertex,
 };
 use super::mesh;
+pub use super::pipelines::ShadowMaps;
 use super::pipelines::{PipelineSpec, scene_layout, scene_pipeline};
-use super::shadow::{ShadowPass, ShadowTarget};
+use super::shadow::{ShadowMap, ShadowPass, ShadowTarget};
 
 pub use super::pipelines::DEPTH_FORMAT;
 
@@ -47,6 +48,8 @@ pub struct SceneRenderer {
     /// Icospheres of 20, 80 and 320 triangles, by `SphereDetail`.
     joint_meshes: [GpuMesh; 3],
     bodies: BodyPipelines,
+    /// `CompiledOut`: frames are drawn as if their draw data had no shadow map.
+    shadow_maps: ShadowMaps,
 }
 
 /// One frame's draw data on the GPU. Each view (a window, an offscreen target, one of several
@@ -86,7 +89,13 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> SceneRenderer {
-        SceneRenderer::with_cache(device, None, color_format, sample_count)
+        SceneRenderer::with_cache(
+            device,
+            None,
+            color_format,
+            sample_count,
+            ShadowMaps::Sampled,
+        )
     }
 
     /// As `new`, its pipelines made through `cache` (`pipeline_cache::DiskPipelineCache`).
@@ -95,6 +104,7 @@ impl SceneRenderer {
         cache: Option<&wgpu::PipelineCache>,
         color_format: wgpu::TextureFormat,
         sample_count: u32,
+        shadow_maps: ShadowMaps,
     ) -> SceneRenderer {
         let scene_layout = scene_layout(device);
         let shader = |label, source: &str| {
@@ -142,6 +152,7 @@ impl SceneRenderer {
                 primitive,
                 depth_write,
                 target,
+                shadow_maps,
             };
             scene_pipeline(device, cache, &layout, sample_count, spec)
         };
@@ -198,6 +209,7 @@ impl SceneRenderer {
             &shadow_pass,
             sample_count,
             color_format,
+            shadow_maps,
         );
         SceneRenderer {
             color_format,
@@ -214,7 +226,15 @@ impl SceneRenderer {
             joint_meshes: [0, 1, 2].map(|subdivisions| {
                 GpuMesh::new(device, "joint mesh", &mesh::sphere(subdivisions))
             }),
+            shadow_maps,
         }
+    }
+
+    /// `draw`'s shadow map, unless this renderer has shadow sampling compiled out.
+    fn shadow_map<'d>(&self, draw: &'d DrawData) -> Option<&'d ShadowMap> {
+        draw.shadow_map
+            .as_ref()
+            .filter(|_| self.shadow_maps == ShadowMaps::Sampled)
     }
 
     pub fn color_format(&self) -> wgpu::TextureFormat {
@@ -283,7 +303,7 @@ impl SceneRenderer {
     ) {
         let view = &draw.view;
         let floor = draw.floor;
-        let (light_clip_from_world, shadow, shadow_bias) = match &draw.shadow_map {
+        let (light_clip_from_world, shadow, shadow_bias) = match self.shadow_map(draw) {
             Some(map) => {
                 let sampling = map.sampling(self.shadow_pass.map_size());
                 let step = sampling.filter_step_uv;
@@ -349,7 +369,7 @@ impl SceneRenderer {
         let floor_kind = if draw.show_grid {
             Some(FLOOR_GRID)
         } else {
-            draw.shadow_map.is_some().then_some(FLOOR_SHADOW_ONLY)
+            self.shadow_map(draw).is_some().then_some(FLOOR_SHADOW_ONLY)
         };
         if let Some(kind) = floor_kind {
             floor_items.push(FloorInstance {
@@ -411,7 +431,7 @@ impl SceneRenderer {
                 }
             }
         }
-        if draw.shadow_map.is_some() {
+        if self.shadow_map(draw).is_some() {
             self.render_shadow_map(encoder, draw, buffers);
         }
         // Premultiplied like everything blended over it: a transparent background is

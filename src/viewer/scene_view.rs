@@ -16,7 +16,7 @@
 //! "Launch, phase by phase"). A GPU compiles at creation, and draws the full look at once.
 
 use crate::render::offscreen::OFFSCREEN_FORMAT;
-use crate::render::{DrawData, FrameBuffers, RenderTargets, SceneRenderer};
+use crate::render::{DrawData, FrameBuffers, RenderTargets, SceneRenderer, ShadowMaps};
 
 /// `OFFSCREEN_FORMAT` (sRGB) without the sRGB decoding.
 const EGUI_VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -70,14 +70,22 @@ impl SceneView {
         cache: Option<wgpu::PipelineCache>,
     ) -> SceneView {
         let compiles_at_first_draw = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
-        let renderer =
-            |samples| SceneRenderer::with_cache(device, cache.as_ref(), OFFSCREEN_FORMAT, samples);
-        if !compiles_at_first_draw || samples == 1 {
-            return SceneView::with_renderer(device, renderer(samples));
+        let renderer = |samples, shadow_maps| {
+            SceneRenderer::with_cache(
+                device,
+                cache.as_ref(),
+                OFFSCREEN_FORMAT,
+                samples,
+                shadow_maps,
+            )
+        };
+        if !compiles_at_first_draw {
+            return SceneView::with_renderer(device, renderer(samples, ShadowMaps::Sampled));
         }
+        // Its quick frames have no shadow map, so its pipelines go without the sampling.
         SceneView {
             coming: Coming::After(samples, cache.clone()),
-            ..SceneView::with_renderer(device, renderer(1))
+            ..SceneView::with_renderer(device, renderer(1, ShadowMaps::CompiledOut))
         }
     }
 
@@ -261,7 +269,13 @@ fn build_on_thread(
 ) -> std::thread::JoinHandle<SceneRenderer> {
     let device = device.clone();
     std::thread::spawn(move || {
-        SceneRenderer::with_cache(&device, cache.as_ref(), OFFSCREEN_FORMAT, samples)
+        SceneRenderer::with_cache(
+            &device,
+            cache.as_ref(),
+            OFFSCREEN_FORMAT,
+            samples,
+            ShadowMaps::Sampled,
+        )
     })
 }
 
