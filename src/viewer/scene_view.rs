@@ -82,7 +82,8 @@ impl SceneView {
         if !compiles_at_first_draw {
             return SceneView::with_renderer(device, renderer(samples, ShadowMaps::Sampled));
         }
-        // Its quick frames have no shadow map, so its pipelines go without the sampling.
+        // Its quick frames have no shadow map, so its pipelines go without the sampling:
+        // less to compile even where the view draws at one sample anyway.
         SceneView {
             coming: Coming::After(samples, cache.clone()),
             ..SceneView::with_renderer(device, renderer(1, ShadowMaps::CompiledOut))

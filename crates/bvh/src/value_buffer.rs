@@ -41,6 +41,8 @@ fn advise_huge_pages(values: &Vec<f32>) {
 
 /// Where a scan puts its values, in file order: a vector that grows as needed, or `Slots`,
 /// a fixed run of a vector's spare room that two threads fill side by side.
+// Only the eight-at-a-time reader (x86_64) appends eight at once or patches a value.
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) trait ValueSink {
     fn push(&mut self, value: f32);
 

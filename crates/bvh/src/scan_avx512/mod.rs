@@ -34,14 +34,17 @@ const PREFETCH_AHEAD: usize = 1024;
 /// Tokens read together.
 const LANES: u32 = 8;
 
-/// Whether this CPU runs `scan_values` (checked once, then cached by std).
+/// Whether this CPU runs `scan_values` (checked once, then cached by std): every feature its
+/// functions enable, since a virtual machine may hide any one of them.
 pub(crate) fn available() -> bool {
     is_x86_feature_detected!("avx512f")
         && is_x86_feature_detected!("avx512bw")
         && is_x86_feature_detected!("avx512vbmi")
         && is_x86_feature_detected!("avx512vbmi2")
         && is_x86_feature_detected!("avx512vpopcntdq")
+        && is_x86_feature_detected!("bmi1")
         && is_x86_feature_detected!("bmi2")
+        && is_x86_feature_detected!("popcnt")
 }
 
 /// `motion::scan_values` on a CPU that has what `available` checks.
