@@ -21,7 +21,7 @@ use crate::number::{Scanned, scan_common_f32, scan_f32};
 use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
 use crate::value_buffer::{Slots, ValueSink};
 use crate::warning::{Warning, WarningKind};
-use crate::whitespace::{BLOCK, whitespace_mask};
+use crate::whitespace::{BLOCK, token_starts, whitespace_mask};
 
 /// Where a chunk of motion text begins: its first line and that line's start, which may lie
 /// before the chunk (the motion header's last line).
@@ -126,11 +126,11 @@ fn scan_values_with(
     let mut whitespace_before = from.whitespace_before;
     for block in (from.at..bytes.len()).step_by(BLOCK) {
         let whitespace = whitespace_mask(bytes, block);
-        let mut token_starts = !whitespace & ((whitespace << 1) | whitespace_before);
+        let mut starts = token_starts(whitespace, whitespace_before);
         whitespace_before = whitespace >> (BLOCK - 1);
-        while token_starts != 0 {
-            let at = block + token_starts.trailing_zeros() as usize;
-            token_starts &= token_starts - 1;
+        while starts != 0 {
+            let at = block + starts.trailing_zeros() as usize;
+            starts &= starts - 1;
             if let Some((value, _)) = common(bytes, at) {
                 out.push(value);
                 continue;

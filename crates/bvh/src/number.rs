@@ -476,36 +476,32 @@ mod tests {
             // Bytes after the token, so that the vector reader has its 16 to load.
             let input = format!("{text}{trailing}xyzw1234xyzw1234");
             let (scanned, end) = scan_f32(input.as_bytes(), 0);
-            // The common spelling's path, where it reads the token, agrees to the bit.
-            if let Some((value, common_end)) = scan_common_f32(input.as_bytes(), 0) {
-                common_reads += 1;
+            // A reader of the common spelling, where it reads the token, agrees to the bit
+            // with `scan_f32` and with std.
+            let agrees = |(value, reader_end): (f32, usize)| {
                 assert_eq!(
-                    (Scanned::Value(value), common_end),
+                    (Scanned::Value(value), reader_end),
                     (scanned, end),
                     "{text:?}"
                 );
                 assert_eq!(
                     Some(value.to_bits()),
-                    text.parse::<f32>().ok().map(f32::to_bits)
+                    text.parse::<f32>().ok().map(f32::to_bits),
+                    "{text:?}"
                 );
+            };
+            if let Some(read) = scan_common_f32(input.as_bytes(), 0) {
+                common_reads += 1;
+                agrees(read);
             }
             // So does the vector reader of the same spelling.
             #[cfg(target_arch = "x86_64")]
             if vectors {
                 // SAFETY: the CPU has SSSE3 and SSE4.1, checked above.
                 let read = unsafe { crate::number_sse::scan_common_f32(input.as_bytes(), 0) };
-                if let Some((value, vector_end)) = read {
+                if let Some(read) = read {
                     vector_reads += 1;
-                    assert_eq!(
-                        (Scanned::Value(value), vector_end),
-                        (scanned, end),
-                        "{text:?}"
-                    );
-                    assert_eq!(
-                        Some(value.to_bits()),
-                        text.parse::<f32>().ok().map(f32::to_bits),
-                        "{text:?}"
-                    );
+                    agrees(read);
                 }
                 // It takes the common spellings but those of 16 bytes (a sign, 7 digits, a
                 // point, 7 digits: their end is past its load), and nothing else.

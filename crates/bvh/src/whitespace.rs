@@ -24,15 +24,23 @@ pub(crate) fn whitespace_mask(bytes: &[u8], from: usize) -> u64 {
     }
 }
 
-/// How many tokens (runs of non-whitespace) start in `bytes[from.at..]`, by the rule the
-/// scans find them with.
+/// Bit k set where a token (a run of non-whitespace) starts in a block whose whitespace
+/// mask is `whitespace`: a byte that is not whitespace after one that is. `whitespace_before`
+/// is 1 where the byte before the block is whitespace (or the block starts a chunk). Every
+/// scan and count finds tokens by this rule.
+#[inline(always)]
+pub(crate) fn token_starts(whitespace: u64, whitespace_before: u64) -> u64 {
+    !whitespace & ((whitespace << 1) | whitespace_before)
+}
+
+/// How many tokens (runs of non-whitespace) start in `bytes[from.at..]` (`token_starts`).
 pub(crate) fn token_count(bytes: &[u8], from: crate::motion::Resume) -> usize {
     let mut whitespace_before = from.whitespace_before;
     (from.at..bytes.len())
         .step_by(BLOCK)
         .map(|block| {
             let whitespace = whitespace_mask(bytes, block);
-            let starts = !whitespace & ((whitespace << 1) | whitespace_before);
+            let starts = token_starts(whitespace, whitespace_before);
             whitespace_before = whitespace >> (BLOCK - 1);
             starts.count_ones() as usize
         })

@@ -22,7 +22,7 @@ use std::arch::x86_64::{
 use crate::error::ParseError;
 use crate::motion::{ChunkStart, FirstNonFinite, Resume, line_breaks};
 use crate::value_buffer::ValueSink;
-use crate::whitespace::space_bits;
+use crate::whitespace::{space_bits, token_starts};
 
 /// Bytes loaded at once; tokens start in the first half, and one the vector reader takes (at
 /// most 22 bytes) ends with its whitespace inside.
@@ -77,7 +77,7 @@ pub(crate) unsafe fn scan_values(
                 .cast(),
         );
         let space = window.space;
-        let starts = !space & ((space << 1) | resume.whitespace_before);
+        let starts = token_starts(space, resume.whitespace_before);
         let count = starts.count_ones();
         // Past the eighth token's start, or past the window's first half.
         let (advance, whitespace_before) = if count > LANES {
@@ -121,7 +121,7 @@ pub(crate) unsafe fn token_count(bytes: &[u8]) -> usize {
         // SAFETY: the loop's bound keeps the 64 bytes inside `bytes`.
         let half = unsafe { _mm512_loadu_si512(bytes.as_ptr().add(from.at).cast()) };
         let space = space_bits(half);
-        count += (!space & ((space << 1) | from.whitespace_before)).count_ones() as usize;
+        count += token_starts(space, from.whitespace_before).count_ones() as usize;
         from = Resume {
             at: from.at + 64,
             whitespace_before: space >> 63,
