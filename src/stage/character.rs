@@ -300,8 +300,11 @@ fn bounds_over_frames(evaluator: &PoseEvaluator, pose: &mut Pose, step: usize) -
         extremes.include(evaluator, pose, frame);
     }
     if step > 1 {
-        let found = extremes.frames;
-        for frame in found.into_iter().flatten() {
+        // Several bounds often fall on one frame: its neighbours are looked at once.
+        let mut found: Vec<usize> = extremes.frames.into_iter().flatten().collect();
+        found.sort_unstable();
+        found.dedup();
+        for frame in found {
             let near = frame.saturating_sub(step - 1)..=(frame + step - 1).min(last);
             for neighbour in near.filter(|&k| k % step != 0 && k != last) {
                 extremes.include(evaluator, pose, neighbour);
