@@ -169,17 +169,8 @@ impl SceneView {
         size: (u32, u32),
         draw: &DrawData,
     ) -> wgpu::CommandBuffer {
+        // The quick renderer passes over `draw`'s shadow map itself (`ShadowMaps::CompiledOut`).
         self.advance_start(device);
-        let quick_draw;
-        let draw = if self.is_quick() {
-            quick_draw = DrawData {
-                shadow_map: None,
-                ..draw.clone()
-            };
-            &quick_draw
-        } else {
-            draw
-        };
         self.fit_texture(device, egui_renderer, size);
         let target = self.target.as_ref().expect("created above");
         self.renderer
