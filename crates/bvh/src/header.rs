@@ -9,7 +9,7 @@ use crate::cursor::{Cursor, Token};
 use crate::error::{Found, ParseError, ParseErrorKind};
 use crate::lenient::Lenient;
 use crate::model::{Channel, ChannelKind, EndSite, Joint, Skeleton};
-use crate::motion_header::parse_motion_header;
+use crate::motion_header::{MotionHeader, parse_motion_header};
 use crate::number::{Scanned, is_space, parse_f32_token};
 use crate::warning::{Warning, WarningKind};
 
@@ -37,16 +37,6 @@ impl HeaderError {
     pub fn first(self) -> ParseError {
         self.implicit_joint_error.map_or(self.error, |error| *error)
     }
-}
-
-pub(crate) struct MotionHeader {
-    pub declared_frames: u64,
-    pub declared_frames_line: usize,
-    pub frame_time: f64,
-    /// Byte index where motion values may start (the end of the `Frame Time:` line).
-    pub data_start: usize,
-    /// Line of `data_start`.
-    pub data_line: usize,
 }
 
 enum Node {

@@ -37,6 +37,8 @@ mod number_sse;
 mod reader;
 #[cfg(target_arch = "x86_64")]
 mod scan_avx512;
+mod scan_position;
+mod scan_scalar;
 mod trailing;
 mod value_buffer;
 mod warning;

@@ -12,33 +12,18 @@
 //! values past the declared frames go to `trailing` to tell more rows from trailing data; a
 //! hierarchy's implicit joints stand or fall by the motion (`lenient`).
 
-use crate::cursor::column;
-use crate::error::{Found, ParseError, ParseErrorKind};
-use crate::header::MotionHeader;
+use crate::error::ParseError;
 use crate::lenient::implicit_joints_proven;
 use crate::model::Motion;
-use crate::number::{Scanned, scan_common_f32, scan_f32};
+use crate::motion_header::MotionHeader;
+use crate::number::scan_common_f32;
+use crate::scan_position::{ChunkStart, FirstNonFinite, Resume, line_breaks};
+#[cfg(target_arch = "x86_64")]
+use crate::scan_scalar::scan_values_sse;
+use crate::scan_scalar::scan_values_with;
 use crate::trailing::{LineRecord, Tail, classify_tail, record_last_lines, record_lines};
 use crate::value_buffer::{Slots, ValueSink};
 use crate::warning::{Warning, WarningKind};
-use crate::whitespace::{BLOCK, token_starts, whitespace_mask};
-
-/// Where a chunk of motion text begins: its first line and that line's start, which may lie
-/// before the chunk (the motion header's last line).
-#[derive(Clone, Copy)]
-pub(crate) struct ChunkStart {
-    pub line: usize,
-    /// Index in the chunk of the byte where `line` starts; 0 for chunks that start a line.
-    pub line_start: usize,
-}
-
-/// Where the first value that is not a finite f32 stands, and how it was spelled.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct FirstNonFinite {
-    pub line: usize,
-    pub column: usize,
-    pub token: String,
-}
 
 /// Below this many bytes a second thread costs more than it saves.
 const PARALLEL_MIN_BYTES: usize = 1 << 20;
@@ -75,178 +60,6 @@ pub(crate) fn scan_values(
         scan_common_f32,
     )?;
     Ok(start.line + line_breaks(bytes))
-}
-
-/// Where a scan picks up: at byte `at`, with `whitespace_before` 1 if the byte before it is
-/// whitespace (so that a token starting at `at` is a new one).
-#[derive(Clone, Copy)]
-pub(crate) struct Resume {
-    pub at: usize,
-    pub whitespace_before: u64,
-}
-
-impl Resume {
-    /// A chunk starts a line, so its first byte starts a token unless it is whitespace.
-    pub(crate) const CHUNK_START: Resume = Resume {
-        at: 0,
-        whitespace_before: 1,
-    };
-}
-
-/// `scan_values_with` compiled for SSSE3 and SSE4.1, reading the common spelling in vector
-/// registers (`number_sse`) and falling back to the scalar reader near the end.
-///
-/// # Safety
-/// The CPU must have SSSE3 and SSE4.1.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "ssse3,sse4.1")]
-pub(crate) unsafe fn scan_values_sse(
-    bytes: &[u8],
-    from: Resume,
-    start: ChunkStart,
-    out: &mut impl ValueSink,
-    non_finite: &mut Option<FirstNonFinite>,
-) -> Result<(), ParseError> {
-    scan_values_with(bytes, from, start, out, non_finite, |bytes, at| {
-        crate::number_sse::scan_common_f32(bytes, at).or_else(|| scan_common_f32(bytes, at))
-    })
-}
-
-/// The scan of `bytes[from.at..]`, with `common` the reader of the common spelling
-/// (`scan_common_f32` or a vector one); every other spelling goes to `read_other_spelling`.
-#[inline(always)]
-fn scan_values_with(
-    bytes: &[u8],
-    from: Resume,
-    start: ChunkStart,
-    out: &mut impl ValueSink,
-    non_finite: &mut Option<FirstNonFinite>,
-    common: impl Fn(&[u8], usize) -> Option<(f32, usize)>,
-) -> Result<(), ParseError> {
-    let mut whitespace_before = from.whitespace_before;
-    for block in (from.at..bytes.len()).step_by(BLOCK) {
-        let whitespace = whitespace_mask(bytes, block);
-        let mut starts = token_starts(whitespace, whitespace_before);
-        whitespace_before = whitespace >> (BLOCK - 1);
-        while starts != 0 {
-            let at = block + starts.trailing_zeros() as usize;
-            starts &= starts - 1;
-            if let Some((value, _)) = common(bytes, at) {
-                out.push(value);
-                continue;
-            }
-            out.push(read_other_spelling(bytes, start, at, non_finite)?);
-        }
-    }
-    Ok(())
-}
-
-/// The value of the token at `at` in any spelling (`scan_f32`; a token is a whole run of
-/// non-whitespace either way), or a NaN if it is not a finite f32, noting the first.
-#[inline(always)]
-pub(crate) fn read_other_spelling(
-    bytes: &[u8],
-    start: ChunkStart,
-    at: usize,
-    non_finite: &mut Option<FirstNonFinite>,
-) -> Result<f32, ParseError> {
-    let (scanned, end) = scan_f32(bytes, at);
-    match scanned {
-        Scanned::Value(value) => Ok(value),
-        Scanned::NotANumber => Err(value_error(bytes, start, at, end)),
-        Scanned::OutOfRange => {
-            if non_finite.is_none() {
-                *non_finite = Some(first_non_finite(bytes, start, at, end));
-            }
-            Ok(f32::NAN)
-        }
-    }
-}
-
-/// Line breaks in `bytes`: each LF, and each CR not followed by an LF (a CRLF is one break,
-/// an old Mac file's lone CR another). A CR that ends `bytes` counts: chunks are cut after
-/// whole line breaks only (`after_last_line_break`).
-///
-/// Counted in runs of 255 into a byte-wide sum, with `&` and `|` rather than `&&` and `||`, so
-/// that the compiler compares and adds 16 bytes at a time.
-pub(crate) fn line_breaks(bytes: &[u8]) -> usize {
-    let Some(&last) = bytes.last() else {
-        return 0;
-    };
-    // LFs and CRs in one pass; without a CR, the LFs are the answer.
-    let (feeds, returns) = bytes
-        .chunks(255)
-        .map(|run| {
-            run.iter().fold((0u8, 0u8), |(feeds, returns), &byte| {
-                (
-                    feeds + u8::from(byte == b'\n'),
-                    returns + u8::from(byte == b'\r'),
-                )
-            })
-        })
-        .fold(
-            (0usize, 0usize),
-            |(feeds, returns), (run_feeds, run_returns)| {
-                (
-                    feeds + usize::from(run_feeds),
-                    returns + usize::from(run_returns),
-                )
-            },
-        );
-    if returns == 0 {
-        return feeds;
-    }
-    // Each byte with the one after it; the last byte has none.
-    let pairs = bytes.len() - 1;
-    let mut breaks = usize::from(last == b'\n' || last == b'\r');
-    for from in (0..pairs).step_by(255) {
-        let to = (from + 255).min(pairs);
-        let run = bytes[from..to].iter().zip(&bytes[from + 1..=to]);
-        let sum = run.fold(0u8, |sum, (&byte, &next)| {
-            sum + u8::from((byte == b'\n') | ((byte == b'\r') & (next != b'\n')))
-        });
-        breaks += usize::from(sum);
-    }
-    breaks
-}
-
-/// The line of byte `at` of a chunk and the index where that line starts (the chunk's own
-/// `line_start` while `at` is still on the chunk's first line).
-fn line_of(bytes: &[u8], start: ChunkStart, at: usize) -> (usize, usize) {
-    let before = &bytes[..at];
-    let line_start = before
-        .iter()
-        .rposition(|&byte| byte == b'\n' || byte == b'\r')
-        .map_or(start.line_start, |index| index + 1);
-    (start.line + line_breaks(before), line_start)
-}
-
-#[cold]
-fn value_error(bytes: &[u8], chunk: ChunkStart, start: usize, end: usize) -> ParseError {
-    let (line, line_start) = line_of(bytes, chunk, start);
-    ParseError {
-        line,
-        // A chunk that starts mid-line (rare) reports columns from the chunk start.
-        column: column(bytes, line_start.min(start), start),
-        kind: ParseErrorKind::Unexpected {
-            expected: "a number",
-            found: Found::token(&bytes[start..end]),
-        },
-    }
-}
-
-#[cold]
-fn first_non_finite(bytes: &[u8], chunk: ChunkStart, start: usize, end: usize) -> FirstNonFinite {
-    let (line, line_start) = line_of(bytes, chunk, start);
-    let token = match Found::token(&bytes[start..end]) {
-        Found::Token(text) => text,
-        Found::EndOfLine | Found::EndOfFile => String::new(),
-    };
-    FirstNonFinite {
-        line,
-        column: column(bytes, line_start.min(start), start),
-        token,
-    }
 }
 
 /// Like `scan_values`, but splits a large input at a line break and scans the second half on

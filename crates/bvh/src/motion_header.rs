@@ -2,9 +2,20 @@
 
 use crate::cursor::{Cursor, Token};
 use crate::error::{Found, ParseError, ParseErrorKind};
-use crate::header::MotionHeader;
 use crate::number::is_space;
 use crate::warning::{Warning, WarningKind};
+
+/// What the motion header says: the declared frames, the frame time and where the values
+/// start.
+pub(crate) struct MotionHeader {
+    pub declared_frames: u64,
+    pub declared_frames_line: usize,
+    pub frame_time: f64,
+    /// Byte index where motion values may start (the end of the `Frame Time:` line).
+    pub data_start: usize,
+    /// Line of `data_start`.
+    pub data_line: usize,
+}
 
 /// `Frames: N` and `Frame Time: S`, in either order. Real files vary the spacing
 /// (`Frame Time:\t.0333`, `Frames:10`, `FRAME TIME : 0.01`), so each line is compared with its

@@ -18,8 +18,8 @@
 use std::ops::Range;
 
 use crate::cursor::column;
-use crate::motion::ChunkStart;
 use crate::number::{is_space, token_end};
+use crate::scan_position::ChunkStart;
 
 /// One non-blank line of motion text.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

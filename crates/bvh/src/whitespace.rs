@@ -34,7 +34,7 @@ pub(crate) fn token_starts(whitespace: u64, whitespace_before: u64) -> u64 {
 }
 
 /// How many tokens (runs of non-whitespace) start in `bytes[from.at..]` (`token_starts`).
-pub(crate) fn token_count(bytes: &[u8], from: crate::motion::Resume) -> usize {
+pub(crate) fn token_count(bytes: &[u8], from: crate::scan_position::Resume) -> usize {
     let mut whitespace_before = from.whitespace_before;
     (from.at..bytes.len())
         .step_by(BLOCK)

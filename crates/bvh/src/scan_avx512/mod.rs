@@ -20,7 +20,7 @@ use std::arch::x86_64::{
 };
 
 use crate::error::ParseError;
-use crate::motion::{ChunkStart, FirstNonFinite, Resume, line_breaks};
+use crate::scan_position::{ChunkStart, FirstNonFinite, Resume, line_breaks};
 use crate::value_buffer::ValueSink;
 use crate::whitespace::{space_bits, token_starts};
 
@@ -102,7 +102,7 @@ pub(crate) unsafe fn scan_values(
         };
     }
     // SAFETY: AVX-512 implies SSSE3 and SSE4.1.
-    unsafe { crate::motion::scan_values_sse(bytes, resume, start, out, non_finite)? };
+    unsafe { crate::scan_scalar::scan_values_sse(bytes, resume, start, out, non_finite)? };
     Ok(start.line + breaks + line_breaks(&bytes[resume.at..]))
 }
 
@@ -198,7 +198,7 @@ impl Window {
         }
     }
 
-    /// Line breaks among the first `count` (1..=64) bytes, by `motion::line_breaks`'s rule:
+    /// Line breaks among the first `count` (1..=64) bytes, by `scan_position::line_breaks`'s rule:
     /// each LF, and each CR not followed by an LF.
     #[inline]
     #[target_feature(enable = "bmi2,popcnt")]

@@ -20,7 +20,7 @@ fn scan(bytes: &[u8], eight_at_a_time: bool) -> Scan {
                 at: 0,
                 whitespace_before: 1,
             };
-            crate::motion::scan_values_sse(bytes, from, start, &mut out, &mut non_finite)
+            crate::scan_scalar::scan_values_sse(bytes, from, start, &mut out, &mut non_finite)
                 .map(|()| start.line + line_breaks(bytes))
         }
     };

@@ -29,11 +29,12 @@ use std::arch::x86_64::{
 
 use super::{LANES, Window, load};
 use crate::error::ParseError;
-use crate::motion::{ChunkStart, FirstNonFinite, read_other_spelling};
 use crate::number::{
     COMMON_MAX_DIGITS, DROPPED_BITS, F32_NORMAL_LOWEST, F32_NORMAL_SPAN, NEAR_HALFWAY_FROM,
     NEAR_HALFWAY_SPAN, NEG_POW10_F64, POW10_F64,
 };
+use crate::scan_position::{ChunkStart, FirstNonFinite};
+use crate::scan_scalar::read_other_spelling;
 use crate::value_buffer::ValueSink;
 
 /// Digits after the point this reader takes: its fraction field's width. With at most
