@@ -192,7 +192,7 @@ impl Role {
 /// `Bip01 L Thigh`): sided hips and shoulders are legs' and arms' joints, not the torso's.
 /// The retargeting's reading of a name decides it, so the two never disagree.
 fn is_sided(name: &str) -> bool {
-    crate::retarget::side_in_name(name).is_some()
+    crate::joint_names::side_in_name(name).is_some()
 }
 
 struct Bone {

@@ -16,12 +16,11 @@
 //!    frame, where it stands at rest.
 
 mod character;
-mod names;
 mod solve;
 mod write;
 
+pub use crate::joint_names::{Side, Slot, all_slots, side_in_name};
 pub use character::RiggedCharacter;
-pub use names::{Side, Slot, all_slots, side_in_name};
 pub use solve::{Retargeted, retarget, retarget_from};
 pub use write::write_onto;
 
@@ -99,7 +98,7 @@ fn slot_table(
     (names, parents): (&[String], &[Option<usize>]),
     fixes: &BTreeMap<Slot, Option<String>>,
 ) -> BTreeMap<Slot, usize> {
-    let mut table: BTreeMap<Slot, usize> = names::slots(names, parents)
+    let mut table: BTreeMap<Slot, usize> = crate::joint_names::slots(names, parents)
         .into_iter()
         .enumerate()
         .filter_map(|(joint, slot)| slot.map(|slot| (slot, joint)))

@@ -4,12 +4,13 @@
 use glam::{Mat3, Quat, Vec3};
 use kinema_bvh::Bvh;
 
-use super::names::{Side, Slot};
 use super::{JointMap, MapFixes, RetargetError, RiggedCharacter};
 use crate::analysis::UpAxis;
 use crate::analysis::lint::floor_from_lowest;
-use crate::gltf::{SourceLengths, check_bvh_against, conversion, placed};
+use crate::gltf::{GltfError, SourceLengths, conversion, placed};
+use crate::joint_names::{Side, Slot};
 use crate::pose::{Rig, TranslationMode};
+use crate::world_motion::check as check_bvh_against;
 
 /// The motion on the character's skeleton.
 #[derive(Debug)]
@@ -159,7 +160,7 @@ pub fn retarget_from(
         &frames,
         frame_time,
     )?;
-    check_bvh_against(&bvh, &frames)?;
+    check_bvh_against(&bvh, &frames).map_err(GltfError::from)?;
     Ok(Retargeted {
         bvh,
         map,
