@@ -1,4 +1,4 @@
-//! Drawing from GPU FK: the FK pass and a second kernel (shaders/fk_draw.wgsl) that turns its
+//! Drawing from GPU FK: the FK pass and a second kernel (gpu_fk/fk_draw.wgsl) that turns its
 //! world transforms into bone and joint `MeshInstance`s and contact shadows, in buffers the
 //! renderer draws from directly (`render::GpuInstances`). Nothing is read back.
 //!
@@ -73,7 +73,7 @@ impl FigurePipeline {
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk_draw.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::FK_DRAW.as_str().into()),
+            source: wgpu::ShaderSource::Wgsl(super::fk_shaders::FK_DRAW.source.as_str().into()),
         });
         FigurePipeline {
             pipeline: super::compute::pipeline(device, &module, &layout, "instances"),

@@ -1,4 +1,4 @@
-// Two kernels around the FK pass (shaders/fk.wgsl). `place` turns each figure's clock into the
+// Two kernels around the FK pass (gpu_fk/fk.wgsl). `place` turns each figure's clock into the
 // frames FK blends, as `FramePosition::at_time` and `sampled` do on the CPU (in f32: the CPU
 // sends each character's time in frames, already wrapped, so the numbers stay small), so
 // the CPU writes one clock per character, not a row per figure. `instances` writes
@@ -7,12 +7,12 @@
 // `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
 // invocation per figure. A figure out of view (`cull`) writes no instances; the others' joints
 // (a sphere per joint) and bones (none for a root or a bone too short to draw) are packed
-// from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu_layout.rs.
+// from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu/gpu_layout.rs.
 // fk_shared.wgsl (NONE, FkCharacter, WorldTransform) is put in front of it, as in front of
 // fk.wgsl.
 // `MeshInstance` and `FloorInstance` (src/render/gpu_data.rs) are written as words: how many
 // (INSTANCE_WORDS, SHADOW_WORDS) and where each field starts (INSTANCE_ROWS_WORD, ...) come
-// from the prelude src/shaders.rs writes from the Rust structs, as do the drawing rules
+// from the prelude src/gpu_fk/fk_shaders.rs writes from the Rust structs, as do the drawing rules
 // (SHORTEST_BONE_IN_RADII, SHADOW_RADIUS_OF_SPREAD, ...: src/stage/rules.rs).
 
 // One figure as drawn: where it stands (display_from_file with its placement, as rows) and

@@ -1,7 +1,7 @@
 // What the two GPU FK kernels (fk.wgsl, fk_draw.wgsl) share, put in front of each (WGSL has
-// no includes; src/shaders.rs joins them as it does scene.wgsl for the scene's shaders). NONE
-// ("no column" in a channel table, "no parent" for a root) and the other constants shared
-// with Rust come before it, in the prelude src/shaders.rs writes from the Rust constants.
+// no includes; src/gpu_fk/fk_shaders.rs joins them). NONE ("no column" in a channel table,
+// "no parent" for a root) and the other constants shared with Rust come before it, in the
+// prelude src/gpu_fk/fk_shaders.rs writes from the Rust constants.
 
 // Which frames to blend: `blend` 0 shows `frame`; towards 1, `next`.
 struct FkCharacter {

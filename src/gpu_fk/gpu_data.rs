@@ -1,18 +1,10 @@
 //! The `#[repr(C)]` structs the FK compute passes read and write, each declared through
-//! `gpu_struct!` as the twin of the WGSL struct of the same name in shaders/fk*.wgsl. The size
-//! assertions catch a changed field here; tests/gpu_layout.rs compares every member offset
+//! `gpu_struct!` as the twin of the WGSL struct of the same name in gpu_fk/fk*.wgsl. The size
+//! assertions catch a changed field here; tests/gpu/gpu_layout.rs compares every member offset
 //! with the shader's, read by naga.
 
-use crate::render::gpu_data::{StructLayout, gpu_struct};
-
-/// "No column" in a channel table, "no parent" for a root (`NONE` in the shader).
-pub const NONE: u32 = u32::MAX;
-
-/// `DrawFigure::flags`: the figure's bones are drawn; its joints are; its bones are capsules
-/// (a cylinder and a sphere at each end) rather than octahedra.
-pub const FIGURE_BONES: u32 = 1;
-pub const FIGURE_JOINTS: u32 = 2;
-pub const FIGURE_CAPSULES: u32 = 4;
+pub use crate::figure_rules::{FIGURE_BONES, FIGURE_CAPSULES, FIGURE_JOINTS, NONE, PointLook};
+use crate::render::gpu_data::gpu_struct;
 
 /// `FkPoint::flags`: the joint's position channels are added to OFFSET, not replacing it.
 pub const FLAG_ADD: u32 = 1;
@@ -100,7 +92,7 @@ impl WorldTransform {
 }
 
 gpu_struct! {
-    /// `DrawFigure` in shaders/fk_draw.wgsl: one figure as drawn, where it stands and where its
+    /// `DrawFigure` in gpu_fk/fk_draw.wgsl: one figure as drawn, where it stands and where its
     /// instance slots are.
     #[derive(Default, PartialEq)]
     pub struct DrawFigure as "DrawFigure" {
@@ -125,7 +117,7 @@ gpu_struct! {
 const _: () = assert!(size_of::<DrawFigure>() == 80);
 
 gpu_struct! {
-    /// `Cull` in shaders/fk_draw.wgsl (a uniform): the view a frame is drawn with, so that
+    /// `Cull` in gpu_fk/fk_draw.wgsl (a uniform): the view a frame is drawn with, so that
     /// figures out of it write no instances.
     #[derive(Default, PartialEq)]
     pub struct Cull as "Cull" {
@@ -138,23 +130,7 @@ gpu_struct! {
 const _: () = assert!(size_of::<Cull>() == 80);
 
 gpu_struct! {
-    /// `PointLook` in shaders/fk_draw.wgsl: how one point of a skeleton is drawn.
-    #[derive(Default, PartialEq)]
-    pub struct PointLook as "PointLook" {
-        /// Its parent point, or `NONE`.
-        pub parent: u32,
-        /// The radius of the bone that ends at this point.
-        pub bone_radius: f32,
-        pub joint_radius: f32,
-        /// Linear RGB and alpha, unorm8, as `MeshInstance::color` (`u32::from_le_bytes`).
-        pub bone_color: u32,
-        pub joint_color: u32,
-    }
-}
-const _: () = assert!(size_of::<PointLook>() == 20);
-
-gpu_struct! {
-    /// `FigureClock` in shaders/fk_draw.wgsl: a figure's row of `FkCharacter` but the frames,
+    /// `FigureClock` in gpu_fk/fk_draw.wgsl: a figure's row of `FkCharacter` but the frames,
     /// which the `place` kernel fills in from its character's `Clock`.
     #[derive(Default, PartialEq)]
     pub struct FigureClock as "FigureClock" {
@@ -177,7 +153,7 @@ pub const CLOCK_NEAREST: u32 = 2;
 pub const CLOCK_STILL: u32 = 4;
 
 gpu_struct! {
-    /// `Clock` in shaders/fk_draw.wgsl: where a character is in its clip, in frames.
+    /// `Clock` in gpu_fk/fk_draw.wgsl: where a character is in its clip, in frames.
     #[derive(Default, PartialEq)]
     pub struct Clock as "Clock" {
         pub frames: f32,
@@ -187,7 +163,7 @@ gpu_struct! {
 const _: () = assert!(size_of::<Clock>() == 8);
 
 gpu_struct! {
-    /// `FkPage` in shaders/fk.wgsl (a uniform per page of motion values): the page's number,
+    /// `FkPage` in gpu_fk/fk.wgsl (a uniform per page of motion values): the page's number,
     /// which FK compares with each skeleton's `page`.
     #[derive(Default, PartialEq)]
     pub struct FkPage as "FkPage" {
@@ -197,31 +173,11 @@ gpu_struct! {
 }
 
 gpu_struct! {
-    /// `Drawn` in shaders/fk_draw.wgsl: how many bone and joint instances the `instances`
+    /// `Drawn` in gpu_fk/fk_draw.wgsl: how many bone and joint instances the `instances`
     /// kernel wrote, the instance counts of the indirect draws.
     #[derive(Default, PartialEq)]
     pub struct Drawn as "Drawn" {
         pub bones: u32,
         pub joints: u32,
     }
-}
-
-/// Every struct above against its WGSL struct, for tests/gpu_layout.rs.
-pub fn layouts() -> Vec<StructLayout> {
-    use crate::shaders::{FK, FK_DRAW};
-    vec![
-        StructLayout::of::<FkSkeleton>(&FK),
-        StructLayout::of::<FkPoint>(&FK),
-        StructLayout::of::<FkCharacter>(&FK),
-        StructLayout::of::<WorldTransform>(&FK),
-        StructLayout::of::<FkPage>(&FK),
-        StructLayout::of::<FkCharacter>(&FK_DRAW),
-        StructLayout::of::<WorldTransform>(&FK_DRAW),
-        StructLayout::of::<DrawFigure>(&FK_DRAW),
-        StructLayout::of::<Cull>(&FK_DRAW),
-        StructLayout::of::<FigureClock>(&FK_DRAW),
-        StructLayout::of::<Clock>(&FK_DRAW),
-        StructLayout::of::<PointLook>(&FK_DRAW),
-        StructLayout::of::<Drawn>(&FK_DRAW),
-    ]
 }

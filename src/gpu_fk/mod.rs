@@ -7,18 +7,19 @@
 //! translation rule, decided on the CPU) into plain tables; `GpuMotion` (`buffers`) uploads
 //! them once. `pass::evaluate` takes a frame position per character (made on the CPU by
 //! `FramePosition::at_time`, exactly as the CPU evaluator places a time) and runs
-//! shaders/fk.wgsl: one invocation per character builds each joint's local rotation from
+//! gpu_fk/fk.wgsl: one invocation per character builds each joint's local rotation from
 //! its Euler channels, slerps and lerps between two frames as `src/pose` does, and composes
-//! parent before child into `world_from_point`, which is read back. tests/gpu_fk.rs checks
+//! parent before child into `world_from_point`, which is read back. tests/gpu/gpu_fk.rs checks
 //! it against the CPU on every corpus and wild file.
 //!
 //! Drawing (`draw`): `GpuFigures` runs the same pass into a buffer that stays on the GPU and
-//! a second kernel (shaders/fk_draw.wgsl) that writes bone and joint instances and contact
+//! a second kernel (gpu_fk/fk_draw.wgsl) that writes bone and joint instances and contact
 //! shadows from it, which the renderer draws from directly (`render::GpuInstances`).
 
 mod buffers;
 mod compute;
 mod draw;
+pub mod fk_shaders;
 pub mod gpu_data;
 mod pass;
 mod tables;

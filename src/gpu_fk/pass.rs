@@ -14,7 +14,7 @@ use super::tables::SkeletonId;
 use crate::pose::FramePosition;
 use crate::render::Gpu;
 
-/// Invocations per workgroup; keep in sync with `@workgroup_size` in shaders/fk.wgsl.
+/// Invocations per workgroup; keep in sync with `@workgroup_size` in gpu_fk/fk.wgsl.
 pub(super) const WORKGROUP_SIZE: u32 = 64;
 
 /// One character to pose: a skeleton of the uploaded tables at a frame position.
@@ -50,7 +50,7 @@ impl FkPipeline {
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fk.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::FK.as_str().into()),
+            source: wgpu::ShaderSource::Wgsl(super::fk_shaders::FK.source.as_str().into()),
         });
         let pipeline = super::compute::pipeline(device, &module, &layout, "evaluate");
         FkPipeline { layout, pipeline }

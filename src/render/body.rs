@@ -1,5 +1,5 @@
 //! Skinned bodies: the pipelines that draw them (lit and shadowed as the bones are, through
-//! shaders/body.wgsl) and each view's GPU copy of them.
+//! render/body.wgsl) and each view's GPU copy of them.
 //!
 //! How it works: a body's mesh is uploaded once, kept under its `BodyDraw::key` for as long
 //! as frames draw it (dropped the first frame that does not). Every frame uploads the world
@@ -52,7 +52,7 @@ impl BodyPipelines {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("body.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::BODY.as_str().into()),
+            source: wgpu::ShaderSource::Wgsl(super::scene_shaders::BODY.source.as_str().into()),
         });
         let buffers = [
             Some(BodyVertex::buffer_layout()),

@@ -2,10 +2,10 @@
 // (linear blend skinning), each display_from_file · world_from_joint · joint_from_bind: the
 // same world matrices the bones are drawn from, whether the CPU posed them (a list uploaded
 // with the frame) or GPU FK did (its output buffer, bound as it is). It is then lit exactly
-// as the bones are: this file is compiled after shaders/scene.wgsl and shaders/skeleton.wgsl,
+// as the bones are: this file is compiled after render/scene.wgsl and render/skeleton.wgsl,
 // whose VertexOut and fs_mesh it uses. The layouts of BodyVertexIn and SkinMatrix are
 // checked against src/render/gpu_data.rs (BodyVertex, BodyInstance, SkinMatrix) by
-// tests/gpu_layout.rs.
+// tests/gpu/gpu_layout.rs.
 
 struct BodyVertexIn {
     @location(0) position: vec3<f32>,

@@ -2,7 +2,7 @@
 //! declares too, each with its vertex buffer layout.
 //!
 //! The WGSL side is checked, not trusted: each struct is declared through [`gpu_struct!`],
-//! which reads its member names and offsets from the struct itself, and `tests/gpu_layout.rs`
+//! which reads its member names and offsets from the struct itself, and `tests/gpu/gpu_layout.rs`
 //! compares them (sizes, offsets, vertex-attribute types) with the struct of the same name in
 //! the shader the renderer compiles, read with naga. Every struct a shader shares with the CPU
 //! must have its twin here or in `gpu_fk::gpu_data`: the test lists any without one.
@@ -62,14 +62,14 @@ pub trait GpuStruct: bytemuck::Pod {
 }
 
 /// `FloorInstance` kinds (`center_size_kind[3]`, shared with grid.wgsl and fk_draw.wgsl
-/// through the prelude `crate::shaders` writes): the grid, a contact shadow, and the bare
+/// through the prelude `render::scene_shaders` writes): the grid, a contact shadow, and the bare
 /// floor that catches the shadow map's shadows when the grid is off.
 pub const FLOOR_GRID: f32 = 0.0;
 pub const FLOOR_CONTACT_SHADOW: f32 = 1.0;
 pub const FLOOR_SHADOW_ONLY: f32 = 2.0;
 
 gpu_struct! {
-    /// `Scene` in shaders/scene.wgsl: the per-frame uniforms every scene shader reads.
+    /// `Scene` in render/scene.wgsl: the per-frame uniforms every scene shader reads.
     pub struct SceneUniforms as "Scene" {
         pub clip_from_world: [[f32; 4]; 4],
         pub eye: [f32; 4],
@@ -99,7 +99,7 @@ gpu_struct! {
 const _: () = assert!(size_of::<SceneUniforms>() == 304);
 
 gpu_struct! {
-    /// `VertexIn` locations 0 and 1 in shaders/skeleton.wgsl: one vertex of the bone or joint mesh.
+    /// `VertexIn` locations 0 and 1 in render/skeleton.wgsl: one vertex of the bone or joint mesh.
     pub struct Vertex as "VertexIn" {
         pub position: [f32; 3],
         pub normal: [f32; 3],
@@ -116,7 +116,7 @@ impl Vertex {
 }
 
 gpu_struct! {
-    /// `VertexIn` locations 2 to 5 in shaders/skeleton.wgsl: one bone or joint (or ghost) mesh
+    /// `VertexIn` locations 2 to 5 in render/skeleton.wgsl: one bone or joint (or ghost) mesh
     /// placed in the world. 52 bytes: a 1000-character crowd uploads about 3 MB a frame.
     #[derive(PartialEq)]
     pub struct MeshInstance as "VertexIn" {
@@ -158,7 +158,7 @@ impl MeshInstance {
 }
 
 gpu_struct! {
-    /// `FloorIn` in shaders/grid.wgsl: the grid (kind 0) or one contact shadow (kind 1).
+    /// `FloorIn` in render/grid.wgsl: the grid (kind 0) or one contact shadow (kind 1).
     pub struct FloorInstance as "FloorIn" {
         /// x, z: centre; half size (grid) or radius (shadow); kind.
         pub center_size_kind: [f32; 4],
@@ -178,7 +178,7 @@ impl FloorInstance {
 }
 
 gpu_struct! {
-    /// `LineIn` in shaders/lines.wgsl: one end of a world-space line segment (trails, guides).
+    /// `LineIn` in render/lines.wgsl: one end of a world-space line segment (trails, guides).
     /// Segments are consecutive pairs.
     #[derive(PartialEq)]
     pub struct LineVertex as "LineIn" {
@@ -200,7 +200,7 @@ impl LineVertex {
 }
 
 gpu_struct! {
-    /// `BodyVertexIn` locations 0 to 3 in shaders/body.wgsl: one vertex of a skinned body.
+    /// `BodyVertexIn` locations 0 to 3 in render/body.wgsl: one vertex of a skinned body.
     #[derive(PartialEq)]
     pub struct BodyVertex as "BodyVertexIn" {
         pub position: [f32; 3],
@@ -226,7 +226,7 @@ impl BodyVertex {
 }
 
 gpu_struct! {
-    /// `BodyVertexIn` locations 4, 5 and 7 to 10 in shaders/body.wgsl: one body drawn (an
+    /// `BodyVertexIn` locations 4, 5 and 7 to 10 in render/body.wgsl: one body drawn (an
     /// instance).
     #[derive(PartialEq)]
     pub struct BodyInstance as "BodyVertexIn" {
@@ -254,7 +254,7 @@ impl BodyInstance {
 }
 
 gpu_struct! {
-    /// `SkinMatrix` in shaders/body.wgsl: rows of a 3x4 affine matrix, a joint's world matrix or a
+    /// `SkinMatrix` in render/body.wgsl: rows of a 3x4 affine matrix, a joint's world matrix or a
     /// mesh's bind matrix (laid out as GPU FK's `WorldTransform`).
     #[derive(PartialEq)]
     pub struct SkinMatrix as "SkinMatrix" {
@@ -335,30 +335,4 @@ impl StructLayout {
             ..StructLayout::of::<T>(wgsl_source)
         }
     }
-}
-
-/// Every struct above, as the layout test reads them.
-pub fn layouts() -> Vec<StructLayout> {
-    use crate::shaders::{BODY, GRID, LINES, SKELETON};
-    // scene.wgsl is in front of each scene shader, skeleton.wgsl in front of the body's too:
-    // each compiled shader is checked on its own.
-    let mut layouts: Vec<StructLayout> = [&SKELETON, &BODY, &GRID, &LINES]
-        .into_iter()
-        .map(|source| StructLayout::of::<SceneUniforms>(source))
-        .collect();
-    for source in [&SKELETON, &BODY] {
-        layouts.push(StructLayout::vertex::<Vertex>(source, &Vertex::ATTRIBUTES));
-        layouts.push(StructLayout::vertex::<MeshInstance>(
-            source,
-            &MeshInstance::ATTRIBUTES,
-        ));
-    }
-    layouts.extend([
-        StructLayout::vertex::<FloorInstance>(&GRID, &FloorInstance::ATTRIBUTES),
-        StructLayout::vertex::<LineVertex>(&LINES, &LineVertex::ATTRIBUTES),
-        StructLayout::vertex::<BodyVertex>(&BODY, &BodyVertex::ATTRIBUTES),
-        StructLayout::vertex::<BodyInstance>(&BODY, &BodyInstance::ATTRIBUTES),
-        StructLayout::of::<SkinMatrix>(&BODY),
-    ]);
-    layouts
 }

@@ -3,8 +3,8 @@
 // a shadow map the floor receives the key light's shadows too: the grid darkens under them,
 // and when the grid is hidden instance 0 is a bare "shadow catcher" (kind 2) that draws
 // nothing but the shadows. Output is premultiplied by alpha (the blend adds it).
-// Compiled after shaders/scene.wgsl (the uniforms). The layout of FloorIn is checked against
-// src/render/gpu_data.rs (FloorInstance) by tests/gpu_layout.rs.
+// Compiled after render/scene.wgsl (the uniforms). The layout of FloorIn is checked against
+// src/render/gpu_data.rs (FloorInstance) by tests/gpu/gpu_layout.rs.
 
 struct FloorIn {
     // xz: centre; z: half size (grid) or radius (shadow); w: 0 grid, 1 shadow, 2 catcher.
@@ -23,7 +23,7 @@ struct FloorOut {
 };
 
 // Whether a floor instance's kind (a float; FLOOR_GRID, FLOOR_CONTACT_SHADOW or
-// FLOOR_SHADOW_ONLY, from the prelude src/shaders.rs writes) is `kind`.
+// FLOOR_SHADOW_ONLY, from the prelude src/render/scene_shaders.rs writes) is `kind`.
 fn is_kind(value: f32, kind: f32) -> bool {
     return abs(value - kind) < 0.5;
 }

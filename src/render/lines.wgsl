@@ -1,6 +1,6 @@
 // World-space line segments (trails of joints, guides): unlit, coloured per vertex, blended by
-// their alpha so that a trail can fade. Compiled after shaders/scene.wgsl (the uniforms). The
-// layout of LineIn is checked against src/render/gpu_data.rs (LineVertex) by tests/gpu_layout.rs.
+// their alpha so that a trail can fade. Compiled after render/scene.wgsl (the uniforms). The
+// layout of LineIn is checked against src/render/gpu_data.rs (LineVertex) by tests/gpu/gpu_layout.rs.
 
 struct LineIn {
     @location(0) position: vec3<f32>,

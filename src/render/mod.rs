@@ -15,6 +15,7 @@ pub mod offscreen;
 pub mod pipeline_cache;
 mod pipelines;
 pub mod scene;
+pub mod scene_shaders;
 pub mod shadow;
 pub mod text;
 

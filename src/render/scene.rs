@@ -15,6 +15,8 @@
 //! alpha, so over a transparent background the image keeps true coverage (`offscreen` turns
 //! it back into straight alpha for PNG).
 
+use super::scene_shaders;
+use crate::wgsl::Shader;
 use glam::{Mat4, Vec4};
 
 use super::body::{BodyBuffers, BodyPipelines};
@@ -107,13 +109,13 @@ impl SceneRenderer {
         shadow_maps: ShadowMaps,
     ) -> SceneRenderer {
         let scene_layout = scene_layout(device);
-        let shader = |label, source: &str| {
+        let shader = |shader: &Shader| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
+                label: Some(shader.own.name),
+                source: wgpu::ShaderSource::Wgsl(shader.source.as_str().into()),
             })
         };
-        let skeleton_shader = shader("skeleton.wgsl", &crate::shaders::SKELETON);
+        let skeleton_shader = shader(&scene_shaders::SKELETON);
         let mesh_buffers = [
             Some(Vertex::buffer_layout()),
             Some(MeshInstance::buffer_layout()),
@@ -130,8 +132,8 @@ impl SceneRenderer {
             bind_group_layouts: &[Some(&scene_layout), Some(shadow_pass.layout())],
             immediate_size: 0,
         });
-        let grid_shader = shader("grid.wgsl", &crate::shaders::GRID);
-        let line_shader = shader("lines.wgsl", &crate::shaders::LINES);
+        let grid_shader = shader(&scene_shaders::GRID);
+        let line_shader = shader(&scene_shaders::LINES);
         let blended = Some(wgpu::ColorTargetState {
             format: color_format,
             blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),

@@ -1,6 +1,6 @@
 // The per-frame uniforms every scene shader reads, and the key light's shadow map; the
 // renderer puts this file in front of skeleton.wgsl, grid.wgsl and lines.wgsl. Checked
-// against src/render/gpu_data.rs (SceneUniforms) by tests/gpu_layout.rs.
+// against src/render/gpu_data.rs (SceneUniforms) by tests/gpu/gpu_layout.rs.
 
 struct Scene {
     clip_from_world: mat4x4<f32>,

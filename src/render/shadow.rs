@@ -7,7 +7,7 @@
 //! extent and depth range, with a margin so that the soft filter never reads past the map's
 //! edge. Receivers outside the box need no room in the map: beside it nothing casts, below it
 //! (the floor far from the figure) a receiver is behind every caster, and the shaders compare
-//! such points as if on the far plane (`key_light_visibility` in shaders/scene.wgsl).
+//! such points as if on the far plane (`key_light_visibility` in render/scene.wgsl).
 //! The shadow pass culls front faces, so the map holds the casters' far sides: a lit face is
 //! well in front of the depth stored for it, and only a texel-sized normal offset and bias
 //! are needed against acne, too little to detach a shadow from its caster.

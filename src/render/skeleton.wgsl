@@ -1,8 +1,8 @@
 // Lit, instanced meshes: one draw for every bone of every skeleton, one for every joint, and
 // the same two for translucent ghosts; and the key light's shadow pass (`vs_shadow`), which
-// draws the opaque ones again into the shadow map. Compiled after shaders/scene.wgsl (the uniforms). The
+// draws the opaque ones again into the shadow map. Compiled after render/scene.wgsl (the uniforms). The
 // layout of VertexIn is checked against src/render/gpu_data.rs (Vertex, MeshInstance) by
-// tests/gpu_layout.rs.
+// tests/gpu/gpu_layout.rs.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

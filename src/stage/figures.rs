@@ -4,12 +4,12 @@
 
 use glam::{Mat4, Vec3, Vec3A};
 
-use super::rules::{
+use super::skeleton::{SkeletonDraw, append_instances};
+use super::{BodyFigure, Character, FigureStart, Moment, Stage, StageOptions, ThreadOutput};
+use crate::figure_rules::{
     CONTACT_SHADOW_WITH_MAP, SHADOW_LIFT_FADE, SHADOW_LIFT_OF_HEIGHT, SHADOW_RADIUS_OF_HEIGHT,
     SHADOW_RADIUS_OF_SPREAD, SHADOW_STRENGTH,
 };
-use super::skeleton::{SkeletonDraw, append_instances};
-use super::{BodyFigure, Character, FigureStart, Moment, Stage, StageOptions, ThreadOutput};
 use crate::pose::Pose;
 use crate::render::{ContactShadow, SkinMatrix};
 

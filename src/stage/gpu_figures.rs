@@ -21,8 +21,8 @@ use glam::{Mat4, Vec3};
 
 use super::character::Character;
 use super::look::{BoneStyle, Theme};
-use super::rules::CONTACT_SHADOW_WITH_MAP;
 use super::{PosedFigures, Stage, StageOptions};
+use crate::figure_rules::CONTACT_SHADOW_WITH_MAP;
 use crate::gpu_fk::{
     FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, SkeletonId,
     gpu_data::{

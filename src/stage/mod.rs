@@ -29,7 +29,6 @@ mod ghosts;
 mod gpu_figures;
 mod look;
 mod onion;
-pub mod rules;
 mod skeleton;
 mod strobe;
 mod trails;
@@ -49,7 +48,7 @@ pub use trails::{MAX_SAMPLES, SampleWindow, Trails, end_effectors};
 use glam::{Vec3, Vec3A};
 
 use crate::analysis::Bounds;
-use crate::gpu_fk::gpu_data::PointLook;
+use crate::figure_rules::PointLook;
 use crate::pose::{Pose, Sampling, Wrap};
 use crate::render::{BodyDraw, ContactShadow, MeshInstance, SkinMatrix};
 use figures::{build_figures, pose_figure};

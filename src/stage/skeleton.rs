@@ -16,8 +16,8 @@
 use glam::{Affine3A, Mat4, Vec3, Vec3A};
 
 use super::look::{BoneStyle, Theme};
-use super::rules::{CAPSULE_RADIUS, PARALLEL_ROLL_SQUARED, SHORTEST_BONE_IN_RADII};
-use crate::gpu_fk::gpu_data::{NONE, PointLook};
+use crate::figure_rules::{CAPSULE_RADIUS, PARALLEL_ROLL_SQUARED, SHORTEST_BONE_IN_RADII};
+use crate::figure_rules::{NONE, PointLook};
 use crate::pose::{Pose, Rig};
 use crate::render::MeshInstance;
 
@@ -156,7 +156,7 @@ pub struct SkeletonDraw<'a> {
     pub bone_style: BoneStyle,
 }
 
-/// Appends the bones and joints of `draw`, as shaders/fk_draw.wgsl's `instances` writes them
+/// Appends the bones and joints of `draw`, as gpu_fk/fk_draw.wgsl's `instances` writes them
 /// from the same looks and rules (`super::rules`). `scratch` holds display-space positions
 /// between calls; nothing allocates once the vectors have grown to the crowd's size.
 pub fn append_instances(
@@ -235,7 +235,7 @@ fn sphere(center: Vec3, radius: f32, color: [u8; 4]) -> MeshInstance {
 
 impl SkeletonStyle {
     /// Each point's parent, bone and joint radius and colours: what `append_instances` and
-    /// GPU FK's instance kernel (shaders/fk_draw.wgsl) both draw from, the one place of the
+    /// GPU FK's instance kernel (gpu_fk/fk_draw.wgsl) both draw from, the one place of the
     /// precedence: the selected point's sphere and bone over a joint's own colour
     /// (`joint_colors`, compare's heat) over the skeleton's.
     pub fn point_looks(
