@@ -12,20 +12,15 @@ pub fn open(path: &Path) -> anyhow::Result<RiggedCharacter> {
     RiggedCharacter::from_bytes(bytes).with_context(|| format!("{}", path.display()))
 }
 
-/// Where the fixes for `character` are kept: `characters/<file stem>-<hash of its path>.json`
-/// beside the viewer's settings (`viewer::settings::default_path`).
-fn fixes_file(character: &Path) -> Option<PathBuf> {
+/// Where the fixes for `character` are kept: `<file stem>-<hash of its path>.json` in
+/// `maps_dir` (the front ends pass `crate::config::character_maps_dir`).
+fn fixes_file(character: &Path, maps_dir: &Path) -> Option<PathBuf> {
     use std::hash::{Hash, Hasher};
     let absolute = std::fs::canonicalize(character).unwrap_or_else(|_| character.to_owned());
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     absolute.hash(&mut hasher);
     let stem = character.file_stem()?.to_string_lossy().into_owned();
-    Some(
-        crate::viewer::settings::default_path()?
-            .parent()?
-            .join("characters")
-            .join(format!("{stem}-{:016x}.json", hasher.finish())),
-    )
+    Some(maps_dir.join(format!("{stem}-{:016x}.json", hasher.finish())))
 }
 
 #[derive(serde::Serialize, serde::Deserialize, Default)]
@@ -41,9 +36,10 @@ fn slot_named(name: &str) -> Option<Slot> {
         .find(|slot| slot.to_string() == name)
 }
 
-/// The fixes saved for `character`; none when nothing was saved or the file is unreadable.
-pub fn saved_fixes(character: &Path) -> MapFixes {
-    let saved: SavedFixes = fixes_file(character)
+/// The fixes saved for `character` in `maps_dir`; none when nothing was saved, there is no
+/// folder, or the file is unreadable.
+pub fn saved_fixes(character: &Path, maps_dir: Option<&Path>) -> MapFixes {
+    let saved: SavedFixes = (maps_dir.and_then(|dir| fixes_file(character, dir)))
         .and_then(|file| std::fs::read(file).ok())
         .and_then(|bytes| serde_json::from_slice(&bytes).ok())
         .unwrap_or_default();
@@ -59,9 +55,14 @@ pub fn saved_fixes(character: &Path) -> MapFixes {
     }
 }
 
-/// Keeps `fixes` for `character`, written whole.
-pub fn save_fixes(character: &Path, fixes: &MapFixes) -> anyhow::Result<()> {
-    let file = fixes_file(character).context("no config folder to keep the joint map in")?;
+/// Keeps `fixes` for `character` in `maps_dir`, written whole.
+pub fn save_fixes(
+    character: &Path,
+    maps_dir: Option<&Path>,
+    fixes: &MapFixes,
+) -> anyhow::Result<()> {
+    let file = (maps_dir.and_then(|dir| fixes_file(character, dir)))
+        .context("no config folder to keep the joint map in")?;
     let table = |entries: &std::collections::BTreeMap<Slot, Option<String>>| {
         entries
             .iter()
@@ -87,17 +88,21 @@ pub struct OnCharacter {
     pub rigged: std::sync::Arc<RiggedCharacter>,
     pub body: std::sync::Arc<crate::stage::BodyModel>,
     pub fixes: MapFixes,
+    /// The folder its fixes are read from and kept in (`None`: not kept).
+    pub maps_dir: Option<PathBuf>,
 }
 
 impl OnCharacter {
-    pub fn open(path: &Path) -> anyhow::Result<OnCharacter> {
+    /// Opens the character at `path`, with the fixes kept for it in `maps_dir`.
+    pub fn open(path: &Path, maps_dir: Option<&Path>) -> anyhow::Result<OnCharacter> {
         let rigged = open(path)?;
         let body = crate::stage::BodyModel::of_character(&rigged);
         Ok(OnCharacter {
             path: path.to_owned(),
             rigged: std::sync::Arc::new(rigged),
             body: std::sync::Arc::new(body),
-            fixes: saved_fixes(path),
+            fixes: saved_fixes(path, maps_dir),
+            maps_dir: maps_dir.map(Path::to_owned),
         })
     }
 

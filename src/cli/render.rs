@@ -27,9 +27,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let file = MotionFile::from_path(args.file.clone(), bvh);
     let character = match &args.character {
         Some(path) => {
-            crate::character::OnCharacter::open(path)?
-                .retarget(&file, 0, args.up, mode)?
-                .0
+            crate::character::OnCharacter::open(
+                path,
+                crate::config::character_maps_dir().as_deref(),
+            )?
+            .retarget(&file, 0, args.up, mode)?
+            .0
         }
         None => Character::new(file, 0, args.up, mode)
             .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?,

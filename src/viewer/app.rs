@@ -64,7 +64,7 @@ pub fn run(
     let mut startup = Startup::new(launched);
     startup.mark("event loop (display connection)");
     let proxy = event_loop.create_proxy();
-    let settings_path = settings::default_path();
+    let settings_path = crate::config::settings_path();
     let loaded = settings_path
         .as_deref()
         .map(settings::load)

@@ -13,14 +13,28 @@ use crate::character::OnCharacter;
 use crate::motion_file::MotionFile;
 use crate::stage::{Character, UpChoice};
 
-#[derive(Default)]
 pub struct CharacterPanel {
     pub on: Option<OnCharacter>,
+    /// Where joint-map fixes are kept (`crate::config::character_maps_dir` unless a test
+    /// says otherwise through `Viewer::keep_joint_maps_in`).
+    maps_dir: Option<std::path::PathBuf>,
     pub window_open: bool,
     /// The motions shown, as opened: retargeting starts again from these.
     sources: Vec<(MotionFile, UpChoice)>,
     /// Per motion shown: its name, its joints' names and how they were matched.
     pub maps: Vec<MotionMap>,
+}
+
+impl Default for CharacterPanel {
+    fn default() -> CharacterPanel {
+        CharacterPanel {
+            on: None,
+            maps_dir: crate::config::character_maps_dir(),
+            window_open: false,
+            sources: Vec::new(),
+            maps: Vec::new(),
+        }
+    }
 }
 
 pub struct MotionMap {
@@ -45,10 +59,17 @@ impl CharacterPanel {
 }
 
 impl Viewer {
+    /// Keeps the joint maps fixed in the Character window in `dir` from now on, in place of
+    /// the config folder's.
+    pub fn keep_joint_maps_in(&mut self, dir: &Path) {
+        self.character.maps_dir = Some(dir.to_owned());
+    }
+
     /// Retargets the motions shown onto the character at `path` (`None`: back to their own
     /// skeletons). A character that cannot be read is said, and nothing changes.
     pub fn set_character(&mut self, path: Option<&Path>) {
-        let on = match path.map(OnCharacter::open).transpose() {
+        let maps_dir = self.character.maps_dir.as_deref();
+        let on = match (path.map(|path| OnCharacter::open(path, maps_dir))).transpose() {
             Ok(on) => on,
             Err(error) => {
                 self.error = Some(format!("{error:#}"));
@@ -121,7 +142,9 @@ impl Viewer {
             &mut on.fixes.motion
         };
         fixes.insert(slot, joint);
-        if let Err(error) = crate::character::save_fixes(&on.path, &on.fixes) {
+        if let Err(error) =
+            crate::character::save_fixes(&on.path, on.maps_dir.as_deref(), &on.fixes)
+        {
             self.notice = Some(format!("the joint map is not kept: {error:#}"));
         }
         self.show_sources_again();

@@ -24,7 +24,7 @@ use crate::playback::{MAX_SPEED, MIN_SPEED};
 pub const MAX_RECENT: usize = 10;
 
 /// The file name inside the config directory.
-const FILE_NAME: &str = "settings.json";
+use crate::config::SETTINGS_FILE_NAME as FILE_NAME;
 
 /// Everything the viewer persists. Fields are public plain data; the viewer copies them in
 /// at start and out before saving.
@@ -204,37 +204,6 @@ pub(super) mod translation_name {
             .find(|mode| mode.name() == name)
             .unwrap_or_default())
     }
-}
-
-/// Where the settings live: `$KINEMA_CONFIG` (a full file path) if set, else
-/// `$XDG_CONFIG_HOME/kinema/settings.json`, else `$HOME/.config/kinema/settings.json`;
-/// `None` when none of these is usable (then the viewer simply does not persist).
-pub fn default_path() -> Option<PathBuf> {
-    path_from(
-        std::env::var_os("KINEMA_CONFIG"),
-        std::env::var_os("XDG_CONFIG_HOME"),
-        std::env::var_os("HOME"),
-    )
-}
-
-/// [`default_path`]'s rule on given values, so it can be tested without touching the
-/// process-wide environment. Empty values count as unset. A relative `XDG_CONFIG_HOME` is
-/// ignored, as the XDG Base Directory spec requires; a relative `HOME` likewise, since the
-/// settings would then depend on the directory the viewer was started from.
-fn path_from(
-    kinema_config: Option<OsString>,
-    xdg: Option<OsString>,
-    home: Option<OsString>,
-) -> Option<PathBuf> {
-    let set = |value: Option<OsString>| value.filter(|value| !value.is_empty()).map(PathBuf::from);
-    if let Some(path) = set(kinema_config) {
-        return Some(path);
-    }
-    if let Some(xdg) = set(xdg).filter(|xdg| xdg.is_absolute()) {
-        return Some(xdg.join("kinema").join(FILE_NAME));
-    }
-    let home = set(home).filter(|home| home.is_absolute())?;
-    Some(home.join(".config").join("kinema").join(FILE_NAME))
 }
 
 /// Reads the settings at `path`. Never fails: a missing file gives defaults quietly; an
@@ -611,43 +580,6 @@ mod tests {
         let loaded = load(&path);
         assert_eq!(loaded.notice, None);
         assert_eq!(loaded.settings.speed, 1.0);
-    }
-
-    #[test]
-    fn path_rules() {
-        let os = |s: &str| Some(OsString::from(s));
-        let expected = |s: &str| Some(PathBuf::from(s));
-        // KINEMA_CONFIG wins, taken as the full file path.
-        assert_eq!(
-            path_from(os("/tmp/k.json"), os("/xdg"), os("/home/u")),
-            expected("/tmp/k.json")
-        );
-        // Then an absolute XDG_CONFIG_HOME.
-        assert_eq!(
-            path_from(None, os("/xdg"), os("/home/u")),
-            expected("/xdg/kinema/settings.json")
-        );
-        assert_eq!(
-            path_from(os(""), os("/xdg"), None),
-            expected("/xdg/kinema/settings.json")
-        );
-        // A relative or empty XDG_CONFIG_HOME is ignored.
-        assert_eq!(
-            path_from(None, os("rel"), os("/home/u")),
-            expected("/home/u/.config/kinema/settings.json")
-        );
-        assert_eq!(
-            path_from(None, os(""), os("/home/u")),
-            expected("/home/u/.config/kinema/settings.json")
-        );
-        assert_eq!(
-            path_from(None, None, os("/home/u")),
-            expected("/home/u/.config/kinema/settings.json")
-        );
-        // Nothing usable: no persistence.
-        assert_eq!(path_from(None, None, None), None);
-        assert_eq!(path_from(None, os("rel"), os("")), None);
-        assert_eq!(path_from(None, None, os("relative-home")), None);
     }
 
     #[test]
