@@ -5,18 +5,20 @@
 pub mod camera;
 pub mod character;
 pub mod cli;
+pub mod config;
 pub mod desktop;
 pub mod export;
+pub mod figure_rules;
 pub mod gpu_fk;
 pub mod headless;
 pub mod library;
 pub mod motion_file;
 pub mod posing;
 pub mod render;
-pub mod shaders;
 pub mod sound;
 pub mod stage;
 pub mod viewer;
+pub mod wgsl;
 
 // The GPU-free core, under the names the app's modules have always used.
 pub use kinema_core::{analysis, edit, playback, pose};

@@ -1,11 +1,12 @@
-//! Opening a motion file for any front end (a BVH, or a skinned and animated glTF read as
-//! one): the parse result with its path, and errors and warnings spelled the compiler way
-//! (`path:line:col: error: message`).
+//! A motion file as the app's front ends hold it: what `kinema_core::import` read from it
+//! (any format, told by content), with its path, and errors and warnings spelled the
+//! compiler way (`path:line:col: error: message`).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use kinema_bvh::{Bvh, LoadError, Warning};
+use kinema_core::import::{self, ImportError, Imported, Reading};
 
 /// A file's channel values: held in its `Bvh`, or let go once its evaluator had all it
 /// draws from (a library tile: thousands of tiles hold no values twice; opening one reads
@@ -71,70 +72,47 @@ impl MotionFile {
 #[derive(Debug, thiserror::Error)]
 pub struct FileError {
     pub path: PathBuf,
-    pub error: OpenError,
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum OpenError {
-    #[error(transparent)]
-    Bvh(#[from] LoadError),
-    #[error(transparent)]
-    Gltf(#[from] kinema_core::gltf::GltfError),
-}
-
-/// Whether a path names a glTF file (`.glb`, `.gltf`, any case), which opens through
-/// `kinema_core::gltf::import_file`.
-pub fn is_gltf(path: &Path) -> bool {
-    path.extension()
-        .and_then(|extension| extension.to_str())
-        .and_then(kinema_core::gltf::GltfFormat::from_extension)
-        .is_some()
+    pub error: ImportError,
 }
 
 impl fmt::Display for FileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let path = self.path.display();
-        let error = match &self.error {
-            OpenError::Bvh(error) => error,
-            OpenError::Gltf(error) => return write!(f, "{path}: error: {error}"),
-        };
-        match error {
-            LoadError::Parse(error) => {
-                write!(
-                    f,
-                    "{path}:{}:{}: error: {}",
-                    error.line(),
-                    error.column(),
-                    error.kind()
-                )
+        match &self.error {
+            ImportError::Bvh(LoadError::Parse(error)) => write!(
+                f,
+                "{path}:{}:{}: error: {}",
+                error.line(),
+                error.column(),
+                error.kind()
+            ),
+            ImportError::Bvh(LoadError::Io(error)) | ImportError::Io(error) => {
+                write!(f, "{path}: error: cannot read: {error}")
             }
-            LoadError::Io(error) => write!(f, "{path}: error: cannot read: {error}"),
             // Kinds added later print as the library words them.
             other => write!(f, "{path}: error: {other}"),
         }
     }
 }
 
+/// The motion in the file at `path`, whatever its format (`kinema_core::import`).
 pub fn open(path: &Path) -> Result<Bvh, FileError> {
-    open_with(path, |path| kinema_bvh::load(path))
+    open_reading(path, Reading::default()).map(|imported| imported.bvh)
 }
 
-/// `open` on the calling thread only (`kinema_bvh::load_on_this_thread`), for a library's
-/// workers, which already keep every core busy.
+/// `open` on the calling thread only, for a library's workers, which already keep every
+/// core busy.
 pub fn open_on_this_thread(path: &Path) -> Result<Bvh, FileError> {
-    open_with(path, |path| kinema_bvh::load_on_this_thread(path))
+    let reading = Reading {
+        on_this_thread: true,
+        ..Reading::default()
+    };
+    open_reading(path, reading).map(|imported| imported.bvh)
 }
 
-fn open_with(
-    path: &Path,
-    load_bvh: fn(&Path) -> Result<Bvh, kinema_bvh::LoadError>,
-) -> Result<Bvh, FileError> {
-    let opened = if is_gltf(path) {
-        kinema_core::gltf::import_file(path).map_err(OpenError::from)
-    } else {
-        load_bvh(path).map_err(OpenError::from)
-    };
-    opened.map_err(|error| FileError {
+/// Everything the file at `path` holds, read as `reading` says, its error with its path.
+pub fn open_reading(path: &Path, reading: Reading) -> Result<Imported, FileError> {
+    import::open_reading(path, reading).map_err(|error| FileError {
         path: path.to_owned(),
         error,
     })

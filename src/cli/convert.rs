@@ -123,7 +123,8 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
         return Ok(ExitCode::FAILURE);
     };
     let character = crate::character::open(character_path)?;
-    let fixes = crate::character::saved_fixes(character_path);
+    let maps_dir = crate::config::character_maps_dir();
+    let fixes = crate::character::saved_fixes(character_path, maps_dir.as_deref());
     let source = (source_lengths(args), args.from_up);
     let retargeted = kinema_core::retarget::retarget_from(&bvh, source, &character, &fixes)
         .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;

@@ -1,11 +1,11 @@
 //! The embedded sample, and loading files on a background thread with progress.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, mpsc};
 
 use kinema_bvh::Bvh;
+use kinema_core::import::{ImportError, Reading};
 
 use crate::motion_file::{FileError, MotionFile};
 
@@ -61,10 +61,7 @@ impl Loading {
                 Err(mpsc::TryRecvError::Disconnected) => {
                     self.finished = Some(Err(FileError {
                         path: self.path.clone(),
-                        error: kinema_bvh::LoadError::from(std::io::Error::other(
-                            "the loading thread stopped",
-                        ))
-                        .into(),
+                        error: ImportError::Io(std::io::Error::other("the loading thread stopped")),
                     }))
                 }
             }
@@ -87,36 +84,9 @@ impl Loading {
 }
 
 fn load_counting(path: &Path, counter: Arc<AtomicU64>) -> Result<Bvh, FileError> {
-    if crate::motion_file::is_gltf(path) {
-        // Small next to its BVH (binary floats): read whole, with no progress to show.
-        return crate::motion_file::open(path);
-    }
-    let failed = |error: kinema_bvh::LoadError| FileError {
-        path: path.to_owned(),
-        error: error.into(),
+    let reading = Reading {
+        progress: Some(&counter),
+        ..Reading::default()
     };
-    let file = std::fs::File::open(path).map_err(|e| failed(e.into()))?;
-    let len = file.metadata().ok().map(|m| m.len());
-    kinema_bvh::read(
-        CountingReader {
-            inner: file,
-            counter,
-        },
-        len,
-    )
-    .map_err(failed)
-}
-
-/// Counts the bytes that pass, for a progress bar.
-struct CountingReader<R> {
-    inner: R,
-    counter: Arc<AtomicU64>,
-}
-
-impl<R: Read> Read for CountingReader<R> {
-    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
-        let read = self.inner.read(buffer)?;
-        self.counter.fetch_add(read as u64, Ordering::Relaxed);
-        Ok(read)
-    }
+    crate::motion_file::open_reading(path, reading).map(|imported| imported.bvh)
 }

@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use kinema_bvh::{Bvh, LoadError};
+use kinema_bvh::Bvh;
+use kinema_core::import::ImportError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -14,9 +15,9 @@ use crate::errors;
 use crate::motion::{Motion, translation_mode};
 
 /// Loads every file, `workers` at a time, in file order.
-fn load_all(files: &[PathBuf], workers: usize) -> Vec<Result<Bvh, LoadError>> {
+fn load_all(files: &[PathBuf], workers: usize) -> Vec<Result<Bvh, ImportError>> {
     let next = AtomicUsize::new(0);
-    let results: Vec<Mutex<Option<Result<Bvh, LoadError>>>> =
+    let results: Vec<Mutex<Option<Result<Bvh, ImportError>>>> =
         files.iter().map(|_| Mutex::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..workers.clamp(1, files.len().max(1)) {
@@ -24,7 +25,7 @@ fn load_all(files: &[PathBuf], workers: usize) -> Vec<Result<Bvh, LoadError>> {
                 loop {
                     let index = next.fetch_add(1, Ordering::Relaxed);
                     let Some(path) = files.get(index) else { break };
-                    let loaded = kinema_bvh::load(path);
+                    let loaded = kinema_core::import::open(path).map(|imported| imported.bvh);
                     if let Ok(mut slot) = results[index].lock() {
                         *slot = Some(loaded);
                     }
@@ -37,7 +38,7 @@ fn load_all(files: &[PathBuf], workers: usize) -> Vec<Result<Bvh, LoadError>> {
         .map(|slot| {
             let taken = slot.into_inner().ok().flatten();
             // Every index below `files.len()` was taken by one worker and filled.
-            taken.unwrap_or_else(|| Err(LoadError::Io(std::io::Error::other("not loaded"))))
+            taken.unwrap_or_else(|| Err(ImportError::Io(std::io::Error::other("not loaded"))))
         })
         .collect()
 }
@@ -84,7 +85,7 @@ pub fn load_dir<'py>(
                     Err(error) => error.into_value(py).into_bound(py).into_any(),
                 }
             }
-            Err(error) => errors::load_error(py, Some(&shown), error)
+            Err(error) => errors::import_error(py, Some(&shown), error)
                 .into_value(py)
                 .into_bound(py)
                 .into_any(),

@@ -4,6 +4,7 @@
 use std::ffi::CString;
 
 use kinema_bvh::{LoadError, ParseError, Warning};
+use kinema_core::import::ImportError;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 
@@ -44,6 +45,17 @@ pub fn load_error(py: Python<'_>, path: Option<&str>, error: LoadError) -> PyErr
             }
         }
         other => PyValueError::new_err(format!("{}: {other}", path.unwrap_or("<bytes>"))),
+    }
+}
+
+/// An open failure of any format: a BVH's as `load_error`, a file that cannot be read as
+/// `OSError`, anything else (a glTF Kinema cannot read, a format it does not know) as
+/// `ValueError`, each with the path first.
+pub fn import_error(py: Python<'_>, path: Option<&str>, error: ImportError) -> PyErr {
+    match error {
+        ImportError::Bvh(error) => load_error(py, path, error),
+        ImportError::Io(error) => load_error(py, path, LoadError::Io(error)),
+        other => PyValueError::new_err(format!("{}: error: {other}", path.unwrap_or("<bytes>"))),
     }
 }
 

@@ -1,25 +1,24 @@
 //! `Motion.fix`: `kinema fix` for Python, the same core fixes under the same rule for which
 //! run (`FixOptions::or_safe_fixes`).
 
+use kinema_bvh::Bvh;
 use kinema_core::edit::{self, FixOptions};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors;
-use crate::motion::Motion;
+use crate::options::axis_option;
 
-/// The fixed motion and what changed: a dict per change (`fix`, `joint`, `first_frame`,
+/// The fixed BVH and what changed: a dict per change (`fix`, `joint`, `first_frame`,
 /// `last_frame`, `detail`; `joint` is "" for every joint). `face` is an axis name.
 pub fn fix<'py>(
     py: Python<'py>,
-    motion: &Motion,
+    bvh: &Bvh,
     options: FixOptions,
     face: Option<&str>,
-) -> PyResult<(Motion, Vec<Bound<'py, PyDict>>)> {
-    let face = face
-        .map(|name| crate::tools::axis_option("face", name))
-        .transpose()?;
+) -> PyResult<(Bvh, Vec<Bound<'py, PyDict>>)> {
+    let face = face.map(|name| axis_option("face", name)).transpose()?;
     if options.keep_facing && !options.in_place {
         return Err(PyValueError::new_err(
             "keep_facing: only with in_place=True",
@@ -27,7 +26,7 @@ pub fn fix<'py>(
     }
     let options = FixOptions { face, ..options }.or_safe_fixes();
     let fixed = py
-        .detach(|| edit::fix(&motion.bvh, &options))
+        .detach(|| edit::fix(bvh, &options))
         .map_err(errors::value_error)?;
     let changes = fixed
         .changes
@@ -42,5 +41,5 @@ pub fn fix<'py>(
             Ok(dict)
         })
         .collect::<PyResult<Vec<_>>>()?;
-    Ok((Motion::new(fixed.bvh, motion.mode, None)?, changes))
+    Ok((fixed.bvh, changes))
 }

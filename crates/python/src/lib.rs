@@ -8,10 +8,12 @@
 mod arrays;
 mod batch;
 mod build;
+mod compare;
+mod convert;
 mod errors;
 mod fixes;
 mod motion;
-mod tools;
+mod options;
 
 use pyo3::prelude::*;
 
@@ -21,6 +23,6 @@ fn _kinema(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<motion::Motion>()?;
     module.add_function(wrap_pyfunction!(motion::load, module)?)?;
     module.add_function(wrap_pyfunction!(batch::load_dir, module)?)?;
-    module.add_function(wrap_pyfunction!(tools::compare, module)?)?;
+    module.add_function(wrap_pyfunction!(compare::compare, module)?)?;
     Ok(())
 }

@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 
 use crate::arrays::{self, RotationLayout};
-use crate::{build, errors, tools};
+use crate::{build, convert, errors, fixes};
 
 /// A BVH motion: its skeleton, channel values and how to pose it.
 #[pyclass(frozen, module = "kinema")]
@@ -148,7 +148,7 @@ impl Motion {
     }
 }
 
-/// Reads a BVH file (a path) or BVH text (bytes).
+/// Reads a motion file (a path: BVH or glTF, told by its content) or the bytes of one.
 #[pyfunction]
 #[pyo3(signature = (source, translation = "auto"))]
 pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyResult<Motion> {
@@ -161,9 +161,11 @@ pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyR
         None
     };
     let (bvh, path) = if let Some(text) = text {
-        let parsed = py.detach(move || kinema_bvh::parse(&text));
+        let imported = py.detach(move || kinema_core::import::from_bytes(&text));
         (
-            parsed.map_err(|error| errors::parse_error(py, None, &error))?,
+            imported
+                .map_err(|error| errors::import_error(py, None, error))?
+                .bvh,
             None,
         )
     } else {
@@ -171,8 +173,10 @@ pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyR
             PyValueError::new_err("source: expected a path (str or os.PathLike) or bytes")
         })?;
         let shown = path.display().to_string();
-        let loaded = py.detach(|| kinema_bvh::load(&path));
-        let bvh = loaded.map_err(|error| errors::load_error(py, Some(&shown), error))?;
+        let imported = py.detach(|| kinema_core::import::open(&path));
+        let bvh = imported
+            .map_err(|error| errors::import_error(py, Some(&shown), error))?
+            .bvh;
         (bvh, Some(shown))
     };
     errors::warn_all(py, path.as_deref(), bvh.warnings())?;
@@ -458,7 +462,7 @@ impl Motion {
         translation: Option<String>,
         rename: Option<std::collections::BTreeMap<String, String>>,
     ) -> PyResult<Motion> {
-        let request = tools::ConvertRequest {
+        let request = convert::ConvertRequest {
             trim,
             fps,
             scale,
@@ -467,7 +471,8 @@ impl Motion {
             translation,
             rename: rename.unwrap_or_default().into_iter().collect(),
         };
-        tools::convert(py, self, request)
+        let (converted, read_as) = convert::convert(py, &self.bvh, request)?;
+        Motion::new(converted, read_as, None)
     }
 
     /// What lint finds, repaired (as `kinema fix`): with no fix named, the safe ones
@@ -503,7 +508,8 @@ impl Motion {
             ground,
             face: None,
         };
-        crate::fixes::fix(py, self, options, face.as_deref())
+        let (fixed, changes) = fixes::fix(py, &self.bvh, options, face.as_deref())?;
+        Ok((Motion::new(fixed, self.mode, None)?, changes))
     }
 
     /// A motion from arrays: `names` (J), `parents` (J,) in pre-order with -1 for a root,

@@ -1,14 +1,15 @@
 //! glTF 2.0 out (`kinema convert -o OUT.glb|.gltf`): the skeleton and its motion in metres
 //! and Y up, with the mannequin skinned to it, checked before it is handed back by reading
 //! the written bytes with the `gltf` crate and evaluating the file's own nodes and samplers
-//! against kinema's FK. And back in (`import`): a skinned, animated glTF as a BVH motion.
+//! against kinema's FK. Read back in by `import::gltf_motion`: a skinned, animated glTF as a
+//! BVH motion.
 
 mod check;
 pub(crate) mod container;
 mod export;
-mod import;
 pub(crate) mod keys;
 mod scene;
+mod skin;
 
 use std::ops::Range;
 
@@ -16,9 +17,8 @@ use kinema_bvh::Bvh;
 
 pub(crate) use export::conversion;
 pub use export::{Conversion, SourceLengths, UNKNOWN_UNITS_HEIGHT_M};
-pub(crate) use import::{Hierarchy, check as check_bvh_against};
-pub use import::{import, import_file};
 pub use scene::{Property, Scene, SceneNode, Track, placed};
+pub(crate) use skin::Hierarchy;
 
 use crate::analysis::UpAxis;
 use crate::edit::{self, ConvertError, ConvertOptions};
@@ -104,6 +104,8 @@ pub enum GltfError {
     Read(String),
     #[error("{0}")]
     Invalid(String),
+    #[error(transparent)]
+    Motion(#[from] crate::world_motion::WorldMotionError),
     #[error(
         "the glTF file does not match: `{point}` at frame {frame} is {error} m off (tolerance {tolerance} m); this is a bug"
     )]

@@ -1,43 +1,69 @@
-//! glTF motion back to BVH (`convert IN.glb -o OUT.bvh`, and the viewer opening a `.glb`):
-//! the first skin's joints become the hierarchy (each joint's parent is its nearest ancestor
-//! among them), the nodes' rest transforms the OFFSETs, and the first animation is sampled at
-//! the rate of its keys (uneven keys at the smallest step between them).
+//! glTF motion as BVH (`convert IN.glb -o OUT.bvh`, and the viewer opening a `.glb`): the
+//! first skin's joints become the hierarchy (`gltf::Hierarchy`), the nodes' rest transforms
+//! the OFFSETs, and the first animation is sampled at the rate of its keys (uneven keys at
+//! the smallest step between them).
 //!
 //! Every joint's BVH rotation and translation come from the world transforms the file gives
 //! (`Scene::world_at`), so transforms of nodes between joints (an armature's scale and turn)
 //! are kept. A file kinema wrote says, in its scene's extras, which units and up axis the BVH
 //! had: those are restored, so BVH → glTF → BVH keeps positions in the BVH's own units and
-//! axes. Any other file comes in as glTF has it: metres, Y up.
-//! The result is checked like every output: its FK against the file's own world positions.
+//! axes. Any other file comes in as glTF has it: metres, Y up. The result is checked like
+//! every output (`world_motion::check`). A file that also skins a mesh to those joints
+//! brings it as its character.
+
+use std::path::Path;
 
 use glam::{Affine3A, Quat, Vec3};
-use kinema_bvh::{Axis, Bvh, Channel, ChannelKind, EndSite, Joint, Motion, Skeleton};
+use kinema_bvh::Bvh;
 
-use super::GltfError;
-use super::scene::{Scene, placed};
+use super::{Format, ImportError, Imported, SourceSpace};
 use crate::analysis::UpAxis;
-use crate::edit::WorstMiss;
-use crate::pose::{Rig, TranslationMode, euler};
+use crate::gltf::{GltfError, Hierarchy, Scene, placed};
+use crate::retarget::RiggedCharacter;
+use crate::world_motion::check;
 
 /// Most frames an import makes: keys a microsecond apart over an hour would otherwise ask
 /// for billions.
 const MAX_FRAMES: usize = 1_000_000;
 
-/// The rotation channels written for every joint.
-const ROTATION_ORDER: [Axis; 3] = [Axis::Z, Axis::X, Axis::Y];
-
-/// A BVH motion read from glTF bytes (`.glb`, or `.gltf` with its buffers inline).
-pub fn import(bytes: &[u8]) -> Result<Bvh, GltfError> {
+/// The motion in glTF bytes (`.glb`, or `.gltf` with its buffers inline).
+pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
     let (document, buffers, _) =
         ::gltf::import_slice(bytes).map_err(|error| GltfError::Read(error.to_string()))?;
-    from_document(&document, &buffers)
+    imported(&document, &buffers, bytes)
 }
 
-/// A BVH motion read from a glTF file on disk (its buffers may be files beside it).
-pub fn import_file(path: &std::path::Path) -> Result<Bvh, GltfError> {
+/// The motion in a glTF file on disk (its buffers may be files beside it).
+pub(super) fn open(path: &Path) -> Result<Imported, ImportError> {
     let (document, buffers, _) =
         ::gltf::import(path).map_err(|error| GltfError::Read(error.to_string()))?;
-    from_document(&document, &buffers)
+    let bytes = std::fs::read(path)?;
+    imported(&document, &buffers, &bytes)
+}
+
+fn imported(
+    document: &::gltf::Document,
+    buffers: &[::gltf::buffer::Data],
+    bytes: &[u8],
+) -> Result<Imported, ImportError> {
+    let source = source_of(document);
+    let bvh = from_document(document, buffers, &source)?;
+    // Its mesh, where the file skins one and holds its buffers itself (a character reads
+    // from one self-contained file); a file that has none, or one not self-contained, comes
+    // as its motion alone.
+    let character = document
+        .meshes()
+        .next()
+        .and_then(|_| RiggedCharacter::from_bytes(bytes.to_vec()).ok());
+    Ok(Imported {
+        bvh,
+        format: Format::Gltf,
+        source: SourceSpace {
+            metres_per_unit: Some(source.metres_per_unit),
+            up: Some(source.up),
+        },
+        character,
+    })
 }
 
 /// How a file kinema wrote was converted from its BVH.
@@ -76,6 +102,7 @@ fn source_of(document: &::gltf::Document) -> Source {
 fn from_document(
     document: &::gltf::Document,
     buffers: &[::gltf::buffer::Data],
+    source: &Source,
 ) -> Result<Bvh, GltfError> {
     let skin = document.skins().next().ok_or_else(|| {
         GltfError::Invalid(
@@ -91,7 +118,6 @@ fn from_document(
     let scene = Scene::new(document, buffers)?;
     let skin_nodes: Vec<usize> = skin.joints().map(|node| node.index()).collect();
     let hierarchy = Hierarchy::new(&scene, &skin_nodes)?;
-    let source = source_of(document);
     let (frame_time, times) = frame_times(&scene, source.frame_time, hierarchy.nodes.len())?;
 
     // glTF world → the BVH's own space: undo the up turn and the unit scale.
@@ -174,210 +200,4 @@ fn frame_times(
         .map(|frame| (f64::from(first) + frame as f64 * step) as f32)
         .collect();
     Ok((step, times))
-}
-
-/// The skin's joints as a BVH hierarchy: pre-order, each after its parent.
-#[derive(Clone, Debug)]
-pub(crate) struct Hierarchy {
-    /// Scene node of each BVH joint.
-    pub nodes: Vec<usize>,
-    pub parents: Vec<Option<usize>>,
-}
-
-impl Hierarchy {
-    pub(crate) fn new(scene: &Scene, skin_nodes: &[usize]) -> Result<Hierarchy, GltfError> {
-        if skin_nodes.is_empty() {
-            return Err(GltfError::Invalid(
-                "the first skin has no joints".to_owned(),
-            ));
-        }
-        let is_joint = |node: usize| skin_nodes.contains(&node);
-        let joint_parent = |node: usize| {
-            let mut above = scene.nodes[node].parent;
-            while let Some(ancestor) = above {
-                if is_joint(ancestor) {
-                    return Some(ancestor);
-                }
-                above = scene.nodes[ancestor].parent;
-            }
-            None
-        };
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); scene.nodes.len()];
-        let mut roots = Vec::new();
-        for &node in skin_nodes {
-            match joint_parent(node) {
-                Some(parent) => children[parent].push(node),
-                None => roots.push(node),
-            }
-        }
-        let mut nodes = Vec::with_capacity(skin_nodes.len());
-        let mut parents = Vec::with_capacity(skin_nodes.len());
-        let mut stack: Vec<(usize, Option<usize>)> =
-            roots.iter().rev().map(|&r| (r, None)).collect();
-        while let Some((node, parent)) = stack.pop() {
-            if nodes.contains(&node) {
-                continue;
-            }
-            let index = nodes.len();
-            nodes.push(node);
-            parents.push(parent);
-            stack.extend(
-                children[node]
-                    .iter()
-                    .rev()
-                    .map(|&child| (child, Some(index))),
-            );
-        }
-        Ok(Hierarchy { nodes, parents })
-    }
-
-    /// `rest_nodes`: every scene node's rest pose in the BVH's space; `rest` and `frames`:
-    /// the joints'.
-    pub(crate) fn to_bvh(
-        &self,
-        scene: &Scene,
-        rest_nodes: &[(Vec3, Quat)],
-        rest: &[(Vec3, Quat)],
-        frames: &[Vec<(Vec3, Quat)>],
-        frame_time: f64,
-    ) -> Result<Bvh, GltfError> {
-        let local = |pose: &[(Vec3, Quat)], joint: usize| -> (Vec3, Quat) {
-            let (position, rotation) = pose[joint];
-            match self.parents[joint] {
-                Some(parent) => {
-                    let (parent_position, parent_rotation) = pose[parent];
-                    let inverse = parent_rotation.inverse();
-                    (
-                        inverse * (position - parent_position),
-                        (inverse * rotation).normalize(),
-                    )
-                }
-                None => (position, rotation),
-            }
-        };
-        let figure = rest
-            .iter()
-            .map(|(p, _)| p.abs().max_element())
-            .fold(0.0f32, f32::max);
-        let mut joints = Vec::with_capacity(self.nodes.len());
-        let mut columns: Vec<(usize, bool)> = Vec::new();
-        let mut channel_count = 0;
-        for (joint, &node) in self.nodes.iter().enumerate() {
-            let offset = local(rest, joint).0;
-            let moves = self.parents[joint].is_none()
-                || frames
-                    .iter()
-                    .any(|pose| local(pose, joint).0.distance(offset) > 1e-5 * figure.max(1.0));
-            let mut kinds = Vec::new();
-            if moves {
-                kinds.extend([
-                    ChannelKind::Xposition,
-                    ChannelKind::Yposition,
-                    ChannelKind::Zposition,
-                ]);
-            }
-            kinds.extend([
-                ChannelKind::Zrotation,
-                ChannelKind::Xrotation,
-                ChannelKind::Yrotation,
-            ]);
-            let channels = kinds
-                .into_iter()
-                .enumerate()
-                .map(|(k, kind)| Channel::new(kind, channel_count + k))
-                .collect::<Vec<_>>();
-            channel_count += channels.len();
-            columns.push((joint, moves));
-            let name = bvh_name(&scene.nodes[node].name, joint);
-            joints.push(Joint::new(
-                &name,
-                self.parents[joint],
-                offset.to_array(),
-                channels,
-            ));
-        }
-        let end_sites = self.end_sites(scene, rest_nodes);
-
-        let mut values = Vec::with_capacity(frames.len() * channel_count);
-        let mut near = vec![[0.0f64; 3]; self.nodes.len()];
-        for pose in frames {
-            for &(joint, moves) in &columns {
-                let (translation, rotation) = local(pose, joint);
-                if moves {
-                    values.extend(translation.to_array());
-                }
-                let angles = euler::angles_for(rotation.as_dquat(), &ROTATION_ORDER, &near[joint]);
-                near[joint] = [angles[0], angles[1], angles[2]];
-                values.extend(angles.iter().map(|&a| a as f32));
-            }
-        }
-        let skeleton =
-            Skeleton::new(joints, end_sites).map_err(|e| GltfError::Invalid(e.to_string()))?;
-        let motion = Motion::new(frame_time, frames.len(), channel_count, values)
-            .map_err(|e| GltfError::Invalid(e.to_string()))?;
-        Bvh::new(skeleton, motion).map_err(|e| GltfError::Invalid(e.to_string()))
-    }
-
-    /// An End Site under every joint without joint children: at its first child node that
-    /// has no children of its own (what kinema writes for End Sites), else at the joint.
-    fn end_sites(&self, scene: &Scene, rest_nodes: &[(Vec3, Quat)]) -> Vec<EndSite> {
-        let mut sites = Vec::new();
-        for (joint, &node) in self.nodes.iter().enumerate() {
-            if self.parents.contains(&Some(joint)) {
-                continue;
-            }
-            let leaf_child = (0..scene.nodes.len()).find(|&child| {
-                scene.nodes[child].parent == Some(node)
-                    && !scene.nodes.iter().any(|other| other.parent == Some(child))
-            });
-            // In the joint's own frame at rest, as an OFFSET is.
-            let (position, rotation) = rest_nodes[node];
-            let offset = leaf_child.map_or(Vec3::ZERO, |child| {
-                rotation.inverse() * (rest_nodes[child].0 - position)
-            });
-            sites.push(EndSite::new(joint, offset.to_array(), joint + 1));
-        }
-        sites
-    }
-}
-
-/// A BVH name from a node's: whitespace would split it, an empty one gets the joint's index.
-fn bvh_name(name: &str, joint: usize) -> String {
-    let cleaned: String = name
-        .chars()
-        .map(|c| if c.is_whitespace() { '_' } else { c })
-        .collect();
-    if cleaned.is_empty() {
-        format!("joint{joint}")
-    } else {
-        cleaned
-    }
-}
-
-/// The BVH's FK at every frame against the world positions it was made from.
-pub(crate) fn check(bvh: &Bvh, frames: &[Vec<(Vec3, Quat)>]) -> Result<(), GltfError> {
-    let rig = Rig::new(bvh.skeleton(), bvh.motion())?;
-    let mut pose = rig.new_pose();
-    let mut worst = WorstMiss::default();
-    for (frame, want) in frames.iter().enumerate() {
-        rig.evaluate_values(
-            bvh.motion().frame(frame).unwrap_or(&[]),
-            TranslationMode::Auto,
-            &mut pose,
-        );
-        for (joint, (position, _)) in want.iter().enumerate() {
-            let have = Vec3::from(pose.world_from_point[joint].translation);
-            worst.note(*position, have, frame, joint);
-        }
-    }
-    if worst.fails() {
-        return Err(GltfError::Invalid(format!(
-            "the motion read does not match the file: `{}` at frame {} is {} off (tolerance {}); this is a bug",
-            bvh.skeleton().joints()[worst.point].name(),
-            worst.frame,
-            worst.error,
-            worst.tolerance()
-        )));
-    }
-    Ok(())
 }

@@ -10,7 +10,7 @@
 use glam::{Quat, Vec4};
 
 /// Enough for |x - 1| <= 0.15: the first dropped term is below 6e-8 (|a_6| < 0.0053 t).
-/// GPU FK's slerp (shaders/fk.wgsl) reads this and the next through the generated prelude.
+/// GPU FK's slerp (gpu_fk/fk.wgsl) reads this and the next through the generated prelude.
 pub const SERIES_TERMS: usize = 6;
 
 /// Below this `x - 1` the series' truncation error could show; use the exact formula.
