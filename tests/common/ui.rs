@@ -315,3 +315,34 @@ pub fn overlay_counts(viewer: &Viewer) -> (usize, usize) {
         draw.lines.iter().map(|part| part.len()).sum(),
     )
 }
+
+/// Where the UI snapshots are kept (egui_kittest's default, stated once).
+pub const SNAPSHOT_DIR: &str = "tests/snapshots";
+
+/// A pixel of a UI snapshot counts as different when its weighted squared YIQ distance to
+/// the recorded pixel (egui_kittest's measure, 0 to 35 215) is above this: about 5/255 in
+/// grey, so the last-bit rounding of lavapipe's shading on another CPU passes and text or a
+/// bone drawn or not does not. egui_kittest's default (0.6) is under 2/255.
+pub const SNAPSHOT_PIXEL_THRESHOLD: f32 = 12.0;
+
+/// …and a snapshot fails when more than this many of its pixels do (anti-aliased edge
+/// pixels aside, which dify tells apart): lavapipe on another CPU moves a few edge pixels
+/// of the 3D view across a triangle's edge, while a missing label or figure is hundreds.
+pub const SNAPSHOT_MAX_FAILED_PIXELS: usize = 40;
+
+/// The options every UI snapshot is checked with, recorded in `dir`.
+pub fn snapshot_options_in(dir: impl Into<std::path::PathBuf>) -> egui_kittest::SnapshotOptions {
+    egui_kittest::SnapshotOptions::new()
+        .threshold(SNAPSHOT_PIXEL_THRESHOLD)
+        .max_failed_pixels(SNAPSHOT_MAX_FAILED_PIXELS)
+        .output_path(dir)
+}
+
+/// The UI as drawn now against its snapshot `name` in tests/snapshots, with the stated
+/// tolerance; on failure egui_kittest writes `name.new.png` and `name.diff.png` beside it,
+/// and `UPDATE_SNAPSHOTS=1` records it anew.
+#[track_caller]
+pub fn snapshot<T>(harness: &mut Harness<'_, T>, name: &str) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(SNAPSHOT_DIR);
+    harness.snapshot_options(name, &snapshot_options_in(dir));
+}
