@@ -3,7 +3,6 @@
 //! The library holds everything the `kinema` binary runs, so that tests drive the same code.
 
 pub mod camera;
-pub mod character;
 pub mod cli;
 pub mod config;
 pub mod desktop;
@@ -13,6 +12,7 @@ pub mod gpu_fk;
 pub mod headless;
 pub mod library;
 pub mod motion_file;
+pub mod on_character;
 pub mod posing;
 pub mod render;
 pub mod sound;

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 
+use super::render::SheetOutput;
 use super::render_args::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
 use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
@@ -18,37 +19,32 @@ use crate::render::AdapterPreference;
 use crate::render::text::{Label, PlacedName};
 use crate::stage::{Stage, StageOptions};
 
-/// What `--grid` makes.
-enum Made<'a> {
-    Sheet(&'a Path),
-    Video(&'a Path, Format),
-    Bench,
+/// What `--grid` writes, from `-o` (and `--bench`).
+pub fn output(args: &RenderArgs) -> anyhow::Result<SheetOutput<'_>> {
+    if args.bench {
+        return Ok(SheetOutput::Bench);
+    }
+    let output = args.output.as_deref().context("-o OUT is required")?;
+    if output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        return Ok(SheetOutput::Sheet(output));
+    }
+    let format = Format::for_path(output).map_err(|_| {
+        anyhow::anyhow!(
+            "--grid writes one PNG image or a video: give -o SHEET.png, .mp4, .webm or .gif"
+        )
+    })?;
+    if args.time.is_some() || args.follow.is_some() {
+        bail!(
+            "a library video plays --start S to --end S (default: the longest clip), from a still camera or --turntable: not --time or --follow"
+        );
+    }
+    Ok(SheetOutput::Video(output, format))
 }
 
-pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    let made = if args.bench {
-        Made::Bench
-    } else {
-        let output = args.output.as_deref().context("-o OUT is required")?;
-        if output
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-        {
-            Made::Sheet(output)
-        } else {
-            let format = Format::for_path(output).map_err(|_| {
-                anyhow::anyhow!(
-                    "--grid writes one PNG image or a video: give -o SHEET.png, .mp4, .webm or .gif"
-                )
-            })?;
-            if args.time.is_some() || args.follow.is_some() {
-                bail!(
-                    "a library video plays --start S to --end S (default: the longest clip), from a still camera or --turntable: not --time or --follow"
-                );
-            }
-            Made::Video(output, format)
-        }
-    };
+pub fn run(args: &RenderArgs, made: SheetOutput<'_>) -> anyhow::Result<ExitCode> {
     let found = find_bvh_files(std::slice::from_ref(&args.file))?;
     for skipped in &found.skipped {
         eprintln!("kinema render: skipped {skipped}");
@@ -90,7 +86,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         look: args.look.look(),
         ..StageOptions::default()
     };
-    if let Made::Video(output, format) = made {
+    if let SheetOutput::Video(output, format) = made {
         return video(stage, options, args, output, format);
     }
     let size = args.size.unwrap_or(DEFAULT_SIZE);
@@ -111,7 +107,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     apply_camera(&mut headless, args.camera);
     headless.label = Some(names_under_cells(&headless, &cells, &names, args, seconds));
-    let Made::Sheet(output) = made else {
+    let SheetOutput::Sheet(output) = made else {
         return bench(headless, shown);
     };
     headless.fk_on_gpu = args.fk == super::args::Fk::Gpu;

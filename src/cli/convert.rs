@@ -122,9 +122,9 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
     let Some(bvh) = super::args::open_or_report(&args.input) else {
         return Ok(ExitCode::FAILURE);
     };
-    let character = crate::character::open(character_path)?;
+    let character = crate::on_character::open(character_path)?;
     let maps_dir = crate::config::character_maps_dir();
-    let fixes = crate::character::saved_fixes(character_path, maps_dir.as_deref());
+    let fixes = crate::on_character::saved_fixes(character_path, maps_dir.as_deref());
     let source = (source_lengths(args), args.from_up);
     let retargeted = kinema_core::retarget::retarget_from(&bvh, source, &character, &fixes)
         .map_err(|error| anyhow::anyhow!("{error}; nothing was written"))?;

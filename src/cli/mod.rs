@@ -10,13 +10,13 @@ mod export;
 mod fix;
 mod info;
 mod lint;
-pub mod look;
 mod npy;
 pub mod overlays;
 mod point_source;
 mod positions;
 pub mod render;
 pub mod render_args;
+pub mod render_strobe;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

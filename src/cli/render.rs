@@ -1,6 +1,9 @@
-//! `kinema render`: the viewer's renderer, offscreen, to a PNG; `--bench` times it. Videos,
-//! GIFs and PNG sequences go through `super::export`.
+//! `kinema render`: the viewer's renderer, offscreen. What it makes is decided once
+//! (`Rendering`): a PNG of one moment, a strobe, a video, GIF or PNG sequence
+//! (`super::export`), a library's contact sheet (`super::contact_sheet`) or the timing
+//! table (`--bench`).
 
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
@@ -10,24 +13,114 @@ use super::render_args::{
     write_image,
 };
 
+use crate::export::Format;
 use crate::headless::Headless;
 use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
 use crate::render::AdapterPreference;
 use crate::stage::{BoneStyle, Character, Stage, StageOptions};
 
-pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    if args.grid {
-        return super::contact_sheet::run(args);
+/// What one `kinema render` makes, decided once from its arguments before any file is
+/// opened; each kind then runs with what it takes.
+pub enum Rendering<'a> {
+    /// `--grid`: a library's contact sheet (a PNG, a video, or its timing with `--bench`).
+    Grid(SheetOutput<'a>),
+    /// `--bench`: the timing table at 1 to 10,000 copies, CPU and GPU FK side by side.
+    Bench,
+    /// `--strobe N`: N moments of the range in one PNG.
+    Strobe { count: u32, output: &'a Path },
+    /// A video, a GIF or a PNG sequence of a range (`super::export`).
+    Export { format: Format, output: &'a Path },
+    /// One PNG of one moment.
+    Image { moment: Moment, output: &'a Path },
+}
+
+/// What `--grid` writes.
+pub enum SheetOutput<'a> {
+    Sheet(&'a Path),
+    Video(&'a Path, Format),
+    Bench,
+}
+
+/// The moment a single image shows: a frame, or a time between frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Moment {
+    Frame(usize),
+    Time(f64),
+}
+
+impl<'a> Rendering<'a> {
+    pub fn decide(args: &'a RenderArgs) -> anyhow::Result<Rendering<'a>> {
+        if args.grid {
+            return Ok(Rendering::Grid(super::contact_sheet::output(args)?));
+        }
+        if args.bench {
+            return Ok(Rendering::Bench);
+        }
+        let output = args.output.as_deref().context("-o OUT is required")?;
+        // `export::format` also refuses a strobe written as anything but a PNG.
+        let format = super::export::format(args, output)?;
+        if let Some(count) = args.look.strobe {
+            return Ok(Rendering::Strobe { count, output });
+        }
+        if let Some(format) = format {
+            return Ok(Rendering::Export { format, output });
+        }
+        let moment = match args.time {
+            Some(seconds) if !seconds.is_finite() => {
+                bail!("--time must be a finite number of seconds")
+            }
+            Some(seconds) => Moment::Time(seconds),
+            None => Moment::Frame(args.frame.unwrap_or(0)),
+        };
+        Ok(Rendering::Image { moment, output })
     }
+}
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    match Rendering::decide(args)? {
+        Rendering::Grid(output) => super::contact_sheet::run(args, output),
+        Rendering::Bench => with_motion(args, |character| bench(character, args)),
+        Rendering::Export { format, output } => with_motion(args, |character| {
+            super::export::run(character, args, output, format)
+        }),
+        Rendering::Strobe { count, output } => with_motion(args, |character| {
+            if let Some(range) = args.frames {
+                let frame_count = character.evaluator.frame_count();
+                check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
+            }
+            let headless = headless_for(character, args)?;
+            super::render_strobe::render_strobe(headless, args, count, output)
+        }),
+        Rendering::Image { moment, output } => {
+            with_motion(args, |character| image(character, args, moment, output))
+        }
+    }
+}
+
+/// `render` on the motion of `args.file`; a failure to exit with when the file does not
+/// open (its error printed the compiler way).
+fn with_motion(
+    args: &RenderArgs,
+    render: impl FnOnce(Character) -> anyhow::Result<ExitCode>,
+) -> anyhow::Result<ExitCode> {
+    match open_character(args)? {
+        Some(character) => render(character),
+        None => Ok(ExitCode::FAILURE),
+    }
+}
+
+/// The motion to render, on its character when `--character` names one; `None` when the
+/// file did not open (the error is printed).
+fn open_character(args: &RenderArgs) -> anyhow::Result<Option<Character>> {
     let Some(bvh) = super::args::open_or_report(&args.file) else {
-        return Ok(ExitCode::FAILURE);
+        return Ok(None);
     };
     let mode: TranslationMode = args.translation.into();
     let file = MotionFile::from_path(args.file.clone(), bvh);
     let character = match &args.character {
         Some(path) => {
-            crate::character::OnCharacter::open(
+            crate::on_character::OnCharacter::open(
                 path,
                 crate::config::character_maps_dir().as_deref(),
             )?
@@ -37,29 +130,13 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         None => Character::new(file, 0, args.up, mode)
             .with_context(|| format!("{}: inconsistent skeleton", args.file.display()))?,
     };
-    let frame_time = character.evaluator.frame_time();
-    let frame_count = character.evaluator.frame_count();
-    if args.bench {
-        return bench(character, args);
-    }
-    let output = args.output.as_deref().context("-o OUT is required")?;
-    let fk_on_gpu = args.fk == super::args::Fk::Gpu;
-    if let Some(format) = super::export::format(args, output)? {
-        return super::export::run(character, args, output, format);
-    }
+    Ok(Some(character))
+}
+
+/// The offscreen renderer of a single image or a strobe: the look, overlays and crowd asked
+/// for, the view preset applied.
+fn headless_for(character: Character, args: &RenderArgs) -> anyhow::Result<Headless> {
     let size = args.size.unwrap_or(DEFAULT_SIZE);
-
-    let (seconds, frame) = if let Some(seconds) = args.time {
-        if !seconds.is_finite() {
-            bail!("--time must be a finite number of seconds");
-        }
-        (seconds, None)
-    } else {
-        let frame = args.frame.unwrap_or(0);
-        check_frame(frame, frame_count, &args.file)?;
-        (frame as f64 * frame_time, Some(frame))
-    };
-
     let options = StageOptions {
         copies: args.copies as usize,
         // A single image at a frame or time shows exactly that moment; past the end clamps.
@@ -69,7 +146,6 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         trails: args.overlays.trails(character.evaluator.rig())?,
         ..StageOptions::default()
     };
-    let name = character.name().to_owned();
     let mut headless = Headless::new(
         AdapterPreference::Hardware,
         Stage::new(vec![character]),
@@ -79,14 +155,27 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         args.msaa,
     )?;
     apply_view(&mut headless.camera, args);
-    headless.fk_on_gpu = fk_on_gpu;
-    if let Some(count) = args.look.strobe {
-        if let Some(range) = args.frames {
-            check_frame(range.end_exclusive - 1, frame_count, &args.file)?;
+    headless.fk_on_gpu = args.fk == super::args::Fk::Gpu;
+    Ok(headless)
+}
+
+/// One PNG of `moment`, framed around what it shows (the ghosts and trails too).
+fn image(
+    character: Character,
+    args: &RenderArgs,
+    moment: Moment,
+    output: &Path,
+) -> anyhow::Result<ExitCode> {
+    let frame_time = character.evaluator.frame_time();
+    let (seconds, frame) = match moment {
+        Moment::Time(seconds) => (seconds, None),
+        Moment::Frame(frame) => {
+            check_frame(frame, character.evaluator.frame_count(), &args.file)?;
+            (frame as f64 * frame_time, Some(frame))
         }
-        return super::look::render_strobe(headless, args, count, output);
-    }
-    // Around the ghosts and trails too.
+    };
+    let name = character.name().to_owned();
+    let mut headless = headless_for(character, args)?;
     let shown = headless.stage.times_shown(seconds, &headless.options);
     headless.fit_moments(&shown);
     apply_camera(&mut headless, args.camera);

@@ -199,7 +199,7 @@ pub struct RenderArgs {
         value_parser = crate::sound::offset_arg
     )]
     pub audio_offset: f64,
-    /// Shadows, bones, theme, background, strobe and label (src/cli/look.rs).
+    /// Shadows, bones, theme, background, strobe and label (src/cli/render_strobe.rs).
     #[command(flatten)]
     pub look: LookArgs,
     /// Onion skin and trails (src/cli/overlays.rs); boxed, so that the subcommands stay

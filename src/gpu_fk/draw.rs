@@ -20,11 +20,11 @@ use wgpu::util::DeviceExt;
 use std::mem::offset_of;
 
 use super::GpuFkError;
-use super::buffers::{GpuMotion, check_binding_size};
-use super::gpu_data::{
+use super::fk_data::{
     Clock, Cull, DrawFigure, Drawn, FIGURE_CAPSULES, FigureClock, FkCharacter, PointLook,
     WorldTransform,
 };
+use super::motion_buffers::{GpuMotion, check_binding_size};
 use super::pass::{FkPipeline, WORKGROUP_SIZE};
 use super::tables::SkeletonId;
 use crate::render::gpu_data::FloorInstance;
@@ -126,7 +126,7 @@ impl Grown {
         if bytes <= self.buffer.size() {
             return Ok(());
         }
-        let size = super::buffers::grown_size(gpu, self.buffer.size(), bytes);
+        let size = super::motion_buffers::grown_size(gpu, self.buffer.size(), bytes);
         self.buffer = unmapped_buffer(&gpu.device, self.label, size, self.usage);
         Ok(())
     }

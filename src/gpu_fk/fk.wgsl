@@ -2,7 +2,7 @@
 // the CPU twin: src/pose). One invocation per character walks its skeleton's points in
 // order: parents come before children, so a parent's world transform is already in the
 // output, written by the same invocation. The structs are checked against
-// src/gpu_fk/gpu_data.rs by tests/gpu/gpu_layout.rs. It reads no scene uniforms; fk_shared.wgsl
+// src/gpu_fk/fk_data.rs by tests/gpu/gpu_layout.rs. It reads no scene uniforms; fk_shared.wgsl
 // (NONE, FkCharacter, WorldTransform) is put in front of it.
 
 // From the prelude (src/gpu_fk/fk_shaders.rs, written from the Rust constants):

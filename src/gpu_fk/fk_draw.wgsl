@@ -7,7 +7,7 @@
 // `append_instances` (src/stage/skeleton.rs) and `contact_shadow` (src/stage/mod.rs). One
 // invocation per figure. A figure out of view (`cull`) writes no instances; the others' joints
 // (a sphere per joint) and bones (none for a root or a bone too short to draw) are packed
-// from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/gpu_data.rs by tests/gpu/gpu_layout.rs.
+// from slot 0 in the order they are written, counted in `drawn`, which indirect draws read. The structs are checked against src/gpu_fk/fk_data.rs by tests/gpu/gpu_layout.rs.
 // fk_shared.wgsl (NONE, FkCharacter, WorldTransform) is put in front of it, as in front of
 // fk.wgsl.
 // `MeshInstance` and `FloorInstance` (src/render/gpu_data.rs) are written as words: how many

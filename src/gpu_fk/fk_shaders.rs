@@ -6,7 +6,7 @@
 use std::mem::{offset_of, size_of};
 use std::sync::LazyLock;
 
-use super::gpu_data::{
+use super::fk_data::{
     CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, Cull, DrawFigure, Drawn, FLAG_ADD,
     FLAG_QUATERNION, FigureClock, FkCharacter, FkPage, FkPoint, FkSkeleton, WorldTransform,
 };

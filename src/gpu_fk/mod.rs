@@ -16,17 +16,17 @@
 //! a second kernel (gpu_fk/fk_draw.wgsl) that writes bone and joint instances and contact
 //! shadows from it, which the renderer draws from directly (`render::GpuInstances`).
 
-mod buffers;
 mod compute;
 mod draw;
+pub mod fk_data;
 pub mod fk_shaders;
-pub mod gpu_data;
+mod motion_buffers;
 mod pass;
 mod tables;
 
-pub use buffers::GpuMotion;
 pub use draw::{FigureLayout, FigurePipeline, GpuFigures};
-pub use gpu_data::WorldTransform;
+pub use fk_data::WorldTransform;
+pub use motion_buffers::GpuMotion;
 pub use pass::{CharacterAt, Evaluated, FkPipeline, evaluate};
 pub use tables::{MotionSlot, MotionTables, SkeletonId};
 

@@ -8,8 +8,8 @@
 use wgpu::util::DeviceExt;
 
 use super::GpuFkError;
-use super::buffers::{GpuMotion, check_binding_size};
-use super::gpu_data::{FkCharacter, WorldTransform};
+use super::fk_data::{FkCharacter, WorldTransform};
+use super::motion_buffers::{GpuMotion, check_binding_size};
 use super::tables::SkeletonId;
 use crate::pose::FramePosition;
 use crate::render::Gpu;

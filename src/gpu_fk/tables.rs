@@ -9,7 +9,7 @@
 use kinema_bvh::Motion;
 
 use super::GpuFkError;
-use super::gpu_data::{FLAG_ADD, FLAG_QUATERNION, FkPoint, FkSkeleton, NONE};
+use super::fk_data::{FLAG_ADD, FLAG_QUATERNION, FkPoint, FkSkeleton, NONE};
 use crate::pose::{PoseEvaluator, Rig, TranslationMode, TranslationRule};
 
 /// A motion's place in the value tables: its page and its first value there.

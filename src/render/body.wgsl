@@ -1,4 +1,4 @@
-// A skinned body (src/render/body.rs): each vertex blends up to four joints' skin matrices
+// A skinned body (src/render/body_draw.rs): each vertex blends up to four joints' skin matrices
 // (linear blend skinning), each display_from_file · world_from_joint · joint_from_bind: the
 // same world matrices the bones are drawn from, whether the CPU posed them (a list uploaded
 // with the frame) or GPU FK did (its output buffer, bound as it is). It is then lit exactly

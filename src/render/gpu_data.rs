@@ -5,7 +5,7 @@
 //! which reads its member names and offsets from the struct itself, and `tests/gpu/gpu_layout.rs`
 //! compares them (sizes, offsets, vertex-attribute types) with the struct of the same name in
 //! the shader the renderer compiles, read with naga. Every struct a shader shares with the CPU
-//! must have its twin here or in `gpu_fk::gpu_data`: the test lists any without one.
+//! must have its twin here or in `gpu_fk::fk_data`: the test lists any without one.
 
 use glam::Vec3;
 use std::mem::size_of;

@@ -4,7 +4,7 @@
 //! image (`text`). It names no skeleton, camera or file: `stage` turns motion
 //! into `DrawData`, and the window, `kinema render` and the tests hand that in.
 
-mod body;
+mod body_draw;
 mod buffers;
 pub(crate) use buffers::unmapped_buffer;
 pub mod draw_data;

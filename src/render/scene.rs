@@ -19,7 +19,7 @@ use super::scene_shaders;
 use crate::wgsl::Shader;
 use glam::{Mat4, Vec4};
 
-use super::body::{BodyBuffers, BodyPipelines};
+use super::body_draw::{BodyBuffers, BodyPipelines};
 use super::buffers::{GpuMesh, GrowingBuffer};
 use super::draw_data::{BoneMesh, DrawData, GpuInstances, InstanceCount};
 use super::gpu_data::{

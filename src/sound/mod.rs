@@ -1,19 +1,29 @@
 //! Sound beside a motion: found (a file with the motion's stem, or one given), decoded whole
-//! (`decode`, symphonia), summarised for the waveform lane (`peaks`), played through the
+//! (`kinema_core::sound_decode`, symphonia), summarised for the waveform lane (`peaks`), played through the
 //! default output device (`device`, cpal), and cut to an exported range (`wav`).
 //!
 //! The clock's side of it, keeping the motion on the device's clock, is GPU- and device-free
 //! in `kinema_core::sound_sync`.
 
-pub mod decode;
 pub mod device;
 pub mod peaks;
 pub mod wav;
 
 use std::path::{Path, PathBuf};
 
-pub use decode::{SoundError, decode};
+pub use kinema_core::sound_decode::SoundError;
 pub use peaks::Peaks;
+
+/// Reads and decodes the whole of `path`'s first audio track, its waveform summarised.
+pub fn decode(path: &Path) -> Result<Sound, SoundError> {
+    let decoded = kinema_core::sound_decode::decode_file(path)?;
+    Ok(Sound::new(
+        path.to_owned(),
+        decoded.rate,
+        decoded.channels,
+        decoded.samples,
+    ))
+}
 
 /// The largest sound offset taken, either way: an hour is a typo, not a sync (the viewer's
 /// offset box, `--audio-offset` and the settings all hold to it).

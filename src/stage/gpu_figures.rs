@@ -25,7 +25,7 @@ use super::{PosedFigures, Stage, StageOptions};
 use crate::figure_rules::CONTACT_SHADOW_WITH_MAP;
 use crate::gpu_fk::{
     FigureLayout, FigurePipeline, FkPipeline, GpuFigures, GpuFkError, GpuMotion, SkeletonId,
-    gpu_data::{
+    fk_data::{
         CLOCK_LOOP, CLOCK_NEAREST, CLOCK_STILL, Clock, FIGURE_BONES, FIGURE_CAPSULES,
         FIGURE_JOINTS, PointLook,
     },

@@ -2,15 +2,15 @@
 //! on the command line), and the Character window that shows how its joints were matched:
 //! how many, which of the character's stayed unmatched, and per slot which joint of the
 //! motion and of the character fills it, for the user to change. A change is saved for that
-//! character (`crate::character::save_fixes`) and the motions are retargeted again.
+//! character (`crate::on_character::save_fixes`) and the motions are retargeted again.
 
 use std::path::Path;
 
 use kinema_core::retarget::{JointMap, Slot, all_slots};
 
 use super::Viewer;
-use crate::character::OnCharacter;
 use crate::motion_file::MotionFile;
+use crate::on_character::OnCharacter;
 use crate::stage::{Character, UpChoice};
 
 pub struct CharacterPanel {
@@ -143,7 +143,7 @@ impl Viewer {
         };
         fixes.insert(slot, joint);
         if let Err(error) =
-            crate::character::save_fixes(&on.path, on.maps_dir.as_deref(), &on.fixes)
+            crate::on_character::save_fixes(&on.path, on.maps_dir.as_deref(), &on.fixes)
         {
             self.notice = Some(format!("the joint map is not kept: {error:#}"));
         }

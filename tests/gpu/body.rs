@@ -216,7 +216,7 @@ fn zero_length_and_nan_bones_draw_no_nan() {
 /// KayKit's mannequin (vendored, CC0) doing the sample's jumping jacks.
 fn kaykit_doing_jacks() -> Character {
     let kaykit = common::character_file("kaykit_mannequin.glb").expect("KayKit is vendored");
-    let on = kinema::character::OnCharacter::open(&kaykit, None).unwrap();
+    let on = kinema::on_character::OnCharacter::open(&kaykit, None).unwrap();
     let path = always("cmu_jumping_jacks_animdraw.bvh");
     let file = MotionFile::from_path(path.clone(), kinema_bvh::load(&path).unwrap());
     on.retarget(&file, 0, UpChoice::Auto, TranslationMode::Auto)

@@ -1,4 +1,4 @@
-//! The Pod structs the CPU uploads (`kinema::render::gpu_data`, `kinema::gpu_fk::gpu_data`)
+//! The Pod structs the CPU uploads (`kinema::render::gpu_data`, `kinema::gpu_fk::fk_data`)
 //! against the structs the WGSL declares, read with naga from the exact shader strings the GPU
 //! compiles: uniform and storage structs by size and member offsets, vertex inputs by
 //! location, type and byte offset. And the other way round: every struct a shader shares with

@@ -57,7 +57,7 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
         .collect();
     assert_eq!(saved.len(), 1, "one map kept, for this character");
     let again =
-        kinema::character::OnCharacter::open(&kaykit, Some(&config.join("characters"))).unwrap();
+        kinema::on_character::OnCharacter::open(&kaykit, Some(&config.join("characters"))).unwrap();
     assert_eq!(
         again.fixes.character.get(&Slot::Hand(Side::Left)),
         Some(&Some("hand.l".to_owned()))

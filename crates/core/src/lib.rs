@@ -20,5 +20,6 @@ pub mod playback;
 pub mod pose;
 pub mod retarget;
 pub mod scan;
+pub mod sound_decode;
 pub mod sound_sync;
 pub mod world_motion;

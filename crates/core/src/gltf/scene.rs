@@ -60,6 +60,7 @@ impl Scene {
         document: &gltf::Document,
         buffers: &[gltf::buffer::Data],
     ) -> Result<Scene, GltfError> {
+        check_accessors(document.as_json())?;
         let mut nodes: Vec<SceneNode> = document
             .nodes()
             .map(|node| {
@@ -86,7 +87,11 @@ impl Scene {
         }
         let order = parents_first(&nodes)?;
         let tracks = match document.animations().next() {
-            Some(animation) => read_tracks(&animation, buffers)?,
+            Some(animation) => {
+                let root = document.as_json();
+                check_channels(root, &root.animations[animation.index()])?;
+                read_tracks(&animation, buffers)?
+            }
             None => Vec::new(),
         };
         Ok(Scene {
@@ -182,6 +187,89 @@ fn parents_first(nodes: &[SceneNode]) -> Result<Vec<usize>, GltfError> {
     Ok(order)
 }
 
+/// Every accessor of a known type, and a buffer view's stride at least its element's size,
+/// as the spec requires: the gltf crate reads accessors trusting both (it unwraps the type,
+/// and only asserts the stride in a debug build), so a file breaking them is refused here.
+fn check_accessors(root: &gltf::json::Root) -> Result<(), GltfError> {
+    use gltf::json::validation::Checked;
+    for (index, accessor) in root.accessors.iter().enumerate() {
+        let (Checked::Valid(kind), Checked::Valid(component)) =
+            (&accessor.type_, &accessor.component_type)
+        else {
+            return Err(GltfError::Invalid(format!(
+                "accessor {index} has an unknown type"
+            )));
+        };
+        let size = kind.multiplicity() * component.0.size();
+        let view = accessor
+            .buffer_view
+            .and_then(|view| root.buffer_views.get(view.value()));
+        if let Some(stride) = view.and_then(|view| view.byte_stride)
+            && stride.0 < size
+        {
+            return Err(GltfError::Invalid(format!(
+                "accessor {index}: its buffer view's stride ({} bytes) is less than its elements ({size} bytes)",
+                stride.0
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The gltf crate unwraps a channel's target path and its sampler's interpolation when they
+/// are read, and its validation lets through values it does not know (a fuzzed file's): a
+/// channel with one is refused here first, instead of panicking there.
+fn check_channels(
+    root: &gltf::json::Root,
+    animation: &gltf::json::Animation,
+) -> Result<(), GltfError> {
+    use gltf::json::accessor::{ComponentType, Type};
+    use gltf::json::animation::Property;
+    use gltf::json::validation::Checked;
+    let accessor_type = |index: gltf::json::Index<gltf::json::Accessor>| {
+        let accessor = root.accessors.get(index.value())?;
+        match (&accessor.type_, &accessor.component_type) {
+            (Checked::Valid(kind), Checked::Valid(component)) => Some((*kind, component.0)),
+            _ => None,
+        }
+    };
+    for (index, channel) in animation.channels.iter().enumerate() {
+        let refuse = |what: &str| {
+            Err(GltfError::Invalid(format!(
+                "animation channel {index}: {what}"
+            )))
+        };
+        let Some(sampler) = animation.samplers.get(channel.sampler.value()) else {
+            return refuse("no such sampler");
+        };
+        let (Checked::Valid(path), Checked::Valid(_)) =
+            (&channel.target.path, &sampler.interpolation)
+        else {
+            return refuse("an unknown target path or interpolation");
+        };
+        if accessor_type(sampler.input) != Some((Type::Scalar, ComponentType::F32)) {
+            return refuse("its key times are not floats");
+        }
+        // What the gltf crate reads each path's values as (the spec's own rule).
+        let Some((kind, component)) = accessor_type(sampler.output) else {
+            return refuse("no values of a known type");
+        };
+        let fits = match path {
+            Property::Translation | Property::Scale => {
+                (kind, component) == (Type::Vec3, ComponentType::F32)
+            }
+            Property::Rotation => kind == Type::Vec4 && component != ComponentType::U32,
+            Property::MorphTargetWeights => kind == Type::Scalar,
+        };
+        if !fits {
+            return refuse(&format!(
+                "{kind:?} values of {component:?} for its {path:?}"
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn read_tracks(
     animation: &gltf::Animation,
     buffers: &[gltf::buffer::Data],
@@ -189,8 +277,8 @@ fn read_tracks(
     use gltf::animation::util::ReadOutputs;
     let mut tracks = Vec::new();
     for channel in animation.channels() {
-        let reader = channel.reader(|buffer| buffers.get(buffer.index()).map(|data| &data.0[..]));
         let node = channel.target().node().index();
+        let reader = channel.reader(|buffer| buffers.get(buffer.index()).map(|data| &data.0[..]));
         let times: Vec<f32> = reader
             .read_inputs()
             .ok_or_else(|| {

@@ -189,13 +189,21 @@ fn frame_times(
     } else {
         1.0 / 30.0
     });
-    let duration = f64::from(last - first);
-    let count = (duration / step + 1e-3).floor() as usize + 1;
-    if count > MAX_FRAMES || count.saturating_mul(joint_count.max(1)) > MAX_JOINT_FRAMES {
+    let duration = f64::from(last) - f64::from(first);
+    if !(duration.is_finite() && step.is_finite() && step > 0.0) {
         return Err(GltfError::Invalid(format!(
-            "the animation's keys are {step} s apart over {duration} s: {count} frames of {joint_count} joints, more than kinema reads ({MAX_FRAMES} frames, {MAX_JOINT_FRAMES} joint-frames)"
+            "the animation's keys run from {first} s to {last} s, {step} s apart: not a time Kinema can sample"
         )));
     }
+    // Counted in f64 first: keys far apart at a tiny step would overflow a usize.
+    let frames = (duration / step + 1e-3).floor() + 1.0;
+    let most = MAX_FRAMES.min(MAX_JOINT_FRAMES / joint_count.max(1));
+    if frames > most as f64 {
+        return Err(GltfError::Invalid(format!(
+            "the animation's keys are {step} s apart over {duration} s: {frames} frames of {joint_count} joints, more than kinema reads ({MAX_FRAMES} frames, {MAX_JOINT_FRAMES} joint-frames)"
+        )));
+    }
+    let count = frames as usize;
     let times = (0..count)
         .map(|frame| (f64::from(first) + frame as f64 * step) as f32)
         .collect();

@@ -1,18 +1,18 @@
-//! Decoding a whole audio file (WAV, FLAC, Ogg Vorbis, MP3) with symphonia into a `Sound`.
-//! A file that cannot be read is an error to show beside the motion, never a reason for the
-//! motion not to play.
+//! Decoding a whole audio file (WAV, FLAC, Ogg Vorbis, MP3) with symphonia into its
+//! samples: what the app's `sound::Sound` is made from. A file that cannot be read is an
+//! error to show beside the motion, never a reason for the motion not to play (and never a
+//! panic or an unbounded allocation: `fuzz/` feeds it broken files).
 
 use std::fs::File;
+use std::io::Cursor;
 use std::path::Path;
 
 use symphonia::core::codecs::audio::AudioDecoderOptions;
 use symphonia::core::errors::Error as SymphoniaError;
 use symphonia::core::formats::probe::Hint;
 use symphonia::core::formats::{FormatOptions, TrackType};
-use symphonia::core::io::MediaSourceStream;
+use symphonia::core::io::{MediaSource, MediaSourceStream};
 use symphonia::core::meta::MetadataOptions;
-
-use super::Sound;
 
 /// The longest sound kept: two hours of one channel at 48 kHz (660 MB at 16 bits), so a
 /// mislabelled or endless stream cannot take all memory.
@@ -32,20 +32,62 @@ pub enum SoundError {
     TooLong { path: String },
 }
 
+/// A decoded sound's samples: interleaved 16-bit, one or two channels (more are mixed
+/// down to one), at `rate` Hz per channel.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Decoded {
+    pub rate: u32,
+    pub channels: u16,
+    pub samples: Vec<i16>,
+}
+
 /// Reads and decodes the whole of `path`'s first audio track.
-pub fn decode(path: &Path) -> Result<Sound, SoundError> {
+pub fn decode_file(path: &Path) -> Result<Decoded, SoundError> {
     let name = path.display().to_string();
-    let unsupported = |why: String| SoundError::Unsupported {
-        path: name.clone(),
-        why,
-    };
     let file = File::open(path).map_err(|error| SoundError::Open {
         path: name.clone(),
         error,
     })?;
-    let stream = MediaSourceStream::new(Box::new(file), Default::default());
+    let extension = path.extension().and_then(|e| e.to_str());
+    decode_source(name, Box::new(file), extension)
+}
+
+/// Decodes a whole sound held in memory; `name` is what its errors call it.
+pub fn decode_bytes(name: &str, bytes: Vec<u8>) -> Result<Decoded, SoundError> {
+    decode_source(name.to_owned(), Box::new(Cursor::new(bytes)), None)
+}
+
+/// [`decode_all`], with a panic inside the decoder (symphonia's own overflow checks in a
+/// debug build, say) reported as this file's error rather than taken down with it.
+fn decode_source(
+    name: String,
+    source: Box<dyn MediaSource>,
+    extension: Option<&str>,
+) -> Result<Decoded, SoundError> {
+    let shown = name.clone();
+    let decoded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        decode_all(name, source, extension)
+    }));
+    decoded.unwrap_or_else(|_| {
+        Err(SoundError::Decode {
+            path: shown,
+            why: "the decoder failed on it".to_owned(),
+        })
+    })
+}
+
+fn decode_all(
+    name: String,
+    source: Box<dyn MediaSource>,
+    extension: Option<&str>,
+) -> Result<Decoded, SoundError> {
+    let unsupported = |why: String| SoundError::Unsupported {
+        path: name.clone(),
+        why,
+    };
+    let stream = MediaSourceStream::new(source, Default::default());
     let mut hint = Hint::new();
-    if let Some(extension) = path.extension().and_then(|e| e.to_str()) {
+    if let Some(extension) = extension {
         hint.with_extension(extension);
     }
     let mut format = symphonia::default::get_probe()
@@ -119,8 +161,11 @@ pub fn decode(path: &Path) -> Result<Sound, SoundError> {
     if rate == 0 {
         return Err(unsupported("a sample rate of 0 Hz".into()));
     }
-    let kept = if channels == 2 { 2 } else { 1 };
-    Ok(Sound::new(path.to_owned(), rate, kept, samples))
+    Ok(Decoded {
+        rate,
+        channels: if channels == 2 { 2 } else { 1 },
+        samples,
+    })
 }
 
 /// Appends a packet's interleaved samples: one or two channels as they are, more mixed

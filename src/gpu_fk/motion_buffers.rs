@@ -7,7 +7,7 @@
 use wgpu::util::DeviceExt;
 
 use super::GpuFkError;
-use super::gpu_data::{FkPage, FkPoint, FkSkeleton};
+use super::fk_data::{FkPage, FkPoint, FkSkeleton};
 use super::tables::{Bases, MotionTables};
 use crate::render::Gpu;
 
