@@ -180,3 +180,22 @@ fn append_mixed(samples: &mut Vec<i16>, packet: &[i16], channels: usize) {
         (sum / channels as i32) as i16
     }));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_header_the_decoder_overflows_on_is_an_error_not_a_panic() {
+        // 65535 channels of 32 bits: symphonia's block-align product overflows a u16, which
+        // its overflow check (on in debug builds, as in the tests) turns into a panic.
+        let corpus = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fuzz/corpus/sound_decode/fixed_wav_block_align_overflow.wav");
+        let bytes = std::fs::read(corpus).unwrap();
+        assert!(decode_bytes("overflow.wav", bytes).is_err());
+        assert!(matches!(
+            decode_bytes("empty", Vec::new()),
+            Err(SoundError::Unsupported { .. })
+        ));
+    }
+}

@@ -117,6 +117,46 @@ pub enum GltfError {
     },
 }
 
+/// What the gltf crate's readers give: the document, its buffers and its images.
+pub type Imported = (
+    ::gltf::Document,
+    Vec<::gltf::buffer::Data>,
+    Vec<::gltf::image::Data>,
+);
+
+/// A glTF read from bytes (`.glb`, or `.gltf` with its buffers inline) by the gltf crate.
+pub fn read_bytes(bytes: &[u8]) -> Result<Imported, GltfError> {
+    guarded(
+        || ::gltf::import_slice(bytes).map_err(|error| GltfError::Read(error.to_string())),
+        GltfError::Read,
+    )
+}
+
+/// A glTF read from a file by the gltf crate (its buffers may be files beside it).
+pub fn read_file(path: &std::path::Path) -> Result<Imported, GltfError> {
+    guarded(
+        || ::gltf::import(path).map_err(|error| GltfError::Read(error.to_string())),
+        GltfError::Read,
+    )
+}
+
+/// `read`, which goes through the gltf crate, with a panic inside it reported as the file's
+/// error (`failed` with why): the crate indexes some arrays before it checks the index (a
+/// broken file's mesh accessors, in its own validation) and trusts an accessor's type where
+/// it reads one (only a debug build asserts it), and a broken file must never take the
+/// viewer down.
+pub(crate) fn guarded<T, E>(
+    read: impl FnOnce() -> Result<T, E>,
+    failed: impl FnOnce(String) -> E,
+) -> Result<T, E> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(read)).unwrap_or_else(|_| {
+        Err(failed(
+            "the glTF reader failed on it (its references or types do not hold together)"
+                .to_owned(),
+        ))
+    })
+}
+
 /// `bvh` as a glTF document named `name` (the scene, skin and animation), checked.
 pub fn export(bvh: &Bvh, options: &GltfOptions, name: &str) -> Result<GltfExport, GltfError> {
     // Trimming, resampling and renaming are the BVH conversion's (and checked there).

@@ -90,7 +90,7 @@ impl Scene {
             Some(animation) => {
                 let root = document.as_json();
                 check_channels(root, &root.animations[animation.index()])?;
-                read_tracks(&animation, buffers)?
+                super::guarded(|| read_tracks(&animation, buffers), GltfError::Invalid)?
             }
             None => Vec::new(),
         };

@@ -28,15 +28,13 @@ const MAX_FRAMES: usize = 1_000_000;
 
 /// The motion in glTF bytes (`.glb`, or `.gltf` with its buffers inline).
 pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
-    let (document, buffers, _) =
-        ::gltf::import_slice(bytes).map_err(|error| GltfError::Read(error.to_string()))?;
+    let (document, buffers, _) = crate::gltf::read_bytes(bytes)?;
     imported(&document, &buffers, bytes)
 }
 
 /// The motion in a glTF file on disk (its buffers may be files beside it).
 pub(super) fn open(path: &Path) -> Result<Imported, ImportError> {
-    let (document, buffers, _) =
-        ::gltf::import(path).map_err(|error| GltfError::Read(error.to_string()))?;
+    let (document, buffers, _) = crate::gltf::read_file(path)?;
     let bytes = std::fs::read(path)?;
     imported(&document, &buffers, &bytes)
 }

@@ -37,9 +37,18 @@ pub struct RiggedCharacter {
 }
 
 impl RiggedCharacter {
+    /// The character in a glTF's bytes; a file the gltf crate's readers fail on (a panic
+    /// inside them) is an error like any other (`gltf::guarded`).
     pub fn from_bytes(bytes: Vec<u8>) -> Result<RiggedCharacter, RetargetError> {
+        crate::gltf::guarded(|| Self::read(bytes), RetargetError::Read)
+    }
+
+    fn read(bytes: Vec<u8>) -> Result<RiggedCharacter, RetargetError> {
         let (document, buffers, images) =
-            ::gltf::import_slice(&bytes).map_err(|e| RetargetError::Read(e.to_string()))?;
+            crate::gltf::read_bytes(&bytes).map_err(|error| match error {
+                crate::gltf::GltfError::Read(why) => RetargetError::Read(why),
+                other => RetargetError::Read(other.to_string()),
+            })?;
         let skin = (document.skins().next()).ok_or_else(|| {
             RetargetError::Read("the file has no skin: it is not a rigged character".to_owned())
         })?;
