@@ -7,10 +7,10 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 
-use super::render::SheetOutput;
 use super::render_args::{DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, write_image};
+use super::rendering::SheetOutput;
 use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
 use crate::library::grid::{self, arrange};
@@ -18,31 +18,6 @@ use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
 use crate::render::AdapterPreference;
 use crate::render::text::{Label, PlacedName};
 use crate::stage::{Stage, StageOptions};
-
-/// What `--grid` writes, from `-o` (and `--bench`).
-pub fn output(args: &RenderArgs) -> anyhow::Result<SheetOutput<'_>> {
-    if args.bench {
-        return Ok(SheetOutput::Bench);
-    }
-    let output = args.output.as_deref().context("-o OUT is required")?;
-    if output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
-        return Ok(SheetOutput::Sheet(output));
-    }
-    let format = Format::for_path(output).map_err(|_| {
-        anyhow::anyhow!(
-            "--grid writes one PNG image or a video: give -o SHEET.png, .mp4, .webm or .gif"
-        )
-    })?;
-    if args.time.is_some() || args.follow.is_some() {
-        bail!(
-            "a library video plays --start S to --end S (default: the longest clip), from a still camera or --turntable: not --time or --follow"
-        );
-    }
-    Ok(SheetOutput::Video(output, format))
-}
 
 pub fn run(args: &RenderArgs, made: SheetOutput<'_>) -> anyhow::Result<ExitCode> {
     let found = find_bvh_files(std::slice::from_ref(&args.file))?;

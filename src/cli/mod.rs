@@ -17,6 +17,7 @@ mod positions;
 pub mod render;
 pub mod render_args;
 pub mod render_strobe;
+pub mod rendering;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

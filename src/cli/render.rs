@@ -6,76 +6,19 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 
 use super::render_args::{
     DEFAULT_SIZE, RenderArgs, apply_camera, apply_view, check_frame, medians, moment_text,
     write_image,
 };
+use super::rendering::{Moment, Rendering};
 
-use crate::export::Format;
 use crate::headless::Headless;
 use crate::motion_file::MotionFile;
 use crate::pose::TranslationMode;
 use crate::render::AdapterPreference;
 use crate::stage::{BoneStyle, Character, Stage, StageOptions};
-
-/// What one `kinema render` makes, decided once from its arguments before any file is
-/// opened; each kind then runs with what it takes.
-pub enum Rendering<'a> {
-    /// `--grid`: a library's contact sheet (a PNG, a video, or its timing with `--bench`).
-    Grid(SheetOutput<'a>),
-    /// `--bench`: the timing table at 1 to 10,000 copies, CPU and GPU FK side by side.
-    Bench,
-    /// `--strobe N`: N moments of the range in one PNG.
-    Strobe { count: u32, output: &'a Path },
-    /// A video, a GIF or a PNG sequence of a range (`super::export`).
-    Export { format: Format, output: &'a Path },
-    /// One PNG of one moment.
-    Image { moment: Moment, output: &'a Path },
-}
-
-/// What `--grid` writes.
-pub enum SheetOutput<'a> {
-    Sheet(&'a Path),
-    Video(&'a Path, Format),
-    Bench,
-}
-
-/// The moment a single image shows: a frame, or a time between frames.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Moment {
-    Frame(usize),
-    Time(f64),
-}
-
-impl<'a> Rendering<'a> {
-    pub fn decide(args: &'a RenderArgs) -> anyhow::Result<Rendering<'a>> {
-        if args.grid {
-            return Ok(Rendering::Grid(super::contact_sheet::output(args)?));
-        }
-        if args.bench {
-            return Ok(Rendering::Bench);
-        }
-        let output = args.output.as_deref().context("-o OUT is required")?;
-        // `export::format` also refuses a strobe written as anything but a PNG.
-        let format = super::export::format(args, output)?;
-        if let Some(count) = args.look.strobe {
-            return Ok(Rendering::Strobe { count, output });
-        }
-        if let Some(format) = format {
-            return Ok(Rendering::Export { format, output });
-        }
-        let moment = match args.time {
-            Some(seconds) if !seconds.is_finite() => {
-                bail!("--time must be a finite number of seconds")
-            }
-            Some(seconds) => Moment::Time(seconds),
-            None => Moment::Frame(args.frame.unwrap_or(0)),
-        };
-        Ok(Rendering::Image { moment, output })
-    }
-}
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     match Rendering::decide(args)? {
