@@ -47,7 +47,7 @@ mod writer;
 
 pub use error::{Found, LoadError, ParseError, ParseErrorKind};
 pub use model::{Axis, Bvh, Channel, ChannelKind, EndSite, Joint, ModelError, Motion, Skeleton};
-pub use reader::{load, load_on_this_thread, read, read_in_chunks};
+pub use reader::{load, load_on_this_thread, read, read_in_chunks, read_on_this_thread};
 pub use warning::{Warning, WarningKind};
 pub use writer::{WriteError, to_string, write};
 

@@ -39,6 +39,16 @@ pub fn load_on_this_thread(path: impl AsRef<Path>) -> Result<Bvh, LoadError> {
     load_file(path.as_ref(), false)
 }
 
+/// [`read`] on the calling thread only, as [`load_on_this_thread`] is [`load`]: for a
+/// caller that has the file open already (it read the first bytes to tell the format).
+///
+/// # Errors
+///
+/// As [`read`].
+pub fn read_on_this_thread(reader: impl Read, len: Option<u64>) -> Result<Bvh, LoadError> {
+    read_chunked(reader, len, FIRST_READ_BYTES, MOTION_READ_BYTES, false)
+}
+
 /// `path` streamed in the usual buffer sizes, its length sizing the motion buffer.
 fn load_file(path: &Path, allow_threads: bool) -> Result<Bvh, LoadError> {
     let file = File::open(path)?;

@@ -2,28 +2,43 @@
 //! nothing of its units or axes (`analysis` guesses them) and brings no mesh.
 
 use std::io::Read;
-use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use kinema_bvh::LoadError;
 
 use super::{Format, ImportError, Imported, Reading, SourceSpace};
 
-pub(super) fn open(path: &Path, reading: Reading) -> Result<Imported, ImportError> {
+/// The rest of an open BVH file, after the `head` already read from it.
+pub(super) fn read(
+    head: Vec<u8>,
+    file: std::fs::File,
+    reading: Reading,
+) -> Result<Imported, ImportError> {
+    let len = file.metadata().ok().map(|metadata| metadata.len());
+    let whole = std::io::Cursor::new(head).chain(file);
     let bvh = match reading.progress {
         Some(counter) => {
-            let file = std::fs::File::open(path).map_err(LoadError::Io)?;
-            let len = file.metadata().ok().map(|metadata| metadata.len());
             let counted = CountingReader {
-                inner: file,
+                inner: whole,
                 counter,
             };
-            kinema_bvh::read(counted, len)?
+            read_bvh(counted, len, reading.on_this_thread)?
         }
-        None if reading.on_this_thread => kinema_bvh::load_on_this_thread(path)?,
-        None => kinema_bvh::load(path)?,
+        None => read_bvh(whole, len, reading.on_this_thread)?,
     };
     Ok(imported(bvh))
+}
+
+fn read_bvh(
+    reader: impl Read,
+    len: Option<u64>,
+    on_this_thread: bool,
+) -> Result<kinema_bvh::Bvh, LoadError> {
+    if on_this_thread {
+        kinema_bvh::read_on_this_thread(reader, len)
+    } else {
+        kinema_bvh::read(reader, len)
+    }
 }
 
 pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {

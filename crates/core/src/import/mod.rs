@@ -154,12 +154,21 @@ pub fn open(path: &Path) -> Result<Imported, ImportError> {
     open_reading(path, Reading::default())
 }
 
-/// [`open`], read as `reading` says.
+/// [`open`], read as `reading` says. The file is opened once: its first bytes tell the
+/// format, and a BVH is read on from them.
 pub fn open_reading(path: &Path, reading: Reading) -> Result<Imported, ImportError> {
-    let format = format_of_file(path)?;
-    match format {
-        Format::Bvh => bvh_file::open(path, reading),
-        Format::Gltf => gltf_motion::open(path),
+    let mut file = std::fs::File::open(path).map_err(LoadError::Io)?;
+    let mut head = Vec::with_capacity(SNIFFED_BYTES);
+    (&mut file)
+        .take(SNIFFED_BYTES as u64)
+        .read_to_end(&mut head)
+        .map_err(LoadError::Io)?;
+    match Format::sniff(&head).or_else(|| Format::of_extension(path)) {
+        Some(Format::Bvh) => bvh_file::read(head, file, reading),
+        Some(Format::Gltf) => gltf_motion::open(path),
+        None => Err(ImportError::UnknownFormat {
+            found: shown_start(&head),
+        }),
     }
 }
 
@@ -170,21 +179,6 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
         Some(Format::Gltf) => gltf_motion::from_bytes(bytes),
         Some(Format::Bvh) | None => bvh_file::from_bytes(bytes),
     }
-}
-
-/// The file's format: by its first bytes, else by its extension, else the one message.
-fn format_of_file(path: &Path) -> Result<Format, ImportError> {
-    let mut head = Vec::with_capacity(SNIFFED_BYTES);
-    let file = std::fs::File::open(path).map_err(LoadError::Io)?;
-    file.take(SNIFFED_BYTES as u64)
-        .read_to_end(&mut head)
-        .map_err(LoadError::Io)?;
-    if let Some(format) = Format::sniff(&head).or_else(|| Format::of_extension(path)) {
-        return Ok(format);
-    }
-    Err(ImportError::UnknownFormat {
-        found: shown_start(&head),
-    })
 }
 
 /// A file's first bytes as a message shows them: text quoted, anything else in hex.
