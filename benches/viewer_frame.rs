@@ -50,9 +50,9 @@ fn viewer_frame(c: &mut Criterion) {
         return;
     };
     let mut viewer = open(&path, kinema_bvh::load(&path).unwrap());
-    viewer.selected = Some((0, 5));
-    viewer.curves.open = false;
-    viewer.view.stats = true;
+    viewer.select(Some((0, 5)));
+    viewer.curves_mut().open = false;
+    viewer.toggles_mut().stats = true;
     let ctx = egui::Context::default();
     c.bench_function(
         "viewer frame: UI + tessellation + pose + instances (31 joints)",
@@ -82,11 +82,11 @@ fn curves_viewer(path: &Path, frames: Option<usize>, curves: bool) -> Viewer {
         Some(frames) => repeated(path, frames),
     };
     let mut viewer = open(path, bvh);
-    viewer.selected = Some((0, 0));
-    viewer.curves.open = curves;
-    viewer.curves.show_channels = true;
-    viewer.curves.show_world = false;
-    viewer.curves.show_speed = false;
+    viewer.select(Some((0, 0)));
+    viewer.curves_mut().open = curves;
+    viewer.curves_mut().show_channels = true;
+    viewer.curves_mut().show_world = false;
+    viewer.curves_mut().show_speed = false;
     viewer
 }
 
@@ -101,14 +101,14 @@ fn curves_frame(c: &mut Criterion) {
     for (label, frames) in [("4,918 frames", None), ("100,000 frames", Some(100_000))] {
         for curves in [false, true] {
             let mut viewer = curves_viewer(&path, frames, curves);
-            let frame_count = viewer.clock.frame_count();
+            let frame_count = viewer.clock().frame_count();
             // The first frame computes the curves; the benchmark times the frames after.
             ui_frame(&ctx, &mut viewer);
             viewer.update(Duration::from_micros(16_667));
-            let shown = viewer.curves.set().map_or(0, |s| {
+            let shown = viewer.curves().set().map_or(0, |s| {
                 s.curves
                     .iter()
-                    .filter(|c| c.group <= kinema::viewer::curve_data::CurveGroup::Position)
+                    .filter(|c| c.group <= kinema::viewer::panels::curve_data::CurveGroup::Position)
                     .count()
             });
             assert_eq!(shown, if curves { 6 } else { 0 });
@@ -120,7 +120,7 @@ fn curves_frame(c: &mut Criterion) {
                 b.iter(|| {
                     ui_frame(&ctx, &mut viewer);
                     // The clock moves on, so the playhead and the values shown change.
-                    viewer.clock.advance(Duration::from_micros(16_667));
+                    viewer.clock_mut().advance(Duration::from_micros(16_667));
                 })
             });
         }
@@ -159,18 +159,18 @@ fn waveform_frame(c: &mut Criterion) {
         ("10-minute WAV, offset dragged", true, true),
     ] {
         let mut viewer = open(&path, ten_minutes.clone());
-        viewer.curves.open = false;
-        viewer.sound.track = with_sound.then(|| std::sync::Arc::clone(&sound));
+        viewer.curves_mut().open = false;
+        viewer.sound_mut().track = with_sound.then(|| std::sync::Arc::clone(&sound));
         ui_frame(&ctx, &mut viewer);
         let mut offset = 0.0;
         group.bench_function(name, |b| {
             b.iter(|| {
                 if drag_offset {
                     offset = if offset == 0.0 { 1.0 } else { 0.0 };
-                    viewer.sound.set_offset_ms(offset);
+                    viewer.sound_mut().set_offset_ms(offset);
                 }
                 ui_frame(&ctx, &mut viewer);
-                viewer.clock.advance(Duration::from_micros(16_667));
+                viewer.clock_mut().advance(Duration::from_micros(16_667));
             })
         });
     }

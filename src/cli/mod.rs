@@ -164,7 +164,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::InstallDesktop) => crate::desktop::install().map(|()| ExitCode::SUCCESS),
         Some(Command::UninstallDesktop) => crate::desktop::uninstall().map(|()| ExitCode::SUCCESS),
         None => {
-            crate::viewer::app::run(
+            crate::viewer::window::app::run(
                 cli.files,
                 cli.copies as usize,
                 cli.fk.map(|fk| fk == Fk::Gpu),

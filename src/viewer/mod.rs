@@ -1,32 +1,19 @@
-//! The viewer: state and logic shared by the window (`app`) and the UI tests. Nothing here
-//! touches the GPU or the window system: `panels` draws the egui UI from a `Viewer`, and the
-//! window renders the 3D scene under it into the rect the UI left free.
+//! The viewer: state and logic shared by the window and the UI tests. Nothing here touches
+//! the GPU or the window system: `panels` draws the egui UI from a `Viewer`, and the window
+//! renders the 3D scene under it into the rect the UI left free.
+//!
+//! A `Viewer` is five parts, each in its own folder with one job: the `documents` (the motions
+//! open and what belongs to them), `playback` (the clock and the sound), the `views` (the 3D
+//! panes, their camera and what they draw), the `panels` (what the UI keeps between frames)
+//! and the `settings` (the toggles, saved). Its fields are private: what crosses parts goes
+//! through its methods, so that, say, opening a file also resets the curves and the camera.
 
-pub mod app;
-pub mod character_panel;
-pub mod column_curve;
-pub mod compare_panel;
-pub mod curve_data;
-pub mod curves;
-pub mod document;
-pub mod edits;
-pub mod export_dialog;
-pub mod glitches;
-pub mod gpu_posing;
-pub mod library_view;
-pub mod overlays_menu;
+pub mod documents;
 pub mod panels;
-pub mod scene_view;
-pub mod screenshot;
+pub mod playback;
 pub mod settings;
-pub mod sound;
-mod startup;
-pub mod surface;
-mod timeline;
-mod toolbar;
 pub mod views;
-mod waveform;
-mod window;
+pub mod window;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -38,187 +25,34 @@ use crate::motion_file::MotionFile;
 use crate::playback::Clock;
 use crate::pose::TranslationMode;
 use crate::posing::Posing;
-use crate::stage::{BoneStyle, Figures, Look, Stage, StageOptions, Theme, UpChoice};
-use document::Loading;
-pub use views::{Pane, Shown};
-
-/// What the view shows besides the motion: every toggle, declared, defaulted and saved once
-/// (`Settings` holds one, flattened into its JSON; what is per session is not saved).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct ViewToggles {
-    pub bones: bool,
-    pub joints: bool,
-    pub names: bool,
-    pub grid: bool,
-    /// The Follow root toggle once the user set it, remembered; `None`: automatic, on when
-    /// the motion travels further than the figure is tall (`Stage::travels`). (A file from
-    /// before it has a plain `follow_root`, passed over: automatic.)
-    #[serde(rename = "follow_root_override")]
-    pub follow_override: Option<bool>,
-    /// Saved as its name, so a mode this version does not know (from a newer one) reads as
-    /// `Auto` instead of breaking the whole file.
-    #[serde(with = "settings::translation_name")]
-    pub translation: TranslationMode,
-    pub stats: bool,
-    /// The figure's look (the Look menu): shadows, capsule bones, a body, the light theme.
-    pub shadows: bool,
-    pub capsules: bool,
-    pub body: bool,
-    pub light_theme: bool,
-    /// Onion skin and trails (the Overlays menu).
-    pub overlays: overlays_menu::Overlays,
-    /// Files of different units at one size: each in metres where its units are guessed.
-    /// Per session.
-    #[serde(skip)]
-    pub match_sizes: bool,
-    /// Pose the figures and build their instances in the GPU's compute pass (`--fk gpu`,
-    /// View ▸ FK on the GPU) unless the GPU cannot (`Viewer::posing`).
-    pub fk_on_gpu: bool,
-    /// Which file axis is up for files opened (`--up`); the side panel sets it per file.
-    /// Per session.
-    #[serde(skip)]
-    pub up: UpChoice,
-}
-
-impl Default for ViewToggles {
-    fn default() -> ViewToggles {
-        ViewToggles {
-            bones: true,
-            joints: true,
-            names: false,
-            grid: true,
-            follow_override: None,
-            translation: TranslationMode::Auto,
-            stats: false,
-            shadows: true,
-            capsules: false,
-            body: false,
-            light_theme: false,
-            overlays: overlays_menu::Overlays::default(),
-            match_sizes: false,
-            fk_on_gpu: false,
-            up: UpChoice::Auto,
-        }
-    }
-}
-
-/// What the UI asks of the window, which only the window can do: panels and keys `request`
-/// them, and the window carries them out after the frame (`take_requests`).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Request {
-    /// A file dialog to open motions (Ctrl+O, Open…).
-    OpenDialog,
-    /// Open these files (the Recent menu).
-    Open(Vec<PathBuf>),
-    /// The 3D view to a PNG beside the file (F12, Screenshot), by `screenshot::take`.
-    Screenshot,
-    /// A file dialog to choose the rigged character (Look ▸ Character…, Change…).
-    PickCharacter,
-}
-
-/// How the camera is fitted to what is shown.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Framing {
-    /// The figure as it stands now (`Stage::default_framing`), followed if it travels.
-    Figure,
-    /// All of the clip, held there (the follow paused).
-    WholeClip,
-}
-
-/// Time spent per frame, for the stats overlay.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct FrameStats {
-    /// CPU time of the last frame, excluding the wait for vsync.
-    pub cpu: Duration,
-    pub fps: f32,
-}
+use crate::stage::{Figures, Look, Stage, StageOptions, UpChoice};
+use documents::Documents;
+use documents::loading::Loading;
+use documents::{character_panel, edits, library_view};
+pub use panels::Request;
+use panels::{Panels, compare_panel, curves, export_dialog, glitches};
+use playback::{Playback, sound};
+pub use settings::ViewToggles;
+pub use views::Framing;
+use views::Views;
+pub use views::panes::{Pane, Shown};
 
 pub struct Viewer {
-    pub stage: Stage,
-    /// What this frame shows of the stage (`update` builds it; the views draw it).
-    pub figures: Figures,
-    pub clock: Clock,
-    pub camera: OrbitCamera,
-    pub view: ViewToggles,
-    pub copies: usize,
-    /// (character, point) selected in the tree or the 3D view.
-    pub selected: Option<(usize, usize)>,
-    /// The last load error, shown until dismissed; the motion shown stays.
-    pub error: Option<String>,
-    /// A message about the file dialog (none available, say).
-    pub notice: Option<String>,
-    help_open: bool,
-    loading: Vec<Loading>,
-    stats: FrameStats,
-    /// The 3D views (`views::Pane`), the main one first; laid out by `panels::show`.
-    panes: Vec<views::Pane>,
-    /// Look ▸ Character…: the rigged character the motions are retargeted onto.
-    pub character: character_panel::CharacterPanel,
-    /// Recently opened files that still exist, most recent first, for the Recent menu.
-    recent: Vec<PathBuf>,
-    /// What the UI asked of the window this frame (`request`, `take_requests`).
-    requests: Vec<Request>,
-    /// The Export window: shown, its settings, and the export running in the background.
-    export_open: bool,
-    pub export_settings: export_dialog::ExportSettings,
-    pub export: Option<export_dialog::RunningExport>,
-    /// How the camera is to be fitted before the next frame, when it is (F, Shift+F, a file
-    /// opened, the library's grid shown).
-    pub framing: Option<Framing>,
-    /// Set by panning the view: the camera stops following until it is framed again.
-    follow_paused: bool,
-    /// The curves panel under the 3D view: what it shows and its computed series.
-    pub curves: curves::CurvesPanel,
-    /// The glitch finder: its thresholds and each file's findings.
-    pub glitches: glitches::GlitchPanel,
-    /// Fixes made in the viewer, to undo and redo.
-    pub edits: edits::EditHistory,
-    /// The sound beside the motion, its waveform and its device.
-    pub sound: sound::SoundPanel,
-    /// Compare: B against a reference A, with two or more files open.
-    pub compare: compare_panel::ComparePanel,
-    /// The library view (`kinema DIR`): every clip under some folders as tiles.
-    pub library: Option<library_view::Library>,
-    /// Why FK on the GPU could not run on this window's GPU ("cannot run: …", "failed: …"),
-    /// once it was tried; FK then stays on the CPU until the View menu turns it on again.
-    gpu_fk_error: Option<String>,
+    documents: Documents,
+    playback: Playback,
+    views: Views,
+    panels: Panels,
+    toggles: ViewToggles,
 }
 
 impl Viewer {
     pub fn new(files: Vec<MotionFile>, copies: usize) -> Viewer {
         let mut viewer = Viewer {
-            stage: Stage::new(Vec::new()),
-            figures: Figures::default(),
-            clock: Clock::new(0, 1.0 / 30.0),
-            camera: OrbitCamera::default(),
-            view: ViewToggles::default(),
-            copies: copies.max(1),
-            selected: None,
-            error: None,
-            notice: None,
-            help_open: false,
-            loading: Vec::new(),
-            stats: FrameStats::default(),
-            panes: vec![views::Pane::new(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(800.0, 600.0),
-            ))],
-            recent: Vec::new(),
-            requests: Vec::new(),
-            export_open: false,
-            export_settings: export_dialog::ExportSettings::default(),
-            export: None,
-            character: character_panel::CharacterPanel::default(),
-            framing: Some(Framing::Figure),
-            follow_paused: false,
-            curves: curves::CurvesPanel::default(),
-            glitches: glitches::GlitchPanel::default(),
-            edits: edits::EditHistory::default(),
-            sound: sound::SoundPanel::default(),
-            compare: compare_panel::ComparePanel::default(),
-            library: None,
-            gpu_fk_error: None,
+            documents: Documents::default(),
+            playback: Playback::default(),
+            views: Views::new(copies),
+            panels: Panels::default(),
+            toggles: ViewToggles::default(),
         };
         viewer.replace_files(files);
         viewer
@@ -233,11 +67,11 @@ impl Viewer {
     ) -> Result<(), crate::library::ScanError> {
         let library =
             library_view::Library::open(roots, crate::library::load::default_workers(), wake)?;
-        self.library = Some(library);
-        self.stage = Stage::new(Vec::new());
-        self.figures.clear();
-        self.clock.playing = true;
-        self.framing = Some(Framing::Figure);
+        self.documents.library = Some(library);
+        self.documents.stage = Stage::new(Vec::new());
+        self.views.figures.clear();
+        self.playback.clock.playing = true;
+        self.views.framing = Some(Framing::Figure);
         Ok(())
     }
 
@@ -246,11 +80,11 @@ impl Viewer {
     pub fn replace_files(&mut self, files: Vec<MotionFile>) {
         // Files read again (opened, or changed on disk) start a new history; files opened
         // from the library view (Ctrl+O, a drop) leave it.
-        self.edits.clear();
+        self.documents.edits.clear();
         if !files.is_empty() {
-            self.library = None;
+            self.documents.library = None;
         }
-        let up = self.view.up;
+        let up = self.toggles.up;
         self.show_files(files.into_iter().map(|file| (file, up)).collect());
     }
 
@@ -258,7 +92,7 @@ impl Viewer {
     /// selection stay; the camera frames it again.
     pub fn set_up_choice(&mut self, index: usize, up: UpChoice) {
         self.show_changed(index, |character| (character.file.clone(), up));
-        self.framing = Some(Framing::Figure);
+        self.views.framing = Some(Framing::Figure);
     }
 
     /// `replace_files`, each file with its own up axis choice (on the rigged character, when
@@ -269,41 +103,42 @@ impl Viewer {
         for (file, up) in files {
             match self.stage_character(file, characters.len(), up) {
                 Ok(character) => characters.push(character),
-                Err(error) => self.error = Some(error),
+                Err(error) => self.panels.error = Some(error),
             }
         }
         if characters.is_empty() {
             return;
         }
-        let shown = &self.stage.characters;
+        let shown = &self.documents.stage.characters;
         let reload = characters.len() == shown.len()
             && characters
                 .iter()
                 .zip(shown)
                 .all(|(a, b)| a.file.path == b.file.path);
-        self.stage = Stage::new(characters);
-        self.figures.clear();
-        if self.view.match_sizes {
-            self.stage.match_sizes(true);
+        self.documents.stage = Stage::new(characters);
+        self.views.figures.clear();
+        if self.toggles.match_sizes {
+            self.documents.stage.match_sizes(true);
         }
-        let span = self.curves.span;
-        self.curves.invalidate();
-        self.glitches.invalidate();
-        self.compare.invalidate();
+        let span = self.panels.curves.span;
+        self.panels.curves.invalidate();
+        self.panels.glitches.invalidate();
+        self.panels.compare.invalidate();
         let (frames, frame_time) = self.longest_clip();
         if reload {
-            self.clock.retime(frames, frame_time);
-            self.curves.span = span;
+            self.playback.clock.retime(frames, frame_time);
+            self.panels.curves.span = span;
         } else {
-            let playing = self.clock.playing || self.clock.duration() == 0.0;
-            self.clock.retime(frames, frame_time);
-            self.clock.clear_range();
-            self.clock.to_start();
-            self.clock.playing = playing;
-            self.selected = None;
-            self.framing = Some(Framing::Figure);
-            let first = self.stage.characters.first();
-            self.sound
+            let playing = self.playback.clock.playing || self.playback.clock.duration() == 0.0;
+            self.playback.clock.retime(frames, frame_time);
+            self.playback.clock.clear_range();
+            self.playback.clock.to_start();
+            self.playback.clock.playing = playing;
+            self.documents.selected = None;
+            self.views.framing = Some(Framing::Figure);
+            let first = self.documents.stage.characters.first();
+            self.playback
+                .sound
                 .motion_shown(first.and_then(|c| c.file.path.as_deref()));
         }
     }
@@ -311,12 +146,12 @@ impl Viewer {
     /// Whether a motion is shown and nothing is loading: a launch's first frame is the first
     /// one drawn so.
     pub fn shows_motion(&self) -> bool {
-        !self.stage.characters.is_empty() && self.loading.is_empty()
+        !self.documents.stage.characters.is_empty() && self.documents.loading.is_empty()
     }
 
     /// Frame count and frame time of the longest motion: the shared timeline.
     fn longest_clip(&self) -> (usize, f64) {
-        self.stage.longest().map_or((0, 1.0 / 30.0), |c| {
+        self.documents.stage.longest().map_or((0, 1.0 / 30.0), |c| {
             (c.evaluator.frame_count(), c.evaluator.frame_time())
         })
     }
@@ -324,7 +159,9 @@ impl Viewer {
     /// Starts reading files on background threads; `wake` runs when each is done.
     pub fn open_paths(&mut self, paths: Vec<PathBuf>, wake: impl Fn() + Clone + Send + 'static) {
         for path in paths {
-            self.loading.push(Loading::start(path, wake.clone()));
+            self.documents
+                .loading
+                .push(Loading::start(path, wake.clone()));
         }
     }
 
@@ -332,14 +169,14 @@ impl Viewer {
     /// shown; any that failed leave their error in the banner (and, if none parsed, the old
     /// motion stays). Returns whether anything changed.
     pub fn poll_loading(&mut self) -> bool {
-        let mut all_done = !self.loading.is_empty();
-        for load in &mut self.loading {
+        let mut all_done = !self.documents.loading.is_empty();
+        for load in &mut self.documents.loading {
             all_done &= load.poll();
         }
         if !all_done {
             return false;
         }
-        let loads = std::mem::take(&mut self.loading);
+        let loads = std::mem::take(&mut self.documents.loading);
         let mut files = Vec::new();
         let mut errors = Vec::new();
         for load in loads {
@@ -350,10 +187,10 @@ impl Viewer {
                 None => {}
             }
         }
-        self.error = (!errors.is_empty()).then(|| errors.join("\n"));
+        self.panels.error = (!errors.is_empty()).then(|| errors.join("\n"));
         if files.is_empty() {
             // A sound meant for these files does not go with the next ones instead.
-            self.sound.cancel_request();
+            self.playback.sound.cancel_request();
         } else {
             self.replace_files(files);
         }
@@ -362,49 +199,39 @@ impl Viewer {
 
     /// Turns "match sizes" on or off, and frames the figures at their new sizes.
     pub fn set_match_sizes(&mut self, on: bool) {
-        self.view.match_sizes = on;
-        self.stage.match_sizes(on);
-        self.compare.reapply();
-        self.framing = Some(Framing::Figure);
+        self.toggles.match_sizes = on;
+        self.documents.stage.match_sizes(on);
+        self.panels.compare.reapply();
+        self.views.framing = Some(Framing::Figure);
     }
 
     pub fn set_translation_mode(&mut self, mode: TranslationMode) {
-        self.view.translation = mode;
-        for character in &mut self.stage.characters {
+        self.toggles.translation = mode;
+        for character in &mut self.documents.stage.characters {
             character.set_translation_mode(mode);
         }
     }
 
     pub fn stage_options(&self) -> StageOptions {
         StageOptions {
-            copies: self.copies,
-            wrap: self.clock.wrap(),
-            sampling: self.clock.sampling,
-            show_bones: self.view.bones,
-            show_joints: self.view.joints,
-            selected: self.selected,
+            copies: self.views.copies,
+            wrap: self.playback.clock.wrap(),
+            sampling: self.playback.clock.sampling,
+            show_bones: self.toggles.bones,
+            show_joints: self.toggles.joints,
+            selected: self.documents.selected,
             look: self.look(),
-            onion: self.view.overlays.onion_skin(),
-            trails: self.view.overlays.trails(self.selected),
+            onion: self.toggles.overlays.onion_skin(),
+            trails: self.toggles.overlays.trails(self.documents.selected),
         }
     }
 
     /// The look the Look menu chose, as `kinema render` takes it from its flags.
     pub fn look(&self) -> Look {
         Look {
-            theme: if self.view.light_theme {
-                Theme::Light
-            } else {
-                Theme::Dark
-            },
-            bones: if self.view.body {
-                BoneStyle::Body
-            } else if self.view.capsules {
-                BoneStyle::Capsule
-            } else {
-                BoneStyle::Octahedron
-            },
-            shadows: self.view.shadows,
+            theme: self.toggles.theme,
+            bones: self.toggles.bone_style,
+            shadows: self.toggles.shadows,
             transparent: false,
         }
     }
@@ -412,11 +239,11 @@ impl Viewer {
     /// Advances the clock by real time and rebuilds what the renderer draws. Returns whether
     /// another frame should follow (playing or loading).
     pub fn update(&mut self, elapsed: Duration) -> bool {
-        self.clock.advance(elapsed);
-        if let Some(note) = self.sound.poll(&self.clock) {
-            self.notice = Some(note);
+        self.playback.clock.advance(elapsed);
+        if let Some(note) = self.playback.sound.poll(&self.playback.clock) {
+            self.panels.notice = Some(note);
         }
-        self.sound.step(&mut self.clock);
+        self.playback.sound.step(&mut self.playback.clock);
         let library_loading = library_view::update(self);
         compare_panel::update(self);
         let options = self.stage_options();
@@ -425,27 +252,36 @@ impl Viewer {
             // labels, picks and follows (nothing for the library's tiles, picked by cell) and
             // the overlays around them.
             if self.shown() == Shown::LibraryGrid {
-                self.figures.clear();
+                self.views.figures.clear();
             } else {
-                self.stage
-                    .build_shown_positions(self.clock.time(), &options, &mut self.figures);
+                self.documents.stage.build_shown_positions(
+                    self.playback.clock.time(),
+                    &options,
+                    &mut self.views.figures,
+                );
             }
-            self.stage
-                .build_overlays(self.clock.time(), &options, &mut self.figures);
+            self.documents.stage.build_overlays(
+                self.playback.clock.time(),
+                &options,
+                &mut self.views.figures,
+            );
         } else {
-            self.stage
-                .build(self.clock.time(), &options, &mut self.figures);
+            self.documents.stage.build(
+                self.playback.clock.time(),
+                &options,
+                &mut self.views.figures,
+            );
         }
         let viewport = self.viewport();
         let aspect = (viewport.width() / viewport.height().max(1.0)).max(1e-3);
-        match self.framing.take() {
+        match self.views.framing.take() {
             Some(_)
                 if self.shown() == Shown::LibraryGrid
-                    && let Some(library) = &self.library =>
+                    && let Some(library) = &self.documents.library =>
             {
                 // The browser's own framing: its first rows, from the front.
                 crate::library::grid::frame(
-                    &mut self.camera,
+                    &mut self.views.camera,
                     &library.cells(),
                     aspect,
                     crate::library::grid::ROWS_IN_VIEW,
@@ -455,93 +291,101 @@ impl Viewer {
                 let whole_clip = framing == Framing::WholeClip;
                 let bounds = match self.two_views() {
                     // Each view holds its own figure: both framed as if standing at A's place.
-                    Some((a, b)) => self.stage.bounds_of_views(self.copies, a, &[a, b]),
-                    None if whole_clip => self.stage.bounds(self.copies),
+                    Some((a, b)) => {
+                        self.documents
+                            .stage
+                            .bounds_of_views(self.views.copies, a, &[a, b])
+                    }
+                    None if whole_clip => self.documents.stage.bounds(self.views.copies),
                     None => self
+                        .documents
                         .stage
-                        .default_framing(self.copies, self.figures.shown_positions(0)),
+                        .default_framing(self.views.copies, self.views.figures.shown_positions(0)),
                 };
-                self.camera.fit(&bounds, aspect);
-                self.follow_paused = whole_clip;
+                self.views.camera.fit(&bounds, aspect);
+                self.views.follow_paused = whole_clip;
             }
             None => {}
         }
         // Following A in compare's two views (B's view is A's moved by B's place).
         let followed = self.two_views().map_or(0, |(a, _)| a);
         if self.follows_root()
-            && let Some(root) = self.figures.shown_positions(followed).first()
+            && let Some(root) = self.views.figures.shown_positions(followed).first()
         {
-            self.camera.target = *root;
+            self.views.camera.target = *root;
         }
         let exporting = export_dialog::poll(self);
-        self.clock.playing
-            || !self.loading.is_empty()
+        self.playback.clock.playing
+            || !self.documents.loading.is_empty()
             || exporting
             || library_loading
-            || self.sound.decoding()
+            || self.playback.sound.decoding()
     }
 
     /// Whether the camera follows the first figure's root now: as the user set Follow root,
     /// else when the motion travels further than the figure is tall; not while a pan or
     /// "the whole clip" holds it, and never over the library's grid.
     pub fn follows_root(&self) -> bool {
-        !self.follow_paused
+        !self.views.follow_paused
             && self.shown() != Shown::LibraryGrid
             && self
-                .view
+                .toggles
                 .follow_override
-                .unwrap_or_else(|| self.stage.travels(self.copies))
+                .unwrap_or_else(|| self.documents.stage.travels(self.views.copies))
     }
 
     /// Where this frame's figures are posed (`posing::decide`, as everywhere): on the GPU
     /// with View ▸ FK on the GPU, unless it failed to start or to run here.
     pub fn posing(&self) -> Posing {
-        let has_figures = !self.stage.characters.is_empty();
+        let has_figures = !self.documents.stage.characters.is_empty();
         crate::posing::decide(
-            self.view.fk_on_gpu,
-            self.gpu_fk_error.as_deref(),
+            self.toggles.fk_on_gpu,
+            self.views.gpu_fk_error.as_deref(),
             has_figures,
         )
     }
 
     /// FK on the GPU failed to start: says why and draws this frame on the CPU instead.
     pub fn gpu_fk_failed(&mut self, error: String) {
-        self.gpu_fk_error = Some(error);
+        self.views.gpu_fk_error = Some(error);
         let options = self.stage_options();
-        self.stage
-            .build(self.clock.time(), &options, &mut self.figures);
+        self.documents.stage.build(
+            self.playback.clock.time(),
+            &options,
+            &mut self.views.figures,
+        );
     }
 
     /// Display-space positions of every point of character `index` (its first copy) as
     /// the last `update` drew them: the stage's own, so FK runs once per frame.
     pub fn pose_positions(&self, index: usize) -> &[Vec3] {
-        self.figures.shown_positions(index)
+        self.views.figures.shown_positions(index)
     }
 
     /// Asks the window for what only it can do (see `Request`).
     pub fn request(&mut self, request: Request) {
-        self.requests.push(request);
+        self.panels.requests.push(request);
     }
 
     /// What the UI asked since the last call, in order, for the window to carry out.
     pub fn take_requests(&mut self) -> Vec<Request> {
-        std::mem::take(&mut self.requests)
+        std::mem::take(&mut self.panels.requests)
     }
 
     /// What the UI asked and the window has not taken yet.
     pub fn requests(&self) -> &[Request] {
-        &self.requests
+        &self.panels.requests
     }
 
     /// Puts a GPU error no one captured in the error banner (it is logged where it happens).
     pub fn show_gpu_error(&mut self, error: &str) {
-        self.error = Some(format!("GPU error: {error}"));
+        self.panels.error = Some(format!("GPU error: {error}"));
     }
 
     /// Where files made from what is shown go (screenshots, exports): the first file's
     /// directory and stem, or the working directory and `kinema` for the embedded sample.
     pub fn output_place(&self) -> (PathBuf, String) {
-        let first = self.stage.characters.first();
+        let first = self.documents.stage.characters.first();
         match first.and_then(|c| c.file.path.as_deref()) {
             Some(path) => (
                 path.parent()
@@ -557,9 +401,9 @@ impl Viewer {
     /// The point drawn nearest to `pointer` (within 12 points), if any.
     pub fn pick(&self, pointer: egui::Pos2) -> Option<(usize, usize)> {
         let mut best: Option<((usize, usize), f32)> = None;
-        for document in 0..self.stage.characters.len() {
-            let points = self.figures.shown_positions(document);
-            let joints = self.stage.characters[document]
+        for document in 0..self.documents.stage.characters.len() {
+            let points = self.views.figures.shown_positions(document);
+            let joints = self.documents.stage.characters[document]
                 .evaluator
                 .rig()
                 .joint_count();
@@ -578,10 +422,11 @@ impl Viewer {
     /// The files shown, for reloading and watching (the sample has none); in the library
     /// view, every file of the library.
     pub fn file_paths(&self) -> Vec<PathBuf> {
-        if let Some(library) = &self.library {
+        if let Some(library) = &self.documents.library {
             return library.entries.iter().map(|e| e.path.clone()).collect();
         }
-        self.stage
+        self.documents
+            .stage
             .characters
             .iter()
             .filter_map(|c| c.file.path.clone())
@@ -589,13 +434,136 @@ impl Viewer {
     }
 
     pub fn title(&self) -> String {
-        if let Some(library) = &self.library {
+        if let Some(library) = &self.documents.library {
             return format!("Library ({} clips) — Kinema", library.entries.len());
         }
-        match self.stage.characters.as_slice() {
+        match self.documents.stage.characters.as_slice() {
             [] => "Kinema".to_owned(),
             [one] => format!("{} — Kinema", one.name()),
             [first, rest @ ..] => format!("{} (+{}) — Kinema", first.name(), rest.len()),
         }
+    }
+
+    // What the window, the tests and the benches read, and the parts they may change
+    // directly: each keeps its own invariants; what crosses parts has its own method above.
+
+    pub fn stage(&self) -> &Stage {
+        &self.documents.stage
+    }
+
+    /// What this frame draws (`update` builds it).
+    pub fn figures(&self) -> &Figures {
+        &self.views.figures
+    }
+
+    pub fn clock(&self) -> &Clock {
+        &self.playback.clock
+    }
+
+    /// The clock, to play, pause or seek; the sound and the views follow at the next `update`.
+    pub fn clock_mut(&mut self) -> &mut Clock {
+        &mut self.playback.clock
+    }
+
+    pub fn camera(&self) -> &OrbitCamera {
+        &self.views.camera
+    }
+
+    pub fn toggles(&self) -> &ViewToggles {
+        &self.toggles
+    }
+
+    /// The toggles, taken at the next `update` (those that reshape the stage have their own
+    /// methods: `set_match_sizes`, `set_translation_mode`).
+    pub fn toggles_mut(&mut self) -> &mut ViewToggles {
+        &mut self.toggles
+    }
+
+    /// The (character, point) selected in the tree or the 3D view.
+    pub fn selected(&self) -> Option<(usize, usize)> {
+        self.documents.selected
+    }
+
+    pub fn select(&mut self, point: Option<(usize, usize)>) {
+        self.documents.selected = point;
+    }
+
+    /// Fits the camera before the next frame.
+    pub fn frame(&mut self, framing: Framing) {
+        self.views.framing = Some(framing);
+    }
+
+    /// The error banner: the last load error, shown until dismissed.
+    pub fn error(&self) -> Option<&str> {
+        self.panels.error.as_deref()
+    }
+
+    /// The notice banner (a file dialog missing, a sound that did not open, an export done).
+    pub fn notice(&self) -> Option<&str> {
+        self.panels.notice.as_deref()
+    }
+
+    pub fn tell(&mut self, notice: String) {
+        self.panels.notice = Some(notice);
+    }
+
+    pub fn curves(&self) -> &curves::CurvesPanel {
+        &self.panels.curves
+    }
+
+    pub fn curves_mut(&mut self) -> &mut curves::CurvesPanel {
+        &mut self.panels.curves
+    }
+
+    /// The glitch finder's marks on the timeline: (time, whether an error) per finding.
+    pub fn glitch_marks(&mut self) -> &[(f64, bool)] {
+        self.panels.glitches.marks(&self.documents.stage.characters)
+    }
+
+    pub fn glitches_mut(&mut self) -> &mut glitches::GlitchPanel {
+        &mut self.panels.glitches
+    }
+
+    pub fn compare(&self) -> &compare_panel::ComparePanel {
+        &self.panels.compare
+    }
+
+    pub fn compare_mut(&mut self) -> &mut compare_panel::ComparePanel {
+        &mut self.panels.compare
+    }
+
+    /// The settings the Export window starts an export with.
+    pub fn export_settings_mut(&mut self) -> &mut export_dialog::ExportSettings {
+        &mut self.panels.export_settings
+    }
+
+    /// Whether an export runs in the background.
+    pub fn exporting(&self) -> bool {
+        self.panels.export.is_some()
+    }
+
+    pub fn edits(&self) -> &edits::EditHistory {
+        &self.documents.edits
+    }
+
+    pub fn sound(&self) -> &sound::SoundPanel {
+        &self.playback.sound
+    }
+
+    pub fn sound_mut(&mut self) -> &mut sound::SoundPanel {
+        &mut self.playback.sound
+    }
+
+    pub fn library(&self) -> Option<&library_view::Library> {
+        self.documents.library.as_ref()
+    }
+
+    pub fn library_mut(&mut self) -> Option<&mut library_view::Library> {
+        self.documents.library.as_mut()
+    }
+
+    /// Look ▸ Character…: the rigged character chosen, its joint map.
+    pub fn character(&self) -> &character_panel::CharacterPanel {
+        &self.documents.character
     }
 }

@@ -9,16 +9,24 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::stage::PosedFigures;
-use kinema::viewer::scene_view::SceneView;
+use kinema::viewer::views::scene_view::SceneView;
 use kinema::viewer::{Viewer, panels};
 
 pub const STEP: Duration = Duration::from_millis(16);
 
 pub fn viewer(file: &str) -> Viewer {
+    viewer_with_copies(file, 1)
+}
+
+/// `viewer`, each figure drawn `copies` times (`--copies`).
+pub fn viewer_with_copies(file: &str, copies: usize) -> Viewer {
     let path = kinema_testkit::file(&format!("corpus/{file}"))
         .unwrap_or_else(|| panic!("{file} is vendored or shipped, so always here"));
     let bvh = kinema_bvh::load(&path).unwrap();
-    Viewer::new(vec![MotionFile::new(Some(path), file.to_owned(), bvh)], 1)
+    Viewer::new(
+        vec![MotionFile::new(Some(path), file.to_owned(), bvh)],
+        copies,
+    )
 }
 
 /// The UI as the window runs it: panels, then the clock and stage, once per frame.
@@ -120,7 +128,7 @@ pub fn finish_library(harness: &mut Harness<'static, Viewer>) {
     let deadline = Instant::now() + Duration::from_secs(60);
     while harness
         .state()
-        .library
+        .library()
         .as_ref()
         .is_some_and(|l| l.progress().0 < l.progress().1)
     {
@@ -148,10 +156,10 @@ pub fn library_harness(name: &str, count: usize) -> Harness<'static, Viewer> {
 
 /// The Export window's settings for a small, quick clip: 0–0.5 s at 10 fps, 64×48, to `path`.
 pub fn small_export(
-    format: kinema::viewer::export_dialog::FormatChoice,
+    format: kinema::viewer::panels::export_dialog::FormatChoice,
     path: &std::path::Path,
-) -> kinema::viewer::export_dialog::ExportSettings {
-    kinema::viewer::export_dialog::ExportSettings {
+) -> kinema::viewer::panels::export_dialog::ExportSettings {
+    kinema::viewer::panels::export_dialog::ExportSettings {
         format,
         range: Some((0.0, 0.5)),
         fps: Some(10.0),
@@ -165,26 +173,26 @@ pub fn small_export(
 /// left. The export runs in the background, the UI going on meanwhile.
 pub fn run_export(
     harness: &mut Harness<'static, Viewer>,
-    settings: kinema::viewer::export_dialog::ExportSettings,
+    settings: kinema::viewer::panels::export_dialog::ExportSettings,
 ) -> String {
     harness.get_by_label("Export…").click();
     harness.run_steps(2);
-    harness.state_mut().export_settings = settings;
+    *harness.state_mut().export_settings_mut() = settings;
     harness.run_steps(1);
     harness.get_by_label("Start export").click();
     harness.run_steps(1);
     assert!(
-        harness.state().export.is_some(),
+        harness.state().exporting(),
         "it runs in the background: {:?}",
-        harness.state().error
+        harness.state().error()
     );
     let deadline = Instant::now() + Duration::from_secs(120);
-    while harness.state().export.is_some() {
+    while harness.state().exporting() {
         assert!(Instant::now() < deadline, "the export never finished");
         harness.run_steps(1);
         std::thread::sleep(Duration::from_millis(50));
     }
-    harness.state().notice.clone().unwrap_or_default()
+    harness.state().notice().unwrap_or_default().to_owned()
 }
 
 /// The mouse wheel turned by `delta_y` points (negative: scrolled down), where the pointer is.
@@ -221,7 +229,7 @@ pub fn open_together(files: &[&str]) -> Viewer {
 pub fn select_in_tree(harness: &mut Harness<'static, Viewer>, joint: &str) -> Vec<egui::Rect> {
     harness.get_by_label(joint).click();
     harness.run_steps(3);
-    harness.state().curves.plot_rects.clone()
+    harness.state().curves().plot_rects.clone()
 }
 
 /// A pointer press, move and release with `button` from `from` to `to`, as a mouse does.
@@ -254,7 +262,7 @@ pub fn drag_with(
 pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
     use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
     use kinema::render::{AdapterPreference, DrawData, Gpu, SceneRenderer};
-    use kinema::viewer::gpu_posing::GpuPosing;
+    use kinema::viewer::views::gpu_posing::GpuPosing;
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
     let render = |(draw, size): (DrawData<'_>, (u32, u32))| -> Image {
@@ -271,7 +279,7 @@ pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
             .collect()
     };
     let on_cpu = views(harness.state(), None);
-    harness.state_mut().view.fk_on_gpu = true;
+    harness.state_mut().toggles_mut().fk_on_gpu = true;
     harness.run_steps(2);
     assert!(
         harness.state().posing().on_gpu(),
@@ -279,7 +287,7 @@ pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
         harness.state().posing()
     );
     assert_eq!(
-        harness.state().figures.joint_instance_count(),
+        harness.state().figures().joint_instance_count(),
         0,
         "no CPU figures"
     );
@@ -302,7 +310,7 @@ pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
             "{name}, view {view}: the GPU's differs from the CPU's in {differing} pixels (at most {allowed})"
         );
     }
-    harness.state_mut().view.fk_on_gpu = false;
+    harness.state_mut().toggles_mut().fk_on_gpu = false;
     harness.run_steps(2);
 }
 

@@ -13,7 +13,7 @@ use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::sound;
 use kinema::viewer::Viewer;
-use kinema::viewer::export_dialog::FormatChoice;
+use kinema::viewer::panels::export_dialog::FormatChoice;
 use kinema_core::sound_sync::{SimulatedOutput, SoundOutput};
 
 const RATE: u32 = 22_050;
@@ -144,8 +144,9 @@ fn bad_sound_files_are_clear_errors() {
 fn viewer_with_sound(motion: &Path) -> Viewer {
     let bvh = kinema_bvh::load(motion).unwrap();
     let mut viewer = Viewer::new(vec![MotionFile::from_path(motion.to_owned(), bvh)], 1);
-    if let Some(note) = viewer.sound.wait(&viewer.clock.clone()) {
-        viewer.notice = Some(note);
+    let clock = viewer.clock().clone();
+    if let Some(note) = viewer.sound_mut().wait(&clock) {
+        viewer.tell(note);
     }
     viewer
 }
@@ -158,10 +159,10 @@ fn the_waveform_lane_draws_under_the_timeline() {
         motion_seconds(&common::file("corpus/cmu_jumping_jacks_animdraw.bvh").unwrap()),
     );
     let viewer = viewer_with_sound(&motion);
-    assert!(viewer.sound.track.is_some(), "{:?}", viewer.notice);
+    assert!(viewer.sound().track.is_some(), "{:?}", viewer.notice());
     let mut harness = common::ui::rendered_harness(viewer, egui::vec2(1100.0, 700.0));
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek(1.0);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek(1.0);
     harness.run_steps(3);
     harness.get_by_label("jacks.wav");
     common::ui::snapshot(&mut harness, "viewer_sound_waveform");
@@ -173,24 +174,27 @@ fn m_mutes_and_the_offset_is_kept_for_the_file() {
     let (motion, _) = take_with_sound(&dir, 3.0);
     let mut viewer = viewer_with_sound(&motion);
     let device = SimulatedOutput::new(1.0, 0.01);
-    assert_eq!(viewer.sound.set_output(Ok(Box::new(device.clone()))), None);
-    viewer.clock.playing = true;
+    assert_eq!(
+        viewer.sound_mut().set_output(Ok(Box::new(device.clone()))),
+        None
+    );
+    viewer.clock_mut().playing = true;
     let mut harness = common::ui::harness(viewer);
     harness.run_steps(2);
     assert!(device.is_playing());
     harness.key_press(egui::Key::M);
     harness.run_steps(2);
-    assert!(harness.state().sound.muted);
+    assert!(harness.state().sound().muted);
     assert!(!device.is_playing(), "muted: the device is paused");
     harness.key_press(egui::Key::M);
     harness.run_steps(2);
     assert!(device.is_playing());
 
     // An offset of 250 ms: the sound is 250 ms ahead of the motion, and remembered.
-    harness.state_mut().sound.set_offset_ms(250.0);
+    harness.state_mut().sound_mut().set_offset_ms(250.0);
     harness.run_steps(2);
     let viewer = harness.state();
-    let gap = device.exact() - viewer.clock.time();
+    let gap = device.exact() - viewer.clock().time();
     assert!((gap - 0.25).abs() < 0.02, "{gap}");
     let mut settings = kinema::viewer::settings::Settings::default();
     viewer.store_settings(&mut settings);
@@ -198,8 +202,8 @@ fn m_mutes_and_the_offset_is_kept_for_the_file() {
     assert_eq!(settings.sound_offsets, vec![(absolute, 250.0)]);
     let mut again = viewer_with_sound(&motion);
     again.apply_settings(&settings);
-    again.sound.motion_shown(Some(&motion));
-    assert_eq!(again.sound.offset_ms, 250.0);
+    again.sound_mut().motion_shown(Some(&motion));
+    assert_eq!(again.sound().offset_ms, 250.0);
 }
 
 #[test]
@@ -218,22 +222,25 @@ fn ten_minutes_on_a_fast_device_keep_the_viewer_in_sync() {
     sound::wav::write_file(&dir.join("jacks.wav"), RATE, 2, &clicks(2.0)).unwrap();
     let mut viewer = viewer_with_sound(&motion);
     let device = SimulatedOutput::new(1.001, 512.0 / 48_000.0);
-    assert_eq!(viewer.sound.set_output(Ok(Box::new(device.clone()))), None);
-    viewer.clock.looping = false;
-    viewer.clock.playing = true;
-    let frame_time = viewer.clock.frame_time();
+    assert_eq!(
+        viewer.sound_mut().set_output(Ok(Box::new(device.clone()))),
+        None
+    );
+    viewer.clock_mut().looping = false;
+    viewer.clock_mut().playing = true;
+    let frame_time = viewer.clock().frame_time();
     let (mut frame, mut worst) = (0usize, 0.0f64);
-    while viewer.clock.playing {
+    while viewer.clock().playing {
         let dt = 1.0 / 60.0 + [0.0, 0.003, -0.002, 0.001][frame % 4];
         device.run(dt);
         viewer.update(Duration::from_secs_f64(dt));
-        if viewer.clock.playing {
-            worst = worst.max((device.exact() - viewer.clock.time()).abs());
+        if viewer.clock().playing {
+            worst = worst.max((device.exact() - viewer.clock().time()).abs());
         }
         frame += 1;
     }
     eprintln!("10 minutes at 1.001: the motion within {worst:.4} s of the sound");
-    assert!(viewer.clock.duration() > 599.0);
+    assert!(viewer.clock().duration() > 599.0);
     assert!(
         worst <= frame_time,
         "{worst} s apart, a frame is {frame_time} s"
@@ -247,24 +254,24 @@ fn an_unreadable_sound_is_a_note_and_the_motion_plays() {
     let (motion, wav) = take_with_sound(&dir, 1.0);
     std::fs::write(&wav, "RIFF but no more").unwrap();
     let viewer = viewer_with_sound(&motion);
-    assert!(viewer.sound.track.is_none());
-    let note = viewer.notice.clone().unwrap_or_default();
+    assert!(viewer.sound().track.is_none());
+    let note = viewer.notice().clone().unwrap_or_default();
     assert!(
         note.contains("jacks.wav") && note.contains("plays without sound"),
         "{note}"
     );
-    assert_eq!(viewer.stage.characters.len(), 1);
+    assert_eq!(viewer.stage().characters.len(), 1);
     // With no device at all (this machine), the same: a note.
     let mut viewer =
         viewer_with_sound(&take_with_sound(&common::out_dir("sound", "nodevice"), 1.0).0);
     let note = viewer
-        .sound
+        .sound_mut()
         .set_output(Err("no audio output device".into()))
         .unwrap();
     assert!(note.contains("plays silently"), "{note}");
-    viewer.clock.playing = true;
+    viewer.clock_mut().playing = true;
     viewer.update(Duration::from_millis(100));
-    assert!(viewer.clock.time() > 0.0);
+    assert!(viewer.clock().time() > 0.0);
 }
 
 /// Each stream's duration in seconds, as ffprobe reads it (WebM keeps it in a tag).
@@ -395,8 +402,8 @@ fn an_mp4_from_the_export_window_carries_the_sound() {
     let dir = common::out_dir("sound", "export-window");
     let (motion, _) = take_with_sound(&dir, 1.0);
     let mut viewer = viewer_with_sound(&motion);
-    assert!(viewer.sound.track.is_some());
-    viewer.clock.playing = false;
+    assert!(viewer.sound().track.is_some());
+    viewer.clock_mut().playing = false;
     let mut harness = common::ui::harness(viewer);
     harness.run_steps(2);
     let out = dir.join("jacks.mp4");

@@ -15,7 +15,7 @@ use kinema::viewer::settings::Settings;
 /// and of its size from the top left.
 fn figure_on_screen(viewer: &Viewer) -> (f32, egui::Vec2) {
     let points: Vec<egui::Pos2> = viewer
-        .figures
+        .figures()
         .shown_positions(0)
         .iter()
         .filter_map(|&p| viewer.project(p))
@@ -52,7 +52,7 @@ fn a_walk_across_a_room_is_framed_at_the_figure_s_height_and_followed() {
         return;
     };
     let viewer = harness.state();
-    assert!(viewer.stage.travels(1), "163 s of walking travels");
+    assert!(viewer.stage().travels(1), "163 s of walking travels");
     assert!(viewer.follows_root(), "followed without asking");
     let (height, middle) = figure_on_screen(viewer);
     eprintln!(
@@ -67,8 +67,8 @@ fn a_walk_across_a_room_is_framed_at_the_figure_s_height_and_followed() {
     );
     assert!((middle.x - 0.5).abs() < 0.15, "centred: {middle:?}");
     // A minute later it is metres away from where it started, and still in the middle.
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek(60.0);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek(60.0);
     harness.run_steps(2);
     let (later_height, later_middle) = figure_on_screen(harness.state());
     assert!(later_height > 0.3, "{later_height}");
@@ -104,10 +104,10 @@ fn follow_root_is_the_user_s_remembered_override() {
         eprintln!("skipped: wild/lafan1_walk4_subject1.bvh is only in ../shared");
         return;
     };
-    assert_eq!(harness.state().view.follow_override, None);
+    assert_eq!(harness.state().toggles().follow_override, None);
     harness.get_by_label("Follow root (auto)").click();
     harness.run_steps(2);
-    assert_eq!(harness.state().view.follow_override, Some(false));
+    assert_eq!(harness.state().toggles().follow_override, Some(false));
     assert!(!harness.state().follows_root(), "the user turned it off");
     let mut settings = Settings::default();
     harness.state().store_settings(&mut settings);
@@ -124,7 +124,7 @@ fn a_motion_in_place_is_framed_whole_and_held_still() {
     harness.set_size(egui::vec2(1280.0, 760.0));
     harness.run_steps(3);
     let viewer = harness.state();
-    assert!(!viewer.stage.travels(1));
+    assert!(!viewer.stage().travels(1));
     assert!(!viewer.follows_root());
     let (height, middle) = figure_on_screen(viewer);
     assert!(height > 0.4, "{height}");

@@ -16,10 +16,10 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
     let config = common::out_dir("viewer_character", "config");
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.keep_joint_maps_in(&config.join("characters"));
-    viewer.clock.playing = false;
+    viewer.clock_mut().playing = false;
     viewer.set_character(Some(&kaykit));
-    assert_eq!(viewer.error, None);
-    let character = &viewer.stage.characters[0];
+    assert_eq!(viewer.error(), None);
+    let character = &viewer.stage().characters[0];
     assert_eq!(
         character.name(),
         "cmu_jumping_jacks_animdraw.bvh on kaykit_mannequin.glb"
@@ -70,7 +70,7 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
         .set_up_choice(0, kinema::stage::UpChoice::Auto);
     harness.run_steps(2);
     assert_eq!(
-        harness.state().stage.characters[0].name(),
+        harness.state().stage().characters[0].name(),
         "cmu_jumping_jacks_animdraw.bvh on kaykit_mannequin.glb"
     );
     harness.get_by_label("Unmatched: root, wrist.l, hand.r");
@@ -79,11 +79,11 @@ fn a_character_takes_the_motion_and_its_window_lists_the_unmatched_joints() {
     harness.get_by_label("None").click();
     harness.run_steps(2);
     assert_eq!(
-        harness.state().stage.characters[0]
+        harness.state().stage().characters[0]
             .evaluator
             .rig()
             .joint_count(),
         31
     );
-    assert!(harness.state().character.on.is_none());
+    assert!(harness.state().character().on.is_none());
 }

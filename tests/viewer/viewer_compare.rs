@@ -42,10 +42,10 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     harness.get_by_label("Compare B with A").click_accesskit();
     harness.run_steps(3);
     let state = harness.state();
-    assert!(state.compare.enabled, "the checkbox turns compare on");
-    let result = state.compare.result().unwrap().as_ref().unwrap();
+    assert!(state.compare().enabled, "the checkbox turns compare on");
+    let result = state.compare().result().unwrap().as_ref().unwrap();
     // Only the elbow's subtree moved: the elbow itself stays where it was.
-    let rig = state.stage.characters[0].evaluator.rig();
+    let rig = state.stage().characters[0].evaluator.rig();
     let elbow_point = rig
         .point_names()
         .iter()
@@ -76,11 +76,11 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         .2
         .clone();
     harness.get_by_label_contains(&format!("{worst}: "));
-    let heat = state.stage.characters[1]
+    let heat = state.stage().characters[1]
         .joint_colors
         .clone()
         .expect("heat on B");
-    let b_rig = state.stage.characters[1].evaluator.rig();
+    let b_rig = state.stage().characters[1].evaluator.rig();
     let shoulder = b_rig
         .point_names()
         .iter()
@@ -96,17 +96,17 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         "the wrist is hotter than the shoulder"
     );
     assert!(
-        state.stage.characters[0].joint_colors.is_none(),
+        state.stage().characters[0].joint_colors.is_none(),
         "A keeps its colours"
     );
     harness.get_by_label_contains("MPJPE mean").scroll_to_me();
     harness.run_steps(3);
     let state = harness.state();
-    let plot = state.compare.plot_rect.expect("the error curve is drawn");
-    let duration = state.clock.duration();
+    let plot = state.compare().plot_rect.expect("the error curve is drawn");
+    let duration = state.clock().duration();
     let at = egui::pos2(plot.left() + plot.width() * 0.6, plot.center().y);
     click_at(&mut harness, at);
-    let time = harness.state().clock.time();
+    let time = harness.state().clock().time();
     assert!(
         (time - duration * 0.6).abs() < duration * 0.02,
         "seeked to {time}"
@@ -116,8 +116,8 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     harness.run_steps(2);
     let state = harness.state();
     assert_eq!(
-        state.stage.characters[0].placement,
-        state.stage.characters[1].placement
+        state.stage().characters[0].placement,
+        state.stage().characters[1].placement
     );
     let (a, b) = (state.pose_positions(0), state.pose_positions(1));
     assert!(
@@ -127,16 +127,16 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         b[0]
     );
     // The offset moves what is drawn, not only the numbers: B shows A's time − offset.
-    harness.state_mut().compare.offset = 0.5;
+    harness.state_mut().compare_mut().offset = 0.5;
     harness.run_steps(2);
     let state = harness.state();
-    let time = state.clock.time();
-    let a = &state.stage.characters[0];
+    let time = state.clock().time();
+    let a = &state.stage().characters[0];
     let (mut pose, mut earlier) = (a.evaluator.new_pose(), Vec::new());
-    let sampling = state.clock.sampling;
+    let sampling = state.clock().sampling;
     a.display_positions(
         time - 0.5,
-        state.clock.wrap(),
+        state.clock().wrap(),
         sampling,
         &mut pose,
         &mut earlier,
@@ -147,13 +147,13 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
         "{} vs {b_root}",
         earlier[0]
     );
-    harness.state_mut().compare.offset = 0.0;
+    harness.state_mut().compare_mut().offset = 0.0;
     harness.run_steps(2);
     harness.get_by_label("Beside").click_accesskit();
     harness.run_steps(2);
     assert_ne!(
-        harness.state().stage.characters[0].placement,
-        harness.state().stage.characters[1].placement,
+        harness.state().stage().characters[0].placement,
+        harness.state().stage().characters[1].placement,
         "side by side again"
     );
     // Two views: A alone on the left, B alone on the right, seen alike, one timeline.
@@ -166,7 +166,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     let count = |draw: &kinema::render::DrawData| -> usize {
         draw.joints.iter().map(|part| part.len()).sum()
     };
-    let joints = state.stage.characters[0].evaluator.rig().joint_count();
+    let joints = state.stage().characters[0].evaluator.rig().joint_count();
     let (first, _) = state.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     let (second_draw, _) = state.pane_draw_data(1, PosedFigures::Cpu, 1.0);
     assert_eq!(count(&first), joints, "A alone in the first view");
@@ -195,7 +195,7 @@ fn compare_shows_the_error_curve_heat_and_worst_joints_of_the_changed_subtree() 
     assert!(harness.state().panes()[1].rect.contains(b_root_at));
     click_at(&mut harness, b_root_at);
     assert_eq!(
-        harness.state().selected,
+        harness.state().selected(),
         Some((1, 0)),
         "B's root, picked in B's view"
     );
@@ -215,7 +215,7 @@ fn compare_says_so_when_the_skeletons_share_no_joint_names() {
     harness.get_by_label("Compare B with A").click_accesskit();
     harness.run_steps(3);
     harness.get_by_label_contains("share no joint names");
-    assert!(harness.state().compare.plot_rect.is_none());
+    assert!(harness.state().compare().plot_rect.is_none());
 }
 
 #[test]
@@ -235,14 +235,14 @@ fn snapshot_of_compare_in_two_views_with_error_heat() {
         ],
         1,
     );
-    viewer.clock.playing = false;
-    viewer.clock.seek_frame(30);
-    viewer.compare.enabled = true;
-    viewer.compare.layout = kinema::viewer::compare_panel::CompareLayout::TwoViews;
+    viewer.clock_mut().playing = false;
+    viewer.clock_mut().seek_frame(30);
+    viewer.compare_mut().enabled = true;
+    viewer.compare_mut().layout = kinema::viewer::panels::compare_panel::CompareLayout::TwoViews;
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 1250.0));
     harness.run_steps(3);
     // Framed on A, as F does; B's view follows.
-    harness.state_mut().framing = Some(kinema::viewer::Framing::Figure);
+    harness.state_mut().frame(kinema::viewer::Framing::Figure);
     harness.run_steps(3);
     common::ui::snapshot(&mut harness, "viewer_compare");
 }
@@ -259,7 +259,7 @@ fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
     let heights = |harness: &Harness<'static, Viewer>| -> Vec<f32> {
         harness
             .state()
-            .stage
+            .stage()
             .characters
             .iter()
             .map(|c| c.figure_size.y)
@@ -288,7 +288,7 @@ fn match_sizes_shows_files_of_different_units_at_their_height_in_metres() {
     // Drawn at that size: the bounds of what is shown shrink with the figures, and they
     // still stand side by side without overlapping.
     let state = harness.state();
-    let [a, b] = [&state.stage.characters[0], &state.stage.characters[1]];
+    let [a, b] = [&state.stage().characters[0], &state.stage().characters[1]];
     assert!(a.placement.x + a.bounds.max.x <= b.placement.x + b.bounds.min.x + 1e-4);
     let head = state
         .pose_positions(0)

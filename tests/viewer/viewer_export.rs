@@ -4,13 +4,13 @@
 
 use crate::common;
 
-use kinema::viewer::export_dialog::{ExportSettings, export_stage, job};
+use kinema::viewer::panels::export_dialog::{ExportSettings, export_stage, job};
 
 #[test]
 fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
     let harness = common::ui::library_harness("export_grid", 12);
     let viewer = harness.state();
-    let shown = &viewer.stage.characters;
+    let shown = &viewer.stage().characters;
     assert!(shown.len() >= 6, "{} tiles shown", shown.len());
     assert!(
         shown
@@ -48,9 +48,9 @@ fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
 fn the_export_poses_where_the_window_poses() {
     let mut viewer = common::ui::viewer("cmu_12_01_walk_crlf.bvh");
     let settings = ExportSettings::default();
-    viewer.view.fk_on_gpu = false;
+    viewer.toggles_mut().fk_on_gpu = false;
     assert!(!job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the CPU");
-    viewer.view.fk_on_gpu = true;
+    viewer.toggles_mut().fk_on_gpu = true;
     assert!(viewer.posing().on_gpu());
     assert!(job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the GPU");
 }

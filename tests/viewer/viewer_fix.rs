@@ -26,7 +26,7 @@ fn flipped_take(dir: &std::path::Path) -> (std::path::PathBuf, usize) {
 }
 
 fn value(viewer: &Viewer, column: usize) -> f32 {
-    viewer.stage.characters[0]
+    viewer.stage().characters[0]
         .file
         .bvh
         .motion()
@@ -59,13 +59,13 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
         "frame {FLIP_FRAME} bridged: {broken} → {fixed}"
     );
     harness.get_by_label("nothing found");
-    assert!(harness.state().edits.edited(0));
+    assert!(harness.state().edits().edited(0));
     // The motion before the fix shows as a ghost over the frames it changed, not elsewhere.
     let ghosts_at = |harness: &mut egui_kittest::Harness<'static, Viewer>, frame: usize| {
-        harness.state_mut().clock.playing = false;
-        harness.state_mut().clock.seek_frame(frame);
+        harness.state_mut().clock_mut().playing = false;
+        harness.state_mut().clock_mut().seek_frame(frame);
         harness.run_steps(2);
-        harness.state().figures.ghost_bones().len()
+        harness.state().figures().ghost_bones().len()
     };
     assert!(
         ghosts_at(&mut harness, FLIP_FRAME) > 0,
@@ -75,7 +75,7 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
     assert!(
         harness
             .state()
-            .notice
+            .notice()
             .as_deref()
             .is_some_and(|n| n.contains("fixed"))
     );
@@ -88,7 +88,7 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
         "Undo restores the flip"
     );
     assert!(
-        harness.state().stage.before_fix.is_none(),
+        harness.state().stage().before_fix.is_none(),
         "no ghost once undone"
     );
     harness.get_by_label("Redo").click();
@@ -129,14 +129,14 @@ fn snapshot_of_the_glitch_list_with_its_fix_buttons() {
     let bvh = kinema_bvh::load(&file).unwrap();
     let viewer = Viewer::new(vec![MotionFile::from_path(file, bvh)], 1);
     let mut harness = common::ui::rendered_harness(viewer, egui::vec2(1100.0, 700.0));
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek_frame(FLIP_FRAME);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek_frame(FLIP_FRAME);
     harness.run_steps(3);
     common::ui::snapshot(&mut harness, "viewer_fix_glitches");
     // Fixed: the flip stays in view as a red ghost beside the bridged arm.
     harness.get_all_by_label("Fix").next().unwrap().click();
     harness.run_steps(3);
-    harness.state_mut().clock.seek_frame(FLIP_FRAME);
+    harness.state_mut().clock_mut().seek_frame(FLIP_FRAME);
     harness.run_steps(3);
     common::ui::snapshot(&mut harness, "viewer_fix_ghost");
 }
@@ -150,18 +150,18 @@ fn the_curves_show_the_fix_beside_the_motion_before_it() {
         .position(|joint| joint.name() == "LeftElbow")
         .unwrap();
     let mut viewer = Viewer::new(vec![MotionFile::from_path(file, bvh)], 1);
-    viewer.selected = Some((0, elbow));
-    viewer.curves.open = true;
+    viewer.select(Some((0, elbow)));
+    viewer.curves_mut().open = true;
     let mut harness = common::ui::rendered_harness(viewer, egui::vec2(1100.0, 800.0));
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek_frame(FLIP_FRAME);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek_frame(FLIP_FRAME);
     harness.run_steps(3);
-    assert!(harness.state().curves.before().is_none(), "no fix yet");
+    assert!(harness.state().curves().before().is_none(), "no fix yet");
     harness.get_all_by_label("Fix").next().unwrap().click();
     harness.run_steps(3);
     let before = harness
         .state()
-        .curves
+        .curves()
         .before()
         .expect("the curves before the fix");
     let flipped = before
@@ -169,7 +169,7 @@ fn the_curves_show_the_fix_beside_the_motion_before_it() {
         .iter()
         .find(|c| c.name == "Zrotation")
         .unwrap();
-    let now = harness.state().curves.set().unwrap();
+    let now = harness.state().curves().set().unwrap();
     let fixed = now.curves.iter().find(|c| c.name == "Zrotation").unwrap();
     assert!(
         (flipped.value(FLIP_FRAME).unwrap() - fixed.value(FLIP_FRAME).unwrap()).abs() > 90.0,
@@ -180,5 +180,5 @@ fn the_curves_show_the_fix_beside_the_motion_before_it() {
     // Undone, there is no fix to show.
     harness.get_by_label("Undo").click();
     harness.run_steps(3);
-    assert!(harness.state().curves.before().is_none());
+    assert!(harness.state().curves().before().is_none());
 }

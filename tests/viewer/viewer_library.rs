@@ -19,8 +19,8 @@ use common::ui::{
 #[test]
 fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    viewer.clock.playing = false;
-    viewer.clock.seek_frame(60);
+    viewer.clock_mut().playing = false;
+    viewer.clock_mut().seek_frame(60);
     let mut harness = harness(viewer);
     harness.run_steps(2);
     assert_eq!(overlay_counts(harness.state()), (0, 0), "off by default");
@@ -34,7 +34,7 @@ fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
     click(&mut harness, "Onion skin");
     let (ghosts, lines) = overlay_counts(harness.state());
     // Three ghosts each side (0.1 s apart), each a copy of the pose's bones and joints.
-    let stage = &harness.state().figures;
+    let stage = &harness.state().figures();
     let pose = stage.bone_instance_count() + stage.joint_instance_count();
     assert_eq!((ghosts, lines), (6 * pose, 0));
     click(&mut harness, "Trails");
@@ -51,7 +51,7 @@ fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
     harness.run_steps(1);
     harness.key_press(egui::Key::T);
     harness.run_steps(2);
-    assert!(harness.state().view.overlays.trails);
+    assert!(harness.state().toggles().overlays.trails);
     assert_eq!(
         overlay_counts(harness.state()).1,
         2 * 61,
@@ -70,7 +70,7 @@ fn the_overlays_menu_and_keys_o_and_t_toggle_the_onion_skin_and_trails() {
         (0, 0),
         "O and T again: off"
     );
-    let view = harness.state().view;
+    let view = harness.state().toggles();
     assert!(!view.overlays.onion && !view.overlays.trails);
 }
 
@@ -87,16 +87,16 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
         values[20 * channels + z] = -3e38;
     });
     let mut viewer = Viewer::new(vec![MotionFile::new(None, "broken.bvh".into(), broken)], 1);
-    viewer.clock.playing = false;
-    viewer.selected = Some((0, 0));
+    viewer.clock_mut().playing = false;
+    viewer.select(Some((0, 0)));
     // Rendered: the GPU draws whatever FK made of those frames.
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
     for frame in [10, 11, 12, 20] {
-        harness.state_mut().clock.seek_frame(frame);
+        harness.state_mut().clock_mut().seek_frame(frame);
         harness.run_steps(2);
     }
     assert_eq!(
-        harness.state().curves.plot_rects.len(),
+        harness.state().curves().plot_rects.len(),
         3,
         "the curves are drawn"
     );
@@ -108,7 +108,7 @@ fn nan_and_huge_values_neither_crash_the_curves_nor_the_gpu() {
 fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
     let mut harness = library_harness("library-browser", 100);
     let state = harness.state();
-    let library = state.library.as_ref().unwrap();
+    let library = state.library().unwrap();
     // A browser: equal cells, the first rows in view, each figure fitted to its cell (one
     // display unit tall at most, whatever its file's units) and standing in it.
     use kinema::library::grid::{self, FIGURE_HEIGHT, ROWS_IN_VIEW};
@@ -122,7 +122,7 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
     for (index, (cell, character)) in library
         .tile_cells
         .iter()
-        .zip(&state.stage.characters)
+        .zip(&state.stage().characters)
         .enumerate()
     {
         assert_eq!(cell.size, library.tile_cells[0].size, "equal cells");
@@ -145,14 +145,14 @@ fn the_library_is_a_browser_of_equal_cells_that_scrolls_to_its_error_cells() {
         harness.run_steps(2);
     }
     assert!(in_view(harness.state(), &last), "scrolled to the end");
-    assert!(harness.state().stage.characters.len() == 100);
+    assert!(harness.state().stage().characters.len() == 100);
 }
 
 #[test]
 fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     let mut harness = library_harness("library-100", 100);
     let state = harness.state();
-    let library = state.library.as_ref().unwrap();
+    let library = state.library().unwrap();
     assert_eq!(library.entries.len(), 102);
     assert_eq!(
         library.failed(),
@@ -161,15 +161,15 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     );
     assert_eq!(library.error_cells.len(), 2);
     assert_eq!(library.shown.len(), 100, "every real file is a tile");
-    assert_eq!(state.stage.characters.len(), 100);
+    assert_eq!(state.stage().characters.len(), 100);
     assert!(
         state
-            .stage
+            .stage()
             .characters
             .iter()
             .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo)
     );
-    assert!(state.clock.playing, "all playing at once");
+    assert!(state.clock().playing, "all playing at once");
     assert_eq!(state.title(), "Library (102 clips) — Kinema");
     harness.get_by_label_contains("Library: 102 clips");
     harness.get_by_label("2 failed");
@@ -184,7 +184,7 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     harness.run_steps(3);
     let walks = harness
         .state()
-        .library
+        .library()
         .as_ref()
         .unwrap()
         .entries
@@ -193,7 +193,7 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
         .count();
     assert!(walks > 0 && walks < 100);
     assert_eq!(
-        harness.state().stage.characters.len(),
+        harness.state().stage().characters.len(),
         walks,
         "only the walks"
     );
@@ -202,7 +202,7 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     harness.run_steps(2);
     let joints: Vec<usize> = harness
         .state()
-        .stage
+        .stage()
         .characters
         .iter()
         .map(|c| c.evaluator.rig().joint_count())
@@ -210,9 +210,9 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     assert!(joints.windows(2).all(|w| w[0] >= w[1]), "{joints:?}");
     // A click on a tile opens that clip alone; "Back to library" comes back.
     let state = harness.state();
-    let library = state.library.as_ref().unwrap();
+    let library = state.library().unwrap();
     let (cell, entry) = (library.tile_cells[0], library.shown[0]);
-    let height = state.stage.characters[0].figure_size.y;
+    let height = state.stage().characters[0].figure_size.y;
     let at = state
         .project(glam::Vec3::new(
             cell.center().x,
@@ -224,16 +224,12 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     click_at(&mut harness, at);
     harness.run_steps(1);
     let state = harness.state();
-    assert_eq!(
-        state.library.as_ref().unwrap().focus,
-        Some(entry),
-        "{name} opened"
-    );
-    assert_eq!(state.stage.characters.len(), 1);
-    assert_eq!(state.stage.characters[0].file.name, name);
+    assert_eq!(state.library().unwrap().focus, Some(entry), "{name} opened");
+    assert_eq!(state.stage().characters.len(), 1);
+    assert_eq!(state.stage().characters[0].file.name, name);
     // Tiles hold no channel values (the evaluator has what drawing needs); the opened clip
     // is read whole, for its curves and glitches.
-    let opened = &state.stage.characters[0].file;
+    let opened = &state.stage().characters[0].file;
     assert!(
         opened.values == kinema::motion_file::ChannelValues::Held
             && opened.bvh.motion().frame_count() > 0
@@ -241,19 +237,19 @@ fn a_library_of_100_files_shows_tiles_filters_opens_a_clip_and_comes_back() {
     // A fix in the clip opened on its own keeps the library to go back to.
     harness.state_mut().fix_findings(0, &[]);
     harness.run_steps(1);
-    assert!(harness.state().library.is_some(), "still in the library");
+    assert!(harness.state().library().is_some(), "still in the library");
     harness.get_by_label("Back to library").click();
     harness.run_steps(3);
     let state = harness.state();
-    assert_eq!(state.library.as_ref().unwrap().focus, None);
+    assert_eq!(state.library().unwrap().focus, None);
     assert_eq!(
-        state.stage.characters.len(),
+        state.stage().characters.len(),
         walks,
         "back to the filtered tiles"
     );
     assert!(
         state
-            .stage
+            .stage()
             .characters
             .iter()
             .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo),
@@ -283,23 +279,22 @@ fn snapshot_of_a_library_of_40_clips() {
     let mut harness = rendered_harness(viewer, egui::vec2(1280.0, 800.0));
     finish_library(&mut harness);
     // One moment for every tile, as the snapshot must be the same each run.
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek(0.5);
-    harness.state_mut().framing = Some(kinema::viewer::Framing::Figure);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek(0.5);
+    harness.state_mut().frame(kinema::viewer::Framing::Figure);
     harness.run_steps(3);
     common::ui::snapshot(&mut harness, "viewer_library");
 }
 
 #[test]
 fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selection_on_the_gpu() {
-    let mut crowd = viewer("cmu_jumping_jacks_animdraw.bvh");
-    crowd.copies = 25;
+    let crowd = common::ui::viewer_with_copies("cmu_jumping_jacks_animdraw.bvh", 25);
     let mut harness = harness(crowd);
     harness.run_steps(2);
     // Paused, so that both FK paths are asked for the same moment.
     harness.get_by_label("Pause").click();
     harness.run_steps(2);
-    let cpu_joints = harness.state().figures.joint_instance_count();
+    let cpu_joints = harness.state().figures().joint_instance_count();
     assert_eq!(cpu_joints, 25 * 31, "the CPU builds every copy's joints");
     let shown_on_cpu = harness.state().pose_positions(0).to_vec();
     assert!(!harness.state().posing().on_gpu());
@@ -309,11 +304,11 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
     harness.get_by_label("FK on the GPU").click();
     harness.run_steps(3);
     let state = harness.state();
-    assert!(state.view.fk_on_gpu && state.posing().on_gpu());
+    assert!(state.toggles().fk_on_gpu && state.posing().on_gpu());
     // The GPU draws the figures: the CPU builds no instances, only copy 0's points, for the
     // names, picking and following, and they are the points the CPU drew at this time.
-    assert_eq!(state.figures.joint_instance_count(), 0);
-    assert_eq!(state.figures.bone_instance_count(), 0);
+    assert_eq!(state.figures().joint_instance_count(), 0);
+    assert_eq!(state.figures().bone_instance_count(), 0);
     let shown_for_gpu = state.pose_positions(0);
     assert_eq!(shown_for_gpu.len(), shown_on_cpu.len());
     for (a, b) in shown_for_gpu.iter().zip(&shown_on_cpu) {
@@ -326,9 +321,9 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
     harness.get_by_label("LeftHip").click();
     harness.run_steps(2);
     let state = harness.state();
-    assert!(state.selected.is_some());
-    assert!(state.view.fk_on_gpu && state.posing().on_gpu());
-    assert_eq!(state.figures.joint_instance_count(), 0);
+    assert!(state.selected().is_some());
+    assert!(state.toggles().fk_on_gpu && state.posing().on_gpu());
+    assert_eq!(state.figures().joint_instance_count(), 0);
     // A GPU that cannot run it: the reason is kept, shown, and the CPU draws.
     harness
         .state_mut()
@@ -338,7 +333,7 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
         harness.state().posing().fallback(),
         Some("cannot run: no compute shaders")
     );
-    assert_eq!(harness.state().figures.joint_instance_count(), 25 * 31);
+    assert_eq!(harness.state().figures().joint_instance_count(), 25 * 31);
 }
 
 /// The library's grid drawn as the window draws it with FK on the GPU (`GpuPosing`): tiles
@@ -349,21 +344,21 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
 fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
     use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
-    use kinema::viewer::gpu_posing::GpuPosing;
+    use kinema::viewer::views::gpu_posing::GpuPosing;
     let dir = library_folder("library-gpu", 24);
     let mut viewer = Viewer::new(Vec::new(), 1);
     viewer.open_library(&[dir], || {}).unwrap();
     let mut harness = harness(viewer);
     finish_library(&mut harness);
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek_frame(7);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek_frame(7);
     harness.run_steps(2);
-    let tiles = harness.state().stage.characters.len();
+    let tiles = harness.state().stage().characters.len();
     assert_eq!(tiles, 24);
     assert!(
         harness
             .state()
-            .stage
+            .stage()
             .characters
             .iter()
             .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo)
@@ -381,11 +376,11 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     };
     let on_cpu = render(harness.state(), None);
 
-    harness.state_mut().view.fk_on_gpu = true;
+    harness.state_mut().toggles_mut().fk_on_gpu = true;
     harness.run_steps(2);
     assert!(harness.state().posing().on_gpu());
     // The CPU poses nothing for the tiles.
-    assert_eq!(harness.state().figures.joint_instance_count(), 0);
+    assert_eq!(harness.state().figures().joint_instance_count(), 0);
     let mut posing = GpuPosing::default();
     let pass = posing.pose(&gpu, harness.state_mut()).expect("posed");
     gpu.queue.submit([pass]);
@@ -407,13 +402,14 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     let (library_bytes, _) = posing.uploaded_bytes();
     assert!(library_bytes > 0);
     // A clip opened on its own has figures of its own (its channel values, read again) …
-    let focused = harness.state().library.as_ref().unwrap().shown[3];
-    harness.state_mut().library.as_mut().unwrap().focus = Some(focused);
-    harness.state_mut().library.as_mut().unwrap().mark_dirty();
+    let focused = harness.state().library().unwrap().shown[3];
+    harness.state_mut().library_mut().unwrap().focus = Some(focused);
+    harness.state_mut().library_mut().unwrap().mark_dirty();
     harness.run_steps(2);
     assert!(harness.state().posing().on_gpu());
     assert!(
-        harness.state().stage.characters[0].file.values == kinema::motion_file::ChannelValues::Held
+        harness.state().stage().characters[0].file.values
+            == kinema::motion_file::ChannelValues::Held
     );
     gpu.queue
         .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);
@@ -424,10 +420,10 @@ fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     // whole in its tile, goes up again.
     harness.key_press(egui::Key::Backspace);
     harness.run_steps(3);
-    assert!(harness.state().library.as_ref().unwrap().focus.is_none());
+    assert!(harness.state().library().unwrap().focus.is_none());
     // Coming back plays: the same moment as before, to compare.
-    harness.state_mut().clock.playing = false;
-    harness.state_mut().clock.seek_frame(7);
+    harness.state_mut().clock_mut().playing = false;
+    harness.state_mut().clock_mut().seek_frame(7);
     harness.run_steps(2);
     gpu.queue
         .submit([posing.pose(&gpu, harness.state_mut()).expect("posed")]);

@@ -18,25 +18,25 @@ use common::ui::{harness, rendered_harness, viewer};
 fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {
     let mut harness = harness(viewer("cmu_jumping_jacks_animdraw.bvh"));
     harness.run_steps(2);
-    assert!(harness.state().clock.playing, "an opened file plays");
+    assert!(harness.state().clock().playing, "an opened file plays");
     harness.get_by_label("Pause").click();
     harness.run_steps(2);
-    let stopped_at = harness.state().clock.time();
+    let stopped_at = harness.state().clock().time();
     harness.run_steps(5);
-    assert!(!harness.state().clock.playing);
+    assert!(!harness.state().clock().playing);
     assert_eq!(
-        harness.state().clock.time(),
+        harness.state().clock().time(),
         stopped_at,
         "paused, the clock stands still"
     );
     harness.get_by_label("Play").click();
     harness.run_steps(10);
     let state = harness.state();
-    assert!(state.clock.playing, "Play starts the clock");
+    assert!(state.clock().playing, "Play starts the clock");
     assert!(
-        state.clock.time() > stopped_at + 0.1,
+        state.clock().time() > stopped_at + 0.1,
         "time advanced to {}",
-        state.clock.time()
+        state.clock().time()
     );
 }
 
@@ -55,7 +55,7 @@ fn dragging_the_slider_sets_the_frame_and_changes_the_pose() {
     harness.drop_at(target);
     harness.run_steps(2);
     let state = harness.state();
-    let frame = state.clock.frame();
+    let frame = state.clock().frame();
     assert!(
         (50..=75).contains(&frame),
         "dragged to the middle of 125 frames, got frame {frame}"
@@ -78,7 +78,7 @@ fn clicking_a_joint_in_the_tree_selects_it_and_shows_its_channels() {
     harness.run_steps(2);
     harness.get_by_label("LeftHip").click();
     harness.run_steps(2);
-    let joint = harness.state().stage.characters[0]
+    let joint = harness.state().stage().characters[0]
         .file
         .bvh
         .skeleton()
@@ -86,7 +86,7 @@ fn clicking_a_joint_in_the_tree_selects_it_and_shows_its_channels() {
         .iter()
         .position(|j| j.name() == "LeftHip")
         .unwrap();
-    assert_eq!(harness.state().selected, Some((0, joint)));
+    assert_eq!(harness.state().selected(), Some((0, joint)));
     harness.get_by_label("Selected: LeftHip");
     // The channel row in the side panel, and the curve of the same name in the legend.
     assert_eq!(harness.get_all_by_label("Zrotation").count(), 2);
@@ -98,23 +98,23 @@ fn keys_step_play_and_change_speed() {
     harness.run_steps(2);
     harness.key_press(egui::Key::Space);
     harness.run_steps(1);
-    assert!(!harness.state().clock.playing, "Space pauses");
+    assert!(!harness.state().clock().playing, "Space pauses");
     harness.key_press(egui::Key::Home);
     harness.run_steps(1);
     harness.key_press(egui::Key::ArrowRight);
     harness.run_steps(1);
     harness.key_press(egui::Key::ArrowRight);
     harness.run_steps(1);
-    assert_eq!(harness.state().clock.frame(), 2);
+    assert_eq!(harness.state().clock().frame(), 2);
     harness.key_press(egui::Key::CloseBracket);
     harness.run_steps(1);
-    assert_eq!(harness.state().clock.speed(), 1.5);
+    assert_eq!(harness.state().clock().speed(), 1.5);
     harness.key_press(egui::Key::End);
     harness.run_steps(1);
-    assert_eq!(harness.state().clock.frame(), 124);
+    assert_eq!(harness.state().clock().frame(), 124);
     harness.key_press(egui::Key::Space);
     harness.run_steps(3);
-    assert!(harness.state().clock.playing);
+    assert!(harness.state().clock().playing);
     harness.key_press(egui::Key::F1);
     harness.run_steps(1);
     harness.get_by_label("frame the figure (followed when it travels)");
@@ -131,7 +131,7 @@ fn a_gltf_motion_opens_as_a_bvh_does() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.open_paths(vec![glb], || {});
     finish_loading(&mut viewer);
-    let character = &viewer.stage.characters[0];
+    let character = &viewer.stage().characters[0];
     assert_eq!(character.name(), "walk.glb");
     assert_eq!(
         character.evaluator.frame_count(),
@@ -158,7 +158,7 @@ fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
         std::thread::sleep(Duration::from_millis(10));
     }
     assert_eq!(
-        viewer.stage.characters[0].name(),
+        viewer.stage().characters[0].name(),
         "cmu_jumping_jacks_animdraw.bvh",
         "the motion shown stays"
     );
@@ -170,7 +170,7 @@ fn a_bad_file_shows_its_error_and_keeps_the_motion_shown() {
     ));
     harness.get_by_label("Dismiss").click();
     harness.run_steps(2);
-    assert!(harness.state().error.is_none());
+    assert!(harness.state().error().is_none());
 }
 
 #[test]
@@ -186,13 +186,13 @@ fn the_viewer_opens_by_content_and_names_what_it_reads_otherwise() {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.open_paths(vec![named_oddly], || {});
     finish_loading(&mut viewer);
-    assert_eq!(viewer.stage.characters[0].name(), "walk.txt");
+    assert_eq!(viewer.stage().characters[0].name(), "walk.txt");
     // A file of no format Kinema reads: the one message, and the motion shown stays.
     let picture = dir.join("picture.png");
     std::fs::write(&picture, b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR").unwrap();
     viewer.open_paths(vec![picture.clone()], || {});
     finish_loading(&mut viewer);
-    assert_eq!(viewer.stage.characters[0].name(), "walk.txt");
+    assert_eq!(viewer.stage().characters[0].name(), "walk.txt");
     let mut harness = harness(viewer);
     harness.run_steps(2);
     harness.get_by_label_contains(&format!(
@@ -209,7 +209,12 @@ fn clicking_a_joint_in_the_3d_view_selects_it() {
     harness.run_steps(1);
     let state = harness.state();
     // The topmost joint: the head, clear of the others on screen.
-    let joints = state.stage.characters[0].file.bvh.skeleton().joints().len();
+    let joints = state.stage().characters[0]
+        .file
+        .bvh
+        .skeleton()
+        .joints()
+        .len();
     let positions = &state.pose_positions(0)[..joints];
     let head = (0..joints)
         .max_by(|&a, &b| positions[a].y.total_cmp(&positions[b].y))
@@ -222,7 +227,7 @@ fn clicking_a_joint_in_the_3d_view_selects_it() {
     harness.drop_at(at);
     harness.run_steps(2);
     assert_eq!(
-        harness.state().selected,
+        harness.state().selected(),
         Some((0, head)),
         "the clicked joint is selected"
     );
@@ -232,11 +237,11 @@ fn clicking_a_joint_in_the_3d_view_selects_it() {
 /// `figure` false, its bones and joints hidden.
 pub fn panels_at_frame_40(figure: bool) -> egui_kittest::Harness<'static, Viewer> {
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    viewer.clock.playing = false;
-    viewer.clock.seek_frame(40);
-    viewer.selected = Some((0, 0));
-    viewer.view.bones = figure;
-    viewer.view.joints = figure;
+    viewer.clock_mut().playing = false;
+    viewer.clock_mut().seek_frame(40);
+    viewer.select(Some((0, 0)));
+    viewer.toggles_mut().bones = figure;
+    viewer.toggles_mut().joints = figure;
     let mut harness = rendered_harness(viewer, egui::vec2(1100.0, 700.0));
     harness.run_steps(3);
     harness
@@ -264,12 +269,12 @@ fn files_opened_together_stand_side_by_side_on_one_timeline() {
     let second = common::require_file!("corpus/cmu_01_01_fairmotion.bvh");
     viewer.open_paths(vec![first.clone(), second], || {});
     finish_loading(&mut viewer);
-    assert_eq!(viewer.stage.characters.len(), 2);
+    assert_eq!(viewer.stage().characters.len(), 2);
     assert_eq!(
         viewer.title(),
         format!("{} (+1) — Kinema", common::file_name(&first))
     );
-    let characters = &viewer.stage.characters;
+    let characters = &viewer.stage().characters;
     assert_ne!(
         characters[0].colors.bone, characters[1].colors.bone,
         "each skeleton has its own colour"
@@ -281,7 +286,7 @@ fn files_opened_together_stand_side_by_side_on_one_timeline() {
         "the second stands to the right of the first"
     );
     // One timeline, as long as the longer clip (CMU 01_01: 2752 frames at 120 fps).
-    assert_eq!(viewer.clock.frame_count(), 2752);
+    assert_eq!(viewer.clock().frame_count(), 2752);
 }
 
 #[test]
@@ -297,8 +302,8 @@ fn reloading_a_changed_file_keeps_the_current_time() {
     let mut viewer = Viewer::new(Vec::new(), 1);
     viewer.open_paths(vec![path.clone()], || {});
     finish_loading(&mut viewer);
-    viewer.clock.playing = false;
-    viewer.clock.seek(2.5);
+    viewer.clock_mut().playing = false;
+    viewer.clock_mut().seek(2.5);
     // The file changes on disk (the window's watcher then opens the same paths again).
     std::fs::copy(
         common::require_file!("corpus/cmu_12_01_walk_crlf.bvh"),
@@ -308,9 +313,9 @@ fn reloading_a_changed_file_keeps_the_current_time() {
     viewer.open_paths(vec![path], || {});
     finish_loading(&mut viewer);
     assert!(
-        (viewer.clock.time() - 2.5).abs() < 1e-9,
+        (viewer.clock().time() - 2.5).abs() < 1e-9,
         "time kept: {}",
-        viewer.clock.time()
+        viewer.clock().time()
     );
 }
 
@@ -318,16 +323,19 @@ fn reloading_a_changed_file_keeps_the_current_time() {
 fn the_translation_toggle_switches_auto_replace_and_add() {
     use kinema::pose::TranslationMode;
     let mut viewer = viewer("synthetic_add_deltas.bvh");
-    viewer.clock.playing = false;
+    viewer.clock_mut().playing = false;
     let mut harness = harness(viewer);
     harness.run_steps(2);
-    assert_eq!(harness.state().view.translation, TranslationMode::Auto);
+    assert_eq!(harness.state().toggles().translation, TranslationMode::Auto);
     harness.get_by_label("replace 1, add 7");
     let auto = harness.state().pose_positions(0).to_vec();
 
     harness.get_by_label("Replace").click();
     harness.run_steps(2);
-    assert_eq!(harness.state().view.translation, TranslationMode::Replace);
+    assert_eq!(
+        harness.state().toggles().translation,
+        TranslationMode::Replace
+    );
     harness.get_by_label("replace OFFSET (8)");
     let replaced = harness.state().pose_positions(0).to_vec();
     assert_ne!(auto, replaced, "replacing the deltas moves the joints");
@@ -356,9 +364,12 @@ fn settings_round_trip_through_the_viewer_and_recent_files_reopen_from_the_menu(
     settings.add_recent(&walk);
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     viewer.apply_settings(&settings);
-    assert!(!viewer.view.grid && viewer.view.names);
-    assert_eq!(viewer.view.translation, TranslationMode::Add);
-    assert_eq!((viewer.clock.speed(), viewer.clock.looping), (2.0, false));
+    assert!(!viewer.toggles().grid && viewer.toggles().names);
+    assert_eq!(viewer.toggles().translation, TranslationMode::Add);
+    assert_eq!(
+        (viewer.clock().speed(), viewer.clock().looping),
+        (2.0, false)
+    );
     let mut stored = Settings::default();
     viewer.store_settings(&mut stored);
     stored.recent = settings.recent.clone();
@@ -407,8 +418,8 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
     let mut viewer = Viewer::new(Vec::new(), 1);
     viewer.open_paths(vec![path.clone()], || {});
     finish_loading(&mut viewer);
-    viewer.clock.playing = false;
-    viewer.clock.seek_frame(12);
+    viewer.clock_mut().playing = false;
+    viewer.clock_mut().seek_frame(12);
     // F12 asks for one (the window then takes it).
     let mut harness = harness(viewer);
     harness.run_steps(1);
@@ -422,9 +433,14 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
-    let saved =
-        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, PosedFigures::Cpu, (200, 150))
-            .unwrap();
+    let saved = kinema::viewer::views::screenshot::take(
+        &gpu,
+        &renderer,
+        viewer,
+        PosedFigures::Cpu,
+        (200, 150),
+    )
+    .unwrap();
     assert_eq!(saved, dir.join("walk_frame00012.png"));
     let image = common::golden::load_png(&saved).unwrap();
     assert_eq!((image.width, image.height), (200, 150));
@@ -436,9 +452,14 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
         .count();
     assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
     // A second one does not overwrite the first.
-    let second =
-        kinema::viewer::screenshot::take(&gpu, &renderer, viewer, PosedFigures::Cpu, (200, 150))
-            .unwrap();
+    let second = kinema::viewer::views::screenshot::take(
+        &gpu,
+        &renderer,
+        viewer,
+        PosedFigures::Cpu,
+        (200, 150),
+    )
+    .unwrap();
     assert_eq!(second, dir.join("walk_frame00012-2.png"));
 }
 
@@ -446,7 +467,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     use kinema::stage::{BoneStyle, Theme};
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    viewer.clock.playing = false;
+    viewer.clock_mut().playing = false;
     let mut harness = harness(viewer);
     harness.run_steps(2);
     let look = harness.state().stage_options().look;
@@ -458,7 +479,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
         (look.bones, look.theme),
         (BoneStyle::Octahedron, Theme::Dark)
     );
-    let joints = harness.state().figures.joint_instance_count();
+    let joints = harness.state().figures().joint_instance_count();
 
     for item in ["Shadows", "Capsules", "Light theme"] {
         harness.get_by_label("Look").click();
@@ -471,7 +492,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     assert!(!look.shadows);
     assert_eq!((look.bones, look.theme), (BoneStyle::Capsule, Theme::Light));
     // Capsules close each bone with a sphere at both ends, in the joints' draw.
-    assert!(viewer.figures.joint_instance_count() > joints);
+    assert!(viewer.figures().joint_instance_count() > joints);
     let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert!(draw.shadow_map.is_none());
     assert_eq!(draw.background.truncate(), Theme::Light.background());
@@ -486,17 +507,17 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
     let (draw, _) = viewer.pane_draw_data(0, PosedFigures::Cpu, 1.0);
     assert_eq!(draw.bodies.len(), 1);
     assert!(draw.bodies[0].mesh.vertex_count() > 1000);
-    assert_eq!(viewer.figures.bone_instance_count(), 0);
+    assert_eq!(viewer.figures().bone_instance_count(), 0);
 }
 
 #[test]
 fn export_runs_in_the_background_and_cancel_leaves_nothing() {
-    use kinema::viewer::export_dialog::{ExportSettings, FormatChoice};
+    use kinema::viewer::panels::export_dialog::{ExportSettings, FormatChoice};
     let dir = kinema_testkit::fresh_dir(
         std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export_ui"),
     );
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
-    viewer.clock.playing = false;
+    viewer.clock_mut().playing = false;
     let mut harness = harness(viewer);
     harness.run_steps(2);
     let gif = dir.join("jacks.gif");
@@ -507,7 +528,7 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     assert!(
         notice.starts_with("Exported"),
         "{notice} / {:?}",
-        harness.state().error
+        harness.state().error()
     );
     let decoder = gif::DecodeOptions::new()
         .read_info(std::fs::File::open(&gif).unwrap())
@@ -518,7 +539,7 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     let cancelled = dir.join("cancelled.gif");
     harness.get_by_label("Export…").click();
     harness.run_steps(1);
-    harness.state_mut().export_settings = ExportSettings {
+    *harness.state_mut().export_settings_mut() = ExportSettings {
         format: FormatChoice::Gif,
         range: None,
         fps: Some(30.0),
@@ -530,15 +551,15 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
     harness.get_by_label("Start export").click();
     harness.run_steps(1);
     assert!(
-        harness.state().export.is_some(),
+        harness.state().exporting(),
         "the long export runs: {:?} / {:?}",
-        harness.state().error,
-        harness.state().notice
+        harness.state().error(),
+        harness.state().notice()
     );
     harness.run_steps(2);
     harness.get_by_label("Cancel").click();
     let deadline = Instant::now() + Duration::from_secs(120);
-    while harness.state().export.is_some() {
+    while harness.state().exporting() {
         assert!(
             Instant::now() < deadline,
             "the cancelled export never stopped"
@@ -547,7 +568,7 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         std::thread::sleep(Duration::from_millis(50));
     }
     assert!(!cancelled.exists());
-    let notice = harness.state().notice.clone().unwrap_or_default();
+    let notice = harness.state().notice().clone().unwrap_or_default();
     assert!(notice.contains("cancelled"), "{notice}");
     assert_eq!(
         std::fs::read_dir(&dir).unwrap().count(),
@@ -559,7 +580,7 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
 #[test]
 fn on_a_software_adapter_the_first_frames_are_quick_then_the_view_has_its_msaa() {
     use kinema::render::{AdapterPreference, Gpu};
-    use kinema::viewer::scene_view::SceneView;
+    use kinema::viewer::views::scene_view::SceneView;
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     assert_eq!(
         gpu.adapter.get_info().device_type,

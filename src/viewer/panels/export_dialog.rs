@@ -11,7 +11,7 @@ use std::sync::mpsc;
 use crate::export::{self, CameraSettings, ExportError, Exported, Format, Job, TimeRange};
 use crate::stage::{Character, Stage};
 
-use super::Viewer;
+use crate::viewer::Viewer;
 
 /// What the dialog's controls hold.
 #[derive(Clone, Debug, PartialEq)]
@@ -131,7 +131,7 @@ pub fn default_path(viewer: &Viewer, format: FormatChoice) -> PathBuf {
 /// shown, each where it stands (side by side, or in the library's cells) and posed from the
 /// same data (a library tile's file holds no channel values: `Character::duplicate`).
 pub fn export_stage(viewer: &Viewer) -> Result<Stage, String> {
-    let shown = &viewer.stage.characters;
+    let shown = &viewer.documents.stage.characters;
     if shown.is_empty() {
         return Err("nothing to export: no motion is open".into());
     }
@@ -185,7 +185,7 @@ pub fn job(viewer: &Viewer, settings: &ExportSettings) -> Result<Job, String> {
     let (start, end) = settings.range.unwrap_or((0.0, stage.duration()));
     // The last frame is included: the range ends just after it.
     let range = TimeRange::new(start, end + 1e-6).map_err(|e| e.to_string())?;
-    let frame_time = viewer.clock.frame_time();
+    let frame_time = viewer.playback.clock.frame_time();
     let format = settings.format.format();
     let fps = settings
         .fps
@@ -193,27 +193,27 @@ pub fn job(viewer: &Viewer, settings: &ExportSettings) -> Result<Job, String> {
     let camera = match settings.camera {
         // The view as it is, following the root where the view follows it now.
         CameraChoice::CurrentView => CameraSettings {
-            yaw_degrees: viewer.camera.yaw.to_degrees(),
-            pitch_degrees: viewer.camera.pitch.to_degrees(),
-            orthographic: viewer.camera.orthographic,
-            distance: Some(viewer.camera.distance),
-            target: (!viewer.follows_root()).then_some(viewer.camera.target),
+            yaw_degrees: viewer.views.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.views.camera.pitch.to_degrees(),
+            orthographic: viewer.views.camera.orthographic,
+            distance: Some(viewer.views.camera.distance),
+            target: (!viewer.follows_root()).then_some(viewer.views.camera.target),
             follow_smoothing: viewer
                 .follows_root()
                 .then_some(crate::export::AUTOMATIC_FOLLOW_SMOOTHING),
             ..CameraSettings::default()
         },
         CameraChoice::Turntable => CameraSettings {
-            yaw_degrees: viewer.camera.yaw.to_degrees(),
-            pitch_degrees: viewer.camera.pitch.to_degrees(),
-            orthographic: viewer.camera.orthographic,
+            yaw_degrees: viewer.views.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.views.camera.pitch.to_degrees(),
+            orthographic: viewer.views.camera.orthographic,
             turntable_degrees_per_second: Some(settings.turntable_degrees_per_second),
             ..CameraSettings::default()
         },
         CameraChoice::Follow => CameraSettings {
-            yaw_degrees: viewer.camera.yaw.to_degrees(),
-            pitch_degrees: viewer.camera.pitch.to_degrees(),
-            orthographic: viewer.camera.orthographic,
+            yaw_degrees: viewer.views.camera.yaw.to_degrees(),
+            pitch_degrees: viewer.views.camera.pitch.to_degrees(),
+            orthographic: viewer.views.camera.orthographic,
             follow_smoothing: Some(0.5),
             ..CameraSettings::default()
         },
@@ -246,16 +246,16 @@ fn sound_row(ui: &mut egui::Ui, settings: &mut ExportSettings, track: &crate::so
 /// The sound an export of `settings` carries: the motion's, with its offset, in a video.
 fn sound_clip(viewer: &Viewer, settings: &ExportSettings) -> Option<export::SoundClip> {
     let wanted = settings.with_sound && settings.format != FormatChoice::Gif;
-    let sound = viewer.sound.track.clone().filter(|_| wanted)?;
+    let sound = viewer.playback.sound.track.clone().filter(|_| wanted)?;
     Some(export::SoundClip {
         sound,
-        offset: viewer.sound.offset_ms / 1000.0,
+        offset: viewer.playback.sound.offset_ms / 1000.0,
     })
 }
 
 /// The Export window: its controls while idle, progress and Cancel while running.
 pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
-    if !viewer.export_open && viewer.export.is_none() {
+    if !viewer.panels.export_open && viewer.panels.export.is_none() {
         return;
     }
     let mut open = true;
@@ -264,7 +264,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
         .resizable(false)
         .collapsible(false)
         .show(ctx, |ui| {
-            if let Some(running) = &viewer.export {
+            if let Some(running) = &viewer.panels.export {
                 let (done, total) = running.progress();
                 ui.label(format!("Exporting {}", running.path.display()));
                 let fraction = if total == 0 {
@@ -281,21 +281,21 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
             controls(ui, viewer);
         });
     if !open {
-        viewer.export_open = false;
-        if let Some(running) = &viewer.export {
+        viewer.panels.export_open = false;
+        if let Some(running) = &viewer.panels.export {
             running.cancel();
         }
     }
 }
 
 fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let duration = viewer.stage.duration();
-    let hint = default_path(viewer, viewer.export_settings.format)
+    let duration = viewer.documents.stage.duration();
+    let hint = default_path(viewer, viewer.panels.export_settings.format)
         .display()
         .to_string();
-    let loop_range = viewer.clock.range();
-    let sound = viewer.sound.track.clone();
-    let settings = &mut viewer.export_settings;
+    let loop_range = viewer.playback.clock.range();
+    let sound = viewer.playback.sound.track.clone();
+    let settings = &mut viewer.panels.export_settings;
     egui::Grid::new("export settings")
         .num_columns(2)
         .show(ui, |ui| {
@@ -404,9 +404,9 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
             ui.end_row();
         });
     if ui.button("Start export").clicked() {
-        match start(viewer, &viewer.export_settings.clone()) {
-            Ok(running) => viewer.export = Some(running),
-            Err(error) => viewer.error = Some(format!("export: {error}")),
+        match start(viewer, &viewer.panels.export_settings.clone()) {
+            Ok(running) => viewer.panels.export = Some(running),
+            Err(error) => viewer.panels.error = Some(format!("export: {error}")),
         }
     }
 }
@@ -414,7 +414,7 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// Takes a finished export's result into the viewer's notice or error. Returns whether an
 /// export is still running (the window keeps redrawing for its progress).
 pub fn poll(viewer: &mut Viewer) -> bool {
-    let Some(running) = &viewer.export else {
+    let Some(running) = &viewer.panels.export else {
         return false;
     };
     let Some(result) = running.poll() else {
@@ -422,18 +422,18 @@ pub fn poll(viewer: &mut Viewer) -> bool {
     };
     match result {
         Ok(exported) => {
-            viewer.notice = Some(format!(
+            viewer.panels.notice = Some(format!(
                 "Exported {} ({} frames)",
                 exported.path.display(),
                 exported.frames
             ));
-            viewer.export_open = false;
+            viewer.panels.export_open = false;
         }
         Err(ExportError::Cancelled) => {
-            viewer.notice = Some("Export cancelled; nothing written.".into())
+            viewer.panels.notice = Some("Export cancelled; nothing written.".into())
         }
-        Err(error) => viewer.error = Some(format!("export: {error}")),
+        Err(error) => viewer.panels.error = Some(format!("export: {error}")),
     }
-    viewer.export = None;
+    viewer.panels.export = None;
     false
 }

@@ -17,8 +17,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::ViewToggles;
+pub mod toggles;
+
 use crate::playback::{MAX_SPEED, MIN_SPEED};
+pub use toggles::ViewToggles;
 
 /// How many recent files the Recent menu keeps.
 pub const MAX_RECENT: usize = 10;
@@ -145,64 +147,50 @@ impl Settings {
         self.recent.truncate(MAX_RECENT);
         self.sound_offsets
             .retain(|(_, ms)| ms.abs() <= crate::sound::MAX_OFFSET_MS);
-        self.sound_offsets.truncate(super::sound::MAX_OFFSETS);
+        self.sound_offsets
+            .truncate(crate::viewer::playback::sound::MAX_OFFSETS);
         self.view.overlays = self.view.overlays.sanitized();
         self
     }
 }
 
-impl super::Viewer {
+impl crate::viewer::Viewer {
     /// Takes the remembered view toggles, speed, loop and recent files.
     pub fn apply_settings(&mut self, settings: &Settings) {
-        let session = self.view;
-        self.view = ViewToggles {
+        let session = self.toggles;
+        self.toggles = ViewToggles {
             overlays: settings.view.overlays.sanitized(),
             match_sizes: session.match_sizes,
             up: session.up,
             ..settings.view
         };
         self.set_translation_mode(settings.view.translation);
-        self.clock.set_speed(settings.speed);
-        self.clock.looping = settings.looping;
-        self.curves.open = settings.curves;
-        self.curves.show_world = settings.curve_world;
-        self.curves.show_speed = settings.curve_speed;
-        self.recent = settings.recent_existing().map(Into::into).collect();
-        self.sound.muted = settings.muted;
-        self.sound.offsets.clone_from(&settings.sound_offsets);
+        self.playback.clock.set_speed(settings.speed);
+        self.playback.clock.looping = settings.looping;
+        self.panels.curves.open = settings.curves;
+        self.panels.curves.show_world = settings.curve_world;
+        self.panels.curves.show_speed = settings.curve_speed;
+        self.documents.recent = settings.recent_existing().map(Into::into).collect();
+        self.playback.sound.muted = settings.muted;
+        self.playback
+            .sound
+            .offsets
+            .clone_from(&settings.sound_offsets);
     }
 
     /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
     /// there as files are opened).
     pub fn store_settings(&self, settings: &mut Settings) {
-        settings.view = self.view;
-        settings.speed = self.clock.speed();
-        settings.looping = self.clock.looping;
-        settings.curves = self.curves.open;
-        settings.curve_world = self.curves.show_world;
-        settings.curve_speed = self.curves.show_speed;
-        settings.muted = self.sound.muted;
-        settings.sound_offsets.clone_from(&self.sound.offsets);
-    }
-}
-
-/// `ViewToggles::translation` as its name (`TranslationMode::name`); a name this version does
-/// not know reads as `Auto`.
-pub(super) mod translation_name {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    use crate::pose::TranslationMode;
-
-    pub fn serialize<S: Serializer>(mode: &TranslationMode, out: S) -> Result<S::Ok, S::Error> {
-        out.serialize_str(mode.name())
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(input: D) -> Result<TranslationMode, D::Error> {
-        let name = String::deserialize(input)?;
-        Ok(TranslationMode::ALL
-            .into_iter()
-            .find(|mode| mode.name() == name)
-            .unwrap_or_default())
+        settings.view = self.toggles;
+        settings.speed = self.playback.clock.speed();
+        settings.looping = self.playback.clock.looping;
+        settings.curves = self.panels.curves.open;
+        settings.curve_world = self.panels.curves.show_world;
+        settings.curve_speed = self.panels.curves.show_speed;
+        settings.muted = self.playback.sound.muted;
+        settings
+            .sound_offsets
+            .clone_from(&self.playback.sound.offsets);
     }
 }
 
@@ -232,10 +220,15 @@ pub fn load(path: &Path) -> Loaded {
     };
     // `from_slice` checks UTF-8 itself, so a binary file is just another broken one.
     match serde_json::from_slice::<Settings>(&bytes) {
-        Ok(settings) => Loaded {
-            settings: settings.sanitized(),
-            notice: None,
-        },
+        Ok(mut settings) => {
+            if let Ok(before) = serde_json::from_slice::<toggles::LookBefore>(&bytes) {
+                before.apply(&mut settings.view);
+            }
+            Loaded {
+                settings: settings.sanitized(),
+                notice: None,
+            }
+        }
         Err(error) => broken(path, &error.to_string()),
     }
 }
@@ -265,7 +258,8 @@ fn broken(path: &Path, reason: &str) -> Loaded {
 mod tests {
     use super::*;
     use crate::pose::TranslationMode;
-    use crate::viewer::overlays_menu::Overlays;
+    use crate::stage::{BoneStyle, Theme};
+    use crate::viewer::panels::overlays_menu::Overlays;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// A fresh directory under the system temp dir, removed on drop.
@@ -300,7 +294,11 @@ mod tests {
         let v = s.view;
         assert!(v.bones && v.joints && v.grid && s.looping);
         assert!(!v.names && v.follow_override.is_none() && !v.stats);
-        assert!(v.shadows && !v.capsules && !v.body && !v.light_theme && !v.fk_on_gpu);
+        assert!(v.shadows && !v.fk_on_gpu);
+        assert_eq!(
+            (v.bone_style, v.theme),
+            (BoneStyle::Octahedron, Theme::Dark)
+        );
         assert_eq!(v.translation, TranslationMode::Auto);
         assert_eq!(s.speed, 1.0);
         assert!(s.curves && s.curve_world && !s.curve_speed);
@@ -321,9 +319,8 @@ mod tests {
                 follow_override: Some(true),
                 stats: true,
                 shadows: false,
-                capsules: true,
-                body: true,
-                light_theme: true,
+                bone_style: BoneStyle::Capsule,
+                theme: Theme::Light,
                 fk_on_gpu: true,
                 overlays: Overlays {
                     onion: true,
@@ -594,5 +591,40 @@ mod tests {
         assert_eq!(loaded.notice, None);
         assert!(!loaded.settings.view.grid);
         assert_eq!(loaded.settings.view.follow_override, None);
+    }
+
+    #[test]
+    fn the_look_of_files_before_bone_style_and_theme_carries_over() {
+        let dir = TempDir::new();
+        let path = dir.file();
+        fs::create_dir_all(path.parent().unwrap()).unwrap();
+        for (json, look) in [
+            (r#"{"capsules": true}"#, (BoneStyle::Capsule, Theme::Dark)),
+            (
+                r#"{"capsules": true, "body": true, "light_theme": true}"#,
+                (BoneStyle::Body, Theme::Light),
+            ),
+            (
+                r#"{"capsules": false}"#,
+                (BoneStyle::Octahedron, Theme::Dark),
+            ),
+            (
+                r#"{"bone_style": "capsule", "theme": "light"}"#,
+                (BoneStyle::Capsule, Theme::Light),
+            ),
+            (
+                r#"{"bone_style": "voxels", "theme": "sepia"}"#,
+                (BoneStyle::Octahedron, Theme::Dark),
+            ),
+        ] {
+            fs::write(&path, json).unwrap();
+            let loaded = load(&path);
+            assert_eq!(loaded.notice, None, "{json}");
+            let view = loaded.settings.view;
+            assert_eq!((view.bone_style, view.theme), look, "{json}");
+        }
+        let saved = serde_json::to_string(&Settings::default()).unwrap();
+        assert!(saved.contains(r#""bone_style":"octahedron""#), "{saved}");
+        assert!(!saved.contains("capsules"), "{saved}");
     }
 }

@@ -10,11 +10,11 @@ use std::path::PathBuf;
 use egui::text::{LayoutJob, TextFormat, TextWrapping};
 use egui::{Color32, RichText};
 
-use super::{Framing, Shown, Viewer};
 use crate::library::grid::{Cell, arrange};
 use crate::library::{LibraryLoader, ScanError, find_bvh_files};
 use crate::motion_file::ChannelValues;
 use crate::stage::{Character, Stage};
+use crate::viewer::{Framing, Shown, Viewer};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SortKey {
@@ -184,7 +184,7 @@ impl Library {
 /// Takes in files that finished loading and lays the tiles out when needed. Returns whether
 /// files are still loading.
 pub fn update(viewer: &mut Viewer) -> bool {
-    let Some(library) = &mut viewer.library else {
+    let Some(library) = &mut viewer.documents.library else {
         return false;
     };
     if let Some(loader) = &mut library.loader {
@@ -209,10 +209,10 @@ pub fn update(viewer: &mut Viewer) -> bool {
 /// stage, each in its cell (or alone, focused), at one size (each in metres where its units
 /// are guessed: a library mixes them).
 fn lay_out(viewer: &mut Viewer) {
-    let Some(library) = &mut viewer.library else {
+    let Some(library) = &mut viewer.documents.library else {
         return;
     };
-    let characters = std::mem::take(&mut viewer.stage.characters);
+    let characters = std::mem::take(&mut viewer.documents.stage.characters);
     for (character, &index) in characters.into_iter().zip(&library.shown) {
         // `usize::MAX`: a tile reloaded from disk meanwhile; its old character goes.
         if let Some(entry) = library.entries.get_mut(index) {
@@ -271,42 +271,42 @@ fn lay_out(viewer: &mut Viewer) {
         stage.match_sizes(true);
     }
     library.shown = shown;
-    let was_empty = viewer.stage.characters.is_empty();
-    viewer.stage = stage;
-    viewer.figures.clear();
+    let was_empty = viewer.documents.stage.characters.is_empty();
+    viewer.documents.stage = stage;
+    viewer.views.figures.clear();
     let (frames, frame_time) = viewer.longest_clip();
-    viewer.clock.retime(frames, frame_time);
-    viewer.selected = None;
-    viewer.curves.invalidate();
-    viewer.glitches.invalidate();
-    viewer.compare.invalidate();
+    viewer.playback.clock.retime(frames, frame_time);
+    viewer.documents.selected = None;
+    viewer.panels.curves.invalidate();
+    viewer.panels.glitches.invalidate();
+    viewer.panels.compare.invalidate();
     if was_empty || matches!(viewer.shown(), Shown::LibraryTile(_)) {
-        viewer.framing = Some(Framing::Figure);
+        viewer.views.framing = Some(Framing::Figure);
     }
 }
 
 /// Opens entry `index` on its own (a tile was clicked), or comes back to the grid (`None`).
 pub fn focus(viewer: &mut Viewer, index: Option<usize>) {
-    if let Some(library) = &mut viewer.library {
+    if let Some(library) = &mut viewer.documents.library {
         library.focus = index;
         library.dirty = true;
     }
     // Fixes made to a clip opened on its own belong to it: back in the grid they are gone
     // (the tile is read again from its file), and so is their history.
-    viewer.edits.clear();
+    viewer.documents.edits.clear();
     if index.is_some() {
         // A clip on its own is seen as any file is: the grid's front view was for rows.
-        viewer.camera = crate::camera::OrbitCamera::default();
+        viewer.views.camera = crate::camera::OrbitCamera::default();
     }
     update(viewer);
-    viewer.framing = Some(Framing::Figure);
-    viewer.clock.playing = true;
+    viewer.views.framing = Some(Framing::Figure);
+    viewer.playback.clock.playing = true;
 }
 
 /// The bar above the 3D view: counts, loading progress, filter, sort, the way back.
 pub fn bar(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let mut back = false;
-    let Some(library) = &mut viewer.library else {
+    let Some(library) = &mut viewer.documents.library else {
         return;
     };
     ui.horizontal_wrapped(|ui| {
@@ -367,14 +367,14 @@ pub fn bar(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// Every tile's name under its figure, cut to its cell's width, and each failed file's cell
 /// filled with its name and error.
 pub fn labels(ui: &egui::Ui, viewer: &Viewer, rect: egui::Rect) {
-    let Some(library) = &viewer.library else {
+    let Some(library) = &viewer.documents.library else {
         return;
     };
     if library.focus.is_some() {
         return;
     }
     let painter = ui.painter_at(rect);
-    let floor = viewer.stage.floor_height();
+    let floor = viewer.documents.stage.floor_height();
     for (cell, &entry) in library.tile_cells.iter().zip(&library.shown) {
         let Some((at, width)) = name_place(viewer, cell, floor) else {
             continue;
@@ -465,7 +465,7 @@ fn cell_on_screen(viewer: &Viewer, cell: &Cell, floor: f32) -> Option<egui::Rect
 
 /// The hover card of entry `entry`: its name, folder and what it holds.
 pub fn details(ui: &mut egui::Ui, viewer: &Viewer, index: usize) {
-    let Some(library) = &viewer.library else {
+    let Some(library) = &viewer.documents.library else {
         return;
     };
     let entry = &library.entries[index];
@@ -481,7 +481,7 @@ pub fn details(ui: &mut egui::Ui, viewer: &Viewer, index: usize) {
         .shown
         .iter()
         .position(|&e| e == index)
-        .and_then(|place| viewer.stage.characters.get(place));
+        .and_then(|place| viewer.documents.stage.characters.get(place));
     if let Some(character) = shown {
         let evaluator = &character.evaluator;
         ui.label(format!(
@@ -502,7 +502,7 @@ pub fn details(ui: &mut egui::Ui, viewer: &Viewer, index: usize) {
 
 /// Whether entry `index` can be opened on its own: it loaded.
 pub fn opens(viewer: &Viewer, index: usize) -> bool {
-    viewer.library.as_ref().is_some_and(|library| {
+    viewer.documents.library.as_ref().is_some_and(|library| {
         library
             .entries
             .get(index)
@@ -514,20 +514,22 @@ pub fn opens(viewer: &Viewer, index: usize) -> bool {
 /// for positive, in a view `view_height` points high.
 pub fn scroll(viewer: &mut Viewer, pixels: f32, view_height: f32) {
     let per_unit = viewer
+        .views
         .camera
         .pixels_per_unit_at_target(view_height)
         .max(1e-6);
     let row_on_screen = crate::library::grid::CELL_DEPTH
         * crate::library::grid::VIEW_PITCH_DEGREES.to_radians().sin();
-    crate::library::grid::scroll(&mut viewer.camera, pixels / per_unit / row_on_screen);
+    crate::library::grid::scroll(&mut viewer.views.camera, pixels / per_unit / row_on_screen);
     // No further than the first and the last row.
     let cells = viewer
+        .documents
         .library
         .as_ref()
         .map(Library::cells)
         .unwrap_or_default();
     if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
-        let target = &mut viewer.camera.target;
+        let target = &mut viewer.views.camera.target;
         target.z = target
             .z
             .clamp(first.stand().y, last.stand().y.max(first.stand().y));
@@ -552,8 +554,8 @@ fn first_line(error: &str) -> String {
 
 /// The tile (or failed file) whose cell is under `pointer` on screen.
 pub fn tile_at(viewer: &Viewer, pointer: egui::Pos2) -> Option<usize> {
-    let library = viewer.library.as_ref()?;
-    let floor = viewer.stage.floor_height();
+    let library = viewer.documents.library.as_ref()?;
+    let floor = viewer.documents.stage.floor_height();
     let tiles = library.tile_cells.iter().zip(library.shown.iter().copied());
     let failed = library
         .error_cells
@@ -570,7 +572,7 @@ pub fn tile_at(viewer: &Viewer, pointer: egui::Pos2) -> Option<usize> {
 
 /// Loads again the library's files among `changed` (a file edited on disk), each in its tile.
 pub fn reload(viewer: &mut Viewer, changed: &[PathBuf]) {
-    let Some(library) = &mut viewer.library else {
+    let Some(library) = &mut viewer.documents.library else {
         return;
     };
     // The watcher may name a file by another path (a link, `..`); only a file of the same

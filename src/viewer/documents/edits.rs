@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use kinema_bvh::Bvh;
 
-use super::Viewer;
 use crate::analysis::lint::Finding;
 use crate::motion_file::MotionFile;
 use crate::stage::{Character, UpChoice};
+use crate::viewer::Viewer;
 
 /// One edit of one file's motion: what it was and what it became.
 #[derive(Clone, Debug)]
@@ -77,19 +77,19 @@ impl Viewer {
     /// Fixes `findings` of character `index` (`edit::fix_findings`) as one edit; a notice
     /// says what changed, or why nothing did.
     pub fn fix_findings(&mut self, index: usize, findings: &[Finding]) {
-        let Some(character) = self.stage.characters.get(index) else {
+        let Some(character) = self.documents.stage.characters.get(index) else {
             return;
         };
         let before = character.file.bvh.clone();
         let fixed = match crate::edit::fix_findings(&before, findings) {
             Ok(fixed) => fixed,
             Err(error) => {
-                self.error = Some(format!("{}: cannot fix: {error}", character.name()));
+                self.panels.error = Some(format!("{}: cannot fix: {error}", character.name()));
                 return;
             }
         };
         if fixed.changes.is_empty() {
-            self.notice = Some(nothing_to_fix(findings));
+            self.panels.notice = Some(nothing_to_fix(findings));
             return;
         }
         let frames: Vec<String> = fixed
@@ -116,11 +116,11 @@ impl Viewer {
             },
             frames.join(", ")
         );
-        self.notice = Some(format!(
+        self.panels.notice = Some(format!(
             "{}: {summary}. Ctrl+Z undoes it.",
             character.name()
         ));
-        self.edits.undone.clear();
+        self.documents.edits.undone.clear();
         let edit = Edit {
             character: index,
             before,
@@ -129,17 +129,18 @@ impl Viewer {
             frames: fixed.changes.iter().map(|c| c.frames.clone()).collect(),
         };
         self.show_edited(&edit, fixed.bvh);
-        self.edits.done.push(edit);
+        self.documents.edits.done.push(edit);
     }
 
     /// Character `edit.character` shows `bvh`, and the motion it replaces (the one shown
     /// until now, `edit.before`) shows as a ghost where the new figure stands, over the frames
     /// the edit changed. The ghost is the figure that was shown, not one built again.
     fn show_edited(&mut self, edit: &Edit, bvh: Bvh) {
-        let before = (self.stage.characters.get(edit.character)).map(Character::duplicate);
+        let before =
+            (self.documents.stage.characters.get(edit.character)).map(Character::duplicate);
         self.show_motion(edit.character, bvh);
         let (Some(mut character), Some(shown)) =
-            (before, self.stage.characters.get(edit.character))
+            (before, self.documents.stage.characters.get(edit.character))
         else {
             return;
         };
@@ -147,7 +148,7 @@ impl Viewer {
         character.placement = shown.placement;
         character.time_offset = shown.time_offset;
         character.joint_colors = None;
-        self.stage.before_fix = Some(crate::stage::BeforeFix {
+        self.documents.stage.before_fix = Some(crate::stage::BeforeFix {
             index: edit.character,
             character,
             frames: edit.frames.clone(),
@@ -156,32 +157,32 @@ impl Viewer {
 
     /// Takes back the last edit.
     pub fn undo(&mut self) {
-        if let Some(edit) = self.edits.done.pop() {
+        if let Some(edit) = self.documents.edits.done.pop() {
             // The ghost goes with the edit (the stage shown again has none); redo brings both.
             self.show_motion(edit.character, edit.before.clone());
-            self.notice = Some(format!("Undone: {}", edit.summary));
-            self.edits.undone.push(edit);
+            self.panels.notice = Some(format!("Undone: {}", edit.summary));
+            self.documents.edits.undone.push(edit);
         }
     }
 
     /// Makes the last undone edit again.
     pub fn redo(&mut self) {
-        if let Some(edit) = self.edits.undone.pop() {
+        if let Some(edit) = self.documents.edits.undone.pop() {
             self.show_edited(&edit, edit.after.clone());
-            self.notice = Some(format!("Redone: {}", edit.summary));
-            self.edits.done.push(edit);
+            self.panels.notice = Some(format!("Redone: {}", edit.summary));
+            self.documents.edits.done.push(edit);
         }
     }
 
     /// Shows the files again, the `index`th as `change` makes it (its file and up axis
     /// choice); the clock and the selection stay.
-    pub(super) fn show_changed(
+    pub(in crate::viewer) fn show_changed(
         &mut self,
         index: usize,
         change: impl FnOnce(&Character) -> (MotionFile, UpChoice),
     ) {
         let mut change = Some(change);
-        let files = (self.stage.characters.iter().enumerate())
+        let files = (self.documents.stage.characters.iter().enumerate())
             .map(
                 |(shown, character)| match change.take_if(|_| shown == index) {
                     Some(change) => change(character),
@@ -189,9 +190,9 @@ impl Viewer {
                 },
             )
             .collect();
-        let selected = self.selected;
+        let selected = self.documents.selected;
         self.show_files(files);
-        self.selected = selected;
+        self.documents.selected = selected;
     }
 
     /// Character `index` shows `bvh` instead of its motion, at the same time, with the
@@ -213,6 +214,7 @@ impl Viewer {
         overwrite: bool,
     ) -> Result<(), String> {
         let character = self
+            .documents
             .stage
             .characters
             .get(index)
@@ -229,7 +231,7 @@ impl Viewer {
         let text = kinema_bvh::to_string(&character.file.bvh).map_err(|error| error.to_string())?;
         kinema_core::files::write_whole(path, text.as_bytes())
             .map_err(|error| format!("cannot write {}: {error}", path.display()))?;
-        self.notice = Some(format!("Saved {}", path.display()));
+        self.panels.notice = Some(format!("Saved {}", path.display()));
         Ok(())
     }
 }
@@ -278,7 +280,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// The Save as… window, while open: the path, Overwrite, Save and Cancel.
 pub fn save_as_window(ctx: &egui::Context, viewer: &mut Viewer) {
-    let Some(mut dialog) = viewer.edits.save_as.take() else {
+    let Some(mut dialog) = viewer.documents.edits.save_as.take() else {
         return;
     };
     let mut open = true;
@@ -310,6 +312,6 @@ pub fn save_as_window(ctx: &egui::Context, viewer: &mut Viewer) {
         }
     }
     if open && !cancel {
-        viewer.edits.save_as = Some(dialog);
+        viewer.documents.edits.save_as = Some(dialog);
     }
 }

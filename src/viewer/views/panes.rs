@@ -6,11 +6,11 @@
 
 use glam::{Vec2, Vec3};
 
-use super::Viewer;
-use super::compare_panel::CompareLayout;
 use crate::camera::OrbitCamera;
 use crate::render::DrawData;
 use crate::stage::{FrameSettings, FrameTarget, PosedFigures, draw_data};
+use crate::viewer::Viewer;
+use crate::viewer::panels::compare_panel::CompareLayout;
 
 /// What the viewer shows (`Viewer::shown`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,22 +53,22 @@ impl Pane {
 impl Viewer {
     /// The 3D views, the main one first; never empty.
     pub fn panes(&self) -> &[Pane] {
-        &self.panes
+        &self.views.panes
     }
 
     /// The main 3D view's rectangle, in points.
     pub fn viewport(&self) -> egui::Rect {
-        self.panes[0].rect
+        self.views.panes[0].rect
     }
 
     /// Lays the views out as `panels::show` found room for them: (rectangle, the one
     /// character shown) each, the main one first. The textures painted stay with their panes.
     pub fn lay_out_panes(&mut self, panes: &[(egui::Rect, Option<usize>)]) {
-        self.panes.truncate(panes.len().max(1));
+        self.views.panes.truncate(panes.len().max(1));
         for (index, &(rect, only)) in panes.iter().enumerate() {
-            match self.panes.get_mut(index) {
+            match self.views.panes.get_mut(index) {
                 Some(pane) => (pane.rect, pane.only) = (rect, only),
-                None => self.panes.push(Pane {
+                None => self.views.panes.push(Pane {
                     only,
                     ..Pane::new(rect)
                 }),
@@ -81,7 +81,7 @@ impl Viewer {
         &mut self,
         textures: impl IntoIterator<Item = Option<egui::TextureId>>,
     ) {
-        for (pane, texture) in self.panes.iter_mut().zip(textures) {
+        for (pane, texture) in self.views.panes.iter_mut().zip(textures) {
             pane.texture = texture;
         }
     }
@@ -89,6 +89,7 @@ impl Viewer {
     /// Pane `pane`'s size in pixels.
     pub fn pane_pixels(&self, pane: usize, pixels_per_point: f32) -> (u32, u32) {
         let rect = self
+            .views
             .panes
             .get(pane)
             .map_or(self.viewport(), |pane| pane.rect);
@@ -103,19 +104,19 @@ impl Viewer {
     /// and zoom move both).
     pub fn pane_camera(&self, pane: usize) -> OrbitCamera {
         let placement = |only: Option<usize>| {
-            only.and_then(|index| self.stage.characters.get(index))
+            only.and_then(|index| self.documents.stage.characters.get(index))
                 .map(|character| character.placement)
         };
-        let first = self.panes[0].only;
+        let first = self.views.panes[0].only;
         match (
             placement(first),
-            placement(self.panes.get(pane).and_then(|p| p.only)),
+            placement(self.views.panes.get(pane).and_then(|p| p.only)),
         ) {
             (Some(from), Some(to)) if pane > 0 => OrbitCamera {
-                target: self.camera.target + to - from,
-                ..self.camera
+                target: self.views.camera.target + to - from,
+                ..self.views.camera
             },
-            _ => self.camera,
+            _ => self.views.camera,
         }
     }
 
@@ -123,10 +124,10 @@ impl Viewer {
     pub fn pane_clip_from_world(&self, pane: usize) -> glam::Mat4 {
         let (width, height) = self.pane_pixels(pane, 1.0);
         crate::stage::clip_from_world(
-            &self.stage,
+            &self.documents.stage,
             &self.pane_camera(pane),
             &FrameTarget::whole(width, height),
-            self.copies,
+            self.views.copies,
         )
     }
 
@@ -149,14 +150,14 @@ impl Viewer {
         size: (u32, u32),
     ) -> (DrawData<'a>, (u32, u32)) {
         let settings = FrameSettings {
-            copies: self.copies,
+            copies: self.views.copies,
             look: self.look(),
-            show_grid: self.view.grid,
-            only: self.panes.get(pane).and_then(|pane| pane.only),
+            show_grid: self.toggles.grid,
+            only: self.views.panes.get(pane).and_then(|pane| pane.only),
         };
         let draw = draw_data(
-            &self.stage,
-            &self.figures,
+            &self.documents.stage,
+            &self.views.figures,
             figures,
             &self.pane_camera(pane),
             FrameTarget::whole(size.0, size.1),
@@ -167,17 +168,19 @@ impl Viewer {
 
     /// What the viewer shows, read from its state in this one place.
     pub fn shown(&self) -> Shown {
-        let compare = &self.compare;
-        match &self.library {
+        let compare = &self.panels.compare;
+        match &self.documents.library {
             Some(library) => match library.focus {
                 Some(tile) => Shown::LibraryTile(tile),
                 None => Shown::LibraryGrid,
             },
-            None if compare.enabled && self.stage.characters.len() > 1 => Shown::Comparison {
-                a: compare.reference,
-                b: compare.other,
-                layout: compare.layout,
-            },
+            None if compare.enabled && self.documents.stage.characters.len() > 1 => {
+                Shown::Comparison {
+                    a: compare.reference,
+                    b: compare.other,
+                    layout: compare.layout,
+                }
+            }
             None => Shown::Clips,
         }
     }
@@ -200,9 +203,12 @@ impl Viewer {
     }
 
     fn project_in(&self, pane: usize, point: Vec3) -> Option<egui::Pos2> {
-        let rect = self.panes.get(pane)?.rect;
+        let rect = self.views.panes.get(pane)?.rect;
         let camera = self.pane_camera(pane);
-        let radius = self.stage.scene_radius(self.copies, &camera);
+        let radius = self
+            .documents
+            .stage
+            .scene_radius(self.views.copies, &camera);
         let pixel = camera.project(point, Vec2::new(rect.width(), rect.height()), radius)?;
         Some(rect.min + egui::vec2(pixel.x, pixel.y))
     }
@@ -211,8 +217,8 @@ impl Viewer {
     /// shows it (compare's two views each show one character; a character in neither is
     /// nowhere).
     pub fn project_for(&self, character: usize, point: Vec3) -> Option<egui::Pos2> {
-        let pane =
-            (self.panes.iter()).position(|pane| pane.only.is_none_or(|only| only == character))?;
+        let pane = (self.views.panes.iter())
+            .position(|pane| pane.only.is_none_or(|only| only == character))?;
         self.project_in(pane, point)
     }
 }

@@ -4,8 +4,8 @@
 
 use egui::{Color32, RichText};
 
-use super::Viewer;
 use crate::analysis::lint::{Finding, FindingKind, Thresholds, lint};
+use crate::viewer::Viewer;
 
 /// Error-class findings (pops, non-finite values) and warnings (the rest), as the timeline
 /// and the list colour them.
@@ -88,9 +88,9 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let mut fix: Option<(usize, Vec<Finding>)> = None;
     let mut history = None;
     let mut save_as = None;
-    let characters = &viewer.stage.characters;
-    let edits = &viewer.edits;
-    let all = viewer.glitches.findings(characters);
+    let characters = &viewer.documents.stage.characters;
+    let edits = &viewer.documents.edits;
+    let all = viewer.panels.glitches.findings(characters);
     egui::CollapsingHeader::new(RichText::new("Glitches").heading())
         .id_salt("glitches")
         .default_open(true)
@@ -173,8 +173,9 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     if let Some(index) = save_as {
         viewer
+            .documents
             .edits
-            .open_save_as(index, &viewer.stage.characters[index].file);
+            .open_save_as(index, &viewer.documents.stage.characters[index].file);
     }
     thresholds(ui, viewer);
 }
@@ -185,7 +186,10 @@ enum History {
 }
 
 /// Undo and Redo, shown once there is an edit.
-fn undo_redo(ui: &mut egui::Ui, edits: &super::edits::EditHistory) -> Option<History> {
+fn undo_redo(
+    ui: &mut egui::Ui,
+    edits: &crate::viewer::documents::edits::EditHistory,
+) -> Option<History> {
     let (undo, redo) = (edits.can_undo(), edits.can_redo());
     if undo.is_none() && redo.is_none() {
         return None;
@@ -248,26 +252,31 @@ fn fix_hint(kind: FindingKind) -> &'static str {
 
 /// Shows a finding: its frame, paused, with its joint selected (so the curves show it).
 pub fn go_to(viewer: &mut Viewer, character: usize, finding: &Finding) {
-    viewer.clock.playing = false;
-    viewer.clock.seek(finding.time);
+    viewer.playback.clock.playing = false;
+    viewer.playback.clock.seek(finding.time);
     // Findings name rig points: a joint, or an End Site (`LeftToe_End`), whose joint is its
     // parent (End Sites have no channels to plot).
-    let joint = viewer.stage.characters.get(character).and_then(|c| {
-        let rig = c.evaluator.rig();
-        let point = rig.point_names().iter().position(|n| *n == finding.joint)?;
-        if point < rig.joint_count() {
-            Some(point)
-        } else {
-            rig.parent(point)
-        }
-    });
+    let joint = viewer
+        .documents
+        .stage
+        .characters
+        .get(character)
+        .and_then(|c| {
+            let rig = c.evaluator.rig();
+            let point = rig.point_names().iter().position(|n| *n == finding.joint)?;
+            if point < rig.joint_count() {
+                Some(point)
+            } else {
+                rig.parent(point)
+            }
+        });
     if let Some(joint) = joint {
-        viewer.selected = Some((character, joint));
+        viewer.documents.selected = Some((character, joint));
     }
 }
 
 fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let t = &mut viewer.glitches.thresholds;
+    let t = &mut viewer.panels.glitches.thresholds;
     let before = *t;
     // Findings follow a threshold when it is let go (or typed), not on every step of a
     // drag: each change lints every file again.
@@ -367,7 +376,7 @@ fn thresholds(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 *t = Thresholds::default();
             }
         });
-    let panel = &mut viewer.glitches;
+    let panel = &mut viewer.panels.glitches;
     panel.thresholds_changed |= panel.thresholds != before;
     if panel.thresholds_changed && settled {
         panel.thresholds_changed = false;

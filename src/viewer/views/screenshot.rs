@@ -5,16 +5,16 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 
-use super::Viewer;
 use crate::render::offscreen::Offscreen;
 use crate::render::{Gpu, SceneRenderer};
 use crate::stage::PosedFigures;
+use crate::viewer::Viewer;
 
 /// Where the next screenshot goes: `<file stem>_frame<N>.png` beside the first file shown
 /// (in the working directory for the embedded sample), with `-2`, `-3`, … when taken.
 pub fn path_for(viewer: &Viewer) -> PathBuf {
     let (dir, stem) = viewer.output_place();
-    let base = format!("{stem}_frame{:05}", viewer.clock.frame());
+    let base = format!("{stem}_frame{:05}", viewer.playback.clock.frame());
     let mut candidate = dir.join(format!("{base}.png"));
     let mut n = 2;
     while candidate.exists() {

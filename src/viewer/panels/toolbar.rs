@@ -1,10 +1,10 @@
 //! The toolbar along the top: files, the view toggles, the Look and View menus, recent files
 //! and the translation mode.
 
-use super::{Framing, Request, Viewer};
 use crate::camera::ViewPreset;
 use crate::pose::{TranslationMode, TranslationRule};
-use crate::stage::Character;
+use crate::stage::{BoneStyle, Character, Theme};
+use crate::viewer::{Framing, Request, Viewer};
 
 pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
     ui.horizontal_wrapped(|ui| {
@@ -17,23 +17,23 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
         recent_menu(ui, viewer);
         ui.separator();
-        ui.checkbox(&mut viewer.view.bones, "Bones");
-        ui.checkbox(&mut viewer.view.joints, "Joints");
-        ui.checkbox(&mut viewer.view.names, "Names");
-        ui.checkbox(&mut viewer.view.grid, "Grid");
+        ui.checkbox(&mut viewer.toggles.bones, "Bones");
+        ui.checkbox(&mut viewer.toggles.joints, "Joints");
+        ui.checkbox(&mut viewer.toggles.names, "Names");
+        ui.checkbox(&mut viewer.toggles.grid, "Grid");
         follow_toggle(ui, viewer);
         look_menu(ui, viewer);
         view_menu(ui, viewer);
         super::overlays_menu::menu(ui, viewer);
         ui.separator();
         translation_toggle(ui, viewer);
-        ui.checkbox(&mut viewer.view.stats, "Stats");
+        ui.checkbox(&mut viewer.toggles.stats, "Stats");
         if ui
             .button("Export…")
             .on_hover_text("Video or GIF of the motion, in the background")
             .clicked()
         {
-            viewer.export_open = true;
+            viewer.panels.export_open = true;
         }
         if ui
             .button("Screenshot")
@@ -43,7 +43,7 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.request(Request::Screenshot);
         }
         if ui.button("Help").on_hover_text("Keys (F1 or ?)").clicked() {
-            viewer.help_open = !viewer.help_open;
+            viewer.panels.help_open = !viewer.panels.help_open;
         }
     });
 }
@@ -51,13 +51,21 @@ pub(super) fn toolbar(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// Look ▾: how figures are drawn, as `kinema render --shadows --bones --theme` draws them.
 fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
     ui.menu_button("Look", |ui| {
-        ui.checkbox(&mut viewer.view.shadows, "Shadows")
+        ui.checkbox(&mut viewer.toggles.shadows, "Shadows")
             .on_hover_text("Soft shadows from the key light");
-        ui.checkbox(&mut viewer.view.capsules, "Capsules")
-            .on_hover_text("Bones as capsules instead of octahedra");
-        ui.checkbox(&mut viewer.view.body, "Body")
+        ui.separator();
+        let style = &mut viewer.toggles.bone_style;
+        ui.radio_value(style, BoneStyle::Octahedron, "Octahedra")
+            .on_hover_text("Tapered bones that show which way each points");
+        ui.radio_value(style, BoneStyle::Capsule, "Capsules")
+            .on_hover_text("Bones as capsules: a smooth, even figure");
+        ui.radio_value(style, BoneStyle::Body, "Body")
             .on_hover_text("A smooth mannequin made from the skeleton, skinned to its joints");
-        ui.checkbox(&mut viewer.view.light_theme, "Light theme")
+        ui.separator();
+        let theme = &mut viewer.toggles.theme;
+        ui.radio_value(theme, Theme::Dark, "Dark theme")
+            .on_hover_text("Light figures on a dark blue-grey");
+        ui.radio_value(theme, Theme::Light, "Light theme")
             .on_hover_text("Dark figures on white, for papers");
         ui.separator();
         if ui
@@ -68,8 +76,8 @@ fn look_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.request(Request::PickCharacter);
             ui.close();
         }
-        if viewer.character.on.is_some() {
-            ui.checkbox(&mut viewer.character.window_open, "Joint map")
+        if viewer.documents.character.on.is_some() {
+            ui.checkbox(&mut viewer.documents.character.window_open, "Joint map")
                 .on_hover_text("How the character's joints were matched, to change");
         }
     })
@@ -96,19 +104,19 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 ))
                 .clicked()
             {
-                viewer.camera.set_view(preset);
+                viewer.views.camera.set_view(preset);
             }
         }
         ui.separator();
-        let mut orthographic = viewer.camera.orthographic;
+        let mut orthographic = viewer.views.camera.orthographic;
         if ui
             .checkbox(&mut orthographic, "Orthographic")
             .on_hover_text("No perspective: sizes and arcs as they are (5)")
             .changed()
         {
-            viewer.camera.toggle_orthographic();
+            viewer.views.camera.toggle_orthographic();
         }
-        let mut match_sizes = viewer.view.match_sizes;
+        let mut match_sizes = viewer.toggles.match_sizes;
         if ui
             .checkbox(&mut match_sizes, "Match sizes")
             .on_hover_text(
@@ -119,10 +127,10 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             viewer.set_match_sizes(match_sizes);
         }
         if ui.button("Frame the figure").on_hover_text("F").clicked() {
-            viewer.framing = Some(Framing::Figure);
+            viewer.views.framing = Some(Framing::Figure);
         }
         if ui.button("Frame the whole clip").on_hover_text("Shift+F").clicked() {
-            viewer.framing = Some(Framing::WholeClip);
+            viewer.views.framing = Some(Framing::WholeClip);
         }
         ui.separator();
         let hint = match viewer.posing().fallback() {
@@ -130,12 +138,12 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
             None => "Pose the figures and build their instances in a compute shader: the CPU's work per frame stays the same however many figures".to_owned(),
         };
         if ui
-            .checkbox(&mut viewer.view.fk_on_gpu, "FK on the GPU")
+            .checkbox(&mut viewer.toggles.fk_on_gpu, "FK on the GPU")
             .on_hover_text(hint)
             .changed()
         {
             // Tried again: a GPU that failed once may have been a file too large for it.
-            viewer.gpu_fk_error = None;
+            viewer.views.gpu_fk_error = None;
         }
     })
     .response
@@ -144,10 +152,10 @@ fn view_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
 
 /// Recent ▾: the files opened lately that still exist; a click opens one again.
 fn recent_menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    ui.add_enabled_ui(!viewer.recent.is_empty(), |ui| {
+    ui.add_enabled_ui(!viewer.documents.recent.is_empty(), |ui| {
         ui.menu_button("Recent", |ui| {
             let mut chosen = None;
-            for path in &viewer.recent {
+            for path in &viewer.documents.recent {
                 let name = path.file_name().map_or_else(
                     || path.display().to_string(),
                     |n| n.to_string_lossy().into(),
@@ -202,7 +210,7 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
             }
             TranslationMode::Add => ("Add", "OFFSET + position channels on every joint"),
         };
-        let selected = viewer.view.translation == mode;
+        let selected = viewer.toggles.translation == mode;
         if ui
             .selectable_label(selected, label)
             .on_hover_text(hover)
@@ -219,23 +227,23 @@ fn translation_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// the figure is tall).
 fn follow_toggle(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let mut on = viewer.follows_root();
-    let hint = match viewer.view.follow_override {
+    let hint = match viewer.toggles.follow_override {
         None => "Automatic: on when the motion travels further than the figure is tall",
         Some(_) => "Set by you, remembered; right-click for automatic",
     };
-    let label = match viewer.view.follow_override {
+    let label = match viewer.toggles.follow_override {
         None => "Follow root (auto)",
         Some(_) => "Follow root",
     };
     let response = ui.checkbox(&mut on, label).on_hover_text(hint);
     if response.changed() {
-        viewer.view.follow_override = Some(on);
-        viewer.follow_paused = false;
+        viewer.toggles.follow_override = Some(on);
+        viewer.views.follow_paused = false;
     }
     response.context_menu(|ui| {
         if ui.button("Automatic").clicked() {
-            viewer.view.follow_override = None;
-            viewer.follow_paused = false;
+            viewer.toggles.follow_override = None;
+            viewer.views.follow_paused = false;
             ui.close();
         }
     });

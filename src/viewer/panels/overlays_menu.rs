@@ -6,8 +6,8 @@
 use egui::{DragValue, Key, Modifiers};
 use serde::{Deserialize, Serialize};
 
-use super::Viewer;
 use crate::stage::{MAX_GHOSTS, OnionSkin, Spacing, Trails};
+use crate::viewer::Viewer;
 
 /// The longest trail window, seconds each side.
 pub const MAX_TRAIL_SECONDS: f64 = 30.0;
@@ -119,7 +119,7 @@ pub fn handle_keys(input: &mut egui::InputState, overlays: &mut Overlays) {
 
 /// The toolbar's Overlays ▾ menu.
 pub fn menu(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let overlays = &mut viewer.view.overlays;
+    let overlays = &mut viewer.toggles.overlays;
     ui.menu_button("Overlays", |ui| {
         ui.checkbox(&mut overlays.onion, "Onion skin")
             .on_hover_text("Ghosts before (cool) and after (warm) the current time (O)");

@@ -1,30 +1,35 @@
 //! The egui UI: the toolbar (`toolbar.rs`) and timeline (`timeline.rs`) around a side panel
 //! (file info, warnings, the joint tree, the selected joint's channels), overlays for help,
-//! stats, errors and loading, the keys, and the 3D view's mouse controls. Draws from and writes to a `Viewer`; knows
-//! nothing of windows or GPUs, so tests drive it through egui_kittest.
+//! stats, errors and loading, the keys, and the 3D view (`SceneWidget`, whose response it
+//! applies). Draws from and writes to a `Viewer`; knows nothing of windows or GPUs, so tests
+//! drive it through egui_kittest.
 
-use egui::{Align2, Color32, Key, Modifiers, PointerButton, RichText, Sense};
+use egui::{Align2, Color32, Key, Modifiers, RichText};
 
-use super::{Framing, Request, Shown, Viewer};
+use super::{compare_panel, curves, export_dialog, glitches, overlays_menu, toolbar};
 use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
 use crate::stage::{Character, UpChoice};
+use crate::viewer::documents::{character_panel, edits, library_view};
+use crate::viewer::playback::timeline;
+use crate::viewer::views::scene_widget::{SceneResponse, SceneWidget};
+use crate::viewer::{Framing, Request, Shown, Viewer};
 
 /// Draws the whole UI and handles its keys. Lays the 3D views out in the free area
 /// (`Viewer::lay_out_panes`).
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     handle_keys(ui.ctx(), viewer);
-    egui::Panel::top("toolbar").show(ui, |ui| super::toolbar::toolbar(ui, viewer));
-    if viewer.library.is_some() {
-        egui::Panel::top("library").show(ui, |ui| super::library_view::bar(ui, viewer));
+    egui::Panel::top("toolbar").show(ui, |ui| toolbar::toolbar(ui, viewer));
+    if viewer.documents.library.is_some() {
+        egui::Panel::top("library").show(ui, |ui| library_view::bar(ui, viewer));
     }
-    egui::Panel::bottom("timeline").show(ui, |ui| super::timeline::timeline(ui, viewer));
+    egui::Panel::bottom("timeline").show(ui, |ui| timeline::timeline(ui, viewer));
     if viewer.shown() == Shown::LibraryGrid {
         // Every clip at once: no inspector or curves (they are for one clip, opened by a
         // click), and no lint of thousands of files.
         egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
         overlays(ui.ctx(), viewer);
-        super::export_dialog::window(ui.ctx(), viewer);
+        export_dialog::window(ui.ctx(), viewer);
         return;
     }
     egui::Panel::left("inspector")
@@ -33,17 +38,17 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| inspector(ui, viewer));
         });
-    if super::curves::wanted(viewer) {
+    if curves::wanted(viewer) {
         egui::Panel::bottom("curves")
             .default_size(260.0)
             .resizable(true)
-            .show(ui, |ui| super::curves::show(ui, viewer));
+            .show(ui, |ui| curves::show(ui, viewer));
     }
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
-    super::export_dialog::window(ui.ctx(), viewer);
-    super::edits::save_as_window(ui.ctx(), viewer);
-    super::character_panel::window(ui.ctx(), viewer);
+    export_dialog::window(ui.ctx(), viewer);
+    edits::save_as_window(ui.ctx(), viewer);
+    character_panel::window(ui.ctx(), viewer);
 }
 
 fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
@@ -58,7 +63,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         redo = input.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
             || input.consume_key(Modifiers::COMMAND, Key::Y);
         undo = input.consume_key(Modifiers::COMMAND, Key::Z);
-        let clock = &mut viewer.clock;
+        let clock = &mut viewer.playback.clock;
         if input.consume_key(Modifiers::NONE, Key::Space) {
             clock.toggle_play();
         }
@@ -84,7 +89,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             clock.looping = !clock.looping;
         }
         if input.consume_key(Modifiers::NONE, Key::M) {
-            viewer.sound.toggle_mute();
+            viewer.playback.sound.toggle_mute();
         }
         if input.consume_key(Modifiers::NONE, Key::A) {
             clock.set_range_end_here(true);
@@ -97,10 +102,10 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         }
         // Shift+F first: the plain F matches it too (egui ignores an extra Shift).
         if input.consume_key(Modifiers::SHIFT, Key::F) {
-            viewer.framing = Some(Framing::WholeClip);
+            viewer.views.framing = Some(Framing::WholeClip);
         }
         if input.consume_key(Modifiers::NONE, Key::F) {
-            viewer.framing = Some(Framing::Figure);
+            viewer.views.framing = Some(Framing::Figure);
         }
         for (key, view, opposite) in [
             (Key::Num1, ViewPreset::Front, ViewPreset::Back),
@@ -108,16 +113,16 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             (Key::Num7, ViewPreset::Top, ViewPreset::Bottom),
         ] {
             if input.consume_key(Modifiers::NONE, key) {
-                viewer.camera.set_view(view);
+                viewer.views.camera.set_view(view);
             }
             // Ctrl as in Blender, on every platform (⌘ on a Mac too).
             if input.consume_key(Modifiers::CTRL, key) || input.consume_key(Modifiers::COMMAND, key)
             {
-                viewer.camera.set_view(opposite);
+                viewer.views.camera.set_view(opposite);
             }
         }
         if input.consume_key(Modifiers::NONE, Key::Num5) {
-            viewer.camera.toggle_orthographic();
+            viewer.views.camera.toggle_orthographic();
         }
         if input.consume_key(Modifiers::NONE, Key::Backspace)
             && matches!(viewer.shown(), Shown::LibraryTile(_))
@@ -125,7 +130,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             back_to_library = true;
         }
         if input.consume_key(Modifiers::NONE, Key::G) {
-            viewer.curves.open = !viewer.curves.open;
+            viewer.panels.curves.open = !viewer.panels.curves.open;
         }
         if input.consume_key(Modifiers::COMMAND, Key::O) {
             viewer.request(Request::OpenDialog);
@@ -137,21 +142,24 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
             || input.consume_key(Modifiers::SHIFT, Key::Questionmark)
             || input.consume_key(Modifiers::NONE, Key::Questionmark)
         {
-            viewer.help_open = !viewer.help_open;
+            viewer.panels.help_open = !viewer.panels.help_open;
         }
         if input.consume_key(Modifiers::NONE, Key::Escape) {
             // Overlays first; with none open, Esc clears the selection (and its curves).
-            if !(viewer.help_open || viewer.error.is_some() || viewer.notice.is_some()) {
-                viewer.selected = None;
+            if !(viewer.panels.help_open
+                || viewer.panels.error.is_some()
+                || viewer.panels.notice.is_some())
+            {
+                viewer.documents.selected = None;
             }
-            viewer.help_open = false;
-            viewer.error = None;
-            viewer.notice = None;
+            viewer.panels.help_open = false;
+            viewer.panels.error = None;
+            viewer.panels.notice = None;
         }
-        super::overlays_menu::handle_keys(input, &mut viewer.view.overlays);
+        overlays_menu::handle_keys(input, &mut viewer.toggles.overlays);
     });
     if back_to_library {
-        super::library_view::focus(viewer, None);
+        library_view::focus(viewer, None);
     }
     if undo {
         viewer.undo();
@@ -163,7 +171,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
 
 fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let mut up_request = None;
-    for (index, character) in viewer.stage.characters.iter().enumerate() {
+    for (index, character) in viewer.documents.stage.characters.iter().enumerate() {
         let bvh = &character.file.bvh;
         let motion = bvh.motion();
         egui::CollapsingHeader::new(RichText::new(character.name()).strong())
@@ -192,10 +200,7 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
                             ),
                             (
                                 "Position channels",
-                                super::toolbar::translation_counts(
-                                    character,
-                                    viewer.view.translation,
-                                ),
+                                toolbar::translation_counts(character, viewer.toggles.translation),
                             ),
                         ];
                         for (name, value) in rows {
@@ -230,15 +235,15 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
         viewer.set_up_choice(index, choice);
     }
     ui.separator();
-    super::glitches::section(ui, viewer);
-    super::compare_panel::section(ui, viewer);
+    glitches::section(ui, viewer);
+    compare_panel::section(ui, viewer);
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
     // Rows scrolled out of sight only take their space: a 165-joint tree costs what the rows
     // on screen cost. The first row laid out gives the height every row takes.
     let mut row_height: Option<f32> = None;
-    for (index, character) in viewer.stage.characters.iter().enumerate() {
+    for (index, character) in viewer.documents.stage.characters.iter().enumerate() {
         let skeleton = character.file.bvh.skeleton();
         let depths = skeleton.depths();
         for (joint, (data, depth)) in skeleton.joints().iter().zip(depths).enumerate() {
@@ -254,7 +259,7 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
             }
             let shown = ui.horizontal(|ui| {
                 ui.add_space(12.0 * depth.min(24) as f32);
-                let selected = viewer.selected == Some((index, joint));
+                let selected = viewer.documents.selected == Some((index, joint));
                 if ui.selectable_label(selected, data.name()).clicked() {
                     clicked = Some((index, joint));
                 }
@@ -263,16 +268,16 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
     }
     if let Some(selection) = clicked {
-        viewer.selected = Some(selection);
+        viewer.documents.selected = Some(selection);
     }
-    if let Some((index, joint)) = viewer.selected {
+    if let Some((index, joint)) = viewer.documents.selected {
         selected_joint(ui, viewer, index, joint);
     }
 }
 
 /// The selected joint's channels with their values at the current frame.
 fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize) {
-    let Some(character) = viewer.stage.characters.get(index) else {
+    let Some(character) = viewer.documents.stage.characters.get(index) else {
         return;
     };
     let Some(data) = character.file.bvh.skeleton().joints().get(joint) else {
@@ -288,7 +293,7 @@ fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize
     ));
     // The clock's frame, held to the last one; `None` only without frames.
     let last = motion.frame_count().saturating_sub(1);
-    let Some(values) = motion.frame(viewer.clock.frame().min(last)) else {
+    let Some(values) = motion.frame(viewer.playback.clock.frame().min(last)) else {
         return;
     };
     egui::Grid::new("channels").num_columns(2).show(ui, |ui| {
@@ -306,120 +311,117 @@ fn selected_joint(ui: &mut egui::Ui, viewer: &Viewer, index: usize, joint: usize
     }
 }
 
-/// The 3D view's area: orbit (left drag), pan (right or middle drag, or Shift+left), zoom
-/// (wheel or pinch, towards the cursor), click to select a joint.
+/// The 3D view's area: its panes laid out, the scene widget over them (orbit, pan, zoom,
+/// scroll, a click), and what the view says about itself (compare's labels, joint names, the
+/// library's tiles).
 fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let rect = ui.max_rect();
-    let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    let theme = viewer.look().theme;
-    if let Some((a, b)) = viewer.two_views() {
-        // Compare's two views: A on the left, B on the right, a thin gap between.
-        let half = (rect.width() - 2.0).max(2.0) * 0.5;
-        let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
-        let right = egui::Rect::from_min_size(
-            egui::pos2(rect.right() - half, rect.top()),
-            egui::vec2(half, rect.height()),
-        );
-        viewer.lay_out_panes(&[(left, Some(a)), (right, Some(b))]);
-        for pane in viewer.panes() {
-            super::scene_view::show(ui, pane.rect, pane.texture, theme);
-        }
-        let painter = ui.painter();
-        for (view, character, label) in [(left, a, "A"), (right, b, "B")] {
-            let name = viewer
-                .stage
-                .characters
-                .get(character)
-                .map_or("", |c| c.name());
-            painter.text(
-                view.left_top() + egui::vec2(8.0, 6.0),
-                Align2::LEFT_TOP,
-                format!("{label}: {name}"),
-                egui::FontId::proportional(13.0),
-                Color32::from_gray(230),
-            );
-        }
-    } else {
-        viewer.lay_out_panes(&[(rect, None)]);
-        super::scene_view::show(ui, rect, viewer.panes()[0].texture, theme);
+    let two_views = viewer.two_views();
+    lay_out_panes(viewer, rect, two_views);
+    let library_grid = viewer.shown() == Shown::LibraryGrid;
+    let scene = SceneWidget::new(viewer.panes(), viewer.look().theme)
+        .wheel_scrolls(library_grid)
+        .show(ui, rect);
+    if let Some((a, b)) = two_views {
+        view_labels(ui, viewer, [a, b]);
     }
-    let delta = response.drag_delta();
-    let shift = ui.input(|i| i.modifiers.shift);
-    let height = rect.height().max(1.0);
-    if response.dragged_by(PointerButton::Primary) && !shift {
-        viewer.camera.orbit(-delta.x * 0.01, delta.y * 0.01);
-    } else if response.dragged_by(PointerButton::Secondary)
-        || response.dragged_by(PointerButton::Middle)
-        || (response.dragged_by(PointerButton::Primary) && shift)
-    {
-        viewer.camera.pan(-delta.x / height, delta.y / height);
-        viewer.follow_paused = true;
-    }
-    if response.hovered() {
-        let (mut scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
-        if viewer.shown() == Shown::LibraryGrid && scroll != 0.0 {
-            // A browser: the wheel scrolls through the rows; Ctrl+wheel or a pinch zooms.
-            super::library_view::scroll(viewer, -scroll, height);
-            scroll = 0.0;
-        }
-        let factor = zoom.recip() * (-scroll * 0.002).exp();
-        if (factor - 1.0).abs() > 1e-4 {
-            // Over compare's second view, towards the target: the point under the pointer
-            // is B's, and the camera is A's.
-            let toward = response
-                .hover_pos()
-                .filter(|p| {
-                    !viewer.panes()[1..]
-                        .iter()
-                        .any(|pane| pane.rect.contains(*p))
-                })
-                .map_or(viewer.camera.target, |pointer| point_under(viewer, pointer));
-            viewer.camera.zoom_toward(factor, toward);
-        }
-    }
-    if viewer.shown() == Shown::LibraryGrid {
-        super::library_view::labels(ui, viewer, rect);
+    steer_camera(viewer, &scene, rect.height().max(1.0));
+    if library_grid {
+        library_view::labels(ui, viewer, rect);
+        let response = &scene.response;
         if let Some(pointer) = response.hover_pos()
-            && let Some(entry) = super::library_view::tile_at(viewer, pointer)
+            && let Some(entry) = library_view::tile_at(viewer, pointer)
         {
             response
                 .clone()
-                .on_hover_ui_at_pointer(|ui| super::library_view::details(ui, viewer, entry));
+                .on_hover_ui_at_pointer(|ui| library_view::details(ui, viewer, entry));
         }
-        if response.clicked()
-            && let Some(pointer) = response.interact_pointer_pos()
-            && let Some(entry) = super::library_view::tile_at(viewer, pointer)
-            && super::library_view::opens(viewer, entry)
+        if let Some(pointer) = scene.clicked_at
+            && let Some(entry) = library_view::tile_at(viewer, pointer)
+            && library_view::opens(viewer, entry)
         {
-            super::library_view::focus(viewer, Some(entry));
+            library_view::focus(viewer, Some(entry));
         }
         return;
     }
-    if response.clicked()
-        && let Some(pointer) = response.interact_pointer_pos()
-    {
-        viewer.selected = viewer.pick(pointer).or(viewer.selected);
+    if let Some(pointer) = scene.clicked_at {
+        viewer.documents.selected = viewer.pick(pointer).or(viewer.documents.selected);
     }
-    if viewer.view.names {
-        let painter = ui.painter_at(rect);
-        for (index, character) in viewer.stage.characters.iter().enumerate() {
-            for (joint, position) in character
-                .file
-                .bvh
-                .skeleton()
-                .joints()
-                .iter()
-                .zip(viewer.pose_positions(index))
-            {
-                if let Some(at) = viewer.project_for(index, *position) {
-                    painter.text(
-                        at + egui::vec2(6.0, -6.0),
-                        Align2::LEFT_BOTTOM,
-                        joint.name(),
-                        egui::FontId::proportional(11.0),
-                        Color32::from_gray(220),
-                    );
-                }
+    if viewer.toggles.names {
+        joint_names(ui, viewer, rect);
+    }
+}
+
+/// One pane filling `rect`, or compare's two views: A on the left, B on the right, a thin
+/// gap between.
+fn lay_out_panes(viewer: &mut Viewer, rect: egui::Rect, two_views: Option<(usize, usize)>) {
+    match two_views {
+        Some((a, b)) => {
+            let half = (rect.width() - 2.0).max(2.0) * 0.5;
+            let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
+            let right = egui::Rect::from_min_size(
+                egui::pos2(rect.right() - half, rect.top()),
+                egui::vec2(half, rect.height()),
+            );
+            viewer.lay_out_panes(&[(left, Some(a)), (right, Some(b))]);
+        }
+        None => viewer.lay_out_panes(&[(rect, None)]),
+    }
+}
+
+/// "A: name" and "B: name" in the corners of compare's two views.
+fn view_labels(ui: &egui::Ui, viewer: &Viewer, characters: [usize; 2]) {
+    let painter = ui.painter();
+    for ((pane, character), label) in viewer.panes().iter().zip(characters).zip(["A", "B"]) {
+        let characters = &viewer.documents.stage.characters;
+        let name = characters.get(character).map_or("", |c| c.name());
+        painter.text(
+            pane.rect.left_top() + egui::vec2(8.0, 6.0),
+            Align2::LEFT_TOP,
+            format!("{label}: {name}"),
+            egui::FontId::proportional(13.0),
+            Color32::from_gray(230),
+        );
+    }
+}
+
+/// The camera as the scene widget's drags and wheel ask; the wheel scrolls the library's
+/// rows instead where the view is its grid.
+fn steer_camera(viewer: &mut Viewer, scene: &SceneResponse, height: f32) {
+    if let Some((yaw, pitch)) = scene.orbit {
+        viewer.views.camera.orbit(yaw, pitch);
+    }
+    if let Some((right, up)) = scene.pan {
+        viewer.views.camera.pan(right, up);
+        viewer.views.follow_paused = true;
+    }
+    if scene.scroll != 0.0 {
+        library_view::scroll(viewer, scene.scroll, height);
+    }
+    if let Some(zoom) = scene.zoom {
+        // Over compare's second view, towards the target: the point under the pointer
+        // is B's, and the camera is A's.
+        let toward = zoom.toward.map_or(viewer.views.camera.target, |pointer| {
+            point_under(viewer, pointer)
+        });
+        viewer.views.camera.zoom_toward(zoom.factor, toward);
+    }
+}
+
+/// Each joint's name beside it (View ▸ Names).
+fn joint_names(ui: &egui::Ui, viewer: &Viewer, rect: egui::Rect) {
+    let painter = ui.painter_at(rect);
+    for (index, character) in viewer.documents.stage.characters.iter().enumerate() {
+        let joints = character.file.bvh.skeleton().joints();
+        for (joint, position) in joints.iter().zip(viewer.pose_positions(index)) {
+            if let Some(at) = viewer.project_for(index, *position) {
+                painter.text(
+                    at + egui::vec2(6.0, -6.0),
+                    Align2::LEFT_BOTTOM,
+                    joint.name(),
+                    egui::FontId::proportional(11.0),
+                    Color32::from_gray(220),
+                );
             }
         }
     }
@@ -428,7 +430,7 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
 /// The point on the plane through the camera target, facing the camera, under `pointer`:
 /// what zooming towards the cursor moves towards.
 fn point_under(viewer: &Viewer, pointer: egui::Pos2) -> glam::Vec3 {
-    let camera = &viewer.camera;
+    let camera = &viewer.views.camera;
     let rect = viewer.viewport();
     let ndc = glam::Vec2::new(
         (pointer.x - rect.min.x) / rect.width().max(1.0) * 2.0 - 1.0,
@@ -443,7 +445,7 @@ fn point_under(viewer: &Viewer, pointer: egui::Pos2) -> glam::Vec3 {
 }
 
 fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
-    if let Some(error) = viewer.error.clone() {
+    if let Some(error) = viewer.panels.error.clone() {
         egui::Window::new("Could not open")
             .anchor(Align2::CENTER_TOP, [0.0, 40.0])
             .collapsible(false)
@@ -456,11 +458,11 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
                 );
                 ui.label("The motion shown before stays open.");
                 if ui.button("Dismiss").clicked() {
-                    viewer.error = None;
+                    viewer.panels.error = None;
                 }
             });
     }
-    if let Some(notice) = viewer.notice.clone() {
+    if let Some(notice) = viewer.panels.notice.clone() {
         // In the corner, not over the figure: a fix's notice comes with the figure to look at.
         egui::Window::new("Note")
             .anchor(Align2::RIGHT_TOP, [-12.0, 96.0])
@@ -468,22 +470,22 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
             .show(ctx, |ui| {
                 ui.label(notice);
                 if ui.button("OK").clicked() {
-                    viewer.notice = None;
+                    viewer.panels.notice = None;
                 }
             });
     }
-    if !viewer.loading.is_empty() {
+    if !viewer.documents.loading.is_empty() {
         egui::Window::new("Loading")
             .anchor(Align2::CENTER_CENTER, [0.0, 0.0])
             .collapsible(false)
             .show(ctx, |ui| {
-                for load in &viewer.loading {
+                for load in &viewer.documents.loading {
                     ui.label(load.path.display().to_string());
                     ui.add(egui::ProgressBar::new(load.progress()).show_percentage());
                 }
             });
     }
-    if viewer.help_open {
+    if viewer.panels.help_open {
         egui::Window::new("Keys")
             .anchor(Align2::RIGHT_TOP, [-12.0, 40.0])
             .collapsible(false)
@@ -497,25 +499,28 @@ fn overlays(ctx: &egui::Context, viewer: &mut Viewer) {
                 });
             });
     }
-    if viewer.view.stats {
+    if viewer.toggles.stats {
         egui::Area::new(egui::Id::unique("kinema stats"))
             .anchor(Align2::RIGHT_BOTTOM, [-12.0, -48.0])
             .show(ctx, |ui| {
                 let figures = if viewer.posing().on_gpu() {
-                    let characters = viewer.stage.characters.len();
-                    format!("{} figures, FK on the GPU", characters * viewer.copies)
+                    let characters = viewer.documents.stage.characters.len();
+                    format!(
+                        "{} figures, FK on the GPU",
+                        characters * viewer.views.copies
+                    )
                 } else {
                     format!(
                         "{} bones + {} joints, FK on the CPU",
-                        viewer.figures.bone_instance_count(),
-                        viewer.figures.joint_instance_count()
+                        viewer.views.figures.bone_instance_count(),
+                        viewer.views.figures.joint_instance_count()
                     )
                 };
                 ui.label(
                     RichText::new(format!(
                         "{:.1} fps   CPU {:.2} ms/frame   {figures}",
-                        viewer.stats.fps,
-                        viewer.stats.cpu.as_secs_f64() * 1e3,
+                        viewer.views.stats.fps,
+                        viewer.views.stats.cpu.as_secs_f64() * 1e3,
                     ))
                     .monospace()
                     .background_color(Color32::from_black_alpha(160)),

@@ -3,18 +3,18 @@
 
 use egui::Color32;
 
-use super::{Shown, Viewer};
 use crate::playback::{MAX_SPEED, MIN_SPEED};
 use crate::pose::Sampling;
+use crate::viewer::{Shown, Viewer};
 
-pub(super) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
+pub(in crate::viewer) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
     // The glitch finder is for clips opened on their own, not thousands of tiles.
     let marks = if viewer.shown() == Shown::LibraryGrid {
         Vec::new()
     } else {
-        viewer.glitches.marks(&viewer.stage.characters).to_vec()
+        viewer.glitch_marks().to_vec()
     };
-    let clock = &mut viewer.clock;
+    let clock = &mut viewer.playback.clock;
     let rail = ui.horizontal(|ui| {
         if ui.button("Start").on_hover_text("Home").clicked() {
             clock.to_start();
@@ -123,9 +123,9 @@ fn glitch_marks(
         }
         last = Some((x, error));
         let color = if error {
-            super::glitches::ERROR_COLOR
+            crate::viewer::panels::glitches::ERROR_COLOR
         } else {
-            super::glitches::WARNING_COLOR
+            crate::viewer::panels::glitches::WARNING_COLOR
         };
         painter.line_segment(
             [

@@ -9,14 +9,14 @@ use anyhow::Context as _;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
-use super::gpu_posing::GpuPosing;
-use super::scene_view::SceneView;
 use super::startup::Startup;
 use super::surface::WindowSurface;
-use super::{Viewer, panels};
 use crate::render::pipeline_cache::{DiskPipelineCache, default_dir};
 use crate::render::{AdapterPreference, Gpu};
 use crate::stage::PosedFigures;
+use crate::viewer::views::gpu_posing::GpuPosing;
+use crate::viewer::views::scene_view::SceneView;
+use crate::viewer::{Viewer, panels};
 
 pub(super) struct WindowState {
     pub(super) window: Arc<Window>,

@@ -4,7 +4,7 @@
 
 use egui::{Color32, Sense};
 
-use super::Viewer;
+use crate::viewer::Viewer;
 
 /// The lane's height, in points.
 pub const LANE_HEIGHT: f32 = 28.0;
@@ -18,8 +18,8 @@ pub struct Columns {
 /// The lane, under a slider whose values lie along `rail` (x, in points): nothing when the
 /// motion shown has no sound.
 pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::RangeInclusive<f32>) {
-    let Some(track) = viewer.sound.track.clone() else {
-        if viewer.sound.decoding() {
+    let Some(track) = viewer.playback.sound.track.clone() else {
+        if viewer.playback.sound.decoding() {
             ui.label("Reading the sound…");
         }
         return;
@@ -31,7 +31,7 @@ pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::Range
         let (rect, response) =
             ui.allocate_exact_size(egui::vec2(width, LANE_HEIGHT), Sense::click_and_drag());
         let response = response.on_hover_text("The sound: click or drag to seek");
-        let clock = &mut viewer.clock;
+        let clock = &mut viewer.playback.clock;
         let duration = clock.duration().max(1e-9);
         if (response.clicked() || response.dragged())
             && let Some(pointer) = response.interact_pointer_pos()
@@ -39,7 +39,7 @@ pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::Range
             clock.playing &= !response.dragged();
             clock.seek(f64::from((pointer.x - rect.left()) / width) * duration);
         }
-        let offset = viewer.sound.offset_ms / 1000.0;
+        let offset = viewer.playback.sound.offset_ms / 1000.0;
         let rate = f64::from(track.rate);
         // One column per physical pixel, as the curves are drawn.
         let columns = (rect.width() * ui.ctx().pixels_per_point())
@@ -48,14 +48,14 @@ pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::Range
         let start = offset * rate;
         let end = (duration + offset) * rate;
         let key = (columns, start.to_bits(), end.to_bits());
-        let cache = &mut viewer.sound.waveform;
+        let cache = &mut viewer.playback.sound.waveform;
         if cache.as_ref().is_none_or(|c| c.key != key) {
             let values = track.peaks.columns(start, end, columns);
             *cache = Some(Columns { key, values });
         }
         let values = cache.as_ref().map_or(&[][..], |c| &c.values[..]);
         let visuals = ui.visuals();
-        let color = if viewer.sound.muted {
+        let color = if viewer.playback.sound.muted {
             visuals.weak_text_color()
         } else {
             visuals.selection.bg_fill
@@ -75,7 +75,7 @@ pub(super) fn lane(ui: &mut egui::Ui, viewer: &mut Viewer, rail: std::ops::Range
 
 /// Mute, the offset and the sound's name, right of the lane.
 fn controls(ui: &mut egui::Ui, viewer: &mut Viewer, track: &crate::sound::Sound) {
-    let sound = &mut viewer.sound;
+    let sound = &mut viewer.playback.sound;
     let mut muted = sound.muted;
     if ui
         .checkbox(&mut muted, "Mute")

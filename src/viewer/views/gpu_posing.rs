@@ -5,9 +5,9 @@
 //! 3D view (`Viewer::panes`), made anew for each new stage: compare's second view poses B
 //! alone.
 
-use super::{Shown, Viewer};
 use crate::render::Gpu;
 use crate::stage::{GpuFrame, GpuStage, PosedFigures};
+use crate::viewer::{Shown, Viewer};
 
 #[derive(Default)]
 pub struct GpuPosing {
@@ -24,11 +24,11 @@ enum Slot {
 }
 
 fn slot(viewer: &Viewer, pane: usize) -> Slot {
-    match &viewer.library {
+    match &viewer.documents.library {
         Some(library) if pane == 0 && viewer.shown() == Shown::LibraryGrid => {
             Slot::Library(library.id)
         }
-        _ => Slot::Clip(viewer.stage.id()),
+        _ => Slot::Clip(viewer.documents.stage.id()),
     }
 }
 
@@ -48,7 +48,10 @@ impl GpuPosing {
     /// instances (uploading what is new on the stage first). A failure says why in the
     /// viewer, which draws on the CPU from then.
     pub fn pose(&mut self, gpu: &Gpu, viewer: &mut Viewer) -> Option<wgpu::CommandBuffer> {
-        keep_if(&mut self.library, viewer.library.as_ref().map(|l| l.id));
+        keep_if(
+            &mut self.library,
+            viewer.documents.library.as_ref().map(|l| l.id),
+        );
         let panes = viewer.panes().len();
         self.panes.resize_with(panes, || None);
         for (pane, held) in self.panes.iter_mut().enumerate() {
@@ -68,7 +71,7 @@ impl GpuPosing {
                 only: viewer.panes()[pane].only,
                 // Culled against the view: a library's tiles out of it cost nothing to draw.
                 view: Some(viewer.pane_clip_from_world(pane)),
-                ..GpuFrame::at(viewer.clock.time(), &options)
+                ..GpuFrame::at(viewer.playback.clock.time(), &options)
             };
             let (held, id) = match slot(viewer, pane) {
                 Slot::Library(id) => (&mut self.library, id),
@@ -100,7 +103,7 @@ impl GpuPosing {
             Slot::Clip(id) => self.panes.get(pane).and_then(|held| held_for(held, id)),
         };
         match figures.filter(|_| viewer.posing().on_gpu()) {
-            Some(figures) => figures.posed(&viewer.stage, &viewer.stage_options()),
+            Some(figures) => figures.posed(&viewer.documents.stage, &viewer.stage_options()),
             None => PosedFigures::Cpu,
         }
     }
@@ -123,9 +126,11 @@ fn update(
     encoder: &mut wgpu::CommandEncoder,
 ) -> Result<(), String> {
     if held.is_none() {
-        let figures = GpuStage::new(gpu, &viewer.stage).map_err(|e| format!("cannot run: {e}"))?;
+        let figures =
+            GpuStage::new(gpu, &viewer.documents.stage).map_err(|e| format!("cannot run: {e}"))?;
         *held = Some((id, figures));
     }
     let (_, figures) = held.as_mut().expect("made above");
-    (figures.update(gpu, &viewer.stage, frame, encoder)).map_err(|e| format!("failed: {e}"))
+    (figures.update(gpu, &viewer.documents.stage, frame, encoder))
+        .map_err(|e| format!("failed: {e}"))
 }

@@ -11,7 +11,7 @@ use crate::motion_file::{FileError, MotionFile};
 
 /// The embedded sample: a short CMU clip (see assets/sample/SOURCE.md).
 pub const SAMPLE_NAME: &str = "jumping_jacks.bvh (sample)";
-pub const SAMPLE_BVH: &[u8] = include_bytes!("../../assets/sample/jumping_jacks.bvh");
+pub const SAMPLE_BVH: &[u8] = include_bytes!("../../../assets/sample/jumping_jacks.bvh");
 
 /// The embedded sample as a motion file.
 pub fn sample() -> MotionFile {

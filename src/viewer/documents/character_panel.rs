@@ -8,10 +8,10 @@ use std::path::Path;
 
 use kinema_core::retarget::{JointMap, Slot, all_slots};
 
-use super::Viewer;
 use crate::motion_file::MotionFile;
 use crate::on_character::OnCharacter;
 use crate::stage::{Character, UpChoice};
+use crate::viewer::Viewer;
 
 pub struct CharacterPanel {
     pub on: Option<OnCharacter>,
@@ -62,33 +62,33 @@ impl Viewer {
     /// Keeps the joint maps fixed in the Character window in `dir` from now on, in place of
     /// the config folder's.
     pub fn keep_joint_maps_in(&mut self, dir: &Path) {
-        self.character.maps_dir = Some(dir.to_owned());
+        self.documents.character.maps_dir = Some(dir.to_owned());
     }
 
     /// Retargets the motions shown onto the character at `path` (`None`: back to their own
     /// skeletons). A character that cannot be read is said, and nothing changes.
     pub fn set_character(&mut self, path: Option<&Path>) {
-        let maps_dir = self.character.maps_dir.as_deref();
+        let maps_dir = self.documents.character.maps_dir.as_deref();
         let on = match (path.map(|path| OnCharacter::open(path, maps_dir))).transpose() {
             Ok(on) => on,
             Err(error) => {
-                self.error = Some(format!("{error:#}"));
+                self.panels.error = Some(format!("{error:#}"));
                 return;
             }
         };
-        if self.character.on.is_none() {
+        if self.documents.character.on.is_none() {
             // Shown so far on their own skeletons: these are the motions as opened.
-            self.character.sources = (self.stage.characters.iter())
+            self.documents.character.sources = (self.documents.stage.characters.iter())
                 .map(|c| (c.file.as_opened().clone(), c.up_choice))
                 .collect();
         }
-        self.character.window_open = on.is_some();
-        self.character.on = on;
+        self.documents.character.window_open = on.is_some();
+        self.documents.character.on = on;
         self.show_sources_again();
     }
 
     /// Makes the stage's character for `file`: on the rigged character when one is chosen.
-    pub(super) fn stage_character(
+    pub(in crate::viewer) fn stage_character(
         &mut self,
         file: MotionFile,
         index: usize,
@@ -99,14 +99,14 @@ impl Viewer {
             Some(opened) => (**opened).clone(),
             None => file,
         };
-        let Some(on) = &self.character.on else {
+        let Some(on) = &self.documents.character.on else {
             let name = file.name.clone();
-            return Character::new(file, index, up, self.view.translation)
+            return Character::new(file, index, up, self.toggles.translation)
                 .map_err(|error| format!("{name}: inconsistent skeleton: {error}"));
         };
-        match on.retarget(&file, index, up, self.view.translation) {
+        match on.retarget(&file, index, up, self.toggles.translation) {
             Ok((character, map)) => {
-                self.character.maps.push(MotionMap {
+                self.documents.character.maps.push(MotionMap {
                     motion: file.name.clone(),
                     motion_joints: (file.bvh.skeleton().joints().iter())
                         .map(|joint| joint.name().to_owned())
@@ -121,10 +121,10 @@ impl Viewer {
 
     /// Before the files are made into characters: remember them as opened when a character
     /// is on, and forget the last maps.
-    pub(super) fn files_shown(&mut self, files: &[(MotionFile, UpChoice)]) {
-        self.character.maps.clear();
-        if self.character.on.is_some() {
-            self.character.sources = (files.iter())
+    pub(in crate::viewer) fn files_shown(&mut self, files: &[(MotionFile, UpChoice)]) {
+        self.documents.character.maps.clear();
+        if self.documents.character.on.is_some() {
+            self.documents.character.sources = (files.iter())
                 .map(|(file, up)| (file.as_opened().clone(), *up))
                 .collect();
         }
@@ -133,7 +133,7 @@ impl Viewer {
     /// Fills `slot` with `joint` (`None`: empty) on the character's side or the motion's,
     /// keeps that for the character and retargets again.
     pub fn fix_slot(&mut self, character_side: bool, slot: Slot, joint: Option<String>) {
-        let Some(on) = &mut self.character.on else {
+        let Some(on) = &mut self.documents.character.on else {
             return;
         };
         let fixes = if character_side {
@@ -145,13 +145,13 @@ impl Viewer {
         if let Err(error) =
             crate::on_character::save_fixes(&on.path, on.maps_dir.as_deref(), &on.fixes)
         {
-            self.notice = Some(format!("the joint map is not kept: {error:#}"));
+            self.panels.notice = Some(format!("the joint map is not kept: {error:#}"));
         }
         self.show_sources_again();
     }
 
     fn show_sources_again(&mut self) {
-        let sources = std::mem::take(&mut self.character.sources);
+        let sources = std::mem::take(&mut self.documents.character.sources);
         if sources.is_empty() {
             return;
         }
@@ -161,10 +161,10 @@ impl Viewer {
 
 /// The Character window.
 pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
-    let Some(on) = &viewer.character.on else {
+    let Some(on) = &viewer.documents.character.on else {
         return;
     };
-    let mut open = viewer.character.window_open;
+    let mut open = viewer.documents.character.window_open;
     let mut fix: Option<(bool, Slot, Option<String>)> = None;
     let mut remove = false;
     let name = on.name();
@@ -176,7 +176,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
             ui.horizontal(|ui| {
                 ui.label(format!("{name}: {} joints", character_joints.len()));
                 if ui.button("Change…").clicked() {
-                    viewer.request(super::Request::PickCharacter);
+                    viewer.request(crate::viewer::Request::PickCharacter);
                 }
                 if ui
                     .button("None")
@@ -186,7 +186,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
                     remove = true;
                 }
             });
-            for shown in &viewer.character.maps {
+            for shown in &viewer.documents.character.maps {
                 ui.separator();
                 let unmatched = shown.map.unmapped_targets(character_joints.len());
                 ui.label(format!(
@@ -205,7 +205,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
                     format!("Unmatched: {}", names.join(", "))
                 });
             }
-            let Some(first) = viewer.character.maps.first() else {
+            let Some(first) = viewer.documents.character.maps.first() else {
                 return;
             };
             ui.separator();
@@ -271,7 +271,7 @@ pub fn window(ctx: &egui::Context, viewer: &mut Viewer) {
                     });
                 });
         });
-    viewer.character.window_open = open;
+    viewer.documents.character.window_open = open;
     if let Some((character_side, slot, joint)) = fix {
         viewer.fix_slot(character_side, slot, joint);
     }

@@ -15,11 +15,10 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::WindowId;
 
-use super::document;
-use super::settings::{self, Settings};
 use super::startup::Startup;
-use super::window::WindowState;
-use super::{Request, Viewer};
+use super::window_state::WindowState;
+use crate::viewer::settings::{self, Settings};
+use crate::viewer::{Request, Viewer};
 
 /// Wakes the event loop from other threads (a load finished, a file changed on disk).
 #[derive(Debug, Clone)]
@@ -73,16 +72,16 @@ pub fn run(
             notice: None,
         });
     let shown = if files.is_empty() {
-        vec![document::sample()]
+        vec![crate::viewer::documents::loading::sample()]
     } else {
         Vec::new()
     };
     let mut viewer = Viewer::new(Vec::new(), copies);
-    viewer.view.up = up;
+    viewer.toggles.up = up;
     // Before the files are shown, so their offsets are known when the sound arrives.
     viewer.apply_settings(&loaded.settings);
     if let Some(audio) = audio {
-        viewer.sound.request(audio);
+        viewer.playback.sound.request(audio);
     }
     if let Some(character) = &character {
         // Before the files are shown: they are retargeted as they arrive.
@@ -91,9 +90,9 @@ pub fn run(
     viewer.replace_files(shown);
     // `--fk` holds for this session; what is remembered is only changed in the View menu.
     if let Some(on) = fk_on_gpu {
-        viewer.view.fk_on_gpu = on;
+        viewer.toggles.fk_on_gpu = on;
     }
-    viewer.notice = loaded.notice;
+    viewer.panels.notice = loaded.notice;
     if files.iter().any(|path| path.is_dir()) {
         // A folder: the library view of every .bvh under what was given.
         viewer.open_library(&files, waker(&proxy))?;
@@ -171,12 +170,12 @@ impl ApplicationHandler<Wake> for App {
 
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: Wake) {
         if let Wake::FileChanged(changed) = event {
-            if self.viewer.library.is_some() {
+            if self.viewer.documents.library.is_some() {
                 // In the library, only the tiles of the files that changed reload.
-                super::library_view::reload(&mut self.viewer, &changed);
+                crate::viewer::documents::library_view::reload(&mut self.viewer, &changed);
             } else {
                 let paths = self.viewer.file_paths();
-                if !paths.is_empty() && self.viewer.loading.is_empty() {
+                if !paths.is_empty() && self.viewer.documents.loading.is_empty() {
                     self.viewer.open_paths(paths, waker(&self.proxy));
                 }
             }
@@ -274,8 +273,8 @@ impl App {
                 }
             }
         }
-        self.viewer.stats.cpu = started.elapsed();
-        self.viewer.stats.fps = if elapsed.as_secs_f32() > 0.0 {
+        self.viewer.views.stats.cpu = started.elapsed();
+        self.viewer.views.stats.fps = if elapsed.as_secs_f32() > 0.0 {
             1.0 / elapsed.as_secs_f32()
         } else {
             0.0
@@ -298,15 +297,15 @@ impl App {
     /// Opens the sound device once a motion has sound (never before: with no sound card,
     /// ALSA writes to stderr as it looks for one). Without one the motion plays silently.
     fn open_sound_device(&mut self) {
-        let Some(sound) = self.viewer.sound.output_wanted() else {
+        let Some(sound) = self.viewer.playback.sound.output_wanted() else {
             return;
         };
         let opened = crate::sound::device::DeviceOutput::open(sound).map(|device| {
             log::info!("sound: {}", device.description);
             Box::new(device) as Box<dyn kinema_core::sound_sync::SoundOutput>
         });
-        if let Some(note) = self.viewer.sound.set_output(opened) {
-            self.viewer.notice = Some(note);
+        if let Some(note) = self.viewer.playback.sound.set_output(opened) {
+            self.viewer.panels.notice = Some(note);
         }
     }
 
@@ -321,9 +320,9 @@ impl App {
         if let Some(sound) = sounds.into_iter().last() {
             // With motions dropped too, it goes with them once they are shown.
             if motions.is_empty() {
-                self.viewer.sound.attach(sound);
+                self.viewer.playback.sound.attach(sound);
             } else {
-                self.viewer.sound.request(sound);
+                self.viewer.playback.sound.request(sound);
             }
         }
         let requested = motions;
@@ -336,10 +335,11 @@ impl App {
             for path in self.viewer.file_paths() {
                 self.settings.add_recent(&path);
             }
-            self.viewer.recent = self.settings.recent_existing().map(Into::into).collect();
+            self.viewer.documents.recent =
+                self.settings.recent_existing().map(Into::into).collect();
             self.watch_files();
         }
-        if let Some(library) = &mut self.viewer.library
+        if let Some(library) = &mut self.viewer.documents.library
             && std::mem::take(&mut library.just_finished)
         {
             self.watch_files();
@@ -356,15 +356,17 @@ impl App {
         let device = state.gpu.device.clone();
         state.scenes()[0].finish_starting(&device);
         let size = self.viewer.pane_pixels(0, pixels_per_point);
-        match super::screenshot::take(
+        match crate::viewer::views::screenshot::take(
             &state.gpu,
             state.scenes[0].renderer(),
             &self.viewer,
             state.gpu_posing.posed(&self.viewer, 0),
             size,
         ) {
-            Ok(path) => self.viewer.notice = Some(format!("Screenshot saved: {}", path.display())),
-            Err(error) => self.viewer.error = Some(format!("{error:#}")),
+            Ok(path) => {
+                self.viewer.panels.notice = Some(format!("Screenshot saved: {}", path.display()))
+            }
+            Err(error) => self.viewer.panels.error = Some(format!("{error:#}")),
         }
     }
 
@@ -372,8 +374,8 @@ impl App {
     /// start-up measurement.
     /// `showing`: this frame showed the motion in every 3D view.
     fn report_frame(&mut self, showing: bool) {
-        if self.log_frames && !self.viewer.stage.characters.is_empty() {
-            let frame = self.viewer.clock.frame();
+        if self.log_frames && !self.viewer.documents.stage.characters.is_empty() {
+            let frame = self.viewer.playback.clock.frame();
             if self.logged_frame != Some(frame) {
                 self.logged_frame = Some(frame);
                 eprintln!("kinema: frame {frame}");
@@ -393,7 +395,7 @@ impl App {
         if let Some(error) = state.gpu.take_error() {
             if self.viewer.posing().on_gpu() {
                 // It may be the GPU's FK (a table this GPU cannot bind): pose on the CPU.
-                self.viewer.gpu_fk_error = Some(format!("a GPU error while it ran: {error}"));
+                self.viewer.views.gpu_fk_error = Some(format!("a GPU error while it ran: {error}"));
             }
             self.viewer.show_gpu_error(&error);
             state.window.request_redraw();
@@ -411,7 +413,7 @@ impl App {
     fn save_settings(&mut self) {
         let remembered_fk = self.settings.view.fk_on_gpu;
         self.viewer.store_settings(&mut self.settings);
-        if self.fk_flag == Some(self.viewer.view.fk_on_gpu) {
+        if self.fk_flag == Some(self.viewer.toggles.fk_on_gpu) {
             // As `--fk` set it: a choice for that session, not a new default.
             self.settings.view.fk_on_gpu = remembered_fk;
         }
@@ -426,7 +428,7 @@ impl App {
     fn open_dialog(&mut self) {
         let has_portal = std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some();
         if !has_portal {
-            self.viewer.notice = Some(
+            self.viewer.panels.notice = Some(
                 "No file dialog can be shown here (no desktop session bus). Drag .bvh files onto \
                  the window, or name them on the command line."
                     .into(),
@@ -448,7 +450,7 @@ impl App {
     /// Look ▸ Character…: a rigged character to retarget onto, in a native dialog.
     fn character_dialog(&mut self) {
         if std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_none() {
-            self.viewer.notice = Some(
+            self.viewer.panels.notice = Some(
                 "No file dialog can be shown here (no desktop session bus): name the character \
                  with --character on the command line."
                     .into(),

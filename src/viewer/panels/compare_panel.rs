@@ -9,11 +9,11 @@ use egui_plot::VLine;
 
 use super::column_curve::{ColumnCurve, time_plot};
 use super::curve_data::{Curve, CurveGroup};
-use super::{Framing, Viewer};
 use crate::analysis::compare::{Align, Comparison, best_offset, compare};
 use crate::analysis::guess_units;
 use crate::pose::TranslationMode;
 use crate::stage::heat_color;
+use crate::viewer::{Framing, Viewer};
 
 /// How many of the worst joints are listed.
 const WORST: usize = 5;
@@ -109,13 +109,13 @@ impl ComparePanel {
 /// Computes the comparison if what is compared changed, and applies overlay and heat to the
 /// stage. Runs every frame before the stage is built (cheap when nothing changed).
 pub fn update(viewer: &mut Viewer) {
-    let count = viewer.stage.characters.len();
-    let panel = &mut viewer.compare;
+    let count = viewer.documents.stage.characters.len();
+    let panel = &mut viewer.panels.compare;
     if !panel.enabled || count < 2 {
         if panel.applied.is_some() {
             panel.invalidate();
-            viewer.stage.set_overlay(None);
-            for character in &mut viewer.stage.characters {
+            viewer.documents.stage.set_overlay(None);
+            for character in &mut viewer.documents.stage.characters {
                 character.joint_colors = None;
                 character.time_offset = 0.0;
             }
@@ -132,11 +132,11 @@ pub fn update(viewer: &mut Viewer) {
         other: panel.other,
         align: panel.align,
         offset: panel.offset,
-        translation: viewer.view.translation,
+        translation: viewer.toggles.translation,
     };
     if panel.computed.as_ref().is_none_or(|(k, _)| *k != key) {
-        let a = &viewer.stage.characters[key.reference];
-        let b = &viewer.stage.characters[key.other];
+        let a = &viewer.documents.stage.characters[key.reference];
+        let b = &viewer.documents.stage.characters[key.other];
         let result = compare(&a.evaluator, &b.evaluator, a.up, key.align, key.offset)
             .map_err(|e| e.to_string());
         panel.curve = result.as_ref().ok().map(|c| {
@@ -159,9 +159,9 @@ pub fn update(viewer: &mut Viewer) {
     }
     panel.applied = Some(shown);
     let overlay = (panel.layout == CompareLayout::Overlay).then_some((key.reference, key.other));
-    viewer.stage.set_overlay(overlay);
+    viewer.documents.stage.set_overlay(overlay);
     let heat = panel.heat.then(|| panel.heat_colors.clone()).flatten();
-    for (index, character) in viewer.stage.characters.iter_mut().enumerate() {
+    for (index, character) in viewer.documents.stage.characters.iter_mut().enumerate() {
         let is_b = index == key.other;
         character.joint_colors = if is_b { heat.clone() } else { None };
         // B is drawn at its own time as compared: A's time − offset.
@@ -184,7 +184,7 @@ fn heat_colors(result: &Comparison, joints: usize, unmatched: [u8; 4]) -> Vec<[u
 
 /// The side panel's section.
 pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    if viewer.stage.characters.len() < 2 {
+    if viewer.documents.stage.characters.len() < 2 {
         return;
     }
     ui.separator();
@@ -192,9 +192,9 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
         .id_salt("compare")
         .default_open(true)
         .show(ui, |ui| {
-            ui.checkbox(&mut viewer.compare.enabled, "Compare B with A")
+            ui.checkbox(&mut viewer.panels.compare.enabled, "Compare B with A")
                 .on_hover_text("Mean per-joint position error (MPJPE) of B against A");
-            if viewer.compare.enabled {
+            if viewer.panels.compare.enabled {
                 controls(ui, viewer);
                 results(ui, viewer);
             }
@@ -203,13 +203,14 @@ pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
 
 fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
     let names: Vec<String> = viewer
+        .documents
         .stage
         .characters
         .iter()
         .map(|c| c.name().to_owned())
         .collect();
     let mut refit = false;
-    let panel = &mut viewer.compare;
+    let panel = &mut viewer.panels.compare;
     egui::Grid::new("compare controls")
         .num_columns(2)
         .show(ui, |ui| {
@@ -257,9 +258,9 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
                     .clicked()
                 {
                     // Indices from last frame: the files may have changed since.
-                    let last = viewer.stage.characters.len() - 1;
-                    let a = &viewer.stage.characters[panel.reference.min(last)];
-                    let b = &viewer.stage.characters[panel.other.min(last)];
+                    let last = viewer.documents.stage.characters.len() - 1;
+                    let a = &viewer.documents.stage.characters[panel.reference.min(last)];
+                    let b = &viewer.documents.stage.characters[panel.other.min(last)];
                     let search = ALIGN_SEARCH_SECONDS
                         .min(a.evaluator.duration().max(b.evaluator.duration()));
                     panel.offset =
@@ -299,12 +300,12 @@ fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
             ui.end_row();
         });
     if refit {
-        viewer.framing = Some(Framing::Figure);
+        viewer.views.framing = Some(Framing::Figure);
     }
 }
 
 fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let Some((key, result)) = &viewer.compare.computed else {
+    let Some((key, result)) = &viewer.panels.compare.computed else {
         return;
     };
     let result = match result {
@@ -314,7 +315,7 @@ fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {
             return;
         }
     };
-    let a = &viewer.stage.characters[key.reference];
+    let a = &viewer.documents.stage.characters[key.reference];
     // In the file's units: "match sizes" scales what is drawn, not what is compared.
     let units = guess_units(a.figure_size.y / a.scale());
     let metres = units.metres();
@@ -364,18 +365,18 @@ fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {
 
 /// The per-frame MPJPE over A's clip with the playhead; a click or drag seeks.
 fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let Some(curve) = viewer.compare.curve.take() else {
+    let Some(curve) = viewer.panels.compare.curve.take() else {
         return;
     };
-    let frame_time = viewer.stage.characters[viewer.compare.reference]
+    let frame_time = viewer.documents.stage.characters[viewer.panels.compare.reference]
         .evaluator
         .frame_time();
     let end = (curve.len().saturating_sub(1) as f64 * frame_time).max(frame_time);
-    let mut columns = std::mem::take(&mut viewer.compare.columns);
+    let mut columns = std::mem::take(&mut viewer.panels.compare.columns);
     let pixels = (ui.available_width() * ui.ctx().pixels_per_point()).max(1.0) as usize;
     let range = curve.columns(frame_time, 0.0, end, pixels, &mut columns);
     let top = f64::from(range.map_or(1.0, |(_, hi)| hi)).max(1e-6) * 1.1;
-    let time = viewer.clock.time();
+    let time = viewer.playback.clock.time();
     let response = time_plot("mpjpe", 120.0).show(ui, |plot| {
         plot.set_plot_bounds_x(0.0..=end);
         plot.set_plot_bounds_y(0.0..=top);
@@ -387,17 +388,18 @@ fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
         ));
         plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
     });
-    viewer.compare.plot_rect = Some(*response.transform.frame());
+    viewer.panels.compare.plot_rect = Some(*response.transform.frame());
     if let Some(pointer) = response.response.interact_pointer_pos()
         && (response.response.clicked() || response.response.dragged())
     {
-        viewer.clock.playing = false;
+        viewer.playback.clock.playing = false;
         viewer
+            .playback
             .clock
             .seek(response.transform.value_from_position(pointer).x);
     }
-    viewer.compare.columns = columns;
-    viewer.compare.curve = Some(curve);
+    viewer.panels.compare.columns = columns;
+    viewer.panels.compare.curve = Some(curve);
 }
 
 #[cfg(test)]

@@ -11,9 +11,9 @@
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Span, VLine};
 
-use super::Viewer;
 use super::column_curve::{ColumnCurve, time_plot};
 use super::curve_data::{CurveGroup, CurveKey, CurveSet};
+use crate::viewer::Viewer;
 
 /// What the panel shows, and what it keeps between frames.
 #[derive(Debug)]
@@ -97,64 +97,70 @@ const AXIS_COLORS: [Color32; 4] = [
 
 /// Whether the panel has anything to show: a joint is selected and the panel is open.
 pub fn wanted(viewer: &Viewer) -> bool {
-    viewer.curves.open && viewer.selected.is_some()
+    viewer.panels.curves.open && viewer.documents.selected.is_some()
 }
 
 /// Computes the selected joint's curves if they are not yet (or are of another joint).
 fn refresh(viewer: &mut Viewer) {
-    let Some((character, joint)) = viewer.selected else {
-        viewer.curves.set = None;
+    let Some((character, joint)) = viewer.documents.selected else {
+        viewer.panels.curves.set = None;
         return;
     };
-    let Some(shown) = viewer.stage.characters.get(character) else {
-        viewer.curves.set = None;
+    let Some(shown) = viewer.documents.stage.characters.get(character) else {
+        viewer.panels.curves.set = None;
         return;
     };
     // End Sites have no channels; their curves would be only world position.
     if joint >= shown.file.bvh.skeleton().joints().len() {
-        viewer.curves.set = None;
+        viewer.panels.curves.set = None;
         return;
     }
     let key = CurveKey {
         character,
         joint,
-        translation: viewer.view.translation,
+        translation: viewer.toggles.translation,
     };
-    if viewer.curves.set.as_ref().is_none_or(|set| set.key != key) {
-        viewer.curves.set = Some(CurveSet::new(key, &shown.file.bvh, &shown.evaluator));
-        let before = (viewer.stage.before_fix.as_ref()).filter(|b| b.index == character);
+    if viewer
+        .panels
+        .curves
+        .set
+        .as_ref()
+        .is_none_or(|set| set.key != key)
+    {
+        viewer.panels.curves.set = Some(CurveSet::new(key, &shown.file.bvh, &shown.evaluator));
+        let before = (viewer.documents.stage.before_fix.as_ref()).filter(|b| b.index == character);
         let before =
             before.map(|b| CurveSet::new(key, &b.character.file.bvh, &b.character.evaluator));
-        let set = viewer.curves.set.as_ref();
-        viewer.curves.changed = set.map_or_else(Vec::new, |set| {
+        let set = viewer.panels.curves.set.as_ref();
+        viewer.panels.curves.changed = set.map_or_else(Vec::new, |set| {
             let differs = |(i, curve)| {
                 let old = before.as_ref().and_then(|b| b.curves.get(i));
                 old.is_some_and(|old| !same_values(old, curve))
             };
             set.curves.iter().enumerate().map(differs).collect()
         });
-        viewer.curves.before = before;
+        viewer.panels.curves.before = before;
     }
 }
 
 /// The panel's contents (the caller places it under the 3D view).
 pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     refresh(viewer);
-    let Some(set) = viewer.curves.set.take() else {
+    let Some(set) = viewer.panels.curves.set.take() else {
         ui.label("Select a joint to see its curves.");
         return;
     };
     header(ui, viewer, &set);
-    let whole = (0.0, viewer.clock.duration().max(set.frame_time));
-    let (start, end) = viewer.curves.span.unwrap_or(whole);
+    let whole = (0.0, viewer.playback.clock.duration().max(set.frame_time));
+    let (start, end) = viewer.panels.curves.span.unwrap_or(whole);
     let groups: Vec<CurveGroup> = CurveGroup::ALL
         .into_iter()
-        .filter(|&g| viewer.curves.group_shown(g) && set.curves.iter().any(|c| c.group == g))
+        .filter(|&g| viewer.panels.curves.group_shown(g) && set.curves.iter().any(|c| c.group == g))
         .collect();
     if groups.is_empty() {
-        viewer.curves.plot_rects.clear();
+        viewer.panels.curves.plot_rects.clear();
         ui.label("No curves of this kind for this joint.");
-        viewer.curves.set = Some(set);
+        viewer.panels.curves.set = Some(set);
         return;
     }
     let spacing = ui.spacing().item_spacing.y;
@@ -164,22 +170,23 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     // One value range per pixel column is all a line can show: the plot's width (last
     // frame's; the y axis takes some of what is available) in physical pixels.
     let width = viewer
+        .panels
         .curves
         .plot_rects
         .first()
         .map_or(ui.available_width() - 48.0, egui::Rect::width);
     let columns = (width * ui.ctx().pixels_per_point()).clamp(1.0, 8192.0) as usize;
-    viewer.curves.plot_rects.clear();
-    let mut buffers = std::mem::take(&mut viewer.curves.columns);
-    let mut before_buffers = std::mem::take(&mut viewer.curves.before_columns);
-    let before_set = viewer.curves.before.take();
+    viewer.panels.curves.plot_rects.clear();
+    let mut buffers = std::mem::take(&mut viewer.panels.curves.columns);
+    let mut before_buffers = std::mem::take(&mut viewer.panels.curves.before_columns);
+    let before_set = viewer.panels.curves.before.take();
     for group in groups {
         let shown: Vec<usize> = (0..set.curves.len())
             .filter(|&i| set.curves[i].group == group)
             .collect();
         buffers.resize_with(buffers.len().max(shown.len()), Vec::new);
         before_buffers.resize_with(before_buffers.len().max(shown.len()), Vec::new);
-        let changed = changed_curves(&viewer.curves.changed, before_set.as_ref(), &shown);
+        let changed = changed_curves(&viewer.panels.curves.changed, before_set.as_ref(), &shown);
         let y_range = fill_columns(
             &set,
             (&shown, &changed),
@@ -187,8 +194,8 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
             (&mut buffers, &mut before_buffers),
         );
         let (y0, y1) = padded(y_range.unwrap_or((-1.0, 1.0)));
-        let time = viewer.clock.time();
-        let loop_range = viewer.clock.range();
+        let time = viewer.playback.clock.time();
+        let loop_range = viewer.playback.clock.range();
         // Under the curves, faded: one legend entry ("before fix") toggles them all.
         let before_lines: Vec<ColumnCurve> = (shown.iter().enumerate())
             .filter(|&(slot, _)| changed[slot].is_some())
@@ -237,13 +244,17 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
                 }
                 plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
             });
-        viewer.curves.plot_rects.push(*response.transform.frame());
+        viewer
+            .panels
+            .curves
+            .plot_rects
+            .push(*response.transform.frame());
         interact(ui, viewer, &response, whole);
     }
-    viewer.curves.columns = buffers;
-    viewer.curves.before_columns = before_buffers;
-    viewer.curves.before = before_set;
-    viewer.curves.set = Some(set);
+    viewer.panels.curves.columns = buffers;
+    viewer.panels.curves.before_columns = before_buffers;
+    viewer.panels.curves.before = before_set;
+    viewer.panels.curves.set = Some(set);
 }
 
 /// Whether two curves hold the same values (NaN equal to NaN): an unchanged curve has no
@@ -317,7 +328,7 @@ fn header(ui: &mut egui::Ui, viewer: &mut Viewer, set: &CurveSet) {
     ui.horizontal(|ui| {
         ui.label(RichText::new(format!("Curves: {}", set.joint_name)).strong());
         ui.separator();
-        let panel = &mut viewer.curves;
+        let panel = &mut viewer.panels.curves;
         ui.checkbox(&mut panel.show_channels, "Channels");
         ui.checkbox(&mut panel.show_world, "World position");
         ui.checkbox(&mut panel.show_speed, "Speed");
@@ -329,7 +340,7 @@ fn header(ui: &mut egui::Ui, viewer: &mut Viewer, set: &CurveSet) {
         {
             panel.span = None;
         }
-        let clock = &mut viewer.clock;
+        let clock = &mut viewer.playback.clock;
         if ui
             .add_enabled(clock.range().is_some(), egui::Button::new("Clear A–B"))
             .on_hover_text("Play the whole clip again (X)")
@@ -362,26 +373,27 @@ fn interact(
             // From where the button went down: a drag is only seen once it has moved.
             let origin = ui.input(|i| i.pointer.press_origin());
             let from = *viewer
+                .panels
                 .curves
                 .selecting_from
                 .get_or_insert_with(|| origin.map_or(time, time_at));
-            viewer.clock.set_range(from, time);
+            viewer.playback.clock.set_range(from, time);
         } else if response.clicked() || response.dragged_by(egui::PointerButton::Primary) {
-            viewer.clock.playing = false;
-            viewer.clock.seek(time);
+            viewer.playback.clock.playing = false;
+            viewer.playback.clock.seek(time);
         }
     }
     if response.drag_stopped() {
-        viewer.curves.selecting_from = None;
+        viewer.panels.curves.selecting_from = None;
     }
     if response.double_clicked() {
-        viewer.curves.span = None;
+        viewer.panels.curves.span = None;
     }
     if !response.hovered() {
         return;
     }
     let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta, i.zoom_delta()));
-    let (start, end) = viewer.curves.span.unwrap_or(whole);
+    let (start, end) = viewer.panels.curves.span.unwrap_or(whole);
     let width = f64::from(plot.transform.frame().width().max(1.0));
     let length = end - start;
     let mut next = (start, end);
@@ -399,7 +411,7 @@ fn interact(
         );
     }
     if next != (start, end) {
-        viewer.curves.span = fit_span(next, whole);
+        viewer.panels.curves.span = fit_span(next, whole);
     }
 }
 
