@@ -18,7 +18,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinema::motion_file::MotionFile;
 use kinema::stage::PosedFigures;
-use kinema::viewer::{Viewer, panels};
+use kinema::viewer::{Viewer, ui};
 
 fn input() -> egui::RawInput {
     egui::RawInput {
@@ -37,7 +37,7 @@ fn open(path: &Path, bvh: kinema_bvh::Bvh) -> Viewer {
 
 /// The UI of one frame: egui's run of the panels and its tessellation.
 fn ui_frame(ctx: &egui::Context, viewer: &mut Viewer) {
-    let mut output = ctx.run_ui(input(), |ui| panels::show(ui, viewer));
+    let mut output = ctx.run_ui(input(), |ui| ui::show(ui, viewer));
     // No renderer takes the font atlas here; egui wants deltas cleared, not dropped.
     std::mem::take(&mut output.textures_delta).clear();
     black_box(ctx.tessellate(output.shapes, output.pixels_per_point));

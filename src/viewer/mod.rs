@@ -12,8 +12,18 @@ pub mod documents;
 pub mod panels;
 pub mod playback;
 pub mod settings;
+pub mod ui;
 pub mod views;
 pub mod window;
+
+// The methods that cross parts, by what they do (each an `impl Viewer` of its own).
+mod browsing;
+mod comparing;
+mod editing;
+mod exporting;
+mod remembering;
+mod rigging;
+mod showing;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -30,7 +40,7 @@ use documents::Documents;
 use documents::loading::Loading;
 use documents::{character_panel, edits, library_view};
 pub use panels::Request;
-use panels::{Panels, compare_panel, curves, export_dialog, glitches};
+use panels::{Panels, compare_panel, curves_panel, export_settings, glitch_panel};
 use playback::{Playback, sound};
 pub use settings::ViewToggles;
 pub use views::Framing;
@@ -244,8 +254,8 @@ impl Viewer {
             self.panels.notice = Some(note);
         }
         self.playback.sound.step(&mut self.playback.clock);
-        let library_loading = library_view::update(self);
-        compare_panel::update(self);
+        let library_loading = self.update_library();
+        self.update_comparison();
         let options = self.stage_options();
         if self.posing().on_gpu() {
             // The window's `GpuStage` poses and draws the figures; the CPU only what it
@@ -314,7 +324,7 @@ impl Viewer {
         {
             self.views.camera.target = *root;
         }
-        let exporting = export_dialog::poll(self);
+        let exporting = self.poll_export();
         self.playback.clock.playing
             || !self.documents.loading.is_empty()
             || exporting
@@ -507,11 +517,11 @@ impl Viewer {
         self.panels.notice = Some(notice);
     }
 
-    pub fn curves(&self) -> &curves::CurvesPanel {
+    pub fn curves(&self) -> &curves_panel::CurvesPanel {
         &self.panels.curves
     }
 
-    pub fn curves_mut(&mut self) -> &mut curves::CurvesPanel {
+    pub fn curves_mut(&mut self) -> &mut curves_panel::CurvesPanel {
         &mut self.panels.curves
     }
 
@@ -520,7 +530,7 @@ impl Viewer {
         self.panels.glitches.marks(&self.documents.stage.characters)
     }
 
-    pub fn glitches_mut(&mut self) -> &mut glitches::GlitchPanel {
+    pub fn glitches_mut(&mut self) -> &mut glitch_panel::GlitchPanel {
         &mut self.panels.glitches
     }
 
@@ -533,7 +543,7 @@ impl Viewer {
     }
 
     /// The settings the Export window starts an export with.
-    pub fn export_settings_mut(&mut self) -> &mut export_dialog::ExportSettings {
+    pub fn export_settings_mut(&mut self) -> &mut export_settings::ExportSettings {
         &mut self.panels.export_settings
     }
 

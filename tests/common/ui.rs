@@ -10,7 +10,7 @@ use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::stage::PosedFigures;
 use kinema::viewer::views::scene_view::SceneView;
-use kinema::viewer::{Viewer, panels};
+use kinema::viewer::{Viewer, ui};
 
 pub const STEP: Duration = Duration::from_millis(16);
 
@@ -35,7 +35,7 @@ pub fn harness(viewer: Viewer) -> Harness<'static, Viewer> {
         .with_size(egui::vec2(1100.0, 700.0))
         .build_ui_state(
             |ui, viewer: &mut Viewer| {
-                panels::show(ui, viewer);
+                ui::show(ui, viewer);
                 viewer.update(STEP);
             },
             viewer,
@@ -58,7 +58,7 @@ pub fn rendered_harness(viewer: Viewer, size: egui::Vec2) -> Harness<'static, Vi
         .build_ui_state(
             move |ui, viewer: &mut Viewer| {
                 viewer.set_pane_textures([scene.texture_id(), second.texture_id()]);
-                panels::show(ui, viewer);
+                ui::show(ui, viewer);
                 viewer.update(Duration::ZERO);
                 let pixels_per_point = ui.ctx().pixels_per_point();
                 let (draw, size) = viewer.pane_draw_data(0, PosedFigures::Cpu, pixels_per_point);
@@ -156,10 +156,10 @@ pub fn library_harness(name: &str, count: usize) -> Harness<'static, Viewer> {
 
 /// The Export window's settings for a small, quick clip: 0–0.5 s at 10 fps, 64×48, to `path`.
 pub fn small_export(
-    format: kinema::viewer::panels::export_dialog::FormatChoice,
+    format: kinema::viewer::panels::export_settings::FormatChoice,
     path: &std::path::Path,
-) -> kinema::viewer::panels::export_dialog::ExportSettings {
-    kinema::viewer::panels::export_dialog::ExportSettings {
+) -> kinema::viewer::panels::export_settings::ExportSettings {
+    kinema::viewer::panels::export_settings::ExportSettings {
         format,
         range: Some((0.0, 0.5)),
         fps: Some(10.0),
@@ -173,7 +173,7 @@ pub fn small_export(
 /// left. The export runs in the background, the UI going on meanwhile.
 pub fn run_export(
     harness: &mut Harness<'static, Viewer>,
-    settings: kinema::viewer::panels::export_dialog::ExportSettings,
+    settings: kinema::viewer::panels::export_settings::ExportSettings,
 ) -> String {
     harness.get_by_label("Export…").click();
     harness.run_steps(2);
@@ -262,7 +262,7 @@ pub fn drag_with(
 pub fn gpu_views_match_cpu(harness: &mut Harness<'_, Viewer>, name: &str) {
     use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
     use kinema::render::{AdapterPreference, DrawData, Gpu, SceneRenderer};
-    use kinema::viewer::views::gpu_posing::GpuPosing;
+    use kinema::viewer::window::gpu_posing::GpuPosing;
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
     let render = |(draw, size): (DrawData<'_>, (u32, u32))| -> Image {

@@ -13,7 +13,7 @@ use egui_kittest::kittest::Queryable;
 use kinema::motion_file::MotionFile;
 use kinema::sound;
 use kinema::viewer::Viewer;
-use kinema::viewer::panels::export_dialog::FormatChoice;
+use kinema::viewer::panels::export_settings::FormatChoice;
 use kinema_core::sound_sync::{SimulatedOutput, SoundOutput};
 
 const RATE: u32 = 22_050;
@@ -255,7 +255,7 @@ fn an_unreadable_sound_is_a_note_and_the_motion_plays() {
     std::fs::write(&wav, "RIFF but no more").unwrap();
     let viewer = viewer_with_sound(&motion);
     assert!(viewer.sound().track.is_none());
-    let note = viewer.notice().clone().unwrap_or_default();
+    let note = viewer.notice().unwrap_or_default();
     assert!(
         note.contains("jacks.wav") && note.contains("plays without sound"),
         "{note}"

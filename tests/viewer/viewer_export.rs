@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use kinema::viewer::panels::export_dialog::{ExportSettings, export_stage, job};
+use kinema::viewer::panels::export_settings::ExportSettings;
 
 #[test]
 fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
@@ -18,7 +18,7 @@ fn the_library_grid_exports_its_tiles_playing_where_they_stand() {
             .all(|c| c.file.values == kinema::motion_file::ChannelValues::LetGo),
         "tiles hold no values"
     );
-    let stage = export_stage(viewer).unwrap();
+    let stage = viewer.export_stage().unwrap();
     assert_eq!(stage.characters.len(), shown.len());
     for (copy, tile) in stage.characters.iter().zip(shown) {
         assert_eq!(
@@ -49,8 +49,14 @@ fn the_export_poses_where_the_window_poses() {
     let mut viewer = common::ui::viewer("cmu_12_01_walk_crlf.bvh");
     let settings = ExportSettings::default();
     viewer.toggles_mut().fk_on_gpu = false;
-    assert!(!job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the CPU");
+    assert!(
+        !viewer.export_job(&settings).unwrap().fk_on_gpu,
+        "FK on the CPU"
+    );
     viewer.toggles_mut().fk_on_gpu = true;
     assert!(viewer.posing().on_gpu());
-    assert!(job(&viewer, &settings).unwrap().fk_on_gpu, "FK on the GPU");
+    assert!(
+        viewer.export_job(&settings).unwrap().fk_on_gpu,
+        "FK on the GPU"
+    );
 }

@@ -76,7 +76,6 @@ fn fix_undo_redo_and_save_as_through_the_ui() {
         harness
             .state()
             .notice()
-            .as_deref()
             .is_some_and(|n| n.contains("fixed"))
     );
 

@@ -344,7 +344,7 @@ fn fk_on_the_gpu_in_the_view_menu_leaves_the_cpu_one_pose_per_file_and_a_selecti
 fn the_library_grid_drawn_with_fk_on_the_gpu_is_the_cpus_picture() {
     use kinema::render::offscreen::{Image, OFFSCREEN_FORMAT, Offscreen};
     use kinema::render::{AdapterPreference, Gpu, SceneRenderer};
-    use kinema::viewer::views::gpu_posing::GpuPosing;
+    use kinema::viewer::window::gpu_posing::GpuPosing;
     let dir = library_folder("library-gpu", 24);
     let mut viewer = Viewer::new(Vec::new(), 1);
     viewer.open_library(&[dir], || {}).unwrap();

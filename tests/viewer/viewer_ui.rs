@@ -433,7 +433,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
-    let saved = kinema::viewer::views::screenshot::take(
+    let saved = kinema::viewer::window::screenshot::take(
         &gpu,
         &renderer,
         viewer,
@@ -452,7 +452,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
         .count();
     assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
     // A second one does not overwrite the first.
-    let second = kinema::viewer::views::screenshot::take(
+    let second = kinema::viewer::window::screenshot::take(
         &gpu,
         &renderer,
         viewer,
@@ -512,7 +512,7 @@ fn the_look_menu_switches_shadows_capsules_the_light_theme_and_the_body() {
 
 #[test]
 fn export_runs_in_the_background_and_cancel_leaves_nothing() {
-    use kinema::viewer::panels::export_dialog::{ExportSettings, FormatChoice};
+    use kinema::viewer::panels::export_settings::{ExportSettings, FormatChoice};
     let dir = kinema_testkit::fresh_dir(
         std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export_ui"),
     );
@@ -568,7 +568,7 @@ fn export_runs_in_the_background_and_cancel_leaves_nothing() {
         std::thread::sleep(Duration::from_millis(50));
     }
     assert!(!cancelled.exists());
-    let notice = harness.state().notice().clone().unwrap_or_default();
+    let notice = harness.state().notice().unwrap_or_default();
     assert!(notice.contains("cancelled"), "{notice}");
     assert_eq!(
         std::fs::read_dir(&dir).unwrap().count(),

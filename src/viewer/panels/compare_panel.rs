@@ -1,33 +1,24 @@
-//! Compare in the viewer: with two or more files open, B against a reference A — as
-//! `kinema compare` computes it (`analysis::compare`) — with the error shown three ways: the
-//! per-frame MPJPE as a curve under the numbers (click to seek), each of B's joints coloured
-//! by its mean error, and the worst joints listed. B stands beside A or on it (overlay);
-//! a time offset (typed, or found by Auto-align) and the root alignment are the CLI's.
+//! Compare's state (`ui::compare_section` draws it, `Viewer::update_comparison` applies
+//! it): which two files, the layout, the offset, and the comparison last computed.
 
-use egui::{Color32, RichText};
-use egui_plot::VLine;
-
-use super::column_curve::{ColumnCurve, time_plot};
-use super::curve_data::{Curve, CurveGroup};
-use crate::analysis::compare::{Align, Comparison, best_offset, compare};
-use crate::analysis::guess_units;
+use super::curve_data::Curve;
+use crate::analysis::compare::{Align, Comparison};
 use crate::pose::TranslationMode;
-use crate::stage::heat_color;
-use crate::viewer::{Framing, Viewer};
 
 /// How many of the worst joints are listed.
-const WORST: usize = 5;
+pub(in crate::viewer) const WORST: usize = 5;
+
 /// How far Auto-align looks for the best offset, at most (seconds each way).
-const ALIGN_SEARCH_SECONDS: f64 = 2.0;
+pub(in crate::viewer) const ALIGN_SEARCH_SECONDS: f64 = 2.0;
 
 /// What is compared; when it changes, the comparison is computed again.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Key {
-    reference: usize,
-    other: usize,
-    align: Align,
-    offset: f64,
-    translation: TranslationMode,
+pub(in crate::viewer) struct Key {
+    pub(in crate::viewer) reference: usize,
+    pub(in crate::viewer) other: usize,
+    pub(in crate::viewer) align: Align,
+    pub(in crate::viewer) offset: f64,
+    pub(in crate::viewer) translation: TranslationMode,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,14 +44,14 @@ pub struct ComparePanel {
     pub layout: CompareLayout,
     /// B's joints coloured by their mean error.
     pub heat: bool,
-    computed: Option<(Key, Result<Comparison, String>)>,
+    pub(in crate::viewer) computed: Option<(Key, Result<Comparison, String>)>,
     /// The MPJPE over A's frames (gaps outside the overlap), for the plot.
-    curve: Option<Curve>,
+    pub(in crate::viewer) curve: Option<Curve>,
     /// B's joint colours by error, made with the comparison.
-    heat_colors: Option<Vec<[u8; 4]>>,
+    pub(in crate::viewer) heat_colors: Option<Vec<[u8; 4]>>,
     /// What `update` last applied to the stage (the comparison, layout and heat shown).
-    applied: Option<(Key, CompareLayout, bool)>,
-    columns: Vec<Option<(f32, f32)>>,
+    pub(in crate::viewer) applied: Option<(Key, CompareLayout, bool)>,
+    pub(in crate::viewer) columns: Vec<Option<(f32, f32)>>,
     /// The error plot's rectangle last frame, in points (for tests and tools).
     pub plot_rect: Option<egui::Rect>,
 }
@@ -103,325 +94,5 @@ impl ComparePanel {
         self.curve = None;
         self.heat_colors = None;
         self.applied = None;
-    }
-}
-
-/// Computes the comparison if what is compared changed, and applies overlay and heat to the
-/// stage. Runs every frame before the stage is built (cheap when nothing changed).
-pub fn update(viewer: &mut Viewer) {
-    let count = viewer.documents.stage.characters.len();
-    let panel = &mut viewer.panels.compare;
-    if !panel.enabled || count < 2 {
-        if panel.applied.is_some() {
-            panel.invalidate();
-            viewer.documents.stage.set_overlay(None);
-            for character in &mut viewer.documents.stage.characters {
-                character.joint_colors = None;
-                character.time_offset = 0.0;
-            }
-        }
-        return;
-    }
-    panel.reference = panel.reference.min(count - 1);
-    panel.other = panel.other.min(count - 1);
-    if panel.reference == panel.other {
-        panel.other = (panel.reference + 1) % count;
-    }
-    let key = Key {
-        reference: panel.reference,
-        other: panel.other,
-        align: panel.align,
-        offset: panel.offset,
-        translation: viewer.toggles.translation,
-    };
-    if panel.computed.as_ref().is_none_or(|(k, _)| *k != key) {
-        let a = &viewer.documents.stage.characters[key.reference];
-        let b = &viewer.documents.stage.characters[key.other];
-        let result = compare(&a.evaluator, &b.evaluator, a.up, key.align, key.offset)
-            .map_err(|e| e.to_string());
-        panel.curve = result.as_ref().ok().map(|c| {
-            let mut values = vec![f32::NAN; a.evaluator.frame_count().max(1)];
-            for &(frame, _, error) in &c.per_frame {
-                values[frame] = error;
-            }
-            Curve::new("MPJPE".into(), CurveGroup::Position, 3, values)
-        });
-        panel.heat_colors = result
-            .as_ref()
-            .ok()
-            .map(|result| heat_colors(result, b.evaluator.rig().joint_count(), b.colors.joint));
-        panel.computed = Some((key, result));
-    }
-    // The stage changes only when what is shown changes, not every frame.
-    let shown = (key, panel.layout, panel.heat);
-    if panel.applied == Some(shown) {
-        return;
-    }
-    panel.applied = Some(shown);
-    let overlay = (panel.layout == CompareLayout::Overlay).then_some((key.reference, key.other));
-    viewer.documents.stage.set_overlay(overlay);
-    let heat = panel.heat.then(|| panel.heat_colors.clone()).flatten();
-    for (index, character) in viewer.documents.stage.characters.iter_mut().enumerate() {
-        let is_b = index == key.other;
-        character.joint_colors = if is_b { heat.clone() } else { None };
-        // B is drawn at its own time as compared: A's time − offset.
-        character.time_offset = if is_b { key.offset } else { 0.0 };
-    }
-}
-
-/// B's joints by their mean error, from cold (none) to hot (the worst joint); joints with no
-/// match keep `unmatched`.
-fn heat_colors(result: &Comparison, joints: usize, unmatched: [u8; 4]) -> Vec<[u8; 4]> {
-    let worst = result.per_joint.iter().copied().fold(0.0f32, f32::max);
-    let mut colors = vec![unmatched; joints];
-    for ((_, b, _), &error) in result.matched.iter().zip(&result.per_joint) {
-        if let Some(color) = colors.get_mut(*b) {
-            *color = heat_color(if worst > 0.0 { error / worst } else { 0.0 });
-        }
-    }
-    colors
-}
-
-/// The side panel's section.
-pub fn section(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    if viewer.documents.stage.characters.len() < 2 {
-        return;
-    }
-    ui.separator();
-    egui::CollapsingHeader::new(RichText::new("Compare").heading())
-        .id_salt("compare")
-        .default_open(true)
-        .show(ui, |ui| {
-            ui.checkbox(&mut viewer.panels.compare.enabled, "Compare B with A")
-                .on_hover_text("Mean per-joint position error (MPJPE) of B against A");
-            if viewer.panels.compare.enabled {
-                controls(ui, viewer);
-                results(ui, viewer);
-            }
-        });
-}
-
-fn controls(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let names: Vec<String> = viewer
-        .documents
-        .stage
-        .characters
-        .iter()
-        .map(|c| c.name().to_owned())
-        .collect();
-    let mut refit = false;
-    let panel = &mut viewer.panels.compare;
-    egui::Grid::new("compare controls")
-        .num_columns(2)
-        .show(ui, |ui| {
-            for (label, slot) in [("A", &mut panel.reference), ("B", &mut panel.other)] {
-                let label = ui.label(label);
-                egui::ComboBox::from_id_salt(("compare file", label.id))
-                    .selected_text(names[(*slot).min(names.len() - 1)].as_str())
-                    .show_ui(ui, |ui| {
-                        for (index, name) in names.iter().enumerate() {
-                            ui.selectable_value(slot, index, name);
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id);
-                ui.end_row();
-            }
-            ui.label("Align");
-            ui.horizontal(|ui| {
-                for (align, name, hover) in [
-                    (Align::None, "None", "Positions as they are"),
-                    (Align::Root, "Root", "B's root moved onto A's, every frame"),
-                    (
-                        Align::Yaw,
-                        "Root + facing",
-                        "And turned about the up axis to face where A faces",
-                    ),
-                ] {
-                    ui.selectable_value(&mut panel.align, align, name)
-                        .on_hover_text(hover);
-                }
-            });
-            ui.end_row();
-            ui.label("Offset");
-            ui.horizontal(|ui| {
-                ui.add(
-                    egui::DragValue::new(&mut panel.offset)
-                        .speed(0.01)
-                        .range(-3600.0..=3600.0)
-                        .suffix(" s"),
-                )
-                .on_hover_text("B's time = A's time − offset");
-                if ui
-                    .button("Auto-align")
-                    .on_hover_text("The offset (within ±2 s) at which B matches A best")
-                    .clicked()
-                {
-                    // Indices from last frame: the files may have changed since.
-                    let last = viewer.documents.stage.characters.len() - 1;
-                    let a = &viewer.documents.stage.characters[panel.reference.min(last)];
-                    let b = &viewer.documents.stage.characters[panel.other.min(last)];
-                    let search = ALIGN_SEARCH_SECONDS
-                        .min(a.evaluator.duration().max(b.evaluator.duration()));
-                    panel.offset =
-                        best_offset(&a.evaluator, &b.evaluator, a.up, panel.align, search);
-                }
-            });
-            ui.end_row();
-            ui.label("Show");
-            ui.horizontal(|ui| {
-                for (layout, name, hover) in [
-                    (CompareLayout::Beside, "Beside", "B beside A in one view"),
-                    (
-                        CompareLayout::Overlay,
-                        "Overlay",
-                        "B on A, in their own coordinates",
-                    ),
-                    (
-                        CompareLayout::TwoViews,
-                        "Two views",
-                        "A and B each in a view of its own, seen alike, one timeline",
-                    ),
-                ] {
-                    if ui
-                        .selectable_value(&mut panel.layout, layout, name)
-                        .on_hover_text(hover)
-                        .changed()
-                    {
-                        // Each layout frames what it shows.
-                        refit = true;
-                    }
-                }
-            });
-            ui.end_row();
-            ui.label("");
-            ui.checkbox(&mut panel.heat, "Error heat")
-                .on_hover_text("B's joints coloured by their mean error: blue none, red the worst");
-            ui.end_row();
-        });
-    if refit {
-        viewer.views.framing = Some(Framing::Figure);
-    }
-}
-
-fn results(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let Some((key, result)) = &viewer.panels.compare.computed else {
-        return;
-    };
-    let result = match result {
-        Ok(result) => result,
-        Err(message) => {
-            ui.label(RichText::new(message).color(Color32::from_rgb(255, 140, 120)));
-            return;
-        }
-    };
-    let a = &viewer.documents.stage.characters[key.reference];
-    // In the file's units: "match sizes" scales what is drawn, not what is compared.
-    let units = guess_units(a.figure_size.y / a.scale());
-    let metres = units.metres();
-    let amount = |value: f32| match metres {
-        Some(m) => format!(
-            "{value:.3} {} ({:.1} mm)",
-            units.name(),
-            f64::from(value) * m * 1000.0
-        ),
-        None => format!("{value:.3} units"),
-    };
-    ui.label(format!("MPJPE mean {}", amount(result.mean)));
-    ui.label(format!(
-        "max {}   over {} frames, {} joints",
-        amount(result.max),
-        result.per_frame.len(),
-        result.matched.len()
-    ));
-    let mut order: Vec<usize> = (0..result.per_joint.len()).collect();
-    order.sort_by(|&x, &y| result.per_joint[y].total_cmp(&result.per_joint[x]));
-    ui.label(RichText::new("Worst joints").strong());
-    for &slot in order.iter().take(WORST) {
-        ui.label(format!(
-            "{}: {}",
-            result.matched[slot].2,
-            amount(result.per_joint[slot])
-        ));
-    }
-    if !result.unmatched_a.is_empty() || !result.unmatched_b.is_empty() {
-        egui::CollapsingHeader::new(format!(
-            "Unmatched: {} in A, {} in B",
-            result.unmatched_a.len(),
-            result.unmatched_b.len()
-        ))
-        .id_salt("unmatched")
-        .show(ui, |ui| {
-            for name in &result.unmatched_a {
-                ui.label(format!("A: {name}"));
-            }
-            for name in &result.unmatched_b {
-                ui.label(format!("B: {name}"));
-            }
-        });
-    }
-    error_plot(ui, viewer);
-}
-
-/// The per-frame MPJPE over A's clip with the playhead; a click or drag seeks.
-fn error_plot(ui: &mut egui::Ui, viewer: &mut Viewer) {
-    let Some(curve) = viewer.panels.compare.curve.take() else {
-        return;
-    };
-    let frame_time = viewer.documents.stage.characters[viewer.panels.compare.reference]
-        .evaluator
-        .frame_time();
-    let end = (curve.len().saturating_sub(1) as f64 * frame_time).max(frame_time);
-    let mut columns = std::mem::take(&mut viewer.panels.compare.columns);
-    let pixels = (ui.available_width() * ui.ctx().pixels_per_point()).max(1.0) as usize;
-    let range = curve.columns(frame_time, 0.0, end, pixels, &mut columns);
-    let top = f64::from(range.map_or(1.0, |(_, hi)| hi)).max(1e-6) * 1.1;
-    let time = viewer.playback.clock.time();
-    let response = time_plot("mpjpe", 120.0).show(ui, |plot| {
-        plot.set_plot_bounds_x(0.0..=end);
-        plot.set_plot_bounds_y(0.0..=top);
-        plot.add(ColumnCurve::new(
-            "MPJPE",
-            Color32::from_rgb(255, 120, 90),
-            (0.0, end),
-            &columns,
-        ));
-        plot.vline(VLine::new("", time).color(Color32::WHITE).width(1.0));
-    });
-    viewer.panels.compare.plot_rect = Some(*response.transform.frame());
-    if let Some(pointer) = response.response.interact_pointer_pos()
-        && (response.response.clicked() || response.response.dragged())
-    {
-        viewer.playback.clock.playing = false;
-        viewer
-            .playback
-            .clock
-            .seek(response.transform.value_from_position(pointer).x);
-    }
-    viewer.panels.compare.columns = columns;
-    viewer.panels.compare.curve = Some(curve);
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn heat_runs_from_cold_to_the_worst_joint_and_leaves_unmatched_ones() {
-        let result = Comparison {
-            matched: vec![(0, 2, "a".into()), (1, 0, "b".into())],
-            unmatched_a: vec![],
-            unmatched_b: vec!["c".into()],
-            per_frame: vec![(0, 0.0, 1.0)],
-            per_joint: vec![0.0, 4.0],
-            mean: 2.0,
-            max: 2.0,
-        };
-        let grey = [9, 9, 9, 255];
-        let colors = heat_colors(&result, 3, grey);
-        assert_eq!(colors[1], grey, "unmatched keeps its colour");
-        assert_eq!(colors[2], heat_color(0.0));
-        assert_eq!(colors[0], heat_color(1.0));
-        assert_ne!(heat_color(0.0), heat_color(1.0));
     }
 }

@@ -1,20 +1,14 @@
-//! The panels around the 3D view: the egui layout (`layout::show`) and what each panel keeps
-//! between frames (the curves, the glitch finder, compare, the Export window, the help, the
-//! banners), and what they ask of the window.
+//! What the panels keep between frames: the curves and their computed series, the glitch
+//! finder's findings, compare's results, the Export window's settings and the export
+//! running, the help and the banners, and what the UI asks of the window. `ui` draws them.
 
-pub mod column_curve;
 pub mod compare_panel;
 pub mod curve_data;
-pub mod curves;
-pub mod export_dialog;
-pub mod glitches;
-mod layout;
-pub mod overlays_menu;
-mod toolbar;
+pub mod curves_panel;
+pub mod export_settings;
+pub mod glitch_panel;
 
 use std::path::PathBuf;
-
-pub use layout::show;
 
 /// What the UI asks of the window, which only the window can do: panels and keys `request`
 /// them, and the window carries them out after the frame (`take_requests`).
@@ -33,15 +27,15 @@ pub enum Request {
 #[derive(Default)]
 pub struct Panels {
     /// The curves panel under the 3D view: what it shows and its computed series.
-    pub curves: curves::CurvesPanel,
+    pub curves: curves_panel::CurvesPanel,
     /// The glitch finder: its thresholds and each file's findings.
-    pub glitches: glitches::GlitchPanel,
+    pub glitches: glitch_panel::GlitchPanel,
     /// Compare: B against a reference A, with two or more files open.
     pub compare: compare_panel::ComparePanel,
     /// The Export window: shown, its settings, and the export running in the background.
     pub export_open: bool,
-    pub export_settings: export_dialog::ExportSettings,
-    pub export: Option<export_dialog::RunningExport>,
+    pub export_settings: export_settings::ExportSettings,
+    pub export: Option<export_settings::RunningExport>,
     pub help_open: bool,
     /// The last load error, shown until dismissed; the motion shown stays.
     pub error: Option<String>,

@@ -2,7 +2,6 @@
 //! along with it.
 
 pub mod sound;
-pub mod timeline;
 pub mod waveform;
 
 use crate::playback::Clock;

@@ -36,14 +36,14 @@ pub struct SoundPanel {
     /// The offsets set, by motion file, most recent first: saved with the settings.
     pub offsets: Vec<(PathBuf, f64)>,
     /// The motion file the sound goes with (`None`: the embedded sample).
-    motion: Option<PathBuf>,
+    pub(in crate::viewer) motion: Option<PathBuf>,
     /// `--audio`: the sound for the next files shown, instead of the one beside them.
-    requested: Option<PathBuf>,
-    decoding: Option<mpsc::Receiver<Result<Sound, SoundError>>>,
+    pub(in crate::viewer) requested: Option<PathBuf>,
+    pub(in crate::viewer) decoding: Option<mpsc::Receiver<Result<Sound, SoundError>>>,
     output: Output,
-    sync: SoundSync,
+    pub(in crate::viewer) sync: SoundSync,
     /// The waveform lane's columns, kept while the lane's size, span and offset stay.
-    pub(super) waveform: Option<super::waveform::Columns>,
+    pub(in crate::viewer) waveform: Option<super::waveform::Columns>,
 }
 
 impl Default for SoundPanel {

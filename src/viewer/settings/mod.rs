@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub mod overlays;
 pub mod toggles;
 
 use crate::playback::{MAX_SPEED, MIN_SPEED};
@@ -154,46 +155,6 @@ impl Settings {
     }
 }
 
-impl crate::viewer::Viewer {
-    /// Takes the remembered view toggles, speed, loop and recent files.
-    pub fn apply_settings(&mut self, settings: &Settings) {
-        let session = self.toggles;
-        self.toggles = ViewToggles {
-            overlays: settings.view.overlays.sanitized(),
-            match_sizes: session.match_sizes,
-            up: session.up,
-            ..settings.view
-        };
-        self.set_translation_mode(settings.view.translation);
-        self.playback.clock.set_speed(settings.speed);
-        self.playback.clock.looping = settings.looping;
-        self.panels.curves.open = settings.curves;
-        self.panels.curves.show_world = settings.curve_world;
-        self.panels.curves.show_speed = settings.curve_speed;
-        self.documents.recent = settings.recent_existing().map(Into::into).collect();
-        self.playback.sound.muted = settings.muted;
-        self.playback
-            .sound
-            .offsets
-            .clone_from(&settings.sound_offsets);
-    }
-
-    /// Writes what `apply_settings` reads back into `settings` (the recent list is kept
-    /// there as files are opened).
-    pub fn store_settings(&self, settings: &mut Settings) {
-        settings.view = self.toggles;
-        settings.speed = self.playback.clock.speed();
-        settings.looping = self.playback.clock.looping;
-        settings.curves = self.panels.curves.open;
-        settings.curve_world = self.panels.curves.show_world;
-        settings.curve_speed = self.panels.curves.show_speed;
-        settings.muted = self.playback.sound.muted;
-        settings
-            .sound_offsets
-            .clone_from(&self.playback.sound.offsets);
-    }
-}
-
 /// Reads the settings at `path`. Never fails: a missing file gives defaults quietly; an
 /// unreadable or unparsable one gives defaults and a notice, and an unparsable one is renamed
 /// to `<name>.broken` first, so the next save does not overwrite what the user had.
@@ -259,7 +220,7 @@ mod tests {
     use super::*;
     use crate::pose::TranslationMode;
     use crate::stage::{BoneStyle, Theme};
-    use crate::viewer::panels::overlays_menu::Overlays;
+    use crate::viewer::settings::overlays::Overlays;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// A fresh directory under the system temp dir, removed on drop.

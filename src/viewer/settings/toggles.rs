@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::overlays::Overlays;
 use crate::pose::TranslationMode;
 use crate::stage::{BoneStyle, Theme, UpChoice};
-use crate::viewer::panels::overlays_menu::Overlays;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]

@@ -1,11 +1,10 @@
 //! The 3D views: their panes, the camera they share, how it is framed and followed, and what
-//! this frame draws in them (built by `Viewer::update`, posed on the CPU or the GPU).
+//! this frame draws in them (built by `Viewer::update`, posed on the CPU or the GPU); the
+//! scene widget that shows them and reads the pointer over them.
 
-pub mod gpu_posing;
 pub mod panes;
 pub mod scene_view;
 pub mod scene_widget;
-pub mod screenshot;
 
 use std::time::Duration;
 

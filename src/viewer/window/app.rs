@@ -172,7 +172,7 @@ impl ApplicationHandler<Wake> for App {
         if let Wake::FileChanged(changed) = event {
             if self.viewer.documents.library.is_some() {
                 // In the library, only the tiles of the files that changed reload.
-                crate::viewer::documents::library_view::reload(&mut self.viewer, &changed);
+                crate::viewer::browsing::reload(&mut self.viewer, &changed);
             } else {
                 let paths = self.viewer.file_paths();
                 if !paths.is_empty() && self.viewer.documents.loading.is_empty() {
@@ -356,7 +356,7 @@ impl App {
         let device = state.gpu.device.clone();
         state.scenes()[0].finish_starting(&device);
         let size = self.viewer.pane_pixels(0, pixels_per_point);
-        match crate::viewer::views::screenshot::take(
+        match super::screenshot::take(
             &state.gpu,
             state.scenes[0].renderer(),
             &self.viewer,

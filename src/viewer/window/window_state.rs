@@ -9,14 +9,14 @@ use anyhow::Context as _;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
+use super::gpu_posing::GpuPosing;
 use super::startup::Startup;
 use super::surface::WindowSurface;
 use crate::render::pipeline_cache::{DiskPipelineCache, default_dir};
 use crate::render::{AdapterPreference, Gpu};
 use crate::stage::PosedFigures;
-use crate::viewer::views::gpu_posing::GpuPosing;
+use crate::viewer::Viewer;
 use crate::viewer::views::scene_view::SceneView;
-use crate::viewer::{Viewer, panels};
 
 pub(super) struct WindowState {
     pub(super) window: Arc<Window>,
@@ -175,7 +175,7 @@ impl WindowState {
         );
         let raw_input = self.egui_state.take_egui_input(&self.window);
         let ctx = self.egui_state.egui_ctx().clone();
-        let mut output = ctx.run_ui(raw_input, |ui| panels::show(ui, viewer));
+        let mut output = ctx.run_ui(raw_input, |ui| crate::viewer::ui::show(ui, viewer));
         self.egui_state
             .handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
         let mut textures = std::mem::take(&mut output.textures_delta);

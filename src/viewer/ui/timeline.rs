@@ -97,7 +97,7 @@ pub(in crate::viewer) fn timeline(ui: &mut egui::Ui, viewer: &mut Viewer) {
         }
         rail
     });
-    super::waveform::lane(ui, viewer, rail.inner);
+    super::waveform_lane::lane(ui, viewer, rail.inner);
 }
 
 /// Where a slider's values lie along x: egui insets the rail by the handle's radius.
@@ -123,9 +123,9 @@ fn glitch_marks(
         }
         last = Some((x, error));
         let color = if error {
-            crate::viewer::panels::glitches::ERROR_COLOR
+            super::glitches::ERROR_COLOR
         } else {
-            crate::viewer::panels::glitches::WARNING_COLOR
+            super::glitches::WARNING_COLOR
         };
         painter.line_segment(
             [

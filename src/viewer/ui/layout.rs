@@ -6,12 +6,14 @@
 
 use egui::{Align2, Color32, Key, Modifiers, RichText};
 
-use super::{compare_panel, curves, export_dialog, glitches, overlays_menu, toolbar};
+use super::{
+    compare_section, curves, export_dialog, glitches, joint_map, library_bar, overlays_menu,
+    save_as, timeline, toolbar,
+};
 use crate::analysis::{UpAxis, guess_units};
 use crate::camera::ViewPreset;
 use crate::stage::{Character, UpChoice};
-use crate::viewer::documents::{character_panel, edits, library_view};
-use crate::viewer::playback::timeline;
+use crate::viewer::browsing;
 use crate::viewer::views::scene_widget::{SceneResponse, SceneWidget};
 use crate::viewer::{Framing, Request, Shown, Viewer};
 
@@ -21,7 +23,7 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     handle_keys(ui.ctx(), viewer);
     egui::Panel::top("toolbar").show(ui, |ui| toolbar::toolbar(ui, viewer));
     if viewer.documents.library.is_some() {
-        egui::Panel::top("library").show(ui, |ui| library_view::bar(ui, viewer));
+        egui::Panel::top("library").show(ui, |ui| library_bar::bar(ui, viewer));
     }
     egui::Panel::bottom("timeline").show(ui, |ui| timeline::timeline(ui, viewer));
     if viewer.shown() == Shown::LibraryGrid {
@@ -47,8 +49,8 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
     egui::CentralPanel::no_frame().show(ui, |ui| viewport(ui, viewer));
     overlays(ui.ctx(), viewer);
     export_dialog::window(ui.ctx(), viewer);
-    edits::save_as_window(ui.ctx(), viewer);
-    character_panel::window(ui.ctx(), viewer);
+    save_as::save_as_window(ui.ctx(), viewer);
+    joint_map::window(ui.ctx(), viewer);
 }
 
 fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
@@ -159,7 +161,7 @@ fn handle_keys(ctx: &egui::Context, viewer: &mut Viewer) {
         overlays_menu::handle_keys(input, &mut viewer.toggles.overlays);
     });
     if back_to_library {
-        library_view::focus(viewer, None);
+        browsing::focus(viewer, None);
     }
     if undo {
         viewer.undo();
@@ -236,7 +238,7 @@ fn inspector(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     ui.separator();
     glitches::section(ui, viewer);
-    compare_panel::section(ui, viewer);
+    compare_section::section(ui, viewer);
     ui.separator();
     ui.heading("Joints");
     let mut clicked = None;
@@ -327,20 +329,20 @@ fn viewport(ui: &mut egui::Ui, viewer: &mut Viewer) {
     }
     steer_camera(viewer, &scene, rect.height().max(1.0));
     if library_grid {
-        library_view::labels(ui, viewer, rect);
+        library_bar::labels(ui, viewer, rect);
         let response = &scene.response;
         if let Some(pointer) = response.hover_pos()
-            && let Some(entry) = library_view::tile_at(viewer, pointer)
+            && let Some(entry) = browsing::tile_at(viewer, pointer)
         {
             response
                 .clone()
-                .on_hover_ui_at_pointer(|ui| library_view::details(ui, viewer, entry));
+                .on_hover_ui_at_pointer(|ui| library_bar::details(ui, viewer, entry));
         }
         if let Some(pointer) = scene.clicked_at
-            && let Some(entry) = library_view::tile_at(viewer, pointer)
-            && library_view::opens(viewer, entry)
+            && let Some(entry) = browsing::tile_at(viewer, pointer)
+            && browsing::opens(viewer, entry)
         {
-            library_view::focus(viewer, Some(entry));
+            browsing::focus(viewer, Some(entry));
         }
         return;
     }
@@ -396,7 +398,7 @@ fn steer_camera(viewer: &mut Viewer, scene: &SceneResponse, height: f32) {
         viewer.views.follow_paused = true;
     }
     if scene.scroll != 0.0 {
-        library_view::scroll(viewer, scene.scroll, height);
+        browsing::scroll(viewer, scene.scroll, height);
     }
     if let Some(zoom) = scene.zoom {
         // Over compare's second view, towards the target: the point under the pointer

@@ -12,80 +12,8 @@ use egui::{Color32, RichText};
 use egui_plot::{Legend, Span, VLine};
 
 use super::column_curve::{ColumnCurve, time_plot};
-use super::curve_data::{CurveGroup, CurveKey, CurveSet};
 use crate::viewer::Viewer;
-
-/// What the panel shows, and what it keeps between frames.
-#[derive(Debug)]
-pub struct CurvesPanel {
-    /// Shown when a joint is selected (G toggles).
-    pub open: bool,
-    pub show_channels: bool,
-    pub show_world: bool,
-    pub show_speed: bool,
-    /// The time span shown, in seconds; `None`: the whole clip.
-    pub span: Option<(f64, f64)>,
-    /// The curves of the selected joint, computed when the selection changes.
-    set: Option<CurveSet>,
-    /// The same joint's curves before the last fix of its file, while its ghost shows, and
-    /// for each curve whether the fix changed it (found once, when they are computed).
-    before: Option<CurveSet>,
-    changed: Vec<bool>,
-    /// Where a range selection started (seconds).
-    selecting_from: Option<f64>,
-    /// Per shown curve, this frame's pixel columns (kept to reuse their memory), and its
-    /// "before fix" curve's.
-    columns: Vec<Vec<Option<(f32, f32)>>>,
-    before_columns: Vec<Vec<Option<(f32, f32)>>>,
-    /// Each plot's rectangle last frame, in points, top to bottom (for tests and tools).
-    pub plot_rects: Vec<egui::Rect>,
-}
-
-impl Default for CurvesPanel {
-    fn default() -> CurvesPanel {
-        CurvesPanel {
-            open: true,
-            show_channels: true,
-            show_world: true,
-            show_speed: false,
-            span: None,
-            set: None,
-            before: None,
-            changed: Vec::new(),
-            selecting_from: None,
-            columns: Vec::new(),
-            before_columns: Vec::new(),
-            plot_rects: Vec::new(),
-        }
-    }
-}
-
-impl CurvesPanel {
-    /// Drops the computed curves (the files or the position-channel rule changed).
-    pub fn invalidate(&mut self) {
-        self.set = None;
-        self.before = None;
-        self.span = None;
-    }
-
-    /// The curves before the last fix, when one of the shown joint's file is in view.
-    pub fn before(&self) -> Option<&CurveSet> {
-        self.before.as_ref()
-    }
-
-    /// The curves shown, if computed.
-    pub fn set(&self) -> Option<&CurveSet> {
-        self.set.as_ref()
-    }
-
-    fn group_shown(&self, group: CurveGroup) -> bool {
-        match group {
-            CurveGroup::Rotation | CurveGroup::Position => self.show_channels,
-            CurveGroup::World => self.show_world,
-            CurveGroup::Speed => self.show_speed,
-        }
-    }
-}
+use crate::viewer::panels::curve_data::{CurveGroup, CurveKey, CurveSet};
 
 /// Colours by axis: x red, y green, z blue, as the 3D world's axes are drawn everywhere.
 const AXIS_COLORS: [Color32; 4] = [
@@ -259,7 +187,10 @@ pub fn show(ui: &mut egui::Ui, viewer: &mut Viewer) {
 
 /// Whether two curves hold the same values (NaN equal to NaN): an unchanged curve has no
 /// "before" to draw.
-fn same_values(a: &super::curve_data::Curve, b: &super::curve_data::Curve) -> bool {
+fn same_values(
+    a: &crate::viewer::panels::curve_data::Curve,
+    b: &crate::viewer::panels::curve_data::Curve,
+) -> bool {
     a.len() == b.len()
         && (0..a.len()).all(|f| a.value(f).map(f32::to_bits) == b.value(f).map(f32::to_bits))
 }
@@ -270,7 +201,7 @@ fn changed_curves<'a>(
     changed: &[bool],
     before: Option<&'a CurveSet>,
     shown: &[usize],
-) -> Vec<Option<&'a super::curve_data::Curve>> {
+) -> Vec<Option<&'a crate::viewer::panels::curve_data::Curve>> {
     shown
         .iter()
         .map(|&curve| {
@@ -290,7 +221,10 @@ type ColumnBuffers<'b> = (
 /// `start..end` seconds in `columns` columns; the value range they cover.
 fn fill_columns(
     set: &CurveSet,
-    (shown, changed): (&[usize], &[Option<&super::curve_data::Curve>]),
+    (shown, changed): (
+        &[usize],
+        &[Option<&crate::viewer::panels::curve_data::Curve>],
+    ),
     (start, end, columns): (f64, f64, usize),
     (buffers, before_buffers): ColumnBuffers<'_>,
 ) -> Option<(f32, f32)> {
