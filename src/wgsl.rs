@@ -39,11 +39,23 @@ pub fn prelude_of(constants: &[(&str, Value)]) -> String {
 }
 
 /// A WGSL file as the binary carries it: its name (beside its owner's module) and its text.
+/// `wgsl_file!("name.wgsl")` makes one, the name written once.
 #[derive(Clone, Copy, Debug)]
 pub struct WgslFile {
     pub name: &'static str,
     pub text: &'static str,
 }
+
+/// The `WgslFile` of a file beside the module that names it.
+macro_rules! wgsl_file {
+    ($name:literal) => {
+        $crate::wgsl::WgslFile {
+            name: $name,
+            text: include_str!($name),
+        }
+    };
+}
+pub(crate) use wgsl_file;
 
 /// One shader exactly as the GPU compiles it, with the parts it was made of.
 #[derive(Debug)]

@@ -15,20 +15,14 @@ use crate::figure_rules::{
 };
 use crate::render::MeshInstance;
 use crate::render::gpu_data::{FLOOR_CONTACT_SHADOW, FloorInstance, StructLayout};
-use crate::wgsl::{Shader, Value, WgslFile, words_of};
+use crate::wgsl::{Shader, Value, WgslFile, wgsl_file, words_of};
 
-const FK_SHARED: WgslFile = WgslFile {
-    name: "fk_shared.wgsl",
-    text: include_str!("fk_shared.wgsl"),
-};
+const FK_SHARED: WgslFile = wgsl_file!("fk_shared.wgsl");
 
 /// The forward-kinematics kernel: world transforms from the channel tables.
 pub static FK: LazyLock<Shader> = LazyLock::new(|| {
     use Value::{F32, U32};
-    let own = WgslFile {
-        name: "fk.wgsl",
-        text: include_str!("fk.wgsl"),
-    };
+    let own = wgsl_file!("fk.wgsl");
     let constants = vec![
         ("NONE", U32(NONE)),
         ("FLAG_ADD", U32(FLAG_ADD)),
@@ -47,10 +41,7 @@ pub static FK: LazyLock<Shader> = LazyLock::new(|| {
 /// transforms.
 pub static FK_DRAW: LazyLock<Shader> = LazyLock::new(|| {
     use Value::{F32, U32};
-    let own = WgslFile {
-        name: "fk_draw.wgsl",
-        text: include_str!("fk_draw.wgsl"),
-    };
+    let own = wgsl_file!("fk_draw.wgsl");
     let constants = vec![
         ("NONE", U32(NONE)),
         // How a figure is drawn (figure_rules).

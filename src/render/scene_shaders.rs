@@ -9,34 +9,22 @@ use super::gpu_data::{
     BodyInstance, BodyVertex, FLOOR_CONTACT_SHADOW, FLOOR_GRID, FLOOR_SHADOW_ONLY, FloorInstance,
     LineVertex, MeshInstance, SceneUniforms, SkinMatrix, StructLayout, Vertex,
 };
-use crate::wgsl::{Shader, Value, WgslFile};
+use crate::wgsl::{Shader, Value, WgslFile, wgsl_file};
 
-const SCENE: WgslFile = WgslFile {
-    name: "scene.wgsl",
-    text: include_str!("scene.wgsl"),
-};
-const SKELETON_FILE: WgslFile = WgslFile {
-    name: "skeleton.wgsl",
-    text: include_str!("skeleton.wgsl"),
-};
+const SCENE: WgslFile = wgsl_file!("scene.wgsl");
+const SKELETON_FILE: WgslFile = wgsl_file!("skeleton.wgsl");
 
 /// Bones, joints and ghosts, lit and shadowed.
 pub static SKELETON: LazyLock<Shader> =
     LazyLock::new(|| Shader::new(SKELETON_FILE, Vec::new(), vec![SCENE]));
 /// Skinned bodies: after the skeleton shader, whose vertex output and lighting they share.
 pub static BODY: LazyLock<Shader> = LazyLock::new(|| {
-    let own = WgslFile {
-        name: "body.wgsl",
-        text: include_str!("body.wgsl"),
-    };
+    let own = wgsl_file!("body.wgsl");
     Shader::new(own, Vec::new(), vec![SCENE, SKELETON_FILE])
 });
 /// The floor grid and the contact shadows, told apart by their instance's kind.
 pub static GRID: LazyLock<Shader> = LazyLock::new(|| {
-    let own = WgslFile {
-        name: "grid.wgsl",
-        text: include_str!("grid.wgsl"),
-    };
+    let own = wgsl_file!("grid.wgsl");
     let kinds = vec![
         ("FLOOR_GRID", Value::F32(FLOOR_GRID)),
         ("FLOOR_CONTACT_SHADOW", Value::F32(FLOOR_CONTACT_SHADOW)),
@@ -46,10 +34,7 @@ pub static GRID: LazyLock<Shader> = LazyLock::new(|| {
 });
 /// World-space line segments: trails and guides.
 pub static LINES: LazyLock<Shader> = LazyLock::new(|| {
-    let own = WgslFile {
-        name: "lines.wgsl",
-        text: include_str!("lines.wgsl"),
-    };
+    let own = wgsl_file!("lines.wgsl");
     Shader::new(own, Vec::new(), vec![SCENE])
 });
 

@@ -191,16 +191,13 @@ fn parents_first(nodes: &[SceneNode]) -> Result<Vec<usize>, GltfError> {
 /// as the spec requires: the gltf crate reads accessors trusting both (it unwraps the type,
 /// and only asserts the stride in a debug build), so a file breaking them is refused here.
 fn check_accessors(root: &gltf::json::Root) -> Result<(), GltfError> {
-    use gltf::json::validation::Checked;
     for (index, accessor) in root.accessors.iter().enumerate() {
-        let (Checked::Valid(kind), Checked::Valid(component)) =
-            (&accessor.type_, &accessor.component_type)
-        else {
+        let Some((kind, component)) = element_type(accessor) else {
             return Err(GltfError::Invalid(format!(
                 "accessor {index} has an unknown type"
             )));
         };
-        let size = kind.multiplicity() * component.0.size();
+        let size = kind.multiplicity() * component.size();
         let view = accessor
             .buffer_view
             .and_then(|view| root.buffer_views.get(view.value()));
@@ -216,6 +213,21 @@ fn check_accessors(root: &gltf::json::Root) -> Result<(), GltfError> {
     Ok(())
 }
 
+/// An accessor's element: its type (scalar, vector, matrix) and component, where both are
+/// ones the spec knows.
+fn element_type(
+    accessor: &gltf::json::Accessor,
+) -> Option<(
+    gltf::json::accessor::Type,
+    gltf::json::accessor::ComponentType,
+)> {
+    use gltf::json::validation::Checked;
+    match (&accessor.type_, &accessor.component_type) {
+        (Checked::Valid(kind), Checked::Valid(component)) => Some((*kind, component.0)),
+        _ => None,
+    }
+}
+
 /// The gltf crate unwraps a channel's target path and its sampler's interpolation when they
 /// are read, and its validation lets through values it does not know (a fuzzed file's): a
 /// channel with one is refused here first, instead of panicking there.
@@ -227,11 +239,7 @@ fn check_channels(
     use gltf::json::animation::Property;
     use gltf::json::validation::Checked;
     let accessor_type = |index: gltf::json::Index<gltf::json::Accessor>| {
-        let accessor = root.accessors.get(index.value())?;
-        match (&accessor.type_, &accessor.component_type) {
-            (Checked::Valid(kind), Checked::Valid(component)) => Some((*kind, component.0)),
-            _ => None,
-        }
+        element_type(root.accessors.get(index.value())?)
     };
     for (index, channel) in animation.channels.iter().enumerate() {
         let refuse = |what: &str| {

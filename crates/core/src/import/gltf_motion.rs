@@ -32,10 +32,15 @@ pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
     imported(&document, &buffers, bytes)
 }
 
-/// The motion in a glTF file on disk (its buffers may be files beside it).
+/// The motion in a glTF file on disk, read once: a self-contained one (a `.glb`, a `.gltf`
+/// with its buffers inline) from its bytes; one whose buffers are files beside it, from its
+/// place, which the gltf crate resolves them against.
 pub(super) fn open(path: &Path) -> Result<Imported, ImportError> {
-    let (document, buffers, _) = crate::gltf::read_file(path)?;
     let bytes = std::fs::read(path)?;
+    let (document, buffers, _) = match crate::gltf::read_bytes(&bytes) {
+        Ok(read) => read,
+        Err(_) => crate::gltf::read_file(path)?,
+    };
     imported(&document, &buffers, &bytes)
 }
 
