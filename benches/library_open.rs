@@ -55,7 +55,7 @@ fn main() {
 /// MB, the files' MB, the tiles loaded and this process's peak RSS in KB.
 fn measure(dir: PathBuf) {
     let started = Instant::now();
-    let found = kinema::library::find_bvh_files(&[dir]).unwrap();
+    let found = kinema::library::find_motion_files(&[dir]).unwrap();
     let files_mb: u64 = found
         .files
         .iter()

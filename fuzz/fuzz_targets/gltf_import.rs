@@ -1,6 +1,6 @@
 #![no_main]
 
-// gltf_import: see crates/fuzzing/src/gltf.rs (the check, shared with the corpus replay test).
+// gltf_import: see crates/fuzzing/src/import.rs (the check, shared with the corpus replay test).
 //
 // libfuzzer-sys aborts on any panic before it unwinds; a quiet hook is put in its place so
 // that a panic inside the gltf crate reaches the guard that turns it into the file's error
@@ -9,5 +9,5 @@
 // to libfuzzer-sys, which aborts: a crash, its input saved in fuzz/artifacts/.
 libfuzzer_sys::fuzz_target!(
     init: std::panic::set_hook(Box::new(|_| {})),
-    |data: &[u8]| kinema_fuzzing::gltf::check(data)
+    |data: &[u8]| kinema_fuzzing::import::check(data)
 );

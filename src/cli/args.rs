@@ -124,11 +124,38 @@ impl From<Translation> for TranslationMode {
 
 /// Opens a file for a subcommand, printing a parse error the compiler way.
 pub fn open_or_report(path: &std::path::Path) -> Option<kinema_bvh::Bvh> {
-    match crate::motion_file::open(path) {
-        Ok(bvh) => Some(bvh),
+    take_or_report(path, None)
+}
+
+/// `open_or_report`, the take `take` names (by name, else by index; `None`: the first).
+pub fn take_or_report(path: &std::path::Path, take: Option<&str>) -> Option<kinema_bvh::Bvh> {
+    import_or_report(path, take).map(|imported| imported.bvh)
+}
+
+/// Everything the file holds (its format, its units and axes, its takes), the take `take`
+/// names; a failure printed the compiler way.
+pub fn import_or_report(
+    path: &std::path::Path,
+    take: Option<&str>,
+) -> Option<kinema_core::import::Imported> {
+    let reading = kinema_core::import::Reading {
+        take,
+        ..Default::default()
+    };
+    match crate::motion_file::open_reading(path, reading) {
+        Ok(imported) => Some(imported),
         Err(error) => {
             eprintln!("{error}");
             None
         }
     }
+}
+
+/// `--take NAME|N`: which take of a file that has several (an FBX file's animation stacks).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct TakeArg {
+    /// Which take to read of a file that has several (an FBX file's animation stacks): its
+    /// name, or its index from 0 (`kinema info` lists them). Default: the first.
+    #[arg(long, value_name = "NAME|N")]
+    pub take: Option<String>,
 }

@@ -14,13 +14,13 @@ use super::rendering::SheetOutput;
 use crate::export::{Format, Job, TimeRange};
 use crate::headless::Headless;
 use crate::library::grid::{self, arrange};
-use crate::library::{LibraryLoader, find_bvh_files, load::default_workers};
+use crate::library::{LibraryLoader, find_motion_files, load::default_workers};
 use crate::render::AdapterPreference;
 use crate::render::text::{Label, PlacedName};
 use crate::stage::{Stage, StageOptions};
 
 pub fn run(args: &RenderArgs, made: SheetOutput<'_>) -> anyhow::Result<ExitCode> {
-    let found = find_bvh_files(std::slice::from_ref(&args.file))?;
+    let found = find_motion_files(std::slice::from_ref(&args.file))?;
     for skipped in &found.skipped {
         eprintln!("kinema render: skipped {skipped}");
     }

@@ -27,6 +27,8 @@ pub enum UnitsArg {
 #[derive(clap::Args, Debug)]
 pub struct ConvertArgs {
     pub input: PathBuf,
+    #[command(flatten)]
+    pub take: super::args::TakeArg,
     /// The converted file: .bvh, or glTF 2.0 as .glb (one binary file) or .gltf (JSON with
     /// the data inline).
     #[arg(short = 'o', long = "output", value_name = "OUT.bvh|.glb|.gltf")]
@@ -83,7 +85,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<ExitCode> {
     if args.no_mesh {
         bail!("--no-mesh: a .bvh has no mesh (it applies to .glb and .gltf)");
     }
-    let Some(bvh) = super::args::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::take_or_report(&args.input, args.take.take.as_deref()) else {
         return Ok(ExitCode::FAILURE);
     };
     let converted = edit::convert(&bvh, &options(args)?)
@@ -119,7 +121,7 @@ fn run_onto(args: &ConvertArgs, character_path: &std::path::Path) -> anyhow::Res
              --scale and --from-up say what the motion is in)"
         );
     }
-    let Some(bvh) = super::args::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::take_or_report(&args.input, args.take.take.as_deref()) else {
         return Ok(ExitCode::FAILURE);
     };
     let character = crate::on_character::open(character_path)?;
@@ -170,7 +172,7 @@ fn run_gltf(args: &ConvertArgs, format: GltfFormat) -> anyhow::Result<ExitCode> 
     if args.up.is_some() {
         bail!("--up: glTF is always Y up (--from-up says which axis is up in the input)");
     }
-    let Some(bvh) = super::args::open_or_report(&args.input) else {
+    let Some(bvh) = super::args::take_or_report(&args.input, args.take.take.as_deref()) else {
         return Ok(ExitCode::FAILURE);
     };
     let options = GltfOptions {

@@ -12,6 +12,17 @@ use crate::pose::{Rig, TranslationMode, TranslationRule};
 #[derive(Serialize)]
 struct Info {
     file: String,
+    /// What the file is: BVH, glTF or FBX.
+    format: &'static str,
+    /// The units and up axis the file says it is in (an FBX scene's settings, a glTF's
+    /// metres and Y up); null where it says none (a BVH: see the guesses).
+    file_unit_metres: Option<f32>,
+    file_up_axis: Option<&'static str>,
+    /// The file's takes (an FBX file's animation stacks) and the one read (`--take`).
+    takes: Vec<String>,
+    take: Option<String>,
+    /// What the reader said of the file (an FBX without animation, say).
+    notes: Vec<String>,
     joints: usize,
     end_sites: usize,
     channels: usize,
@@ -72,10 +83,16 @@ struct WarningJson {
     message: String,
 }
 
-pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<ExitCode> {
-    let Some(bvh) = super::args::open_or_report(path) else {
+pub fn run(
+    path: &Path,
+    json: bool,
+    mode: TranslationMode,
+    take: Option<&str>,
+) -> anyhow::Result<ExitCode> {
+    let Some(imported) = super::args::import_or_report(path, take) else {
         return Ok(ExitCode::FAILURE);
     };
+    let bvh = &imported.bvh;
     let rig = Rig::new(bvh.skeleton(), bvh.motion())
         .with_context(|| format!("{}: inconsistent skeleton", path.display()))?;
     let bounds = motion_bounds(&rig, bvh.motion(), mode);
@@ -85,6 +102,12 @@ pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<Exi
     let motion = bvh.motion();
     let info = Info {
         file: path.display().to_string(),
+        format: imported.format.name(),
+        file_unit_metres: imported.source.metres_per_unit,
+        file_up_axis: imported.source.up.map(|up| up.name()),
+        take: imported.take.map(|take| imported.takes[take].clone()),
+        takes: imported.takes.clone(),
+        notes: imported.notes.clone(),
         joints: bvh.skeleton().joints().len(),
         end_sites: bvh.skeleton().end_sites().len(),
         channels: motion.channel_count(),
@@ -127,7 +150,23 @@ pub fn run(path: &Path, json: bool, mode: TranslationMode) -> anyhow::Result<Exi
 fn print_text(info: &Info, units: Units) {
     let [x0, y0, z0] = info.bounds.min;
     let [x1, y1, z1] = info.bounds.max;
-    println!("file:        {}", info.file);
+    println!("file:        {} ({})", info.file, info.format);
+    if let (Some(metres), Some(up)) = (info.file_unit_metres, info.file_up_axis) {
+        println!("file space:  1 unit = {metres} m, {up} up (as the file says)");
+    }
+    if !info.takes.is_empty() {
+        let listed: Vec<String> = (info.takes.iter().enumerate())
+            .map(|(index, name)| format!("{index} {name:?}"))
+            .collect();
+        let shown = info.take.as_deref().unwrap_or("none");
+        println!(
+            "takes:       {} (this is {shown:?}; --take NAME|N)",
+            listed.join(", ")
+        );
+    }
+    for note in &info.notes {
+        println!("note:        {note}");
+    }
     println!(
         "joints:      {} ({} End Sites)",
         info.joints, info.end_sites

@@ -69,6 +69,8 @@ pub enum Command {
         json: bool,
         #[arg(long, value_enum, default_value_t = Translation::Auto)]
         translation: Translation,
+        #[command(flatten)]
+        take: args::TakeArg,
     },
     /// Validate files; each problem as `path:line:col: error: message`; exit 1 if any is invalid.
     Check {
@@ -102,6 +104,8 @@ pub enum Command {
         /// axis guessed from the pose; without it, the file's own coordinates.
         #[arg(long, value_name = "AXIS", value_parser = up_axis_arg, allow_hyphen_values = true)]
         up: Option<UpAxis>,
+        #[command(flatten)]
+        take: args::TakeArg,
     },
     /// The viewer's renderer, offscreen, to PNG, MP4, WebM or GIF (no display needed).
     Render(render_args::RenderArgs),
@@ -136,7 +140,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             file,
             json,
             translation,
-        }) => info::run(&file, json, translation.into()),
+            take,
+        }) => info::run(&file, json, translation.into(), take.take.as_deref()),
         Some(Command::Check { files, strict }) => Ok(check::run(&files, strict)),
         Some(Command::Positions {
             file,
@@ -147,9 +152,14 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             fk,
             output,
             up,
+            take,
         }) => positions::run(
             &file,
-            &positions::Selection { frames, all },
+            &positions::Selection {
+                take: take.take,
+                frames,
+                all,
+            },
             Format::for_output(format, output.as_deref())?,
             translation.into(),
             fk,

@@ -15,6 +15,8 @@ use crate::pose::{Rig, TranslationMode};
 
 /// Which frames: `--frame N`… or `--all`; neither means frame 0 (every frame for `npy`).
 pub struct Selection {
+    /// Which take of a file that has several (`--take`; `None`: the first).
+    pub take: Option<String>,
     pub frames: Vec<usize>,
     pub all: bool,
 }
@@ -28,7 +30,7 @@ pub fn run(
     output: Option<&Path>,
     up: Option<UpAxis>,
 ) -> anyhow::Result<ExitCode> {
-    let Some(bvh) = super::args::open_or_report(path) else {
+    let Some(bvh) = super::args::take_or_report(path, selection.take.as_deref()) else {
         return Ok(ExitCode::FAILURE);
     };
     let frame_count = bvh.motion().frame_count();

@@ -56,7 +56,7 @@ fn with_motion(
 /// The motion to render, on its character when `--character` names one; `None` when the
 /// file did not open (the error is printed).
 fn open_character(args: &RenderArgs) -> anyhow::Result<Option<Character>> {
-    let Some(bvh) = super::args::open_or_report(&args.file) else {
+    let Some(bvh) = super::args::take_or_report(&args.file, args.take.take.as_deref()) else {
         return Ok(None);
     };
     let mode: TranslationMode = args.translation.into();

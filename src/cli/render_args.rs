@@ -119,6 +119,8 @@ impl FromStr for FrameRange {
 #[derive(clap::Args, Debug)]
 pub struct RenderArgs {
     pub file: PathBuf,
+    #[command(flatten)]
+    pub take: super::args::TakeArg,
     /// 0-based frame to render (default 0).
     #[arg(long, conflicts_with_all = ["time", "frames"])]
     pub frame: Option<usize>,

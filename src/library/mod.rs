@@ -8,4 +8,4 @@ pub mod load;
 pub use kinema_core::scan;
 
 pub use load::{LibraryLoader, Loaded};
-pub use scan::{Found, ScanError, find_bvh_files, is_bvh};
+pub use scan::{Found, ScanError, find_motion_files, is_motion_file};

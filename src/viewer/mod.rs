@@ -189,15 +189,22 @@ impl Viewer {
         let loads = std::mem::take(&mut self.documents.loading);
         let mut files = Vec::new();
         let mut errors = Vec::new();
+        let mut notes = Vec::new();
         for load in loads {
             let path = load.path.clone();
             match load.take() {
-                Some(Ok(bvh)) => files.push(MotionFile::from_path(path, bvh)),
+                Some(Ok(loaded)) => {
+                    files.push(MotionFile::from_path(path, loaded.bvh));
+                    notes.extend(loaded.notes);
+                }
                 Some(Err(error)) => errors.push(error.to_string()),
                 None => {}
             }
         }
         self.panels.error = (!errors.is_empty()).then(|| errors.join("\n"));
+        if !notes.is_empty() {
+            self.panels.notice = Some(notes.join("\n"));
+        }
         if files.is_empty() {
             // A sound meant for these files does not go with the next ones instead.
             self.playback.sound.cancel_request();

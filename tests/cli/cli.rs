@@ -331,7 +331,10 @@ fn the_viewer_on_a_folder_without_bvh_files_says_so_before_any_window() {
         .unwrap();
     assert_eq!(output.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("no .bvh files under"), "{stderr}");
+    assert!(
+        stderr.contains("no motion files (.bvh, .fbx) under"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -339,7 +339,9 @@ fn render_grid_draws_a_library_contact_sheet() {
     std::fs::create_dir_all(&empty).unwrap();
     let refused = kinema(&["render", empty.to_str().unwrap(), "--grid", "-o", "x.png"]);
     assert_eq!(refused.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("no .bvh files under"));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("no motion files (.bvh, .fbx) under")
+    );
     let other = kinema(&["render", dir.to_str().unwrap(), "--grid", "-o", "x.txt"]);
     assert_eq!(other.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&other.stderr).contains("SHEET.png, .mp4"));

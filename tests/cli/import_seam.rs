@@ -95,7 +95,7 @@ fn a_file_of_no_known_format_gets_one_message_in_every_command() {
     let path = notes.to_str().unwrap();
     let out = dir.join("out.bvh");
     let expected = format!(
-        "{path}: error: not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf); this one starts with \"take 3, good\""
+        "{path}: error: not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx); this one starts with \"take 3, good\""
     );
     for args in [
         vec!["info", path],

@@ -11,6 +11,7 @@ mod cli_render;
 mod compare;
 mod convert;
 mod desktop;
+mod fbx_in;
 mod fix;
 mod fk_reference;
 mod gltf_io;

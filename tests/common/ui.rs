@@ -29,6 +29,18 @@ pub fn viewer_with_copies(file: &str, copies: usize) -> Viewer {
     )
 }
 
+/// Waits (up to 30 s) for the files the viewer is loading, and takes them in.
+pub fn finish_loading(viewer: &mut Viewer) {
+    let deadline = std::time::Instant::now() + Duration::from_secs(30);
+    while !viewer.poll_loading() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "loading never finished"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 /// The UI as the window runs it: panels, then the clock and stage, once per frame.
 pub fn harness(viewer: Viewer) -> Harness<'static, Viewer> {
     Harness::builder()

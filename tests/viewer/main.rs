@@ -13,6 +13,7 @@ mod viewer_character;
 mod viewer_compare;
 mod viewer_curves;
 mod viewer_export;
+mod viewer_fbx;
 mod viewer_fix;
 mod viewer_library;
 mod viewer_ui;

@@ -266,7 +266,9 @@ fn a_folder_without_bvh_files_is_a_clear_error() {
         .open_library(&[dir], || {})
         .unwrap_err();
     assert!(
-        error.to_string().starts_with("no .bvh files under"),
+        error
+            .to_string()
+            .starts_with("no motion files (.bvh, .fbx) under"),
         "{error}"
     );
 }

@@ -12,7 +12,7 @@ use kinema::stage::PosedFigures;
 
 use kinema::viewer::Viewer;
 
-use common::ui::{harness, rendered_harness, viewer};
+use common::ui::{finish_loading, harness, rendered_harness, viewer};
 
 #[test]
 fn a_file_opens_playing_and_pause_and_play_stop_and_start_the_clock() {
@@ -196,7 +196,7 @@ fn the_viewer_opens_by_content_and_names_what_it_reads_otherwise() {
     let mut harness = harness(viewer);
     harness.run_steps(2);
     harness.get_by_label_contains(&format!(
-        "{}: error: not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf)",
+        "{}: error: not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx)",
         picture.display()
     ));
 }
@@ -251,14 +251,6 @@ pub fn panels_at_frame_40(figure: bool) -> egui_kittest::Harness<'static, Viewer
 fn snapshot_of_the_panels_at_frame_40() {
     let mut harness = panels_at_frame_40(true);
     common::ui::snapshot(&mut harness, "viewer_panels_frame40");
-}
-
-fn finish_loading(viewer: &mut Viewer) {
-    let deadline = Instant::now() + Duration::from_secs(30);
-    while !viewer.poll_loading() {
-        assert!(Instant::now() < deadline, "loading never finished");
-        std::thread::sleep(Duration::from_millis(10));
-    }
 }
 
 #[test]

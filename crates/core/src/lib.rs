@@ -16,6 +16,7 @@ pub mod files;
 pub mod gltf;
 pub mod import;
 pub mod joint_names;
+pub(crate) mod joint_tree;
 pub mod playback;
 pub mod pose;
 pub mod retarget;

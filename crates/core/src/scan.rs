@@ -1,5 +1,6 @@
-//! Finding a library's files: every `.bvh` under the folders given (any case of the
-//! extension), recursively, each once. Symbolic links are followed, but a folder reached twice
+//! Finding a library's files: every motion file (`.bvh`, `.fbx`) under the folders given
+//! (any case of the extension), recursively, each once. (glTF files are left out: a folder's
+//! `.glb` files are more often characters than motions.) Symbolic links are followed, but a folder reached twice
 //! (a link loop, or two links to one place) is read once; folders that cannot be read are
 //! reported and skipped, never a stall.
 
@@ -8,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ScanError {
-    #[error("no .bvh files under {}", list(.0))]
+    #[error("no motion files (.bvh, .fbx) under {}", list(.0))]
     NoFiles(Vec<PathBuf>),
 }
 
@@ -28,13 +29,17 @@ pub struct Found {
     pub skipped: Vec<String>,
 }
 
-pub fn is_bvh(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("bvh"))
+/// The extensions of the files a library holds.
+const LIBRARY_EXTENSIONS: [&str; 2] = ["bvh", "fbx"];
+
+pub fn is_motion_file(path: &Path) -> bool {
+    path.extension().is_some_and(|extension| {
+        (LIBRARY_EXTENSIONS.iter()).any(|known| extension.eq_ignore_ascii_case(known))
+    })
 }
 
-/// Every `.bvh` under `roots` (a root that is a file is taken as it is).
-pub fn find_bvh_files(roots: &[PathBuf]) -> Result<Found, ScanError> {
+/// Every motion file under `roots` (a root that is a file is taken as it is).
+pub fn find_motion_files(roots: &[PathBuf]) -> Result<Found, ScanError> {
     let mut found = Found::default();
     let mut seen_folders = HashSet::new();
     let mut seen_files = HashSet::new();
@@ -64,7 +69,7 @@ pub fn find_bvh_files(roots: &[PathBuf]) -> Result<Found, ScanError> {
                 }
                 Err(error) => found.skipped.push(format!("{}: {error}", path.display())),
             }
-        } else if is_bvh(&path) && seen_files.insert(canonical) {
+        } else if is_motion_file(&path) && seen_files.insert(canonical) {
             found.files.push(path);
         }
     }
@@ -84,25 +89,30 @@ mod tests {
     }
 
     #[test]
-    fn every_bvh_under_the_folders_once_sorted_whatever_the_case() {
+    fn every_motion_file_under_the_folders_once_sorted_whatever_the_case() {
         let dir = scratch("nested");
         std::fs::create_dir_all(dir.join("a/b")).unwrap();
         for file in [
             "one.bvh",
             "a/TWO.BVH",
             "a/b/three.Bvh",
+            "a/b/take.FBX",
+            "a/hero.glb",
             "a/notes.txt",
             "a/b/bvh",
         ] {
             std::fs::write(dir.join(file), "x").unwrap();
         }
-        let found = find_bvh_files(std::slice::from_ref(&dir)).unwrap();
+        let found = find_motion_files(std::slice::from_ref(&dir)).unwrap();
         let names: Vec<String> = found
             .files
             .iter()
             .map(|p| p.strip_prefix(&dir).unwrap().display().to_string())
             .collect();
-        assert_eq!(names, ["a/TWO.BVH", "a/b/three.Bvh", "one.bvh"]);
+        assert_eq!(
+            names,
+            ["a/TWO.BVH", "a/b/take.FBX", "a/b/three.Bvh", "one.bvh"]
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 
@@ -115,19 +125,21 @@ mod tests {
         std::os::unix::fs::symlink(&dir, dir.join("a/back_to_top")).unwrap();
         std::os::unix::fs::symlink(dir.join("a/walk.bvh"), dir.join("same_walk.bvh")).unwrap();
         std::os::unix::fs::symlink(dir.join("gone"), dir.join("dangling.bvh")).unwrap();
-        let found = find_bvh_files(std::slice::from_ref(&dir)).unwrap();
+        let found = find_motion_files(std::slice::from_ref(&dir)).unwrap();
         assert_eq!(found.files.len(), 1, "{found:?}");
         assert_eq!(found.skipped.len(), 1, "the dangling link: {found:?}");
         std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]
-    fn a_folder_without_bvh_files_says_so() {
+    fn a_folder_without_motion_files_says_so() {
         let dir = scratch("empty");
         std::fs::write(dir.join("readme.txt"), "x").unwrap();
-        let error = find_bvh_files(std::slice::from_ref(&dir)).unwrap_err();
+        let error = find_motion_files(std::slice::from_ref(&dir)).unwrap_err();
         assert!(
-            error.to_string().starts_with("no .bvh files under "),
+            error
+                .to_string()
+                .starts_with("no motion files (.bvh, .fbx) under "),
             "{error}"
         );
         std::fs::remove_dir_all(dir).unwrap();

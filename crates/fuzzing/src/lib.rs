@@ -5,5 +5,5 @@
 //! `scripts/test`, so a crash found once stays fixed.
 
 pub mod bvh;
-pub mod gltf;
+pub mod import;
 pub mod sound;

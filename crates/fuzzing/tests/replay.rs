@@ -61,7 +61,12 @@ fn bvh_round_trip_corpus() {
 
 #[test]
 fn gltf_import_corpus() {
-    replay("gltf_import", 5, kinema_fuzzing::gltf::check);
+    replay("gltf_import", 5, kinema_fuzzing::import::check);
+}
+
+#[test]
+fn fbx_import_corpus() {
+    replay("fbx_import", 4, kinema_fuzzing::import::check);
 }
 
 #[test]

@@ -57,7 +57,7 @@ pub fn load_dir<'py>(
     std::fs::metadata(&path).map_err(|error| {
         pyo3::exceptions::PyOSError::new_err(format!("{}: {error}", path.display()))
     })?;
-    let files = match kinema_core::scan::find_bvh_files(std::slice::from_ref(&path)) {
+    let files = match kinema_core::scan::find_motion_files(std::slice::from_ref(&path)) {
         Ok(found) => {
             // A folder or entry that cannot be read is passed over, and said.
             let category = py.get_type::<pyo3::exceptions::PyRuntimeWarning>();

@@ -23,6 +23,9 @@ pub struct Motion {
     pub(crate) rig: Rig,
     pub(crate) mode: TranslationMode,
     pub(crate) path: Option<String>,
+    /// The file's takes (an FBX file's animation stacks) and the one this motion is.
+    pub(crate) takes: Vec<String>,
+    pub(crate) take: Option<usize>,
     /// The up axis, units and height, guessed on first use.
     summary: OnceLock<Summary>,
     /// The slerp cache of playback, built on the first `sample`.
@@ -65,6 +68,8 @@ impl Motion {
             rig,
             mode,
             path,
+            takes: Vec::new(),
+            take: None,
             summary: OnceLock::new(),
             evaluator: OnceLock::new(),
         })
@@ -148,11 +153,31 @@ impl Motion {
     }
 }
 
-/// Reads a motion file (a path: BVH or glTF, told by its content) or the bytes of one.
+/// Reads a motion file (a path: BVH, glTF or FBX, told by its content) or the bytes of
+/// one; `take` picks one of an FBX file's takes by name or index (default: the first).
 #[pyfunction]
-#[pyo3(signature = (source, translation = "auto"))]
-pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyResult<Motion> {
+#[pyo3(signature = (source, translation = "auto", take = None))]
+pub fn load(
+    py: Python<'_>,
+    source: &Bound<'_, PyAny>,
+    translation: &str,
+    take: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Motion> {
     let mode = translation_mode(translation)?;
+    let take: Option<String> = match take {
+        None => None,
+        Some(take) if take.is_none() => None,
+        Some(take) => Some(match take.extract::<usize>() {
+            Ok(index) => index.to_string(),
+            Err(_) => take.extract::<String>().map_err(|_| {
+                PyValueError::new_err("take: expected a take's name (str) or index (int)")
+            })?,
+        }),
+    };
+    let reading = kinema_core::import::Reading {
+        take: take.as_deref(),
+        ..Default::default()
+    };
     let text: Option<Vec<u8>> = if let Ok(bytes) = source.cast::<PyBytes>() {
         Some(bytes.as_bytes().to_vec())
     } else if source.is_instance_of::<pyo3::types::PyByteArray>() {
@@ -160,12 +185,10 @@ pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyR
     } else {
         None
     };
-    let (bvh, path) = if let Some(text) = text {
-        let imported = py.detach(move || kinema_core::import::from_bytes(&text));
+    let (imported, path) = if let Some(text) = text {
+        let imported = py.detach(move || kinema_core::import::from_bytes_reading(&text, reading));
         (
-            imported
-                .map_err(|error| errors::import_error(py, None, error))?
-                .bvh,
+            imported.map_err(|error| errors::import_error(py, None, error))?,
             None,
         )
     } else {
@@ -173,14 +196,15 @@ pub fn load(py: Python<'_>, source: &Bound<'_, PyAny>, translation: &str) -> PyR
             PyValueError::new_err("source: expected a path (str or os.PathLike) or bytes")
         })?;
         let shown = path.display().to_string();
-        let imported = py.detach(|| kinema_core::import::open(&path));
-        let bvh = imported
-            .map_err(|error| errors::import_error(py, Some(&shown), error))?
-            .bvh;
-        (bvh, Some(shown))
+        let imported = py.detach(|| kinema_core::import::open_reading(&path, reading));
+        let imported = imported.map_err(|error| errors::import_error(py, Some(&shown), error))?;
+        (imported, Some(shown))
     };
-    errors::warn_all(py, path.as_deref(), bvh.warnings())?;
-    Motion::new(bvh, mode, path)
+    errors::warn_all(py, path.as_deref(), imported.bvh.warnings())?;
+    let mut motion = Motion::new(imported.bvh, mode, path)?;
+    motion.takes = imported.takes;
+    motion.take = imported.take;
+    Ok(motion)
 }
 
 #[pymethods]
@@ -227,6 +251,19 @@ impl Motion {
     }
 
     /// Joints then End Sites, named as `kinema positions` names them (`<parent>_End`).
+    /// The names of the file's takes (an FBX file's animation stacks); empty for a file of
+    /// one motion.
+    #[getter]
+    fn takes(&self) -> Vec<String> {
+        self.takes.clone()
+    }
+
+    /// The name of the take this motion is, or None.
+    #[getter]
+    fn take(&self) -> Option<String> {
+        self.take.map(|take| self.takes[take].clone())
+    }
+
     #[getter]
     fn point_names(&self) -> Vec<String> {
         self.rig.point_names().to_vec()

@@ -61,7 +61,7 @@ def test_an_unknown_format_lists_what_kinema_reads(tmp_path):
         kinema.load(picture)
     message = str(raised.value)
     assert message.startswith(f"{picture}: error: not a motion file Kinema reads")
-    assert "BVH (.bvh), glTF (.glb, .gltf)" in message
+    assert "BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx)" in message
     assert not isinstance(raised.value, kinema.ParseError)
 
 

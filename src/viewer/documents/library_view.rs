@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use crate::library::grid::Cell;
-use crate::library::{LibraryLoader, ScanError, find_bvh_files};
+use crate::library::{LibraryLoader, ScanError, find_motion_files};
 use crate::stage::Character;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,7 +85,7 @@ impl Library {
         workers: usize,
         wake: impl Fn() + Clone + Send + 'static,
     ) -> Result<Library, ScanError> {
-        let found = find_bvh_files(roots)?;
+        let found = find_motion_files(roots)?;
         let entries = found
             .files
             .iter()

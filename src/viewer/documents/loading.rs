@@ -20,13 +20,19 @@ pub fn sample() -> MotionFile {
     MotionFile::new(None, SAMPLE_NAME.to_owned(), bvh)
 }
 
+/// What a file read: its motion, and what the reader said of it (no animation, say).
+pub struct Loaded {
+    pub bvh: Bvh,
+    pub notes: Vec<String>,
+}
+
 /// A file being read on a background thread.
 pub struct Loading {
     pub path: PathBuf,
     pub bytes_read: Arc<AtomicU64>,
     pub total_bytes: u64,
-    receiver: mpsc::Receiver<Result<Bvh, FileError>>,
-    finished: Option<Result<Bvh, FileError>>,
+    receiver: mpsc::Receiver<Result<Loaded, FileError>>,
+    finished: Option<Result<Loaded, FileError>>,
 }
 
 impl Loading {
@@ -70,7 +76,7 @@ impl Loading {
     }
 
     /// The result, once `poll` has returned true.
-    pub fn take(self) -> Option<Result<Bvh, FileError>> {
+    pub fn take(self) -> Option<Result<Loaded, FileError>> {
         self.finished
     }
 
@@ -83,10 +89,20 @@ impl Loading {
     }
 }
 
-fn load_counting(path: &Path, counter: Arc<AtomicU64>) -> Result<Bvh, FileError> {
+fn load_counting(path: &Path, counter: Arc<AtomicU64>) -> Result<Loaded, FileError> {
     let reading = Reading {
         progress: Some(&counter),
         ..Reading::default()
     };
-    crate::motion_file::open_reading(path, reading).map(|imported| imported.bvh)
+    let imported = crate::motion_file::open_reading(path, reading)?;
+    let name = path
+        .file_name()
+        .unwrap_or(path.as_os_str())
+        .to_string_lossy();
+    Ok(Loaded {
+        bvh: imported.bvh,
+        notes: (imported.notes.iter())
+            .map(|note| format!("{name}: {note}"))
+            .collect(),
+    })
 }

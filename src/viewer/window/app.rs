@@ -52,7 +52,7 @@ pub fn run(
     let launched = Instant::now();
     if files.iter().any(|path| path.is_dir()) {
         // A folder with nothing to show is said before any window opens.
-        crate::library::find_bvh_files(&files)?;
+        crate::library::find_motion_files(&files)?;
         if audio.is_some() {
             eprintln!("kinema: note: --audio goes with a motion, not a library: it is not used");
         }
@@ -435,11 +435,16 @@ impl App {
             );
             return;
         }
+        // Every format the import reads, each extension in both cases (the filter matches
+        // case-sensitively on some desktops).
+        let formats = kinema_core::import::Format::ALL;
+        let names: Vec<&str> = formats.iter().map(|format| format.name()).collect();
+        let extensions: Vec<String> = (formats.iter())
+            .flat_map(|format| format.extensions())
+            .flat_map(|extension| [extension.to_string(), extension.to_ascii_uppercase()])
+            .collect();
         let picked = rfd::FileDialog::new()
-            .add_filter(
-                "Motion (BVH, glTF)",
-                &["bvh", "BVH", "glb", "GLB", "gltf", "GLTF"],
-            )
+            .add_filter(format!("Motion ({})", names.join(", ")), &extensions)
             .set_title("Open motion files")
             .pick_files();
         if let Some(paths) = picked.filter(|p| !p.is_empty()) {

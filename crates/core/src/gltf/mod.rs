@@ -9,7 +9,6 @@ pub(crate) mod container;
 mod export;
 pub(crate) mod keys;
 mod scene;
-mod skin;
 
 use std::ops::Range;
 
@@ -18,7 +17,6 @@ use kinema_bvh::Bvh;
 pub(crate) use export::conversion;
 pub use export::{Conversion, SourceLengths, UNKNOWN_UNITS_HEIGHT_M};
 pub use scene::{Property, Scene, SceneNode, Track, placed};
-pub(crate) use skin::Hierarchy;
 
 use crate::analysis::UpAxis;
 use crate::edit::{self, ConvertError, ConvertOptions};

@@ -388,3 +388,17 @@ impl Track {
         }
     }
 }
+
+impl crate::joint_tree::NodeTree for Scene {
+    fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    fn parent(&self, node: usize) -> Option<usize> {
+        self.nodes[node].parent
+    }
+
+    fn name(&self, node: usize) -> &str {
+        &self.nodes[node].name
+    }
+}

@@ -47,12 +47,7 @@ pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
 }
 
 fn imported(bvh: kinema_bvh::Bvh) -> Imported {
-    Imported {
-        bvh,
-        format: Format::Bvh,
-        source: SourceSpace::default(),
-        character: None,
-    }
+    Imported::motion(bvh, Format::Bvh, SourceSpace::default())
 }
 
 /// Counts the bytes that pass, for a progress bar.

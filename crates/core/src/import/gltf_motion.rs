@@ -1,5 +1,5 @@
 //! glTF motion as BVH (`convert IN.glb -o OUT.bvh`, and the viewer opening a `.glb`): the
-//! first skin's joints become the hierarchy (`gltf::Hierarchy`), the nodes' rest transforms
+//! first skin's joints become the hierarchy (`joint_tree::Hierarchy`), the nodes' rest transforms
 //! the OFFSETs, and the first animation is sampled at the rate of its keys (uneven keys at
 //! the smallest step between them).
 //!
@@ -16,15 +16,12 @@ use std::path::Path;
 use glam::{Affine3A, Quat, Vec3};
 use kinema_bvh::Bvh;
 
-use super::{Format, ImportError, Imported, SourceSpace};
+use super::{Format, ImportError, Imported, MAX_FRAMES, MAX_JOINT_FRAMES, SourceSpace};
 use crate::analysis::UpAxis;
-use crate::gltf::{GltfError, Hierarchy, Scene, placed};
+use crate::gltf::{GltfError, Scene, placed};
+use crate::joint_tree::Hierarchy;
 use crate::retarget::RiggedCharacter;
 use crate::world_motion::check;
-
-/// Most frames an import makes: keys a microsecond apart over an hour would otherwise ask
-/// for billions.
-const MAX_FRAMES: usize = 1_000_000;
 
 /// The motion in glTF bytes (`.glb`, or `.gltf` with its buffers inline).
 pub(super) fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
@@ -58,14 +55,13 @@ fn imported(
         .meshes()
         .next()
         .and_then(|_| RiggedCharacter::from_bytes(bytes.to_vec()).ok());
+    let source = SourceSpace {
+        metres_per_unit: Some(source.metres_per_unit),
+        up: Some(source.up),
+    };
     Ok(Imported {
-        bvh,
-        format: Format::Gltf,
-        source: SourceSpace {
-            metres_per_unit: Some(source.metres_per_unit),
-            up: Some(source.up),
-        },
         character,
+        ..Imported::motion(bvh, Format::Gltf, source)
     })
 }
 
@@ -120,7 +116,12 @@ fn from_document(
     }
     let scene = Scene::new(document, buffers)?;
     let skin_nodes: Vec<usize> = skin.joints().map(|node| node.index()).collect();
-    let hierarchy = Hierarchy::new(&scene, &skin_nodes)?;
+    if skin_nodes.is_empty() {
+        return Err(GltfError::Invalid(
+            "the first skin has no joints".to_owned(),
+        ));
+    }
+    let hierarchy = Hierarchy::new(&scene, &skin_nodes);
     let (frame_time, times) = frame_times(&scene, source.frame_time, hierarchy.nodes.len())?;
 
     // glTF world → the BVH's own space: undo the up turn and the unit scale.
@@ -169,9 +170,6 @@ fn from_document(
 /// Keys closer than this are one key written twice (f32 times of separate tracks differ in
 /// their last bits), not a rate of 10 kHz.
 const SMALLEST_STEP: f64 = 1e-4;
-
-/// Most joint-frames an import makes (about 0.5 GB of poses and channel values).
-const MAX_JOINT_FRAMES: usize = 10_000_000;
 
 fn frame_times(
     scene: &Scene,

@@ -3,13 +3,14 @@
 //! [`Imported`] whatever the format: a skeleton and motion in kinema-bvh's model, the file's
 //! own units and axes where it says them, and a rigged mesh where it brings one.
 //!
-//! The format is chosen by the file's first bytes (glTF's magic or JSON, BVH's
-//! `HIERARCHY`), and only then by its extension, so a `.txt` BVH opens and a `.bvh` that is
+//! The format is chosen by the file's first bytes (glTF's magic or JSON, FBX's binary magic
+//! or text header, BVH's `HIERARCHY`), and only then by its extension, so a `.txt` BVH opens and a `.bvh` that is
 //! not BVH is reported as the BVH parser sees it (with its line and column). A new format
 //! is one file here, a variant of [`Format`] and its line in [`Format::sniff`]; anything
 //! that is none of them gets one message listing what Kinema reads.
 
 mod bvh_file;
+mod fbx_motion;
 mod gltf_motion;
 
 use std::fmt;
@@ -22,22 +23,32 @@ use kinema_bvh::{Bvh, LoadError};
 use crate::analysis::UpAxis;
 use crate::gltf::GltfError;
 use crate::retarget::RiggedCharacter;
+pub use fbx_motion::FbxError;
+
+/// Most frames an import makes: keys a microsecond apart over an hour would otherwise ask
+/// for billions.
+const MAX_FRAMES: usize = 1_000_000;
+
+/// Most joint-frames an import makes (about 0.5 GB of poses and channel values).
+const MAX_JOINT_FRAMES: usize = 10_000_000;
 
 /// A format Kinema reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
     Bvh,
     Gltf,
+    Fbx,
 }
 
 impl Format {
     /// Every format Kinema reads, in the order the unknown-format message lists them.
-    pub const ALL: [Format; 2] = [Format::Bvh, Format::Gltf];
+    pub const ALL: [Format; 3] = [Format::Bvh, Format::Gltf, Format::Fbx];
 
     pub fn name(self) -> &'static str {
         match self {
             Format::Bvh => "BVH",
             Format::Gltf => "glTF",
+            Format::Fbx => "FBX",
         }
     }
 
@@ -46,6 +57,7 @@ impl Format {
         match self {
             Format::Bvh => &["bvh"],
             Format::Gltf => &["glb", "gltf"],
+            Format::Fbx => &["fbx"],
         }
     }
 
@@ -58,8 +70,9 @@ impl Format {
     }
 
     /// The format a file's first bytes show: glTF's binary magic, or JSON (a glTF's text
-    /// form); `HIERARCHY` after any byte-order mark and whitespace, BVH. `None`: the bytes
-    /// say nothing (the extension decides).
+    /// form); FBX's binary magic, or its text form's opening comment or header; `HIERARCHY`
+    /// after any byte-order mark and whitespace, BVH. `None`: the bytes say nothing (the
+    /// extension decides).
     pub fn sniff(head: &[u8]) -> Option<Format> {
         if head.starts_with(b"glTF") {
             return Some(Format::Gltf);
@@ -70,12 +83,15 @@ impl Format {
         if text.starts_with(b"{") {
             return Some(Format::Gltf);
         }
+        if fbx_motion::sniffs(text) {
+            return Some(Format::Fbx);
+        }
         let keyword = b"HIERARCHY";
         (text.len() >= keyword.len() && text[..keyword.len()].eq_ignore_ascii_case(keyword))
             .then_some(Format::Bvh)
     }
 
-    /// `BVH (.bvh), glTF (.glb, .gltf)`: what Kinema reads, for messages.
+    /// `BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx)`: what Kinema reads, for messages.
     pub fn all_readable() -> String {
         let each = Format::ALL.into_iter().map(|format| {
             let extensions: Vec<String> = (format.extensions().iter())
@@ -108,6 +124,28 @@ pub struct Imported {
     pub source: SourceSpace,
     /// The file's own rigged mesh (a glTF's skinned character), to retarget onto or show.
     pub character: Option<RiggedCharacter>,
+    /// The names of the file's takes (an FBX file's animation stacks), in file order; none
+    /// for a format that has one motion.
+    pub takes: Vec<String>,
+    /// Which of `takes` `bvh` holds (`None`: the file has none).
+    pub take: Option<usize>,
+    /// What the reader has to say about the file that is not an error (no animation, say).
+    pub notes: Vec<String>,
+}
+
+impl Imported {
+    /// A file of one motion, nothing more to say.
+    fn motion(bvh: Bvh, format: Format, source: SourceSpace) -> Imported {
+        Imported {
+            bvh,
+            format,
+            source,
+            character: None,
+            takes: Vec::new(),
+            take: None,
+            notes: Vec::new(),
+        }
+    }
 }
 
 impl fmt::Debug for Imported {
@@ -118,6 +156,8 @@ impl fmt::Debug for Imported {
             .field("frames", &self.bvh.motion().frame_count())
             .field("source", &self.source)
             .field("character", &self.character.is_some())
+            .field("takes", &self.takes)
+            .field("take", &self.take)
             .finish()
     }
 }
@@ -129,6 +169,8 @@ pub enum ImportError {
     Bvh(#[from] LoadError),
     #[error(transparent)]
     Gltf(#[from] GltfError),
+    #[error(transparent)]
+    Fbx(#[from] FbxError),
     #[error("cannot read: {0}")]
     Io(#[from] std::io::Error),
     #[error(
@@ -139,11 +181,13 @@ pub enum ImportError {
 }
 
 /// How a file is read: on the calling thread only (a library's workers already keep every
-/// core busy), and with its bytes counted as they are read, for a progress bar.
+/// core busy), with its bytes counted as they are read, for a progress bar, and which of
+/// its takes (by name, else by index; `None`: the first).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Reading<'a> {
     pub on_this_thread: bool,
     pub progress: Option<&'a AtomicU64>,
+    pub take: Option<&'a str>,
 }
 
 /// The bytes the format is told from.
@@ -166,17 +210,24 @@ pub fn open_reading(path: &Path, reading: Reading) -> Result<Imported, ImportErr
     match Format::sniff(&head).or_else(|| Format::of_extension(path)) {
         Some(Format::Bvh) => bvh_file::read(head, file, reading),
         Some(Format::Gltf) => gltf_motion::open(path),
+        Some(Format::Fbx) => fbx_motion::read(&head, file, reading.take),
         None => Err(ImportError::UnknownFormat {
             found: shown_start(&head),
         }),
     }
 }
 
-/// The motion in `bytes`, told by content alone: glTF where its bytes say so, else BVH
-/// text (which reports its own errors).
+/// The motion in `bytes`, told by content alone: glTF or FBX where its bytes say so, else
+/// BVH text (which reports its own errors).
 pub fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
+    from_bytes_reading(bytes, Reading::default())
+}
+
+/// [`from_bytes`], the take `reading` names.
+pub fn from_bytes_reading(bytes: &[u8], reading: Reading) -> Result<Imported, ImportError> {
     match Format::sniff(&bytes[..bytes.len().min(SNIFFED_BYTES)]) {
         Some(Format::Gltf) => gltf_motion::from_bytes(bytes),
+        Some(Format::Fbx) => fbx_motion::from_bytes(bytes, reading.take),
         Some(Format::Bvh) | None => bvh_file::from_bytes(bytes),
     }
 }
@@ -211,6 +262,14 @@ mod tests {
         );
         assert_eq!(Format::sniff(b"glTF\x02\0\0\0"), Some(Format::Gltf));
         assert_eq!(Format::sniff(b" \n{\"asset\""), Some(Format::Gltf));
+        assert_eq!(
+            Format::sniff(b"Kaydara FBX Binary  \0\x1a\0"),
+            Some(Format::Fbx)
+        );
+        assert_eq!(
+            Format::sniff(b"; FBX 7.7.0 project file\n"),
+            Some(Format::Fbx)
+        );
         assert_eq!(Format::sniff(b"HIERARCH"), None);
         assert_eq!(Format::sniff(b"\x89PNG\r\n"), None);
         assert_eq!(Format::sniff(b""), None);
@@ -226,9 +285,16 @@ mod tests {
             Format::of_extension(Path::new("hero.Glb")),
             Some(Format::Gltf)
         );
-        assert_eq!(Format::of_extension(Path::new("take.fbx")), None);
+        assert_eq!(
+            Format::of_extension(Path::new("take.FBX")),
+            Some(Format::Fbx)
+        );
+        assert_eq!(Format::of_extension(Path::new("take.ma")), None);
         assert_eq!(Format::of_extension(Path::new("noextension")), None);
-        assert_eq!(Format::all_readable(), "BVH (.bvh), glTF (.glb, .gltf)");
+        assert_eq!(
+            Format::all_readable(),
+            "BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx)"
+        );
     }
 
     #[test]
@@ -240,7 +306,7 @@ mod tests {
         let message = open(&png).unwrap_err().to_string();
         assert_eq!(
             message,
-            "not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf); this one starts with the bytes 89 50 4e 47 0d 0a 1a 0a 00 00"
+            "not a motion file Kinema reads: it reads BVH (.bvh), glTF (.glb, .gltf), FBX (.fbx); this one starts with the bytes 89 50 4e 47 0d 0a 1a 0a 00 00"
         );
         let text = dir.join("notes.txt");
         std::fs::write(&text, "take 3, good\n").unwrap();

@@ -12,7 +12,8 @@ use glam::{Affine3A, Mat4, Quat, Vec2, Vec3};
 
 use super::RetargetError;
 use crate::body::BodyMesh;
-use crate::gltf::{Hierarchy, Scene, placed};
+use crate::gltf::{Scene, placed};
+use crate::joint_tree::Hierarchy;
 
 /// The most vertices a character may bring: a few hundred thousand is a detailed game
 /// character; more is not a character to preview.
@@ -55,8 +56,12 @@ impl RiggedCharacter {
         let scene =
             Scene::new(&document, &buffers).map_err(|e| RetargetError::Read(e.to_string()))?;
         let skin_nodes: Vec<usize> = skin.joints().map(|node| node.index()).collect();
-        let hierarchy =
-            Hierarchy::new(&scene, &skin_nodes).map_err(|e| RetargetError::Read(e.to_string()))?;
+        if skin_nodes.is_empty() {
+            return Err(RetargetError::Read(
+                "the first skin has no joints".to_owned(),
+            ));
+        }
+        let hierarchy = Hierarchy::new(&scene, &skin_nodes);
         let mut rest_nodes = Vec::new();
         scene.rest_world(&mut rest_nodes);
         let names = (hierarchy.nodes.iter())

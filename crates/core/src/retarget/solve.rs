@@ -153,13 +153,16 @@ pub fn retarget_from(
 
     let rest_nodes = character.rest_placed_nodes();
     let frame_time = motion.motion().frame_time();
-    let bvh = character.hierarchy.to_bvh(
-        &character.scene,
-        &rest_nodes,
-        &target_rest,
-        &frames,
-        frame_time,
-    )?;
+    let bvh = character
+        .hierarchy
+        .to_bvh(
+            &character.scene,
+            &rest_nodes,
+            &target_rest,
+            &frames,
+            frame_time,
+        )
+        .map_err(GltfError::from)?;
     check_bvh_against(&bvh, &frames).map_err(GltfError::from)?;
     Ok(Retargeted {
         bvh,

@@ -25,8 +25,14 @@ class ParseError(ValueError):
 class ParseWarning(UserWarning):
     """Something the parser read past; the file still loads. Sent through ``warnings``."""
 
-def load(source: Union[str, os.PathLike[str], bytes, bytearray], translation: Translation = "auto") -> Motion:
-    """Reads a BVH file (a path) or BVH text (bytes), in every real-world dialect.
+def load(
+    source: Union[str, os.PathLike[str], bytes, bytearray],
+    translation: Translation = "auto",
+    take: Union[None, str, int] = None,
+) -> Motion:
+    """Reads a motion file (a path) or its bytes: BVH in every real-world dialect, glTF, FBX,
+    told by content. ``take`` picks one of an FBX file's takes by name or index (default:
+    the first; ``Motion.takes`` lists them).
 
     Raises ParseError for a broken file, OSError for one that cannot be read; warnings go
     through ``warnings`` as ParseWarning. ``translation`` is how position channels are read:
@@ -62,6 +68,10 @@ class Motion:
     point_names: list[str]
     """Joints then End Sites, named as ``kinema positions`` names them (``<parent>_End``,
     ``_End2`` for a second End Site under one joint)."""
+    takes: list[str]
+    """The file's takes (an FBX file's animation stacks); empty for a file of one motion."""
+    take: Optional[str]
+    """The take this motion is, or None."""
     point_parents: npt.NDArray[np.int32]
     """(P,) each point's parent point, -1 for a root."""
     channels: list[tuple[int, str]]
