@@ -15,7 +15,7 @@
 
 use glam::{DAffine3, DMat3, DVec3};
 
-use super::{Format, ImportError, Imported, MAX_FRAMES, MAX_JOINT_FRAMES, SourceSpace};
+use super::{Format, ImportError, Imported, MAX_FRAMES, MAX_JOINT_FRAMES, Reading, SourceSpace};
 use crate::analysis::UpAxis;
 use crate::joint_tree::{Hierarchy, NodeTree};
 use crate::world_motion::{Placed, WorldMotionError, check};
@@ -68,10 +68,20 @@ pub(super) fn sniffs(text: &[u8]) -> bool {
         || text.starts_with(b"FBXHeaderExtension")
 }
 
-/// The motion of take `take` (its name or its index; `None`: the first) in FBX bytes.
-pub(super) fn from_bytes(bytes: &[u8], take: Option<&str>) -> Result<Imported, ImportError> {
+/// The motion of the take `reading` names (by name or index; `None`: the first) in FBX bytes.
+pub(super) fn from_bytes(bytes: &[u8], reading: &Reading) -> Result<Imported, ImportError> {
     let scene = ufbx::load_memory(bytes, load_options(bytes.len())).map_err(read_error)?;
-    Ok(imported(&scene, take)?)
+    Ok(imported(&scene, reading.take, threads(reading))?)
+}
+
+/// How many threads sample a take: one where the caller keeps the cores busy already (a
+/// library's workers), else one a core.
+fn threads(reading: &Reading) -> usize {
+    if reading.on_this_thread {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
 }
 
 /// [`from_bytes`] from a file whose first bytes, `head`, were read already: ufbx reads the
@@ -79,13 +89,13 @@ pub(super) fn from_bytes(bytes: &[u8], take: Option<&str>) -> Result<Imported, I
 pub(super) fn read(
     head: &[u8],
     file: std::fs::File,
-    take: Option<&str>,
+    reading: &Reading,
 ) -> Result<Imported, ImportError> {
     let size = file.metadata()?.len();
     let options = load_options(usize::try_from(size).unwrap_or(usize::MAX));
     let scene =
         ufbx::load_stream_prefix(ufbx::Stream::File(file), head, options).map_err(read_error)?;
-    Ok(imported(&scene, take)?)
+    Ok(imported(&scene, reading.take, threads(reading))?)
 }
 
 /// What ufbx may allocate reading `file_bytes`: enough for any real file (its scene takes a
@@ -182,7 +192,12 @@ pub fn take_names(scene: &ufbx::Scene) -> Vec<String> {
         .collect()
 }
 
-fn imported(scene: &ufbx::Scene, take: Option<&str>) -> Result<Imported, FbxError> {
+fn imported(
+    root: &ufbx::SceneRoot,
+    take: Option<&str>,
+    threads: usize,
+) -> Result<Imported, FbxError> {
+    let scene: &ufbx::Scene = root;
     let joints = joint_nodes(scene);
     if joints.is_empty() {
         return Err(FbxError::NoSkeleton);
@@ -198,7 +213,7 @@ fn imported(scene: &ufbx::Scene, take: Option<&str>) -> Result<Imported, FbxErro
         .filter(|fps| fps.is_finite() && *fps > 0.0)
         .unwrap_or(DEFAULT_FPS);
     let frames = match chosen {
-        Some(index) => sample(scene, &scene.anim_stacks[index], &hierarchy, fps)?,
+        Some(index) => sample(root, index, &hierarchy, fps, threads)?,
         None => Vec::new(),
     };
     let skeleton = hierarchy.skeleton(&tree, &rest_nodes);
@@ -222,13 +237,17 @@ fn imported(scene: &ufbx::Scene, take: Option<&str>) -> Result<Imported, FbxErro
     })
 }
 
-/// Every joint's world placement at each frame of `stack`, at `fps` over its span.
+/// Every joint's world placement at each frame of take `take`, at `fps` over its span; the
+/// frames shared out among `threads` threads (ufbx's scene is read-only once loaded).
 fn sample(
-    scene: &ufbx::Scene,
-    stack: &ufbx::AnimStack,
+    root: &ufbx::SceneRoot,
+    take: usize,
     hierarchy: &Hierarchy,
     fps: f64,
+    threads: usize,
 ) -> Result<Vec<Vec<Placed>>, FbxError> {
+    let scene: &ufbx::Scene = root;
+    let stack = &scene.anim_stacks[take];
     let seconds = stack.time_end - stack.time_begin;
     let count = (seconds * fps + 1e-6).floor() + 1.0;
     let joints = hierarchy.nodes.len();
@@ -242,9 +261,55 @@ fn sample(
             joints,
         });
     }
-    // The joints and every node above them, parents first: what a world transform needs.
+    let order = nodes_above(scene, &hierarchy.nodes);
+    let count = count as usize;
+    // A thread for at least 256 frames: fewer are not worth starting one.
+    let threads = threads.clamp(1, count.div_ceil(256).max(1));
+    let per_thread = count.div_ceil(threads);
+    let sample_range = |frames: std::ops::Range<usize>| {
+        let scene: &ufbx::Scene = root;
+        let stack = &scene.anim_stacks[take];
+        let mut world = vec![DAffine3::IDENTITY; scene.nodes.len()];
+        let mut poses = Vec::with_capacity(frames.len());
+        for frame in frames {
+            let time = stack.time_begin + frame as f64 / fps;
+            poses.push(pose_at(
+                scene,
+                &stack.anim,
+                &order,
+                hierarchy,
+                time,
+                &mut world,
+            )?);
+        }
+        Ok::<_, FbxError>(poses)
+    };
+    if threads == 1 {
+        return sample_range(0..count);
+    }
+    let chunks: Vec<Result<Vec<Vec<Placed>>, FbxError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let range = t * per_thread..((t + 1) * per_thread).min(count);
+                scope.spawn(move || sample_range(range))
+            })
+            .collect();
+        (handles.into_iter())
+            .map(|handle| handle.join().expect("sampling does not panic"))
+            .collect()
+    });
+    let mut frames = Vec::with_capacity(count);
+    for chunk in chunks {
+        frames.extend(chunk?);
+    }
+    Ok(frames)
+}
+
+/// `joints` and every node above them, parents first: the nodes a joint's world transform is
+/// made of.
+fn nodes_above(scene: &ufbx::Scene, joints: &[usize]) -> Vec<usize> {
     let mut needed = vec![false; scene.nodes.len()];
-    for &joint in &hierarchy.nodes {
+    for &joint in joints {
         let mut node = Some(&scene.nodes[joint]);
         while let Some(at) = node
             && !std::mem::replace(&mut needed[at.element.typed_id as usize], true)
@@ -254,33 +319,37 @@ fn sample(
     }
     let mut order: Vec<usize> = (0..scene.nodes.len()).filter(|&n| needed[n]).collect();
     order.sort_by_key(|&n| scene.nodes[n].node_depth);
+    order
+}
 
-    let mut world = vec![DAffine3::IDENTITY; scene.nodes.len()];
-    let mut frames = Vec::with_capacity(count as usize);
-    for frame in 0..count as usize {
-        let time = stack.time_begin + frame as f64 / fps;
-        for &index in &order {
-            let node = &scene.nodes[index];
-            let local = ufbx::evaluate_transform(&stack.anim, node, time);
-            let parent = node
-                .parent
-                .as_ref()
-                .map_or(DAffine3::IDENTITY, |p| world[p.element.typed_id as usize]);
-            world[index] = parent * transform(&local);
-        }
-        let pose: Vec<Placed> = hierarchy.nodes.iter().map(|&n| placed(&world[n])).collect();
-        if let Some(joint) = pose
-            .iter()
-            .position(|(p, q)| !p.is_finite() || !q.is_finite())
-        {
-            return Err(FbxError::NotANumber {
-                node: scene.nodes[hierarchy.nodes[joint]].element.name.to_string(),
-                seconds: time,
-            });
-        }
-        frames.push(pose);
+/// The joints' world placements at `time`: each node of `order` (parents first) its parent's
+/// world transform times its local one, as ufbx evaluates it; `world` is scratch.
+fn pose_at(
+    scene: &ufbx::Scene,
+    anim: &ufbx::Anim,
+    order: &[usize],
+    hierarchy: &Hierarchy,
+    time: f64,
+    world: &mut [DAffine3],
+) -> Result<Vec<Placed>, FbxError> {
+    for &index in order {
+        let node = &scene.nodes[index];
+        let local = ufbx::evaluate_transform(anim, node, time);
+        let parent = (node.parent.as_ref())
+            .map_or(DAffine3::IDENTITY, |p| world[p.element.typed_id as usize]);
+        world[index] = parent * transform(&local);
     }
-    Ok(frames)
+    let pose: Vec<Placed> = hierarchy.nodes.iter().map(|&n| placed(&world[n])).collect();
+    if let Some(joint) = pose
+        .iter()
+        .position(|(p, q)| !p.is_finite() || !q.is_finite())
+    {
+        return Err(FbxError::NotANumber {
+            node: scene.nodes[hierarchy.nodes[joint]].element.name.to_string(),
+            seconds: time,
+        });
+    }
+    Ok(pose)
 }
 
 fn transform(local: &ufbx::Transform) -> DAffine3 {
@@ -346,7 +415,7 @@ mod tests {
         for path in files {
             let bytes = std::fs::read(&path).unwrap();
             let scene = ufbx::load_memory(&bytes, load_options(bytes.len())).unwrap();
-            let imported = imported(&scene, None).unwrap();
+            let imported = imported(&scene, None, 2).unwrap();
             let bvh = &imported.bvh;
             let Some(take) = imported.take else { continue };
             let stack = &scene.anim_stacks[take];

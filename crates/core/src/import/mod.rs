@@ -210,7 +210,7 @@ pub fn open_reading(path: &Path, reading: Reading) -> Result<Imported, ImportErr
     match Format::sniff(&head).or_else(|| Format::of_extension(path)) {
         Some(Format::Bvh) => bvh_file::read(head, file, reading),
         Some(Format::Gltf) => gltf_motion::open(path),
-        Some(Format::Fbx) => fbx_motion::read(&head, file, reading.take),
+        Some(Format::Fbx) => fbx_motion::read(&head, file, &reading),
         None => Err(ImportError::UnknownFormat {
             found: shown_start(&head),
         }),
@@ -227,7 +227,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Imported, ImportError> {
 pub fn from_bytes_reading(bytes: &[u8], reading: Reading) -> Result<Imported, ImportError> {
     match Format::sniff(&bytes[..bytes.len().min(SNIFFED_BYTES)]) {
         Some(Format::Gltf) => gltf_motion::from_bytes(bytes),
-        Some(Format::Fbx) => fbx_motion::from_bytes(bytes, reading.take),
+        Some(Format::Fbx) => fbx_motion::from_bytes(bytes, &reading),
         Some(Format::Bvh) | None => bvh_file::from_bytes(bytes),
     }
 }
