@@ -28,15 +28,19 @@ for path in files:
     scene.frame_set(scene.frame_start)
     seconds = time.perf_counter() - started
     armatures = [o for o in scene.objects if o.type == "ARMATURE"]
+    # The take's frames: the first armature's action's (the importer leaves the scene's
+    # range as it was).
+    actions = [a.animation_data.action for a in armatures if a.animation_data and a.animation_data.action]
+    first, last = (int(round(f)) for f in actions[0].frame_range) if actions else (scene.frame_start, scene.frame_end)
     frames = {}
     for offset in offsets:
-        frame = scene.frame_end if offset == "end" else scene.frame_start + int(offset)
+        frame = last if offset == "end" else min(first + int(offset), last)
         scene.frame_set(frame)
         heads = {}
         for armature in armatures:
             for bone in armature.pose.bones:
                 heads[bone.name] = list(armature.matrix_world @ bone.head)
-        frames[str(frame - scene.frame_start)] = heads
+        frames[str(frame - first)] = heads
     report[path] = {
         "fps": scene.render.fps / scene.render.fps_base,
         "frames": frames,

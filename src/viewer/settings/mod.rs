@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-pub mod overlays;
+pub mod overlay_settings;
 pub mod toggles;
 
 use crate::playback::{MAX_SPEED, MIN_SPEED};
@@ -220,7 +220,7 @@ mod tests {
     use super::*;
     use crate::pose::TranslationMode;
     use crate::stage::{BoneStyle, Theme};
-    use crate::viewer::settings::overlays::Overlays;
+    use crate::viewer::settings::overlay_settings::Overlays;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// A fresh directory under the system temp dir, removed on drop.

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::overlays::Overlays;
+use super::overlay_settings::Overlays;
 use crate::pose::TranslationMode;
 use crate::stage::{BoneStyle, Theme, UpChoice};
 

@@ -7,7 +7,7 @@ use egui::{DragValue, Key, Modifiers};
 
 use crate::stage::MAX_GHOSTS;
 use crate::viewer::Viewer;
-use crate::viewer::settings::overlays::{
+use crate::viewer::settings::overlay_settings::{
     MAX_STEP_FRAMES, MAX_STEP_SECONDS, MAX_TRAIL_SECONDS, MIN_STEP_SECONDS, Overlays,
 };
 
