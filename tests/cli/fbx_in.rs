@@ -3,22 +3,11 @@
 //! which plays as the FBX does) and to glTF (which the Khronos validator passes); `--take`
 //! picks a take in every command that reads one; a bad file is refused by path.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::common;
 
 use common::kinema;
-
-fn fbx_files() -> Option<Vec<PathBuf>> {
-    let shared = kinema_testkit::shared_or_skip("fbx through the CLI")?;
-    let mut files: Vec<PathBuf> = std::fs::read_dir(shared.join("fbx"))
-        .unwrap()
-        .map(|entry| entry.unwrap().path())
-        .filter(|path| path.extension().is_some_and(|e| e == "fbx"))
-        .collect();
-    files.sort();
-    Some(files)
-}
 
 fn json(args: &[&str]) -> serde_json::Value {
     let output = common::kinema_ok(args);
@@ -41,7 +30,9 @@ fn frame_positions(path: &Path, frame: usize) -> Vec<f64> {
 
 #[test]
 fn every_fbx_file_reads_in_info_positions_and_lint_and_converts_to_bvh_and_gltf() {
-    let Some(files) = fbx_files() else { return };
+    let Some(files) = kinema_testkit::fbx_files("fbx through the CLI") else {
+        return;
+    };
     let dir = common::out_dir("fbx_in", "convert");
     let mut glbs = Vec::new();
     for path in &files {

@@ -8,15 +8,9 @@ use common::ui::{finish_loading, viewer};
 
 #[test]
 fn every_fbx_file_opens_in_the_viewer_with_its_first_take() {
-    let Some(shared) = kinema_testkit::shared_or_skip("fbx in the viewer") else {
+    let Some(files) = kinema_testkit::fbx_files("fbx in the viewer") else {
         return;
     };
-    let mut files: Vec<_> = std::fs::read_dir(shared.join("fbx"))
-        .unwrap()
-        .map(|entry| entry.unwrap().path())
-        .filter(|path| path.extension().is_some_and(|e| e == "fbx"))
-        .collect();
-    files.sort();
     let mut viewer = viewer("cmu_jumping_jacks_animdraw.bvh");
     for path in files {
         viewer.open_paths(vec![path.clone()], || {});

@@ -425,14 +425,17 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
 
     let gpu = Gpu::headless(AdapterPreference::Software).expect("lavapipe");
     let renderer = SceneRenderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
-    let saved = kinema::viewer::window::screenshot::take(
-        &gpu,
-        &renderer,
-        viewer,
-        PosedFigures::Cpu,
-        (200, 150),
-    )
-    .unwrap();
+    let take = || {
+        kinema::viewer::window::screenshot::take(
+            &gpu,
+            &renderer,
+            viewer,
+            PosedFigures::Cpu,
+            (200, 150),
+        )
+        .unwrap()
+    };
+    let saved = take();
     assert_eq!(saved, dir.join("walk_frame00012.png"));
     let image = common::golden::load_png(&saved).unwrap();
     assert_eq!((image.width, image.height), (200, 150));
@@ -444,15 +447,7 @@ fn a_screenshot_is_the_3d_view_as_a_png_beside_the_file() {
         .count();
     assert!(drawn > 500, "the skeleton is in it ({drawn} pixels)");
     // A second one does not overwrite the first.
-    let second = kinema::viewer::window::screenshot::take(
-        &gpu,
-        &renderer,
-        viewer,
-        PosedFigures::Cpu,
-        (200, 150),
-    )
-    .unwrap();
-    assert_eq!(second, dir.join("walk_frame00012-2.png"));
+    assert_eq!(take(), dir.join("walk_frame00012-2.png"));
 }
 
 #[test]

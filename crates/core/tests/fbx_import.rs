@@ -11,13 +11,7 @@ use kinema_core::import::{self, Format, ImportError, Reading};
 use kinema_core::pose::{Rig, TranslationMode};
 
 fn fbx_files() -> Option<Vec<PathBuf>> {
-    let shared = kinema_testkit::shared_or_skip("fbx import")?;
-    let mut files: Vec<PathBuf> = std::fs::read_dir(shared.join("fbx"))
-        .expect("../shared/fbx")
-        .map(|entry| entry.unwrap().path())
-        .filter(|path| path.extension().is_some_and(|e| e == "fbx"))
-        .collect();
-    files.sort();
+    let files = kinema_testkit::fbx_files("fbx import")?;
     assert_eq!(files.len(), 14, "the 14 files of ../shared/fbx");
     Some(files)
 }

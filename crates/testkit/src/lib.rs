@@ -93,6 +93,19 @@ pub fn valid_files() -> Vec<PathBuf> {
     files
 }
 
+/// The FBX files of ../shared/fbx, sorted, or `None` after printing that `test` was skipped
+/// (the full set is not here; none of them is vendored).
+pub fn fbx_files(test: &str) -> Option<Vec<PathBuf>> {
+    let shared = shared_or_skip(test)?;
+    let mut files: Vec<PathBuf> = std::fs::read_dir(shared.join("fbx"))
+        .expect("../shared/fbx")
+        .map(|entry| entry.expect("an entry of ../shared/fbx").path())
+        .filter(|path| path.extension().is_some_and(|e| e == "fbx"))
+        .collect();
+    files.sort();
+    Some(files)
+}
+
 /// Every broken BVH file of the set in use: `malformed/` and `wild/malformed/`, or the
 /// vendored `tests/data/malformed/`.
 pub fn malformed_files() -> Vec<PathBuf> {

@@ -403,15 +403,9 @@ mod tests {
     /// it) at each sampled time, within 1e-4 of the figure's height.
     #[test]
     fn the_bvh_plays_what_ufbx_evaluates_at_every_sampled_time() {
-        let Some(shared) = kinema_testkit::shared_or_skip("fbx against ufbx") else {
+        let Some(files) = kinema_testkit::fbx_files("fbx against ufbx") else {
             return;
         };
-        let mut files: Vec<_> = std::fs::read_dir(shared.join("fbx"))
-            .unwrap()
-            .map(|entry| entry.unwrap().path())
-            .filter(|path| path.extension().is_some_and(|e| e == "fbx"))
-            .collect();
-        files.sort();
         for path in files {
             let bytes = std::fs::read(&path).unwrap();
             let scene = ufbx::load_memory(&bytes, load_options(bytes.len())).unwrap();
