@@ -334,3 +334,36 @@ fn nan_in_the_motion_leaves_no_nan_on_the_character() {
         }
     }
 }
+
+/// A long clip retargeted reads back frame for frame: its keys, f32 seconds that far from zero
+/// round to steps from 0.033318 to 0.033349 s, are taken for the 1/30 s grid they are on.
+#[test]
+fn a_long_clip_onto_a_character_reads_back_frame_for_frame() {
+    let Some(walk) = kinema_testkit::file("wild/lafan1_walk4_subject1.bvh") else {
+        println!("skipped: the LAFAN1 walk is only in ../shared");
+        return;
+    };
+    let Some(hero) = common::character_file("kaykit_mannequin.glb") else {
+        return;
+    };
+    let out = out_dir("onto_long").join("walk_kaykit.glb");
+    common::kinema_ok(&[
+        "convert",
+        walk.to_str().unwrap(),
+        "--onto",
+        hero.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let info = |path: &std::path::Path| -> serde_json::Value {
+        let output = common::kinema_ok(&["info", path.to_str().unwrap(), "--json"]);
+        serde_json::from_slice(&output.stdout).unwrap()
+    };
+    let (source, back) = (info(&walk), info(&out));
+    assert_eq!(back["frames"], source["frames"], "4,918 frames, not 4,919");
+    let (want, have) = (
+        source["frame_time"].as_f64().unwrap(),
+        back["frame_time"].as_f64().unwrap(),
+    );
+    assert!((want - have).abs() < 1e-8, "{have} s a frame, not {want}");
+}

@@ -166,7 +166,7 @@ fn from_document(
 }
 
 /// The frame time and each frame's time: kinema's own frame time where the file says it,
-/// else the smallest step between distinct key times.
+/// else the step the keys are on (`key_step`).
 /// Keys closer than this are one key written twice (f32 times of separate tracks differ in
 /// their last bits), not a rate of 10 kHz.
 const SMALLEST_STEP: f64 = 1e-4;
@@ -180,16 +180,7 @@ fn frame_times(
     let (Some(&first), Some(&last)) = (keys.first(), keys.last()) else {
         return Err(GltfError::Invalid("the animation has no keys".to_owned()));
     };
-    let smallest = keys
-        .windows(2)
-        .map(|pair| f64::from(pair[1] - pair[0]))
-        .filter(|step| *step > SMALLEST_STEP)
-        .fold(f64::INFINITY, f64::min);
-    let step = frame_time.unwrap_or(if smallest.is_finite() {
-        smallest
-    } else {
-        1.0 / 30.0
-    });
+    let step = frame_time.unwrap_or_else(|| key_step(&keys).unwrap_or(1.0 / 30.0));
     let duration = f64::from(last) - f64::from(first);
     if !(duration.is_finite() && step.is_finite() && step > 0.0) {
         return Err(GltfError::Invalid(format!(
@@ -209,4 +200,72 @@ fn frame_times(
         .map(|frame| (f64::from(first) + frame as f64 * step) as f32)
         .collect();
     Ok((step, times))
+}
+
+/// The step between the frames the keys are on: the smallest step between distinct keys,
+/// taken as the mean of every step that equals it within the rounding of f32 key times (far
+/// from zero they hold few bits: around 160 s an f32 step of 1/30 s reads anywhere from
+/// 0.033318 to 0.033349), and where the keys lie on a grid of it from first to last, exactly
+/// the span over the grid's count, so that keys 1/30 s apart come back as 1/30 s however long
+/// the clip. Uneven keys are sampled at the smallest step. `None`: fewer than two distinct keys.
+fn key_step(keys: &[f32]) -> Option<f64> {
+    let steps: Vec<f64> = (keys.windows(2))
+        .map(|pair| f64::from(pair[1]) - f64::from(pair[0]))
+        .filter(|step| *step > SMALLEST_STEP)
+        .collect();
+    let smallest = steps.iter().copied().fold(f64::INFINITY, f64::min);
+    if !smallest.is_finite() {
+        return None;
+    }
+    // Each of a step's two key times is off by up to half an f32 ulp of the largest time.
+    let largest = keys.iter().fold(1.0f32, |most, key| most.max(key.abs()));
+    let rounding = f64::from(largest) * f64::from(f32::EPSILON);
+    let alike: Vec<f64> = (steps.iter().copied())
+        .filter(|step| *step <= smallest + 2.0 * rounding)
+        .collect();
+    let mean = alike.iter().sum::<f64>() / alike.len() as f64;
+    let span = f64::from(keys[keys.len() - 1]) - f64::from(keys[0]);
+    let on_grid = |step: f64| {
+        let multiple = step / mean;
+        (multiple - multiple.round()).abs() < 0.05
+    };
+    if steps.iter().all(|&step| on_grid(step)) {
+        let count = (span / mean).round().max(1.0);
+        return Some(span / count);
+    }
+    Some(mean)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::key_step;
+
+    #[test]
+    fn keys_a_thirtieth_apart_come_back_a_thirtieth_apart_however_long_the_clip() {
+        // LAFAN1's walk: 4,918 frames at 30 fps, keys as f32 seconds (the last at 163.9 s).
+        let keys: Vec<f32> = (0..4918)
+            .map(|frame| (frame as f64 / 30.0) as f32)
+            .collect();
+        let smallest = (keys.windows(2))
+            .map(|pair| f64::from(pair[1]) - f64::from(pair[0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (smallest - 1.0 / 30.0).abs() > 1e-6,
+            "the f32 rounding this is about is there: {smallest}"
+        );
+        let step = key_step(&keys).unwrap();
+        // As exact as the f32 span allows (163.9 s to within 8e-6 s, over 4,917 steps).
+        assert!((step - 1.0 / 30.0).abs() < 1e-8, "{step}");
+        let span = f64::from(keys[4917] - keys[0]);
+        assert_eq!((span / step + 1e-3).floor() + 1.0, 4918.0);
+    }
+
+    #[test]
+    fn uneven_keys_are_sampled_at_the_smallest_step_and_a_repeated_key_is_one() {
+        assert_eq!(key_step(&[0.0, 0.5, 2.0]), Some(0.5));
+        let step = key_step(&[0.0, 0.0000003, 0.25, 0.5, 0.7500001, 1.0]).unwrap();
+        assert!((step - 0.25).abs() < 1e-7, "{step}");
+        assert_eq!(key_step(&[1.0]), None);
+        assert_eq!(key_step(&[1.0, 1.0]), None);
+    }
 }
