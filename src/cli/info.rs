@@ -155,13 +155,10 @@ fn print_text(info: &Info, units: Units) {
         println!("file space:  1 unit = {metres} m, {up} up (as the file says)");
     }
     if !info.takes.is_empty() {
-        let listed: Vec<String> = (info.takes.iter().enumerate())
-            .map(|(index, name)| format!("{index} {name:?}"))
-            .collect();
         let shown = info.take.as_deref().unwrap_or("none");
         println!(
             "takes:       {} (this is {shown:?}; --take NAME|N)",
-            listed.join(", ")
+            kinema_core::import::list_takes(&info.takes)
         );
     }
     for note in &info.notes {

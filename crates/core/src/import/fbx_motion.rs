@@ -32,7 +32,7 @@ pub enum FbxError {
         "the file has no skeleton: no limb nodes and no skin bound to nodes (kinema reads a motion from an FBX file's bones)"
     )]
     NoSkeleton,
-    #[error("no take {wanted:?}: the file's takes are {}", listed(.takes))]
+    #[error("no take {wanted:?}: the file's takes are {}", super::list_takes(.takes))]
     NoSuchTake { wanted: String, takes: Vec<String> },
     #[error(
         "take {take:?} runs {seconds} s at {fps} frames a second: {frames} frames of {joints} joints, more than kinema reads ({MAX_FRAMES} frames, {MAX_JOINT_FRAMES} joint-frames)"
@@ -48,16 +48,6 @@ pub enum FbxError {
     NotANumber { node: String, seconds: f64 },
     #[error(transparent)]
     Motion(#[from] WorldMotionError),
-}
-
-fn listed(takes: &[String]) -> String {
-    if takes.is_empty() {
-        return "none".to_owned();
-    }
-    let each: Vec<String> = (takes.iter().enumerate())
-        .map(|(index, name)| format!("{index} {name:?}"))
-        .collect();
-    each.join(", ")
 }
 
 /// Whether the bytes start as an FBX file does: the binary form's magic, or the text form's
@@ -168,9 +158,8 @@ fn joint_nodes(scene: &ufbx::Scene) -> Vec<usize> {
     joints
 }
 
-/// The take chosen: by its name, else by its index; `None`: the first.
-fn chosen_take(scene: &ufbx::Scene, take: Option<&str>) -> Result<Option<usize>, FbxError> {
-    let names = take_names(scene);
+/// Which of `names` is chosen: by its name, else by its index; `None`: the first.
+fn chosen_take(names: &[String], take: Option<&str>) -> Result<Option<usize>, FbxError> {
     let Some(wanted) = take else {
         return Ok((!names.is_empty()).then_some(0));
     };
@@ -180,13 +169,13 @@ fn chosen_take(scene: &ufbx::Scene, take: Option<&str>) -> Result<Option<usize>,
         Some(index) => Ok(Some(index)),
         None => Err(FbxError::NoSuchTake {
             wanted: wanted.to_owned(),
-            takes: names,
+            takes: names.to_vec(),
         }),
     }
 }
 
 /// The names of the file's takes (its animation stacks; FBX 6.1's takes), in file order.
-pub fn take_names(scene: &ufbx::Scene) -> Vec<String> {
+fn take_names(scene: &ufbx::Scene) -> Vec<String> {
     (scene.anim_stacks.iter())
         .map(|stack| stack.element.name.to_string())
         .collect()
@@ -204,7 +193,8 @@ fn imported(
     }
     let tree = Nodes { scene };
     let hierarchy = Hierarchy::new(&tree, &joints);
-    let chosen = chosen_take(scene, take)?;
+    let takes = take_names(scene);
+    let chosen = chosen_take(&takes, take)?;
     let rest_nodes: Vec<Placed> = (scene.nodes.iter())
         .map(|node| placed(&affine(&node.node_to_world)))
         .collect();
@@ -219,7 +209,6 @@ fn imported(
     let skeleton = hierarchy.skeleton(&tree, &rest_nodes);
     let bvh = skeleton.to_bvh(&rest, &frames, 1.0 / fps)?;
     check(&bvh, &frames)?;
-    let takes = take_names(scene);
     let mut notes = Vec::new();
     if chosen.is_none() {
         notes.push("the file has no animation: its skeleton at rest, 0 frames".to_owned());

@@ -109,6 +109,17 @@ impl fmt::Display for Format {
     }
 }
 
+/// A file's takes as messages list them: `0 "Walk", 1 "Run"` (`none` for no take).
+pub fn list_takes(takes: &[String]) -> String {
+    if takes.is_empty() {
+        return "none".to_owned();
+    }
+    let each: Vec<String> = (takes.iter().enumerate())
+        .map(|(index, name)| format!("{index} {name:?}"))
+        .collect();
+    each.join(", ")
+}
+
 /// The units and axes a file says its motion is in. `None`: the file does not say (a BVH
 /// never does; `analysis` guesses).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
